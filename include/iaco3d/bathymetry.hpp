@@ -1,0 +1,303 @@
+// iaco3d — a bathymetry (seabed elevation) grid as a map source, and the ESRI ASCII reader.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "iaco3d/lattice.hpp"
+#include "iaco3d/options.hpp"
+
+namespace iaco3d {
+
+/// A regular grid of seabed elevations [m, z up, negative below sea level].
+/// Cell (i, j) has its centre at (x0 + (i + ½)·cell, y0 + (j + ½)·cell); i runs along x (west →
+/// east) and j along y (south → north). NaN marks NODATA.
+struct BathymetryGrid {
+  Eigen::ArrayXXd elevation;  ///< (ncols, nrows) = (along x, along y)
+  double xll = 0;             ///< x of the grid's lower-left corner [m]
+  double yll = 0;             ///< y of the grid's lower-left corner [m]
+  double cell = 1;            ///< cell size [m]
+
+  int ncols() const { return int(elevation.rows()); }
+  int nrows() const { return int(elevation.cols()); }
+  double xmax() const { return xll + cell * ncols(); }
+  double ymax() const { return yll + cell * nrows(); }
+
+  /// Deepest seabed point [m] (NODATA ignored); throws MapError when every cell is NODATA.
+  double minElevation() const {
+    double m = std::numeric_limits<double>::infinity();
+    for (Eigen::Index c = 0; c < elevation.size(); ++c)
+      if (std::isfinite(elevation(c))) m = std::min(m, elevation(c));
+    if (!std::isfinite(m)) throw MapError("bathymetry grid holds no data (every cell is NODATA)");
+    return m;
+  }
+
+  /// Bilinear seabed elevation between cell centres [m]; constant extrapolation in the outer half
+  /// cell. NaN outside the grid or where a NODATA cell is in the interpolation support.
+  double seabed(double x, double y) const {
+    const int nx = ncols(), ny = nrows();
+    if (!(x >= xll && x <= xmax() && y >= yll && y <= ymax()))
+      return std::numeric_limits<double>::quiet_NaN();
+    const double fx = std::clamp((x - xll) / cell - 0.5, 0.0, double(nx - 1));
+    const double fy = std::clamp((y - yll) / cell - 0.5, 0.0, double(ny - 1));
+    const int i0 = std::min(int(fx), std::max(nx - 2, 0));
+    const int j0 = std::min(int(fy), std::max(ny - 2, 0));
+    const int i1 = std::min(i0 + 1, nx - 1), j1 = std::min(j0 + 1, ny - 1);
+    const double tx = fx - i0, ty = fy - j0;
+    const double a = elevation(i0, j0), b = elevation(i1, j0), c = elevation(i0, j1),
+                 d = elevation(i1, j1);
+    return (1 - ty) * ((1 - tx) * a + tx * b) + ty * ((1 - tx) * c + tx * d);
+  }
+
+  /// Throws MapError if the grid is not usable.
+  void validate() const {
+    if (elevation.rows() < 1 || elevation.cols() < 1)
+      throw MapError("bathymetry grid is empty");
+    if (!(cell > 0) || !std::isfinite(cell))
+      throw MapError("bathymetry cellsize " + detail::str(cell) + " must be a finite number > 0");
+    if (!std::isfinite(xll) || !std::isfinite(yll))
+      throw MapError("bathymetry corner (" + detail::str(xll) + ", " + detail::str(yll) +
+                     ") is not finite");
+    minElevation();
+  }
+};
+
+/// Reads an ESRI ASCII grid (.asc): header ncols, nrows, xllcorner|xllcenter,
+/// yllcorner|yllcenter, cellsize, optional NODATA_value; then nrows rows north → south.
+/// Throws MapError naming the file, the line and what is wrong.
+inline BathymetryGrid readEsriAscii(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MapError("cannot open bathymetry file '" + path + "'");
+  auto fail = [&](const std::string& what) -> MapError {
+    return MapError("bathymetry file '" + path + "': " + what);
+  };
+  double ncols = -1, nrows = -1, x = NAN, y = NAN, cell = NAN, nodata = NAN;
+  bool xCenter = false, yCenter = false, hasNodata = false;
+  std::string key;
+  std::streampos dataStart = in.tellg();
+  int headerLines = 0;
+  while (in >> key) {
+    std::string lower = key;
+    std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+    const bool isKey = !lower.empty() && std::isalpha(static_cast<unsigned char>(lower[0]));
+    if (!isKey) break;
+    std::string valueText;
+    if (!(in >> valueText)) throw fail("header key '" + key + "' has no value");
+    char* end = nullptr;
+    const double value = std::strtod(valueText.c_str(), &end);
+    if (end == valueText.c_str() || *end != '\0')
+      throw fail("header '" + key + "' has a non-numeric value '" + valueText + "'");
+    if (lower == "ncols") ncols = value;
+    else if (lower == "nrows") nrows = value;
+    else if (lower == "xllcorner") x = value;
+    else if (lower == "xllcenter") x = value, xCenter = true;
+    else if (lower == "yllcorner") y = value;
+    else if (lower == "yllcenter") y = value, yCenter = true;
+    else if (lower == "cellsize") cell = value;
+    else if (lower == "nodata_value") nodata = value, hasNodata = true;
+    else throw fail("unknown header key '" + key + "'");
+    ++headerLines;
+    dataStart = in.tellg();
+  }
+  if (headerLines == 0) throw fail("not an ESRI ASCII grid (no header)");
+  if (!(ncols >= 1 && ncols <= 100000 && ncols == std::floor(ncols)))
+    throw fail("ncols = " + detail::str(ncols) + " must be a whole number in 1 .. 100000");
+  if (!(nrows >= 1 && nrows <= 100000 && nrows == std::floor(nrows)))
+    throw fail("nrows = " + detail::str(nrows) + " must be a whole number in 1 .. 100000");
+  if (!std::isfinite(x) || !std::isfinite(y))
+    throw fail("header needs finite xllcorner (or xllcenter) and yllcorner (or yllcenter)");
+  if (!(cell > 0) || !std::isfinite(cell))
+    throw fail("cellsize = " + detail::str(cell) + " must be a finite number > 0");
+  BathymetryGrid g;
+  g.cell = cell;
+  g.xll = xCenter ? x - cell / 2 : x;
+  g.yll = yCenter ? y - cell / 2 : y;
+  const int nx = int(ncols), ny = int(nrows);
+  g.elevation.resize(nx, ny);
+  in.clear();
+  in.seekg(dataStart);
+  std::string tok;
+  for (int r = 0; r < ny; ++r) {
+    for (int c = 0; c < nx; ++c) {
+      if (!(in >> tok))
+        throw fail("expected " + detail::str(nx * ny) + " values, found " +
+                   detail::str(r * nx + c));
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (end == tok.c_str() || *end != '\0')
+        throw fail("value '" + tok + "' at row " + detail::str(r + 1) + ", column " +
+                   detail::str(c + 1) + " is not a number");
+      const bool missing = (hasNodata && v == nodata) || std::isnan(v);
+      if (!missing && !std::isfinite(v))
+        throw fail("value '" + tok + "' at row " + detail::str(r + 1) + ", column " +
+                   detail::str(c + 1) + " is not finite");
+      g.elevation(c, ny - 1 - r) = missing ? std::numeric_limits<double>::quiet_NaN() : v;
+    }
+  }
+  if (in >> tok) throw fail("more values than ncols × nrows = " + detail::str(nx * ny));
+  g.validate();
+  return g;
+}
+
+/// Feasibility rules of the bathymetry source.
+struct BathymetryOptions {
+  double clearance = 0.0;  ///< minimum height above the seabed [m]
+  double min_depth = 0.0;  ///< minimum depth below the surface z = 0 [m]
+
+  template <class V>
+  void visit(V&& v) {
+    v(clearance, FieldInfo{"clearance", "m", 0, 1e5, "minimum height above the seabed"});
+    v(min_depth, FieldInfo{"min_depth", "m", 0, 1e5, "minimum depth below the sea surface"});
+  }
+  void validate() { detail::validateFields("map", *this); }
+};
+
+/// The bathymetry map source: a point is free when it lies over the grid, strictly above the
+/// seabed, at least `clearance` above it and at least `min_depth` below the surface.
+class BathymetryMap {
+ public:
+  BathymetryMap(BathymetryGrid grid, BathymetryOptions opts = {})
+      : grid_(std::move(grid)), opts_(opts) {
+    grid_.validate();
+    opts_.validate();
+  }
+
+  const BathymetryGrid& grid() const { return grid_; }
+  const BathymetryOptions& options() const { return opts_; }
+
+  bool isFree(const Vec3& p) const { return margin(p) >= 0; }
+
+  std::string whyNotFree(const Vec3& p) const {
+    if (!p.allFinite()) return "the position is not finite";
+    const double s = grid_.seabed(p.x(), p.y());
+    if (std::isnan(s)) {
+      if (!(p.x() >= grid_.xll && p.x() <= grid_.xmax() && p.y() >= grid_.yll &&
+            p.y() <= grid_.ymax()))
+        return "it lies outside the map (x " + detail::str(grid_.xll) + " .. " +
+               detail::str(grid_.xmax()) + " m, y " + detail::str(grid_.yll) + " .. " +
+               detail::str(grid_.ymax()) + " m)";
+      return "the map has no data there (NODATA)";
+    }
+    if (p.z() > -opts_.min_depth)
+      return "it is above the minimum depth (z must be <= " + detail::str(-opts_.min_depth) +
+             " m)";
+    if (p.z() <= s)
+      return "it is inside the seabed (seabed at z = " + detail::str(s) + " m)";
+    if (p.z() - s < opts_.clearance)
+      return "it is " + detail::str(p.z() - s) + " m above the seabed, less than the clearance " +
+             detail::str(opts_.clearance) + " m";
+    return "";
+  }
+
+  /// Exact test of the straight segment a–b: the seabed along a segment is piecewise quadratic
+  /// (bilinear patches between cell centres), so each piece's minimum clearance is found in
+  /// closed form rather than by sampling.
+  bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+    if (!isFree(a) || !isFree(b)) return false;  // the depth limit is linear: ends suffice
+    std::vector<double> ts{0.0, 1.0};
+    addCrossings(a.x(), b.x(), grid_.xll, grid_.ncols(), ts);
+    addCrossings(a.y(), b.y(), grid_.yll, grid_.nrows(), ts);
+    std::sort(ts.begin(), ts.end());
+    auto gap = [&](double t) {
+      const Vec3 p = a + t * (b - a);
+      return p.z() - grid_.seabed(p.x(), p.y());  // NaN over NODATA
+    };
+    const double need = std::max(opts_.clearance, 0.0);
+    for (std::size_t n = 0; n + 1 < ts.size(); ++n) {
+      const double t0 = ts[n], t1 = ts[n + 1];
+      if (t1 - t0 < 1e-12) continue;
+      const double tm = 0.5 * (t0 + t1);
+      const double g0 = gap(t0), gm = gap(tm), g1 = gap(t1);
+      if (!(g0 >= need && g1 >= need && gm >= need) || !(g0 > 0 && g1 > 0 && gm > 0))
+        return false;
+      // Quadratic through the three samples, in s = (t − t0)/(t1 − t0) ∈ [0, 1].
+      const double c2 = 2 * (g0 - 2 * gm + g1), c1 = -3 * g0 + 4 * gm - g1;
+      if (c2 > 0) {
+        const double s = -c1 / (2 * c2);
+        if (s > 0 && s < 1) {
+          const double gmin = g0 + c1 * s + c2 * s * s;
+          if (gmin < need || gmin <= 0) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  /// The default lattice of the CLI: one plane per grid column and one node per row at the cell
+  /// centres, and `levels` depth levels from the deepest seabed point up to the surface.
+  LatticeGeometry defaultGeometry(int levels = 11) const {
+    if (levels < 2 || levels > 100000)
+      throw InvalidInput("levels = " + detail::str(levels) + " is out of range: allowed 2 .. 100000");
+    const double zmin = grid_.minElevation();
+    if (!(zmin < 0))
+      throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
+                     " m, not below sea level: there is no water to plan in");
+    LatticeGeometry g;
+    g.origin = Vec3(grid_.xll + grid_.cell / 2, grid_.yll + grid_.cell / 2, zmin);
+    g.spacing = Vec3(grid_.cell, grid_.cell, -zmin / (levels - 1));
+    g.shape = Index3(grid_.ncols(), grid_.nrows(), levels);
+    return g;
+  }
+
+  /// A lattice with its own spacing [m] over the grid's extent: planes and nodes every
+  /// spacing.x/y from half a spacing inside the grid's edges, levels every spacing.z from the
+  /// deepest seabed point up to the surface.
+  LatticeGeometry geometryWithSpacing(const Vec3& spacing) const {
+    if (!spacing.allFinite() || (spacing.array() <= 0).any())
+      throw InvalidInput("spacing " + detail::str(spacing) +
+                         " is invalid: each component must be a finite number > 0 m");
+    const double zmin = grid_.minElevation();
+    if (!(zmin < 0))
+      throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
+                     " m, not below sea level: there is no water to plan in");
+    const double w = grid_.xmax() - grid_.xll, h = grid_.ymax() - grid_.yll;
+    const auto count = [](double extent, double step) {
+      return std::max(1.0, std::floor(extent / step + 1e-9));
+    };
+    const double nx = count(w, spacing.x()), ny = count(h, spacing.y()),
+                 nz = std::floor(-zmin / spacing.z() + 1e-9) + 1;
+    if (nx * ny * nz > 2e9)
+      throw InvalidInput("spacing " + detail::str(spacing) + " gives " + detail::str(nx * ny * nz) +
+                         " nodes; at most 2e9 are allowed");
+    LatticeGeometry g;
+    g.spacing = spacing;
+    g.shape = Index3(int(nx), int(ny), int(nz));
+    g.origin = Vec3(grid_.xll + (w - (nx - 1) * spacing.x()) / 2,
+                    grid_.yll + (h - (ny - 1) * spacing.y()) / 2, zmin);
+    return g;
+  }
+
+ private:
+  /// Signed margin: >= 0 when the point is free.
+  double margin(const Vec3& p) const {
+    if (!p.allFinite()) return -1;
+    const double s = grid_.seabed(p.x(), p.y());
+    if (std::isnan(s)) return -1;
+    const double above = p.z() - s;
+    if (!(above > 0)) return -1;
+    return std::min(above - opts_.clearance, -opts_.min_depth - p.z());
+  }
+
+  /// Parameters t in (0, 1) where a + t (b − a) crosses a line of cell centres along one axis.
+  void addCrossings(double a, double b, double origin, int n, std::vector<double>& ts) const {
+    if (a == b || n < 2) return;
+    const double c = grid_.cell;
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    const int i0 = std::max(0, int(std::ceil((lo - origin) / c - 0.5)));
+    const int i1 = std::min(n - 1, int(std::floor((hi - origin) / c - 0.5)));
+    for (int i = i0; i <= i1; ++i) {
+      const double t = (origin + (i + 0.5) * c - a) / (b - a);
+      if (t > 0 && t < 1) ts.push_back(t);
+    }
+  }
+
+  BathymetryGrid grid_;
+  BathymetryOptions opts_;
+};
+
+}  // namespace iaco3d

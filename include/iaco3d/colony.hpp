@@ -1,0 +1,284 @@
+// iaco3d — the ant colony: one main loop (paper §3.5, Steps 1–5), two pheromone policies.
+//
+//   Colony<ExclusionPheromone>  the paper's IACO: per-ant fields, attraction Λ and exclusion Φ
+//                               (eq. 5–9), local deposit (eq. 11), per-ant evaporation (eq. 12),
+//                               global deposit (eq. 15);
+//   Colony<SharedPheromone>     the paper's classic ACO: one shared node pheromone, local decay
+//                               (eq. 10), global reinforcement of the best path (eq. 13–14).
+//
+// Both share the heuristic H of eq. 1–4, the roulette of §3.3.2 (4) and the search graph, so the
+// only difference between them is the pheromone, as in the paper's comparison.
+#pragma once
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "iaco3d/graph.hpp"
+#include "iaco3d/options.hpp"
+#include "iaco3d/result.hpp"
+
+namespace iaco3d {
+
+/// What an observer sees after each iteration.
+struct IterationRecord {
+  int iteration = 0;             ///< 1-based number of the iteration just finished
+  double best_length_m = 0;      ///< best length found so far [m]
+  double iteration_best_m = 0;   ///< best length of this iteration [m]
+  double elapsed_s = 0;          ///< planning time so far [s]
+};
+/// Called after each iteration; returning false stops the run (status kCancelled).
+using IterationCallback = std::function<bool(const IterationRecord&)>;
+
+/// The random source: std::mt19937_64 (fully specified by the C++ standard) and a portable
+/// mapping to [0, 1), so the same seed gives the same path on every platform and compiler.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : gen_(seed) {}
+  double uniform() { return double(gen_() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+/// A colony's memory of the iteration's paths, handed to the pheromone policy's global update.
+struct ColonyPaths {
+  const std::vector<std::vector<int>>& paths;  ///< this iteration's path of each ant
+  const std::vector<double>& lengths;          ///< their lengths [m]
+  const std::vector<int>& reinforced;          ///< the path the global update reinforces
+  double reinforcedLength = 0;                 ///< its length [m]
+  int reinforcedAnt = 0;                       ///< the ant that built it
+};
+
+/// IACO pheromone (eq. 5–9, 11, 12, 15): ant k keeps its own field τ^k over the nodes.
+///
+/// All fields evaporate by the same factor at the same time (eq. 12), so they are stored as
+/// τ^k = s · t^k with one shared scale s: evaporation is O(1), and eq. 8–9 depend only on ratios
+/// t^k / Σ_{m≠k} t^m, in which s cancels. When s falls below 1e-100 the fields are rescaled and
+/// floored at 1e-250 so that thousands of iterations stay finite (see docs/algorithm.md).
+class ExclusionPheromone {
+ public:
+  using Options = IacoOptions;
+
+  ExclusionPheromone(const SearchGraph& g, const Options& o)
+      : o_(o), ants_(o.ants), t_(std::size_t(g.nodeCount()) * o.ants, o.tau0) {}
+
+  /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
+  /// η ∝ (Λ^k / Φ^k)^α (eq. 8) and Λ^k / Φ^k ∝ τ^k(b) / Π^k(b) (eq. 5–7), the normalising sums
+  /// being common to all candidates.
+  void logWeights(int k, const int* targets, int n, double* out) const {
+    for (int c = 0; c < n; ++c) {
+      const double* tb = &t_[std::size_t(targets[c]) * ants_];
+      double others = 0;  // Π^k(b), eq. 7: summed without τ^k, so no cancellation
+      for (int m = 0; m < k; ++m) others += tb[m];
+      for (int m = k + 1; m < ants_; ++m) others += tb[m];
+      if (!(others > 0)) others = kFloor;  // all other ants floored: keep the ratio finite
+      out[c] = o_.alpha * std::log(tb[k] / others);
+    }
+  }
+
+  /// Eq. 11: τ^k(b) += Q^k when ant k passes node b.
+  void onVisit(int k, int node) {
+    if (o_.local_factor > 0) t_[std::size_t(node) * ants_ + k] += o_.local_factor * o_.deposit / s_;
+  }
+
+  /// Eq. 12 then eq. 15, after all ants have built their paths.
+  void onIterationEnd(const ColonyPaths& it) {
+    s_ *= 1.0 - o_.rho;  // eq. 12 for every field at once
+    const double f = it.reinforcedLength / o_.cost_unit_m;  // f(x^k(t)), the best fitness
+    const double add = o_.deposit / f / s_;                 // eq. 15: Q^k / f
+    for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
+      double* tb = &t_[std::size_t(it.reinforced[n]) * ants_];
+      if (o_.global_deposit == GlobalDeposit::kBestAnt) {
+        tb[it.reinforcedAnt] += add;
+      } else {
+        for (int m = 0; m < ants_; ++m) tb[m] += add;
+      }
+    }
+    if (s_ < 1e-100) rescale();
+  }
+
+  /// τ^k at a node (tests, pictures).
+  double tau(int k, int node) const { return s_ * t_[std::size_t(node) * ants_ + k]; }
+
+ private:
+  static constexpr double kFloor = 1e-250;
+  void rescale() {
+    for (double& v : t_) v = std::max(v * s_, kFloor);
+    s_ = 1.0;
+  }
+  Options o_;
+  int ants_;
+  std::vector<double> t_;  // node-major: t_[node * ants + k]
+  double s_ = 1.0;
+};
+
+/// Classic ACO pheromone (eq. 10, 13, 14): one field shared by all ants, held as ln τ so that
+/// any number of local decays stays finite.
+class SharedPheromone {
+ public:
+  using Options = AcoOptions;
+
+  SharedPheromone(const SearchGraph& g, const Options& o)
+      : o_(o), logTau_(std::size_t(g.nodeCount()), std::log(o.tau0)),
+        logDecay_(std::log1p(-o.zeta)) {}
+
+  /// ln τ(b)^α for each candidate.
+  void logWeights(int, const int* targets, int n, double* out) const {
+    for (int c = 0; c < n; ++c) out[c] = o_.alpha * logTau_[targets[c]];
+  }
+
+  /// Eq. 10: τ = (1 − ζ) τ on the node the ant just passed.
+  void onVisit(int, int node) { logTau_[node] += logDecay_; }
+
+  /// Eq. 13–14 on the nodes of the reinforced path: τ = (1 − ρ) τ + ρ K / min length.
+  void onIterationEnd(const ColonyPaths& it) {
+    const double delta = o_.k / (it.reinforcedLength / o_.cost_unit_m);  // eq. 14
+    const double a = std::log1p(-o_.rho), b = std::log(o_.rho * delta);
+    for (std::size_t n = 1; n < it.reinforced.size(); ++n) {
+      double& l = logTau_[it.reinforced[n]];
+      const double x = a + l, hi = std::max(x, b);  // ln((1 − ρ) τ + ρ Δτ), eq. 13
+      l = hi + std::log1p(std::exp(std::min(x, b) - hi));
+    }
+  }
+
+  double tau(int, int node) const { return std::exp(logTau_[node]); }
+
+ private:
+  Options o_;
+  std::vector<double> logTau_;
+  double logDecay_;
+};
+
+/// The colony: the paper's main loop with a pheromone policy.
+template <class Pheromone>
+class Colony {
+ public:
+  using Options = typename Pheromone::Options;
+
+  /// Validates the options (throws InvalidInput naming the field).
+  Colony(const SearchGraph& graph, Options opts) : g_(graph), o_(std::move(opts)) { o_.validate(); }
+
+  /// Runs the colony until the iteration cap, the time budget or the callback stops it.
+  PlanResult run(const IterationCallback& onIteration = {}) const {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    PlanResult r;
+    r.seed = o_.seed;
+    r.graph_time_s = g_.buildTime();
+    if (!g_.reachable()) {
+      r.status = Status::kNoPath;
+      r.message = "no lattice path joins start and goal under the move window";
+      return r;
+    }
+    // Step 1: all ants at the start, parameters initialised.
+    Pheromone pher(g_, o_);
+    Rng rng(o_.seed);
+    const int A = o_.ants;
+    std::vector<std::vector<int>> paths(A);
+    std::vector<double> lengths(A, 0);
+    std::vector<int> best;
+    double bestLen = std::numeric_limits<double>::infinity();
+    int bestAnt = 0;
+    Status status = Status::kSuccess;
+    for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
+      int iterBest = -1;
+      for (int k = 0; k < A; ++k) {  // Steps 2–4: each ant builds its path
+        r.ant_steps += construct(pher, rng, k, paths[k]);
+        lengths[k] = g_.length(paths[k]);
+        if (iterBest < 0 || lengths[k] < lengths[iterBest]) iterBest = k;
+        if (lengths[k] < bestLen) {
+          bestLen = lengths[k];
+          best = paths[k];
+          bestAnt = k;
+        }
+        if (elapsed() > o_.time_limit_s) {
+          status = Status::kTimedOut;
+          break;
+        }
+      }
+      if (status != Status::kSuccess) break;
+      // Step 5: global update with the iteration-best or the global-best path.
+      const bool useGlobal = o_.best_path == BestPath::kGlobalBest;
+      pher.onIterationEnd(ColonyPaths{paths, lengths, useGlobal ? best : paths[iterBest],
+                                      useGlobal ? bestLen : lengths[iterBest],
+                                      useGlobal ? bestAnt : iterBest});
+      ++r.iterations;
+      r.history.push_back(bestLen);
+      if (onIteration &&
+          !onIteration(IterationRecord{r.iterations, bestLen, lengths[iterBest], elapsed()}))
+        status = Status::kCancelled;
+    }
+    detail::setPath(r, g_, best);
+    r.status = status;
+    r.time_s = elapsed();
+    return r;
+  }
+
+  const Options& options() const { return o_; }
+
+ private:
+  /// Steps 2–3 for one ant: from the start, choose the next node plane by plane with eq. 9 and
+  /// the roulette, applying the local update after each move. Returns the number of choices.
+  int construct(Pheromone& pher, Rng& rng, int k, std::vector<int>& path) const {
+    const auto& moves = g_.moves();
+    path.clear();
+    int node = g_.startId();
+    path.push_back(node);
+    int targets[256];
+    double logw[256];
+    int choices = 0;
+    while (node != g_.goalId()) {
+      const std::uint8_t* e0 = g_.successorsBegin(node);
+      const int n = g_.successorCount(node);
+      assert(n > 0 && "pruning guarantees a successor on every live node");
+      int pick = 0;
+      if (n > 1) {
+        for (int c = 0; c < n; ++c) targets[c] = g_.target(node, moves[e0[c]]);
+        pher.logWeights(k, targets, n, logw);  // eq. 5–8 (IACO) or τ^α (ACO)
+        double mx = -std::numeric_limits<double>::infinity();
+        for (int c = 0; c < n; ++c) {  // ln(η · H), eq. 1 and 9
+          logw[c] += moves[e0[c]].logHeur + g_.nodeLogHeur(targets[c]);
+          mx = std::max(mx, logw[c]);
+        }
+        if (o_.q0 > 0 && rng.uniform() < o_.q0) {
+          pick = int(std::max_element(logw, logw + n) - logw);
+        } else {  // roulette over P of eq. 9
+          double sum = 0;
+          for (int c = 0; c < n; ++c) sum += (logw[c] = std::exp(logw[c] - mx));
+          double x = rng.uniform() * sum;
+          pick = n - 1;
+          for (int c = 0; c < n; ++c) {
+            x -= logw[c];
+            if (x < 0) {
+              pick = c;
+              break;
+            }
+          }
+        }
+        ++choices;
+      }
+      node = g_.target(node, moves[e0[pick]]);
+      path.push_back(node);
+      pher.onVisit(k, node);  // eq. 11 (IACO) or eq. 10 (ACO)
+    }
+    return choices;
+  }
+
+  const SearchGraph& g_;
+  Options o_;
+};
+
+/// The paper's improved ant colony with pheromone exclusion.
+using Iaco = Colony<ExclusionPheromone>;
+/// The paper's classic ant colony baseline.
+using Aco = Colony<SharedPheromone>;
+
+}  // namespace iaco3d

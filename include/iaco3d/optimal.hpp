@@ -1,0 +1,56 @@
+// iaco3d — the exact shortest path on the search graph, by dynamic programming over planes.
+// The plane graph is a DAG (every move advances one plane), so one sweep is exact: the ground
+// truth every colony is measured against, and a planner in its own right.
+#pragma once
+
+#include <chrono>
+#include <limits>
+#include <vector>
+
+#include "iaco3d/graph.hpp"
+#include "iaco3d/result.hpp"
+
+namespace iaco3d {
+
+/// Shortest start–goal path [m] on the graph; status kNoPath when none exists.
+/// Ties are broken towards the lowest move index, so the result is deterministic.
+inline PlanResult planOptimal(const SearchGraph& g) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult r;
+  r.graph_time_s = g.buildTime();
+  if (!g.reachable()) {
+    r.status = Status::kNoPath;
+    r.message = "no lattice path joins start and goal under the move window";
+    return r;
+  }
+  const int N = g.nodeCount();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(N, inf);
+  std::vector<int> prev(N, -1);
+  dist[g.startId()] = 0;
+  const auto& moves = g.moves();
+  for (int a = 0; a < N; ++a) {  // ids increase plane by plane: a topological order
+    const double da = dist[a];
+    if (da == inf) continue;
+    for (const std::uint8_t* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const Move& m = moves[*e];
+      const int b = g.target(a, m);
+      const double nd = da + m.length;
+      if (nd < dist[b]) {
+        dist[b] = nd;
+        prev[b] = a;
+      }
+    }
+  }
+  std::vector<int> ids;
+  for (int n = g.goalId(); n != -1; n = prev[n]) ids.push_back(n);
+  std::reverse(ids.begin(), ids.end());
+  assert(ids.front() == g.startId());
+  detail::setPath(r, g, ids);
+  r.status = Status::kSuccess;
+  r.history = {r.length_m};
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace iaco3d

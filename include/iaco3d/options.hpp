@@ -1,0 +1,187 @@
+// iaco3d — the Options structs of every algorithm, with documented, validated defaults.
+//
+// Every option is declared once, in the visit() of its struct: name, unit, allowed range and
+// help. The CLI, the ROS parameter loader, config/iaco3d.yaml and the README's option table are
+// all driven from these tables (ACOTSP's aco-parameters.def idea), so they cannot drift apart.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "iaco3d/types.hpp"
+
+namespace iaco3d {
+
+/// Describes one option: its name (snake_case, as in YAML/ROS), unit, allowed range and help.
+struct FieldInfo {
+  const char* name;
+  const char* unit;  ///< "" for dimensionless
+  double min;        ///< inclusive bounds (numeric options)
+  double max;
+  const char* help;
+  std::vector<const char*> choices = {};  ///< enum options: names in enum order
+};
+
+namespace detail {
+/// Checks a numeric field against its FieldInfo and throws InvalidInput naming it.
+template <class T>
+void checkField(const char* owner, const T& value, const FieldInfo& f) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return;
+  } else if constexpr (std::is_enum_v<T>) {
+    const auto i = static_cast<std::size_t>(value);
+    if (i >= f.choices.size())
+      throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(i) +
+                         " is not one of the allowed choices");
+  } else {
+    const double v = static_cast<double>(value);
+    if (std::isnan(v) || v < f.min || v > f.max) {
+      throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(value) +
+                         " is out of range: allowed " + str(f.min) + " .. " + str(f.max) +
+                         (f.unit[0] ? std::string(" ") + f.unit : std::string()));
+    }
+  }
+}
+
+template <class Opts>
+void validateFields(const char* owner, Opts& o) {
+  o.visit([owner](const auto& value, const FieldInfo& f) { checkField(owner, value, f); });
+}
+}  // namespace detail
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// How an ant's move set and the heuristic are laid out on the lattice (shared by every planner,
+/// including the exact optimum, so all of them search the same graph).
+struct SearchOptions {
+  /// Half-width of the visual domain for moves across the main axis: from node (i, j, k) an ant
+  /// may step to plane i+1 with |Δlateral| <= window_lateral (paper: L_y,max / 2).
+  int window_lateral = 2;
+  /// Half-height of the move window: |Δk| <= window_vertical (paper: L_z,max / 2).
+  int window_vertical = 2;
+  /// Check the straight segment between consecutive nodes against the map, not only the nodes.
+  /// false reproduces the paper (nodes only).
+  bool edge_check = true;
+  /// L_x,max of Definition 1 for the safety grade S: how many planes ahead of a node its visual
+  /// domain reaches. Moves always go exactly one plane ahead (the paper's P_i -> P_{i+1}).
+  int safety_lookahead = 1;
+  /// Lateral half-width of the visual domain used for S (default: the move window).
+  int safety_lateral = 2;
+  /// Vertical half-height of the visual domain used for S (default: the move window).
+  int safety_vertical = 2;
+  /// Exponent of D (eq. 2) in eq. 1, applied as D^-w_distance so that shorter steps are preferred.
+  double w_distance = 1.0;
+  /// Exponent of S (eq. 3) in eq. 1, applied as S^+w_safety so that safer nodes are preferred.
+  double w_safety = 1.0;
+  /// Exponent of Q (eq. 4) in eq. 1, applied as Q^-w_goal so that nodes nearer the goal win.
+  double w_goal = 1.0;
+
+  template <class V>
+  void visit(V&& v) {
+    v(window_lateral, FieldInfo{"window_lateral", "nodes", 0, 7, "lateral half-width of the move window (L_y,max/2)"});
+    v(window_vertical, FieldInfo{"window_vertical", "nodes", 0, 7, "vertical half-height of the move window (L_z,max/2)"});
+    v(edge_check, FieldInfo{"edge_check", "", 0, 1, "check segments between consecutive nodes against the map"});
+    v(safety_lookahead, FieldInfo{"safety_lookahead", "planes", 1, 64, "planes ahead in the visual domain of S (L_x,max)"});
+    v(safety_lateral, FieldInfo{"safety_lateral", "nodes", 0, 64, "lateral half-width of the visual domain of S"});
+    v(safety_vertical, FieldInfo{"safety_vertical", "nodes", 0, 64, "vertical half-height of the visual domain of S"});
+    v(w_distance, FieldInfo{"w_distance", "", 0, 100, "weight of D (step length), H ~ D^-w"});
+    v(w_safety, FieldInfo{"w_safety", "", 0, 100, "weight of S (safety grade), H ~ S^w"});
+    v(w_goal, FieldInfo{"w_goal", "", 0, 1000, "weight of Q (distance to goal), H ~ Q^-w"});
+  }
+  void validate() { detail::validateFields("search", *this); }
+};
+
+/// Which path receives the global update (eq. 13–15).
+enum class BestPath : std::uint8_t { kIterationBest = 0, kGlobalBest = 1 };
+
+/// Options shared by both colonies (IACO and the classic ACO).
+struct ColonyOptions {
+  int ants = 10;             ///< colony size (Table 1: 10)
+  int iterations = 100;      ///< iteration cap (Table 1: 100)
+  double alpha = 5.0;        ///< pheromone exponent α (Table 1: 5)
+  double rho = 0.5;          ///< evaporation / global-update rate ρ (Table 1: 0.5)
+  double tau0 = 1.0;         ///< initial pheromone τ0 on every node (Table 1: 1)
+  /// ACS "pseudo-random proportional" exploitation: with probability q0 an ant takes the
+  /// candidate of highest probability instead of spinning the roulette. 0 = pure roulette,
+  /// which is what eq. 9 and Step (4) of §3.3.2 describe.
+  double q0 = 0.0;
+  /// Path lengths enter K / length (eq. 14) and Q^k / f (eq. 15) in units of this many metres
+  /// (1000: kilometres, the unit of the paper's tables).
+  double cost_unit_m = 1000.0;
+  BestPath best_path = BestPath::kIterationBest;  ///< whose path the global update reinforces
+  std::uint64_t seed = 1;    ///< random seed: the same seed gives the same path, bit for bit
+  double time_limit_s = kInf;  ///< wall-clock budget; when it runs out the best path so far is returned
+
+  template <class V>
+  void visitColony(V&& v) {
+    v(ants, FieldInfo{"ants", "", 1, 100000, "number of ants"});
+    v(iterations, FieldInfo{"iterations", "", 1, 100000000, "iteration cap"});
+    v(alpha, FieldInfo{"alpha", "", 0, 100, "pheromone exponent alpha"});
+    v(rho, FieldInfo{"rho", "", 1e-9, 1 - 1e-9, "evaporation / global-update rate rho, 0 < rho < 1"});
+    v(tau0, FieldInfo{"tau0", "", 1e-100, 1e100, "initial pheromone tau0"});
+    v(q0, FieldInfo{"q0", "", 0, 1, "probability of taking the best candidate (ACS rule)"});
+    v(cost_unit_m, FieldInfo{"cost_unit_m", "m", 1e-6, 1e12, "length unit of the fitness in K/length and Q/f"});
+    v(best_path, FieldInfo{"best_path", "", 0, 1, "path reinforced by the global update", {"iteration_best", "global_best"}});
+    v(seed, FieldInfo{"seed", "", 0, 1.8446744073709552e19, "random seed"});
+    v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
+  }
+};
+
+/// Whose pheromone field receives the global deposit of eq. 15.
+enum class GlobalDeposit : std::uint8_t {
+  kBestAnt = 0,  ///< only the ant that built the reinforced path (the paper's τ^k with f(x^k))
+  kAllAnts = 1,  ///< every ant's field (all ants attracted to the best path)
+};
+
+/// The paper's IACO (pheromone exclusion), §3.3–3.4, eq. 5–9, 11, 12, 15.
+struct IacoOptions : ColonyOptions {
+  double deposit = 100.0;  ///< Q^k, the fixed pheromone amount of eq. 11 and 15 (Table 1: 100)
+  /// Scale of the local update (eq. 11): τ^k += local_factor · Q^k when ant k passes a node.
+  /// 1 is the paper; 0 switches the local update off.
+  double local_factor = 1.0;
+  GlobalDeposit global_deposit = GlobalDeposit::kBestAnt;
+
+  template <class V>
+  void visit(V&& v) {
+    visitColony(v);
+    visitOwn(v);
+  }
+  /// The IACO-only options.
+  template <class V>
+  void visitOwn(V&& v) {
+    v(deposit, FieldInfo{"deposit", "", 0, 1e100, "Q^k, pheromone deposit of eq. 11 and 15"});
+    v(local_factor, FieldInfo{"local_factor", "", 0, 1e6, "scale of the local update eq. 11 (1: the paper)"});
+    v(global_deposit, FieldInfo{"global_deposit", "", 0, 1, "whose field gets the global deposit", {"best_ant", "all_ants"}});
+  }
+  void validate() {
+    detail::validateFields("iaco", *this);
+    if (ants < 2)
+      throw InvalidInput("iaco.ants = " + detail::str(ants) +
+                         " is out of range: pheromone exclusion (eq. 7) needs at least 2 ants");
+  }
+};
+
+/// The paper's classic ACO baseline, §3.4, eq. 10, 13, 14: one shared node pheromone.
+struct AcoOptions : ColonyOptions {
+  double zeta = 0.2;  ///< local decay ζ: τ = (1 − ζ) τ on each node an ant passes (Table 1: 0.2)
+  double k = 100.0;   ///< K of eq. 14: Δτ = K / min length (Table 1: 100)
+
+  template <class V>
+  void visit(V&& v) {
+    visitColony(v);
+    visitOwn(v);
+  }
+  /// The ACO-only options.
+  template <class V>
+  void visitOwn(V&& v) {
+    v(zeta, FieldInfo{"zeta", "", 0, 1 - 1e-9, "local decay zeta, 0 <= zeta < 1"});
+    v(k, FieldInfo{"k", "", 0, 1e100, "K of eq. 14"});
+  }
+  void validate() { detail::validateFields("aco", *this); }
+};
+
+}  // namespace iaco3d

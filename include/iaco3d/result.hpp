@@ -1,0 +1,44 @@
+// iaco3d — what every planner returns.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "iaco3d/graph.hpp"
+#include "iaco3d/types.hpp"
+
+namespace iaco3d {
+
+/// The outcome of one planning run.
+struct PlanResult {
+  Status status = Status::kNoPath;
+  std::string message;               ///< why, when there is no path
+  std::vector<Index3> indices;       ///< the path as lattice indices, start first
+  std::vector<Vec3> positions;       ///< the same path as world positions [m]
+  double length_m = std::numeric_limits<double>::infinity();  ///< path length [m]
+  std::vector<double> history;       ///< best length so far after each iteration [m]
+  int iterations = 0;                ///< iterations completed
+  long long ant_steps = 0;           ///< node choices made by all ants
+  double time_s = 0;                 ///< planning time (graph excluded) [s]
+  double graph_time_s = 0;           ///< graph build time (edge checks, pruning, S) [s]
+  std::uint64_t seed = 0;            ///< the seed the run used
+
+  /// True when the result carries a path (finished, or the best so far when stopped early).
+  explicit operator bool() const { return !indices.empty(); }
+};
+
+namespace detail {
+/// Fills the path part of a result from plane-frame ids.
+inline void setPath(PlanResult& r, const SearchGraph& g, const std::vector<int>& ids) {
+  r.indices.clear();
+  r.positions.clear();
+  for (int id : ids) {
+    r.indices.push_back(g.index(id));
+    r.positions.push_back(g.position(id));
+  }
+  r.length_m = g.length(ids);
+}
+}  // namespace detail
+
+}  // namespace iaco3d

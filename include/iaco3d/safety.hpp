@@ -1,0 +1,98 @@
+// iaco3d — the safety grade S of eq. 3 for every node at once, through a 3D summed-volume table.
+// Every map source (bathymetry, OctoMap) goes through this one definition.
+#pragma once
+
+#include <algorithm>
+#include <vector>
+
+#include "iaco3d/lattice.hpp"
+
+namespace iaco3d {
+
+/// Inclusive prefix sums of a feasibility tensor: box counts in O(1) (8 look-ups).
+class SummedVolumeTable {
+ public:
+  explicit SummedVolumeTable(const FeasibilityTensor& f)
+      : nx_(int(f.dimension(0))), ny_(int(f.dimension(1))), nz_(int(f.dimension(2))),
+        sum_(std::size_t(nx_ + 1) * (ny_ + 1) * (nz_ + 1), 0) {
+    for (int k = 0; k < nz_; ++k)
+      for (int j = 0; j < ny_; ++j)
+        for (int i = 0; i < nx_; ++i)
+          at(i + 1, j + 1, k + 1) = (f(i, j, k) ? 1 : 0) + at(i, j + 1, k + 1) +
+                                    at(i + 1, j, k + 1) + at(i + 1, j + 1, k) -
+                                    at(i, j, k + 1) - at(i, j + 1, k) - at(i + 1, j, k) +
+                                    at(i, j, k);
+  }
+
+  /// Number of feasible nodes in the box [lo, hi] (inclusive), clipped to the lattice.
+  /// Returns the count and, through `volume`, the number of nodes in the clipped box.
+  long long count(Index3 lo, Index3 hi, long long* volume = nullptr) const {
+    lo = lo.max(0);
+    hi = hi.min(Index3(nx_ - 1, ny_ - 1, nz_ - 1));
+    if ((hi < lo).any()) {
+      if (volume) *volume = 0;
+      return 0;
+    }
+    if (volume)
+      *volume = (long long)(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    const int x0 = lo[0], y0 = lo[1], z0 = lo[2], x1 = hi[0] + 1, y1 = hi[1] + 1, z1 = hi[2] + 1;
+    return get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) +
+           get(x0, y0, z1) + get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
+  }
+
+ private:
+  long long& at(int i, int j, int k) {
+    return sum_[(std::size_t(k) * (ny_ + 1) + j) * (nx_ + 1) + i];
+  }
+  long long get(int i, int j, int k) const {
+    return sum_[(std::size_t(k) * (ny_ + 1) + j) * (nx_ + 1) + i];
+  }
+  int nx_, ny_, nz_;
+  std::vector<long long> sum_;
+};
+
+/// The visual domain of Definition 1 for the safety grade: `lookahead` planes ahead of the node
+/// along the direction of travel, ±`lateral` across it and ±`vertical` in depth.
+struct VisualDomain {
+  Axis axis = Axis::kX;
+  int sign = +1;  ///< +1: travel towards increasing index along the main axis
+  int lookahead = 1;
+  int lateral = 2;
+  int vertical = 2;
+};
+
+/// Eq. 3 for every node: S = (Num − UNum) / Num, read as the feasible fraction of the node's
+/// visual domain (Num = all nodes of the domain clipped to the lattice, UNum = its infeasible
+/// ones; the literal "Num = feasible nodes" would make S negative). S = 0 for an infeasible node
+/// ("0 if the points cannot choose"); S = 1 where the domain lies wholly outside the lattice.
+/// O(N) whatever the size of the domain.
+inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d) {
+  const SummedVolumeTable svt(f);
+  const int nx = int(f.dimension(0)), ny = int(f.dimension(1)), nz = int(f.dimension(2));
+  FieldTensor s(nx, ny, nz);
+  const int a = d.axis == Axis::kX ? 0 : 1;  // main axis
+  const int l = 1 - a;                       // lateral axis
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (!f(i, j, k)) {
+          s(i, j, k) = 0.f;
+          continue;
+        }
+        const Index3 n(i, j, k);
+        Index3 lo = n, hi = n;
+        const int m0 = n[a] + d.sign, m1 = n[a] + d.sign * d.lookahead;
+        lo[a] = std::min(m0, m1);
+        hi[a] = std::max(m0, m1);
+        lo[l] = n[l] - d.lateral;
+        hi[l] = n[l] + d.lateral;
+        lo[2] = k - d.vertical;
+        hi[2] = k + d.vertical;
+        long long vol = 0;
+        const long long num = svt.count(lo, hi, &vol);
+        s(i, j, k) = vol == 0 ? 1.f : float(double(num) / double(vol));
+      }
+  return s;
+}
+
+}  // namespace iaco3d

@@ -1,0 +1,6 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(iaco3d_tests test_core.cpp)
+target_link_libraries(iaco3d_tests PRIVATE iaco3d_core GTest::gtest_main)
+target_compile_options(iaco3d_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(iaco3d_tests)
