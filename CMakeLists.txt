@@ -51,6 +51,12 @@ add_executable(iaco3d_plan src/iaco3d_plan.cpp)
 target_link_libraries(iaco3d_plan PRIVATE iaco3d_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(iaco3d_plan PRIVATE -Wall -Wextra)
 
+# --- optional parts (OctoMap adapter, ...): each cmake/optional/*.cmake adds its own targets -----
+file(GLOB IACO3D_OPTIONAL_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/optional/*.cmake)
+foreach(f ${IACO3D_OPTIONAL_CMAKE})
+  include(${f})
+endforeach()
+
 # --- tests -------------------------------------------------------------------------------------
 if(IACO3D_BUILD_TESTS AND NOT IACO3D_ROS)
   enable_testing()
