@@ -199,31 +199,49 @@ class BathymetryMap {
   /// closed form rather than by sampling.
   bool isSegmentFree(const Vec3& a, const Vec3& b) const {
     if (!isFree(a) || !isFree(b)) return false;  // the depth limit is linear: ends suffice
-    std::vector<double> ts{0.0, 1.0};
-    addCrossings(a.x(), b.x(), grid_.xll, grid_.ncols(), ts);
-    addCrossings(a.y(), b.y(), grid_.yll, grid_.nrows(), ts);
-    std::sort(ts.begin(), ts.end());
+    const double need = std::max(opts_.clearance, 0.0);
+    // Quick accept: the lower end clears the highest grid value under the segment's footprint
+    // (a bilinear patch never exceeds its corners). NaN (NODATA) fails and falls through.
+    if (std::min(a.z(), b.z()) - maxUnder(a, b) >= need && std::min(a.z(), b.z()) > maxUnder(a, b))
+      return true;
+    // Exact test: break the segment where it crosses lines of cell centres; on each piece the
+    // seabed is one bilinear patch, so the height above it is a quadratic in t.
+    double buf[64];
+    std::vector<double> heap;
+    double* ts = buf;
+    int n = 0;
+    const int cap = 2 + crossingCount(a.x(), b.x(), grid_.ncols()) +
+                    crossingCount(a.y(), b.y(), grid_.nrows());
+    if (cap > 64) {
+      heap.resize(std::size_t(cap));
+      ts = heap.data();
+    }
+    ts[n++] = 0.0;
+    ts[n++] = 1.0;
+    addCrossings(a.x(), b.x(), grid_.xll, grid_.ncols(), ts, n);
+    addCrossings(a.y(), b.y(), grid_.yll, grid_.nrows(), ts, n);
+    std::sort(ts, ts + n);
     auto gap = [&](double t) {
       const Vec3 p = a + t * (b - a);
       return p.z() - grid_.seabed(p.x(), p.y());  // NaN over NODATA
     };
-    const double need = std::max(opts_.clearance, 0.0);
-    for (std::size_t n = 0; n + 1 < ts.size(); ++n) {
-      const double t0 = ts[n], t1 = ts[n + 1];
+    double g0 = gap(0.0);
+    for (int i = 0; i + 1 < n; ++i) {
+      const double t0 = ts[i], t1 = ts[i + 1];
       if (t1 - t0 < 1e-12) continue;
-      const double tm = 0.5 * (t0 + t1);
-      const double g0 = gap(t0), gm = gap(tm), g1 = gap(t1);
+      const double gm = gap(0.5 * (t0 + t1)), g1 = gap(t1);
       if (!(g0 >= need && g1 >= need && gm >= need) || !(g0 > 0 && g1 > 0 && gm > 0))
         return false;
       // Quadratic through the three samples, in s = (t − t0)/(t1 − t0) ∈ [0, 1].
       const double c2 = 2 * (g0 - 2 * gm + g1), c1 = -3 * g0 + 4 * gm - g1;
       if (c2 > 0) {
-        const double s = -c1 / (2 * c2);
-        if (s > 0 && s < 1) {
-          const double gmin = g0 + c1 * s + c2 * s * s;
+        const double sv = -c1 / (2 * c2);
+        if (sv > 0 && sv < 1) {
+          const double gmin = g0 + c1 * sv + c2 * sv * sv;
           if (gmin < need || gmin <= 0) return false;
         }
       }
+      g0 = g1;
     }
     return true;
   }
@@ -283,8 +301,13 @@ class BathymetryMap {
     return std::min(above - opts_.clearance, -opts_.min_depth - p.z());
   }
 
-  /// Parameters t in (0, 1) where a + t (b − a) crosses a line of cell centres along one axis.
-  void addCrossings(double a, double b, double origin, int n, std::vector<double>& ts) const {
+  /// Upper bound on the number of centre lines crossed along one axis.
+  int crossingCount(double a, double b, int n) const {
+    return std::min(n, int(std::abs(b - a) / grid_.cell) + 2);
+  }
+
+  /// Appends the parameters t in (0, 1) where a + t (b − a) crosses a line of cell centres.
+  void addCrossings(double a, double b, double origin, int n, double* ts, int& count) const {
     if (a == b || n < 2) return;
     const double c = grid_.cell;
     const double lo = std::min(a, b), hi = std::max(a, b);
@@ -292,8 +315,29 @@ class BathymetryMap {
     const int i1 = std::min(n - 1, int(std::floor((hi - origin) / c - 0.5)));
     for (int i = i0; i <= i1; ++i) {
       const double t = (origin + (i + 0.5) * c - a) / (b - a);
-      if (t > 0 && t < 1) ts.push_back(t);
+      if (t > 0 && t < 1) ts[count++] = t;
     }
+  }
+
+  /// Highest grid value in the bilinear support of the segment's horizontal footprint
+  /// (NaN if a NODATA cell is in it).
+  double maxUnder(const Vec3& a, const Vec3& b) const {
+    const int nx = grid_.ncols(), ny = grid_.nrows();
+    auto range = [](double lo, double hi, double origin, double cell, int n, int& i0, int& i1) {
+      i0 = std::clamp(int(std::floor((lo - origin) / cell - 0.5)), 0, n - 1);
+      i1 = std::clamp(int(std::ceil((hi - origin) / cell - 0.5)), 0, n - 1);
+    };
+    int i0, i1, j0, j1;
+    range(std::min(a.x(), b.x()), std::max(a.x(), b.x()), grid_.xll, grid_.cell, nx, i0, i1);
+    range(std::min(a.y(), b.y()), std::max(a.y(), b.y()), grid_.yll, grid_.cell, ny, j0, j1);
+    double m = -std::numeric_limits<double>::infinity();
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const double e = grid_.elevation(i, j);
+        if (std::isnan(e)) return e;
+        m = std::max(m, e);
+      }
+    return m;
   }
 
   BathymetryGrid grid_;

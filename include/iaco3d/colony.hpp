@@ -62,30 +62,31 @@ struct ColonyPaths {
 /// τ^k = s · t^k with one shared scale s: evaporation is O(1), and eq. 8–9 depend only on ratios
 /// t^k / Σ_{m≠k} t^m, in which s cancels. When s falls below 1e-100 the fields are rescaled and
 /// floored at 1e-250 so that thousands of iterations stay finite (see docs/algorithm.md).
+/// The ln of each ant's pheromone factor at each node is cached and refreshed only where a
+/// deposit changed a field, so a transition costs one exp per candidate.
 class ExclusionPheromone {
  public:
   using Options = IacoOptions;
 
   ExclusionPheromone(const SearchGraph& g, const Options& o)
-      : o_(o), ants_(o.ants), t_(std::size_t(g.nodeCount()) * o.ants, o.tau0) {}
+      : o_(o), ants_(o.ants), t_(std::size_t(g.nodeCount()) * o.ants, o.tau0),
+        logw_(t_.size(), o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
+        nodeVersion_(std::size_t(g.nodeCount()), 0), entryVersion_(t_.size(), 0) {}
+  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere)
 
   /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
   /// η ∝ (Λ^k / Φ^k)^α (eq. 8) and Λ^k / Φ^k ∝ τ^k(b) / Π^k(b) (eq. 5–7), the normalising sums
-  /// being common to all candidates.
+  /// of eq. 5, 6 and 8 being common to all candidates of one choice.
   void logWeights(int k, const int* targets, int n, double* out) const {
-    for (int c = 0; c < n; ++c) {
-      const double* tb = &t_[std::size_t(targets[c]) * ants_];
-      double others = 0;  // Π^k(b), eq. 7: summed without τ^k, so no cancellation
-      for (int m = 0; m < k; ++m) others += tb[m];
-      for (int m = k + 1; m < ants_; ++m) others += tb[m];
-      if (!(others > 0)) others = kFloor;  // all other ants floored: keep the ratio finite
-      out[c] = o_.alpha * std::log(tb[k] / others);
-    }
+    for (int c = 0; c < n; ++c) out[c] = logFactor(k, targets[c]);
   }
 
   /// Eq. 11: τ^k(b) += Q^k when ant k passes node b.
   void onVisit(int k, int node) {
-    if (o_.local_factor > 0) t_[std::size_t(node) * ants_ + k] += o_.local_factor * o_.deposit / s_;
+    if (o_.local_factor > 0) {
+      t_[std::size_t(node) * ants_ + k] += o_.local_factor * o_.deposit / s_;
+      ++nodeVersion_[node];
+    }
   }
 
   /// Eq. 12 then eq. 15, after all ants have built their paths.
@@ -94,28 +95,56 @@ class ExclusionPheromone {
     const double f = it.reinforcedLength / o_.cost_unit_m;  // f(x^k(t)), the best fitness
     const double add = o_.deposit / f / s_;                 // eq. 15: Q^k / f
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
-      double* tb = &t_[std::size_t(it.reinforced[n]) * ants_];
+      const int node = it.reinforced[n];
+      double* tb = &t_[std::size_t(node) * ants_];
       if (o_.global_deposit == GlobalDeposit::kBestAnt) {
         tb[it.reinforcedAnt] += add;
       } else {
         for (int m = 0; m < ants_; ++m) tb[m] += add;
       }
+      ++nodeVersion_[node];
     }
     if (s_ < 1e-100) rescale();
   }
 
   /// τ^k at a node (tests, pictures).
   double tau(int k, int node) const { return s_ * t_[std::size_t(node) * ants_ + k]; }
+  /// ln of ant k's pheromone factor (τ^k / Π^k)^α at a node (tests).
+  double logFactor(int k, int node) const {
+    const std::size_t e = std::size_t(node) * ants_ + k;
+    if (entryVersion_[e] != nodeVersion_[node]) {  // a deposit changed this node since
+      entryVersion_[e] = nodeVersion_[node];
+      logw_[e] = o_.alpha * std::log(t_[e] / exclusion(k, node));
+    }
+    return logw_[e];
+  }
 
  private:
   static constexpr double kFloor = 1e-250;
+
+  /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
+  /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.
+  double exclusion(int k, int node) const {
+    const double* tb = &t_[std::size_t(node) * ants_];
+    double others = 0;
+    for (int m = 0; m < k; ++m) others += tb[m];
+    for (int m = k + 1; m < ants_; ++m) others += tb[m];
+    return others > 0 ? others : kFloor;
+  }
   void rescale() {
     for (double& v : t_) v = std::max(v * s_, kFloor);
     s_ = 1.0;
+    for (auto& v : nodeVersion_) ++v;  // every cached factor is out of date
   }
+
   Options o_;
   int ants_;
-  std::vector<double> t_;  // node-major: t_[node * ants + k]
+  std::vector<double> t_;     // node-major: t_[node * ants + k]
+  // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
+  // node's (a deposit at a node bumps the node's version). Not part of the observable state.
+  mutable std::vector<double> logw_;
+  std::vector<std::uint64_t> nodeVersion_;
+  mutable std::vector<std::uint64_t> entryVersion_;
   double s_ = 1.0;
 };
 
@@ -224,6 +253,22 @@ class Colony {
 
   const Options& options() const { return o_; }
 
+  /// ln(η · H) of eq. 9 for ant k at `node`, up to a constant common to all candidates: the
+  /// pheromone part of eq. 5–8 (IACO) or τ^α (ACO) plus ln H of eq. 1. One entry per successor,
+  /// in successor order; `targets` receives the candidate node ids. Both arrays need
+  /// graph.successorCount(node) entries. The roulette of construct() draws from exactly these
+  /// weights; public so that tests can check eq. 1 and 5–9 against hand-computed values.
+  void logTransitionWeights(const Pheromone& pher, int k, int node, int* targets,
+                            double* logw) const {
+    const auto& moves = g_.moves();
+    const std::uint8_t* e0 = g_.successorsBegin(node);
+    const int n = g_.successorCount(node);
+    for (int c = 0; c < n; ++c) targets[c] = g_.target(node, moves[e0[c]]);
+    pher.logWeights(k, targets, n, logw);  // eq. 5–8 (IACO) or τ^α (ACO)
+    for (int c = 0; c < n; ++c)            // ln(η · H), eq. 1 and 9
+      logw[c] += moves[e0[c]].logHeur + g_.nodeLogHeur(targets[c]);
+  }
+
  private:
   /// Steps 2–3 for one ant: from the start, choose the next node plane by plane with eq. 9 and
   /// the roulette, applying the local update after each move. Returns the number of choices.
@@ -241,18 +286,18 @@ class Colony {
       assert(n > 0 && "pruning guarantees a successor on every live node");
       int pick = 0;
       if (n > 1) {
-        for (int c = 0; c < n; ++c) targets[c] = g_.target(node, moves[e0[c]]);
-        pher.logWeights(k, targets, n, logw);  // eq. 5–8 (IACO) or τ^α (ACO)
-        double mx = -std::numeric_limits<double>::infinity();
-        for (int c = 0; c < n; ++c) {  // ln(η · H), eq. 1 and 9
-          logw[c] += moves[e0[c]].logHeur + g_.nodeLogHeur(targets[c]);
-          mx = std::max(mx, logw[c]);
-        }
+        logTransitionWeights(pher, k, node, targets, logw);
+        const double mx = *std::max_element(logw, logw + n);
         if (o_.q0 > 0 && rng.uniform() < o_.q0) {
           pick = int(std::max_element(logw, logw + n) - logw);
         } else {  // roulette over P of eq. 9
           double sum = 0;
-          for (int c = 0; c < n; ++c) sum += (logw[c] = std::exp(logw[c] - mx));
+          // Weights below e^-40 ≈ 4e-18 of the largest are below the roulette's 2^-53
+          // resolution: they are taken as 0 rather than spending an exp on them.
+          for (int c = 0; c < n; ++c) {
+            const double d = logw[c] - mx;
+            sum += (logw[c] = d > -40.0 ? std::exp(d) : 0.0);
+          }
           double x = rng.uniform() * sum;
           pick = n - 1;
           for (int c = 0; c < n; ++c) {

@@ -1,0 +1,82 @@
+// bench_core — the paper's configuration (21x21x11 lattice, 10 ants, 100 iterations, Table 1)
+// timed on the bundled grids: median, min and max over many runs, single-threaded.
+// Reports only; the tests assert. Usage: bench_core [RUNS]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "iaco3d/iaco3d.hpp"
+
+namespace {
+struct Stats {
+  double median, min, max;
+};
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(), v.back()};
+}
+template <class F>
+Stats timeIt(int runs, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f(r);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return stats(t);
+}
+void row(const char* what, const Stats& s) {
+  std::printf("| %-38s | %9.3f | %9.3f | %9.3f |\n", what, 1e3 * s.median, 1e3 * s.min,
+              1e3 * s.max);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
+  struct Case {
+    const char* name;
+    const char* file;
+    iaco3d::Index3 start, goal;
+  };
+  const Case cases[] = {
+      {"flat shelf", "data/a_flat_shelf_21x21.asc", {0, 10, 5}, {20, 4, 6}},
+      {"steep slope", "data/b_steep_slope_21x21.asc", {0, 18, 5}, {20, 16, 8}},
+  };
+  std::printf("runs per row: %d (times in ms)\n\n", runs);
+  for (const Case& c : cases) {
+    const iaco3d::BathymetryMap map(
+        iaco3d::readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/" + c.file));
+    const iaco3d::LatticeGeometry geo = map.defaultGeometry(11);
+    std::printf("### %s (%s), start %s -> goal %s\n\n", c.name, c.file,
+                iaco3d::detail::str(c.start).c_str(), iaco3d::detail::str(c.goal).c_str());
+    std::printf("| %-38s | %9s | %9s | %9s |\n|---|---:|---:|---:|\n", "step", "median", "min",
+                "max");
+    iaco3d::Lattice lattice;
+    row("lattice (feasibility of 4851 nodes)",
+        timeIt(runs, [&](int) { lattice = iaco3d::Lattice::fromMap(map, geo); }));
+    iaco3d::SearchOptions so;
+    row("search graph (edge checks, pruning, S)", timeIt(runs, [&](int) {
+          iaco3d::SearchGraph g(lattice, map, c.start, c.goal, so);
+        }));
+    const iaco3d::SearchGraph graph(lattice, map, c.start, c.goal, so);
+    row("exact optimum (DP)", timeIt(runs, [&](int) { iaco3d::planOptimal(graph); }));
+    double sumI = 0, sumA = 0;
+    row("IACO, 10 ants x 100 iterations", timeIt(runs, [&](int r) {
+          iaco3d::IacoOptions o;
+          o.seed = 1 + r;
+          sumI += iaco3d::Iaco(graph, o).run().length_m;
+        }));
+    row("classic ACO, 10 ants x 100 iterations", timeIt(runs, [&](int r) {
+          iaco3d::AcoOptions o;
+          o.seed = 1 + r;
+          sumA += iaco3d::Aco(graph, o).run().length_m;
+        }));
+    std::printf("\nmean length over the runs: IACO %.1f m, ACO %.1f m, optimum %.1f m\n\n",
+                sumI / runs, sumA / runs, iaco3d::planOptimal(graph).length_m);
+  }
+  return 0;
+}
