@@ -1,1 +1,3 @@
-iaco3d_add_test(iaco3d_core_tests SOURCES test_core.cpp)
+# The core's unit tests (issue 2, item 11). One executable per topic so that they build in
+# parallel and ctest lists each GoogleTest case on its own.
+iaco3d_add_test(iaco3d_test_equations SOURCES test_equations.cpp)
