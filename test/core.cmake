@@ -1,3 +1,6 @@
 # The core's unit tests (issue 2, item 11). One executable per topic so that they build in
 # parallel and ctest lists each GoogleTest case on its own.
 iaco3d_add_test(iaco3d_test_equations SOURCES test_equations.cpp)
+iaco3d_add_test(iaco3d_test_safety SOURCES test_safety.cpp)
+iaco3d_add_test(iaco3d_test_optimal SOURCES test_optimal.cpp)
+iaco3d_add_test(iaco3d_test_planners SOURCES test_planners.cpp)
