@@ -51,7 +51,12 @@ struct BathymetryGrid {
     const double tx = fx - i0, ty = fy - j0;
     const double a = elevation(i0, j0), b = elevation(i1, j0), c = elevation(i0, j1),
                  d = elevation(i1, j1);
-    return (1 - ty) * ((1 - tx) * a + tx * b) + ty * ((1 - tx) * c + tx * d);
+    // A corner of zero weight is left out, so a NODATA neighbour does not blank a point it has
+    // no influence on (a cell centre, or a line of centres), whichever side it lies on.
+    auto lerp = [](double t, double p, double q) {
+      return t == 0 ? p : t == 1 ? q : (1 - t) * p + t * q;
+    };
+    return lerp(ty, lerp(tx, a, b), lerp(tx, c, d));
   }
 
   /// Throws MapError if the grid is not usable.
@@ -140,7 +145,11 @@ inline BathymetryGrid readEsriAscii(const std::string& path) {
     }
   }
   if (in >> tok) throw fail("more values than ncols × nrows = " + detail::str(nx * ny));
-  g.validate();
+  try {
+    g.validate();
+  } catch (const MapError& e) {
+    throw fail(e.what());  // name the file (e.g. every cell NODATA)
+  }
   return g;
 }
 
