@@ -14,6 +14,9 @@
 
 #include "iaco3d/iaco3d.hpp"
 #include "map_io.hpp"
+#ifdef IACO3D_HAVE_OCTOMAP
+#include "iaco3d/octomap.hpp"
+#endif
 
 namespace {
 
@@ -32,6 +35,10 @@ struct Args {
   bool optionsTable = false;
   iaco3d::PlannerOptions planner;
   iaco3d::BathymetryOptions bathy;
+  std::string boundsMin, boundsMax;  ///< OctoMap planning region (default: the tree's known box)
+#ifdef IACO3D_HAVE_OCTOMAP
+  iaco3d::OctomapOptions octomap;
+#endif
 };
 
 /// Parses "a,b,c" into three numbers; throws InvalidInput naming the option.
@@ -134,6 +141,12 @@ void printOptionsTable() {
   };
   po.visit(row);
   bo.visit(row);
+#ifdef IACO3D_HAVE_OCTOMAP
+  iaco3d::OctomapOptions oo;
+  oo.visit([&row](auto& value, const iaco3d::FieldInfo& f) {
+    if (std::string(f.name) != "clearance") row(value, f);  // --clearance is shared
+  });
+#endif
 }
 
 Json pathJson(const iaco3d::PlanResult& r) {
@@ -262,6 +275,49 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   return kExitOk;
 }
 
+#ifdef IACO3D_HAVE_OCTOMAP
+/// Registers the OctoMap options (those a map source shares, --clearance, are registered once).
+void addOctomapOptions(CLI::App& app, iaco3d::OctomapOptions& oo) {
+  oo.visit([&app](auto& value, const iaco3d::FieldInfo& f) {
+    using T = std::decay_t<decltype(value)>;
+    if (app.get_option_no_throw(flagName(f.name))) return;
+    std::string help = std::string("OctoMap maps: ") + f.help;
+    if constexpr (std::is_enum_v<T>) {
+      std::map<std::string, T> m;
+      for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
+      app.add_option(flagName(f.name), value, help)
+          ->transform(CLI::CheckedTransformer(m, CLI::ignore_case))
+          ->default_str(f.choices[std::size_t(value)]);
+    } else {
+      app.add_option(flagName(f.name), value, help + " [" + f.unit + "]")->capture_default_str();
+    }
+  });
+}
+
+/// Plans on an OctoMap tree (.bt / .ot): --clearance applies to it, --min-depth and --levels
+/// do not (a tree has no sea surface); the lattice covers --bounds-min/--bounds-max or the tree's
+/// known box, every --spacing metres or at the tree's resolution.
+int runOnOctomap(const Args& a) {
+  if (a.bathy.min_depth != 0)
+    throw iaco3d::InvalidInput("--min-depth applies to bathymetry maps only, not to the octree '" +
+                               a.map + "'");
+  iaco3d::OctomapOptions oo = a.octomap;
+  oo.clearance = a.bathy.clearance;
+  oo.validate();
+  std::optional<iaco3d::Box3> bounds;
+  if (a.boundsMin.empty() != a.boundsMax.empty())
+    throw iaco3d::InvalidInput("give both --bounds-min and --bounds-max, or neither");
+  if (!a.boundsMin.empty())
+    bounds = iaco3d::Box3{parseVec(a.boundsMin, "--bounds-min"),
+                          parseVec(a.boundsMax, "--bounds-max")};
+  const iaco3d::OctomapMap map(iaco3d::readOcTree(a.map), oo, bounds);
+  const iaco3d::LatticeGeometry geo =
+      a.spacing.empty() ? map.defaultGeometry()
+                        : map.geometryWithSpacing(parseVec(a.spacing, "--spacing"));
+  return runOnMap(a, map, map.lattice(geo));
+}
+#endif
+
 int run(const Args& a) {
   if (a.map.empty()) throw iaco3d::InvalidInput("--map is required");
   if (a.start.empty() == a.startIndex.empty())
@@ -270,6 +326,17 @@ int run(const Args& a) {
     throw iaco3d::InvalidInput("give exactly one of --goal X,Y,Z or --goal-index I,J,K");
   if (a.runs < 1 || a.runs > 100000)
     throw iaco3d::InvalidInput("--runs " + std::to_string(a.runs) + " is out of range: allowed 1 .. 100000");
+  const std::string ext = iaco3d::lowerExtension(a.map);
+  if (ext == "bt" || ext == "ot") {
+#ifdef IACO3D_HAVE_OCTOMAP
+    return runOnOctomap(a);
+#else
+    throw iaco3d::InvalidInput("'" + a.map + "' is an OctoMap tree, but this iaco3d_plan was built "
+                               "without OctoMap (install liboctomap-dev and rebuild)");
+#endif
+  }
+  if (!a.boundsMin.empty() || !a.boundsMax.empty())
+    throw iaco3d::InvalidInput("--bounds-min/--bounds-max apply to OctoMap trees (.bt, .ot) only");
   iaco3d::BathymetryOptions bo = a.bathy;
   bo.validate();
   const iaco3d::BathymetryMap map(iaco3d::readBathymetry(a.map), bo);
@@ -286,7 +353,7 @@ int main(int argc, char** argv) {
   Args a;
   CLI::App app{"iaco3d_plan: 3D underwater path planning with IACO, classic ACO or the exact "
                "lattice optimum.\nExit codes: 0 path found, 2 bad input, 3 no path."};
-  app.add_option("--map", a.map, "bathymetry grid (.asc; .tif/.nc through GDAL)");
+  app.add_option("--map", a.map, "bathymetry grid (.asc; .tif/.nc through GDAL) or OctoMap tree (.bt, .ot)");
   app.add_option("--start", a.start, "start X,Y,Z in the map's CRS [m], z = elevation (up)");
   app.add_option("--goal", a.goal, "goal X,Y,Z [m]");
   app.add_option("--start-index", a.startIndex, "start as lattice index I,J,K");
@@ -297,6 +364,14 @@ int main(int argc, char** argv) {
   app.add_option("--json", a.json, "write the result as JSON to this file");
   app.add_flag("--options-table", a.optionsTable, "print every option as a Markdown table and exit");
   addPlannerOptions(app, a.planner, a.bathy);
+  app.add_option("--bounds-min", a.boundsMin,
+                 "OctoMap maps: planning region corner XMIN,YMIN,ZMIN [m] (default: the tree's "
+                 "known box)");
+  app.add_option("--bounds-max", a.boundsMax,
+                 "OctoMap maps: planning region corner XMAX,YMAX,ZMAX [m]");
+#ifdef IACO3D_HAVE_OCTOMAP
+  addOctomapOptions(app, a.octomap);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

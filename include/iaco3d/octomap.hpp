@@ -1,0 +1,567 @@
+// iaco3d — an OctoMap occupancy tree as a map source: node feasibility with a vehicle clearance,
+// a policy for unknown space, exact segment checks and the lattice built from the tree.
+//
+// The only header of include/iaco3d that includes octomap/. The lattice it builds flows through
+// SearchGraph unchanged, so the safety grade S (eq. 3) comes from the same summed-volume code
+// (safety.hpp) as for the bathymetry source.
+//
+// Geometry. Every octree node is an axis-aligned cube; a leaf is free or occupied (the tree's own
+// occupancy threshold), and a child an inner node does not have is unknown space. A position p is
+// free when it lies inside the bounds and no obstacle O satisfies dist(p, O) = 0 (p inside or on
+// O) or dist(p, O) < clearance, where the obstacles are the occupied leaves (inside or outside
+// the bounds) and, under UnknownSpace::kOccupied, the parts of unknown cubes inside the bounds.
+// A segment is free when its ends lie inside the bounds and the same holds for the distance
+// between the segment and every obstacle; that distance is computed exactly (piecewise quadratic
+// in the segment parameter), so nothing is sampled.
+#pragma once
+
+#include <octomap/AbstractOcTree.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "iaco3d/lattice.hpp"
+#include "iaco3d/options.hpp"
+#include "iaco3d/types.hpp"
+
+namespace iaco3d {
+
+/// What unknown space (no leaf of the tree covers it) means for the vehicle.
+enum class UnknownSpace : std::uint8_t {
+  kOccupied = 0,  ///< unknown is an obstacle: the safe default
+  kFree = 1,      ///< unknown is navigable
+};
+
+/// Feasibility rules of the OctoMap source.
+struct OctomapOptions {
+  /// Minimum distance [m] between the vehicle's reference point and any obstacle voxel.
+  double clearance = 0.0;
+  UnknownSpace unknown = UnknownSpace::kOccupied;
+
+  template <class V>
+  void visit(V&& v) {
+    v(clearance, FieldInfo{"clearance", "m", 0, 1e5, "minimum distance to any obstacle voxel"});
+    v(unknown,
+      FieldInfo{"unknown", "", 0, 1, "unknown space inside the bounds is", {"occupied", "free"}});
+  }
+  void validate() { detail::validateFields("octomap", *this); }
+};
+
+/// A closed axis-aligned box [min, max] [m].
+struct Box3 {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+
+  bool contains(const Vec3& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+  /// True when the box has a positive extent along every axis.
+  bool solid() const { return (max.array() > min.array()).all(); }
+  Box3 intersection(const Box3& o) const { return {min.cwiseMax(o.min), max.cwiseMin(o.max)}; }
+  bool overlaps(const Box3& o) const {
+    return (min.array() <= o.max.array()).all() && (max.array() >= o.min.array()).all();
+  }
+};
+
+/// What covers a cube of space in the tree.
+enum class Occupancy : std::uint8_t { kFree, kOccupied, kUnknown };
+
+inline const char* toString(Occupancy o) {
+  switch (o) {
+    case Occupancy::kFree: return "free";
+    case Occupancy::kOccupied: return "occupied";
+    case Occupancy::kUnknown: return "unknown";
+  }
+  return "?";
+}
+
+namespace detail {
+
+/// Squared distance [m²] between a point and a closed box (0 inside or on the box).
+inline double pointBoxDist2(const Vec3& p, const Box3& b) {
+  double s = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = std::max({b.min[a] - p[a], 0.0, p[a] - b.max[a]});
+    s += d * d;
+  }
+  return s;
+}
+
+/// Exact squared distance [m²] between the segment a–b and a closed box. Along the segment the
+/// squared distance is convex and quadratic between the parameters where the segment crosses a
+/// face plane of the box, so each piece's minimum is found in closed form.
+inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
+  const Vec3 d = b - a;
+  std::array<double, 8> ts{0.0, 1.0};  // 1 stays last: every t inserted is < 1
+  int n = 2;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (d[ax] == 0) continue;
+    for (double plane : {box.min[ax], box.max[ax]}) {
+      const double t = (plane - a[ax]) / d[ax];
+      if (!(t > 0 && t < 1)) continue;
+      int m = n++;  // insertion keeps ts sorted
+      for (; m > 1 && ts[m - 1] > t; --m) ts[m] = ts[m - 1];
+      ts[m] = t;
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n; ++i) {
+    const double t0 = ts[i], t1 = ts[i + 1];
+    const double tm = 0.5 * (t0 + t1);
+    double A = 0, B = 0;  // f(t) = A t² + B t + C on this piece
+    for (int ax = 0; ax < 3; ++ax) {
+      const double p = a[ax] + tm * d[ax];
+      double c0, e;
+      if (p < box.min[ax])
+        c0 = box.min[ax] - a[ax], e = -d[ax];
+      else if (p > box.max[ax])
+        c0 = a[ax] - box.max[ax], e = d[ax];
+      else
+        continue;
+      A += e * e;
+      B += 2 * c0 * e;
+    }
+    const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : t0;
+    best = std::min(best, pointBoxDist2(a + t * d, box));
+    if (best == 0) break;
+  }
+  return best;
+}
+
+/// Swaps std::cerr for a buffer while OctoMap reads a file, so its complaints can be put into
+/// the exception message instead of being printed.
+class CaptureCerr {
+ public:
+  CaptureCerr() : old_(std::cerr.rdbuf(buf_.rdbuf())) {}
+  ~CaptureCerr() { std::cerr.rdbuf(old_); }
+  CaptureCerr(const CaptureCerr&) = delete;
+  CaptureCerr& operator=(const CaptureCerr&) = delete;
+  std::string text() const {
+    std::string s = buf_.str();
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return s;
+  }
+
+ private:
+  std::ostringstream buf_;
+  std::streambuf* old_;
+};
+
+/// Checks an OctoMap file (.bt or .ot) before OctoMap parses it: header, tree type, resolution,
+/// node structure (no node below depth 16, no truncation, node count as declared, finite
+/// occupancies). OctoMap's own readers trust the data and recurse without a depth limit, so a
+/// damaged file could otherwise crash the process. Throws MapError naming the file and the fault.
+inline void checkOctreeFile(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapError("cannot open octree file '" + path + "'");
+  auto fail = [&](const std::string& what) {
+    return MapError("octree file '" + path + "': " + what);
+  };
+  const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  std::string line;
+  std::getline(in, line);
+  if (line.compare(0, magic.size(), magic) != 0)
+    throw fail(std::string("not an OctoMap ") + (binary ? ".bt" : ".ot") +
+               " file: the first line must start with \"" + magic + "\"");
+  std::string id, token;
+  double res = NAN;
+  long long size = -1;
+  bool data = false;
+  while (!data && in >> token) {
+    if (token[0] == '#') {
+      std::getline(in, line);
+    } else if (token == "id") {
+      in >> id;
+    } else if (token == "size") {
+      in >> size;
+    } else if (token == "res") {
+      in >> res;
+    } else if (token == "data") {
+      std::getline(in, line);
+      data = true;
+    } else {
+      throw fail("unknown header keyword '" + token + "'");
+    }
+    if (!in) throw fail("header keyword '" + token + "' has no valid value");
+  }
+  if (!data) throw fail("the header has no 'data' line");
+  if (id != "OcTree")
+    throw fail("holds a tree of type '" + id + "'; iaco3d reads OcTree (occupancy) files only");
+  if (!(res > 0) || !std::isfinite(res))
+    throw fail("resolution " + detail::str(res) + " must be a finite number > 0 m");
+  if (size < 0) throw fail("the header has no valid 'size'");
+  if (size == 0) throw fail("the tree is empty (size 0): it holds no free or occupied voxel");
+  // Walks the node structure without building anything; depth 0 is the root, 16 the finest.
+  struct Walker {
+    std::istream& in;
+    bool binary;
+    MapError (*fail)(const std::string& path, const std::string& what);
+    const std::string& path;
+    long long nodes = 0;
+    void node(int depth) {
+      ++nodes;
+      unsigned children = 0;  // bit i: child i is a node whose data follows
+      if (binary) {
+        unsigned char c[2];
+        if (!in.read(reinterpret_cast<char*>(c), 2)) throw fail(path, "truncated node data");
+        for (int i = 0; i < 8; ++i) {
+          const unsigned bits = (c[i / 4] >> (2 * (i % 4))) & 3u;
+          if (bits == 3)
+            children |= 1u << i;  // an inner node
+          else if (bits != 0)
+            ++nodes;  // a free (1) or occupied (2) leaf
+        }
+        if (children && depth + 1 >= 16)
+          throw fail(path, "an inner node lies at depth 16, below the finest level (damaged data)");
+      } else {
+        float value;
+        unsigned char c;
+        if (!in.read(reinterpret_cast<char*>(&value), sizeof value) ||
+            !in.read(reinterpret_cast<char*>(&c), 1))
+          throw fail(path, "truncated node data");
+        if (!std::isfinite(value)) throw fail(path, "a node has a non-finite occupancy value");
+        children = c;
+        if (children && depth >= 16)
+          throw fail(path, "a node lies deeper than the 16 levels of an OcTree (damaged data)");
+      }
+      for (int i = 0; i < 8; ++i)
+        if (children & (1u << i)) node(depth + 1);
+    }
+  };
+  Walker walker{in, binary,
+                [](const std::string& p, const std::string& what) {
+                  return MapError("octree file '" + p + "': " + what);
+                },
+                path};
+  walker.node(0);
+  const long long nodes = walker.nodes;
+  if (nodes != size)
+    throw fail("the header declares " + detail::str(size) + " nodes but the data holds " +
+               detail::str(nodes));
+}
+
+}  // namespace detail
+
+/// Reads an occupancy octree from a binary (.bt) or full (.ot) OctoMap file, by extension.
+/// Throws MapError for an unreadable file, another format or tree type, damaged data or an
+/// empty tree.
+inline std::shared_ptr<octomap::OcTree> readOcTree(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  if (ext != "bt" && ext != "ot")
+    throw MapError("octree file '" + path + "' must end in .bt (binary) or .ot (full) OctoMap");
+  detail::checkOctreeFile(path, ext == "bt");
+  detail::CaptureCerr capture;
+  if (ext == "bt") {
+    auto tree = std::make_shared<octomap::OcTree>(0.1);
+    if (!tree->readBinary(path))
+      throw MapError("octree file '" + path + "': OctoMap cannot read it: " + capture.text());
+    return tree;
+  }
+  std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
+  if (!any) throw MapError("octree file '" + path + "': OctoMap cannot read it: " + capture.text());
+  auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+  if (!tree)
+    throw MapError("octree file '" + path + "' holds a " + any->getTreeType() +
+                   "; iaco3d reads OcTree (occupancy) files only");
+  any.release();
+  return std::shared_ptr<octomap::OcTree>(tree);
+}
+
+/// The OctoMap map source (models the map concept of lattice.hpp).
+class OctomapMap {
+ public:
+  static constexpr int kDepth = 16;  ///< levels of an OcTree: depth 16 cells are single voxels
+
+  /// Wraps a tree. `bounds` is the planning region [m]; by default the metric bounding box of the
+  /// tree's known (free or occupied) leaves. Throws MapError for an empty tree, InvalidInput for
+  /// bad options or bounds.
+  explicit OctomapMap(std::shared_ptr<const octomap::OcTree> tree, OctomapOptions opts = {},
+                      std::optional<Box3> bounds = std::nullopt)
+      : tree_(std::move(tree)), opts_(opts) {
+    if (!tree_) throw InvalidInput("OctomapMap: the tree pointer is null");
+    opts_.validate();
+    res_ = tree_->getResolution();
+    if (!(res_ > 0) || !std::isfinite(res_))
+      throw MapError("octree resolution " + detail::str(res_) + " must be a finite number > 0 m");
+    if (int(tree_->getTreeDepth()) != kDepth)
+      throw MapError("octree depth " + detail::str(tree_->getTreeDepth()) + " is not 16");
+    if (!tree_->getRoot() || tree_->size() == 0)
+      throw MapError("the octree is empty: it holds no free or occupied voxel");
+    const double half = res_ * double(1 << (kDepth - 1));
+    root_ = Box3{Vec3::Constant(-half), Vec3::Constant(half)};
+    double x0, y0, z0, x1, y1, z1;
+    tree_->getMetricMin(x0, y0, z0);
+    tree_->getMetricMax(x1, y1, z1);
+    known_ = Box3{Vec3(x0, y0, z0), Vec3(x1, y1, z1)};
+    bounds_ = bounds ? *bounds : known_;
+    if (!bounds_.min.allFinite() || !bounds_.max.allFinite() || !bounds_.solid())
+      throw InvalidInput("bounds " + detail::str(bounds_.min) + " .. " + detail::str(bounds_.max) +
+                         " are invalid: each min must be finite and less than its max");
+    if (!(bounds_.min.array() >= root_.min.array()).all() ||
+        !(bounds_.max.array() <= root_.max.array()).all())
+      throw InvalidInput("bounds " + detail::str(bounds_.min) + " .. " + detail::str(bounds_.max) +
+                         " reach beyond the space the tree can address (" +
+                         detail::str(root_.min.x()) + " .. " + detail::str(root_.max.x()) +
+                         " m on each axis at resolution " + detail::str(res_) + " m)");
+  }
+
+  const octomap::OcTree& tree() const { return *tree_; }
+  const OctomapOptions& options() const { return opts_; }
+  /// The planning region [m]: lattice nodes and path ends must lie inside it.
+  const Box3& bounds() const { return bounds_; }
+  /// Metric bounding box of the tree's known leaves [m].
+  const Box3& knownBox() const { return known_; }
+  double resolution() const { return res_; }
+
+  // --- the map concept -------------------------------------------------------------------------
+  bool isFree(const Vec3& p) const {
+    if (!p.allFinite() || !bounds_.contains(p)) return false;
+    bool blocked = false;
+    const Box3 reach = around(p, p);
+    descend(
+        reach, [&](const Box3& cell) { return !blocked && detail::pointBoxDist2(p, cell) <= c2(); },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (obstacle(cell, o, ob) && blocks(detail::pointBoxDist2(p, ob))) blocked = true;
+        });
+    return !blocked;
+  }
+
+  bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+    if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
+      return false;
+    bool blocked = false;
+    const Box3 reach = around(a, b);
+    descend(
+        reach,
+        [&](const Box3& cell) {
+          return !blocked && cell.overlaps(reach) && detail::segmentBoxDist2(a, b, cell) <= c2();
+        },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (obstacle(cell, o, ob) && blocks(detail::segmentBoxDist2(a, b, ob))) blocked = true;
+        });
+    return !blocked;
+  }
+
+  /// "" when free, else why not: outside the bounds, inside occupied or unknown space, or too
+  /// close to it (naming the nearest such voxel).
+  std::string whyNotFree(const Vec3& p) const {
+    if (!p.allFinite()) return "the position is not finite";
+    if (!bounds_.contains(p))
+      return "it lies outside the bounds (x " + range(0) + ", y " + range(1) + ", z " + range(2) +
+             " m)";
+    double best = std::numeric_limits<double>::infinity();
+    Box3 bestBox;
+    Occupancy bestKind = Occupancy::kFree;
+    const Box3 reach = around(p, p);
+    descend(
+        reach, [&](const Box3& cell) { return detail::pointBoxDist2(p, cell) <= c2(); },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (!obstacle(cell, o, ob)) return;
+          const double d2 = detail::pointBoxDist2(p, ob);
+          if (blocks(d2) && d2 < best) best = d2, bestBox = ob, bestKind = o;
+        });
+    if (!std::isfinite(best)) return "";
+    const std::string what =
+        bestKind == Occupancy::kOccupied
+            ? "occupied voxel " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max)
+            : "unknown space " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max) +
+                  " (unknown space counts as occupied; --unknown free plans through it)";
+    if (best == 0) return "it is inside or on the boundary of " + what;
+    return "it is " + detail::str(std::sqrt(best)) + " m from " + what +
+           ", less than the clearance " + detail::str(opts_.clearance) + " m";
+  }
+
+  // --- lattices over the bounds ------------------------------------------------------------------
+  /// Nodes every `spacing` [m] over the bounds, half a spacing (or more, centred) inside them:
+  /// with spacing = resolution and bounds on voxel boundaries the nodes are the voxel centres.
+  LatticeGeometry geometryWithSpacing(const Vec3& spacing) const {
+    if (!spacing.allFinite() || (spacing.array() <= 0).any())
+      throw InvalidInput("spacing " + detail::str(spacing) +
+                         " is invalid: each component must be a finite number > 0 m");
+    const Vec3 ext = bounds_.max - bounds_.min;
+    Eigen::Array3d n;
+    for (int a = 0; a < 3; ++a) n[a] = std::max(1.0, std::floor(ext[a] / spacing[a] + 1e-9));
+    if (n.prod() > 2e9)
+      throw InvalidInput("spacing " + detail::str(spacing) + " gives " + detail::str(n.prod()) +
+                         " nodes; at most 2e9 are allowed");
+    LatticeGeometry g;
+    g.spacing = spacing;
+    g.shape = n.cast<int>();
+    g.origin = bounds_.min + (ext.array() - (n - 1) * spacing.array()).matrix() / 2;
+    return g;
+  }
+
+  /// The CLI's default lattice: the spacing is the tree resolution times the smallest whole
+  /// factor that keeps the lattice within `maxNodes` nodes.
+  LatticeGeometry defaultGeometry(long long maxNodes = 1000000) const {
+    if (maxNodes < 1) throw InvalidInput("maxNodes = " + detail::str(maxNodes) + " must be >= 1");
+    for (double f = 1;; ++f) {
+      const LatticeGeometry g = geometryWithSpacing(Vec3::Constant(res_ * f));
+      if (g.size() <= maxNodes) return g;
+    }
+  }
+
+  /// The lattice over `g`, its feasibility exactly that of isFree() at every node, computed from
+  /// the obstacles rather than node by node: each obstacle leaf (and each unknown cube, under
+  /// the safe policy) marks the nodes within the clearance of it, found from its index range.
+  /// Cost: the tree nodes near the lattice plus, per obstacle, the nodes of its box grown by the
+  /// clearance.
+  Lattice lattice(const LatticeGeometry& g) const {
+    g.validate();
+    FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
+    for (int k = 0; k < g.shape[2]; ++k)
+      for (int j = 0; j < g.shape[1]; ++j)
+        for (int i = 0; i < g.shape[0]; ++i)
+          f(i, j, k) = bounds_.contains(g.position(Index3(i, j, k))) ? 1 : 0;
+    const Vec3 first = g.position(Index3::Zero()), last = g.position(g.shape - 1);
+    const Box3 reach = around(first, last);
+    const double c = clearance();
+    descend(
+        reach, [&](const Box3& cell) { return cell.overlaps(reach); },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (!obstacle(cell, o, ob)) return;
+          Index3 lo, hi;
+          for (int a = 0; a < 3; ++a) {
+            const double l = (ob.min[a] - c - g.origin[a]) / g.spacing[a];
+            const double h = (ob.max[a] + c - g.origin[a]) / g.spacing[a];
+            lo[a] = int(std::max(0.0, std::ceil(l) - 1));
+            hi[a] = int(std::min(double(g.shape[a] - 1), std::floor(h) + 1));
+          }
+          for (int k = lo[2]; k <= hi[2]; ++k)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+              for (int i = lo[0]; i <= hi[0]; ++i) {
+                std::uint8_t& v = f(i, j, k);
+                if (v && blocks(detail::pointBoxDist2(g.position(Index3(i, j, k)), ob))) v = 0;
+              }
+        });
+    return Lattice(g, std::move(f));
+  }
+
+  /// Visits the tree's cells overlapping `region` [m]: calls leaf(cube, occupancy) for every
+  /// leaf and every unknown cube (a child that does not exist) in the cells that keep(cube)
+  /// accepts. The descent starts at the deepest node that contains the whole region.
+  template <class Keep, class Leaf>
+  void descend(const Box3& region, Keep&& keep, Leaf&& leaf) const {
+    const octomap::OcTreeNode* node = tree_->getRoot();
+    std::array<int, 3> kmin{0, 0, 0};
+    std::array<int, 3> klo, khi;
+    for (int a = 0; a < 3; ++a) {
+      klo[a] = keyOf(region.min[a]);
+      khi[a] = keyOf(region.max[a]);
+    }
+    int depth = 0;
+    while (depth < kDepth && tree_->nodeHasChildren(node)) {
+      const int bit = kDepth - 1 - depth;
+      int child = 0;
+      bool same = true;
+      for (int a = 0; a < 3; ++a) {
+        const int b = (klo[a] >> bit) & 1;
+        same = same && b == ((khi[a] >> bit) & 1);
+        child |= b << a;
+      }
+      if (!same) break;
+      std::array<int, 3> ck = kmin;
+      for (int a = 0; a < 3; ++a)
+        if (child & (1 << a)) ck[a] += 1 << bit;
+      if (!tree_->nodeChildExists(node, unsigned(child))) {
+        const Box3 cube = cellBox(ck, depth + 1);
+        if (keep(cube)) leaf(cube, Occupancy::kUnknown);
+        return;
+      }
+      node = tree_->getNodeChild(node, unsigned(child));
+      kmin = ck;
+      ++depth;
+    }
+    const Box3 cube = cellBox(kmin, depth);
+    if (keep(cube)) visit(node, kmin, depth, keep, leaf);
+  }
+
+ private:
+  template <class Keep, class Leaf>
+  void visit(const octomap::OcTreeNode* node, const std::array<int, 3>& kmin, int depth, Keep& keep,
+             Leaf& leaf) const {
+    if (depth == kDepth || !tree_->nodeHasChildren(node)) {
+      leaf(cellBox(kmin, depth),
+           tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree);
+      return;
+    }
+    const int half = 1 << (kDepth - 1 - depth);
+    for (unsigned c = 0; c < 8; ++c) {
+      std::array<int, 3> ck = kmin;
+      for (int a = 0; a < 3; ++a)
+        if (c & (1u << a)) ck[a] += half;
+      const Box3 cube = cellBox(ck, depth + 1);
+      if (!keep(cube)) continue;
+      if (!tree_->nodeChildExists(node, c))
+        leaf(cube, Occupancy::kUnknown);
+      else
+        visit(tree_->getNodeChild(node, c), ck, depth + 1, keep, leaf);
+    }
+  }
+
+  /// The cube of the node at `depth` whose smallest key is `kmin`.
+  Box3 cellBox(const std::array<int, 3>& kmin, int depth) const {
+    const double size = res_ * double(1 << (kDepth - depth));
+    Box3 b;
+    for (int a = 0; a < 3; ++a) {
+      b.min[a] = double(kmin[a] - (1 << (kDepth - 1))) * res_;
+      b.max[a] = b.min[a] + size;
+    }
+    return b;
+  }
+  /// OctoMap's key of a coordinate, clamped to the addressable range.
+  int keyOf(double x) const {
+    const double k = std::floor(x / res_) + double(1 << (kDepth - 1));
+    return int(std::clamp(k, 0.0, double((1 << kDepth) - 1)));
+  }
+  /// The obstacle part of a cell, if any: an occupied leaf, or (safe policy) the part of an
+  /// unknown cube inside the bounds with a positive volume.
+  bool obstacle(const Box3& cell, Occupancy o, Box3& out) const {
+    if (o == Occupancy::kOccupied) {
+      out = cell;
+      return true;
+    }
+    if (o == Occupancy::kUnknown && opts_.unknown == UnknownSpace::kOccupied) {
+      out = cell.intersection(bounds_);
+      return out.solid();
+    }
+    return false;
+  }
+  double clearance() const { return opts_.clearance; }
+  /// The box spanned by a and b, grown by the clearance.
+  Box3 around(const Vec3& a, const Vec3& b) const {
+    const Vec3 c = Vec3::Constant(clearance());
+    return {a.cwiseMin(b) - c, a.cwiseMax(b) + c};
+  }
+  double c2() const { return opts_.clearance * opts_.clearance; }
+  /// An obstacle at squared distance d2 blocks: touching it, or closer than the clearance.
+  bool blocks(double d2) const { return d2 <= 0 || d2 < c2(); }
+  std::string range(int a) const {
+    return detail::str(bounds_.min[a]) + " .. " + detail::str(bounds_.max[a]);
+  }
+
+  std::shared_ptr<const octomap::OcTree> tree_;
+  OctomapOptions opts_;
+  double res_ = 0;
+  Box3 root_, known_, bounds_;
+};
+
+}  // namespace iaco3d

@@ -1,0 +1,11 @@
+# OctoMap adapter tests, and the conformance suite every map source runs (bathymetry always,
+# OctoMap when it is found).
+if(IACO3D_HAVE_OCTOMAP)
+  find_package(nlohmann_json 3 REQUIRED)
+  iaco3d_add_test(iaco3d_octomap_tests SOURCES test_octomap.cpp
+    LIBS iaco3d_octomap nlohmann_json::nlohmann_json)
+  add_dependencies(iaco3d_octomap_tests iaco3d_plan)  # the CLI tests run it
+  iaco3d_add_test(iaco3d_conformance_tests SOURCES test_conformance.cpp LIBS iaco3d_octomap)
+else()
+  iaco3d_add_test(iaco3d_conformance_tests SOURCES test_conformance.cpp)
+endif()
