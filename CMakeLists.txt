@@ -18,6 +18,11 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# catkin_package() must come before the first target (the ROS targets link those defined below).
+if(IACO3D_ROS)
+  include(cmake/ros.cmake)
+endif()
+
 # --- the header-only core: Eigen only --------------------------------------------------------
 add_library(iaco3d_core INTERFACE)
 add_library(iaco3d::core ALIAS iaco3d_core)
@@ -27,10 +32,6 @@ target_include_directories(iaco3d_core INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(iaco3d_core INTERFACE Eigen3::Eigen)
 target_compile_features(iaco3d_core INTERFACE cxx_std_17)
-
-if(IACO3D_ROS)
-  include(cmake/ros.cmake)
-endif()
 
 # --- map file reading for the front ends (GDAL optional) --------------------------------------
 find_package(GDAL QUIET)

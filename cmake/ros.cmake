@@ -1,0 +1,69 @@
+# The ROS 1 planner: included by the top-level CMakeLists.txt only under catkin (catkin_make /
+# catkin build); a plain `cmake -S . -B build` never reads this file.
+#
+# Targets: iaco3d_nodelet (the iaco3d/PlannerNodelet plugin: all the ROS logic), planner_node (its
+# main only loads the nodelet), iaco3d_defaults_yaml (prints config/iaco3d.yaml from the tables);
+# tests: iaco3d_defaults_yaml_test (gtest) and the rostests in test/ros/.
+# catkin_lint evaluates both branches of every if(): give the GNUInstallDirs names used by the
+# plain-CMake install rules of CMakeLists.txt (never run under catkin) values it can follow.
+set(CMAKE_INSTALL_BINDIR bin)
+set(CMAKE_INSTALL_LIBDIR lib)
+set(CMAKE_INSTALL_INCLUDEDIR include)
+
+set(IACO3D_ROS_COMPONENTS
+  roscpp nodelet pluginlib geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs
+  tf2 tf2_ros tf2_eigen)
+find_package(catkin REQUIRED COMPONENTS ${IACO3D_ROS_COMPONENTS})
+
+# The core is header-only: other catkin packages get its include path and no library
+# (scripts/ros_test.sh tells catkin_lint that missing_export_lib is intended).
+catkin_package(
+  INCLUDE_DIRS include
+  CATKIN_DEPENDS ${IACO3D_ROS_COMPONENTS}
+  DEPENDS EIGEN3)
+
+# --- the nodelet library and the node -------------------------------------------------------------
+add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
+target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_io ${catkin_LIBRARIES})
+target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
+add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS})
+
+add_executable(planner_node src/ros/planner_node.cpp)
+target_include_directories(planner_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(planner_node PRIVATE ${catkin_LIBRARIES})
+target_compile_options(planner_node PRIVATE -Wall -Wextra)
+# planner_node finds the nodelet through pluginlib at run time; build both together.
+add_dependencies(planner_node iaco3d_nodelet)
+
+add_executable(iaco3d_defaults_yaml src/ros/defaults_yaml_main.cpp)
+target_link_libraries(iaco3d_defaults_yaml PRIVATE iaco3d_core)
+
+install(TARGETS iaco3d_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS planner_node iaco3d_defaults_yaml RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/iaco3d/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# --- tests ----------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+
+  # (catkin's gtest support provides GTest::gtest and GTest::gtest_main.)
+  # config/iaco3d.yaml must equal what the Options tables generate (no ROS master needed).
+  catkin_add_gtest(iaco3d_defaults_yaml_test test/ros/test_defaults_yaml.cpp)
+  target_link_libraries(iaco3d_defaults_yaml_test iaco3d_core GTest::gtest_main)
+  target_compile_definitions(iaco3d_defaults_yaml_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # One gtest client, run against the node and against the nodelet in a manager.
+  add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)
+  target_link_libraries(iaco3d_ros_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(iaco3d_ros_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_definitions(iaco3d_ros_tests PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet)
+  add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
+  add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
+endif()

@@ -1,0 +1,44 @@
+# iaco3d planner node parameters: the library's defaults, generated from the Options
+# tables (do not edit; regenerate with
+#   rosrun iaco3d iaco3d_defaults_yaml > config/iaco3d.yaml
+# the test iaco3d_defaults_yaml_test fails when this file and the tables differ).
+# map_file is not here: give it to planner.launch (map_file:=...) or as _map_file:=...
+
+# --- node
+frame_id: map                # planning frame; poses in other frames are transformed with tf2
+spacing: []                  # lattice spacing [dx, dy, dz] [m]; [] = the map's cells and `levels`
+levels: 11                   # depth levels of the default lattice (unused when spacing is set) [levels] (2 .. 100000)
+cloud_clearance: 0           # margin around each ~cloud_in point, added to half the lattice spacing [m] (0 .. 1000000)
+start_from_odom: false       # plan from the latest ~odom pose instead of ~start (true/false)
+transform_timeout: 0.1       # how long to wait for a tf2 transform into frame_id [s] (0 .. 10)
+
+# --- map (bathymetry feasibility)
+clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)
+min_depth: 0                 # minimum depth below the sea surface [m] (0 .. 100000)
+
+# --- planner (search graph, colony, IACO-only, ACO-only)
+algorithm: iaco              # planner (iaco, aco, optimal)
+window_lateral: 2            # lateral half-width of the move window (L_y,max/2) [nodes] (0 .. 7)
+window_vertical: 2           # vertical half-height of the move window (L_z,max/2) [nodes] (0 .. 7)
+edge_check: true             # check segments between consecutive nodes against the map (true/false)
+safety_lookahead: 1          # planes ahead in the visual domain of S (L_x,max) [planes] (1 .. 64)
+safety_lateral: 2            # lateral half-width of the visual domain of S [nodes] (0 .. 64)
+safety_vertical: 2           # vertical half-height of the visual domain of S [nodes] (0 .. 64)
+w_distance: 1                # weight of D (step length), H ~ D^-w (0 .. 100)
+w_safety: 1                  # weight of S (safety grade), H ~ S^w (0 .. 100)
+w_goal: 1                    # weight of Q (distance to goal), H ~ Q^-w (0 .. 1000)
+ants: 10                     # number of ants (1 .. 100000)
+iterations: 100              # iteration cap (1 .. 100000000)
+alpha: 5                     # pheromone exponent alpha (0 .. 100)
+rho: 0.5                     # evaporation / global-update rate rho, 0 < rho < 1 (1.0e-09 .. 0.999999999)
+tau0: 1                      # initial pheromone tau0 (1.0e-100 .. 1.0e+100)
+q0: 0                        # probability of taking the best candidate (ACS rule) (0 .. 1)
+cost_unit_m: 1000            # length unit of the fitness in K/length and Q/f [m] (1.0e-06 .. 1000000000000)
+best_path: iteration_best    # path reinforced by the global update (iteration_best, global_best)
+seed: 1                      # random seed (0 .. 1.8446744073709552e+19)
+time_limit: .inf             # wall-clock budget (inf: none) [s] (0 .. .inf)
+deposit: 100                 # Q^k, pheromone deposit of eq. 11 and 15 (0 .. 1.0e+100)
+local_factor: 1              # scale of the local update eq. 11 (1: the paper) (0 .. 1000000)
+global_deposit: best_ant     # whose field gets the global deposit (best_ant, all_ants)
+zeta: 0.2                    # local decay zeta, 0 <= zeta < 1 (0 .. 0.999999999)
+k: 100                       # K of eq. 14 (0 .. 1.0e+100)

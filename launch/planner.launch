@@ -1,0 +1,20 @@
+<!-- The iaco3d planner on a bathymetry grid.
+     roslaunch iaco3d planner.launch [map_file:=...] [config:=...] [goal_topic:=...] [rviz:=true]
+     Goals: RViz's "2D Nav Goal" tool publishes /move_base_simple/goal, remapped to ~goal below
+     (RViz's tool sets z = 0, the sea surface, which is free water when min_depth is 0). -->
+<launch>
+  <arg name="map_file" default="$(find iaco3d)/data/a_flat_shelf_21x21.asc" doc="bathymetry grid (.asc, or a raster GDAL reads)"/>
+  <arg name="config" default="$(find iaco3d)/config/iaco3d.yaml" doc="planner parameters (defaults: the library's)"/>
+  <arg name="goal_topic" default="/move_base_simple/goal" doc="where goals come from: remapped to ~goal"/>
+  <arg name="algorithm" default="iaco" doc="iaco, aco or optimal"/>
+  <arg name="rviz" default="false" doc="also start RViz with config/iaco3d.rviz"/>
+
+  <node pkg="iaco3d" type="planner_node" name="iaco3d_planner" output="screen" required="true">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="algorithm" value="$(arg algorithm)"/>
+    <remap from="~goal" to="$(arg goal_topic)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find iaco3d)/config/iaco3d.rviz"/>
+</launch>

@@ -1,0 +1,43 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>iaco3d</name>
+  <version>0.1.0</version>
+  <description>
+    3D underwater path planning with the Improved Ant Colony Optimization (IACO) of Yang et al. 2015:
+    a ROS-free, Eigen-only C++17 header library, a command-line planner, and a ROS 1 planner
+    nodelet / node (start and goal poses in, nav_msgs/Path out).
+  </description>
+  <maintainer email="iaco3d@example.org">iaco3d maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <!-- the core library and the CLI -->
+  <depend>eigen</depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
+  <depend>gdal</depend>
+  <depend>octomap</depend>
+
+  <!-- the ROS planner -->
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
+  <exec_depend>rosparam</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>

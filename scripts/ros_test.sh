@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Builds the ROS 1 planner in a catkin workspace outside the source tree, runs catkin_lint and
+# every ROS test (the YAML-vs-tables gtest and the rostests of test/ros/), and exits non-zero
+# when any of them fails.
+#
+#   scripts/ros_test.sh            workspace in ${IACO3D_WS:-/tmp/iaco3d_ws}
+#   IACO3D_WS=/some/dir scripts/ros_test.sh
+set -euo pipefail
+
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+WS="${IACO3D_WS:-/tmp/iaco3d_ws}"
+JOBS="${IACO3D_JOBS:-2}"
+PY=(-DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3)
+
+mkdir -p "$WS/src" "$WS/ros_home" "$WS/ros_log"
+if [ -e "$WS/src/iaco3d" ] && [ "$(readlink -f "$WS/src/iaco3d")" != "$REPO" ]; then
+  echo "ros_test.sh: $WS/src/iaco3d exists and is not a link to $REPO" >&2
+  exit 2
+fi
+ln -sfn "$REPO" "$WS/src/iaco3d"
+
+export PATH="/usr/bin:$PATH"  # Debian's python3 (catkin_pkg, rospkg), not a pyenv one
+export ROS_HOME="$WS/ros_home" ROS_LOG_DIR="$WS/ros_log" ROS_HOSTNAME=localhost
+unset ROS_MASTER_URI ROS_IP
+
+echo "== catkin_lint"
+# Lint the package's own files (tracked and new ones, not ignored build directories).
+LINT="$WS/lint/iaco3d"
+rm -rf "$WS/lint" && mkdir -p "$LINT"
+if git -C "$REPO" rev-parse --git-dir >/dev/null 2>&1; then
+  (cd "$REPO" && git ls-files -z -co --exclude-standard | xargs -0 cp --parents -t "$LINT" 2>/dev/null || true)
+else
+  cp -a "$REPO/." "$LINT"
+fi
+# Ignored on purpose: missing_file (the plain-CMake install of iaco3dConfig*.cmake, generated in the
+# build tree, in a branch catkin never runs), uninstalled_script (scripts/ are developer tools) and
+# missing_export_lib (the core is header-only: catkin_package exports its include path alone).
+catkin_lint -W1 --strict --ignore missing_file --ignore uninstalled_script --ignore missing_export_lib "$LINT" ||
+  { echo "ros_test.sh: catkin_lint reported problems" >&2; exit 1; }
+
+cd "$WS"
+echo "== catkin_make (workspace $WS)"
+catkin_make -j"$JOBS" "${PY[@]}"
+echo "== catkin_make tests"
+catkin_make -j"$JOBS" "${PY[@]}" tests
+
+set +u  # setup.bash reads unset variables
+# shellcheck disable=SC1091
+source "$WS/devel/setup.bash"
+set -u
+
+echo "== run_tests"
+rm -rf "$WS/build/test_results/iaco3d"
+# run_tests exits 0 even when a test fails: catkin_test_results below decides.
+catkin_make -j1 "${PY[@]}" run_tests_iaco3d || true
+echo "== results"
+catkin_test_results --verbose "$WS/build/test_results/iaco3d"

@@ -1,0 +1,30 @@
+// iaco3d ROS front end — reading and validating every parameter in one place.
+#pragma once
+
+#include <ros/node_handle.h>
+
+#include <string>
+#include <vector>
+
+#include "options_table.hpp"
+
+namespace iaco3d::ros1 {
+
+/// Everything the planner node is configured with.
+struct Config {
+  std::string map_file;  ///< ~map_file: bathymetry grid (.asc, GDAL rasters) or OctoMap .bt/.ot
+  NodeOptions node;
+  BathymetryOptions map;
+  PlannerOptions planner;  ///< colony options already copied to aco (syncColony)
+};
+
+/// Reads every parameter of the private namespace `pnh` from the tables, with the library's
+/// defaults for the ones not set, and validates them.
+/// @throw InvalidInput naming the parameter (fully resolved), its value and the allowed range
+///        or type, for the first bad one.
+Config readParameters(const ros::NodeHandle& pnh);
+
+/// Names of parameters under `pnh` that no table knows (typos), fully resolved.
+std::vector<std::string> unknownParameters(const ros::NodeHandle& pnh);
+
+}  // namespace iaco3d::ros1

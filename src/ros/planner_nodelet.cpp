@@ -1,0 +1,564 @@
+// iaco3d ROS front end — the planner nodelet (see planner_nodelet.hpp for the interface).
+#include "planner_nodelet.hpp"
+
+#include <diagnostic_msgs/KeyValue.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2/exceptions.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <Eigen/Geometry>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "map_io.hpp"
+
+#if __has_include("iaco3d/octomap_map.hpp")
+#include "iaco3d/octomap_map.hpp"
+#define IACO3D_ROS_HAVE_OCTOMAP 1
+#endif
+
+namespace iaco3d::ros1 {
+namespace {
+
+/// Loads ~map_file as the static map and picks the lattice geometry.
+std::shared_ptr<const AnyMap> loadMap(const Config& c, LatticeGeometry& geometry) {
+  if (c.map_file.empty())
+    throw InvalidInput(
+        "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
+        "GDAL reads) or an OctoMap (.bt/.ot)");
+  const std::string ext = lowerExtension(c.map_file);
+  if (ext == "bt" || ext == "ot") {
+#ifdef IACO3D_ROS_HAVE_OCTOMAP
+    throw MapError("~map_file '" + c.map_file +
+                   "': OctoMap support is not wired into the node yet");
+#else
+    throw MapError("~map_file '" + c.map_file +
+                   "' is an OctoMap, but this build has no OctoMap adapter "
+                   "(include/iaco3d/octomap_map.hpp): use a bathymetry grid (.asc)");
+#endif
+  }
+  BathymetryMap map(readBathymetry(c.map_file), c.map);
+  geometry =
+      c.node.spacing.empty()
+          ? map.defaultGeometry(c.node.levels)
+          : map.geometryWithSpacing(Vec3(c.node.spacing[0], c.node.spacing[1], c.node.spacing[2]));
+  return std::make_shared<const AnyMap>(std::move(map));
+}
+
+/// snapToLattice, or with tolerance > 0 the feasible node nearest to p within tolerance [m].
+template <class Map>
+Index3 snap(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
+            const char* what) {
+  try {
+    return snapToLattice(lattice, map, p, what);
+  } catch (const InvalidInput& first) {
+    if (!(tolerance > 0) || !p.allFinite()) throw;
+    const LatticeGeometry& g = lattice.geometry();
+    Index3 lo, hi;
+    for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
+      const double f0 = (p[a] - tolerance - g.origin[a]) / g.spacing[a];
+      const double f1 = (p[a] + tolerance - g.origin[a]) / g.spacing[a];
+      lo[a] = int(std::clamp(std::floor(f0), 0.0, double(g.shape[a] - 1)));
+      hi[a] = int(std::clamp(std::ceil(f1), 0.0, double(g.shape[a] - 1)));
+    }
+    double best = tolerance;
+    std::optional<Index3> found;
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const Index3 n(i, j, k);
+          const double d = (lattice.position(n) - p).norm();
+          if (d <= best && lattice.feasible(n)) best = d, found = n;
+        }
+    if (!found)
+      throw InvalidInput(std::string(first.what()) +
+                         "; no feasible node lies within the tolerance " + detail::str(tolerance) +
+                         " m");
+    return *found;
+  }
+}
+
+geometry_msgs::Quaternion alongDirection(const Vec3& d) {
+  geometry_msgs::Quaternion q;
+  q.w = 1;
+  if (!(d.norm() > 0)) return q;
+  // yaw about z, then pitch about the new y (positive pitch = nose down, REP 103): x → d.
+  const double yaw = std::atan2(d.y(), d.x()), pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  const Eigen::Quaterniond e = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY());
+  q.x = e.x(), q.y = e.y(), q.z = e.z(), q.w = e.w();
+  return q;
+}
+
+diagnostic_msgs::KeyValue kv(const std::string& k, const std::string& v) {
+  diagnostic_msgs::KeyValue x;
+  x.key = k;
+  x.value = v;
+  return x;
+}
+
+geometry_msgs::Point point(const Vec3& v) {
+  geometry_msgs::Point p;
+  p.x = v.x(), p.y = v.y(), p.z = v.z();
+  return p;
+}
+
+}  // namespace
+
+PlannerNodelet::~PlannerNodelet() {
+  stop_ = true;
+  ++generation_;
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  if (serviceSpinner_) serviceSpinner_->stop();
+}
+
+void PlannerNodelet::onInit() {
+  nh_ = getNodeHandle();
+  pnh_ = getPrivateNodeHandle();
+  try {
+    cfg_ = readParameters(pnh_);
+    base_ = loadMap(cfg_, geometry_);
+    world_ = buildWorld({});
+  } catch (const std::exception& e) {
+    // A bad parameter or map stops the node at start-up (the loader reports the failure).
+    NODELET_FATAL("iaco3d planner cannot start: %s", e.what());
+    throw;
+  }
+  for (const std::string& p : unknownParameters(pnh_))
+    NODELET_WARN("unknown parameter %s is ignored (see config/iaco3d.yaml for the known ones)",
+                 p.c_str());
+
+  tf_ = std::make_unique<tf2_ros::Buffer>();
+  tfListener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_, true);
+  planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
+  markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
+
+  worker_ = std::thread([this] { workerLoop(); });
+
+  servicePnh_ = pnh_;
+  servicePnh_.setCallbackQueue(&serviceQueue_);
+  planSrv_ = servicePnh_.advertiseService("make_plan", &PlannerNodelet::onMakePlan, this);
+  serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
+  serviceSpinner_->start();
+
+  startSub_ = pnh_.subscribe("start", 1, &PlannerNodelet::onStart, this);
+  goalSub_ = pnh_.subscribe("goal", 1, &PlannerNodelet::onGoal, this);
+  cloudSub_ = pnh_.subscribe("cloud_in", 1, &PlannerNodelet::onCloud, this);
+  if (cfg_.node.start_from_odom)
+    odomSub_ = pnh_.subscribe("odom", 1, &PlannerNodelet::onOdom, this);
+
+  publishMarkers(*world_, nullptr);
+  const auto& g = geometry_;
+  NODELET_INFO(
+      "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "
+      "frame '%s', goals on %s, start from %s",
+      toString(cfg_.planner.algorithm), cfg_.map_file.c_str(), g.shape[0], g.shape[1], g.shape[2],
+      g.spacing.x(), g.spacing.y(), g.spacing.z(), cfg_.node.frame_id.c_str(),
+      goalSub_.getTopic().c_str(),
+      cfg_.node.start_from_odom ? pnh_.resolveName("odom").c_str() : startSub_.getTopic().c_str());
+}
+
+std::shared_ptr<const World> PlannerNodelet::buildWorld(std::vector<Vec3> obstacles) const {
+  auto w = std::make_shared<World>();
+  w->base = base_;
+  const Vec3 half = geometry_.spacing / 2 + Vec3::Constant(cfg_.node.cloud_clearance);
+  w->map = std::make_shared<const ObstacleMap<AnyMap>>(base_, std::move(obstacles), half);
+  w->lattice = Lattice::fromMap(*w->map, geometry_);
+  return w;
+}
+
+// --- inputs -------------------------------------------------------------------------------------
+
+Vec3 PlannerNodelet::toPlanningFrame(const std::string& frameIn, const ros::Time& stamp,
+                                     const geometry_msgs::Point& p, const char* what) const {
+  const Vec3 v(p.x, p.y, p.z);
+  if (!v.allFinite())
+    throw InvalidInput(std::string(what) + " " + detail::str(v) + " is not a finite position");
+  std::string frame = frameIn;
+  if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
+  if (frame.empty() || frame == cfg_.node.frame_id) return v;
+  try {
+    const auto t = tf_->lookupTransform(cfg_.node.frame_id, frame, stamp,
+                                        ros::Duration(cfg_.node.transform_timeout));
+    return tf2::transformToEigen(t) * v;
+  } catch (const tf2::TransformException& e) {
+    throw InvalidInput(std::string(what) + " is in frame '" + frame +
+                       "', which cannot be transformed into the planning frame '" +
+                       cfg_.node.frame_id + "': " + e.what());
+  }
+}
+
+std::optional<Vec3> PlannerNodelet::currentStart(std::string& why) const {
+  if (cfg_.node.start_from_odom) {
+    if (!odomStart_) why = "no odometry received yet on " + pnh_.resolveName("odom");
+    return odomStart_;
+  }
+  if (!start_) why = "no start received yet on " + startSub_.getTopic();
+  return start_;
+}
+
+void PlannerNodelet::onStart(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  Vec3 s;
+  try {
+    s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.position, "start");
+  } catch (const InvalidInput& e) {
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      start_.reset();
+    }
+    publishRejection("invalid_start", e.what(), "start");
+    return;
+  }
+  std::optional<Vec3> goal;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    start_ = s;
+    goal = goal_;
+  }
+  // A new start replans the current goal (a start published after its goal is not lost).
+  if (goal && !cfg_.node.start_from_odom) submit(Request{s, *goal, 0, "start"});
+}
+
+void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
+  try {
+    const Vec3 s =
+        toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.pose.position, "odom");
+    std::lock_guard<std::mutex> lk(mutex_);
+    odomStart_ = s;
+  } catch (const InvalidInput& e) {
+    NODELET_WARN_THROTTLE(5, "ignoring ~odom: %s", e.what());
+  }
+}
+
+void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  Vec3 g;
+  try {
+    g = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.position, "goal");
+  } catch (const InvalidInput& e) {
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      goal_.reset();
+    }
+    publishRejection("invalid_goal", e.what(), "goal");
+    return;
+  }
+  std::optional<Vec3> s;
+  std::string why;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    goal_ = g;
+    s = currentStart(why);
+  }
+  if (!s) {
+    publishRejection("invalid_start", why, "goal");
+    return;
+  }
+  submit(Request{*s, g, 0, "goal"});
+}
+
+void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  std::vector<Vec3> pts;
+  try {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    std::string frame = msg->header.frame_id;
+    if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
+    if (!frame.empty() && frame != cfg_.node.frame_id)
+      T = tf2::transformToEigen(tf_->lookupTransform(cfg_.node.frame_id, frame, msg->header.stamp,
+                                                     ros::Duration(cfg_.node.transform_timeout)));
+    pts.reserve(std::size_t(msg->width) * msg->height);
+    sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
+    for (; x != x.end(); ++x, ++y, ++z) {
+      const Vec3 p(*x, *y, *z);
+      if (p.allFinite()) pts.push_back(T * p);
+    }
+  } catch (const std::exception& e) {  // tf2::TransformException, or no x/y/z float fields
+    NODELET_ERROR("ignoring ~cloud_in (frame '%s'): %s", msg->header.frame_id.c_str(), e.what());
+    return;
+  }
+  NODELET_INFO("~cloud_in: %zu obstacle points; rebuilding the lattice", pts.size());
+  std::lock_guard<std::mutex> lk(mutex_);
+  pendingCloud_ = std::move(pts);
+  ++generation_;  // the running plan's map is stale
+  wake_.notify_one();
+}
+
+// --- the worker ---------------------------------------------------------------------------------
+
+void PlannerNodelet::submit(const Request& r) {
+  std::lock_guard<std::mutex> lk(mutex_);
+  pending_ = r;   // replaces an unstarted request: the mailbox holds one
+  ++generation_;  // and cancels the running plan at its next iteration
+  wake_.notify_one();
+}
+
+void PlannerNodelet::cancelAll() {
+  std::lock_guard<std::mutex> lk(mutex_);
+  pending_.reset();
+  ++generation_;
+}
+
+void PlannerNodelet::workerLoop() {
+  for (;;) {
+    std::unique_lock<std::mutex> lk(mutex_);
+    wake_.wait(lk, [this] { return stop_ || pending_ || pendingCloud_; });
+    if (stop_) return;
+    if (pendingCloud_) {
+      std::vector<Vec3> pts = std::move(*pendingCloud_);
+      pendingCloud_.reset();
+      lk.unlock();
+      std::shared_ptr<const World> w;
+      try {
+        w = buildWorld(std::move(pts));
+      } catch (const std::exception& e) {
+        NODELET_ERROR("cannot apply ~cloud_in: %s", e.what());
+        continue;
+      }
+      lk.lock();
+      world_ = w;
+      std::string why;
+      const std::optional<Vec3> s = currentStart(why);
+      if (goal_ && s && !pending_) pending_ = Request{*s, *goal_, 0, "cloud"};
+      lk.unlock();
+      std::lock_guard<std::mutex> pl(publishMutex_);
+      publishMarkers(*w, &lastPath_);
+      continue;
+    }
+    const Request r = *pending_;
+    pending_.reset();
+    const std::uint64_t gen = generation_;
+    const std::shared_ptr<const World> w = world_;
+    lk.unlock();
+    const Outcome o = solve(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
+    std::lock_guard<std::mutex> pl(publishMutex_);
+    if (stop_ || generation_ != gen) continue;  // superseded: the newer request will publish
+    publish(o, r);
+    publishMarkers(*w, &lastPath_);
+  }
+}
+
+Outcome PlannerNodelet::solve(const World& w, const Request& r,
+                              const std::function<bool()>& keepGoing) const {
+  Outcome o;
+  Index3 s, g;
+  try {
+    s = snap(w.lattice, *w.map, r.start, r.tolerance, "start");
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_start", o.message = e.what();
+    return o;
+  }
+  try {
+    g = snap(w.lattice, *w.map, r.goal, r.tolerance, "goal");
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_goal", o.message = e.what();
+    return o;
+  }
+  std::optional<SearchGraph> graph;
+  try {
+    graph.emplace(w.lattice, *w.map, s, g, cfg_.planner.search);
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_goal", o.message = e.what();
+    return o;
+  }
+  if (!graph->reachable()) {
+    o.status = "no_path";
+    o.message = "no lattice path joins start node " + detail::str(s) + " and goal node " +
+                detail::str(g) + " under the move window (window_lateral " +
+                detail::str(cfg_.planner.search.window_lateral) + ", window_vertical " +
+                detail::str(cfg_.planner.search.window_vertical) + ")";
+    return o;
+  }
+  const PlanResult opt = planOptimal(*graph);
+  o.optimum_m = opt.length_m;
+  o.result = cfg_.planner.algorithm == Algorithm::kOptimal
+                 ? opt
+                 : plan(*graph, cfg_.planner,
+                        [&keepGoing](const IterationRecord&) { return keepGoing(); });
+  switch (o.result.status) {
+    case Status::kSuccess: o.status = "planned"; break;
+    case Status::kTimedOut:
+      o.status = "timed_out";
+      o.message = "the time limit " + detail::str(cfg_.planner.iaco.time_limit_s) +
+                  " s ran out after " + detail::str(o.result.iterations) +
+                  " iteration(s): " + (o.result ? "this is the best path so far" : "no path yet");
+      break;
+    case Status::kCancelled:
+      o.status = "cancelled", o.message = "superseded by a newer request";
+      break;
+    case Status::kNoPath: o.status = "no_path", o.message = o.result.message; break;
+  }
+  return o;
+}
+
+// --- outputs ------------------------------------------------------------------------------------
+
+nav_msgs::Path PlannerNodelet::toPath(const PlanResult& r, const ros::Time& stamp) const {
+  nav_msgs::Path path;
+  path.header.frame_id = cfg_.node.frame_id;
+  path.header.stamp = stamp;
+  const auto& p = r.positions;
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    geometry_msgs::PoseStamped ps;
+    ps.header = path.header;
+    ps.pose.position = point(p[n]);
+    const Vec3 d = p.size() < 2       ? Vec3::Zero()
+                   : n + 1 < p.size() ? Vec3(p[n + 1] - p[n])
+                                      : Vec3(p[n] - p[n - 1]);
+    ps.pose.orientation = alongDirection(d);
+    path.poses.push_back(ps);
+  }
+  return path;
+}
+
+void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
+  if (planTopic) {
+    lastPath_ = toPath(o.result, ros::Time::now());
+    planPub_.publish(lastPath_);
+  }
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = getName();
+  st.hardware_id = "iaco3d";
+  st.level = o.status == "planned"     ? diagnostic_msgs::DiagnosticStatus::OK
+             : o.status == "timed_out" ? diagnostic_msgs::DiagnosticStatus::WARN
+                                       : diagnostic_msgs::DiagnosticStatus::ERROR;
+  const bool hasPath = bool(o.result);
+  const double gap = hasPath ? o.result.length_m / o.optimum_m - 1 : std::nan("");
+  st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
+  if (o.status == "planned" || hasPath)
+    st.message = o.status + ": " + toString(cfg_.planner.algorithm) + " path of " +
+                 detail::str(o.result.positions.size()) + " poses, " +
+                 yamlNumber(o.result.length_m) + " m, gap to the exact optimum " +
+                 yamlNumber(100 * gap) + " %" + (o.message.empty() ? "" : " (" + o.message + ")");
+  st.values = {kv("status", o.status),
+               kv("request", r.origin),
+               kv("seq", std::to_string(++statusSeq_)),
+               kv("algorithm", toString(cfg_.planner.algorithm)),
+               kv("poses", std::to_string(o.result.positions.size())),
+               kv("length_m", hasPath ? yamlNumber(o.result.length_m) : ""),
+               kv("optimum_m", std::isfinite(o.optimum_m) ? yamlNumber(o.optimum_m) : ""),
+               kv("gap", hasPath ? yamlNumber(gap) : ""),
+               kv("iterations", std::to_string(o.result.iterations)),
+               kv("plan_time_s", yamlNumber(o.result.time_s)),
+               kv("reason", o.message)};
+  statusPub_.publish(st);
+  if (st.level == diagnostic_msgs::DiagnosticStatus::OK)
+    NODELET_INFO("%s (%s)", st.message.c_str(), r.origin.c_str());
+  else
+    NODELET_WARN("%s (%s)", st.message.c_str(), r.origin.c_str());
+}
+
+void PlannerNodelet::publishRejection(const std::string& status, const std::string& message,
+                                      const std::string& origin) {
+  std::lock_guard<std::mutex> pl(publishMutex_);
+  cancelAll();  // a new (bad) goal also stops the plan of the previous one
+  Outcome o;
+  o.status = status;
+  o.message = message;
+  publish(o, Request{Vec3::Zero(), Vec3::Zero(), 0, origin});
+}
+
+bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
+  Request r;
+  r.origin = "make_plan";
+  r.tolerance = std::isfinite(req.tolerance) && req.tolerance > 0 ? double(req.tolerance) : 0.0;
+  Outcome o;
+  try {
+    r.start = toPlanningFrame(req.start.header.frame_id, req.start.header.stamp,
+                              req.start.pose.position, "start");
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_start", o.message = e.what();
+  }
+  if (o.status.empty()) {
+    try {
+      r.goal = toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp,
+                               req.goal.pose.position, "goal");
+    } catch (const InvalidInput& e) {
+      o.status = "invalid_goal", o.message = e.what();
+    }
+  }
+  if (o.status.empty()) {
+    std::shared_ptr<const World> w;
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      w = world_;
+    }
+    o = solve(*w, r, [this] { return !stop_; });
+  }
+  res.plan = toPath(o.result, ros::Time::now());
+  std::lock_guard<std::mutex> pl(publishMutex_);
+  publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
+  return true;
+}
+
+void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
+  visualization_msgs::MarkerArray arr;
+  const ros::Time now = ros::Time::now();
+  const LatticeGeometry& g = w.lattice.geometry();
+  auto marker = [&](const char* ns, int type) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = cfg_.node.frame_id;
+    m.header.stamp = now;
+    m.ns = ns;
+    m.id = 0;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1;
+    m.color.a = 1;
+    return m;
+  };
+  const double width = 0.05 * std::min(g.spacing.x(), g.spacing.y());
+  {  // lattice bounds: the 12 edges of the box the nodes span (± half a spacing)
+    auto m = marker("bounds", visualization_msgs::Marker::LINE_LIST);
+    const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 4; ++c) {
+        Vec3 p = lo, q;
+        const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+        if (c & 1) p[b1] = hi[b1];
+        if (c & 2) p[b2] = hi[b2];
+        q = p;
+        q[a] = hi[a];
+        m.points.push_back(point(p));
+        m.points.push_back(point(q));
+      }
+    m.scale.x = width / 2;
+    m.color.r = m.color.g = m.color.b = 0.8f;
+    arr.markers.push_back(m);
+  }
+  {  // infeasible nodes (seabed, depth limit, obstacles)
+    auto m = marker("infeasible", visualization_msgs::Marker::CUBE_LIST);
+    const auto& F = w.lattice.feasibility();
+    for (int k = 0; k < g.shape[2]; ++k)
+      for (int j = 0; j < g.shape[1]; ++j)
+        for (int i = 0; i < g.shape[0] && m.points.size() < 200000; ++i)
+          if (!F(i, j, k)) m.points.push_back(point(g.position(Index3(i, j, k))));
+    m.scale.x = g.spacing.x() / 3, m.scale.y = g.spacing.y() / 3, m.scale.z = g.spacing.z() / 3;
+    m.color.r = 0.8f, m.color.g = 0.3f, m.color.b = 0.1f, m.color.a = 0.35f;
+    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+  }
+  {  // live obstacle boxes from ~cloud_in
+    auto m = marker("obstacles", visualization_msgs::Marker::CUBE_LIST);
+    for (const Vec3& p : w.map->points()) m.points.push_back(point(p));
+    const Vec3 size = 2 * w.map->halfExtent();
+    m.scale.x = size.x(), m.scale.y = size.y(), m.scale.z = size.z();
+    m.color.r = 1.0f, m.color.g = 0.1f, m.color.b = 0.1f, m.color.a = 0.6f;
+    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+  }
+  {  // the path
+    auto m = marker("path", visualization_msgs::Marker::LINE_STRIP);
+    if (path)
+      for (const auto& ps : path->poses) m.points.push_back(ps.pose.position);
+    m.scale.x = width;
+    m.color.r = 0.1f, m.color.g = 0.9f, m.color.b = 0.2f;
+    if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+  }
+  markerPub_.publish(arr);
+}
+
+}  // namespace iaco3d::ros1
+
+PLUGINLIB_EXPORT_CLASS(iaco3d::ros1::PlannerNodelet, nodelet::Nodelet)

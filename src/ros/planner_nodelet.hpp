@@ -1,0 +1,124 @@
+// iaco3d ROS front end — the planner nodelet iaco3d/PlannerNodelet: all the ROS logic.
+//
+// Subscribes  ~start, ~goal (geometry_msgs/PoseStamped), ~odom (nav_msgs/Odometry, when
+//             ~start_from_odom), ~cloud_in (sensor_msgs/PointCloud2: occupied points)
+// Publishes   ~plan (nav_msgs/Path, latched), ~markers (visualization_msgs/MarkerArray, latched),
+//             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got)
+// Service     ~make_plan (nav_msgs/GetPlan)
+//
+// Threads: topic callbacks only store inputs and hand a request to the worker through a
+// one-slot mailbox (a newer request replaces an unstarted one and cancels the running one), so
+// they never wait for a plan. The worker also rebuilds the lattice when a cloud arrives. The
+// service runs on its own callback queue and spinner and plans synchronously there.
+#pragma once
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/GetPlan.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "any_map.hpp"
+#include "iaco3d/obstacle_map.hpp"
+#include "parameters.hpp"
+
+namespace iaco3d::ros1 {
+
+/// The map and lattice a plan runs on; replaced as a whole when a cloud arrives.
+struct World {
+  std::shared_ptr<const AnyMap> base;
+  std::shared_ptr<const ObstacleMap<AnyMap>> map;  ///< base + the latest cloud's points
+  Lattice lattice;
+};
+
+/// One planning request, positions in frame_id [m].
+struct Request {
+  Vec3 start = Vec3::Zero(), goal = Vec3::Zero();
+  double tolerance = 0;  ///< [m] snap to the nearest feasible node within it (make_plan)
+  std::string origin;    ///< "goal", "start", "cloud" or "make_plan"
+};
+
+/// What a request got: published on ~status, and the path on ~plan.
+struct Outcome {
+  std::string status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled
+  std::string message;
+  PlanResult result;  ///< the path (empty unless planned / timed_out with one)
+  double optimum_m = std::numeric_limits<double>::quiet_NaN();
+};
+
+class PlannerNodelet : public nodelet::Nodelet {
+ public:
+  PlannerNodelet() = default;
+  ~PlannerNodelet() override;
+
+ private:
+  void onInit() override;
+  std::shared_ptr<const World> buildWorld(std::vector<Vec3> obstacles) const;
+
+  // callbacks (never block on planning)
+  void onStart(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+
+  /// Transforms a pose's position into frame_id; throws InvalidInput naming both frames.
+  Vec3 toPlanningFrame(const std::string& frame, const ros::Time& stamp,
+                       const geometry_msgs::Point& p, const char* what) const;
+  /// The start to plan from: the latest ~odom when start_from_odom, else the latest ~start.
+  /// Call with mutex_ held.
+  std::optional<Vec3> currentStart(std::string& why) const;
+  /// Drops the unstarted request and cancels the running one.
+  void cancelAll();
+  void submit(const Request& r);
+  void workerLoop();
+  Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
+  /// Publishes ~status (and the path on ~plan when planTopic). Call with publishMutex_ held.
+  void publish(const Outcome& o, const Request& r, bool planTopic = true);
+  void publishRejection(const std::string& status, const std::string& message,
+                        const std::string& origin);
+  nav_msgs::Path toPath(const PlanResult& r, const ros::Time& stamp) const;
+  void publishMarkers(const World& world, const nav_msgs::Path* path);
+
+  Config cfg_;
+  std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
+  LatticeGeometry geometry_;
+  ros::NodeHandle nh_, pnh_, servicePnh_;
+  ros::CallbackQueue serviceQueue_;
+  std::unique_ptr<ros::AsyncSpinner> serviceSpinner_;
+  ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
+  ros::Publisher planPub_, markerPub_, statusPub_;
+  ros::ServiceServer planSrv_;
+  std::unique_ptr<tf2_ros::Buffer> tf_;
+  std::unique_ptr<tf2_ros::TransformListener> tfListener_;
+
+  mutable std::mutex mutex_;  // guards everything below
+  std::condition_variable wake_;
+  std::shared_ptr<const World> world_;
+  std::optional<Request> pending_;                 // the one-slot mailbox
+  std::optional<std::vector<Vec3>> pendingCloud_;  // the latest unprocessed cloud
+  std::optional<Vec3> start_, odomStart_, goal_;   // latest inputs in frame_id
+  std::atomic<std::uint64_t> generation_{0};       // bumped by every submit: cancels older plans
+  std::atomic<bool> stop_{false};
+  std::uint64_t statusSeq_ = 0;
+  std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_
+  nav_msgs::Path lastPath_;
+  std::thread worker_;
+};
+
+}  // namespace iaco3d::ros1

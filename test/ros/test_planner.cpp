@@ -1,0 +1,489 @@
+// rostest client for the iaco3d planner, run against planner_node (planner_node.test) and the
+// nodelet in a manager (planner_nodelet.test); bad_parameter.test runs the Parameters.* cases.
+//
+// Private parameters of this test node:
+//   ~planner          namespace of the planner under test (default /iaco3d_planner)
+//   ~goal_topic       where the goal is published (default <planner>/goal; a launch may remap it)
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/GetPlan.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "../../src/map_io.hpp"
+#include "../../src/ros/parameters.hpp"
+#include "iaco3d/obstacle_map.hpp"
+
+namespace {
+
+using iaco3d::Index3;
+using iaco3d::Vec3;
+
+Vec3 vec(const geometry_msgs::Point& p) { return Vec3(p.x, p.y, p.z); }
+
+geometry_msgs::PoseStamped pose(const Vec3& p, const std::string& frame = "map") {
+  geometry_msgs::PoseStamped s;
+  s.header.frame_id = frame;
+  s.header.stamp = ros::Time(0);
+  s.pose.position.x = p.x(), s.pose.position.y = p.y(), s.pose.position.z = p.z();
+  s.pose.orientation.w = 1;
+  return s;
+}
+
+std::string value(const diagnostic_msgs::DiagnosticStatus& st, const std::string& key) {
+  for (const auto& kv : st.values)
+    if (kv.key == key) return kv.value;
+  return "<missing " + key + ">";
+}
+
+/// Polls pred every 10 ms until it holds or `seconds` pass.
+bool waitFor(const std::function<bool()>& pred, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end && ros::ok()) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return pred();
+}
+
+/// The planner's topics, and the same map and lattice the planner built (from its parameters).
+class Planner : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ros::NodeHandle pnh("~");
+    pnh.param<std::string>("planner", ns_, "/iaco3d_planner");
+    ros::NodeHandle planner(ns_);
+    // The planner has read its parameters once it advertises make_plan.
+    ASSERT_TRUE(ros::service::waitForService(ns_ + "/make_plan", ros::Duration(20)))
+        << "the planner under test never advertised " << ns_ << "/make_plan";
+    cfg_ = iaco3d::ros1::readParameters(planner);
+    map_ = std::make_shared<iaco3d::BathymetryMap>(iaco3d::readBathymetry(cfg_.map_file), cfg_.map);
+    lattice_ = iaco3d::Lattice::fromMap(*map_, map_->defaultGeometry(cfg_.node.levels));
+    startPub_ = nh_.advertise<geometry_msgs::PoseStamped>(ns_ + "/start", 1, true);
+    goalPub_ = nh_.advertise<geometry_msgs::PoseStamped>(goalTopic(planner), 1);
+    cloudPub_ = nh_.advertise<sensor_msgs::PointCloud2>(ns_ + "/cloud_in", 1, true);
+    pathSub_ =
+        nh_.subscribe<nav_msgs::Path>(ns_ + "/plan", 10, [this](const nav_msgs::Path::ConstPtr& m) {
+          std::lock_guard<std::mutex> lk(mutex_);
+          paths_.push_back(*m);
+        });
+    statusSub_ = nh_.subscribe<diagnostic_msgs::DiagnosticStatus>(
+        ns_ + "/status", 10, [this](const diagnostic_msgs::DiagnosticStatus::ConstPtr& m) {
+          std::lock_guard<std::mutex> lk(mutex_);
+          statuses_.push_back(*m);
+        });
+    ASSERT_TRUE(waitFor(
+        [this] {
+          return startPub_.getNumSubscribers() > 0 && goalPub_.getNumSubscribers() > 0 &&
+                 cloudPub_.getNumSubscribers() > 0;
+        },
+        10))
+        << "the planner does not subscribe to start, goal and cloud_in under " << ns_;
+    start_ = lattice_.position(Index3(0, 10, 5));
+    goal_ = lattice_.position(Index3(20, 4, 6));
+    ASSERT_TRUE(lattice_.feasible(Index3(0, 10, 5)) && lattice_.feasible(Index3(20, 4, 6)));
+  }
+
+  /// The goal topic: ~goal, or where the launch file remapped it (~goal_topic of this test).
+  std::string goalTopic(const ros::NodeHandle&) const {
+    std::string t;
+    ros::NodeHandle("~").param<std::string>("goal_topic", t, ns_ + "/goal");
+    return t;
+  }
+
+  std::size_t statusCount() {
+    std::lock_guard<std::mutex> lk(mutex_);
+    return statuses_.size();
+  }
+  /// Waits for a status message, arrived after index `from`, that satisfies pred.
+  std::optional<diagnostic_msgs::DiagnosticStatus> waitStatus(
+      std::size_t from, const std::function<bool(const diagnostic_msgs::DiagnosticStatus&)>& pred,
+      double seconds = 10) {
+    std::optional<diagnostic_msgs::DiagnosticStatus> found;
+    waitFor(
+        [&] {
+          std::lock_guard<std::mutex> lk(mutex_);
+          for (std::size_t n = from; n < statuses_.size(); ++n)
+            if (pred(statuses_[n])) {
+              found = statuses_[n];
+              return true;
+            }
+          return false;
+        },
+        seconds);
+    return found;
+  }
+  nav_msgs::Path lastPath() {
+    std::lock_guard<std::mutex> lk(mutex_);
+    return paths_.empty() ? nav_msgs::Path() : paths_.back();
+  }
+  static bool endsAt(const nav_msgs::Path& p, const Vec3& s, const Vec3& g) {
+    return !p.poses.empty() && (vec(p.poses.front().pose.position) - s).norm() < 1e-6 &&
+           (vec(p.poses.back().pose.position) - g).norm() < 1e-6;
+  }
+  /// Publishes start and goal and waits until ~plan holds a path between them.
+  nav_msgs::Path planByTopics(const Vec3& s, const Vec3& g, const std::string& goalFrame = "map",
+                              const Vec3& goalInFrame = Vec3::Constant(NAN)) {
+    const std::size_t n0 = pathCount();
+    startPub_.publish(pose(s));
+    goalPub_.publish(goalFrame == "map" ? pose(g) : pose(goalInFrame, goalFrame));
+    nav_msgs::Path out;
+    waitFor(
+        [&] {
+          std::lock_guard<std::mutex> lk(mutex_);
+          for (std::size_t n = n0; n < paths_.size(); ++n)
+            if (endsAt(paths_[n], s, g)) {
+              out = paths_[n];
+              return true;
+            }
+          return false;
+        },
+        15);
+    return out;
+  }
+  std::size_t pathCount() {
+    std::lock_guard<std::mutex> lk(mutex_);
+    return paths_.size();
+  }
+  void publishCloud(const std::vector<Vec3>& pts) {
+    sensor_msgs::PointCloud2 c;
+    c.header.frame_id = "map";
+    c.header.stamp = ros::Time::now();
+    sensor_msgs::PointCloud2Modifier mod(c);
+    mod.setPointCloud2FieldsByString(1, "xyz");
+    mod.resize(pts.size());
+    sensor_msgs::PointCloud2Iterator<float> x(c, "x"), y(c, "y"), z(c, "z");
+    for (const Vec3& p : pts)
+      *x = float(p.x()), *y = float(p.y()), *z = float(p.z()), ++x, ++y, ++z;
+    cloudPub_.publish(c);
+  }
+  /// The path is collision-free against `map` (nodes and the segments between them), is in
+  /// frame map, stamped, and each pose's x axis points along the path.
+  template <class Map>
+  void expectValidPath(const nav_msgs::Path& p, const Map& map) {
+    ASSERT_GE(p.poses.size(), 2u);
+    EXPECT_EQ(p.header.frame_id, "map");
+    EXPECT_FALSE(p.header.stamp.isZero());
+    for (std::size_t n = 0; n < p.poses.size(); ++n) {
+      const Vec3 a = vec(p.poses[n].pose.position);
+      EXPECT_TRUE(map.isFree(a)) << "pose " << n << ": " << map.whyNotFree(a);
+      const auto& o = p.poses[n].pose.orientation;
+      const Eigen::Quaterniond q(o.w, o.x, o.y, o.z);
+      EXPECT_NEAR(q.norm(), 1.0, 1e-9);
+      const Vec3 d = n + 1 < p.poses.size() ? Vec3(vec(p.poses[n + 1].pose.position) - a)
+                                            : Vec3(a - vec(p.poses[n - 1].pose.position));
+      EXPECT_GT((q * Vec3::UnitX()).dot(d.normalized()), 1 - 1e-9)
+          << "pose " << n << " is not oriented along the path";
+      if (n + 1 < p.poses.size())
+        EXPECT_TRUE(map.isSegmentFree(a, vec(p.poses[n + 1].pose.position))) << "segment " << n;
+    }
+  }
+  /// An infeasible node inside the seabed, in the goal's column, with a free node right above.
+  Index3 seabedNode() const {
+    for (int k = lattice_.shape()[2] - 2; k >= 0; --k)
+      if (!lattice_.feasible(Index3(20, 4, k)) && lattice_.feasible(Index3(20, 4, k + 1)))
+        return Index3(20, 4, k);
+    ADD_FAILURE() << "no seabed node under the goal";
+    return Index3(20, 4, 0);
+  }
+
+  ros::NodeHandle nh_;
+  std::string ns_;
+  iaco3d::ros1::Config cfg_;
+  std::shared_ptr<iaco3d::BathymetryMap> map_;
+  iaco3d::Lattice lattice_;
+  ros::Publisher startPub_, goalPub_, cloudPub_;
+  ros::Subscriber pathSub_, statusSub_;
+  std::mutex mutex_;
+  std::vector<nav_msgs::Path> paths_;
+  std::vector<diagnostic_msgs::DiagnosticStatus> statuses_;
+  Vec3 start_, goal_;
+};
+
+TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
+  const std::size_t n0 = statusCount();
+  const nav_msgs::Path p = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(p, start_, goal_))
+      << "no path from the start to the goal on " << ns_ << "/plan";
+  expectValidPath(p, *map_);
+  // One node per plane along the main axis (x here: 21 planes).
+  EXPECT_EQ(p.poses.size(), 21u);
+  const auto st = waitStatus(n0, [](const auto& s) {
+    return value(s, "status") == "planned" || value(s, "status") == "timed_out";
+  });
+  ASSERT_TRUE(st);
+  EXPECT_EQ(value(*st, "algorithm"), iaco3d::toString(cfg_.planner.algorithm));
+  const double gap = std::stod(value(*st, "gap"));
+  EXPECT_GE(gap, -1e-9) << "a path shorter than the exact optimum on the same graph";
+  if (cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal) EXPECT_NEAR(gap, 0, 1e-12);
+  if (std::isfinite(cfg_.planner.iaco.time_limit_s)) {  // ~time_limit bounds the plan
+    EXPECT_LT(std::stod(value(*st, "plan_time_s")), cfg_.planner.iaco.time_limit_s + 0.5);
+  }
+}
+
+TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
+  if (!std::isfinite(cfg_.planner.iaco.time_limit_s) ||
+      cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal)
+    GTEST_SKIP() << "this launch sets no ~time_limit";
+  const std::size_t n0 = statusCount();
+  const auto t0 = std::chrono::steady_clock::now();
+  const nav_msgs::Path p = planByTopics(start_, goal_);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(p.poses.empty());
+  expectValidPath(p, *map_);
+  const auto st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "timed_out"; });
+  ASSERT_TRUE(st) << "with iterations " << cfg_.planner.iaco.iterations << " and time_limit "
+                  << cfg_.planner.iaco.time_limit_s << " s the plan should time out";
+  EXPECT_GT(std::stoi(value(*st, "iterations")), 0);
+  EXPECT_LT(waited, cfg_.planner.iaco.time_limit_s + 5);
+}
+
+TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
+  startPub_.publish(pose(start_));
+  const Vec3 nan(std::nan(""), goal_.y(), goal_.z());
+  const Vec3 outside = goal_ + Vec3(100 * lattice_.geometry().spacing.x(), 0, 0);
+  struct Case {
+    const char* what;
+    geometry_msgs::PoseStamped goal;
+    std::vector<std::string> mention;
+  };
+  const std::vector<Case> cases = {
+      {"in the seabed", pose(lattice_.position(seabedNode())), {"seabed"}},
+      {"outside the map", pose(outside), {"outside"}},
+      {"NaN", pose(nan), {"not a finite"}},
+      {"in an unknown frame", pose(goal_, "nowhere"), {"'nowhere'", "'map'"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const std::size_t n0 = statusCount();
+    goalPub_.publish(c.goal);
+    const auto st =
+        waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_goal"; });
+    ASSERT_TRUE(st) << "no invalid_goal status for a goal " << c.what;
+    EXPECT_EQ(st->level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    for (const std::string& m : c.mention)
+      EXPECT_NE(st->message.find(m), std::string::npos) << st->message;
+    EXPECT_TRUE(waitFor([this] { return lastPath().poses.empty(); }, 5)) << "the plan is not empty";
+  }
+  const nav_msgs::Path p = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(p, start_, goal_))
+      << "the planner did not answer a good goal after the bad ones";
+  expectValidPath(p, *map_);
+}
+
+TEST_F(Planner, GoalInAnotherFrameIsTransformed) {
+  tf2_ros::StaticTransformBroadcaster tfb;
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = "map";
+  t.header.stamp = ros::Time::now();
+  t.child_frame_id = "survey";
+  const Vec3 offset(1000, -2000, -10);
+  t.transform.translation.x = offset.x(), t.transform.translation.y = offset.y(),
+  t.transform.translation.z = offset.z();
+  t.transform.rotation.w = 1;
+  tfb.sendTransform(t);
+  // The same point as goal_, in the survey frame; retried until the static transform has arrived.
+  nav_msgs::Path p;
+  for (int attempt = 0; attempt < 5 && !endsAt(p, start_, goal_); ++attempt) {
+    if (attempt) ros::Duration(0.5).sleep();
+    p = planByTopics(start_, goal_, "survey", goal_ - offset);
+  }
+  EXPECT_TRUE(endsAt(p, start_, goal_))
+      << "a goal in frame 'survey' did not give a path to the same point in 'map'";
+}
+
+TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
+  publishCloud({});
+  const nav_msgs::Path before = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(before, start_, goal_));
+  // An obstacle point on the middle node of the current path.
+  const Vec3 o = vec(before.poses[before.poses.size() / 2].pose.position);
+  const std::size_t n0 = statusCount();
+  publishCloud({o});
+  const auto st = waitStatus(
+      n0, [](const auto& s) { return value(s, "request") == "cloud"; }, 15);
+  ASSERT_TRUE(st) << "a cloud update did not trigger a replan of the current goal";
+  EXPECT_TRUE(value(*st, "status") == "planned" || value(*st, "status") == "timed_out")
+      << st->message;
+  nav_msgs::Path after;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        after = lastPath();
+        return endsAt(after, start_, goal_) && after.header.stamp > before.header.stamp;
+      },
+      10));
+  const Vec3 half = lattice_.geometry().spacing / 2 + Vec3::Constant(cfg_.node.cloud_clearance);
+  const iaco3d::ObstacleMap<iaco3d::BathymetryMap> withObstacle(map_, {o}, half);
+  EXPECT_FALSE(withObstacle.isFree(o));
+  expectValidPath(after, withObstacle);
+  // Clearing the cloud restores the map for the other tests.
+  const std::size_t n1 = statusCount();
+  publishCloud({});
+  EXPECT_TRUE(waitStatus(
+      n1, [](const auto& s) { return value(s, "request") == "cloud"; }, 15));
+}
+
+TEST_F(Planner, MakePlanServiceHonoursTolerance) {
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(start_);
+  srv.request.goal = pose(goal_);
+  srv.request.tolerance = 0;
+  ASSERT_TRUE(client.call(srv));
+  ASSERT_TRUE(endsAt(srv.response.plan, start_, goal_));
+  expectValidPath(srv.response.plan, *map_);
+
+  // A goal in the seabed: no plan without tolerance, ...
+  const Index3 bad = seabedNode();
+  const Vec3 seabedGoal = lattice_.position(bad);
+  srv.request.goal = pose(seabedGoal);
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+  // ... the nearest feasible node within it with a tolerance of one level.
+  const double dz = lattice_.geometry().spacing.z();
+  srv.request.tolerance = float(1.01 * dz);
+  ASSERT_TRUE(client.call(srv));
+  ASSERT_FALSE(srv.response.plan.poses.empty())
+      << "tolerance " << srv.request.tolerance << " m ignored";
+  expectValidPath(srv.response.plan, *map_);
+  const Vec3 end = vec(srv.response.plan.poses.back().pose.position);
+  EXPECT_LE((end - seabedGoal).norm(), 1.01 * dz + 1e-6);
+  EXPECT_NEAR((end - lattice_.position(bad + Index3(0, 0, 1))).norm(), 0, 1e-6);
+
+  // An unknown frame is refused, and the next good request is answered.
+  srv.request.tolerance = 0;
+  srv.request.goal = pose(goal_, "nowhere");
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+  srv.request.goal = pose(goal_);
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(endsAt(srv.response.plan, start_, goal_));
+}
+
+// --- parameters (bad_parameter.test: no planner runs; this process sets the parameters) --------
+
+std::vector<std::string> flatten(iaco3d::ros1::Config c) {
+  std::vector<std::string> out{c.map_file, c.node.frame_id};
+  const auto add = [&out](const auto& v, const iaco3d::FieldInfo& f) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_floating_point_v<T>)
+      out.push_back(std::string(f.name) + "=" + iaco3d::ros1::yamlNumber(v));
+    else
+      out.push_back(std::string(f.name) + "=" + std::to_string(static_cast<long long>(v)));
+  };
+  c.node.visit(add);
+  c.map.visit(add);
+  c.planner.visit(add);
+  c.planner.aco.visitColony(add);
+  return out;
+}
+
+TEST(Parameters, TheYamlLoadsAsTheLibraryDefaults) {
+  // bad_parameter.test loads config/iaco3d.yaml into /yaml_defaults.
+  ASSERT_TRUE(ros::param::has("/yaml_defaults/alpha"));
+  const iaco3d::ros1::Config fromYaml =
+      iaco3d::ros1::readParameters(ros::NodeHandle("/yaml_defaults"));
+  iaco3d::ros1::Config defaults;
+  defaults.planner.syncColony();
+  EXPECT_EQ(flatten(fromYaml), flatten(defaults));
+  EXPECT_TRUE(
+      std::isinf(fromYaml.planner.iaco.time_limit_s));  // .inf survives the parameter server
+  EXPECT_TRUE(iaco3d::ros1::unknownParameters(ros::NodeHandle("/yaml_defaults")).empty());
+}
+
+TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
+  struct Case {
+    const char* name;
+    XmlRpc::XmlRpcValue value;
+    std::vector<std::string> mention;
+  };
+  const std::vector<Case> cases = {
+      {"alpha", XmlRpc::XmlRpcValue(-1.0), {"/bad/alpha", "-1", "0 .. 100"}},
+      {"window_lateral", XmlRpc::XmlRpcValue(9), {"/bad/window_lateral", "9", "0 .. 7"}},
+      {"ants", XmlRpc::XmlRpcValue("ten"), {"/bad/ants", "'ten'", "whole number"}},
+      {"algorithm",
+       XmlRpc::XmlRpcValue("dijkstra"),
+       {"/bad/algorithm", "dijkstra", "iaco, aco, optimal"}},
+      {"time_limit", XmlRpc::XmlRpcValue(-0.5), {"/bad/time_limit", "-0.5", "0 .. .inf s"}},
+      {"clearance", XmlRpc::XmlRpcValue(-3), {"/bad/clearance", "-3", "0 .. 100000 m"}},
+      {"edge_check", XmlRpc::XmlRpcValue(1), {"/bad/edge_check", "true or false"}},
+      {"spacing",
+       [] {
+         XmlRpc::XmlRpcValue v;
+         v[0] = 1.0, v[1] = 2.0;
+         return v;
+       }(),
+       {"/bad/spacing", "three numbers"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ros::param::del("/bad");
+    ros::NodeHandle bad("/bad");
+    bad.setParam(c.name, c.value);
+    try {
+      iaco3d::ros1::readParameters(bad);
+      ADD_FAILURE() << c.name << " was accepted";
+    } catch (const iaco3d::InvalidInput& e) {
+      for (const std::string& m : c.mention)
+        EXPECT_NE(std::string(e.what()).find(m), std::string::npos) << e.what();
+    }
+  }
+  ros::param::del("/bad");
+  ros::NodeHandle("/bad").setParam("ants", 1);  // valid alone, but IACO's exclusion needs two ants
+  EXPECT_THROW(iaco3d::ros1::readParameters(ros::NodeHandle("/bad")), iaco3d::InvalidInput);
+  ros::param::del("/bad");
+}
+
+/// Runs a command, returns its exit status and its output (stdout and stderr).
+int run(const std::string& cmd, std::string& output) {
+  FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+  if (!f) return -1;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, f)) output.append(buf, n);
+  const int rc = pclose(f);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(Parameters, TheNodeAndTheNodeletStopAtStartUpOnABadValue) {
+  const std::string map = std::string(IACO3D_SOURCE_DIR) + "/data/a_flat_shelf_21x21.asc";
+  for (const std::string& launcher :
+       {std::string("rosrun iaco3d planner_node"),
+        std::string("rosrun nodelet nodelet standalone iaco3d/PlannerNodelet")}) {
+    SCOPED_TRACE(launcher);
+    std::string out;
+    const int rc = run(
+        "timeout 20 " + launcher + " __name:=bad_planner _map_file:=" + map + " _rho:=1.5", out);
+    EXPECT_NE(rc, 0) << out;
+    EXPECT_NE(rc, 124) << "still running after 20 s: " << out;
+    EXPECT_NE(out.find("/bad_planner/rho = 1.5 is out of range"), std::string::npos) << out;
+    EXPECT_FALSE(ros::service::exists("/bad_planner/make_plan", false));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "iaco3d_ros_tests");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  return rc;
+}
