@@ -288,9 +288,10 @@ class BathymetryMap {
     };
     const double nx = count(w, spacing.x()), ny = count(h, spacing.y()),
                  nz = std::floor(-zmin / spacing.z() + 1e-9) + 1;
-    if (nx * ny * nz > 2e9)
+    if (nx * ny * nz > double(LatticeGeometry::kMaxNodes))
       throw InvalidInput("spacing " + detail::str(spacing) + " gives " + detail::str(nx * ny * nz) +
-                         " nodes; at most 2e9 are allowed");
+                         " nodes; at most " + detail::str(LatticeGeometry::kMaxNodes) +
+                         " are allowed (use a coarser spacing)");
     LatticeGeometry g;
     g.spacing = spacing;
     g.shape = Index3(int(nx), int(ny), int(nz));

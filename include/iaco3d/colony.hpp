@@ -69,7 +69,7 @@ class ExclusionPheromone {
   using Options = IacoOptions;
 
   ExclusionPheromone(const SearchGraph& g, const Options& o)
-      : o_(o), ants_(o.ants), t_(std::size_t(g.nodeCount()) * o.ants, o.tau0),
+      : o_(o), ants_(o.ants), t_(checkedSize(g, o), o.tau0),
         logw_(t_.size(), o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
         nodeVersion_(std::size_t(g.nodeCount()), 0), entryVersion_(t_.size(), 0) {}
   // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere)
@@ -121,6 +121,19 @@ class ExclusionPheromone {
 
  private:
   static constexpr double kFloor = 1e-250;
+  /// Largest per-ant pheromone store accepted (three 8-byte values per node and ant).
+  static constexpr double kMaxBytes = 8.0 * (1ull << 30);
+
+  static std::size_t checkedSize(const SearchGraph& g, const Options& o) {
+    const double entries = double(g.nodeCount()) * o.ants;
+    if (entries * 24 > kMaxBytes)
+      throw InvalidInput("iaco.ants = " + detail::str(o.ants) + " on a graph of " +
+                         detail::str(g.nodeCount()) + " nodes needs " +
+                         detail::str(entries * 24 / (1 << 30)) +
+                         " GiB of per-ant pheromone; at most 8 GiB are allowed (fewer ants or a "
+                         "coarser lattice)");
+    return std::size_t(entries);
+  }
 
   /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
   /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.

@@ -19,6 +19,10 @@ using FieldTensor = Eigen::Tensor<float, 3>;
 
 /// Geometry of the lattice: node (i, j, k) sits at origin + (i·dx, j·dy, k·dz).
 struct LatticeGeometry {
+  /// Largest lattice accepted: 2e8 nodes (the safety grade's summed-volume table alone then takes
+  /// 1.6 GB).
+  static constexpr long long kMaxNodes = 200000000LL;
+
   Vec3 origin = Vec3::Zero();    ///< position of node (0, 0, 0) [m]
   Vec3 spacing = Vec3::Ones();   ///< node spacing along x, y, z [m], each > 0
   Index3 shape = Index3::Ones(); ///< number of nodes along x, y, z, each >= 1
@@ -47,9 +51,10 @@ struct LatticeGeometry {
         throw InvalidInput("lattice shape " + detail::str(shape) +
                            " is invalid: each component must be in 1 .. 1000000 nodes");
     }
-    if (size() > 2000000000LL)
+    if (size() > kMaxNodes)
       throw InvalidInput("lattice shape " + detail::str(shape) + " has " + detail::str(size()) +
-                         " nodes; at most 2e9 are allowed");
+                         " nodes; at most " + detail::str(kMaxNodes) +
+                         " are allowed (use a coarser spacing)");
   }
 };
 
