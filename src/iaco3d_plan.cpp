@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "iaco3d/iaco3d.hpp"
+#include "iaco3d/presets.hpp"
 #include "map_io.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "iaco3d/octomap.hpp"
@@ -363,6 +364,23 @@ int main(int argc, char** argv) {
   app.add_option("--runs", a.runs, "colonies to run, with seeds S, S+1, ...")->capture_default_str();
   app.add_option("--json", a.json, "write the result as JSON to this file");
   app.add_flag("--options-table", a.optionsTable, "print every option as a Markdown table and exit");
+  // --preset sets every planner option first; the other flags then override single options.
+  std::string presetName = "default";
+  for (int n = 1; n < argc; ++n) {
+    const std::string arg = argv[n];
+    if (arg == "--preset" && n + 1 < argc) presetName = argv[n + 1];
+    else if (arg.rfind("--preset=", 0) == 0) presetName = arg.substr(9);
+  }
+  try {
+    a.planner = iaco3d::preset(presetName);
+  } catch (const iaco3d::InvalidInput& e) {
+    std::cerr << "iaco3d_plan: bad input: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  app.add_option("--preset", presetName,
+                 "named configuration applied before the other options: paper (Table 1, eq. 1-15 "
+                 "as printed) or default (the library defaults)")
+      ->capture_default_str();
   addPlannerOptions(app, a.planner, a.bathy);
   app.add_option("--bounds-min", a.boundsMin,
                  "OctoMap maps: planning region corner XMIN,YMIN,ZMIN [m] (default: the tree's "

@@ -1,0 +1,290 @@
+#!/usr/bin/python3
+"""Writes docs/results.md from OUT/paper_results.json (bench/paper_bench.py) and the PNGs of
+scripts/plot_results.py. Every number on the page comes from the JSON; nothing is typed in
+except the paper's own figures (Tables 2-7 of Yang et al. 2015, held in bench/paper_bench.py).
+
+usage: paper_report.py RESULTS_JSON DOCS_MD IMG_REL_DIR
+"""
+import json
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_bench  # noqa: E402
+
+LABEL = {"paper_aco": "ACO, paper (Table 1)", "paper_iaco": "IACO, paper (Table 1)",
+         "default_aco": "ACO, library default", "default_iaco": "IACO, library default"}
+ORDER = ["paper_aco", "paper_iaco", "default_aco", "default_iaco"]
+
+
+def f3(x):
+    return "%.3f" % x
+
+
+def pct(x):
+    return "%+.2f %%" % x if abs(x) >= 0.005 else "%+.3f %%" % x
+
+
+def improved_after_first(s):
+    return sum(1 for h in s["histories_km"] if h[-1] < h[0] - 1e-9)
+
+
+def scenario_section(scn, img):
+    r = scn["runs"]
+    p = scn["paper"]
+    n = len(r["paper_aco"]["lengths_km"])
+    L = []
+    L.append("### Scenario %d — %s\n" % (scn["id"], scn["title"]))
+    L.append("Map `data/%s`; start index %s, goal index %s (paper: %s -> %s). %s. Main axis %s; "
+             "graph: %d live nodes, %d edges. Exact optimum on this lattice: **%.4f km**.\n" % (
+                 scn["map"], tuple(scn["start"]), tuple(scn["goal"]), tuple(scn["paper_start"]),
+                 tuple(scn["paper_goal"]), scn["placement"][0].upper() + scn["placement"][1:],
+                 scn["optimum"]["main_axis"], scn["optimum"]["graph"]["live_nodes"],
+                 scn["optimum"]["graph"]["edges"], scn["optimum"]["length_km"]))
+    L.append("Path length per colony (km), as the paper's %s (seeds 1..%d):\n" % (p["tables"], n))
+    head = "| | " + " | ".join("%d" % (i + 1) for i in range(n)) + " | average | best |"
+    L.append(head)
+    L.append("|---" * (n + 3) + "|")
+    L.append("| **paper's ACO** | " + " | ".join(f3(x) for x in p["aco"]) + " | %.4f | %.4f |" % (
+        statistics.mean(p["aco"]), min(p["aco"])))
+    L.append("| **paper's IACO** | " + " | ".join(f3(x) for x in p["iaco"]) + " | %.4f | %.4f |" % (
+        statistics.mean(p["iaco"]), min(p["iaco"])))
+    for k in ORDER:
+        s = r[k]
+        L.append("| %s | " % LABEL[k] + " | ".join(f3(x) for x in s["lengths_km"]) +
+                 " | %.4f | %.4f |" % (s["mean_km"], s["best_km"]))
+    L.append("| exact optimum | " + " | ".join("" for _ in range(n)) + " | %.4f | %.4f |\n" % (
+        scn["optimum"]["length_km"], scn["optimum"]["length_km"]))
+    L.append("Gap to the exact optimum, spread and time per colony (the paper's time is MATLAB's "
+             "E_time of the best run, s):\n")
+    L.append("| colony | mean gap | best gap | worst gap | std dev [km] | improved after iteration 1 | mean time [ms] | paper's time [s] |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for k in ORDER:
+        s = r[k]
+        pt = ""
+        if k == "paper_aco":
+            pt = "%.3f" % p["aco_time_s"]
+        elif k == "paper_iaco":
+            pt = "%.3f" % p["iaco_time_s"]
+        L.append("| %s | %s | %s | %s | %.3f | %d / %d runs | %.2f | %s |" % (
+            LABEL[k], pct(s["gap_mean_pct"]), pct(s["gap_best_pct"]), pct(s["gap_worst_pct"]),
+            s["std_km"], improved_after_first(s), len(s["histories_km"]), 1000 * s["mean_time_s"], pt))
+    L.append("")
+    L.append("Commands: `%s` (IACO, paper), `%s` (IACO, default), `%s` (optimum).\n" % (
+        r["paper_iaco"]["command"], r["default_iaco"]["command"], scn["optimum"]["command"]))
+    for kind, cap in (("3d", "terrain in 3D with the best ACO, the best IACO and the optimum (perspective)"),
+                      ("top", "top view over depth contours"),
+                      ("fitness", "fitness: best length so far per iteration, mean and min-max band over the 8 colonies")):
+        L.append("![Scenario %d: %s](%s/results_s%d_%s.png)\n" % (scn["id"], cap, img, scn["id"], kind))
+    return "\n".join(L)
+
+
+def verdict_rows(res):
+    rows = []
+    for scn in res["scenarios"]:
+        r = scn["runs"]
+        a, i, d = r["paper_aco"], r["paper_iaco"], r["default_iaco"]
+        pa, pi = statistics.mean(scn["paper"]["aco"]), statistics.mean(scn["paper"]["iaco"])
+        rows.append({
+            "id": scn["id"], "aco": a, "iaco": i, "def": d, "def_aco": r["default_aco"],
+            "paper_ratio": pi / pa, "ratio": i["mean_km"] / a["mean_km"],
+            "shorter": i["mean_km"] < a["mean_km"], "tighter": i["std_km"] < a["std_km"],
+            "def_shorter": d["mean_km"] < a["mean_km"], "def_tighter": d["std_km"] < a["std_km"],
+            "def_ratio": d["mean_km"] / a["mean_km"],
+        })
+    return rows
+
+
+def yes(b):
+    return "yes" if b else "**no**"
+
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    with open(sys.argv[1]) as f:
+        res = json.load(f)
+    md, img = sys.argv[2], sys.argv[3]
+    m = res["machine"]
+    V = verdict_rows(res)
+    L = []
+    L.append("# Results: the paper's simulations on real bathymetry, against the exact optimum\n")
+    L.append("<!-- generated by scripts/results.sh (bench/paper_bench.py, scripts/plot_results.py, "
+             "bench/paper_report.py); do not edit by hand -->\n")
+    L.append("Regenerate everything on this page (tables and pictures) from a clean build with one "
+             "command:\n\n```sh\nscripts/results.sh\n```\n")
+    L.append("Machine: `nproc` = %s, `lscpu | grep 'Model name'` = %s; run %s at commit %s; the whole "
+             "benchmark took %.0f s. Times are wall-clock per colony (one run of %s), without the graph "
+             "build.\n" % (m["nproc"], m["cpu"], m["date"], m["commit"], res.get("bench_time_s", 0),
+                           "the colony"))
+    # ---- verdict
+    L.append("## Verdict\n")
+    L.append("The paper claims (Tables 2–7) that IACO finds shorter and more stable paths than the "
+             "classic ACO: IACO/ACO mean length = 0.845, 0.758, 0.862 in Simulations 1–3.\n")
+    L.append("| scenario | paper IACO/ACO | ours, faithful IACO/ACO | faithful IACO shorter? | faithful IACO smaller spread? | faithful IACO gap | ACO gap | default IACO gap | default IACO/paper ACO |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for v in V:
+        L.append("| %d | %.3f | %.3f | %s | %s (std %.3f vs %.3f km) | %s | %s | %s | %.3f |" % (
+            v["id"], v["paper_ratio"], v["ratio"], yes(v["shorter"]), yes(v["tighter"]),
+            v["iaco"]["std_km"], v["aco"]["std_km"], pct(v["iaco"]["gap_mean_pct"]),
+            pct(v["aco"]["gap_mean_pct"]), pct(v["def"]["gap_mean_pct"]), v["def_ratio"]))
+    L.append("")
+    n_short = sum(v["shorter"] for v in V)
+    L.append(
+        "**The faithful reading of the paper does not reproduce its claim.** With Table 1's parameters "
+        "and eq. 1–15 as printed, IACO's mean path is shorter than ACO's in %d of %d scenarios; "
+        "it is %s above the exact optimum where the classic ACO is %s. The reason is visible in the "
+        "column *improved after iteration 1*: the faithful IACO never improves after its first "
+        "iteration (%s of its %d colonies per scenario do). Eq. 11 adds Q^k = 100 to the ant's own "
+        "τ^k = τ0 = 1 on every node it passes, and eq. 8 weighs a node by (τ^k / Σ_{m≠k} τ^m)^α "
+        "with α = 5: after one walk an ant prefers its own nodes by a factor ≈ (101)^5 ≈ 10^10 and "
+        "avoids every other ant's, so each ant replays its first path for ever and the colony's "
+        "result is the best of ten first walks. And because the exclusion is a ratio between ants, "
+        "no deposit can attract the whole colony to a good path (deposited on every field it "
+        "cancels, on one ant's field it repels the other nine), so the pheromone cannot learn.\n" % (
+            n_short, len(V), " / ".join(pct(v["iaco"]["gap_mean_pct"]) for v in V),
+            " / ".join(pct(v["aco"]["gap_mean_pct"]) for v in V),
+            " / ".join(str(improved_after_first(v["iaco"])) for v in V), len(V[0]["iaco"]["lengths_km"])))
+    L.append(
+        "**What makes IACO good is not the pheromone exclusion.** The ablation below changes one "
+        "ambiguous choice at a time. Only three matter: switching the additive local update "
+        "(eq. 11) off removes the lock-in; ACS exploitation q0 (take the best candidate with "
+        "probability q0, §3.3.2 names a \"pseudo-random proportional rule\" but prints only the "
+        "roulette) makes the walks follow the heuristic; a stronger goal term w_goal of eq. 1 "
+        "makes the heuristic point at the goal. Together they bring IACO to %s of the optimum. "
+        "The same q0 and w_goal help the classic ACO just as much (see *default ACO*), and IACO "
+        "with the pheromone switched off (α = 0) does about as well as with it (ablation) — the "
+        "quality comes from the exploitation and the heuristic, not from the exclusion.\n" % (
+            " / ".join(pct(v["def"]["gap_mean_pct"]) for v in V)))
+    ok = [v["def"]["gap_mean_pct"] <= 2.0 for v in V]
+    L.append("**Quality target** (default IACO mean within 2 %% of the exact optimum in every "
+             "scenario): %s.%s\n" % (
+                 "met in all %d scenarios" % len(V) if all(ok) else "missed in scenario(s) %s" % ", ".join(
+                     str(v["id"]) for v, o in zip(V, ok) if not o),
+                 " On held-out crossings (below) and on finer lattices it is not met everywhere; "
+                 "see those sections for by how much and why." ))
+    # ---- configurations
+    L.append("## Set-up\n")
+    L.append("* Lattice: the paper's Table 1 layout, 21 planes × 21 nodes × 11 depth levels: one plane "
+             "per 1 km grid column along x, one node per row, 11 levels from the deepest seabed point of "
+             "the map (level 0) to the surface (level 10). The maps are real bathymetry (data/README.txt): "
+             "a flat shelf only 40–95 m deep (levels 9.5 m apart) and a continental slope 224–1215 m deep "
+             "(levels 121.5 m apart); the paper's area was 21 km × 21 km × 2 km.\n"
+             "* Points: the paper gives (plane, node, height above the deepest point); ours are 0-based "
+             "indices (i, j, k) with k at the same fraction of the water column (details per scenario).\n"
+             "* `--preset paper` (`iaco3d::paperPreset()`): Table 1 — 10 ants, 100 iterations, α = 5, "
+             "ρ = 0.5, τ0 = 1, Q^k = 100, ζ = 0.2, K = 100; lengths in km; pure roulette (q0 = 0); "
+             "eq. 11 as printed (local_factor = 1); eq. 15 on the best ant's field, iteration-best; "
+             "H = D^-1 S Q^-1. Move window ±2 nodes laterally and vertically.\n"
+             "* Library default (no flags): the same except `local_factor = 0`, `q0 = 0.7`, "
+             "`w_goal = 10` (chosen on held-out crossings, below). The edge check (segments between "
+             "nodes tested against the seabed) is on in both; it shapes the graph that every planner and "
+             "the optimum share.\n"
+             "* Exact optimum: dynamic programming over the same plane graph (`--algorithm optimal`).\n")
+    # ---- scenarios
+    L.append("## The three simulations\n")
+    for scn in res["scenarios"]:
+        L.append(scenario_section(scn, img))
+    # ---- ablation
+    if "ablation" in res:
+        ab = res["ablation"]
+        L.append("## Ablation over the ambiguous choices\n")
+        L.append("One change at a time, %d seeds per cell (mean gap to the optimum; worst in brackets). "
+                 "Flags are given after `--preset paper` where the row says so, else on top of the "
+                 "defaults.\n" % ab["runs"])
+        L.append("| variant | colony | flags | scenario 1 | scenario 2 | scenario 3 | std dev s1/s2/s3 [km] |")
+        L.append("|---|---|---|---|---|---|---|")
+        for row in ab["rows"]:
+            L.append("| %s | %s | `%s` | %s |%s| %s |" % (
+                row["label"], row["algorithm"].upper(), row["flags"] or "(defaults)",
+                " | ".join("%s (%s)" % (pct(s["gap_mean_pct"]), pct(s["gap_worst_pct"])) for s in row["scenarios"]),
+                "", " / ".join("%.3f" % s["std_km"] for s in row["scenarios"])))
+        L.append("")
+        L.append("![Ablation: mean gap per variant and scenario](%s/results_ablation.png)\n" % img)
+        L.append("Reading the table: the global-deposit target (best ant or every ant), iteration- "
+                 "versus global-best and the units of Q^k / f barely move the faithful IACO, because "
+                 "with the local update on the ants are locked before any global deposit counts. Q^k = 1 "
+                 "or α = 1 weaken the lock a little. Switching eq. 11 off halves the gap; q0 then lets "
+                 "the walks exploit the heuristic, and w_goal points the heuristic at the goal.\n")
+    # ---- validation
+    if "validation" in res:
+        va = res["validation"]
+        L.append("## How the defaults were chosen: held-out crossings\n")
+        L.append("So that the defaults are not tuned on the three scenarios they are reported on, q0 and "
+                 "w_goal were chosen on %d other crossings (random start/goal pairs on opposite edges of "
+                 "both maps, along ±x and ±y, random free levels, seed %d; `validation_pairs()` in "
+                 "bench/paper_bench.py), %d seeds each, with the local update off:\n" % (
+                     len(va["pairs"]), paper_bench.VALIDATION_SEED, va["runs"]))
+        L.append("| q0 | w_goal | mean gap over crossings | worst crossing (mean gap) | worst single run | crossings within 2 % | mean time [ms] |")
+        L.append("|---|---|---|---|---|---|---|")
+        best = min(va["grid"], key=lambda g: g["gap_mean_pct"])
+        for g in va["grid"]:
+            mark = " **(lowest)**" if g is best else ""
+            L.append("| %.1f | %g | %s%s | %s | %s | %d / %d | %.2f |" % (
+                g["q0"], g["w_goal"], pct(g["gap_mean_pct"]), mark, pct(g["gap_max_of_means_pct"]),
+                pct(g["gap_worst_pct"]), g["pairs_within_2pct"], len(va["pairs"]), 1000 * g["mean_time_s"]))
+        L.append("")
+        L.append("Crossings: " + "; ".join("%d: %s %s→%s" % (p["id"], p["map"].split("_21")[0], tuple(p["start"]),
+                                                              tuple(p["goal"])) for p in va["pairs"]) + ".\n")
+        L.append("The defaults q0 = 0.7, w_goal = 10 have the smallest worst crossing and nearly the "
+                 "smallest mean; w_goal = 15 is as good on average but worse on the hardest crossings. On "
+                 "the crossings that are nearly diagonal over the shallow shelf (19 lateral nodes over "
+                 "20 planes) IACO stays several per cent above the optimum even with more ants or "
+                 "iterations, because its pheromone cannot concentrate the colony on the best path (see "
+                 "the verdict); the classic ACO with the same q0 and w_goal learns and does better there.\n")
+    # ---- sweep
+    if "sweep" in res:
+        sw = res["sweep"]
+        L.append("## Sweep: ants, iterations, α, ρ\n")
+        L.append("IACO with the defaults, one parameter changed at a time, %d seeds per point. Pick a "
+                 "budget from the time row; the gap row shows what it buys.\n" % sw["runs"])
+        L.append("![Sweep: mean and worst gap, and time, against ants, iterations, alpha, rho](%s/sweep_gap_time.png)\n" % img)
+        L.append("| parameter | value | mean gap s1 / s2 / s3 | mean time s1 / s2 / s3 [ms] |")
+        L.append("|---|---|---|---|")
+        for param, pts in sw["params"].items():
+            for pnt in pts:
+                L.append("| %s | %g | %s | %s |" % (
+                    param, pnt["value"], " / ".join(pct(s["gap_mean_pct"]) for s in pnt["scenarios"]),
+                    " / ".join("%.2f" % (1000 * s["mean_time_s"]) for s in pnt["scenarios"])))
+        L.append("")
+    # ---- fine lattices
+    if "fine" in res:
+        fi = res["fine"]
+        L.append("## Past the paper's scale: finer lattices over the same area\n")
+        L.append("The same three crossings (the same world start and goal, snapped to the finer lattice), "
+                 "%d seeds per colony, Table 1's budget (10 ants, 100 iterations).\n" % fi["runs"])
+        L.append("| scenario | lattice | nodes (shape) | live nodes | graph build [s] | optimum [km] | ACO paper | IACO paper | ACO default | IACO default | IACO default time [s] |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for row in fi["rows"]:
+            L.append("| %d | %s | %d (%s) | %d | %.2f | %.3f | %s | %s | %s | %s | %.3f |" % (
+                row["scenario"], row["label"], row["nodes"], "×".join(map(str, row["shape"])),
+                row["live_nodes"], row["graph_time_s"], row["default_iaco"]["optimum_km"],
+                pct(row["paper_aco"]["gap_mean_pct"]), pct(row["paper_iaco"]["gap_mean_pct"]),
+                pct(row["default_aco"]["gap_mean_pct"]), pct(row["default_iaco"]["gap_mean_pct"]),
+                row["default_iaco"]["mean_time_s"]))
+        L.append("")
+        L.append("![Quality and time against lattice size](%s/results_fine.png)\n" % img)
+        L.append("Example command (largest lattice, scenario 2): `%s`.\n" % [
+            r for r in fi["rows"] if r["scenario"] == 2][-1]["default_iaco"]["command"])
+        L.append("On finer lattices a path makes ten times more choices (210 planes instead of 21), the "
+                 "goal term of the heuristic differs less between neighbouring candidates, and 10 ants × "
+                 "100 iterations explore a far smaller share of the paths: every colony's gap grows, the "
+                 "paper-faithful ones fastest. The exact optimum, by contrast, stays cheap (one sweep over "
+                 "the graph) and is the better planner at these sizes.\n")
+    L.append("## Notes\n")
+    L.append("* Bit-for-bit: each run is seeded (seeds 1..8, `--seed 1 --runs 8`), so the tables regenerate "
+             "identically on the same build; times vary.\n"
+             "* The regression test `test/test_quality.cpp` checks, on scenarios 1 and 3 with seeds 1..8, "
+             "that the default IACO's mean gap stays within the measured value plus a margin.\n"
+             "* The paper's lengths (≈ 25–30 km for a 20–21 km crossing) and ours are on different terrain "
+             "and heights, so only ratios and gaps compare; our paper-faithful IACO lengths are close to "
+             "the paper's IACO relative to a straight crossing, our ACO is much better than the paper's.\n")
+    os.makedirs(os.path.dirname(md), exist_ok=True)
+    with open(md + ".tmp", "w") as f:
+        f.write("\n".join(L))
+    os.replace(md + ".tmp", md)
+
+
+if __name__ == "__main__":
+    main()
