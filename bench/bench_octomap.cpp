@@ -1,0 +1,114 @@
+// bench_octomap — building the lattice's feasibility from an occupancy tree of about one million
+// occupied leaves (issue 4: target under 1 s), and the per-query costs of the map concept.
+// Reports only; the tests assert. Usage: bench_octomap [Google Benchmark flags]
+//
+// The tree: a 100 m × 100 m seabed at 0.1 m resolution, one occupied voxel per column
+// (1000 × 1000 = 1 000 000 occupied leaves) on a smooth wavy surface 0.5 .. 3.6 m high — what a
+// sonar sees of the bottom. Everything else is unknown, so the runs with --unknown occupied also
+// turn the unknown cubes above and below the surface into obstacles.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "iaco3d/octomap.hpp"
+
+namespace {
+
+using namespace iaco3d;
+
+const std::shared_ptr<octomap::OcTree>& seabedTree() {
+  static const std::shared_ptr<octomap::OcTree> tree = [] {
+    auto t = std::make_shared<octomap::OcTree>(0.1);
+    for (int j = 0; j < 1000; ++j)
+      for (int i = 0; i < 1000; ++i) {
+        const double x = 0.1 * i + 0.05, y = 0.1 * j + 0.05;
+        const double h =
+            2.0 + 0.8 * std::sin(x / 7.0) * std::cos(y / 5.0) + 0.6 * std::sin(x / 3.1 + y / 4.3);
+        t->updateNode(octomap::point3d(float(x), float(y), float(h)), true, true);
+      }
+    t->updateInnerOccupancy();
+    std::size_t occupied = 0;
+    for (auto it = t->begin_leafs(); it != t->end_leafs(); ++it) occupied += t->isNodeOccupied(*it);
+    double x0, y0, z0, x1, y1, z1;
+    t->getMetricMin(x0, y0, z0);
+    t->getMetricMax(x1, y1, z1);
+    std::printf(
+        "seabed tree: %zu nodes, %zu leaves, %zu occupied, box (%.1f, %.1f, %.1f) .. "
+        "(%.1f, %.1f, %.1f) m\n",
+        t->size(), t->getNumLeafNodes(), occupied, x0, y0, z0, x1, y1, z1);
+    return t;
+  }();
+  return tree;
+}
+
+// Args: lattice spacing [cm], clearance [cm], unknown policy (0 occupied, 1 free).
+void BM_LatticeFromTree(benchmark::State& state) {
+  const double spacing = state.range(0) / 100.0, clearance = state.range(1) / 100.0;
+  const auto unknown = UnknownSpace(state.range(2));
+  const OctomapMap map(seabedTree(), {clearance, unknown});
+  const LatticeGeometry g = map.geometryWithSpacing(Vec3::Constant(spacing));
+  long long feasible = 0;
+  for (auto _ : state) {
+    const Lattice l = map.lattice(g);
+    benchmark::DoNotOptimize(l.feasibility().data());
+    feasible = 0;
+    for (Eigen::Index c = 0; c < l.feasibility().size(); ++c) feasible += l.feasibility().data()[c];
+  }
+  state.counters["nodes"] = double(g.size());
+  state.counters["feasible"] = double(feasible);
+}
+BENCHMARK(BM_LatticeFromTree)
+    ->ArgNames({"spacing_cm", "clearance_cm", "unknown_free"})
+    ->Args({10, 0, 1})
+    ->Args({10, 0, 0})
+    ->Args({20, 0, 1})
+    ->Args({20, 30, 1})
+    ->Args({20, 30, 0})
+    ->Args({50, 0, 1})
+    ->Args({50, 50, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+// The same lattice node by node through isFree() (Lattice::fromMap), for comparison.
+void BM_LatticeNodeByNode(benchmark::State& state) {
+  const double spacing = state.range(0) / 100.0, clearance = state.range(1) / 100.0;
+  const OctomapMap map(seabedTree(), {clearance, UnknownSpace::kFree});
+  const LatticeGeometry g = map.geometryWithSpacing(Vec3::Constant(spacing));
+  for (auto _ : state) {
+    const Lattice l = Lattice::fromMap(map, g);
+    benchmark::DoNotOptimize(l.feasibility().data());
+  }
+  state.counters["nodes"] = double(g.size());
+}
+BENCHMARK(BM_LatticeNodeByNode)
+    ->ArgNames({"spacing_cm", "clearance_cm"})
+    ->Args({50, 0})
+    ->Args({50, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// One segment check of a diagonal lattice move (0.5 m along x and y, 0.25 m up) just above the
+// seabed, as SearchGraph does for every candidate edge; about half of them hit the surface.
+void BM_SegmentCheck(benchmark::State& state) {
+  const double clearance = state.range(0) / 100.0;
+  const OctomapMap map(seabedTree(), {clearance, UnknownSpace::kFree});
+  double x = 0.25;
+  long long free = 0, total = 0;
+  for (auto _ : state) {
+    const Vec3 a(x, 50.25, 2.6), b(x + 0.5, 50.75, 2.85);
+    const bool ok = map.isSegmentFree(a, b);
+    benchmark::DoNotOptimize(ok);
+    free += ok;
+    ++total;
+    x += 0.5;
+    if (x > 99) x = 0.25;
+  }
+  state.counters["free_fraction"] = double(free) / double(total);
+}
+BENCHMARK(BM_SegmentCheck)->ArgName("clearance_cm")->Arg(0)->Arg(50);
+
+}  // namespace
+
+BENCHMARK_MAIN();
