@@ -1,0 +1,183 @@
+// The CLI iaco3d_plan, run as a program on the bundled grid: exit codes 0 / 2 / 3, the JSON
+// schema, messages on stderr, and seeds S, S+1, S+2 for --runs 3.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fixtures.hpp"
+
+namespace iaco3d::test {
+namespace {
+
+using Json = nlohmann::json;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs iaco3d_plan with `args` (a shell-quoted string); returns exit code, stdout, stderr.
+CliRun cli(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
+  const std::string cmd =
+      "'" + std::string(IACO3D_PLAN_EXE) + "' " + args + " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+const std::string kMap = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") + "'";
+const std::string kEnds = " --start-index 0,10,5 --goal-index 20,4,6";
+
+TEST(Cli, PlansAndWritesTheDocumentedJson) {
+  const TempDir dir("cli");
+  const std::string json = dir.path("out.json");
+  const CliRun r =
+      cli(dir, kMap + kEnds + " --runs 3 --seed 7 --iterations 20 --json '" + json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const Json doc = Json::parse(slurp(json));
+  for (const char* key : {"algorithm", "lattice", "runs", "summary", "optimum_length_m"})
+    ASSERT_TRUE(doc.contains(key)) << key;
+  EXPECT_EQ(doc["algorithm"], "iaco");
+  EXPECT_EQ(doc["lattice"]["shape"], Json::parse("[21, 21, 11]"));
+  for (const char* key : {"origin", "spacing"}) ASSERT_EQ(doc["lattice"][key].size(), 3u) << key;
+  const double opt = doc["optimum_length_m"];
+  ASSERT_EQ(doc["runs"].size(), 3u);
+  double sum = 0, lo = kInf, hi = 0;
+  for (std::size_t n = 0; n < 3; ++n) {
+    const Json& run = doc["runs"][n];
+    for (const char* key :
+         {"seed", "status", "length_m", "gap", "time_s", "iterations", "path", "history"})
+      ASSERT_TRUE(run.contains(key)) << key;
+    EXPECT_EQ(run["seed"], 7 + n);  // seeds S, S+1, S+2
+    EXPECT_EQ(run["status"], "success");
+    EXPECT_EQ(run["iterations"], 20);
+    EXPECT_EQ(run["history"].size(), 20u);
+    const double len = run["length_m"];
+    EXPECT_GE(len, opt * (1 - 1e-12));
+    EXPECT_NEAR(run["gap"].get<double>(), len / opt - 1, 1e-12);
+    sum += len;
+    lo = std::min(lo, len);
+    hi = std::max(hi, len);
+    // The path: one node per plane from the start to the goal, positions on the lattice.
+    const Json& path = run["path"];
+    ASSERT_EQ(path.size(), 21u);
+    EXPECT_EQ(path.front()["index"], Json::parse("[0, 10, 5]"));
+    EXPECT_EQ(path.back()["index"], Json::parse("[20, 4, 6]"));
+    double measured = 0;
+    for (std::size_t p = 0; p < path.size(); ++p) {
+      for (int c = 0; c < 3; ++c) {
+        const double want =
+            doc["lattice"]["origin"][c].get<double>() +
+            path[p]["index"][c].get<int>() * doc["lattice"]["spacing"][c].get<double>();
+        EXPECT_NEAR(path[p]["position"][c].get<double>(), want, 1e-6);
+      }
+      if (p > 0) {
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d =
+              path[p]["position"][c].get<double>() - path[p - 1]["position"][c].get<double>();
+          d2 += d * d;
+        }
+        measured += std::sqrt(d2);
+      }
+    }
+    EXPECT_NEAR(measured, len, 1e-6 * len);
+  }
+  const Json& s = doc["summary"];
+  for (const char* key :
+       {"mean_length_m", "min_length_m", "max_length_m", "mean_time_s", "mean_gap"})
+    ASSERT_TRUE(s.contains(key)) << key;
+  EXPECT_NEAR(s["mean_length_m"].get<double>(), sum / 3, 1e-9 * sum);
+  EXPECT_EQ(s["min_length_m"].get<double>(), lo);
+  EXPECT_EQ(s["max_length_m"].get<double>(), hi);
+  EXPECT_NEAR(s["mean_gap"].get<double>(), sum / 3 / opt - 1, 1e-12);
+
+  // The second run of --runs 3 --seed 7 is the run of --seed 8, bit for bit.
+  const std::string json8 = dir.path("seed8.json");
+  ASSERT_EQ(cli(dir, kMap + kEnds + " --seed 8 --iterations 20 --json '" + json8 + "'").code, 0);
+  const Json one = Json::parse(slurp(json8));
+  EXPECT_EQ(one["runs"][0]["path"], doc["runs"][1]["path"]);
+  EXPECT_EQ(one["runs"][0]["length_m"].get<double>(), doc["runs"][1]["length_m"].get<double>());
+}
+
+TEST(Cli, OptimalHasZeroGap) {
+  const TempDir dir("cli");
+  const std::string json = dir.path("opt.json");
+  ASSERT_EQ(cli(dir, kMap + kEnds + " --algorithm optimal --runs 4 --json '" + json + "'").code, 0);
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["algorithm"], "optimal");
+  ASSERT_EQ(doc["runs"].size(), 1u);  // deterministic: one run whatever --runs says
+  EXPECT_EQ(doc["runs"][0]["length_m"].get<double>(), doc["optimum_length_m"].get<double>());
+  EXPECT_EQ(doc["runs"][0]["gap"].get<double>(), 0.0);
+}
+
+TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
+  const TempDir dir("cli");
+  const std::string missing = "--map '" + dir.path("nope.asc") + "'";
+  const std::string broken = "--map '" + dir.file("broken.asc", "ncols 2\nnrows 1\n") + "'";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {kMap + kEnds + " --alpha -1", "iaco.alpha = -1 is out of range"},
+      {kMap + kEnds + " --algorithm aco --zeta 1", "aco.zeta = 1"},
+      {kMap + kEnds + " --window-vertical 9", "search.window_vertical = 9"},
+      {kMap + kEnds + " --runs 0", "--runs 0"},
+      {kMap + " --start-index 0,10,5 --goal-index 21,4,6",
+       "goal index (21, 4, 6) is outside the lattice"},
+      {kMap + " --start-index 0,10,0 --goal-index 20,4,6", "start index (0, 10, 0)"},
+      {kMap + " --start-index 3,10,5 --goal-index 3,10,7", "same vertical column"},
+      {kMap + " --start-index 0,10 --goal-index 20,4,6", "three comma-separated numbers"},
+      {kMap + " --start 1,2,3 --goal-index 20,4,6", "outside the lattice"},
+      {kEnds, "--map is required"},
+      {missing + kEnds, "cannot open"},
+      {broken + kEnds, "broken.asc"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = cli(dir, c.first);
+    EXPECT_EQ(r.code, 2) << c.first << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(c.second), std::string::npos) << c.first << "\nstderr: " << r.err;
+  }
+  // CLI11's own parse errors (unknown flag, wrong type) are bad input too.
+  EXPECT_EQ(cli(dir, kMap + kEnds + " --no-such-flag").code, 2);
+  EXPECT_EQ(cli(dir, kMap + kEnds + " --ants many").code, 2);
+}
+
+TEST(Cli, NoPathExitsWithThree) {
+  const TempDir dir("cli");
+  const std::string json = dir.path("none.json");
+  // Goal 6 rows across, but no lateral moves allowed.
+  const CliRun r = cli(dir, kMap + kEnds + " --window-lateral 0 --json '" + json + "'");
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("no path"), std::string::npos) << r.out;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["status"], "no_path");
+  EXPECT_TRUE(doc["runs"].empty());
+}
+
+TEST(Cli, OptionsTableListsEveryOption) {
+  const TempDir dir("cli");
+  const CliRun r = cli(dir, "--options-table");
+  ASSERT_EQ(r.code, 0);
+  PlannerOptions po;
+  int rows = 0;
+  po.visit([&](auto&, const FieldInfo& f) {
+    ++rows;
+    EXPECT_NE(r.out.find("(`" + std::string(f.name) + "`)"), std::string::npos) << f.name;
+  });
+  EXPECT_GT(rows, 20);
+}
+
+}  // namespace
+}  // namespace iaco3d::test
