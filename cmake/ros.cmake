@@ -25,7 +25,8 @@ catkin_package(
 # --- the nodelet library and the node -------------------------------------------------------------
 add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_io ${catkin_LIBRARIES})
+# OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
+target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -37,7 +38,7 @@ target_compile_options(planner_node PRIVATE -Wall -Wextra)
 add_dependencies(planner_node iaco3d_nodelet)
 
 add_executable(iaco3d_defaults_yaml src/ros/defaults_yaml_main.cpp)
-target_link_libraries(iaco3d_defaults_yaml PRIVATE iaco3d_core)
+target_link_libraries(iaco3d_defaults_yaml PRIVATE iaco3d_core $<TARGET_NAME_IF_EXISTS:iaco3d_octomap>)
 
 install(TARGETS iaco3d_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -55,7 +56,7 @@ if(CATKIN_ENABLE_TESTING)
   # (catkin's gtest support provides GTest::gtest and GTest::gtest_main.)
   # config/iaco3d.yaml must equal what the Options tables generate (no ROS master needed).
   catkin_add_gtest(iaco3d_defaults_yaml_test test/ros/test_defaults_yaml.cpp)
-  target_link_libraries(iaco3d_defaults_yaml_test iaco3d_core GTest::gtest_main)
+  target_link_libraries(iaco3d_defaults_yaml_test iaco3d_core $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> GTest::gtest_main)
   target_compile_definitions(iaco3d_defaults_yaml_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # One gtest client, run against the node and against the nodelet in a manager.

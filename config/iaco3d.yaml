@@ -16,6 +16,9 @@ transform_timeout: 0.1       # how long to wait for a tf2 transform into frame_i
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)
 min_depth: 0                 # minimum depth below the sea surface [m] (0 .. 100000)
 
+# --- map (OctoMap trees .bt/.ot; clearance above applies to them too)
+unknown: occupied            # unknown space inside the bounds is (occupied, free)
+
 # --- planner (search graph, colony, IACO-only, ACO-only)
 algorithm: iaco              # planner (iaco, aco, optimal)
 window_lateral: 2            # lateral half-width of the move window (L_y,max/2) [nodes] (0 .. 7)

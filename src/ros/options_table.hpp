@@ -17,6 +17,9 @@
 
 #include "iaco3d/bathymetry.hpp"
 #include "iaco3d/planner.hpp"
+#ifdef IACO3D_HAVE_OCTOMAP  // set by the iaco3d_octomap target (cmake/optional/octomap.cmake)
+#include "iaco3d/octomap.hpp"
+#endif
 
 namespace iaco3d::ros1 {
 
@@ -46,6 +49,16 @@ struct NodeOptions {
                                    "how long to wait for a tf2 transform into frame_id"});
   }
 };
+
+#ifdef IACO3D_HAVE_OCTOMAP
+/// The OctoMap options not already given by BathymetryOptions (clearance is shared by both).
+template <class V>
+void visitOctomapOwn(OctomapOptions& o, V&& v) {
+  o.visit([&v](auto& value, const FieldInfo& f) {
+    if (std::string(f.name) != "clearance") v(value, f);
+  });
+}
+#endif
 
 /// The ROS parameter name of a library option (time_limit_s is ~time_limit, as in the CLI).
 inline std::string parameterName(const char* field) {
@@ -123,6 +136,11 @@ inline std::string defaultsYaml() {
   out << "\n# --- map (bathymetry feasibility)\n";
   BathymetryOptions map;
   map.visit(line);
+#ifdef IACO3D_HAVE_OCTOMAP
+  out << "\n# --- map (OctoMap trees .bt/.ot; clearance above applies to them too)\n";
+  OctomapOptions octomap;
+  visitOctomapOwn(octomap, line);
+#endif
   out << "\n# --- planner (search graph, colony, IACO-only, ACO-only)\n";
   PlannerOptions planner;
   planner.visit(line);

@@ -117,6 +117,10 @@ std::set<std::string> knownNames() {
   NodeOptions().visit(add);
   BathymetryOptions().visit(add);
   PlannerOptions().visit(add);
+#ifdef IACO3D_HAVE_OCTOMAP
+  OctomapOptions o;
+  visitOctomapOwn(o, add);
+#endif
   return names;
 }
 
@@ -164,6 +168,10 @@ Config readParameters(const ros::NodeHandle& pnh) {
   const Reader read(pnh);
   c.node.visit(read);
   c.map.visit(read);
+#ifdef IACO3D_HAVE_OCTOMAP
+  visitOctomapOwn(c.octomap, read);
+  c.octomap.clearance = c.map.clearance;
+#endif
   c.planner.visit(read);
   c.planner.syncColony();
   try {  // cross-field rules (e.g. IACO needs two ants)

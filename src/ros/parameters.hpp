@@ -14,7 +14,10 @@ namespace iaco3d::ros1 {
 struct Config {
   std::string map_file;  ///< ~map_file: bathymetry grid (.asc, GDAL rasters) or OctoMap .bt/.ot
   NodeOptions node;
-  BathymetryOptions map;
+  BathymetryOptions map;  ///< clearance applies to OctoMap trees too
+#ifdef IACO3D_HAVE_OCTOMAP
+  OctomapOptions octomap;  ///< its clearance is ignored: map.clearance is used
+#endif
   PlannerOptions planner;  ///< colony options already copied to aco (syncColony)
 };
 

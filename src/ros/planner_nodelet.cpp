@@ -8,40 +8,37 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "map_io.hpp"
 
-#if __has_include("iaco3d/octomap_map.hpp")
-#include "iaco3d/octomap_map.hpp"
-#define IACO3D_ROS_HAVE_OCTOMAP 1
-#endif
-
 namespace iaco3d::ros1 {
 namespace {
 
-/// Loads ~map_file as the static map and picks the lattice geometry.
-std::shared_ptr<const AnyMap> loadMap(const Config& c, LatticeGeometry& geometry) {
+/// Loads ~map_file as the static map and builds its lattice.
+std::shared_ptr<const AnyMap> loadMap(const Config& c, Lattice& lattice) {
   if (c.map_file.empty())
     throw InvalidInput(
         "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
         "GDAL reads) or an OctoMap (.bt/.ot)");
   const std::string ext = lowerExtension(c.map_file);
+  const auto& sp = c.node.spacing;
   if (ext == "bt" || ext == "ot") {
-#ifdef IACO3D_ROS_HAVE_OCTOMAP
-    throw MapError("~map_file '" + c.map_file +
-                   "': OctoMap support is not wired into the node yet");
+#ifdef IACO3D_HAVE_OCTOMAP
+    OctomapMap map(readOcTree(c.map_file), c.octomap);
+    lattice = map.lattice(sp.empty() ? map.defaultGeometry()
+                                     : map.geometryWithSpacing(Vec3(sp[0], sp[1], sp[2])));
+    return std::make_shared<const AnyMap>(std::move(map));
 #else
     throw MapError("~map_file '" + c.map_file +
-                   "' is an OctoMap, but this build has no OctoMap adapter "
-                   "(include/iaco3d/octomap_map.hpp): use a bathymetry grid (.asc)");
+                   "' is an OctoMap tree, but this build has no OctoMap adapter (liboctomap-dev "
+                   "was not found): use a bathymetry grid (.asc)");
 #endif
   }
   BathymetryMap map(readBathymetry(c.map_file), c.map);
-  geometry =
-      c.node.spacing.empty()
-          ? map.defaultGeometry(c.node.levels)
-          : map.geometryWithSpacing(Vec3(c.node.spacing[0], c.node.spacing[1], c.node.spacing[2]));
+  lattice = Lattice::fromMap(map, sp.empty() ? map.defaultGeometry(c.node.levels)
+                                             : map.geometryWithSpacing(Vec3(sp[0], sp[1], sp[2])));
   return std::make_shared<const AnyMap>(std::move(map));
 }
 
@@ -118,7 +115,7 @@ void PlannerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
   try {
     cfg_ = readParameters(pnh_);
-    base_ = loadMap(cfg_, geometry_);
+    base_ = loadMap(cfg_, baseLattice_);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -150,7 +147,7 @@ void PlannerNodelet::onInit() {
     odomSub_ = pnh_.subscribe("odom", 1, &PlannerNodelet::onOdom, this);
 
   publishMarkers(*world_, nullptr);
-  const auto& g = geometry_;
+  const auto& g = baseLattice_.geometry();
   NODELET_INFO(
       "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "
       "frame '%s', goals on %s, start from %s",
@@ -163,9 +160,29 @@ void PlannerNodelet::onInit() {
 std::shared_ptr<const World> PlannerNodelet::buildWorld(std::vector<Vec3> obstacles) const {
   auto w = std::make_shared<World>();
   w->base = base_;
-  const Vec3 half = geometry_.spacing / 2 + Vec3::Constant(cfg_.node.cloud_clearance);
+  const LatticeGeometry& g = baseLattice_.geometry();
+  const Vec3 half = g.spacing / 2 + Vec3::Constant(cfg_.node.cloud_clearance);
   w->map = std::make_shared<const ObstacleMap<AnyMap>>(base_, std::move(obstacles), half);
-  w->lattice = Lattice::fromMap(*w->map, geometry_);
+  // The static map's feasibility, minus the nodes inside an obstacle box: only the nodes near
+  // each point are asked, and they get exactly w->map->isFree (as Lattice::fromMap would).
+  w->lattice = baseLattice_;
+  FeasibilityTensor& F = w->lattice.feasibility();
+  for (const Vec3& o : w->map->points()) {
+    Index3 lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      const double f0 = (o[a] - half[a] - g.origin[a]) / g.spacing[a];
+      const double f1 = (o[a] + half[a] - g.origin[a]) / g.spacing[a];
+      if (f1 < -1 || f0 > g.shape[a])
+        lo[a] = 1, hi[a] = 0;  // no node near this point
+      else
+        lo[a] = int(std::max(0.0, std::floor(f0) - 1)),
+        hi[a] = int(std::min(double(g.shape[a] - 1), std::ceil(f1) + 1));
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i)
+          if (F(i, j, k) && !w->map->isFree(g.position(Index3(i, j, k)))) F(i, j, k) = 0;
+  }
   return w;
 }
 
@@ -426,10 +443,14 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
   const double gap = hasPath ? o.result.length_m / o.optimum_m - 1 : std::nan("");
   st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
   if (o.status == "planned" || hasPath)
-    st.message = o.status + ": " + toString(cfg_.planner.algorithm) + " path of " +
-                 detail::str(o.result.positions.size()) + " poses, " +
-                 yamlNumber(o.result.length_m) + " m, gap to the exact optimum " +
-                 yamlNumber(100 * gap) + " %" + (o.message.empty() ? "" : " (" + o.message + ")");
+    if (o.status == "planned" || hasPath) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "%s path of %zu poses, %.1f m, %+.2f %% from the exact optimum %.1f m, %.1f ms",
+                    toString(cfg_.planner.algorithm), o.result.positions.size(), o.result.length_m,
+                    100 * gap, o.optimum_m, 1000 * o.result.time_s);
+      st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
+    }
   st.values = {kv("status", o.status),
                kv("request", r.origin),
                kv("seq", std::to_string(++statusSeq_)),

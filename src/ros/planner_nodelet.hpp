@@ -97,7 +97,7 @@ class PlannerNodelet : public nodelet::Nodelet {
 
   Config cfg_;
   std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
-  LatticeGeometry geometry_;
+  Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
   ros::NodeHandle nh_, pnh_, servicePnh_;
   ros::CallbackQueue serviceQueue_;
   std::unique_ptr<ros::AsyncSpinner> serviceSpinner_;

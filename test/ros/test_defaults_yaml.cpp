@@ -19,8 +19,13 @@ std::string readFile(const std::string& path) {
 
 TEST(DefaultsYaml, FileEqualsTheTables) {
   const std::string path = std::string(IACO3D_SOURCE_DIR) + "/config/iaco3d.yaml";
-  const std::string file = readFile(path);
+  std::string file = readFile(path);
   ASSERT_FALSE(file.empty()) << "cannot read " << path;
+#ifndef IACO3D_HAVE_OCTOMAP
+  // A build without OctoMap generates no OctoMap section (up to the next blank line).
+  const auto a = file.find("\n# --- map (OctoMap");
+  if (a != std::string::npos) file.erase(a, file.find("\n\n", a + 1) - a);
+#endif
   EXPECT_EQ(file, iaco3d::ros1::defaultsYaml())
       << path << " differs from the Options tables: regenerate it with\n"
       << "  rosrun iaco3d iaco3d_defaults_yaml > config/iaco3d.yaml";
@@ -36,6 +41,10 @@ TEST(DefaultsYaml, EveryOptionHasOneLine) {
   iaco3d::ros1::NodeOptions().visit(collect);
   iaco3d::BathymetryOptions().visit(collect);
   iaco3d::PlannerOptions().visit(collect);
+#ifdef IACO3D_HAVE_OCTOMAP
+  iaco3d::OctomapOptions o;
+  iaco3d::ros1::visitOctomapOwn(o, collect);
+#endif
   names.insert("frame_id");
   names.insert("spacing");
   std::istringstream in(yaml);
