@@ -433,3 +433,17 @@ TEST_F(OctomapFiles, CliPlansOnABtFile) {
 }
 
 }  // namespace
+
+namespace {
+TEST(OctomapExample, BundledTreeIsTheFixture) {
+  // data/octomap_gap_and_overhang.bt is written by scripts/make_octomap_examples.sh from the
+  // fixture; it must not drift from it.
+  const iaco3d::fixtures::Scene s = iaco3d::fixtures::gapAndOverhang();
+  const iaco3d::OctomapMap file(
+      iaco3d::readOcTree(std::string(IACO3D_SOURCE_DIR) + "/data/octomap_gap_and_overhang.bt"));
+  const iaco3d::OctomapMap code(iaco3d::fixtures::buildTree(s));
+  EXPECT_TRUE(file.bounds().min.isApprox(s.bounds().min));
+  EXPECT_TRUE(file.bounds().max.isApprox(s.bounds().max));
+  expectSameFeasibility(file.lattice(s.geometry()), code.lattice(s.geometry()), "bundled .bt");
+}
+}  // namespace
