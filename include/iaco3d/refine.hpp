@@ -47,6 +47,15 @@ struct RefineOptions {
   int refine_rounds = 8;
   /// Points per segment in each re-anchoring round.
   int refine_subdivisions = 6;
+  /// Vertical alternatives of every interior path point tried by the first shortcut: the points
+  /// lift_step_m·m above and below it (m = 1 .. lift_levels, where free), so the taut path may
+  /// pass over an obstacle the input went around. 0 = none.
+  int lift_levels = 10;
+  /// Spacing of those alternatives [m]; 0 = the smallest non-zero height change between
+  /// consecutive input points (for a lattice path: the level spacing dz).
+  double lift_step_m = 0;
+  /// Sweeps that slide every corner towards the chord of its neighbours (0 = none).
+  int relax_sweeps = 8;
   /// Stop the rounds when one shortens the path by less than this [m].
   double refine_tolerance_m = 0.01;
   /// Replace horizontal corners by arcs of radius min_turn_radius_m (no effect when it is 0).
@@ -68,6 +77,12 @@ struct RefineOptions {
       FieldInfo{"refine_rounds", "", 0, 100, "re-anchoring rounds (subdivide + shortcut)"});
     v(refine_subdivisions,
       FieldInfo{"refine_subdivisions", "", 2, 64, "points per segment in a re-anchoring round"});
+    v(lift_levels,
+      FieldInfo{"lift_levels", "", 0, 1000, "vertical alternatives per path point, each way"});
+    v(lift_step_m,
+      FieldInfo{"lift_step_m", "m", 0, 1e6, "spacing of the vertical alternatives (0: auto)"});
+    v(relax_sweeps,
+      FieldInfo{"relax_sweeps", "", 0, 1000, "corner-sliding sweeps after re-anchoring"});
     v(refine_tolerance_m,
       FieldInfo{"refine_tolerance_m", "m", 0, 1e9, "stop re-anchoring when a round gains less"});
     v(smoothing,
@@ -162,11 +177,13 @@ inline std::string pitchConflict(const LatticeGeometry& g, const Index3& start, 
 
 namespace detail {
 
-/// Shortest chain pts[0] → pts.back() over forward links i < j that `valid` accepts (a DP over
-/// the visibility DAG of the path's points). Candidates of each point are tried cheapest first,
-/// so the first valid one is its best predecessor and most links are never checked.
+/// Shortest chain pts[0] → pts.back() over forward links i → j (station[i] < station[j]) that
+/// `valid` accepts: a DP over the visibility DAG of the points, listed in station order.
+/// Candidates of each point are tried cheapest first, so the first valid one is its best
+/// predecessor and most links are never checked. `window` limits links to j − i <= window.
 template <class Valid>
-std::vector<int> shortestVisibleChain(const std::vector<Vec3>& pts, Valid&& valid) {
+std::vector<int> shortestVisibleChain(const std::vector<Vec3>& pts, const std::vector<int>& station,
+                                      Valid&& valid, int window = std::numeric_limits<int>::max()) {
   const int m = int(pts.size());
   std::vector<double> d(m, std::numeric_limits<double>::infinity());
   std::vector<int> pred(m, -1);
@@ -174,7 +191,7 @@ std::vector<int> shortestVisibleChain(const std::vector<Vec3>& pts, Valid&& vali
   std::vector<std::pair<double, int>> cand;
   for (int j = 1; j < m; ++j) {
     cand.clear();
-    for (int i = 0; i < j; ++i)
+    for (int i = std::max(0, j - window); i < j && station[i] < station[j]; ++i)
       if (std::isfinite(d[i])) cand.emplace_back(d[i] + (pts[j] - pts[i]).norm(), i);
     std::sort(cand.begin(), cand.end());
     for (const auto& [cost, i] : cand)
@@ -217,15 +234,38 @@ inline std::vector<Vec3> subdivide(const std::vector<Vec3>& p, int parts) {
   return out;
 }
 
+/// The polyline without the vertices that lie on the straight line between their neighbours
+/// (within `tol` metres) and whose merged segment `valid` accepts.
+template <class Valid>
+std::vector<Vec3> dropCollinear(const std::vector<Vec3>& p, Valid&& valid, double tol = 1e-6) {
+  if (p.size() < 3) return p;
+  std::vector<Vec3> out{p.front()};
+  for (std::size_t n = 1; n + 1 < p.size(); ++n) {
+    const Vec3 a = out.back(), b = p[n + 1], d = b - a;
+    const double L2 = d.squaredNorm();
+    bool onLine = false;
+    if (L2 > 0) {
+      const double t = (p[n] - a).dot(d) / L2;
+      onLine = t > 0 && t < 1 && (a + t * d - p[n]).norm() <= tol;
+    }
+    // Nearly collinear is not exactly collinear: the merged segment is checked too.
+    if (!onLine || !valid(a, b)) out.push_back(p[n]);
+  }
+  out.push_back(p.back());
+  return out;
+}
+
 /// Horizontal corners replaced by arcs of radius R (z linear in arc length between the tangent
-/// points). Returns false with a reason when a segment is too short for the tangents of the two
-/// arcs at its ends.
+/// points); owner[k] is the input vertex whose corner out[k] belongs to. Returns false with a
+/// reason when a segment is too short for the tangents of the two arcs at its ends.
 inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRad,
-                          std::vector<Vec3>& out, std::string& why) {
+                          std::vector<Vec3>& out, std::vector<int>& owner, std::string& why) {
   const int n = int(p.size());
   out.assign(1, p.front());
+  owner.assign(1, 0);
   if (n < 3 || R <= 0) {
     out = p;
+    for (int i = 1; i < n; ++i) owner.push_back(i);
     return true;
   }
   std::vector<double> hlen(n - 1), t(n, 0.0), theta(n, 0.0);
@@ -252,6 +292,7 @@ inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRa
   for (int i = 1; i + 1 < n; ++i) {
     if (theta[i] == 0) {
       out.push_back(p[i]);
+      owner.push_back(i);
       continue;
     }
     const Vec3 T1 = p[i] + (p[i - 1] - p[i]) * (t[i] / hlen[i - 1]);
@@ -263,6 +304,7 @@ inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRa
     const Eigen::Vector2d centre = T1.head<2>() + R * normal;
     const int steps = std::max(1, int(std::ceil(theta[i] / arcStepRad - 1e-9)));
     out.push_back(T1);
+    owner.push_back(i);
     for (int k = 1; k < steps; ++k) {
       const double phi = turn * theta[i] * k / steps;
       const Eigen::Vector2d r0 = T1.head<2>() - centre;
@@ -270,10 +312,13 @@ inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRa
                                std::sin(phi) * r0.x() + std::cos(phi) * r0.y());
       const Eigen::Vector2d q = centre + rk;
       out.emplace_back(q.x(), q.y(), T1.z() + (T2.z() - T1.z()) * double(k) / steps);
+      owner.push_back(i);
     }
     out.push_back(T2);
+    owner.push_back(i);
   }
   out.push_back(p.back());
+  owner.push_back(n - 1);
   return true;
 }
 
@@ -338,27 +383,120 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
 
   // 2. Taut path: shortcut, then re-anchor (subdivide + shortcut) until a round gains little.
   std::vector<Vec3> cur = path;
-  auto shortcutOnce = [&](const std::vector<Vec3>& pts) {
+  // Points of a valid polyline, with `original` marking its own vertices: links between
+  // consecutive originals are its segments, known to be valid.
+  auto shortcutOnce = [&](const std::vector<Vec3>& pts, const std::vector<int>& station,
+                          const std::vector<char>& original, int window) {
     const std::vector<int> chain = detail::shortestVisibleChain(
-        pts, [&](int i, int j) { return j == i + 1 || segmentOk(pts[i], pts[j]); });
+        pts, station,
+        [&](int i, int j) {
+          if (original[i] && original[j] && station[j] == station[i] + 1) return true;
+          return segmentOk(pts[i], pts[j]);
+        },
+        window);
     std::vector<Vec3> out;
     for (int i : chain) out.push_back(pts[i]);
     return out;
   };
+  // A re-anchoring round: links span at most two segments of the subdivided path, so a corner
+  // can slide along both of its edges while the cost stays linear in the number of points.
+  auto plainShortcut = [&](const std::vector<Vec3>& pts) {
+    std::vector<int> station(pts.size());
+    for (std::size_t n = 0; n < pts.size(); ++n) station[n] = int(n);
+    return shortcutOnce(pts, station, std::vector<char>(pts.size(), 0),
+                        2 * opts.refine_subdivisions);
+  };
   if (opts.shortcut) {
-    cur = shortcutOnce(cur);
+    // First shortcut over the input's points and their vertical alternatives.
+    double h = opts.lift_step_m;
+    if (h <= 0) {
+      h = std::numeric_limits<double>::infinity();
+      for (std::size_t n = 0; n + 1 < path.size(); ++n) {
+        const double dz = std::abs(path[n + 1].z() - path[n].z());
+        if (dz > 1e-9) h = std::min(h, dz);
+      }
+    }
+    std::vector<Vec3> pts;
+    std::vector<int> station;
+    std::vector<char> original;
+    for (std::size_t n = 0; n < path.size(); ++n) {
+      pts.push_back(path[n]);
+      station.push_back(int(n));
+      original.push_back(1);
+      if (n == 0 || n + 1 == path.size() || !std::isfinite(h)) continue;
+      for (int m = -opts.lift_levels; m <= opts.lift_levels; ++m) {
+        const Vec3 q = path[n] + Vec3(0, 0, m * h);
+        if (m == 0 || !map.isFree(q)) continue;
+        pts.push_back(q);
+        station.push_back(int(n));
+        original.push_back(0);
+      }
+    }
+    cur = shortcutOnce(pts, station, original, std::numeric_limits<int>::max());
     double L = polylineLength(cur);
     for (int round = 0; round < opts.refine_rounds; ++round) {
-      std::vector<Vec3> next = shortcutOnce(detail::subdivide(cur, opts.refine_subdivisions));
+      std::vector<Vec3> next = detail::dropCollinear(
+          plainShortcut(detail::subdivide(cur, opts.refine_subdivisions)), segmentOk);
       const double Ln = polylineLength(next);
       ++r.rounds;
-      if (Ln < L) {
+      if (next.size() >= 2 && Ln < L) {
         cur = std::move(next);
         if (L - Ln < opts.refine_tolerance_m) break;
         L = Ln;
       } else {
         break;
       }
+    }
+    // Slide each corner towards the chord of its neighbours as far as the map allows (halving
+    // the step): the corners settle on the obstacles they wrap around. Never lengthens the
+    // path, since |a − x| + |x − b| is convex along that move and smaller at its end.
+    for (int sweep = 0; sweep < opts.relax_sweeps; ++sweep) {
+      double gain = 0;
+      for (std::size_t i = 1; i + 1 < cur.size(); ++i) {
+        const Vec3 a = cur[i - 1], v = cur[i], b = cur[i + 1], d = b - a;
+        const double t = std::clamp((v - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        const Vec3 target = a + t * d;
+        const double before = (v - a).norm() + (b - v).norm();
+        bool moved = false;
+        for (double lambda = 1; lambda >= 1.0 / 64 && !moved; lambda /= 2) {
+          const Vec3 x = v + lambda * (target - v);
+          const double after = (x - a).norm() + (b - x).norm();
+          if (!(after < before)) break;
+          if (segmentOk(a, x) && segmentOk(x, b)) {
+            cur[i] = x;
+            gain += before - after;
+            moved = true;
+          }
+        }
+        if (moved) continue;
+        // Blocked towards the chord: a corner resting on an obstacle slides along it instead
+        // (compass search over the six axis directions with a shrinking step).
+        double step = 0.02 * std::min((v - a).norm(), (b - v).norm());
+        Vec3 x = v;
+        double fx = before;
+        int moves = 0;
+        for (int level = 0; level < 8 && moves < 256; ++level, step /= 4) {
+          bool better = false;
+          for (int dir = 0; dir < 6 && !better; ++dir) {
+            Vec3 y = x;
+            y[dir / 2] += dir % 2 ? -step : step;
+            const double fy = (y - a).norm() + (b - y).norm();
+            if (fy < fx && segmentOk(a, y) && segmentOk(y, b)) {
+              x = y;
+              fx = fy;
+              better = true;
+              ++moves;
+            }
+          }
+          if (better) --level, step *= 4;  // keep the step while it pays
+        }
+        if (fx < before) {
+          cur[i] = x;
+          gain += before - fx;
+        }
+      }
+      cur = detail::dropCollinear(cur, segmentOk);
+      if (gain < opts.refine_tolerance_m) break;
     }
   }
 
@@ -370,27 +508,75 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
     return w.empty() ? std::string(" (between its points)") : " (" + w + ")";
   };
   if (R > 0) {
-    std::vector<Vec3> arcs;
-    std::string why;
-    if (!detail::filletCorners(cur, R, opts.arc_step_deg * kPi / 180.0, arcs, why))
-      return finish(Status::kNoPath,
-                    "no path meets min_turn_radius_m = " + detail::str(R) + " m: " + why);
-    for (std::size_t n = 0; n + 1 < arcs.size(); ++n)
-      if (!segmentOk(arcs[n], arcs[n + 1]))
+    // A taut path wraps its obstacles, so an arc cutting a corner can enter them. Then the
+    // corner is pushed outwards (horizontally, along its bisector) by the arc's sagitta
+    // R·(sec(θ/2) − 1), doubled on each retry, so that the arc passes where the corner was.
+    const double step = opts.arc_step_deg * kPi / 180.0;
+    std::vector<int> pushes(cur.size(), 0);
+    for (int attempt = 0;; ++attempt) {
+      std::vector<Vec3> arcs;
+      std::vector<int> owner;
+      std::string why;
+      if (!detail::filletCorners(cur, R, step, arcs, owner, why))
+        return finish(Status::kNoPath,
+                      "no path meets min_turn_radius_m = " + detail::str(R) + " m: " + why);
+      std::size_t bad = arcs.size();
+      for (std::size_t n = 0; n + 1 < arcs.size() && bad == arcs.size(); ++n)
+        if (!segmentOk(arcs[n], arcs[n + 1])) bad = n;
+      if (bad == arcs.size()) {
+        cur = std::move(arcs);
+        break;
+      }
+      const int i =
+          owner[bad + 1] > 0 && owner[bad + 1] + 1 < int(cur.size()) ? owner[bad + 1] : owner[bad];
+      auto fail = [&](const std::string& more) {
         return finish(
             Status::kNoPath,
             "no path meets min_turn_radius_m = " + detail::str(R) + " m: the turn near " +
-                detail::str(arcs[n]) + " " +
-                (pitchOk(arcs[n], arcs[n + 1])
-                     ? "leaves the free space" + whyArc(arcs[n], arcs[n + 1])
-                     : "would be steeper than max_pitch_deg = " + detail::str(opts.max_pitch_deg)));
-    cur = std::move(arcs);
+                detail::str(arcs[bad]) + " " +
+                (pitchOk(arcs[bad], arcs[bad + 1])
+                     ? "leaves the free space" + whyArc(arcs[bad], arcs[bad + 1])
+                     : "would be steeper than max_pitch_deg = " + detail::str(opts.max_pitch_deg)) +
+                more);
+      };
+      if (i <= 0 || i + 1 >= int(cur.size()) || pushes[i] >= 6 || attempt >= 64)
+        return fail(i > 0 && i + 1 < int(cur.size()) ? " (moving the corner outwards did not help)"
+                                                     : "");
+      const Eigen::Vector2d in = (cur[i] - cur[i - 1]).head<2>().normalized(),
+                            out = (cur[i + 1] - cur[i]).head<2>().normalized();
+      const double theta = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
+      const Eigen::Vector2d away = (in - out).normalized();
+      const double delta = R * (1 / std::cos(theta / 2) - 1) * std::pow(2.0, pushes[i]++) + 1e-6;
+      const Vec3 moved = cur[i] + Vec3(away.x(), away.y(), 0) * delta;
+      if (!segmentOk(cur[i - 1], moved) || !segmentOk(moved, cur[i + 1]))
+        return fail(" (there is no room to move the corner outwards)");
+      cur[i] = moved;
+    }
   }
 
-  // 4. Densify: sub-segments of free segments are free and keep their pitch.
-  r.positions = detail::densify(cur, opts.densify_spacing_m);
+  // 4. Densify. Sub-segments of free segments are free in exact arithmetic; the points are
+  // rounded, so each is checked and a segment that grazes an obstacle is left whole.
+  r.positions.assign(1, cur.front());
+  int whole = 0;
+  for (std::size_t n = 1; n < cur.size(); ++n) {
+    const std::vector<Vec3> piece =
+        detail::densify(std::vector<Vec3>{cur[n - 1], cur[n]}, opts.densify_spacing_m);
+    bool ok = true;
+    for (std::size_t k = 0; k + 1 < piece.size() && ok && piece.size() > 2; ++k)
+      ok = segmentOk(piece[k], piece[k + 1]);
+    if (ok)
+      r.positions.insert(r.positions.end(), piece.begin() + 1, piece.end());
+    else
+      r.positions.push_back(cur[n]), ++whole;
+  }
   r.positions.front() = path.front();
   r.positions.back() = path.back();
+  if (polylineLength(r.positions) > polylineLength(path))
+    return finish(Status::kNoPath, "the turns of radius " + detail::str(R) +
+                                       " m make the path longer than the input path");
+  if (whole > 0)
+    return finish(Status::kSuccess,
+                  detail::str(whole) + " segment(s) graze an obstacle and were not densified");
   return finish(Status::kSuccess, "");
 }
 

@@ -1,0 +1,376 @@
+// iaco3d_peers — iaco3d beside OMPL on the same maps, the same validity rule and the same
+// start and goal. Prints the Markdown body of docs/peers.md (scripts/peers.sh adds the header).
+//
+// Validity, for every planner: BathymetryMap::isFree for states and BathymetryMap::isSegmentFree
+// (exact: bilinear seabed + clearance, minimum depth) for motions. OMPL plans in the box
+// [grid x] × [grid y] × [deepest seabed, −min_depth]; path length is Euclidean for everyone.
+//
+// Usage: iaco3d_peers [--seeds N] [--budget S] [--data DIR]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "iaco3d/iaco3d.hpp"
+#include "iaco3d/refine.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using namespace iaco3d;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+Vec3 toVec(const ob::State* s) {
+  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
+  return Vec3(r->values[0], r->values[1], r->values[2]);
+}
+
+/// OMPL motions checked with the map's exact segment test (the same rule iaco3d uses).
+class SegmentValidator : public ob::MotionValidator {
+ public:
+  SegmentValidator(const ob::SpaceInformationPtr& si, const BathymetryMap& map)
+      : ob::MotionValidator(si), map_(map) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = map_.isSegmentFree(toVec(a), toVec(b));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last) const override {
+    if (checkMotion(a, b)) return true;
+    // Last valid fraction along a→b, to 1/256 of the motion.
+    const Vec3 pa = toVec(a), pb = toVec(b);
+    double lo = 0, hi = 1;
+    for (int n = 0; n < 8; ++n) {
+      const double mid = 0.5 * (lo + hi);
+      if (map_.isSegmentFree(pa, pa + mid * (pb - pa)))
+        lo = mid;
+      else
+        hi = mid;
+    }
+    if (last.first) si_->getStateSpace()->interpolate(a, b, lo, last.first);
+    last.second = lo;
+    return false;
+  }
+
+ private:
+  const BathymetryMap& map_;
+};
+
+struct Scenario {
+  std::string name, file, note;
+  double min_depth = 0, clearance = 0;
+  Index3 start, goal;
+};
+
+/// Mean, min, max of a sample (NaN when empty).
+struct Stats {
+  double mean = NAN, min = NAN, max = NAN;
+  int n = 0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  s.n = int(v.size());
+  if (v.empty()) return s;
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  return s;
+}
+
+/// One method's runs on one scenario.
+struct Row {
+  std::string method;
+  int tries = 0;
+  std::vector<double> raw, refined, time_s;  // lengths [m] of found paths, total time [s]
+};
+
+enum class Peer { kRrtStar, kBitStar, kRrtConnect };
+const char* peerName(Peer p) {
+  switch (p) {
+    case Peer::kRrtStar: return "OMPL RRT*";
+    case Peer::kBitStar: return "OMPL BIT*";
+    case Peer::kRrtConnect: return "OMPL RRT-Connect + simplifier";
+  }
+  return "?";
+}
+
+/// One OMPL run with a wall-clock budget [s]; returns the length [m] or NaN.
+double runOmpl(const BathymetryMap& map, const Vec3& start, const Vec3& goal, Peer peer,
+               double budget, double& time_s) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds bounds(3);
+  const BathymetryGrid& g = map.grid();
+  bounds.setLow(0, g.xll);
+  bounds.setHigh(0, g.xmax());
+  bounds.setLow(1, g.yll);
+  bounds.setHigh(1, g.ymax());
+  bounds.setLow(2, g.minElevation());
+  bounds.setHigh(2, -map.options().min_depth);
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  ss.setStateValidityChecker(
+      [&map, si](const ob::State* s) { return si->satisfiesBounds(s) && map.isFree(toVec(s)); });
+  si->setMotionValidator(std::make_shared<SegmentValidator>(si, map));
+  ob::ScopedState<> s(space), t(space);
+  for (int a = 0; a < 3; ++a) s[a] = start[a], t[a] = goal[a];
+  ss.setStartAndGoalStates(s, t);
+  auto obj = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  obj->setCostThreshold(ob::Cost(0.0));  // never "good enough": use the whole budget
+  ss.setOptimizationObjective(obj);
+  switch (peer) {
+    case Peer::kRrtStar: ss.setPlanner(std::make_shared<og::RRTstar>(si)); break;
+    case Peer::kBitStar: ss.setPlanner(std::make_shared<og::BITstar>(si)); break;
+    case Peer::kRrtConnect: ss.setPlanner(std::make_shared<og::RRTConnect>(si)); break;
+  }
+  const auto t0 = Clock::now();
+  const ob::PlannerStatus st = ss.solve(budget);
+  if (st != ob::PlannerStatus::EXACT_SOLUTION) {
+    time_s = seconds(t0);
+    return NAN;
+  }
+  og::PathGeometric path = ss.getSolutionPath();
+  if (peer == Peer::kRrtConnect) {
+    // The simplifier gets what is left of the budget.
+    const double left = std::max(0.0, budget - seconds(t0));
+    og::PathSimplifier simp(si);
+    simp.simplify(path, left);
+  }
+  time_s = seconds(t0);
+  return path.length();
+}
+
+std::string km(double m) {
+  if (std::isnan(m)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", m / 1000);
+  return b;
+}
+std::string pct(double x) {
+  if (std::isnan(x)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.2f %%", 100 * x);
+  return b;
+}
+std::string ms(double s) {
+  if (std::isnan(s)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, s < 0.01 ? "%.2f" : "%.1f", 1000 * s);
+  return b;
+}
+std::string lengthCell(const Stats& s) {
+  if (s.n == 0) return "—";
+  if (s.min == s.max) return km(s.mean);
+  return km(s.mean) + " (" + km(s.min) + " – " + km(s.max) + ")";
+}
+
+struct Summary {
+  std::string name;
+  bool blocked = false;
+  double straight = 0, bestOmpl1s = NAN, iacoRefinedMean = NAN, iacoRefinedMax = NAN;
+  double iacoTotalMean = NAN, iacoTotalMax = NAN;
+  double bestOmplEqual = NAN, equalBudget = NAN;
+  int omplEqualFound = 0, omplEqualTries = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 5;
+  double budget = 1.0;
+  std::string data = std::string(IACO3D_SOURCE_DIR) + "/data";
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const std::string k = argv[a];
+    if (k == "--seeds")
+      seeds = std::atoi(argv[a + 1]);
+    else if (k == "--budget")
+      budget = std::atof(argv[a + 1]);
+    else if (k == "--data")
+      data = argv[a + 1];
+    else {
+      std::fprintf(stderr, "usage: iaco3d_peers [--seeds N] [--budget S] [--data DIR]\n");
+      return 2;
+    }
+  }
+  if (seeds < 1 || !(budget > 0)) {
+    std::fprintf(stderr, "iaco3d_peers: --seeds must be >= 1 and --budget > 0\n");
+    return 2;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(1);  // OMPL's seed can be set once per process: runs follow from it
+
+  const std::string A = data + "/a_flat_shelf_21x21.asc", B = data + "/b_steep_slope_21x21.asc";
+  // Obstructed start/goal pairs were chosen as the west→east (or south→north) pair of the paper
+  // lattice whose straight line is blocked and whose detour is longest.
+  const std::vector<Scenario> scenarios = {
+      {"A shelf, open", A, "straight line free", 0, 0, Index3(0, 10, 5), Index3(20, 4, 6)},
+      {"B slope, open", B, "straight line free", 0, 0, Index3(0, 10, 5), Index3(20, 10, 9)},
+      {"A shelf, seabed ridge", A, "the seabed blocks the straight line", 0, 0, Index3(0, 10, 4),
+       Index3(20, 2, 4)},
+      {"A shelf, banks as walls", A, "min_depth 57 m: banks shallower than 57 m are walls", 57, 0,
+       Index3(0, 18, 4), Index3(20, 2, 4)},
+      {"B slope, ridge as wall", B, "min_depth 480 m: the shelf edge is a wall", 480, 0,
+       Index3(18, 0, 6), Index3(18, 20, 6)},
+      {"A shelf, 10 m clearance", A, "clearance 10 m: the seabed ridge blocks the straight line", 0,
+       10, Index3(0, 10, 5), Index3(20, 2, 5)},
+  };
+
+  std::vector<Summary> summaries;
+  std::printf("## Results per scenario\n\n");
+  std::printf(
+      "Lengths in km: mean (min – max) over the seeds. *raw* is the lattice path, *refined* the "
+      "same path after `refinePath` (taut shortcuts, no vehicle limits). Time is per run in ms: "
+      "for iaco3d the planner plus the refinement (graph build listed separately), for OMPL the "
+      "whole `solve` (+ simplification). *gap* is refined (or OMPL) length against the straight "
+      "line.\n\n");
+  for (const Scenario& sc : scenarios) {
+    BathymetryOptions bo;
+    bo.min_depth = sc.min_depth;
+    bo.clearance = sc.clearance;
+    const BathymetryMap map(readEsriAscii(sc.file), bo);
+    const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
+    const Vec3 s = lattice.position(sc.start), g = lattice.position(sc.goal);
+    PlannerOptions po;
+    po.syncColony();
+    const auto tg = Clock::now();
+    const SearchGraph graph(lattice, map, sc.start, sc.goal, po.search);
+    const double graphTime = seconds(tg);
+    Summary sum;
+    sum.name = sc.name;
+    sum.straight = (g - s).norm();
+    sum.blocked = !map.isSegmentFree(s, g);
+    std::printf(
+        "### %s\n\n%s; start %s → goal %s (lattice 21×21×11, %s), straight line %s km, %s. "
+        "Graph build %s ms (shared by IACO, ACO and the optimum).\n\n",
+        sc.name.c_str(), sc.note.c_str(), detail::str(sc.start).c_str(),
+        detail::str(sc.goal).c_str(), sc.file.substr(sc.file.rfind('/') + 1).c_str(),
+        km(sum.straight).c_str(), sum.blocked ? "**blocked**" : "free", ms(graphTime).c_str());
+    if (!graph.reachable()) {
+      std::printf("No lattice path: skipped.\n\n");
+      continue;
+    }
+    std::vector<Row> rows;
+    for (Algorithm alg : {Algorithm::kOptimal, Algorithm::kIaco, Algorithm::kAco}) {
+      Row row;
+      row.method = alg == Algorithm::kOptimal ? "iaco3d exact lattice optimum"
+                   : alg == Algorithm::kIaco  ? "iaco3d IACO (paper settings)"
+                                              : "iaco3d ACO (paper settings)";
+      const int n = alg == Algorithm::kOptimal ? 1 : seeds;
+      for (int k = 0; k < n; ++k) {
+        PlannerOptions run = po;
+        run.algorithm = alg;
+        run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
+        const auto t0 = Clock::now();
+        const PlanResult res = plan(graph, run);
+        const RefinedPath ref = res ? refinePath(map, res.positions) : RefinedPath{};
+        const double t = seconds(t0);
+        ++row.tries;
+        if (!res || !ref) continue;
+        row.raw.push_back(res.length_m);
+        row.refined.push_back(ref.length_m);
+        row.time_s.push_back(t);
+      }
+      if (alg == Algorithm::kIaco) {
+        const Stats L = stats(row.refined), T = stats(row.time_s);
+        sum.iacoRefinedMean = L.mean;
+        sum.iacoRefinedMax = L.max;
+        sum.iacoTotalMean = T.mean;
+        sum.iacoTotalMax = T.max;
+      }
+      rows.push_back(row);
+    }
+    // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
+    const double equal = sum.iacoTotalMax + graphTime;
+    sum.equalBudget = equal;
+    for (int pass = 0; pass < 2; ++pass) {
+      const double b = pass == 0 ? budget : equal;
+      for (Peer p : {Peer::kRrtStar, Peer::kBitStar, Peer::kRrtConnect}) {
+        Row row;
+        row.method = std::string(peerName(p)) + ", " + ms(b) + " ms budget";
+        for (int k = 0; k < seeds; ++k) {
+          double t = 0;
+          const double L = runOmpl(map, s, g, p, b, t);
+          ++row.tries;
+          if (std::isnan(L)) continue;
+          row.raw.push_back(L);
+          row.time_s.push_back(t);
+          if (pass == 0)
+            sum.bestOmpl1s = std::isnan(sum.bestOmpl1s) ? L : std::min(sum.bestOmpl1s, L);
+          else
+            sum.bestOmplEqual = std::isnan(sum.bestOmplEqual) ? L : std::min(sum.bestOmplEqual, L);
+        }
+        if (pass == 1) {
+          sum.omplEqualFound += int(row.raw.size());
+          sum.omplEqualTries += row.tries;
+        }
+        rows.push_back(row);
+      }
+    }
+    std::printf(
+        "| method | found | raw length | refined length | gap to straight | time [ms] |\n"
+        "|---|---|---|---|---|---|\n");
+    std::printf("| straight line (lower bound%s) | — | %s | — | — | — |\n",
+                sum.blocked ? ", not a valid path here" : ", valid here", km(sum.straight).c_str());
+    for (const Row& r : rows) {
+      const Stats raw = stats(r.raw), ref = stats(r.refined), t = stats(r.time_s);
+      const double best = ref.n ? ref.mean : raw.mean;
+      std::printf("| %s | %d/%d | %s | %s | %s | %s |\n", r.method.c_str(), raw.n, r.tries,
+                  lengthCell(raw).c_str(), lengthCell(ref).c_str(),
+                  pct(best / sum.straight - 1).c_str(), ms(t.mean).c_str());
+    }
+    std::printf("\n");
+    summaries.push_back(sum);
+  }
+
+  std::printf("## Targets\n\n");
+  std::printf(
+      "| scenario | straight line | best OMPL in %s s | refined IACO mean (worst) | vs best "
+      "OMPL | within 1 %%? | IACO + refine [ms] mean (worst) | < 10 ms? | OMPL at equal "
+      "time: best (found) | IACO ahead at equal time? |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n",
+      detail::str(budget).c_str());
+  for (const Summary& s : summaries) {
+    const double gapMean = s.iacoRefinedMean / s.bestOmpl1s - 1,
+                 gapWorst = s.iacoRefinedMax / s.bestOmpl1s - 1;
+    const bool within = gapWorst <= 0.01;
+    const bool fast = s.iacoTotalMax < 0.010;
+    std::string ahead = "—";
+    if (s.blocked)
+      ahead = std::isnan(s.bestOmplEqual) || s.iacoRefinedMax < s.bestOmplEqual
+                  ? "yes"
+                  : "no (by " + pct(s.iacoRefinedMax / s.bestOmplEqual - 1) + ")";
+    std::printf(
+        "| %s | %s | %s km | %s (%s) km | %s (%s) | %s | %s (%s) | %s | %s km (%d/%d) | "
+        "%s |\n",
+        s.name.c_str(), s.blocked ? "blocked" : "free", km(s.bestOmpl1s).c_str(),
+        km(s.iacoRefinedMean).c_str(), km(s.iacoRefinedMax).c_str(), pct(gapMean).c_str(),
+        pct(gapWorst).c_str(), within ? "yes" : "**no**", ms(s.iacoTotalMean).c_str(),
+        ms(s.iacoTotalMax).c_str(), fast ? "yes" : "**no**", km(s.bestOmplEqual).c_str(),
+        s.omplEqualFound, s.omplEqualTries, ahead.c_str());
+  }
+  std::printf("\n");
+  return 0;
+}
