@@ -142,12 +142,6 @@ void printOptionsTable() {
   };
   po.visit(row);
   bo.visit(row);
-#ifdef IACO3D_HAVE_OCTOMAP
-  iaco3d::OctomapOptions oo;
-  oo.visit([&row](auto& value, const iaco3d::FieldInfo& f) {
-    if (std::string(f.name) != "clearance") row(value, f);  // --clearance is shared
-  });
-#endif
 }
 
 Json pathJson(const iaco3d::PlanResult& r) {
