@@ -2,10 +2,10 @@
 # OctoMap when it is found).
 if(IACO3D_HAVE_OCTOMAP)
   find_package(nlohmann_json 3 REQUIRED)
-  iaco3d_add_test(iaco3d_octomap_tests SOURCES test_octomap.cpp
+  iaco3d_add_test(iaco3d_test_octomap SOURCES test_octomap.cpp
     LIBS iaco3d_octomap nlohmann_json::nlohmann_json)
-  add_dependencies(iaco3d_octomap_tests iaco3d_plan)  # the CLI tests run it
-  iaco3d_add_test(iaco3d_conformance_tests SOURCES test_conformance.cpp LIBS iaco3d_octomap)
+  add_dependencies(iaco3d_test_octomap iaco3d_plan)  # the CLI tests run it
+  iaco3d_add_test(iaco3d_test_conformance SOURCES test_conformance.cpp LIBS iaco3d_octomap)
 else()
-  iaco3d_add_test(iaco3d_conformance_tests SOURCES test_conformance.cpp)
+  iaco3d_add_test(iaco3d_test_conformance SOURCES test_conformance.cpp)
 endif()

@@ -23,11 +23,9 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -140,25 +138,6 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
   return best;
 }
 
-/// Swaps std::cerr for a buffer while OctoMap reads a file, so its complaints can be put into
-/// the exception message instead of being printed.
-class CaptureCerr {
- public:
-  CaptureCerr() : old_(std::cerr.rdbuf(buf_.rdbuf())) {}
-  ~CaptureCerr() { std::cerr.rdbuf(old_); }
-  CaptureCerr(const CaptureCerr&) = delete;
-  CaptureCerr& operator=(const CaptureCerr&) = delete;
-  std::string text() const {
-    std::string s = buf_.str();
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-    return s;
-  }
-
- private:
-  std::ostringstream buf_;
-  std::streambuf* old_;
-};
-
 /// Checks an OctoMap file (.bt or .ot) before OctoMap parses it: header, tree type, resolution,
 /// node structure (no node below depth 16, no truncation, node count as declared, finite
 /// occupancies). OctoMap's own readers trust the data and recurse without a depth limit, so a
@@ -264,15 +243,15 @@ inline std::shared_ptr<octomap::OcTree> readOcTree(const std::string& path) {
   if (ext != "bt" && ext != "ot")
     throw MapError("octree file '" + path + "' must end in .bt (binary) or .ot (full) OctoMap");
   detail::checkOctreeFile(path, ext == "bt");
-  detail::CaptureCerr capture;
+  // What passed the check OctoMap reads; should it still refuse, it says why on std::cerr.
   if (ext == "bt") {
     auto tree = std::make_shared<octomap::OcTree>(0.1);
     if (!tree->readBinary(path))
-      throw MapError("octree file '" + path + "': OctoMap cannot read it: " + capture.text());
+      throw MapError("octree file '" + path + "': OctoMap cannot read it (see its message)");
     return tree;
   }
   std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
-  if (!any) throw MapError("octree file '" + path + "': OctoMap cannot read it: " + capture.text());
+  if (!any) throw MapError("octree file '" + path + "': OctoMap cannot read it (see its message)");
   auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
   if (!tree)
     throw MapError("octree file '" + path + "' holds a " + any->getTreeType() +
@@ -563,5 +542,7 @@ class OctomapMap {
   double res_ = 0;
   Box3 root_, known_, bounds_;
 };
+
+static_assert(IsMap<OctomapMap>::value, "OctomapMap must model the map concept of lattice.hpp");
 
 }  // namespace iaco3d
