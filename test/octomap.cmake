@@ -9,3 +9,7 @@ if(IACO3D_HAVE_OCTOMAP)
 else()
   iaco3d_add_test(iaco3d_test_conformance SOURCES test_conformance.cpp)
 endif()
+
+# Layering: include/iaco3d/octomap.hpp is the only core header that includes octomap/.
+add_test(NAME only_octomap_hpp_includes_octomap
+  COMMAND bash -c "! grep -l -E '#include *[<\"]octomap/' \"${PROJECT_SOURCE_DIR}\"/include/iaco3d/*.hpp | grep -v '/octomap.hpp$'")
