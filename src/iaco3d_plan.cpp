@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "iaco3d/iaco3d.hpp"
+#include "iaco3d/refine.hpp"
 #include "iaco3d/presets.hpp"
 #include "map_io.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
@@ -36,6 +37,7 @@ struct Args {
   bool optionsTable = false;
   iaco3d::PlannerOptions planner;
   iaco3d::BathymetryOptions bathy;
+  iaco3d::RefineOptions refine;  ///< path refinement and vehicle limits (refine.hpp)
   std::string boundsMin, boundsMax;  ///< OctoMap planning region (default: the tree's known box)
 #ifdef IACO3D_HAVE_OCTOMAP
   iaco3d::OctomapOptions octomap;
@@ -91,7 +93,8 @@ std::string flagName(const char* field) {
 }
 
 /// Registers every planner option from the Options tables.
-void addPlannerOptions(CLI::App& app, iaco3d::PlannerOptions& po, iaco3d::BathymetryOptions& bo) {
+void addPlannerOptions(CLI::App& app, iaco3d::PlannerOptions& po, iaco3d::BathymetryOptions& bo,
+                       iaco3d::RefineOptions& ro) {
   auto add = [&app](auto& value, const iaco3d::FieldInfo& f) {
     using T = std::decay_t<decltype(value)>;
     std::string help = f.help;
@@ -113,6 +116,7 @@ void addPlannerOptions(CLI::App& app, iaco3d::PlannerOptions& po, iaco3d::Bathym
   };
   po.visit(add);
   bo.visit(add);
+  ro.visit(add);
 }
 
 /// Markdown table of every option, generated from the Options structs (README).
@@ -142,6 +146,8 @@ void printOptionsTable() {
   };
   po.visit(row);
   bo.visit(row);
+  iaco3d::RefineOptions ro;
+  ro.visit(row);
 }
 
 Json pathJson(const iaco3d::PlanResult& r) {
@@ -177,6 +183,12 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
 
   iaco3d::PlannerOptions po = a.planner;
   po.syncColony();
+  iaco3d::RefineOptions ro = a.refine;
+  ro.validate();
+  // The pitch limit sets the vertical move window, so every lattice step respects it.
+  if (ro.limitsPitch() && ro.window_from_pitch)
+    po.search.window_vertical =
+        iaco3d::windowVerticalForPitch(lattice.geometry(), s, g, ro.max_pitch_deg);
   po.validate();
   const iaco3d::SearchGraph graph(lattice, map, s, g, po.search);
   const iaco3d::PlanResult opt = iaco3d::planOptimal(graph);
@@ -207,11 +219,18 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   });
   iaco3d::BathymetryOptions bo = a.bathy;
   bo.visit([&options](auto& value, const iaco3d::FieldInfo& f) { options[f.name] = value; });
+  ro.visit([&options](auto& value, const iaco3d::FieldInfo& f) { options[f.name] = value; });
   doc["options"] = options;
 
   if (!graph.reachable()) {
     std::cout << "no path: " << opt.message << " (start " << iaco3d::detail::str(s) << ", goal "
               << iaco3d::detail::str(g) << ")\n";
+    const std::string pitch =
+        ro.limitsPitch() ? iaco3d::pitchConflict(geo, s, g, po.search.window_vertical,
+                                                 ro.max_pitch_deg)
+                         : std::string();
+    if (!pitch.empty()) std::cout << "the vehicle's pitch limit rules it out: " << pitch << "\n";
+    doc["limits_message"] = pitch;
     doc["runs"] = Json::array();
     doc["status"] = "no_path";
     doc["optimum_length_m"] = nullptr;
@@ -221,7 +240,7 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
 
   const int runs = po.algorithm == iaco3d::Algorithm::kOptimal ? 1 : a.runs;
   Json jruns = Json::array();
-  std::vector<double> lengths, times;
+  std::vector<double> lengths, times, refinedLengths;
   std::cout << "iaco3d_plan: " << iaco3d::toString(po.algorithm) << " on " << a.map << ", lattice "
             << geo.shape[0] << "x" << geo.shape[1] << "x" << geo.shape[2] << ", start "
             << iaco3d::detail::str(s) << " -> goal " << iaco3d::detail::str(g) << " along "
@@ -243,11 +262,29 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
     jr["iterations"] = res.iterations;
     jr["ant_steps"] = res.ant_steps;
     jr["path"] = pathJson(res);
+    // The refined path: same point form, no lattice index (its points are off the lattice).
+    const iaco3d::RefinedPath ref =
+        res ? iaco3d::refinePath(map, res.positions, ro) : iaco3d::RefinedPath{};
+    Json refined = Json::array();
+    for (const Vec3& p : ref.positions) refined.push_back({{"position", {p.x(), p.y(), p.z()}}});
+    jr["refined_status"] = iaco3d::toString(ref.status);
+    if (!ref.message.empty()) jr["refined_message"] = ref.message;
+    if (ref) jr["refined_length_m"] = ref.length_m;
+    else jr["refined_length_m"] = nullptr;
+    jr["refine_time_s"] = ref.time_s;
+    jr["refined_path"] = refined;
+    if (ref) refinedLengths.push_back(ref.length_m);
     jr["history"] = res.history;
     jruns.push_back(jr);
     std::printf("  run %d seed %llu: %s, length %.4f km, gap to optimum %+.3f %%, %.3f ms\n", r + 1,
                 (unsigned long long)seed, iaco3d::toString(res.status), res.length_m / 1000,
                 100 * (res.length_m / opt.length_m - 1), 1000 * res.time_s);
+    if (ref)
+      std::printf("    refined: %.4f km (%+.3f %% vs lattice path), %zu points, %.3f ms\n",
+                  ref.length_m / 1000, 100 * (ref.length_m / res.length_m - 1),
+                  ref.positions.size(), 1000 * ref.time_s);
+    else
+      std::printf("    refined: none: %s\n", ref.message.c_str());
   }
   const double mean = std::accumulate(lengths.begin(), lengths.end(), 0.0) / lengths.size();
   const double meanT = std::accumulate(times.begin(), times.end(), 0.0) / times.size();
@@ -257,6 +294,11 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
                     {"max_length_m", *std::max_element(lengths.begin(), lengths.end())},
                     {"mean_time_s", meanT},
                     {"mean_gap", mean / opt.length_m - 1}};
+  if (!refinedLengths.empty())
+    doc["summary"]["mean_refined_length_m"] =
+        std::accumulate(refinedLengths.begin(), refinedLengths.end(), 0.0) / refinedLengths.size();
+  else
+    doc["summary"]["mean_refined_length_m"] = nullptr;
   doc["optimum_length_m"] = opt.length_m;
   doc["optimum_time_s"] = opt.time_s;
   std::printf("%s mean length %.4f km over %d run(s); exact optimum on this lattice %.4f km "
@@ -266,6 +308,12 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   if (!a.json.empty()) {
     writeFileAtomically(a.json, doc.dump(1) + "\n");
     std::cout << "wrote " << a.json << "\n";
+  }
+  // With vehicle limits set, a lattice path that no refinement can bring within them is no path.
+  if (refinedLengths.empty() && (ro.limitsPitch() || (ro.smoothing && ro.min_turn_radius_m > 0))) {
+    std::cout << "no path meets the vehicle limits (max_pitch_deg " << ro.max_pitch_deg
+              << ", min_turn_radius_m " << ro.min_turn_radius_m << ")\n";
+    return kExitNoPath;
   }
   return kExitOk;
 }
@@ -375,7 +423,7 @@ int main(int argc, char** argv) {
                  "named configuration applied before the other options: paper (Table 1, eq. 1-15 "
                  "as printed) or default (the library defaults)")
       ->capture_default_str();
-  addPlannerOptions(app, a.planner, a.bathy);
+  addPlannerOptions(app, a.planner, a.bathy, a.refine);
   app.add_option("--bounds-min", a.boundsMin,
                  "OctoMap maps: planning region corner XMIN,YMIN,ZMIN [m] (default: the tree's "
                  "known box)");

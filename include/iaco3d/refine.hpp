@@ -64,6 +64,9 @@ struct RefineOptions {
   double max_pitch_deg = 90;
   /// Minimum horizontal turning radius [m]; 0 = no limit (the path keeps its corners).
   double min_turn_radius_m = 0;
+  /// Front ends (CLI, ROS) set window_vertical = windowVerticalForPitch(...) when the pitch
+  /// limit is active, so that every lattice step respects it.
+  bool window_from_pitch = true;
   /// Insert points so that no segment of the result is longer than this [m]; 0 = corners only.
   double densify_spacing_m = 0;
   /// Largest heading change between two consecutive points of an arc [deg].
@@ -91,6 +94,8 @@ struct RefineOptions {
       FieldInfo{"max_pitch_deg", "deg", 0.1, 90, "maximum climb/dive angle (90: none)"});
     v(min_turn_radius_m,
       FieldInfo{"min_turn_radius_m", "m", 0, 1e7, "minimum horizontal turning radius (0: none)"});
+    v(window_from_pitch, FieldInfo{"window_from_pitch", "", 0, 1,
+                                   "derive window_vertical from max_pitch_deg when it is < 90"});
     v(densify_spacing_m, FieldInfo{"densify_spacing_m", "m", 0, 1e9,
                                    "longest segment of the refined path (0: corners only)"});
     v(arc_step_deg, FieldInfo{"arc_step_deg", "deg", 0.1, 45, "heading change between arc points"});
@@ -259,7 +264,9 @@ std::vector<Vec3> dropCollinear(const std::vector<Vec3>& p, Valid&& valid, doubl
 /// points); owner[k] is the input vertex whose corner out[k] belongs to. Returns false with a
 /// reason when a segment is too short for the tangents of the two arcs at its ends.
 inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRad,
-                          std::vector<Vec3>& out, std::vector<int>& owner, std::string& why) {
+                          std::vector<Vec3>& out, std::vector<int>& owner, std::string& why,
+                          int& shortSegment) {
+  shortSegment = -1;
   const int n = int(p.size());
   out.assign(1, p.front());
   owner.assign(1, 0);
@@ -284,6 +291,7 @@ inline bool filletCorners(const std::vector<Vec3>& p, double R, double arcStepRa
   }
   for (int s = 0; s + 1 < n; ++s)
     if (t[s] + t[s + 1] > hlen[s] * (1 + 1e-9)) {
+      shortSegment = s;
       why = "the segment " + str(p[s]) + " -> " + str(p[s + 1]) + " (" + str(hlen[s]) +
             " m horizontally) is too short for turns of radius " + str(R) + " m at both ends (" +
             str(t[s] + t[s + 1]) + " m needed)";
@@ -406,7 +414,9 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
     return shortcutOnce(pts, station, std::vector<char>(pts.size(), 0),
                         2 * opts.refine_subdivisions);
   };
-  if (opts.shortcut) {
+  if (opts.shortcut && segmentOk(path.front(), path.back())) {
+    cur = {path.front(), path.back()};  // the straight line: the lower bound of every path
+  } else if (opts.shortcut) {
     // First shortcut over the input's points and their vertical alternatives.
     double h = opts.lift_step_m;
     if (h <= 0) {
@@ -517,9 +527,38 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
       std::vector<Vec3> arcs;
       std::vector<int> owner;
       std::string why;
-      if (!detail::filletCorners(cur, R, step, arcs, owner, why))
+      int sh = -1;
+      if (!detail::filletCorners(cur, R, step, arcs, owner, why, sh)) {
+        // Two corners too close for their arcs, turning the same way (a path wrapping a curved
+        // obstacle): merge them into one corner where their outer edges meet, outside the
+        // obstacle, and try again.
+        if (sh >= 1 && sh + 2 < int(cur.size()) && attempt < 4 * int(cur.size()) + 64) {
+          const Eigen::Vector2d p0 = cur[sh - 1].head<2>(), p1 = cur[sh].head<2>(),
+                                p2 = cur[sh + 1].head<2>(), p3 = cur[sh + 2].head<2>();
+          const Eigen::Vector2d d1 = p1 - p0, d2 = p3 - p2;
+          auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& w) {
+            return u.x() * w.y() - u.y() * w.x();
+          };
+          const double turn1 = cross(d1, p2 - p1), turn2 = cross(p2 - p1, d2), den = cross(d1, d2);
+          if (turn1 * turn2 > 0 && std::abs(den) > 1e-12 * d1.norm() * d2.norm()) {
+            const double u = cross(p2 - p0, d2) / den;  // p0 + u·d1 meets the line p2 + w·d2
+            const Eigen::Vector2d q = p0 + u * d1;
+            if (u >= 1) {
+              const double f =
+                  (q - p1).norm() / std::max((q - p1).norm() + (p2 - q).norm(), 1e-300);
+              const Vec3 merged(q.x(), q.y(), cur[sh].z() + f * (cur[sh + 1].z() - cur[sh].z()));
+              if (segmentOk(cur[sh - 1], merged) && segmentOk(merged, cur[sh + 2])) {
+                cur[sh] = merged;
+                cur.erase(cur.begin() + sh + 1);
+                pushes.erase(pushes.begin() + sh + 1);
+                continue;
+              }
+            }
+          }
+        }
         return finish(Status::kNoPath,
                       "no path meets min_turn_radius_m = " + detail::str(R) + " m: " + why);
+      }
       std::size_t bad = arcs.size();
       for (std::size_t n = 0; n + 1 < arcs.size() && bad == arcs.size(); ++n)
         if (!segmentOk(arcs[n], arcs[n + 1])) bad = n;
