@@ -294,6 +294,13 @@ TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   EXPECT_EQ(coarse.size(), 120);
   EXPECT_DOUBLE_EQ(coarse.spacing.x(), 2.0);
   EXPECT_THROW(m.geometryWithSpacing(Vec3(0, 1, 1)), InvalidInput);
+  // A region far too large for a lattice at the resolution still gets a default lattice.
+  const OctomapMap wide(fx::buildTree(s), {},
+                        Box3{Vec3(-3000, -3000, -3000), Vec3(3000, 3000, 3000)});
+  const LatticeGeometry big = wide.defaultGeometry();
+  EXPECT_LE(big.size(), 1000000);
+  EXPECT_DOUBLE_EQ(big.spacing.x(), 60.0);  // 6000 m / 60 m: 100³ = 10⁶; 59 m: 101³ > 10⁶
+  EXPECT_EQ(big.shape[0], 100);
   EXPECT_THROW(OctomapMap(fx::buildTree(s), {}, Box3{Vec3(0, 0, 0), Vec3(0, 1, 1)}), InvalidInput);
   EXPECT_THROW(OctomapMap(fx::buildTree(s), {}, Box3{Vec3(0, 0, 0), Vec3(1e9, 1, 1)}),
                InvalidInput);

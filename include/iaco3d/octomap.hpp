@@ -391,10 +391,17 @@ class OctomapMap {
   /// factor that keeps the lattice within `maxNodes` nodes.
   LatticeGeometry defaultGeometry(long long maxNodes = 1000000) const {
     if (maxNodes < 1) throw InvalidInput("maxNodes = " + detail::str(maxNodes) + " must be >= 1");
-    for (double f = 1;; ++f) {
-      const LatticeGeometry g = geometryWithSpacing(Vec3::Constant(res_ * f));
-      if (g.size() <= maxNodes) return g;
-    }
+    const Vec3 ext = bounds_.max - bounds_.min;
+    const auto nodes = [&](double f) {  // as geometryWithSpacing counts them; falls as f grows
+      double n = 1;
+      for (int a = 0; a < 3; ++a) n *= std::max(1.0, std::floor(ext[a] / (res_ * f) + 1e-9));
+      return n;
+    };
+    const double cap = double(maxNodes);
+    double f = std::max(1.0, std::floor(std::cbrt(nodes(1) / cap)));  // near the answer
+    while (f > 1 && nodes(f - 1) <= cap) --f;
+    while (nodes(f) > cap) ++f;
+    return geometryWithSpacing(Vec3::Constant(res_ * f));
   }
 
   /// The lattice over `g`, its feasibility exactly that of isFree() at every node, computed from
