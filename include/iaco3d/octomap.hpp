@@ -416,9 +416,23 @@ class OctomapMap {
       for (int j = 0; j < g.shape[1]; ++j)
         for (int i = 0; i < g.shape[0]; ++i)
           f(i, j, k) = bounds_.contains(g.position(Index3(i, j, k))) ? 1 : 0;
+    // Node coordinates along each axis, exactly as g.position() gives them.
+    std::array<std::vector<double>, 3> coord;
+    for (int a = 0; a < 3; ++a) {
+      coord[a].resize(std::size_t(g.shape[a]));
+      for (int n = 0; n < g.shape[a]; ++n) {
+        Index3 idx = Index3::Zero();
+        idx[a] = n;
+        coord[a][std::size_t(n)] = g.position(idx)[a];
+      }
+    }
     const Vec3 first = g.position(Index3::Zero()), last = g.position(g.shape - 1);
     const Box3 reach = around(first, last);
-    const double c = clearance();
+    const double c = clearance(), cc = c2();
+    // Squared distances well away from cc are decided from per-axis terms; those within a
+    // relative 1e-9 of it by the very test isFree() uses, so the two agree bit for bit.
+    const double ccLo = cc * (1 - 1e-9), ccHi = cc * (1 + 1e-9);
+    std::array<std::vector<double>, 3> d2;  // per-axis squared distances, reused
     descend(
         reach, [&](const Box3& cell) { return cell.overlaps(reach); },
         [&](const Box3& cell, Occupancy o) {
@@ -430,13 +444,29 @@ class OctomapMap {
             const double h = (ob.max[a] + c - g.origin[a]) / g.spacing[a];
             lo[a] = int(std::max(0.0, std::ceil(l) - 1));
             hi[a] = int(std::min(double(g.shape[a] - 1), std::floor(h) + 1));
+            if (hi[a] < lo[a]) return;
+            d2[a].resize(std::size_t(hi[a] - lo[a] + 1));
+            for (int n = lo[a]; n <= hi[a]; ++n) {
+              const double x = coord[a][std::size_t(n)];
+              const double d = std::max({ob.min[a] - x, 0.0, x - ob.max[a]});
+              d2[a][std::size_t(n - lo[a])] = d * d;
+            }
           }
           for (int k = lo[2]; k <= hi[2]; ++k)
-            for (int j = lo[1]; j <= hi[1]; ++j)
+            for (int j = lo[1]; j <= hi[1]; ++j) {
+              const double yz = d2[1][std::size_t(j - lo[1])] + d2[2][std::size_t(k - lo[2])];
+              if (yz > 0 && yz > ccHi) continue;  // the whole row keeps the clearance
               for (int i = lo[0]; i <= hi[0]; ++i) {
                 std::uint8_t& v = f(i, j, k);
-                if (v && blocks(detail::pointBoxDist2(g.position(Index3(i, j, k)), ob))) v = 0;
+                if (!v) continue;
+                const double dd = yz + d2[0][std::size_t(i - lo[0])];
+                if (dd == 0 || dd < ccLo)
+                  v = 0;
+                else if (dd <= ccHi &&
+                         blocks(detail::pointBoxDist2(g.position(Index3(i, j, k)), ob)))
+                  v = 0;
               }
+            }
         });
     return Lattice(g, std::move(f));
   }
