@@ -238,6 +238,26 @@ TEST(OctomapClearance, MatchesBruteForceAtAnySpacing) {
     }
 }
 
+TEST(OctomapClearance, MatchesBruteForceAtAnOddResolution) {
+  // 0.3 m voxels (not a binary fraction), the block below z = 0, negative coordinates.
+  fx::Scene s = fx::tunnel();
+  s.res = 0.3;
+  s.z0 = -2.7;
+  for (double c : {0.0, 0.4})
+    for (UnknownSpace u : {UnknownSpace::kOccupied, UnknownSpace::kFree}) {
+      const OctomapMap m = mapOf(s, {c, u});
+      for (const LatticeGeometry& g :
+           {s.geometry(), m.geometryWithSpacing(Vec3(0.45, 0.5, 0.35))}) {
+        const Lattice l = m.lattice(g);
+        expectSameFeasibility(l, bruteForce(s, g, c, u == UnknownSpace::kOccupied),
+                              "res 0.3, clearance " + std::to_string(c));
+        expectSameFeasibility(l, Lattice::fromMap(m, g), "res 0.3 node by node");
+      }
+    }
+  const OctomapMap m = mapOf(s);
+  EXPECT_NEAR(optimum(m.lattice(s.geometry()), m, s).length_m, 0.3 * s.optimum, 1e-9);
+}
+
 TEST(OctomapClearance, SegmentsKeepTheClearance) {
   const fx::Scene s = fx::seamount();
   const double c = 1.2;
