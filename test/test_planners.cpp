@@ -315,7 +315,9 @@ TEST(Planners, TinyTimeBudgetTimesOutWithTheBestPathSoFar) {
   const Index3 s = p.over(0, 10), g = p.over(20, 4);
   for (const Algorithm a : {Algorithm::kIaco, Algorithm::kAco}) {
     for (const double budget : {0.0, 1e-9, 0.05}) {
-      PlannerOptions po = quick(a, 1, 10, 100000000);
+      // 20000 iterations take about 2 s here: a budget that is not honoured fails the test
+      // instead of hanging it.
+      PlannerOptions po = quick(a, 1, 10, 20000);
       po.iaco.time_limit_s = po.aco.time_limit_s = budget;
       const auto t0 = std::chrono::steady_clock::now();
       const PlanResult r = plan(p.lattice, p.map, s, g, po);
@@ -325,7 +327,7 @@ TEST(Planners, TinyTimeBudgetTimesOutWithTheBestPathSoFar) {
       EXPECT_TRUE(r);
       EXPECT_TRUE(validPath(r, p.lattice, p.map, po.search, s, g));
       EXPECT_LT(dt, budget + 1.0);
-      EXPECT_LT(r.iterations, 100000000);
+      EXPECT_LT(r.iterations, 20000);
     }
   }
 }
