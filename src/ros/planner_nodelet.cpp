@@ -103,11 +103,12 @@ geometry_msgs::Point point(const Vec3& v) {
 }  // namespace
 
 PlannerNodelet::~PlannerNodelet() {
+  if (topicSpinner_) topicSpinner_->stop();
+  if (serviceSpinner_) serviceSpinner_->stop();
   stop_ = true;
   ++generation_;
   wake_.notify_all();
   if (worker_.joinable()) worker_.join();
-  if (serviceSpinner_) serviceSpinner_->stop();
 }
 
 void PlannerNodelet::onInit() {
@@ -132,6 +133,7 @@ void PlannerNodelet::onInit() {
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
 
+  publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
   worker_ = std::thread([this] { workerLoop(); });
 
   servicePnh_ = pnh_;
@@ -140,13 +142,16 @@ void PlannerNodelet::onInit() {
   serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
   serviceSpinner_->start();
 
-  startSub_ = pnh_.subscribe("start", 1, &PlannerNodelet::onStart, this);
-  goalSub_ = pnh_.subscribe("goal", 1, &PlannerNodelet::onGoal, this);
-  cloudSub_ = pnh_.subscribe("cloud_in", 1, &PlannerNodelet::onCloud, this);
+  topicPnh_ = pnh_;
+  topicPnh_.setCallbackQueue(&topicQueue_);
+  startSub_ = topicPnh_.subscribe("start", 1, &PlannerNodelet::onStart, this);
+  goalSub_ = topicPnh_.subscribe("goal", 1, &PlannerNodelet::onGoal, this);
+  cloudSub_ = topicPnh_.subscribe("cloud_in", 1, &PlannerNodelet::onCloud, this);
   if (cfg_.node.start_from_odom)
-    odomSub_ = pnh_.subscribe("odom", 1, &PlannerNodelet::onOdom, this);
+    odomSub_ = topicPnh_.subscribe("odom", 1, &PlannerNodelet::onOdom, this);
+  topicSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &topicQueue_);
+  topicSpinner_->start();
 
-  publishMarkers(*world_, nullptr);
   const auto& g = baseLattice_.geometry();
   NODELET_INFO(
       "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "

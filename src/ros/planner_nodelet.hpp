@@ -8,8 +8,9 @@
 //
 // Threads: topic callbacks only store inputs and hand a request to the worker through a
 // one-slot mailbox (a newer request replaces an unstarted one and cancels the running one), so
-// they never wait for a plan. The worker also rebuilds the lattice when a cloud arrives. The
-// service runs on its own callback queue and spinner and plans synchronously there.
+// they never wait for a plan. The worker also rebuilds the lattice when a cloud arrives. Topics
+// and the service each have their own callback queue and spinner thread; the service plans
+// synchronously in its thread.
 #pragma once
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
@@ -98,9 +99,13 @@ class PlannerNodelet : public nodelet::Nodelet {
   Config cfg_;
   std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
   Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
-  ros::NodeHandle nh_, pnh_, servicePnh_;
-  ros::CallbackQueue serviceQueue_;
-  std::unique_ptr<ros::AsyncSpinner> serviceSpinner_;
+  ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;
+  // Own callback queues and spinners for the topics and the service: the service may plan for a
+  // while without delaying goals, and nothing goes through the nodelet's queue, which (nodelet
+  // 1.10, ros/nodelet_core#106/#108) can lose a subscriber for good when a message arrives
+  // before onInit() has returned.
+  ros::CallbackQueue topicQueue_, serviceQueue_;
+  std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
   ros::Publisher planPub_, markerPub_, statusPub_;
   ros::ServiceServer planSrv_;

@@ -9,6 +9,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/GetPlan.h>
+#include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -74,6 +75,7 @@ class Planner : public ::testing::Test {
     map_ = std::make_shared<iaco3d::BathymetryMap>(iaco3d::readBathymetry(cfg_.map_file), cfg_.map);
     lattice_ = iaco3d::Lattice::fromMap(*map_, map_->defaultGeometry(cfg_.node.levels));
     startPub_ = nh_.advertise<geometry_msgs::PoseStamped>(ns_ + "/start", 1, true);
+    odomPub_ = nh_.advertise<nav_msgs::Odometry>(ns_ + "/odom", 1, true);
     goalPub_ = nh_.advertise<geometry_msgs::PoseStamped>(goalTopic(planner), 1);
     cloudPub_ = nh_.advertise<sensor_msgs::PointCloud2>(ns_ + "/cloud_in", 1, true);
     pathSub_ =
@@ -88,8 +90,8 @@ class Planner : public ::testing::Test {
         });
     ASSERT_TRUE(waitFor(
         [this] {
-          return startPub_.getNumSubscribers() > 0 && goalPub_.getNumSubscribers() > 0 &&
-                 cloudPub_.getNumSubscribers() > 0;
+          return (cfg_.node.start_from_odom ? odomPub_ : startPub_).getNumSubscribers() > 0 &&
+                 goalPub_.getNumSubscribers() > 0 && cloudPub_.getNumSubscribers() > 0;
         },
         10))
         << "the planner does not subscribe to start, goal and cloud_in under " << ns_;
@@ -139,21 +141,36 @@ class Planner : public ::testing::Test {
   nav_msgs::Path planByTopics(const Vec3& s, const Vec3& g, const std::string& goalFrame = "map",
                               const Vec3& goalInFrame = Vec3::Constant(NAN)) {
     const std::size_t n0 = pathCount();
-    startPub_.publish(pose(s));
-    goalPub_.publish(goalFrame == "map" ? pose(g) : pose(goalInFrame, goalFrame));
+    publishStart(s);
     nav_msgs::Path out;
-    waitFor(
-        [&] {
-          std::lock_guard<std::mutex> lk(mutex_);
-          for (std::size_t n = n0; n < paths_.size(); ++n)
-            if (endsAt(paths_[n], s, g)) {
-              out = paths_[n];
-              return true;
-            }
-          return false;
-        },
-        15);
+    // The goal is sent again every 2 s: it may overtake the start (another topic) or a transform.
+    for (int attempt = 0; attempt < 7 && out.poses.empty(); ++attempt) {
+      goalPub_.publish(goalFrame == "map" ? pose(g) : pose(goalInFrame, goalFrame));
+      waitFor(
+          [&] {
+            std::lock_guard<std::mutex> lk(mutex_);
+            for (std::size_t n = n0; n < paths_.size(); ++n)
+              if (endsAt(paths_[n], s, g)) {
+                out = paths_[n];
+                return true;
+              }
+            return false;
+          },
+          2);
+    }
     return out;
+  }
+  /// The start: on ~start, or as odometry on ~odom when the planner has ~start_from_odom.
+  void publishStart(const Vec3& s) {
+    if (!cfg_.node.start_from_odom) {
+      startPub_.publish(pose(s));
+      return;
+    }
+    nav_msgs::Odometry o;
+    o.header = pose(s).header;
+    o.child_frame_id = "auv";
+    o.pose.pose = pose(s).pose;
+    odomPub_.publish(o);
   }
   std::size_t pathCount() {
     std::lock_guard<std::mutex> lk(mutex_);
@@ -206,7 +223,7 @@ class Planner : public ::testing::Test {
   iaco3d::ros1::Config cfg_;
   std::shared_ptr<iaco3d::BathymetryMap> map_;
   iaco3d::Lattice lattice_;
-  ros::Publisher startPub_, goalPub_, cloudPub_;
+  ros::Publisher startPub_, odomPub_, goalPub_, cloudPub_;
   ros::Subscriber pathSub_, statusSub_;
   std::mutex mutex_;
   std::vector<nav_msgs::Path> paths_;
@@ -254,7 +271,7 @@ TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
 }
 
 TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
-  startPub_.publish(pose(start_));
+  publishStart(start_);
   const Vec3 nan(std::nan(""), goal_.y(), goal_.z());
   const Vec3 outside = goal_ + Vec3(100 * lattice_.geometry().spacing.x(), 0, 0);
   struct Case {
@@ -297,12 +314,9 @@ TEST_F(Planner, GoalInAnotherFrameIsTransformed) {
   t.transform.translation.z = offset.z();
   t.transform.rotation.w = 1;
   tfb.sendTransform(t);
-  // The same point as goal_, in the survey frame; retried until the static transform has arrived.
-  nav_msgs::Path p;
-  for (int attempt = 0; attempt < 5 && !endsAt(p, start_, goal_); ++attempt) {
-    if (attempt) ros::Duration(0.5).sleep();
-    p = planByTopics(start_, goal_, "survey", goal_ - offset);
-  }
+  // The same point as goal_, in the survey frame (planByTopics resends the goal until the static
+  // transform has arrived).
+  const nav_msgs::Path p = planByTopics(start_, goal_, "survey", goal_ - offset);
   EXPECT_TRUE(endsAt(p, start_, goal_))
       << "a goal in frame 'survey' did not give a path to the same point in 'map'";
 }
