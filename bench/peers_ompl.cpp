@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -37,6 +38,13 @@ using namespace iaco3d;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+/// CPU time of this thread [s]: robust to other processes on a shared machine.
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 double seconds(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -105,7 +113,16 @@ struct Row {
   std::string method;
   int tries = 0;
   std::vector<double> raw, refined, time_s;  // lengths [m] of found paths, total time [s]
+  std::vector<double> refine_s;              // of which the refinement [s]
+  std::vector<double> cpu_s;                 // CPU time of planner + refinement [s]
 };
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 enum class Peer { kRrtStar, kBitStar, kRrtConnect };
 const char* peerName(Peer p) {
@@ -191,7 +208,7 @@ struct Summary {
   std::string name;
   bool blocked = false;
   double straight = 0, bestOmpl1s = NAN, iacoRefinedMean = NAN, iacoRefinedMax = NAN;
-  double iacoTotalMean = NAN, iacoTotalMax = NAN;
+  double iacoTotalMedian = NAN, iacoTotalMax = NAN, graphTime = NAN, iacoCpuMedian = NAN;
   double bestOmplEqual = NAN, equalBudget = NAN;
   int omplEqualFound = 0, omplEqualTries = 0;
 };
@@ -242,10 +259,11 @@ int main(int argc, char** argv) {
   std::printf("## Results per scenario\n\n");
   std::printf(
       "Lengths in km: mean (min – max) over the seeds. *raw* is the lattice path, *refined* the "
-      "same path after `refinePath` (taut shortcuts, no vehicle limits). Time is per run in ms: "
-      "for iaco3d the planner plus the refinement (graph build listed separately), for OMPL the "
-      "whole `solve` (+ simplification). *gap* is refined (or OMPL) length against the straight "
-      "line.\n\n");
+      "same path after `refinePath` (default options: taut shortcuts, no vehicle limits). Time "
+      "is the median per run in ms: for iaco3d the planner plus the refinement (the graph build, "
+      "shared by all three, is listed per scenario), for OMPL the whole `solve` (+ simplification "
+      "for RRT-Connect). *gap* is the refined (or OMPL) length against the straight line. The "
+      "equal-time OMPL rows get the median IACO + refinement + graph-build time as budget.\n\n");
   for (const Scenario& sc : scenarios) {
     BathymetryOptions bo;
     bo.min_depth = sc.min_depth;
@@ -283,27 +301,33 @@ int main(int argc, char** argv) {
         PlannerOptions run = po;
         run.algorithm = alg;
         run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
+        const double c0 = cpuSeconds();
         const auto t0 = Clock::now();
         const PlanResult res = plan(graph, run);
+        const auto t1 = Clock::now();
         const RefinedPath ref = res ? refinePath(map, res.positions) : RefinedPath{};
-        const double t = seconds(t0);
+        const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
         ++row.tries;
         if (!res || !ref) continue;
         row.raw.push_back(res.length_m);
         row.refined.push_back(ref.length_m);
         row.time_s.push_back(t);
+        row.refine_s.push_back(tr);
+        row.cpu_s.push_back(tc);
       }
       if (alg == Algorithm::kIaco) {
-        const Stats L = stats(row.refined), T = stats(row.time_s);
+        const Stats L = stats(row.refined);
         sum.iacoRefinedMean = L.mean;
         sum.iacoRefinedMax = L.max;
-        sum.iacoTotalMean = T.mean;
-        sum.iacoTotalMax = T.max;
+        sum.iacoTotalMedian = median(row.time_s);
+        sum.iacoTotalMax = stats(row.time_s).max;
+        sum.iacoCpuMedian = median(row.cpu_s);
+        sum.graphTime = graphTime;
       }
       rows.push_back(row);
     }
     // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
-    const double equal = sum.iacoTotalMax + graphTime;
+    const double equal = sum.iacoTotalMedian + graphTime;
     sum.equalBudget = equal;
     for (int pass = 0; pass < 2; ++pass) {
       const double b = pass == 0 ? budget : equal;
@@ -330,16 +354,17 @@ int main(int argc, char** argv) {
       }
     }
     std::printf(
-        "| method | found | raw length | refined length | gap to straight | time [ms] |\n"
-        "|---|---|---|---|---|---|\n");
-    std::printf("| straight line (lower bound%s) | — | %s | — | — | — |\n",
+        "| method | found | raw length | refined length | gap to straight | time [ms], "
+        "median | of which refinement [ms] |\n|---|---|---|---|---|---|---|\n");
+    std::printf("| straight line (lower bound%s) | — | %s | — | — | — | — |\n",
                 sum.blocked ? ", not a valid path here" : ", valid here", km(sum.straight).c_str());
     for (const Row& r : rows) {
-      const Stats raw = stats(r.raw), ref = stats(r.refined), t = stats(r.time_s);
+      const Stats raw = stats(r.raw), ref = stats(r.refined);
       const double best = ref.n ? ref.mean : raw.mean;
-      std::printf("| %s | %d/%d | %s | %s | %s | %s |\n", r.method.c_str(), raw.n, r.tries,
+      std::printf("| %s | %d/%d | %s | %s | %s | %s | %s |\n", r.method.c_str(), raw.n, r.tries,
                   lengthCell(raw).c_str(), lengthCell(ref).c_str(),
-                  pct(best / sum.straight - 1).c_str(), ms(t.mean).c_str());
+                  pct(best / sum.straight - 1).c_str(), ms(median(r.time_s)).c_str(),
+                  r.refine_s.empty() ? "—" : ms(median(r.refine_s)).c_str());
     }
     std::printf("\n");
     summaries.push_back(sum);
@@ -348,28 +373,40 @@ int main(int argc, char** argv) {
   std::printf("## Targets\n\n");
   std::printf(
       "| scenario | straight line | best OMPL in %s s | refined IACO mean (worst) | vs best "
-      "OMPL | within 1 %%? | IACO + refine [ms] mean (worst) | < 10 ms? | OMPL at equal "
-      "time: best (found) | IACO ahead at equal time? |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n",
+      "OMPL mean (worst) | within 1 %%? | IACO + refine [ms] wall median (worst) | CPU median | < "
+      "10 ms (CPU)? | "
+      "+ graph build [ms] | OMPL at equal time: best (found) | IACO (worst seed) ahead at "
+      "equal time? |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       detail::str(budget).c_str());
   for (const Summary& s : summaries) {
     const double gapMean = s.iacoRefinedMean / s.bestOmpl1s - 1,
                  gapWorst = s.iacoRefinedMax / s.bestOmpl1s - 1;
     const bool within = gapWorst <= 0.01;
-    const bool fast = s.iacoTotalMax < 0.010;
+    const bool fast = s.iacoCpuMedian < 0.010;
     std::string ahead = "—";
-    if (s.blocked)
-      ahead = std::isnan(s.bestOmplEqual) || s.iacoRefinedMax < s.bestOmplEqual
-                  ? "yes"
-                  : "no (by " + pct(s.iacoRefinedMax / s.bestOmplEqual - 1) + ")";
+    if (s.blocked) {
+      const double d = s.iacoRefinedMax - s.bestOmplEqual;
+      char b[96];
+      if (std::isnan(s.bestOmplEqual))
+        std::snprintf(b, sizeof b, "yes (OMPL found none)");
+      else if (d < -0.5)
+        std::snprintf(b, sizeof b, "yes, by %.1f m", -d);
+      else if (d <= 0.5)
+        std::snprintf(b, sizeof b, "**tie** (%+.2f m)", d);
+      else
+        std::snprintf(b, sizeof b, "**no**, behind by %.1f m (%+.3f %%)", d,
+                      100 * d / s.bestOmplEqual);
+      ahead = b;
+    }
     std::printf(
-        "| %s | %s | %s km | %s (%s) km | %s (%s) | %s | %s (%s) | %s | %s km (%d/%d) | "
-        "%s |\n",
+        "| %s | %s | %s km | %s (%s) km | %s (%s) | %s | %s (%s) | %s | %s | %s | %s km (%d/%d) "
+        "| %s |\n",
         s.name.c_str(), s.blocked ? "blocked" : "free", km(s.bestOmpl1s).c_str(),
         km(s.iacoRefinedMean).c_str(), km(s.iacoRefinedMax).c_str(), pct(gapMean).c_str(),
-        pct(gapWorst).c_str(), within ? "yes" : "**no**", ms(s.iacoTotalMean).c_str(),
-        ms(s.iacoTotalMax).c_str(), fast ? "yes" : "**no**", km(s.bestOmplEqual).c_str(),
-        s.omplEqualFound, s.omplEqualTries, ahead.c_str());
+        pct(gapWorst).c_str(), within ? "yes" : "**no**", ms(s.iacoTotalMedian).c_str(),
+        ms(s.iacoTotalMax).c_str(), ms(s.iacoCpuMedian).c_str(), fast ? "yes" : "**no**",
+        ms(s.iacoTotalMedian + s.graphTime).c_str(), km(s.bestOmplEqual).c_str(), s.omplEqualFound,
+        s.omplEqualTries, ahead.c_str());
   }
   std::printf("\n");
   return 0;

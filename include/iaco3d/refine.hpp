@@ -44,7 +44,7 @@ struct RefineOptions {
   bool shortcut = true;
   /// Re-anchoring rounds after the first shortcut: each subdivides every segment and shortcuts
   /// again, so corners slide along the edges towards the taut path.
-  int refine_rounds = 8;
+  int refine_rounds = 4;
   /// Points per segment in each re-anchoring round.
   int refine_subdivisions = 6;
   /// Vertical alternatives of every interior path point tried by the first shortcut: the points
@@ -55,7 +55,7 @@ struct RefineOptions {
   /// consecutive input points (for a lattice path: the level spacing dz).
   double lift_step_m = 0;
   /// Sweeps that slide every corner towards the chord of its neighbours (0 = none).
-  int relax_sweeps = 8;
+  int relax_sweeps = 2;
   /// Stop the rounds when one shortens the path by less than this [m].
   double refine_tolerance_m = 0.01;
   /// Replace horizontal corners by arcs of radius min_turn_radius_m (no effect when it is 0).
@@ -391,6 +391,7 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
 
   // 2. Taut path: shortcut, then re-anchor (subdivide + shortcut) until a round gains little.
   std::vector<Vec3> cur = path;
+  std::vector<std::vector<Vec3>> candidates{path};  // for the turning arcs, least taut first
   // Points of a valid polyline, with `original` marking its own vertices: links between
   // consecutive originals are its segments, known to be valid.
   auto shortcutOnce = [&](const std::vector<Vec3>& pts, const std::vector<int>& station,
@@ -443,6 +444,7 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
       }
     }
     cur = shortcutOnce(pts, station, original, std::numeric_limits<int>::max());
+    candidates.push_back(cur);
     double L = polylineLength(cur);
     for (int round = 0; round < opts.refine_rounds; ++round) {
       std::vector<Vec3> next = detail::dropCollinear(
@@ -457,12 +459,17 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
         break;
       }
     }
+    candidates.push_back(cur);
     // Slide each corner towards the chord of its neighbours as far as the map allows (halving
     // the step): the corners settle on the obstacles they wrap around. Never lengthens the
     // path, since |a − x| + |x − b| is convex along that move and smaller at its end.
+    // A corner whose neighbours did not move in the last sweep would not move again: skip it.
+    std::vector<char> active(cur.size(), 1), movedNow(cur.size(), 0);
     for (int sweep = 0; sweep < opts.relax_sweeps; ++sweep) {
       double gain = 0;
+      std::fill(movedNow.begin(), movedNow.end(), 0);
       for (std::size_t i = 1; i + 1 < cur.size(); ++i) {
+        if (!active[i]) continue;
         const Vec3 a = cur[i - 1], v = cur[i], b = cur[i + 1], d = b - a;
         const double t = std::clamp((v - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
         const Vec3 target = a + t * d;
@@ -476,20 +483,21 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
             cur[i] = x;
             gain += before - after;
             moved = true;
+            movedNow[i] = 1;
           }
         }
         if (moved) continue;
         // Blocked towards the chord: a corner resting on an obstacle slides along it instead
-        // (compass search over the six axis directions with a shrinking step).
+        // (pattern search over the 26 neighbours of a cube with a shrinking step).
         double step = 0.02 * std::min((v - a).norm(), (b - v).norm());
         Vec3 x = v;
         double fx = before;
         int moves = 0;
-        for (int level = 0; level < 8 && moves < 256; ++level, step /= 4) {
+        for (int level = 0; level < 5 && moves < 256; ++level, step /= 4) {
           bool better = false;
-          for (int dir = 0; dir < 6 && !better; ++dir) {
-            Vec3 y = x;
-            y[dir / 2] += dir % 2 ? -step : step;
+          for (int dir = 0; dir < 27 && !better; ++dir) {
+            if (dir == 13) continue;  // (0, 0, 0)
+            const Vec3 y = x + step * Vec3(dir % 3 - 1, dir / 3 % 3 - 1, dir / 9 - 1);
             const double fy = (y - a).norm() + (b - y).norm();
             if (fy < fx && segmentOk(a, y) && segmentOk(y, b)) {
               x = y;
@@ -503,12 +511,18 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
         if (fx < before) {
           cur[i] = x;
           gain += before - fx;
+          movedNow[i] = 1;
         }
       }
-      cur = detail::dropCollinear(cur, segmentOk);
+      for (std::size_t i = 1; i + 1 < cur.size(); ++i)
+        active[i] = movedNow[i - 1] || movedNow[i] || movedNow[i + 1];
       if (gain < opts.refine_tolerance_m) break;
     }
+    cur = detail::dropCollinear(cur, segmentOk);
   }
+
+  candidates.push_back(cur);
+  std::reverse(candidates.begin(), candidates.end());
 
   // 3. Vehicle turning limit: horizontal arcs at the corners, checked against the map.
   const double R = opts.smoothing ? opts.min_turn_radius_m : 0.0;
@@ -521,76 +535,92 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
     // A taut path wraps its obstacles, so an arc cutting a corner can enter them. Then the
     // corner is pushed outwards (horizontally, along its bisector) by the arc's sagitta
     // R·(sec(θ/2) − 1), doubled on each retry, so that the arc passes where the corner was.
-    const double step = opts.arc_step_deg * kPi / 180.0;
-    std::vector<int> pushes(cur.size(), 0);
-    for (int attempt = 0;; ++attempt) {
-      std::vector<Vec3> arcs;
-      std::vector<int> owner;
-      std::string why;
-      int sh = -1;
-      if (!detail::filletCorners(cur, R, step, arcs, owner, why, sh)) {
-        // Two corners too close for their arcs, turning the same way (a path wrapping a curved
-        // obstacle): merge them into one corner where their outer edges meet, outside the
-        // obstacle, and try again.
-        if (sh >= 1 && sh + 2 < int(cur.size()) && attempt < 4 * int(cur.size()) + 64) {
-          const Eigen::Vector2d p0 = cur[sh - 1].head<2>(), p1 = cur[sh].head<2>(),
-                                p2 = cur[sh + 1].head<2>(), p3 = cur[sh + 2].head<2>();
-          const Eigen::Vector2d d1 = p1 - p0, d2 = p3 - p2;
-          auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& w) {
-            return u.x() * w.y() - u.y() * w.x();
-          };
-          const double turn1 = cross(d1, p2 - p1), turn2 = cross(p2 - p1, d2), den = cross(d1, d2);
-          if (turn1 * turn2 > 0 && std::abs(den) > 1e-12 * d1.norm() * d2.norm()) {
-            const double u = cross(p2 - p0, d2) / den;  // p0 + u·d1 meets the line p2 + w·d2
-            const Eigen::Vector2d q = p0 + u * d1;
-            if (u >= 1) {
-              const double f =
-                  (q - p1).norm() / std::max((q - p1).norm() + (p2 - q).norm(), 1e-300);
-              const Vec3 merged(q.x(), q.y(), cur[sh].z() + f * (cur[sh + 1].z() - cur[sh].z()));
-              if (segmentOk(cur[sh - 1], merged) && segmentOk(merged, cur[sh + 2])) {
-                cur[sh] = merged;
-                cur.erase(cur.begin() + sh + 1);
-                pushes.erase(pushes.begin() + sh + 1);
-                continue;
+    auto smooth = [&](std::vector<Vec3>& cur, std::string& err) -> bool {
+      const double step = opts.arc_step_deg * kPi / 180.0;
+      std::vector<int> pushes(cur.size(), 0);
+      for (int attempt = 0;; ++attempt) {
+        std::vector<Vec3> arcs;
+        std::vector<int> owner;
+        std::string why;
+        int sh = -1;
+        if (!detail::filletCorners(cur, R, step, arcs, owner, why, sh)) {
+          // Two corners too close for their arcs, turning the same way (a path wrapping a curved
+          // obstacle): merge them into one corner where their outer edges meet, outside the
+          // obstacle, and try again.
+          if (sh >= 1 && sh + 2 < int(cur.size()) && attempt < 4 * int(cur.size()) + 64) {
+            const Eigen::Vector2d p0 = cur[sh - 1].head<2>(), p1 = cur[sh].head<2>(),
+                                  p2 = cur[sh + 1].head<2>(), p3 = cur[sh + 2].head<2>();
+            const Eigen::Vector2d d1 = p1 - p0, d2 = p3 - p2;
+            auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& w) {
+              return u.x() * w.y() - u.y() * w.x();
+            };
+            const double turn1 = cross(d1, p2 - p1), turn2 = cross(p2 - p1, d2),
+                         den = cross(d1, d2);
+            if (turn1 * turn2 > 0 && std::abs(den) > 1e-12 * d1.norm() * d2.norm()) {
+              const double u = cross(p2 - p0, d2) / den;  // p0 + u·d1 meets the line p2 + w·d2
+              const Eigen::Vector2d q = p0 + u * d1;
+              if (u >= 1) {
+                const double f =
+                    (q - p1).norm() / std::max((q - p1).norm() + (p2 - q).norm(), 1e-300);
+                const Vec3 merged(q.x(), q.y(), cur[sh].z() + f * (cur[sh + 1].z() - cur[sh].z()));
+                if (segmentOk(cur[sh - 1], merged) && segmentOk(merged, cur[sh + 2])) {
+                  cur[sh] = merged;
+                  cur.erase(cur.begin() + sh + 1);
+                  pushes.erase(pushes.begin() + sh + 1);
+                  continue;
+                }
               }
             }
           }
+          err = "no path meets min_turn_radius_m = " + detail::str(R) + " m: " + why;
+          return false;
         }
-        return finish(Status::kNoPath,
-                      "no path meets min_turn_radius_m = " + detail::str(R) + " m: " + why);
-      }
-      std::size_t bad = arcs.size();
-      for (std::size_t n = 0; n + 1 < arcs.size() && bad == arcs.size(); ++n)
-        if (!segmentOk(arcs[n], arcs[n + 1])) bad = n;
-      if (bad == arcs.size()) {
-        cur = std::move(arcs);
-        break;
-      }
-      const int i =
-          owner[bad + 1] > 0 && owner[bad + 1] + 1 < int(cur.size()) ? owner[bad + 1] : owner[bad];
-      auto fail = [&](const std::string& more) {
-        return finish(
-            Status::kNoPath,
-            "no path meets min_turn_radius_m = " + detail::str(R) + " m: the turn near " +
+        std::size_t bad = arcs.size();
+        for (std::size_t n = 0; n + 1 < arcs.size() && bad == arcs.size(); ++n)
+          if (!segmentOk(arcs[n], arcs[n + 1])) bad = n;
+        if (bad == arcs.size()) {
+          cur = std::move(arcs);
+          return true;
+        }
+        const int i = owner[bad + 1] > 0 && owner[bad + 1] + 1 < int(cur.size()) ? owner[bad + 1]
+                                                                                 : owner[bad];
+        auto fail = [&](const std::string& more) {
+          err = "no path meets min_turn_radius_m = " + detail::str(R) + " m: the turn near " +
                 detail::str(arcs[bad]) + " " +
                 (pitchOk(arcs[bad], arcs[bad + 1])
                      ? "leaves the free space" + whyArc(arcs[bad], arcs[bad + 1])
                      : "would be steeper than max_pitch_deg = " + detail::str(opts.max_pitch_deg)) +
-                more);
-      };
-      if (i <= 0 || i + 1 >= int(cur.size()) || pushes[i] >= 6 || attempt >= 64)
-        return fail(i > 0 && i + 1 < int(cur.size()) ? " (moving the corner outwards did not help)"
-                                                     : "");
-      const Eigen::Vector2d in = (cur[i] - cur[i - 1]).head<2>().normalized(),
-                            out = (cur[i + 1] - cur[i]).head<2>().normalized();
-      const double theta = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
-      const Eigen::Vector2d away = (in - out).normalized();
-      const double delta = R * (1 / std::cos(theta / 2) - 1) * std::pow(2.0, pushes[i]++) + 1e-6;
-      const Vec3 moved = cur[i] + Vec3(away.x(), away.y(), 0) * delta;
-      if (!segmentOk(cur[i - 1], moved) || !segmentOk(moved, cur[i + 1]))
-        return fail(" (there is no room to move the corner outwards)");
-      cur[i] = moved;
+                more;
+          return false;
+        };
+        if (i <= 0 || i + 1 >= int(cur.size()) || pushes[i] >= 6 || attempt >= 64)
+          return fail(
+              i > 0 && i + 1 < int(cur.size()) ? " (moving the corner outwards did not help)" : "");
+        const Eigen::Vector2d in = (cur[i] - cur[i - 1]).head<2>().normalized(),
+                              out = (cur[i + 1] - cur[i]).head<2>().normalized();
+        const double theta = std::acos(std::clamp(in.dot(out), -1.0, 1.0));
+        const Eigen::Vector2d away = (in - out).normalized();
+        const double delta = R * (1 / std::cos(theta / 2) - 1) * std::pow(2.0, pushes[i]++) + 1e-6;
+        const Vec3 moved = cur[i] + Vec3(away.x(), away.y(), 0) * delta;
+        if (!segmentOk(cur[i - 1], moved) || !segmentOk(moved, cur[i + 1]))
+          return fail(" (there is no room to move the corner outwards)");
+        cur[i] = moved;
+      }
+    };
+    // The tautest candidate whose corners take arcs wins; the candidates get less taut (fewer,
+    // longer segments) down to the input path itself, whose segments are one plane long.
+    std::string firstErr;
+    bool done = false;
+    for (std::vector<Vec3>& c : candidates) {
+      std::string err;
+      if (smooth(c, err)) {
+        cur = std::move(c);
+        done = true;
+        break;
+      }
+      if (firstErr.empty()) firstErr = err;
     }
+    if (!done) return finish(Status::kNoPath, firstErr);
   }
 
   // 4. Densify. Sub-segments of free segments are free in exact arithmetic; the points are
