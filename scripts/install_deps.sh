@@ -11,4 +11,5 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   libvisualization-msgs-dev libsensor-msgs-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev \
   librostest-dev python3-rostest python3-roslaunch rospack-tools rosbash catkin-lint \
   libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libdiagnostic-updater-dev \
-  python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs
+  python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
+  python3-rosservice python3-diagnostic-msgs
