@@ -411,6 +411,10 @@ TEST_F(OctomapFiles, StartInsideOccupiedOrOutsideIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("outside the lattice"), std::string::npos) << e.what();
   }
   EXPECT_NE(m.whyNotFree(Vec3(30, 3, 2)).find("outside the bounds"), std::string::npos);
+  // On the lattice's outer boundary (half a spacing beyond the first node): kept, not rejected.
+  const Lattice coarse = m.lattice(m.geometryWithSpacing(Vec3(2, 2, 2)));
+  const Vec3 edge = coarse.geometry().origin - coarse.geometry().spacing / 2 + Vec3(0, 1, 1);
+  EXPECT_EQ(snapToLattice(coarse, m, edge, "start")[0], 0);
 }
 
 // --- the CLI on a tree ---------------------------------------------------------------------------

@@ -85,10 +85,13 @@ Index3 snapToLattice(const Lattice& lattice, const Map& map, const Vec3& p, cons
   if (!p.allFinite())
     throw InvalidInput(std::string(what) + " " + detail::str(p) + " is not a finite position");
   const LatticeGeometry& g = lattice.geometry();
-  const Index3 n = g.nearest(p);
+  Index3 n = g.nearest(p);
+  const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
+  // A position exactly on the outer half-spacing boundary rounds away from the lattice; the
+  // message below allows it, so keep it on the boundary node.
+  if (!lattice.contains(n) && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
+    n = n.max(0).min(g.shape - 1);
   if (!lattice.contains(n)) {
-    const Vec3 lo = g.origin - g.spacing / 2,
-               hi = g.position(g.shape - 1) + g.spacing / 2;
     throw InvalidInput(std::string(what) + " " + detail::str(p) +
                        " is outside the lattice: allowed x " + detail::str(lo.x()) + " .. " +
                        detail::str(hi.x()) + ", y " + detail::str(lo.y()) + " .. " +
