@@ -294,8 +294,8 @@ int main(int argc, char** argv) {
     for (Algorithm alg : {Algorithm::kOptimal, Algorithm::kIaco, Algorithm::kAco}) {
       Row row;
       row.method = alg == Algorithm::kOptimal ? "iaco3d exact lattice optimum"
-                   : alg == Algorithm::kIaco  ? "iaco3d IACO (paper settings)"
-                                              : "iaco3d ACO (paper settings)";
+                   : alg == Algorithm::kIaco  ? "iaco3d IACO (defaults: 10 ants, 100 iterations)"
+                                              : "iaco3d ACO (defaults: 10 ants, 100 iterations)";
       const int n = alg == Algorithm::kOptimal ? 1 : seeds;
       for (int k = 0; k < n; ++k) {
         PlannerOptions run = po;
@@ -389,12 +389,12 @@ int main(int argc, char** argv) {
       char b[96];
       if (std::isnan(s.bestOmplEqual))
         std::snprintf(b, sizeof b, "yes (OMPL found none)");
-      else if (d < -0.5)
-        std::snprintf(b, sizeof b, "yes, by %.1f m", -d);
-      else if (d <= 0.5)
-        std::snprintf(b, sizeof b, "**tie** (%+.2f m)", d);
+      else if (d < 0)
+        std::snprintf(b, sizeof b, "yes, by %.2f m (%.3f %%)", -d, -100 * d / s.bestOmplEqual);
+      else if (d == 0)
+        std::snprintf(b, sizeof b, "**tie**");
       else
-        std::snprintf(b, sizeof b, "**no**, behind by %.1f m (%+.3f %%)", d,
+        std::snprintf(b, sizeof b, "**no**, behind by %.2f m (%+.3f %%)", d,
                       100 * d / s.bestOmplEqual);
       ahead = b;
     }
