@@ -249,6 +249,7 @@ TEST(EquationIaco, AttractionOverExclusionHandComputed) {
   io.ants = 3;
   io.alpha = 2;
   io.deposit = 2;
+  io.local_factor = 1;  // eq. 11 as printed (the library default is 0: off)
   const Iaco colony(g, io);
   ExclusionPheromone pher(g, io);
   const int a = g.id(1, 0, 0), b = g.id(1, 1, 0);
@@ -333,6 +334,7 @@ TEST(Roulette, SeededFrequenciesFollowP) {
   AcoOptions ao;
   ao.ants = 1;
   ao.iterations = 1;
+  ao.q0 = 0;  // pure roulette (the paper; the library default is 0.7)
   constexpr int kRuns = 4000;
   int b = 0;
   for (int s = 0; s < kRuns; ++s) {

@@ -78,7 +78,9 @@ struct SearchOptions {
   /// Exponent of S (eq. 3) in eq. 1, applied as S^+w_safety so that safer nodes are preferred.
   double w_safety = 1.0;
   /// Exponent of Q (eq. 4) in eq. 1, applied as Q^-w_goal so that nodes nearer the goal win.
-  double w_goal = 1.0;
+  /// Default 10 (the paper: 1): the best of the ablation and the held-out crossings in
+  /// docs/results.md; `paperPreset()` (presets.hpp) restores 1.
+  double w_goal = 10.0;
 
   template <class V>
   void visit(V&& v) {
@@ -107,8 +109,9 @@ struct ColonyOptions {
   double tau0 = 1.0;         ///< initial pheromone τ0 on every node (Table 1: 1)
   /// ACS "pseudo-random proportional" exploitation: with probability q0 an ant takes the
   /// candidate of highest probability instead of spinning the roulette. 0 = pure roulette,
-  /// which is what eq. 9 and Step (4) of §3.3.2 describe.
-  double q0 = 0.0;
+  /// which is what eq. 9 and Step (4) of §3.3.2 describe (the paper's value, `paperPreset()`).
+  /// Default 0.7: with it IACO's mean stays within 2 % of the optimum (docs/results.md).
+  double q0 = 0.7;
   /// Path lengths enter K / length (eq. 14) and Q^k / f (eq. 15) in units of this many metres
   /// (1000: kilometres, the unit of the paper's tables).
   double cost_unit_m = 1000.0;
@@ -141,8 +144,9 @@ enum class GlobalDeposit : std::uint8_t {
 struct IacoOptions : ColonyOptions {
   double deposit = 100.0;  ///< Q^k, the fixed pheromone amount of eq. 11 and 15 (Table 1: 100)
   /// Scale of the local update (eq. 11): τ^k += local_factor · Q^k when ant k passes a node.
-  /// 1 is the paper; 0 switches the local update off.
-  double local_factor = 1.0;
+  /// 1 is the paper (`paperPreset()`); 0, the default, switches the local update off: as printed,
+  /// it locks every ant onto its first path (Q^k = 100 against τ0 = 1, α = 5; docs/results.md).
+  double local_factor = 0.0;
   GlobalDeposit global_deposit = GlobalDeposit::kBestAnt;
 
   template <class V>
