@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "iaco3d/graph.hpp"
 #include "iaco3d/octomap.hpp"
 
 namespace {
@@ -108,6 +109,32 @@ void BM_SegmentCheck(benchmark::State& state) {
   state.counters["free_fraction"] = double(free) / double(total);
 }
 BENCHMARK(BM_SegmentCheck)->ArgName("clearance_cm")->Arg(0)->Arg(50);
+
+// The search graph on a tree (edge checks against the tree for every candidate move), on a
+// 50 m × 50 m part of the seabed: lattice spacing 0.5 m, start and goal 0.3 m under the top.
+void BM_SearchGraph(benchmark::State& state) {
+  const bool edges = state.range(0) != 0;
+  const Box3 part{Vec3(0, 0, 0.6), Vec3(50, 50, 3.4)};
+  const OctomapMap map(seabedTree(), {0.0, UnknownSpace::kFree}, part);
+  const Lattice l = map.lattice(map.geometryWithSpacing(Vec3::Constant(0.5)));
+  const Index3 s(0, 50, l.shape()[2] - 1), g(l.shape()[0] - 1, 50, l.shape()[2] - 1);
+  SearchOptions so;
+  so.edge_check = edges;
+  long long edgeCount = 0;
+  for (auto _ : state) {
+    const SearchGraph graph(l, map, s, g, so);
+    edgeCount = graph.edgeCount();
+    benchmark::DoNotOptimize(edgeCount);
+  }
+  state.counters["nodes"] = double(l.geometry().size());
+  state.counters["edges"] = double(edgeCount);
+}
+BENCHMARK(BM_SearchGraph)
+    ->ArgName("edge_check")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -317,7 +317,7 @@ TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   // A region far too large for a lattice at the resolution still gets a default lattice.
   const OctomapMap wide(fx::buildTree(s), {},
                         Box3{Vec3(-3000, -3000, -3000), Vec3(3000, 3000, 3000)});
-  const LatticeGeometry big = wide.defaultGeometry();
+  const LatticeGeometry big = wide.defaultGeometry(1000000);
   EXPECT_LE(big.size(), 1000000);
   EXPECT_DOUBLE_EQ(big.spacing.x(), 60.0);  // 6000 m / 60 m: 100³ = 10⁶; 59 m: 101³ > 10⁶
   EXPECT_EQ(big.shape[0], 100);

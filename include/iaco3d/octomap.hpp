@@ -388,8 +388,9 @@ class OctomapMap {
   }
 
   /// The CLI's default lattice: the spacing is the tree resolution times the smallest whole
-  /// factor that keeps the lattice within `maxNodes` nodes.
-  LatticeGeometry defaultGeometry(long long maxNodes = 1000000) const {
+  /// factor that keeps the lattice within `maxNodes` nodes. (The default keeps the search
+  /// graph's edge checks against the tree, about 1 µs per candidate move, to seconds.)
+  LatticeGeometry defaultGeometry(long long maxNodes = 100000) const {
     if (maxNodes < 1) throw InvalidInput("maxNodes = " + detail::str(maxNodes) + " must be >= 1");
     const Vec3 ext = bounds_.max - bounds_.min;
     const auto nodes = [&](double f) {  // as geometryWithSpacing counts them; falls as f grows
