@@ -286,6 +286,7 @@ TEST(EquationIaco, LogWeightsMatchTheLiteralNormalisedEquations) {
   io.ants = 4;
   io.alpha = 1.7;
   io.deposit = 1;
+  io.local_factor = 1;  // deposits make the fields differ
   ExclusionPheromone pher(g, io);
   for (int r = 0; r < 60; ++r)
     pher.onVisit(int(unit(2 * r) * io.ants), int(unit(2 * r + 1) * g.nodeCount()));
@@ -438,6 +439,7 @@ TEST(EquationUpdates, RepeatedUpdatesReachTheirFixedPointsAndStayFinite) {
   io.alpha = 5;
   io.rho = 0.9;
   io.deposit = 100;
+  io.local_factor = 1;
   AcoOptions ao;
   ao.alpha = 5;
   ao.rho = 0.9;

@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "fixtures.hpp"
+#include "iaco3d/presets.hpp"
 
 namespace iaco3d::test {
 namespace {
@@ -212,27 +213,33 @@ TEST(Planners, SameSeedSamePathBitForBit) {
 // --- statistics against the exact optimum ------------------------------------------------------
 
 struct Bound {
+  const char* preset;
   const char* file;
   Algorithm algorithm;
   double maxMeanRatio;  ///< mean length / optimum over kRuns seeded runs, with a margin
 };
 
 TEST(Planners, SeededRunsStayWithinAFactorOfTheOptimum) {
-  // Table 1 settings (10 ants, 100 iterations, α = 5, ρ = 0.5), 20 seeds, the default lattice,
-  // start over (0, 10), goal over (20, 4), one level above the seabed.
-  // Measured mean / optimum (seeds 1..20, commit 7effddd, printed as "[ measured ]" by this
-  // test): beside each bound, which adds a margin of about 0.07 for later changes of the colony.
+  // 20 seeds on the default lattice, start over (0, 10), goal over (20, 4), one level above the
+  // seabed; the paper's Table 1 configuration (presets.hpp) and the library defaults.
+  // Measured mean / optimum (seeds 1..20, printed as "[ measured ]" by this test; defaults
+  // w_goal 10, q0 0.7, local_factor 0) beside each bound; the bound adds a margin for later
+  // changes of the colony.
   constexpr int kRuns = 20;
   const Bound bounds[] = {
-      {"a_flat_shelf_21x21.asc", Algorithm::kIaco, 1.32},   // measured 1.244 (worst run 1.312)
-      {"a_flat_shelf_21x21.asc", Algorithm::kAco, 1.10},    // measured 1.031 (worst run 1.092)
-      {"b_steep_slope_21x21.asc", Algorithm::kIaco, 1.32},  // measured 1.242 (worst run 1.314)
-      {"b_steep_slope_21x21.asc", Algorithm::kAco, 1.10},   // measured 1.038 (worst run 1.079)
+      {"paper", "a_flat_shelf_21x21.asc", Algorithm::kIaco, 1.32},     // 1.244 (worst run 1.312)
+      {"paper", "a_flat_shelf_21x21.asc", Algorithm::kAco, 1.10},      // 1.031 (worst run 1.092)
+      {"paper", "b_steep_slope_21x21.asc", Algorithm::kIaco, 1.32},    // 1.242 (worst run 1.314)
+      {"paper", "b_steep_slope_21x21.asc", Algorithm::kAco, 1.10},     // 1.038 (worst run 1.079)
+      {"default", "a_flat_shelf_21x21.asc", Algorithm::kIaco, 1.05},   // 1.000 (worst run 1.000)
+      {"default", "a_flat_shelf_21x21.asc", Algorithm::kAco, 1.05},    // 1.004 (worst run 1.037)
+      {"default", "b_steep_slope_21x21.asc", Algorithm::kIaco, 1.05},  // 1.002 (worst run 1.004)
+      {"default", "b_steep_slope_21x21.asc", Algorithm::kAco, 1.05},   // 1.003 (worst run 1.005)
   };
   for (const Bound& b : bounds) {
     const BundledProblem p(b.file);
     const Index3 s = p.over(0, 10), g = p.over(20, 4);
-    PlannerOptions po;
+    PlannerOptions po = preset(b.preset);
     po.algorithm = b.algorithm;
     const SearchGraph graph(p.lattice, p.map, s, g, po.search);
     const double opt = planOptimal(graph).length_m;
@@ -247,10 +254,10 @@ TEST(Planners, SeededRunsStayWithinAFactorOfTheOptimum) {
       worst = std::max(worst, res.length_m);
     }
     const double ratio = sum / kRuns / opt;
-    std::printf("[ measured ] %s %s: mean/optimum %.4f, worst/optimum %.4f (optimum %.1f m)\n",
-                b.file, toString(b.algorithm), ratio, worst / opt, opt);
+    std::printf("[ measured ] %s %s %s: mean/optimum %.4f, worst/optimum %.4f (optimum %.1f m)\n",
+                b.preset, b.file, toString(b.algorithm), ratio, worst / opt, opt);
     EXPECT_EQ(success, kRuns);
-    EXPECT_LE(ratio, b.maxMeanRatio) << b.file << " " << toString(b.algorithm);
+    EXPECT_LE(ratio, b.maxMeanRatio) << b.preset << " " << b.file << " " << toString(b.algorithm);
   }
 }
 
