@@ -1,11 +1,16 @@
 // Tests of the path refinement (include/iaco3d/refine.hpp): validity under the map's own check,
 // never longer than the lattice path, exact end points, vehicle limits, clear failures.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/refine.hpp"
 
@@ -275,6 +280,90 @@ TEST(Refine, DensifyKeepsTheGeometry) {
   EXPECT_NEAR(a.length_m, b.length_m, 1e-6 * a.length_m);
   EXPECT_GE(b.positions.size(), std::size_t(a.length_m / 100));
   expectValid(map, res.positions, b, dense, "densified");
+}
+
+// --- the CLI: refined_path / refined_length_m in the JSON, the limit flags ---------------------
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+CliRun cli(const test::TempDir& dir, const std::string& args) {
+  const std::string out = dir.path("stdout.txt");
+  const std::string cmd =
+      "'" + std::string(IACO3D_PLAN_EXE) + "' " + args + " > '" + out + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+TEST(RefineCli, JsonCarriesTheRefinedPathBesideTheLatticePath) {
+  const test::TempDir dir("refine_cli");
+  const std::string json = dir.path("out.json");
+  const CliRun r = cli(dir, std::string("--map '") + kGrids[1] +
+                                "' --min-depth 480 --start-index 18,0,6 --goal-index 18,20,6 "
+                                "--runs 2 --iterations 20 --min-turn-radius-m 100 "
+                                "--densify-spacing-m 300 --json '" +
+                                json + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(json);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["runs"].size(), 2u);
+  EXPECT_EQ(doc["options"]["min_turn_radius_m"], 100.0);
+  const BathymetryMap map(readEsriAscii(kGrids[1]), {0, 480});
+  for (const auto& run : doc["runs"]) {
+    ASSERT_TRUE(run["refined_length_m"].is_number()) << run.dump();
+    const double lattice = run["length_m"], refined = run["refined_length_m"];
+    EXPECT_LE(refined, lattice);
+    const auto& path = run["path"];
+    const auto& rp = run["refined_path"];
+    ASSERT_GE(rp.size(), 2u);
+    EXPECT_EQ(rp.front()["position"], path.front()["position"]);
+    EXPECT_EQ(rp.back()["position"], path.back()["position"]);
+    EXPECT_FALSE(rp.front().contains("index"));  // refined points are off the lattice
+    std::vector<Vec3> pts;
+    for (const auto& p : rp) pts.emplace_back(p["position"][0], p["position"][1], p["position"][2]);
+    EXPECT_NEAR(polylineLength(pts), refined, 1e-6 * refined);
+    for (std::size_t n = 0; n + 1 < pts.size(); ++n) {
+      EXPECT_TRUE(map.isSegmentFree(pts[n], pts[n + 1])) << "segment " << n;
+      EXPECT_LE((pts[n + 1] - pts[n]).norm(), 300 * (1 + 1e-9)) << "segment " << n;
+    }
+  }
+  EXPECT_TRUE(doc["summary"]["mean_refined_length_m"].is_number());
+}
+
+TEST(RefineCli, APitchLimitThatRulesThePairOutIsReported) {
+  const test::TempDir dir("refine_cli_pitch");
+  // Grid B, 486 m up over 4 km (6.9 deg) with a 5 deg limit: window_vertical 0, no path.
+  const CliRun r = cli(dir, std::string("--map '") + kGrids[1] +
+                                "' --start-index 0,10,2 --goal-index 4,10,6 --max-pitch-deg 5");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("pitch limit rules it out"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max_pitch_deg = 5"), std::string::npos) << r.out;
+  // With 10 deg the window is 1 level per plane: the climb is possible and the path within it.
+  const std::string json = dir.path("ok.json");
+  const CliRun ok = cli(dir, std::string("--map '") + kGrids[1] +
+                                 "' --start-index 0,10,2 --goal-index 4,10,6 --max-pitch-deg 10 "
+                                 "--algorithm optimal --json '" +
+                                 json + "'");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  std::ifstream in(json);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["options"]["window_vertical"], 1);
+  const auto& rp = doc["runs"][0]["refined_path"];
+  for (std::size_t n = 0; n + 1 < rp.size(); ++n) {
+    const Vec3 a(rp[n]["position"][0], rp[n]["position"][1], rp[n]["position"][2]);
+    const Vec3 b(rp[n + 1]["position"][0], rp[n + 1]["position"][1], rp[n + 1]["position"][2]);
+    EXPECT_LE(std::abs(pitchDeg(a, b)), 10 + 1e-7);
+  }
+  // An impossible turning radius: a lattice path exists, but none meets the limits.
+  const CliRun turn = cli(dir, std::string("--map '") + kGrids[1] +
+                                   "' --min-depth 480 --start-index 18,0,6 --goal-index 18,20,6 "
+                                   "--algorithm optimal --min-turn-radius-m 1e6");
+  EXPECT_EQ(turn.code, 3) << turn.out;
+  EXPECT_NE(turn.out.find("no path meets the vehicle limits"), std::string::npos) << turn.out;
 }
 
 }  // namespace
