@@ -326,6 +326,38 @@ int main(int argc, char** argv) {
       }
       rows.push_back(row);
     }
+    // What the vehicle limits cost: IACO on the window derived from a 10 deg pitch limit, refined
+    // with that limit and 100 m turns (not part of the verdicts: OMPL runs without limits).
+    {
+      RefineOptions lim;
+      lim.max_pitch_deg = 10;
+      lim.min_turn_radius_m = 100;
+      PlannerOptions run = po;
+      run.search.window_vertical =
+          windowVerticalForPitch(lattice.geometry(), sc.start, sc.goal, lim.max_pitch_deg);
+      const SearchGraph limited(lattice, map, sc.start, sc.goal, run.search);
+      Row row;
+      row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " +
+                   detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
+      for (int k = 0; k < seeds && limited.reachable(); ++k) {
+        run.iaco.seed = std::uint64_t(k + 1);
+        const double c0 = cpuSeconds();
+        const auto t0 = Clock::now();
+        const PlanResult res = plan(limited, run);
+        const auto t1 = Clock::now();
+        const RefinedPath ref = res ? refinePath(map, res.positions, lim) : RefinedPath{};
+        const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
+        ++row.tries;
+        if (!res || !ref) continue;
+        row.raw.push_back(res.length_m);
+        row.refined.push_back(ref.length_m);
+        row.time_s.push_back(t);
+        row.refine_s.push_back(tr);
+        row.cpu_s.push_back(tc);
+      }
+      if (!limited.reachable()) row.tries = seeds;
+      rows.push_back(row);
+    }
     // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
     const double equal = sum.iacoTotalMedian + graphTime;
     sum.equalBudget = equal;

@@ -75,7 +75,10 @@ ompl=$(dpkg-query -W -f='${Version}' libompl-dev 2>/dev/null || echo unknown)
   echo "  says by how much; a miss of the 10 ms target would come from the refinement around curved"
   echo "  walls (see the *of which refinement* column) or from the colony itself (IACO column minus"
   echo "  refinement), and \`--relax-sweeps\` / \`--refine-rounds\` trade refinement time for length."
-  echo "- The vehicle limits (\`max_pitch_deg\`, \`min_turn_radius_m\`) are not used here because the"
-  echo "  OMPL planners run without them; \`test/test_refine.cpp\` checks that refined paths meet them."
+  echo "- The vehicle limits (\`max_pitch_deg\`, \`min_turn_radius_m\`) are off in the comparison because"
+  echo "  the OMPL planners run without them. The row *IACO, limits* shows what they cost: the lattice"
+  echo "  window derived from a 10° pitch limit, then the refinement with that limit and horizontal"
+  echo "  arcs of at least 100 m at every corner (\`test/test_refine.cpp\` checks that refined paths meet"
+  echo "  them; a failed refinement counts as not found)."
 } > docs/peers.md
 echo "wrote docs/peers.md"
