@@ -286,6 +286,7 @@ def stage_fine(b, res):
                 row["live_nodes"] = doc["graph"]["live_nodes"]
                 row["edges"] = doc["graph"]["edges"]
                 row["graph_time_s"] = doc["graph"]["build_time_s"]
+                row["optimum_time_s"] = doc.get("optimum_time_s", float("nan"))
             rows.append(row)
     res["fine"] = {"runs": FINE_RUNS, "rows": rows}
 
@@ -339,7 +340,18 @@ def stage_validation(b, res):
                          "gap_max_of_means_pct": max(gaps), "gap_worst_pct": max(worst),
                          "pairs_within_2pct": sum(g <= 2 for g in gaps), "mean_time_s": statistics.mean(times),
                          "per_pair": gaps})
-    res["validation"] = {"pairs": pairs, "runs": VALIDATION_RUNS, "grid": grid,
+    alpha0 = []
+    for pr in pairs:  # IACO with its pheromone off: what the heuristic and q0 do alone
+        b.progress("validation: IACO with alpha = 0 (no pheromone), crossing %d" % pr["id"])
+        alpha0.append(summary(b.run("val_a0_p%d" % pr["id"], pr, "iaco",
+                                    ["--local-factor", "0", "--q0", "0.7", "--w-goal", "10", "--alpha", "0"],
+                                    VALIDATION_RUNS))["gap_mean_pct"])
+    aco = []
+    for pr in pairs:  # the classic ACO at the chosen defaults, for comparison
+        b.progress("validation: ACO with q0 = 0.7, w_goal = 10, crossing %d" % pr["id"])
+        aco.append(summary(b.run("val_aco_p%d" % pr["id"], pr, "aco", ["--q0", "0.7", "--w-goal", "10"],
+                                 VALIDATION_RUNS))["gap_mean_pct"])
+    res["validation"] = {"pairs": pairs, "runs": VALIDATION_RUNS, "grid": grid, "aco_per_pair": aco, "alpha0_per_pair": alpha0,
                          "note": "IACO, local update off, the other options at their defaults"}
 
 
@@ -356,7 +368,7 @@ def main():
                ("ablation" in stages) * n * len(ABLATION) +
                ("sweep" in stages) * n * sum(len(v) for v in SWEEP.values()) +
                ("fine" in stages) * n * 4 * len(FINE) +
-               ("validation" in stages) * VALIDATION_PAIRS * len(VALIDATION_GRID["q0"]) * len(VALIDATION_GRID["w_goal"]))
+               ("validation" in stages) * VALIDATION_PAIRS * (2 + len(VALIDATION_GRID["q0"]) * len(VALIDATION_GRID["w_goal"])))
     res_path = os.path.join(a.out, "paper_results.json")
     res = {}
     if os.path.exists(res_path):

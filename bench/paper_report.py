@@ -96,6 +96,11 @@ def verdict_rows(res):
     return rows
 
 
+def cmp(a, b, tol=0.0005):
+    """'yes' when a < b by more than tol [km] (half a metre), 'tie' within it, else 'no'."""
+    return "tie" if abs(a - b) <= tol else yes(a < b)
+
+
 def yes(b):
     return "yes" if b else "**no**"
 
@@ -122,13 +127,24 @@ def main():
     L.append("## Verdict\n")
     L.append("The paper claims (Tables 2–7) that IACO finds shorter and more stable paths than the "
              "classic ACO: IACO/ACO mean length = 0.845, 0.758, 0.862 in Simulations 1–3.\n")
-    L.append("| scenario | paper IACO/ACO | ours, faithful IACO/ACO | faithful IACO shorter? | faithful IACO smaller spread? | faithful IACO gap | ACO gap | default IACO gap | default IACO/paper ACO |")
-    L.append("|---|---|---|---|---|---|---|---|---|")
+    L.append("Faithful reading (`--preset paper`, Table 1) — means over seeds 1..8:\n")
+    L.append("| scenario | paper's IACO/ACO | our IACO/ACO | IACO shorter? | IACO smaller spread? (std dev) | IACO gap to optimum | ACO gap to optimum |")
+    L.append("|---|---|---|---|---|---|---|")
     for v in V:
-        L.append("| %d | %.3f | %.3f | %s | %s (std %.3f vs %.3f km) | %s | %s | %s | %.3f |" % (
+        L.append("| %d | %.3f | %.3f | %s | %s (%.3f vs %.3f km) | %s | %s |" % (
             v["id"], v["paper_ratio"], v["ratio"], yes(v["shorter"]), yes(v["tighter"]),
             v["iaco"]["std_km"], v["aco"]["std_km"], pct(v["iaco"]["gap_mean_pct"]),
-            pct(v["aco"]["gap_mean_pct"]), pct(v["def"]["gap_mean_pct"]), v["def_ratio"]))
+            pct(v["aco"]["gap_mean_pct"])))
+    L.append("")
+    L.append("Library defaults (both colonies with `local_factor = 0`, `q0 = 0.7`, `w_goal = 10`):\n")
+    L.append("| scenario | IACO/ACO | IACO shorter? | IACO smaller spread? (std dev) | IACO gap to optimum | ACO gap to optimum |")
+    L.append("|---|---|---|---|---|---|")
+    for v in V:
+        d, da = v["def"], v["def_aco"]
+        L.append("| %d | %.4f | %s | %s (%.4f vs %.4f km) | %s | %s |" % (
+            v["id"], d["mean_km"] / da["mean_km"], cmp(d["mean_km"], da["mean_km"]),
+            cmp(d["std_km"], da["std_km"]), d["std_km"], da["std_km"], pct(d["gap_mean_pct"]),
+            pct(da["gap_mean_pct"])))
     L.append("")
     n_short = sum(v["shorter"] for v in V)
     L.append(
@@ -146,17 +162,46 @@ def main():
             n_short, len(V), " / ".join(pct(v["iaco"]["gap_mean_pct"]) for v in V),
             " / ".join(pct(v["aco"]["gap_mean_pct"]) for v in V),
             " / ".join(str(improved_after_first(v["iaco"])) for v in V), len(V[0]["iaco"]["lengths_km"])))
+    abl = {row["label"]: [x["gap_mean_pct"] for x in row["scenarios"]] for row in res.get("ablation", {}).get("rows", [])}
+
+    def gaps(label):
+        return " / ".join(pct(x) for x in abl[label]) if label in abl else "(not run)"
+
     L.append(
         "**What makes IACO good is not the pheromone exclusion.** The ablation below changes one "
-        "ambiguous choice at a time. Only three matter: switching the additive local update "
-        "(eq. 11) off removes the lock-in; ACS exploitation q0 (take the best candidate with "
-        "probability q0, §3.3.2 names a \"pseudo-random proportional rule\" but prints only the "
-        "roulette) makes the walks follow the heuristic; a stronger goal term w_goal of eq. 1 "
-        "makes the heuristic point at the goal. Together they bring IACO to %s of the optimum. "
-        "The same q0 and w_goal help the classic ACO just as much (see *default ACO*), and IACO "
-        "with the pheromone switched off (α = 0) does about as well as with it (ablation) — the "
-        "quality comes from the exploitation and the heuristic, not from the exclusion.\n" % (
-            " / ".join(pct(v["def"]["gap_mean_pct"]) for v in V)))
+        "ambiguous choice at a time (%d seeds). Only three matter: switching the additive local update "
+        "(eq. 11) off removes the lock-in (%s); ACS exploitation q0 = 0.7 (take the best candidate with "
+        "probability q0 — §3.3.2 names a \"pseudo-random proportional rule\" but prints only the "
+        "roulette) makes the walks follow the heuristic; a stronger goal term w_goal = 10 in eq. 1 "
+        "makes the heuristic point at the goal. Together (the library default) they bring IACO to %s "
+        "of the optimum. The same q0 and w_goal take the classic ACO from %s to %s, and the default "
+        "IACO with its pheromone switched off (α = 0, heuristic and exploitation only) reaches %s, "
+        "as good as with it or better: the quality comes from the exploitation and the heuristic, not "
+        "from the exclusion.\n" % (
+            res.get("ablation", {}).get("runs", 0), gaps("local update eq. 11 off"),
+            gaps("default IACO"), gaps("paper ACO (Table 1)"), gaps("default ACO"),
+            gaps("default, alpha = 0 (pheromone off: heuristic only)")))
+    nd = sum(cmp(v["def"]["mean_km"], v["def_aco"]["mean_km"]) != "**no**" for v in V)
+    ns = sum(cmp(v["def"]["std_km"], v["def_aco"]["std_km"]) != "**no**" for v in V)
+    txt = ("**With the tuned defaults on both colonies**, IACO's mean is shorter than ACO's (or equal within half a metre) "
+           "in %d of %d scenarios and its spread smaller (or equal) in %d of %d: %s" % (
+               nd, len(V), ns, len(V),
+               "on these three crossings the paper's ordering holds, by a much smaller margin than the "
+               "paper's (ratios in the table above)." if nd == len(V) and ns == len(V) else
+               "the paper's ordering holds only in part." if nd or ns else "the paper's ordering does not hold."))
+    if "validation" in res and res["validation"].get("aco_per_pair"):
+        va = res["validation"]
+        d = [g for g in va["grid"] if g["q0"] == 0.7 and g["w_goal"] == 10]
+        if d:
+            txt += (" It does not generalise: on the %d held-out crossings the classic ACO with the same "
+                    "settings averages %s to IACO's %s (worst crossing %s against %s), and IACO with "
+                    "its pheromone switched off (α = 0) averages %s (worst %s): ACO's pheromone learns, "
+                    "IACO's does not help." % (
+                        len(va["pairs"]), pct(statistics.mean(va["aco_per_pair"])), pct(d[0]["gap_mean_pct"]),
+                        pct(max(va["aco_per_pair"])), pct(d[0]["gap_max_of_means_pct"]),
+                        pct(statistics.mean(va.get("alpha0_per_pair", [float("nan")]))),
+                        pct(max(va.get("alpha0_per_pair", [float("nan")])))))
+    L.append(txt + "\n")
     ok = [v["def"]["gap_mean_pct"] <= 2.0 for v in V]
     L.append("**Quality target** (default IACO mean within 2 %% of the exact optimum in every "
              "scenario): %s.%s\n" % (
@@ -206,7 +251,12 @@ def main():
                  "versus global-best and the units of Q^k / f barely move the faithful IACO, because "
                  "with the local update on the ants are locked before any global deposit counts. Q^k = 1 "
                  "or α = 1 weaken the lock a little. Switching eq. 11 off halves the gap; q0 then lets "
-                 "the walks exploit the heuristic, and w_goal points the heuristic at the goal.\n")
+                 "the walks exploit the heuristic, and w_goal points the heuristic at the goal. In the "
+                 "default configuration, a global deposit on every ant's field gives exactly the result "
+                 "of α = 0 (%s against %s): a deposit common to all fields cancels in the ratio of eq. 8, "
+                 "so the exclusion pheromone can only repel, never gather the colony.\n" % (
+                     gaps("default, global deposit to every ant"),
+                     gaps("default, alpha = 0 (pheromone off: heuristic only)")))
     # ---- validation
     if "validation" in res:
         va = res["validation"]
@@ -227,12 +277,23 @@ def main():
         L.append("")
         L.append("Crossings: " + "; ".join("%d: %s %s→%s" % (p["id"], p["map"].split("_21")[0], tuple(p["start"]),
                                                               tuple(p["goal"])) for p in va["pairs"]) + ".\n")
-        L.append("The defaults q0 = 0.7, w_goal = 10 have the smallest worst crossing and nearly the "
-                 "smallest mean; w_goal = 15 is as good on average but worse on the hardest crossings. On "
-                 "the crossings that are nearly diagonal over the shallow shelf (19 lateral nodes over "
-                 "20 planes) IACO stays several per cent above the optimum even with more ants or "
-                 "iterations, because its pheromone cannot concentrate the colony on the best path (see "
-                 "the verdict); the classic ACO with the same q0 and w_goal learns and does better there.\n")
+        dflt = [g for g in va["grid"] if g["q0"] == 0.7 and g["w_goal"] == 10]
+        if dflt:
+            d = dflt[0]
+            rank_mean = 1 + sum(g["gap_mean_pct"] < d["gap_mean_pct"] for g in va["grid"])
+            rank_max = 1 + sum(g["gap_max_of_means_pct"] < d["gap_max_of_means_pct"] for g in va["grid"])
+            hard = [p for p, g in zip(va["pairs"], d["per_pair"]) if g > 2]
+            L.append("The defaults q0 = 0.7, w_goal = 10 rank %d of %d by mean gap (%s) and %d of %d by "
+                     "the worst crossing (%s). They are within 2 %% on %d of %d crossings; the others "
+                     "(%s) are long diagonal crossings, where IACO stays several per cent above the "
+                     "optimum because its pheromone cannot concentrate the colony on the best path (see "
+                     "the verdict). The classic ACO with the same q0 and w_goal learns and does better "
+                     "there: mean %s, worst crossing %s, per crossing %s.\n" % (
+                         rank_mean, len(va["grid"]), pct(d["gap_mean_pct"]), rank_max, len(va["grid"]),
+                         pct(d["gap_max_of_means_pct"]), d["pairs_within_2pct"], len(va["pairs"]),
+                         ", ".join("%d (%s)" % (p["id"], pct(g)) for p, g in zip(va["pairs"], d["per_pair"]) if g > 2),
+                         pct(statistics.mean(va["aco_per_pair"])), pct(max(va["aco_per_pair"])),
+                         " / ".join("%.2f" % g for g in va["aco_per_pair"])))
     # ---- sweep
     if "sweep" in res:
         sw = res["sweep"]
@@ -254,12 +315,13 @@ def main():
         L.append("## Past the paper's scale: finer lattices over the same area\n")
         L.append("The same three crossings (the same world start and goal, snapped to the finer lattice), "
                  "%d seeds per colony, Table 1's budget (10 ants, 100 iterations).\n" % fi["runs"])
-        L.append("| scenario | lattice | nodes (shape) | live nodes | graph build [s] | optimum [km] | ACO paper | IACO paper | ACO default | IACO default | IACO default time [s] |")
-        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        L.append("| scenario | lattice | nodes (shape) | live nodes | graph build [s] | optimum [km] | optimum time [s] | ACO paper | IACO paper | ACO default | IACO default | IACO default time [s] |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for row in fi["rows"]:
-            L.append("| %d | %s | %d (%s) | %d | %.2f | %.3f | %s | %s | %s | %s | %.3f |" % (
+            L.append("| %d | %s | %d (%s) | %d | %.2f | %.3f | %.3f | %s | %s | %s | %s | %.3f |" % (
                 row["scenario"], row["label"], row["nodes"], "×".join(map(str, row["shape"])),
                 row["live_nodes"], row["graph_time_s"], row["default_iaco"]["optimum_km"],
+                row.get("optimum_time_s", float("nan")),
                 pct(row["paper_aco"]["gap_mean_pct"]), pct(row["paper_iaco"]["gap_mean_pct"]),
                 pct(row["default_aco"]["gap_mean_pct"]), pct(row["default_iaco"]["gap_mean_pct"]),
                 row["default_iaco"]["mean_time_s"]))
@@ -274,7 +336,8 @@ def main():
                  "the graph) and is the better planner at these sizes.\n")
     L.append("## Notes\n")
     L.append("* Bit-for-bit: each run is seeded (seeds 1..8, `--seed 1 --runs 8`), so the tables regenerate "
-             "identically on the same build; times vary.\n"
+             "identically on the same build; times vary (the machine's 2 cores were shared with other "
+             "jobs during the run, so single timings are noisy; compare orders of magnitude).\n"
              "* The regression test `test/test_quality.cpp` checks, on scenarios 1 and 3 with seeds 1..8, "
              "that the default IACO's mean gap stays within the measured value plus a margin.\n"
              "* The paper's lengths (≈ 25–30 km for a 20–21 km crossing) and ours are on different terrain "

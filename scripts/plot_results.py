@@ -67,8 +67,9 @@ def plot_3d(scn, out):
     fig = plt.figure(figsize=(9, 7))
     ax = fig.add_subplot(projection="3d")
     ax.set_proj_type("persp", focal_length=0.35)
-    ax.plot_surface(X, Y, z, cmap="terrain", vmin=z.min() - 0.6 * (z.max() - z.min()), vmax=z.max() + 0.2 * (z.max() - z.min()),
-                    alpha=0.55, linewidth=0, antialiased=True, rstride=1, cstride=1)
+    ax.plot_surface(X, Y, z, cmap="gist_earth", vmin=z.min() - 0.1 * (z.max() - z.min()),
+                    vmax=z.max() + 0.9 * (z.max() - z.min()), alpha=0.45, linewidth=0.2,
+                    edgecolor=(0.3, 0.3, 0.3, 0.25), antialiased=True, rstride=1, cstride=1)
     for path, label, colour, ls, lw in paths_of(scn):
         px, py, pz = path_xyz(path, x0, y0)
         ax.plot(px, py, pz, color=colour, ls=ls, lw=lw, label=label, marker="o", ms=2.5)
@@ -80,7 +81,9 @@ def plot_3d(scn, out):
     ax.set_zlabel("elevation [m]")
     ax.set_zlim(min(z.min(), 1.05 * z.min()), 0)
     ax.set_box_aspect((1, 1, 0.45))
-    ax.view_init(elev=28, azim=-60)
+    # Look from the side of the map the paths run on, so that the terrain does not hide them.
+    north = np.mean(sy) > 0.6 * (Y.max() + Y.min())
+    ax.view_init(elev=30, azim=110 if north else -70)
     ax.set_title("Scenario %d: %s\nterrain and best paths (perspective; vertical exaggerated)" % (scn["id"], scn["map"]), fontsize=11)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
     fig.tight_layout()
@@ -187,7 +190,7 @@ def plot_ablation(res, out):
     ax.set_xscale("log")
     ax.set_xlabel("mean gap to the exact optimum over %d seeds [%%] (log scale)" % res["ablation"]["runs"])
     ax.grid(alpha=0.3, axis="x")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=4)
     ax.set_title("Ablation over the paper's ambiguous choices")
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
