@@ -186,9 +186,7 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   iaco3d::RefineOptions ro = a.refine;
   ro.validate();
   // The pitch limit sets the vertical move window, so every lattice step respects it.
-  if (ro.limitsPitch() && ro.window_from_pitch)
-    po.search.window_vertical =
-        iaco3d::windowVerticalForPitch(lattice.geometry(), s, g, ro.max_pitch_deg);
+  iaco3d::applyPitchWindow(po.search, lattice.geometry(), s, g, ro);
   po.validate();
   const iaco3d::SearchGraph graph(lattice, map, s, g, po.search);
   const iaco3d::PlanResult opt = iaco3d::planOptimal(graph);

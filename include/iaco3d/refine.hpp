@@ -15,9 +15,9 @@
 //   iaco3d::RefinedPath r = iaco3d::refinePath(map, lattice.positions, ro);
 //   if (r) use(r.positions);           // else r.message says which limit or segment failed
 //
-// Before planning, windowVerticalForPitch() gives the lattice move window that keeps every
-// lattice step within the pitch limit, and pitchConflict() explains why a start/goal pair is
-// out of reach under it.
+// Before planning, applyPitchWindow(search, geometry, start, goal, ro) sets the lattice move
+// window that keeps every lattice step within the pitch limit (windowVerticalForPitch), and
+// pitchConflict() explains why a start/goal pair is out of reach under it.
 //
 // Core header: standard library and Eigen only.
 #pragma once
@@ -158,6 +158,14 @@ inline int windowVerticalForPitch(const LatticeGeometry& g, const Index3& start,
   const int main = std::abs(d[0]) >= std::abs(d[1]) ? 0 : 1;
   const double w = std::tan(maxPitchDeg * kPi / 180.0) * g.spacing[main] / g.spacing[2];
   return int(std::min(7.0, std::floor(w + 1e-9)));
+}
+
+/// What front ends (CLI, ROS) do before building the search graph: with the pitch limit active
+/// and window_from_pitch on, the vertical move window becomes windowVerticalForPitch(...).
+inline void applyPitchWindow(SearchOptions& search, const LatticeGeometry& g, const Index3& start,
+                             const Index3& goal, const RefineOptions& ro) {
+  if (ro.limitsPitch() && ro.window_from_pitch)
+    search.window_vertical = windowVerticalForPitch(g, start, goal, ro.max_pitch_deg);
 }
 
 /// Why a plane-to-plane lattice path from start to goal cannot exist under the pitch limit with
