@@ -119,7 +119,7 @@ def plot_top(scn, out):
 
 def plot_fitness(scn, out):
     fig, ax = plt.subplots(figsize=(8, 5))
-    for key, label, colour, _ in SERIES:
+    for key, label, colour, _ in SERIES + [("default_aco", "ACO (library default)", "goldenrod", "-")]:
         s = scn["runs"].get(key)
         if not s:
             continue
@@ -213,6 +213,9 @@ def plot_fine(res, out):
                     label="%s, scenario %d" % (label, s))
         a2.plot(n, [r["graph_time_s"] for r in rr], marker=markers[s - 1], color="gray", ls=":",
                 label="graph build, scenario %d" % s)
+        if all("optimum_time_s" in r for r in rr):
+            a2.plot(n, [max(r["optimum_time_s"], 1e-5) for r in rr], marker=markers[s - 1], color="black",
+                    ls="--", label="exact optimum (DP), scenario %d" % s)
     for a in (a1, a2):
         a.set_xscale("log")
         a.set_yscale("log")
@@ -224,6 +227,7 @@ def plot_fine(res, out):
     a1.set_title("quality vs lattice size")
     a2.set_title("time vs lattice size")
     a1.legend(fontsize=6, ncol=2)
+    a2.legend(fontsize=6, ncol=2, loc="upper left")
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
