@@ -12,3 +12,7 @@ if(ompl_FOUND OR OMPL_FOUND)
 else()
   message(STATUS "iaco3d: OMPL not found: peer benchmark iaco3d_peers disabled")
 endif()
+# The OctoMap scenario when the adapter is built (cmake/optional/octomap.cmake).
+if(TARGET iaco3d_peers AND TARGET iaco3d_octomap)
+  target_link_libraries(iaco3d_peers PRIVATE iaco3d_octomap)
+endif()

@@ -12,8 +12,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <iostream>
 #include <memory>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,9 @@
 
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/refine.hpp"
+#ifdef IACO3D_HAVE_OCTOMAP
+#include "iaco3d/octomap.hpp"
+#endif
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -56,9 +61,10 @@ Vec3 toVec(const ob::State* s) {
 }
 
 /// OMPL motions checked with the map's exact segment test (the same rule iaco3d uses).
+template <class Map>
 class SegmentValidator : public ob::MotionValidator {
  public:
-  SegmentValidator(const ob::SpaceInformationPtr& si, const BathymetryMap& map)
+  SegmentValidator(const ob::SpaceInformationPtr& si, const Map& map)
       : ob::MotionValidator(si), map_(map) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     const bool ok = map_.isSegmentFree(toVec(a), toVec(b));
@@ -84,7 +90,7 @@ class SegmentValidator : public ob::MotionValidator {
   }
 
  private:
-  const BathymetryMap& map_;
+  const Map& map_;
 };
 
 struct Scenario {
@@ -135,23 +141,21 @@ const char* peerName(Peer p) {
 }
 
 /// One OMPL run with a wall-clock budget [s]; returns the length [m] or NaN.
-double runOmpl(const BathymetryMap& map, const Vec3& start, const Vec3& goal, Peer peer,
-               double budget, double& time_s) {
+template <class Map>
+double runOmpl(const Map& map, const Vec3& lo, const Vec3& hi, const Vec3& start, const Vec3& goal,
+               Peer peer, double budget, double& time_s) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
-  const BathymetryGrid& g = map.grid();
-  bounds.setLow(0, g.xll);
-  bounds.setHigh(0, g.xmax());
-  bounds.setLow(1, g.yll);
-  bounds.setHigh(1, g.ymax());
-  bounds.setLow(2, g.minElevation());
-  bounds.setHigh(2, -map.options().min_depth);
+  for (int a = 0; a < 3; ++a) {
+    bounds.setLow(a, lo[a]);
+    bounds.setHigh(a, hi[a]);
+  }
   space->setBounds(bounds);
   og::SimpleSetup ss(space);
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
   ss.setStateValidityChecker(
       [&map, si](const ob::State* s) { return si->satisfiesBounds(s) && map.isFree(toVec(s)); });
-  si->setMotionValidator(std::make_shared<SegmentValidator>(si, map));
+  si->setMotionValidator(std::make_shared<SegmentValidator<Map>>(si, map));
   ob::ScopedState<> s(space), t(space);
   for (int a = 0; a < 3; ++a) s[a] = start[a], t[a] = goal[a];
   ss.setStartAndGoalStates(s, t);
@@ -180,10 +184,13 @@ double runOmpl(const BathymetryMap& map, const Vec3& start, const Vec3& goal, Pe
   return path.length();
 }
 
+/// Length unit of the scenario being printed: km for the bathymetry grids, m for small maps.
+double gUnitM = 1000;
+std::string gUnit = "km";
 std::string km(double m) {
   if (std::isnan(m)) return "—";
   char b[32];
-  std::snprintf(b, sizeof b, "%.3f", m / 1000);
+  std::snprintf(b, sizeof b, "%.3f", m / gUnitM);
   return b;
 }
 std::string pct(double x) {
@@ -205,13 +212,157 @@ std::string lengthCell(const Stats& s) {
 }
 
 struct Summary {
-  std::string name;
+  std::string name, unit = "km";
+  bool paperLattice = true;
+  double unitM = 1000;
   bool blocked = false;
   double straight = 0, bestOmpl1s = NAN, iacoRefinedMean = NAN, iacoRefinedMax = NAN;
   double iacoTotalMedian = NAN, iacoTotalMax = NAN, graphTime = NAN, iacoCpuMedian = NAN;
   double bestOmplEqual = NAN, equalBudget = NAN;
   int omplEqualFound = 0, omplEqualTries = 0;
 };
+
+/// One scenario: iaco3d's three lattice planners (raw and refined) and OMPL's three peers on the
+/// same map, validity rule, start and goal; OMPL samples the box lo .. hi.
+template <class Map>
+void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, const Vec3& lo,
+                 const Vec3& hi, int seeds, double budget, std::vector<Summary>& summaries) {
+  const Vec3 s = lattice.position(sc.start), g = lattice.position(sc.goal);
+  PlannerOptions po;
+  po.syncColony();
+  const auto tg = Clock::now();
+  const SearchGraph graph(lattice, map, sc.start, sc.goal, po.search);
+  const double graphTime = seconds(tg);
+  Summary sum;
+  sum.name = sc.name;
+  sum.unitM = gUnitM;
+  sum.paperLattice = (lattice.shape() == Index3(21, 21, 11)).all();
+  sum.unit = gUnit;
+  sum.straight = (g - s).norm();
+  sum.blocked = !map.isSegmentFree(s, g);
+  const Index3 shape = lattice.shape();
+  std::printf(
+      "### %s\n\n%s; start %s → goal %s (lattice %d×%d×%d, %s), straight line %s %s, %s. "
+      "Lengths in %s. Graph build %s ms (shared by IACO, ACO and the optimum).\n\n",
+      sc.name.c_str(), sc.note.c_str(), detail::str(sc.start).c_str(), detail::str(sc.goal).c_str(),
+      shape[0], shape[1], shape[2], sc.file.substr(sc.file.rfind('/') + 1).c_str(),
+      km(sum.straight).c_str(), gUnit.c_str(), sum.blocked ? "**blocked**" : "free", gUnit.c_str(),
+      ms(graphTime).c_str());
+  if (!graph.reachable()) {
+    std::printf("No lattice path: skipped.\n\n");
+    return;
+  }
+  std::vector<Row> rows;
+  for (Algorithm alg : {Algorithm::kOptimal, Algorithm::kIaco, Algorithm::kAco}) {
+    Row row;
+    row.method = alg == Algorithm::kOptimal ? "iaco3d exact lattice optimum"
+                 : alg == Algorithm::kIaco  ? "iaco3d IACO (defaults: 10 ants, 100 iterations)"
+                                            : "iaco3d ACO (defaults: 10 ants, 100 iterations)";
+    const int n = alg == Algorithm::kOptimal ? 1 : seeds;
+    for (int k = 0; k < n; ++k) {
+      PlannerOptions run = po;
+      run.algorithm = alg;
+      run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
+      const double c0 = cpuSeconds();
+      const auto t0 = Clock::now();
+      const PlanResult res = plan(graph, run);
+      const auto t1 = Clock::now();
+      const RefinedPath ref = res ? refinePath(map, res.positions) : RefinedPath{};
+      const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
+      ++row.tries;
+      if (!res || !ref) continue;
+      row.raw.push_back(res.length_m);
+      row.refined.push_back(ref.length_m);
+      row.time_s.push_back(t);
+      row.refine_s.push_back(tr);
+      row.cpu_s.push_back(tc);
+    }
+    if (alg == Algorithm::kIaco) {
+      const Stats L = stats(row.refined);
+      sum.iacoRefinedMean = L.mean;
+      sum.iacoRefinedMax = L.max;
+      sum.iacoTotalMedian = median(row.time_s);
+      sum.iacoTotalMax = stats(row.time_s).max;
+      sum.iacoCpuMedian = median(row.cpu_s);
+      sum.graphTime = graphTime;
+    }
+    rows.push_back(row);
+  }
+  // What the vehicle limits cost: IACO on the window derived from a 10 deg pitch limit, refined
+  // with that limit and 100 m turns (not part of the verdicts: OMPL runs without limits).
+  {
+    RefineOptions lim;
+    lim.max_pitch_deg = 10;
+    lim.min_turn_radius_m = 100;
+    PlannerOptions run = po;
+    run.search.window_vertical =
+        windowVerticalForPitch(lattice.geometry(), sc.start, sc.goal, lim.max_pitch_deg);
+    const SearchGraph limited(lattice, map, sc.start, sc.goal, run.search);
+    Row row;
+    row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " +
+                 detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
+    for (int k = 0; k < seeds && limited.reachable(); ++k) {
+      run.iaco.seed = std::uint64_t(k + 1);
+      const double c0 = cpuSeconds();
+      const auto t0 = Clock::now();
+      const PlanResult res = plan(limited, run);
+      const auto t1 = Clock::now();
+      const RefinedPath ref = res ? refinePath(map, res.positions, lim) : RefinedPath{};
+      const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
+      ++row.tries;
+      if (!res || !ref) continue;
+      row.raw.push_back(res.length_m);
+      row.refined.push_back(ref.length_m);
+      row.time_s.push_back(t);
+      row.refine_s.push_back(tr);
+      row.cpu_s.push_back(tc);
+    }
+    if (!limited.reachable()) row.tries = seeds;
+    rows.push_back(row);
+  }
+  // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
+  const double equal = sum.iacoTotalMedian + graphTime;
+  sum.equalBudget = equal;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double b = pass == 0 ? budget : equal;
+    for (Peer p : {Peer::kRrtStar, Peer::kBitStar, Peer::kRrtConnect}) {
+      Row row;
+      row.method = std::string(peerName(p)) + ", " + ms(b) + " ms budget";
+      for (int k = 0; k < seeds; ++k) {
+        double t = 0;
+        const double L = runOmpl(map, lo, hi, s, g, p, b, t);
+        ++row.tries;
+        if (std::isnan(L)) continue;
+        row.raw.push_back(L);
+        row.time_s.push_back(t);
+        if (pass == 0)
+          sum.bestOmpl1s = std::isnan(sum.bestOmpl1s) ? L : std::min(sum.bestOmpl1s, L);
+        else
+          sum.bestOmplEqual = std::isnan(sum.bestOmplEqual) ? L : std::min(sum.bestOmplEqual, L);
+      }
+      if (pass == 1) {
+        sum.omplEqualFound += int(row.raw.size());
+        sum.omplEqualTries += row.tries;
+      }
+      rows.push_back(row);
+    }
+  }
+  std::printf(
+      "| method | found | raw length | refined length | gap to straight | time [ms], "
+      "median | of which refinement [ms] |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| straight line (lower bound%s) | — | %s | — | — | — | — |\n",
+              sum.blocked ? ", not a valid path here" : ", valid here", km(sum.straight).c_str());
+  for (const Row& r : rows) {
+    const Stats raw = stats(r.raw), ref = stats(r.refined);
+    const double best = ref.n ? ref.mean : raw.mean;
+    std::printf("| %s | %d/%d | %s | %s | %s | %s | %s |\n", r.method.c_str(), raw.n, r.tries,
+                lengthCell(raw).c_str(), lengthCell(ref).c_str(),
+                pct(best / sum.straight - 1).c_str(), ms(median(r.time_s)).c_str(),
+                r.refine_s.empty() ? "—" : ms(median(r.refine_s)).c_str());
+  }
+  std::printf("\n");
+  summaries.push_back(sum);
+}
 
 }  // namespace
 
@@ -270,137 +421,33 @@ int main(int argc, char** argv) {
     bo.clearance = sc.clearance;
     const BathymetryMap map(readEsriAscii(sc.file), bo);
     const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
-    const Vec3 s = lattice.position(sc.start), g = lattice.position(sc.goal);
-    PlannerOptions po;
-    po.syncColony();
-    const auto tg = Clock::now();
-    const SearchGraph graph(lattice, map, sc.start, sc.goal, po.search);
-    const double graphTime = seconds(tg);
-    Summary sum;
-    sum.name = sc.name;
-    sum.straight = (g - s).norm();
-    sum.blocked = !map.isSegmentFree(s, g);
-    std::printf(
-        "### %s\n\n%s; start %s → goal %s (lattice 21×21×11, %s), straight line %s km, %s. "
-        "Graph build %s ms (shared by IACO, ACO and the optimum).\n\n",
-        sc.name.c_str(), sc.note.c_str(), detail::str(sc.start).c_str(),
-        detail::str(sc.goal).c_str(), sc.file.substr(sc.file.rfind('/') + 1).c_str(),
-        km(sum.straight).c_str(), sum.blocked ? "**blocked**" : "free", ms(graphTime).c_str());
-    if (!graph.reachable()) {
-      std::printf("No lattice path: skipped.\n\n");
-      continue;
-    }
-    std::vector<Row> rows;
-    for (Algorithm alg : {Algorithm::kOptimal, Algorithm::kIaco, Algorithm::kAco}) {
-      Row row;
-      row.method = alg == Algorithm::kOptimal ? "iaco3d exact lattice optimum"
-                   : alg == Algorithm::kIaco  ? "iaco3d IACO (defaults: 10 ants, 100 iterations)"
-                                              : "iaco3d ACO (defaults: 10 ants, 100 iterations)";
-      const int n = alg == Algorithm::kOptimal ? 1 : seeds;
-      for (int k = 0; k < n; ++k) {
-        PlannerOptions run = po;
-        run.algorithm = alg;
-        run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
-        const double c0 = cpuSeconds();
-        const auto t0 = Clock::now();
-        const PlanResult res = plan(graph, run);
-        const auto t1 = Clock::now();
-        const RefinedPath ref = res ? refinePath(map, res.positions) : RefinedPath{};
-        const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
-        ++row.tries;
-        if (!res || !ref) continue;
-        row.raw.push_back(res.length_m);
-        row.refined.push_back(ref.length_m);
-        row.time_s.push_back(t);
-        row.refine_s.push_back(tr);
-        row.cpu_s.push_back(tc);
-      }
-      if (alg == Algorithm::kIaco) {
-        const Stats L = stats(row.refined);
-        sum.iacoRefinedMean = L.mean;
-        sum.iacoRefinedMax = L.max;
-        sum.iacoTotalMedian = median(row.time_s);
-        sum.iacoTotalMax = stats(row.time_s).max;
-        sum.iacoCpuMedian = median(row.cpu_s);
-        sum.graphTime = graphTime;
-      }
-      rows.push_back(row);
-    }
-    // What the vehicle limits cost: IACO on the window derived from a 10 deg pitch limit, refined
-    // with that limit and 100 m turns (not part of the verdicts: OMPL runs without limits).
-    {
-      RefineOptions lim;
-      lim.max_pitch_deg = 10;
-      lim.min_turn_radius_m = 100;
-      PlannerOptions run = po;
-      run.search.window_vertical =
-          windowVerticalForPitch(lattice.geometry(), sc.start, sc.goal, lim.max_pitch_deg);
-      const SearchGraph limited(lattice, map, sc.start, sc.goal, run.search);
-      Row row;
-      row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " +
-                   detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
-      for (int k = 0; k < seeds && limited.reachable(); ++k) {
-        run.iaco.seed = std::uint64_t(k + 1);
-        const double c0 = cpuSeconds();
-        const auto t0 = Clock::now();
-        const PlanResult res = plan(limited, run);
-        const auto t1 = Clock::now();
-        const RefinedPath ref = res ? refinePath(map, res.positions, lim) : RefinedPath{};
-        const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
-        ++row.tries;
-        if (!res || !ref) continue;
-        row.raw.push_back(res.length_m);
-        row.refined.push_back(ref.length_m);
-        row.time_s.push_back(t);
-        row.refine_s.push_back(tr);
-        row.cpu_s.push_back(tc);
-      }
-      if (!limited.reachable()) row.tries = seeds;
-      rows.push_back(row);
-    }
-    // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
-    const double equal = sum.iacoTotalMedian + graphTime;
-    sum.equalBudget = equal;
-    for (int pass = 0; pass < 2; ++pass) {
-      const double b = pass == 0 ? budget : equal;
-      for (Peer p : {Peer::kRrtStar, Peer::kBitStar, Peer::kRrtConnect}) {
-        Row row;
-        row.method = std::string(peerName(p)) + ", " + ms(b) + " ms budget";
-        for (int k = 0; k < seeds; ++k) {
-          double t = 0;
-          const double L = runOmpl(map, s, g, p, b, t);
-          ++row.tries;
-          if (std::isnan(L)) continue;
-          row.raw.push_back(L);
-          row.time_s.push_back(t);
-          if (pass == 0)
-            sum.bestOmpl1s = std::isnan(sum.bestOmpl1s) ? L : std::min(sum.bestOmpl1s, L);
-          else
-            sum.bestOmplEqual = std::isnan(sum.bestOmplEqual) ? L : std::min(sum.bestOmplEqual, L);
-        }
-        if (pass == 1) {
-          sum.omplEqualFound += int(row.raw.size());
-          sum.omplEqualTries += row.tries;
-        }
-        rows.push_back(row);
-      }
-    }
-    std::printf(
-        "| method | found | raw length | refined length | gap to straight | time [ms], "
-        "median | of which refinement [ms] |\n|---|---|---|---|---|---|---|\n");
-    std::printf("| straight line (lower bound%s) | — | %s | — | — | — | — |\n",
-                sum.blocked ? ", not a valid path here" : ", valid here", km(sum.straight).c_str());
-    for (const Row& r : rows) {
-      const Stats raw = stats(r.raw), ref = stats(r.refined);
-      const double best = ref.n ? ref.mean : raw.mean;
-      std::printf("| %s | %d/%d | %s | %s | %s | %s | %s |\n", r.method.c_str(), raw.n, r.tries,
-                  lengthCell(raw).c_str(), lengthCell(ref).c_str(),
-                  pct(best / sum.straight - 1).c_str(), ms(median(r.time_s)).c_str(),
-                  r.refine_s.empty() ? "—" : ms(median(r.refine_s)).c_str());
-    }
-    std::printf("\n");
-    summaries.push_back(sum);
+    const BathymetryGrid& grid = map.grid();
+    runScenario(sc, map, lattice, Vec3(grid.xll, grid.yll, grid.minElevation()),
+                Vec3(grid.xmax(), grid.ymax(), -map.options().min_depth), seeds, budget, summaries);
   }
+#ifdef IACO3D_HAVE_OCTOMAP
+  {
+    // The OctoMap example of data/ (docs/octomap.md): walls with a 1 m gap and an overhang.
+    const std::string file = data + "/octomap_gap_and_overhang.bt";
+    const OctomapMap map(readOcTree(file));  // (OctoMap reports the read on stderr)
+    const Lattice lattice = map.lattice(map.defaultGeometry());
+    Scenario sc{
+        "OctoMap gap and overhang",
+        file,
+        "OctoMap tree: a wall with a 1 m gap, an overhang; unknown space counts as occupied",
+        0,
+        0,
+        Index3(),
+        Index3()};
+    sc.start = snapToLattice(lattice, map, Vec3(0.5, 6.5, 3.5), "start");
+    sc.goal = snapToLattice(lattice, map, Vec3(40.5, 6.5, 6.5), "goal");
+    gUnitM = 1;
+    gUnit = "m";
+    runScenario(sc, map, lattice, map.bounds().min, map.bounds().max, seeds, budget, summaries);
+    gUnitM = 1000;
+    gUnit = "km";
+  }
+#endif
 
   std::printf("## Targets\n\n");
   std::printf(
@@ -411,6 +458,7 @@ int main(int argc, char** argv) {
       "equal time? |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
       detail::str(budget).c_str());
   for (const Summary& s : summaries) {
+    gUnitM = s.unitM;
     const double gapMean = s.iacoRefinedMean / s.bestOmpl1s - 1,
                  gapWorst = s.iacoRefinedMax / s.bestOmpl1s - 1;
     const bool within = gapWorst <= 0.01;
@@ -431,14 +479,17 @@ int main(int argc, char** argv) {
       ahead = b;
     }
     std::printf(
-        "| %s | %s | %s km | %s (%s) km | %s (%s) | %s | %s (%s) | %s | %s | %s | %s km (%d/%d) "
+        "| %s | %s | %s %s | %s (%s) %s | %s (%s) | %s | %s (%s) | %s | %s | %s | %s %s (%d/%d) "
         "| %s |\n",
-        s.name.c_str(), s.blocked ? "blocked" : "free", km(s.bestOmpl1s).c_str(),
-        km(s.iacoRefinedMean).c_str(), km(s.iacoRefinedMax).c_str(), pct(gapMean).c_str(),
-        pct(gapWorst).c_str(), within ? "yes" : "**no**", ms(s.iacoTotalMedian).c_str(),
-        ms(s.iacoTotalMax).c_str(), ms(s.iacoCpuMedian).c_str(), fast ? "yes" : "**no**",
-        ms(s.iacoTotalMedian + s.graphTime).c_str(), km(s.bestOmplEqual).c_str(), s.omplEqualFound,
-        s.omplEqualTries, ahead.c_str());
+        s.name.c_str(), s.blocked ? "blocked" : "free", km(s.bestOmpl1s).c_str(), s.unit.c_str(),
+        km(s.iacoRefinedMean).c_str(), km(s.iacoRefinedMax).c_str(), s.unit.c_str(),
+        pct(gapMean).c_str(), pct(gapWorst).c_str(), within ? "yes" : "**no**",
+        ms(s.iacoTotalMedian).c_str(), ms(s.iacoTotalMax).c_str(), ms(s.iacoCpuMedian).c_str(),
+        !s.paperLattice ? "(not the paper's lattice)"
+        : fast          ? "yes"
+                        : "**no**",
+        ms(s.iacoTotalMedian + s.graphTime).c_str(), km(s.bestOmplEqual).c_str(), s.unit.c_str(),
+        s.omplEqualFound, s.omplEqualTries, ahead.c_str());
   }
   std::printf("\n");
   return 0;
