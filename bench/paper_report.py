@@ -196,7 +196,7 @@ def main():
             txt += (" It does not generalise: on the %d held-out crossings the classic ACO with the same "
                     "settings averages %s to IACO's %s (worst crossing %s against %s), and IACO with "
                     "its pheromone switched off (α = 0) averages %s (worst %s): ACO's pheromone learns, "
-                    "IACO's does not help." % (
+                    "IACO's makes little difference." % (
                         len(va["pairs"]), pct(statistics.mean(va["aco_per_pair"])), pct(d[0]["gap_mean_pct"]),
                         pct(max(va["aco_per_pair"])), pct(d[0]["gap_max_of_means_pct"]),
                         pct(statistics.mean(va.get("alpha0_per_pair", [float("nan")]))),
