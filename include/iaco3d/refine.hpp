@@ -55,7 +55,7 @@ struct RefineOptions {
   /// consecutive input points (for a lattice path: the level spacing dz).
   double lift_step_m = 0;
   /// Sweeps that slide every corner towards the chord of its neighbours (0 = none).
-  int relax_sweeps = 2;
+  int relax_sweeps = 4;
   /// Stop the rounds when one shortens the path by less than this [m].
   double refine_tolerance_m = 0.01;
   /// Replace horizontal corners by arcs of radius min_turn_radius_m (no effect when it is 0).
