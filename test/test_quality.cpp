@@ -81,3 +81,46 @@ TEST(Quality, PaperIacoIsReproducedAndTheDefaultBeatsIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// The paper preset is Table 1 and the literal reading of eq. 1–15 (independent reason: the
+// paper's Table 1 and §3.3–3.4); the default differs from it exactly in the three tuned options.
+TEST(Presets, PaperIsTable1AndTheDefaultDiffersInTheTunedOptions) {
+  const PlannerOptions p = preset("paper"), d = preset("default");
+  EXPECT_EQ(p.iaco.ants, 10);
+  EXPECT_EQ(p.iaco.iterations, 100);
+  EXPECT_EQ(p.iaco.alpha, 5.0);
+  EXPECT_EQ(p.iaco.rho, 0.5);
+  EXPECT_EQ(p.iaco.tau0, 1.0);
+  EXPECT_EQ(p.iaco.deposit, 100.0);
+  EXPECT_EQ(p.iaco.local_factor, 1.0);
+  EXPECT_EQ(p.iaco.q0, 0.0);
+  EXPECT_EQ(p.aco.q0, 0.0);
+  EXPECT_EQ(p.aco.zeta, 0.2);
+  EXPECT_EQ(p.aco.k, 100.0);
+  EXPECT_EQ(p.search.w_distance, 1.0);
+  EXPECT_EQ(p.search.w_safety, 1.0);
+  EXPECT_EQ(p.search.w_goal, 1.0);
+  EXPECT_EQ(d.iaco.local_factor, 0.0);
+  EXPECT_EQ(d.iaco.q0, 0.7);
+  EXPECT_EQ(d.aco.q0, 0.7);
+  EXPECT_EQ(d.search.w_goal, 10.0);
+  // Everything else is shared.
+  EXPECT_EQ(d.iaco.alpha, p.iaco.alpha);
+  EXPECT_EQ(d.iaco.deposit, p.iaco.deposit);
+  EXPECT_EQ(d.aco.zeta, p.aco.zeta);
+}
+
+TEST(Presets, UnknownNameIsRefusedWithTheAllowedNames) {
+  try {
+    preset("fast");
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'fast'"), std::string::npos) << m;
+    EXPECT_NE(m.find("paper, default"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
