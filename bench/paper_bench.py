@@ -99,6 +99,7 @@ ABLATION = [
     ("q0 = 0.7 (ACS exploitation)", "iaco", ["--preset", "paper", "--q0", "0.7"]),
     ("w_goal = 10", "iaco", ["--preset", "paper", "--w-goal", "10"]),
     ("w_safety = 0", "iaco", ["--preset", "paper", "--w-safety", "0"]),
+    ("nodes only, no edge check (the paper's graph)", "iaco", ["--preset", "paper", "--no-edge-check"]),
     ("local off + q0 = 0.7", "iaco", ["--preset", "paper", "--local-factor", "0", "--q0", "0.7"]),
     ("local off + q0 = 0.7 + w_goal = 10", "iaco",
      ["--preset", "paper", "--local-factor", "0", "--q0", "0.7", "--w-goal", "10"]),

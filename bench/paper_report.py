@@ -241,10 +241,10 @@ def main():
         L.append("| variant | colony | flags | scenario 1 | scenario 2 | scenario 3 | std dev s1/s2/s3 [km] |")
         L.append("|---|---|---|---|---|---|---|")
         for row in ab["rows"]:
-            L.append("| %s | %s | `%s` | %s |%s| %s |" % (
+            L.append("| %s | %s | `%s` | %s | %s |" % (
                 row["label"], row["algorithm"].upper(), row["flags"] or "(defaults)",
                 " | ".join("%s (%s)" % (pct(s["gap_mean_pct"]), pct(s["gap_worst_pct"])) for s in row["scenarios"]),
-                "", " / ".join("%.3f" % s["std_km"] for s in row["scenarios"])))
+                " / ".join("%.3f" % s["std_km"] for s in row["scenarios"])))
         L.append("")
         L.append("![Ablation: mean gap per variant and scenario](%s/results_ablation.png)\n" % img)
         L.append("Reading the table: the global-deposit target (best ant or every ant), iteration- "
