@@ -181,6 +181,24 @@ def main():
             res.get("ablation", {}).get("runs", 0), gaps("local update eq. 11 off"),
             gaps("default IACO"), gaps("paper ACO (Table 1)"), gaps("default ACO"),
             gaps("default, alpha = 0 (pheromone off: heuristic only)")))
+    # The paper's lengths against the straight line between its own points (1 km planes and nodes,
+    # heights in metres): how far above a straight crossing its IACO and its ACO were.
+    rows = []
+    for scn, v in zip(res["scenarios"], V):
+        a, b = scn["paper_start"], scn["paper_goal"]
+        straight = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2 + ((b[2] - a[2]) / 1000.0) ** 2) ** 0.5
+        rows.append("%d: paper IACO %s, paper ACO %s over the %.2f km straight line; ours (faithful) "
+                    "IACO %s, ACO %s over the exact optimum" % (
+                        scn["id"], pct(100 * (statistics.mean(scn["paper"]["iaco"]) / straight - 1)),
+                        pct(100 * (statistics.mean(scn["paper"]["aco"]) / straight - 1)), straight,
+                        pct(v["iaco"]["gap_mean_pct"]), pct(v["aco"]["gap_mean_pct"])))
+    L.append("**Where the paper's ratio likely comes from.** Measured against the straight line between "
+             "the paper's own start and goal, its IACO is about as far from a short path as our faithful "
+             "IACO is from the optimum, but its classic ACO is far worse than ours (" + "; ".join(rows) +
+             "). The paper's IACO/ACO ratios of 0.76–0.86 therefore reflect a weak ACO baseline more than a "
+             "strong IACO; a classic ACO with Table 1's parameters, implemented as eq. 10, 13 and 14 "
+             "describe, beats the faithful IACO in %d of %d scenarios here.\n" % (
+                 sum(not v["shorter"] for v in V), len(V)))
     nd = sum(cmp(v["def"]["mean_km"], v["def_aco"]["mean_km"]) != "**no**" for v in V)
     ns = sum(cmp(v["def"]["std_km"], v["def_aco"]["std_km"]) != "**no**" for v in V)
     txt = ("**With the tuned defaults on both colonies**, IACO's mean is shorter than ACO's (or equal within half a metre) "
@@ -331,9 +349,12 @@ def main():
             r for r in fi["rows"] if r["scenario"] == 2][-1]["default_iaco"]["command"])
         L.append("On finer lattices a path makes ten times more choices (210 planes instead of 21), the "
                  "goal term of the heuristic differs less between neighbouring candidates, and 10 ants × "
-                 "100 iterations explore a far smaller share of the paths: every colony's gap grows, the "
-                 "paper-faithful ones fastest. The exact optimum, by contrast, stays cheap (one sweep over "
-                 "the graph) and is the better planner at these sizes.\n")
+                 "100 iterations explore a far smaller share of the paths: every colony's gap grows; the "
+                 "default IACO's reaches %s on the 100 m lattices (scenarios 1 / 2 / 3), so the 2 %% target "
+                 "does not hold there with Table 1's budget. The exact optimum, by contrast, stays cheap "
+                 "(one sweep over the graph, column *optimum time*) and is the better planner at these "
+                 "sizes.\n" % " / ".join(pct(r["default_iaco"]["gap_mean_pct"]) for r in fi["rows"]
+                                          if r["spacing"] and r["spacing"][0] == 100))
     L.append("## Notes\n")
     L.append("* Bit-for-bit: each run is seeded (seeds 1..8, `--seed 1 --runs 8`), so the tables regenerate "
              "identically on the same build; times vary (the machine's 2 cores were shared with other "
@@ -341,8 +362,10 @@ def main():
              "* The regression test `test/test_quality.cpp` checks, on scenarios 1 and 3 with seeds 1..8, "
              "that the default IACO's mean gap stays within the measured value plus a margin.\n"
              "* The paper's lengths (≈ 25–30 km for a 20–21 km crossing) and ours are on different terrain "
-             "and heights, so only ratios and gaps compare; our paper-faithful IACO lengths are close to "
-             "the paper's IACO relative to a straight crossing, our ACO is much better than the paper's.\n")
+             "and heights, so only ratios and gaps compare.\n"
+             "* Not reproduced: the paper's MATLAB times (seconds) against ours (milliseconds, C++); its "
+             "Figure 5 terrain (a 2 km deep area) — our maps are the bundled real grids, 95 m and 1215 m "
+             "deep.\n")
     os.makedirs(os.path.dirname(md), exist_ok=True)
     with open(md + ".tmp", "w") as f:
         f.write("\n".join(L))
