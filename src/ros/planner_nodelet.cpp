@@ -103,11 +103,11 @@ geometry_msgs::Point point(const Vec3& v) {
 }  // namespace
 
 PlannerNodelet::~PlannerNodelet() {
-  if (topicSpinner_) topicSpinner_->stop();
-  if (serviceSpinner_) serviceSpinner_->stop();
-  stop_ = true;
+  stop_ = true;  // first: a running plan (worker or service) stops at its next iteration
   ++generation_;
   wake_.notify_all();
+  if (topicSpinner_) topicSpinner_->stop();
+  if (serviceSpinner_) serviceSpinner_->stop();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -352,7 +352,7 @@ void PlannerNodelet::workerLoop() {
     const std::uint64_t gen = generation_;
     const std::shared_ptr<const World> w = world_;
     lk.unlock();
-    const Outcome o = solve(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
+    const Outcome o = solveSafely(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
     std::lock_guard<std::mutex> pl(publishMutex_);
     if (stop_ || generation_ != gen) continue;  // superseded: the newer request will publish
     publish(o, r);
@@ -411,6 +411,18 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     case Status::kNoPath: o.status = "no_path", o.message = o.result.message; break;
   }
   return o;
+}
+
+Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
+                                    const std::function<bool()>& keepGoing) const {
+  try {
+    return solve(w, r, keepGoing);
+  } catch (const std::exception& e) {  // e.g. out of memory on a huge lattice: report, go on
+    Outcome o;
+    o.status = "error";
+    o.message = e.what();
+    return o;
+  }
 }
 
 // --- outputs ------------------------------------------------------------------------------------
@@ -509,7 +521,7 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
       std::lock_guard<std::mutex> lk(mutex_);
       w = world_;
     }
-    o = solve(*w, r, [this] { return !stop_; });
+    o = solveSafely(*w, r, [this] { return !stop_; });
   }
   res.plan = toPath(o.result, ros::Time::now());
   std::lock_guard<std::mutex> pl(publishMutex_);

@@ -56,7 +56,8 @@ struct Request {
 
 /// What a request got: published on ~status, and the path on ~plan.
 struct Outcome {
-  std::string status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled
+  std::string
+      status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled, error
   std::string message;
   PlanResult result;  ///< the path (empty unless planned / timed_out with one)
   double optimum_m = std::numeric_limits<double>::quiet_NaN();
@@ -89,6 +90,9 @@ class PlannerNodelet : public nodelet::Nodelet {
   void submit(const Request& r);
   void workerLoop();
   Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
+  /// solve(), with any unexpected exception turned into status "error" (never a crash).
+  Outcome solveSafely(const World& world, const Request& r,
+                      const std::function<bool()>& keepGoing) const;
   /// Publishes ~status (and the path on ~plan when planTopic). Call with publishMutex_ held.
   void publish(const Outcome& o, const Request& r, bool planTopic = true);
   void publishRejection(const std::string& status, const std::string& message,
