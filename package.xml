@@ -33,6 +33,7 @@
   <depend>tf2_eigen</depend>
   <exec_depend>rosparam</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rviz</exec_depend>  <!-- only for planner.launch rviz:=true -->
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
