@@ -28,6 +28,9 @@
 #include "../../src/map_io.hpp"
 #include "../../src/ros/parameters.hpp"
 #include "iaco3d/obstacle_map.hpp"
+#ifdef IACO3D_HAVE_OCTOMAP
+#include "iaco3d/octomap.hpp"
+#endif
 
 namespace {
 
@@ -388,6 +391,44 @@ TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(endsAt(srv.response.plan, start_, goal_));
 }
+
+#ifdef IACO3D_HAVE_OCTOMAP
+// --- an OctoMap tree as ~map_file (planner_octomap.test) ---------------------------------------
+
+TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
+  const std::string ns = "/iaco3d_planner";
+  ASSERT_TRUE(ros::service::waitForService(ns + "/make_plan", ros::Duration(20)));
+  const iaco3d::ros1::Config cfg = iaco3d::ros1::readParameters(ros::NodeHandle(ns));
+  ASSERT_EQ(iaco3d::lowerExtension(cfg.map_file), "bt");
+  const iaco3d::OctomapMap map(iaco3d::readOcTree(cfg.map_file), cfg.octomap);
+  const iaco3d::Lattice lattice = map.lattice(map.defaultGeometry());
+  const Index3 s(0, 2, 2), g(lattice.shape()[0] - 1, 6, 2);
+  ASSERT_TRUE(lattice.feasible(s) && lattice.feasible(g));
+  ros::NodeHandle nh;
+  ros::ServiceClient client = nh.serviceClient<nav_msgs::GetPlan>(ns + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(lattice.position(s));
+  srv.request.goal = pose(lattice.position(g));
+  ASSERT_TRUE(client.call(srv));
+  const auto& poses = srv.response.plan.poses;
+  ASSERT_EQ(poses.size(), std::size_t(lattice.shape()[0]));
+  EXPECT_NEAR((vec(poses.front().pose.position) - lattice.position(s)).norm(), 0, 1e-9);
+  EXPECT_NEAR((vec(poses.back().pose.position) - lattice.position(g)).norm(), 0, 1e-9);
+  for (std::size_t n = 0; n + 1 < poses.size(); ++n)
+    EXPECT_TRUE(map.isSegmentFree(vec(poses[n].pose.position), vec(poses[n + 1].pose.position)))
+        << "segment " << n << " hits the tree";
+  // A goal on an occupied node: an empty plan.
+  std::optional<Index3> blocked;
+  for (int i = 1; i < lattice.shape()[0] && !blocked; ++i)
+    for (int j = 0; j < lattice.shape()[1] && !blocked; ++j)
+      for (int k = 0; k < lattice.shape()[2] && !blocked; ++k)
+        if (!lattice.feasible(Index3(i, j, k))) blocked = Index3(i, j, k);
+  ASSERT_TRUE(blocked) << "the tree has no obstacle: the test would test nothing";
+  srv.request.goal = pose(lattice.position(*blocked));
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+}
+#endif
 
 // --- parameters (bad_parameter.test: no planner runs; this process sets the parameters) --------
 
