@@ -92,28 +92,32 @@ std::string flagName(const char* field) {
   return "--" + s;
 }
 
+/// Registers one option of an Options table as a CLI flag; a switch that defaults to on
+/// (edge_check, smoothing, ...) becomes --no-NAME.
+template <class T>
+void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f,
+                    const std::string& helpPrefix = "") {
+  std::string help = helpPrefix + f.help;
+  if (f.unit[0]) help += std::string(" [") + f.unit + "]";
+  if constexpr (std::is_same_v<T, bool>) {
+    std::string name = f.name;
+    std::replace(name.begin(), name.end(), '_', '-');
+    app.add_flag_callback("--no-" + name, [&value] { value = false; }, "do not " + help);
+  } else if constexpr (std::is_enum_v<T>) {
+    std::map<std::string, T> m;
+    for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
+    app.add_option(flagName(f.name), value, help)
+        ->transform(CLI::CheckedTransformer(m, CLI::ignore_case))
+        ->default_str(f.choices[std::size_t(value)]);
+  } else {
+    app.add_option(flagName(f.name), value, help)->capture_default_str();
+  }
+}
+
 /// Registers every planner option from the Options tables.
 void addPlannerOptions(CLI::App& app, iaco3d::PlannerOptions& po, iaco3d::BathymetryOptions& bo,
                        iaco3d::RefineOptions& ro) {
-  auto add = [&app](auto& value, const iaco3d::FieldInfo& f) {
-    using T = std::decay_t<decltype(value)>;
-    std::string help = f.help;
-    if (f.unit[0]) help += std::string(" [") + f.unit + "]";
-    if constexpr (std::is_same_v<T, bool>) {
-      // Only switches that default to on exist (edge_check): expose --no-NAME.
-      std::string name = f.name;
-      std::replace(name.begin(), name.end(), '_', '-');
-      app.add_flag_callback("--no-" + name, [&value] { value = false; }, "do not " + help);
-    } else if constexpr (std::is_enum_v<T>) {
-      std::map<std::string, T> m;
-      for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
-      app.add_option(flagName(f.name), value, help)
-          ->transform(CLI::CheckedTransformer(m, CLI::ignore_case))
-          ->default_str(f.choices[std::size_t(value)]);
-    } else {
-      app.add_option(flagName(f.name), value, help)->capture_default_str();
-    }
-  };
+  auto add = [&app](auto& value, const iaco3d::FieldInfo& f) { addTableOption(app, value, f); };
   po.visit(add);
   bo.visit(add);
   ro.visit(add);
@@ -148,6 +152,12 @@ void printOptionsTable() {
   bo.visit(row);
   iaco3d::RefineOptions ro;
   ro.visit(row);
+#ifdef IACO3D_HAVE_OCTOMAP
+  iaco3d::OctomapOptions oo;
+  oo.visit([&row](auto& value, const iaco3d::FieldInfo& f) {
+    if (std::string(f.name) != "clearance") row(value, f);  // shared with bathymetry
+  });
+#endif
 }
 
 Json pathJson(const iaco3d::PlanResult& r) {
@@ -320,18 +330,7 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
 /// Registers the OctoMap options (those a map source shares, --clearance, are registered once).
 void addOctomapOptions(CLI::App& app, iaco3d::OctomapOptions& oo) {
   oo.visit([&app](auto& value, const iaco3d::FieldInfo& f) {
-    using T = std::decay_t<decltype(value)>;
-    if (app.get_option_no_throw(flagName(f.name))) return;
-    std::string help = std::string("OctoMap maps: ") + f.help;
-    if constexpr (std::is_enum_v<T>) {
-      std::map<std::string, T> m;
-      for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
-      app.add_option(flagName(f.name), value, help)
-          ->transform(CLI::CheckedTransformer(m, CLI::ignore_case))
-          ->default_str(f.choices[std::size_t(value)]);
-    } else {
-      app.add_option(flagName(f.name), value, help + " [" + f.unit + "]")->capture_default_str();
-    }
+    if (!app.get_option_no_throw(flagName(f.name))) addTableOption(app, value, f, "OctoMap maps: ");
   });
 }
 
