@@ -300,9 +300,12 @@ class Colony {
       int pick = 0;
       if (n > 1) {
         logTransitionWeights(pher, k, node, targets, logw);
-        const double mx = *std::max_element(logw, logw + n);
+        int best = 0;  // the first candidate of highest weight
+        for (int c = 1; c < n; ++c)
+          if (logw[c] > logw[best]) best = c;
+        const double mx = logw[best];
         if (o_.q0 > 0 && rng.uniform() < o_.q0) {
-          pick = int(std::max_element(logw, logw + n) - logw);
+          pick = best;
         } else {  // roulette over P of eq. 9
           double sum = 0;
           // Weights below e^-40 ≈ 4e-18 of the largest are below the roulette's 2^-53

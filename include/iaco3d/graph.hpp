@@ -24,6 +24,7 @@ namespace iaco3d {
 /// One admissible step from plane p to plane p + 1 (plane frame: u across, v vertical).
 struct Move {
   int du = 0, dv = 0;
+  int delta = 0;       ///< id(target) − id(source) in the plane frame
   double length = 0;   ///< D of eq. 2 [m]
   double logHeur = 0;  ///< −w_distance · ln D, the D-part of ln H (eq. 1)
 };
@@ -63,6 +64,7 @@ class SearchGraph {
                         dv * lattice.geometry().spacing[2]);
         m.length = step.norm();
         m.logHeur = -opts_.w_distance * std::log(m.length);
+        m.delta = nu_ * nv_ + du * nv_ + dv;
         moves_.push_back(m);
       }
     build(map);
@@ -108,7 +110,7 @@ class SearchGraph {
   const std::uint8_t* successorsEnd(int nid) const { return succ_.data() + offs_[nid + 1]; }
   int successorCount(int nid) const { return int(offs_[nid + 1] - offs_[nid]); }
   /// The node a move leads to.
-  int target(int nid, const Move& m) const { return nid + nu_ * nv_ + m.du * nv_ + m.dv; }
+  int target(int nid, const Move& m) const { return nid + m.delta; }
   /// w_safety · ln S(b) − w_goal · ln Q(b): the node part of ln H (eq. 1, 3, 4).
   double nodeLogHeur(int nid) const { return nodeLogHeur_[nid]; }
   /// S of eq. 3 at a plane-frame node.
