@@ -7,10 +7,12 @@
 # --- node
 frame_id: map                # planning frame; poses in other frames are transformed with tf2
 spacing: []                  # lattice spacing [dx, dy, dz] [m]; [] = the map's cells and `levels`
+preset: default              # planner options to start from; the planner parameters set override it (paper, default)
 levels: 11                   # depth levels of the default lattice (unused when spacing is set) [levels] (2 .. 100000)
 cloud_clearance: 0           # margin around each ~cloud_in point, added to half the lattice spacing [m] (0 .. 1000000)
 start_from_odom: false       # plan from the latest ~odom pose instead of ~start (true/false)
 transform_timeout: 0.1       # how long to wait for a tf2 transform into frame_id [s] (0 .. 10)
+publish_raw_path: false      # publish the raw lattice path instead of the refined one (refine.hpp) (true/false)
 
 # --- map (bathymetry feasibility)
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)
@@ -45,3 +47,18 @@ local_factor: 0              # scale of the local update eq. 11 (1: the paper) (
 global_deposit: best_ant     # whose field gets the global deposit (best_ant, all_ants)
 zeta: 0.2                    # local decay zeta, 0 <= zeta < 1 (0 .. 0.999999999)
 k: 100                       # K of eq. 14 (0 .. 1.0e+100)
+
+# --- path refinement and vehicle limits (the refined path is published on ~plan)
+shortcut: true               # pull the refined path taut (visibility shortcuts) (true/false)
+refine_rounds: 4             # re-anchoring rounds (subdivide + shortcut) (0 .. 100)
+refine_subdivisions: 6       # points per segment in a re-anchoring round (2 .. 64)
+lift_levels: 10              # vertical alternatives per path point, each way (0 .. 1000)
+lift_step_m: 0               # spacing of the vertical alternatives (0: auto) [m] (0 .. 1000000)
+relax_sweeps: 4              # corner-sliding sweeps after re-anchoring (0 .. 1000)
+refine_tolerance_m: 0.01     # stop re-anchoring when a round gains less [m] (0 .. 1000000000)
+smoothing: true              # round horizontal corners with min_turn_radius_m arcs (true/false)
+max_pitch_deg: 90            # maximum climb/dive angle (90: none) [deg] (0.1 .. 90)
+min_turn_radius_m: 0         # minimum horizontal turning radius (0: none) [m] (0 .. 10000000)
+window_from_pitch: true      # derive window_vertical from max_pitch_deg when it is < 90 (true/false)
+densify_spacing_m: 0         # longest segment of the refined path (0: corners only) [m] (0 .. 1000000000)
+arc_step_deg: 5              # heading change between arc points [deg] (0.1 .. 45)

@@ -1,5 +1,5 @@
 <!-- The iaco3d planner on a bathymetry grid.
-     roslaunch iaco3d planner.launch [map_file:=...] [config:=...] [goal_topic:=...] [rviz:=true]
+     roslaunch iaco3d planner.launch [map_file:=...] [config:=...] [preset:=paper] [goal_topic:=...] [rviz:=true]
      Goals: RViz's "2D Nav Goal" tool publishes /move_base_simple/goal, remapped to ~goal below
      (RViz's tool sets z = 0, the sea surface, which is free water when min_depth is 0). -->
 <launch>
@@ -7,10 +7,14 @@
   <arg name="config" default="$(find iaco3d)/config/iaco3d.yaml" doc="planner parameters (defaults: the library's)"/>
   <arg name="goal_topic" default="/move_base_simple/goal" doc="where goals come from: remapped to ~goal"/>
   <arg name="algorithm" default="iaco" doc="iaco, aco or optimal"/>
+  <arg name="preset" default="" doc="paper or default: start from iaco3d::preset(preset) and the library's defaults instead of loading config"/>
   <arg name="rviz" default="false" doc="also start RViz with config/iaco3d.rviz"/>
 
   <node pkg="iaco3d" type="planner_node" name="iaco3d_planner" output="screen" required="true">
-    <rosparam command="load" file="$(arg config)"/>
+    <!-- config sets every planner parameter, which would override the preset: with a preset the
+         node starts from the library's defaults and the preset instead. -->
+    <rosparam if="$(eval preset == '')" command="load" file="$(arg config)"/>
+    <param if="$(eval preset != '')" name="preset" value="$(arg preset)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="algorithm" value="$(arg algorithm)"/>
     <remap from="~goal" to="$(arg goal_topic)"/>

@@ -110,13 +110,14 @@ class Reader {
 };
 
 std::set<std::string> knownNames() {
-  std::set<std::string> names{"map_file", "frame_id", "spacing"};
+  std::set<std::string> names{"map_file", "frame_id", "spacing", "preset"};
   const auto add = [&names](const auto&, const FieldInfo& f) {
     names.insert(parameterName(f.name));
   };
   NodeOptions().visit(add);
   BathymetryOptions().visit(add);
   PlannerOptions().visit(add);
+  RefineOptions().visit(add);
 #ifdef IACO3D_HAVE_OCTOMAP
   OctomapOptions o;
   visitOctomapOwn(o, add);
@@ -137,6 +138,15 @@ Config readParameters(const ros::NodeHandle& pnh) {
     out = static_cast<std::string>(x);
   };
   readString("map_file", c.map_file);
+  readString("preset", c.preset);
+  try {  // the preset first: the planner parameters below override single options of it
+    c.planner = preset(c.preset);
+  } catch (const InvalidInput&) {
+    std::string allowed;
+    for (const std::string& n : presetNames()) allowed += (allowed.empty() ? "" : ", ") + n;
+    throw InvalidInput("parameter " + pnh.resolveName("preset") + " = '" + c.preset +
+                       "' is not allowed: allowed " + allowed);
+  }
   readString("frame_id", c.node.frame_id);
   if (c.node.frame_id.empty())
     throw InvalidInput("parameter " + pnh.resolveName("frame_id") +
@@ -173,10 +183,13 @@ Config readParameters(const ros::NodeHandle& pnh) {
   c.octomap.clearance = c.map.clearance;
 #endif
   c.planner.visit(read);
+  c.refine.visit(read);
   c.planner.syncColony();
   try {  // cross-field rules (e.g. IACO needs two ants)
     PlannerOptions check = c.planner;
     check.validate();
+    RefineOptions refine = c.refine;
+    refine.validate();
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("parameters in ") + pnh.getNamespace() + ": " + e.what());
   }

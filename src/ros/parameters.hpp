@@ -18,7 +18,9 @@ struct Config {
 #ifdef IACO3D_HAVE_OCTOMAP
   OctomapOptions octomap;  ///< its clearance is ignored: map.clearance is used
 #endif
-  PlannerOptions planner;  ///< colony options already copied to aco (syncColony)
+  std::string preset = "default";  ///< ~preset: the planner options before the parameters
+  PlannerOptions planner;          ///< colony options already copied to aco (syncColony)
+  RefineOptions refine;            ///< path refinement and vehicle limits
 };
 
 /// Reads every parameter of the private namespace `pnh` from the tables, with the library's

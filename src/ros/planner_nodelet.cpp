@@ -376,9 +376,12 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     o.status = "invalid_goal", o.message = e.what();
     return o;
   }
+  // With a pitch limit the vertical move window keeps every lattice step within it.
+  SearchOptions search = cfg_.planner.search;
+  applyPitchWindow(search, w.lattice.geometry(), s, g, cfg_.refine);
   std::optional<SearchGraph> graph;
   try {
-    graph.emplace(w.lattice, *w.map, s, g, cfg_.planner.search);
+    graph.emplace(w.lattice, *w.map, s, g, search);
   } catch (const InvalidInput& e) {
     o.status = "invalid_goal", o.message = e.what();
     return o;
@@ -387,8 +390,13 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     o.status = "no_path";
     o.message = "no lattice path joins start node " + detail::str(s) + " and goal node " +
                 detail::str(g) + " under the move window (window_lateral " +
-                detail::str(cfg_.planner.search.window_lateral) + ", window_vertical " +
-                detail::str(cfg_.planner.search.window_vertical) + ")";
+                detail::str(search.window_lateral) + ", window_vertical " +
+                detail::str(search.window_vertical) + ")";
+    const std::string pitch = cfg_.refine.limitsPitch()
+                                  ? pitchConflict(w.lattice.geometry(), s, g,
+                                                  search.window_vertical, cfg_.refine.max_pitch_deg)
+                                  : std::string();
+    if (!pitch.empty()) o.message = "vehicle limits cannot be met: " + pitch;
     return o;
   }
   const PlanResult opt = planOptimal(*graph);
@@ -410,7 +418,36 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
       break;
     case Status::kNoPath: o.status = "no_path", o.message = o.result.message; break;
   }
+  if (!o.result) return o;
+  refine(w, o);
   return o;
+}
+
+void PlannerNodelet::refine(const World& w, Outcome& o) const {
+  const RefineOptions& ro = cfg_.refine;
+  o.refined = refinePath(*w.map, o.result.positions, ro);
+  const auto note = [&o](const std::string& m) {
+    o.message = o.message.empty() ? m : o.message + "; " + m;
+  };
+  if (cfg_.node.publish_raw_path) {  // asked for: the lattice path, whatever the refinement got
+    o.path = o.result.positions, o.path_kind = "raw";
+    if (!o.refined) note("the refinement failed: " + o.refined.message);
+    return;
+  }
+  if (o.refined) {
+    o.path = o.refined.positions, o.path_kind = "refined";
+    if (!o.refined.message.empty()) note("refinement: " + o.refined.message);
+    return;
+  }
+  const bool limits = ro.limitsPitch() || (ro.smoothing && ro.min_turn_radius_m > 0);
+  if (limits) {  // never a path that breaks the vehicle limits
+    o.status = "no_path";
+    o.message = "vehicle limits cannot be met: " + o.refined.message;
+    o.path.clear(), o.path_kind.clear();
+    return;
+  }
+  o.path = o.result.positions, o.path_kind = "raw";
+  note("the refinement failed (" + o.refined.message + "): publishing the raw lattice path");
 }
 
 Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
@@ -427,11 +464,10 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 // --- outputs ------------------------------------------------------------------------------------
 
-nav_msgs::Path PlannerNodelet::toPath(const PlanResult& r, const ros::Time& stamp) const {
+nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp) const {
   nav_msgs::Path path;
   path.header.frame_id = cfg_.node.frame_id;
   path.header.stamp = stamp;
-  const auto& p = r.positions;
   for (std::size_t n = 0; n < p.size(); ++n) {
     geometry_msgs::PoseStamped ps;
     ps.header = path.header;
@@ -447,37 +483,50 @@ nav_msgs::Path PlannerNodelet::toPath(const PlanResult& r, const ros::Time& stam
 
 void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
   if (planTopic) {
-    lastPath_ = toPath(o.result, ros::Time::now());
+    lastPath_ = toPath(o.path, ros::Time::now());
+    lastRaw_ = o.path_kind == "refined" ? o.result.positions : std::vector<Vec3>{};
     planPub_.publish(lastPath_);
   }
   diagnostic_msgs::DiagnosticStatus st;
   st.name = getName();
   st.hardware_id = "iaco3d";
-  st.level = o.status == "planned"     ? diagnostic_msgs::DiagnosticStatus::OK
-             : o.status == "timed_out" ? diagnostic_msgs::DiagnosticStatus::WARN
-                                       : diagnostic_msgs::DiagnosticStatus::ERROR;
-  const bool hasPath = bool(o.result);
-  const double gap = hasPath ? o.result.length_m / o.optimum_m - 1 : std::nan("");
+  // The raw path in place of a failed refinement is a warning; asked for (publish_raw_path), not.
+  const bool fallback = o.path_kind == "raw" && !cfg_.node.publish_raw_path;
+  st.level = o.status == "planned" && !fallback ? diagnostic_msgs::DiagnosticStatus::OK
+             : o.status == "planned" || o.status == "timed_out"
+                 ? diagnostic_msgs::DiagnosticStatus::WARN
+                 : diagnostic_msgs::DiagnosticStatus::ERROR;
+  const bool hasRaw = bool(o.result), hasPath = !o.path.empty();
+  const double gap = hasRaw ? o.result.length_m / o.optimum_m - 1 : std::nan("");
+  const double length = hasPath ? polylineLength(o.path) : std::nan("");
   st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
-  if (o.status == "planned" || hasPath)
-    if (o.status == "planned" || hasPath) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "%s path of %zu poses, %.1f m, %+.2f %% from the exact optimum %.1f m, %.1f ms",
-                    toString(cfg_.planner.algorithm), o.result.positions.size(), o.result.length_m,
-                    100 * gap, o.optimum_m, 1000 * o.result.time_s);
-      st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
-    }
+  if (hasRaw) {
+    char buf[320];
+    const std::string refined = o.refined ? "refined " + detail::str(o.refined.length_m) + " m"
+                                          : std::string("no refined path");
+    std::snprintf(buf, sizeof buf,
+                  "%s path of %zu poses (%s): %s, raw lattice path %.1f m, %+.2f %% from the "
+                  "exact optimum %.1f m, %.1f ms + refinement %.1f ms",
+                  toString(cfg_.planner.algorithm), o.path.size(),
+                  hasPath ? o.path_kind.c_str() : "nothing published", refined.c_str(),
+                  o.result.length_m, 100 * gap, o.optimum_m, 1000 * o.result.time_s,
+                  1000 * o.refined.time_s);
+    st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
+  }
   st.values = {kv("status", o.status),
                kv("request", r.origin),
                kv("seq", std::to_string(++statusSeq_)),
                kv("algorithm", toString(cfg_.planner.algorithm)),
-               kv("poses", std::to_string(o.result.positions.size())),
-               kv("length_m", hasPath ? yamlNumber(o.result.length_m) : ""),
+               kv("path", o.path_kind),
+               kv("poses", std::to_string(o.path.size())),
+               kv("length_m", hasPath ? yamlNumber(length) : ""),
+               kv("raw_length_m", hasRaw ? yamlNumber(o.result.length_m) : ""),
+               kv("refined_length_m", o.refined ? yamlNumber(o.refined.length_m) : ""),
                kv("optimum_m", std::isfinite(o.optimum_m) ? yamlNumber(o.optimum_m) : ""),
-               kv("gap", hasPath ? yamlNumber(gap) : ""),
+               kv("gap", hasRaw ? yamlNumber(gap) : ""),
                kv("iterations", std::to_string(o.result.iterations)),
                kv("plan_time_s", yamlNumber(o.result.time_s)),
+               kv("refine_time_s", yamlNumber(o.refined.time_s)),
                kv("reason", o.message)};
   statusPub_.publish(st);
   if (st.level == diagnostic_msgs::DiagnosticStatus::OK)
@@ -523,7 +572,7 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
     }
     o = solveSafely(*w, r, [this] { return !stop_; });
   }
-  res.plan = toPath(o.result, ros::Time::now());
+  res.plan = toPath(o.path, ros::Time::now());  // the path ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
@@ -591,6 +640,15 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
       for (const auto& ps : path->poses) m.points.push_back(ps.pose.position);
     m.scale.x = width;
     m.color.r = 0.1f, m.color.g = 0.9f, m.color.b = 0.2f;
+    if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;
+    arr.markers.push_back(m);
+  }
+  {  // the raw lattice path behind a refined one, thinner and blue
+    auto m = marker("raw_path", visualization_msgs::Marker::LINE_STRIP);
+    if (path)
+      for (const Vec3& p : lastRaw_) m.points.push_back(point(p));
+    m.scale.x = width / 2;
+    m.color.r = 0.2f, m.color.g = 0.4f, m.color.b = 1.0f, m.color.a = 0.8f;
     if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;
     arr.markers.push_back(m);
   }

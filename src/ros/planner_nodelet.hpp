@@ -2,7 +2,8 @@
 //
 // Subscribes  ~start, ~goal (geometry_msgs/PoseStamped), ~odom (nav_msgs/Odometry, when
 //             ~start_from_odom), ~cloud_in (sensor_msgs/PointCloud2: occupied points)
-// Publishes   ~plan (nav_msgs/Path, latched), ~markers (visualization_msgs/MarkerArray, latched),
+// Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
+//             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched),
 //             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got)
 // Service     ~make_plan (nav_msgs/GetPlan)
 //
@@ -59,7 +60,10 @@ struct Outcome {
   std::string
       status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled, error
   std::string message;
-  PlanResult result;  ///< the path (empty unless planned / timed_out with one)
+  PlanResult result;       ///< the raw lattice path (empty unless planned / timed_out with one)
+  RefinedPath refined;     ///< its refinement (refinePath), when there is a raw path
+  std::vector<Vec3> path;  ///< what ~plan and make_plan give: refined, raw, or nothing
+  std::string path_kind;   ///< "refined", "raw" or "" (no path)
   double optimum_m = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -90,6 +94,10 @@ class PlannerNodelet : public nodelet::Nodelet {
   void submit(const Request& r);
   void workerLoop();
   Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
+  /// Refines o.result (refinePath) and chooses what o.path is: the refined path by default,
+  /// the raw one with ~publish_raw_path or when refinement fails without vehicle limits, and
+  /// nothing (status no_path) when the vehicle limits cannot be met.
+  void refine(const World& world, Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
   Outcome solveSafely(const World& world, const Request& r,
                       const std::function<bool()>& keepGoing) const;
@@ -97,7 +105,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   void publish(const Outcome& o, const Request& r, bool planTopic = true);
   void publishRejection(const std::string& status, const std::string& message,
                         const std::string& origin);
-  nav_msgs::Path toPath(const PlanResult& r, const ros::Time& stamp) const;
+  nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp) const;
+  /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
 
   Config cfg_;
@@ -125,8 +134,9 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> generation_{0};       // bumped by every submit: cancels older plans
   std::atomic<bool> stop_{false};
   std::uint64_t statusSeq_ = 0;
-  std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_
+  std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_ and lastRaw_
   nav_msgs::Path lastPath_;
+  std::vector<Vec3> lastRaw_;  // the raw lattice path behind lastPath_, for the markers
   std::thread worker_;
 };
 

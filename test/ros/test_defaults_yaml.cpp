@@ -41,12 +41,14 @@ TEST(DefaultsYaml, EveryOptionHasOneLine) {
   iaco3d::ros1::NodeOptions().visit(collect);
   iaco3d::BathymetryOptions().visit(collect);
   iaco3d::PlannerOptions().visit(collect);
+  iaco3d::RefineOptions().visit(collect);
 #ifdef IACO3D_HAVE_OCTOMAP
   iaco3d::OctomapOptions o;
   iaco3d::ros1::visitOctomapOwn(o, collect);
 #endif
   names.insert("frame_id");
   names.insert("spacing");
+  names.insert("preset");
   std::istringstream in(yaml);
   std::string line;
   std::set<std::string> seen;

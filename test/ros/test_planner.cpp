@@ -1,5 +1,6 @@
-// rostest client for the iaco3d planner, run against planner_node (planner_node.test) and the
-// nodelet in a manager (planner_nodelet.test); bad_parameter.test runs the Parameters.* cases.
+// rostest client for the iaco3d planner, run against planner_node (planner_node.test: the refined
+// path under a pitch limit) and the nodelet in a manager (planner_nodelet.test: the raw lattice
+// path); bad_parameter.test runs the Parameters.* cases, planner_octomap.test the Octomap.* ones.
 //
 // Private parameters of this test node:
 //   ~planner          namespace of the planner under test (default /iaco3d_planner)
@@ -212,6 +213,37 @@ class Planner : public ::testing::Test {
         EXPECT_TRUE(map.isSegmentFree(a, vec(p.poses[n + 1].pose.position))) << "segment " << n;
     }
   }
+  /// The path ~plan carries under this planner's parameters: one pose per lattice plane (x here:
+  /// 21 planes) with ~publish_raw_path, else the refined path, no longer than the raw lattice
+  /// path of the status `st`, within the pitch limit; its length is the status' length_m.
+  void expectPublishedKind(const nav_msgs::Path& p, const diagnostic_msgs::DiagnosticStatus& st) {
+    ASSERT_GE(p.poses.size(), 2u);
+    double length = 0;
+    for (std::size_t n = 0; n + 1 < p.poses.size(); ++n) {
+      const Vec3 a = vec(p.poses[n].pose.position), b = vec(p.poses[n + 1].pose.position);
+      length += (b - a).norm();
+      if (cfg_.refine.limitsPitch())
+        EXPECT_LE(std::abs(iaco3d::pitchDeg(a, b)), cfg_.refine.max_pitch_deg + 1e-9)
+            << "segment " << n << " is steeper than ~max_pitch_deg";
+    }
+    EXPECT_NEAR(std::stod(value(st, "length_m")), length, 1e-6 * length);
+    const double raw = std::stod(value(st, "raw_length_m"));
+    if (cfg_.node.publish_raw_path) {
+      EXPECT_EQ(value(st, "path"), "raw");
+      EXPECT_EQ(p.poses.size(), 21u);
+      EXPECT_NEAR(length, raw, 1e-6 * raw);
+    } else {
+      EXPECT_EQ(value(st, "path"), "refined") << st.message;
+      EXPECT_LE(length, raw * (1 + 1e-12)) << "the refined path is longer than the lattice path";
+      EXPECT_NEAR(std::stod(value(st, "refined_length_m")), length, 1e-6 * length);
+      // The message reports both lengths.
+      EXPECT_NE(st.message.find("refined " +
+                                iaco3d::detail::str(std::stod(value(st, "refined_length_m")))),
+                std::string::npos)
+          << st.message;
+      EXPECT_NE(st.message.find("raw lattice path"), std::string::npos) << st.message;
+    }
+  }
   /// An infeasible node inside the seabed, in the goal's column, with a free node right above.
   Index3 seabedNode() const {
     for (int k = lattice_.shape()[2] - 2; k >= 0; --k)
@@ -240,12 +272,12 @@ TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
   ASSERT_TRUE(endsAt(p, start_, goal_))
       << "no path from the start to the goal on " << ns_ << "/plan";
   expectValidPath(p, *map_);
-  // One node per plane along the main axis (x here: 21 planes).
-  EXPECT_EQ(p.poses.size(), 21u);
-  const auto st = waitStatus(n0, [](const auto& s) {
-    return value(s, "status") == "planned" || value(s, "status") == "timed_out";
+  const auto st = waitStatus(n0, [&p](const auto& s) {
+    return (value(s, "status") == "planned" || value(s, "status") == "timed_out") &&
+           value(s, "poses") == std::to_string(p.poses.size());
   });
   ASSERT_TRUE(st);
+  expectPublishedKind(p, *st);
   EXPECT_EQ(value(*st, "algorithm"), iaco3d::toString(cfg_.planner.algorithm));
   const double gap = std::stod(value(*st, "gap"));
   EXPECT_GE(gap, -1e-9) << "a path shorter than the exact optimum on the same graph";
@@ -328,8 +360,22 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
   publishCloud({});
   const nav_msgs::Path before = planByTopics(start_, goal_);
   ASSERT_TRUE(endsAt(before, start_, goal_));
-  // An obstacle point on the middle node of the current path.
-  const Vec3 o = vec(before.poses[before.poses.size() / 2].pose.position);
+  // An obstacle point on the lattice node nearest the middle of the current path (a refined
+  // path may be a single segment: its middle pose would be the goal).
+  double along = 0;  // half the path's length
+  for (std::size_t n = 0; n + 1 < before.poses.size(); ++n)
+    along +=
+        0.5 * (vec(before.poses[n + 1].pose.position) - vec(before.poses[n].pose.position)).norm();
+  Vec3 mid = start_;
+  for (std::size_t n = 0; n + 1 < before.poses.size() && along >= 0; ++n) {
+    const Vec3 a = vec(before.poses[n].pose.position), b = vec(before.poses[n + 1].pose.position);
+    const double L = (b - a).norm();
+    if (along <= L) mid = a + (b - a) * (along / L);
+    along -= L;
+  }
+  const Vec3 o = lattice_.position(lattice_.geometry().nearest(mid));
+  ASSERT_GT((o - start_).norm(), 0);
+  ASSERT_GT((o - goal_).norm(), 0);
   const std::size_t n0 = statusCount();
   publishCloud({o});
   const auto st = waitStatus(
@@ -392,6 +438,23 @@ TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   EXPECT_TRUE(endsAt(srv.response.plan, start_, goal_));
 }
 
+TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
+  if (std::isfinite(cfg_.planner.iaco.time_limit_s))
+    GTEST_SKIP() << "with a ~time_limit two runs may differ";
+  const nav_msgs::Path topic = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(topic, start_, goal_));
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(start_);
+  srv.request.goal = pose(goal_);
+  ASSERT_TRUE(client.call(srv));
+  const auto& a = topic.poses;
+  const auto& b = srv.response.plan.poses;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t n = 0; n < a.size(); ++n)  // same seed, same path: bit for bit
+    EXPECT_EQ(vec(a[n].pose.position), vec(b[n].pose.position)) << "pose " << n;
+}
+
 #ifdef IACO3D_HAVE_OCTOMAP
 // --- an OctoMap tree as ~map_file (planner_octomap.test) ---------------------------------------
 
@@ -411,7 +474,16 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
   srv.request.goal = pose(lattice.position(g));
   ASSERT_TRUE(client.call(srv));
   const auto& poses = srv.response.plan.poses;
-  ASSERT_EQ(poses.size(), std::size_t(lattice.shape()[0]));
+  // planner_octomap.test starts the node with ~preset paper through planner.launch.
+  EXPECT_EQ(cfg.preset, "paper");
+  EXPECT_EQ(cfg.planner.iaco.q0, iaco3d::paperPreset().iaco.q0);
+  EXPECT_EQ(cfg.planner.iaco.local_factor, iaco3d::paperPreset().iaco.local_factor);
+  // The refined path by default: fewer poses than planes, no longer than the lattice path.
+  ASSERT_GE(poses.size(), 2u);
+  if (cfg.node.publish_raw_path)
+    EXPECT_EQ(poses.size(), std::size_t(lattice.shape()[0]));
+  else
+    EXPECT_LE(poses.size(), std::size_t(lattice.shape()[0]));
   EXPECT_NEAR((vec(poses.front().pose.position) - lattice.position(s)).norm(), 0, 1e-9);
   EXPECT_NEAR((vec(poses.back().pose.position) - lattice.position(g)).norm(), 0, 1e-9);
   for (std::size_t n = 0; n + 1 < poses.size(); ++n)
@@ -433,7 +505,7 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
 // --- parameters (bad_parameter.test: no planner runs; this process sets the parameters) --------
 
 std::vector<std::string> flatten(iaco3d::ros1::Config c) {
-  std::vector<std::string> out{c.map_file, c.node.frame_id};
+  std::vector<std::string> out{c.map_file, c.node.frame_id, c.preset};
   const auto add = [&out](const auto& v, const iaco3d::FieldInfo& f) {
     using T = std::decay_t<decltype(v)>;
     if constexpr (std::is_floating_point_v<T>)
@@ -445,6 +517,7 @@ std::vector<std::string> flatten(iaco3d::ros1::Config c) {
   c.map.visit(add);
   c.planner.visit(add);
   c.planner.aco.visitColony(add);
+  c.refine.visit(add);
   return out;
 }
 
@@ -484,6 +557,11 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
          return v;
        }(),
        {"/bad/spacing", "three numbers"}},
+      {"preset", XmlRpc::XmlRpcValue("fancy"), {"/bad/preset", "'fancy'", "paper, default"}},
+      {"preset", XmlRpc::XmlRpcValue(1), {"/bad/preset", "expected a string"}},
+      {"max_pitch_deg", XmlRpc::XmlRpcValue(0.0), {"/bad/max_pitch_deg", "0", "0.1 .. 90 deg"}},
+      {"min_turn_radius_m", XmlRpc::XmlRpcValue(-5.0), {"/bad/min_turn_radius_m", "-5", "0 .. "}},
+      {"publish_raw_path", XmlRpc::XmlRpcValue("yes"), {"/bad/publish_raw_path", "true or false"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -504,6 +582,31 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
   ros::param::del("/bad");
 }
 
+TEST(Parameters, ThePresetComesFirstAndSingleParametersOverrideIt) {
+  ros::param::del("/preset_test");
+  ros::NodeHandle nh("/preset_test");
+  nh.setParam("preset", "paper");
+  iaco3d::ros1::Config c = iaco3d::ros1::readParameters(nh);
+  iaco3d::PlannerOptions paper = iaco3d::paperPreset();
+  paper.syncColony();
+  iaco3d::ros1::Config expected;
+  expected.preset = "paper";
+  expected.planner = paper;
+  EXPECT_EQ(flatten(c), flatten(expected));
+  ASSERT_NE(paper.iaco.q0, iaco3d::PlannerOptions().iaco.q0) << "the presets do not differ in q0";
+  // A single parameter overrides its option of the preset and leaves the others.
+  nh.setParam("ants", 20);
+  nh.setParam("max_pitch_deg", 30.0);
+  c = iaco3d::ros1::readParameters(nh);
+  EXPECT_EQ(c.planner.iaco.ants, 20);
+  EXPECT_EQ(c.planner.aco.ants, 20);
+  EXPECT_EQ(c.planner.iaco.q0, paper.iaco.q0);
+  EXPECT_EQ(c.planner.iaco.local_factor, paper.iaco.local_factor);
+  EXPECT_EQ(c.refine.max_pitch_deg, 30.0);
+  EXPECT_TRUE(iaco3d::ros1::unknownParameters(nh).empty());
+  ros::param::del("/preset_test");
+}
+
 /// Runs a command, returns its exit status and its output (stdout and stderr).
 int run(const std::string& cmd, std::string& output) {
   FILE* f = popen((cmd + " 2>&1").c_str(), "r");
@@ -520,13 +623,24 @@ TEST(Parameters, TheNodeAndTheNodeletStopAtStartUpOnABadValue) {
        {std::string("rosrun iaco3d planner_node"),
         std::string("rosrun nodelet nodelet standalone iaco3d/PlannerNodelet")}) {
     SCOPED_TRACE(launcher);
-    std::string out;
-    const int rc = run(
-        "timeout 20 " + launcher + " __name:=bad_planner _map_file:=" + map + " _rho:=1.5", out);
-    EXPECT_NE(rc, 0) << out;
-    EXPECT_NE(rc, 124) << "still running after 20 s: " << out;
-    EXPECT_NE(out.find("/bad_planner/rho = 1.5 is out of range"), std::string::npos) << out;
-    EXPECT_FALSE(ros::service::exists("/bad_planner/make_plan", false));
+    // A bad planner option, a bad preset and a bad refinement option.
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"_rho:=1.5", "/bad_planner/rho = 1.5 is out of range"},
+        {"_preset:=fancy", "/bad_planner/preset = 'fancy' is not allowed: allowed paper, default"},
+        {"_refine_rounds:=-1", "/bad_planner/refine_rounds = -1 is out of range"},
+    };
+    for (const auto& [arg, message] : cases) {
+      SCOPED_TRACE(arg);
+      ros::param::del("/bad_planner");  // rosrun's _name:= parameters outlive the node
+      std::string out;
+      const int rc =
+          run("timeout 20 " + launcher + " __name:=bad_planner _map_file:=" + map + " " + arg, out);
+      EXPECT_NE(rc, 0) << out;
+      EXPECT_NE(rc, 124) << "still running after 20 s: " << out;
+      EXPECT_NE(out.find(message), std::string::npos) << out;
+      EXPECT_FALSE(ros::service::exists("/bad_planner/make_plan", false));
+    }
+    ros::param::del("/bad_planner");
   }
 }
 
