@@ -59,9 +59,8 @@ int main(int argc, char** argv) {
     row("lattice (feasibility of 4851 nodes)",
         timeIt(runs, [&](int) { lattice = iaco3d::Lattice::fromMap(map, geo); }));
     iaco3d::SearchOptions so;
-    row("search graph (edge checks, pruning, S)", timeIt(runs, [&](int) {
-          iaco3d::SearchGraph g(lattice, map, c.start, c.goal, so);
-        }));
+    row("search graph (edge checks, pruning, S)",
+        timeIt(runs, [&](int) { iaco3d::SearchGraph g(lattice, map, c.start, c.goal, so); }));
     const iaco3d::SearchGraph graph(lattice, map, c.start, c.goal, so);
     row("exact optimum (DP)", timeIt(runs, [&](int) { iaco3d::planOptimal(graph); }));
     double sumI = 0, sumA = 0;

@@ -52,8 +52,8 @@ BathymetryGrid readGdalGrid(const std::string& path) {
     for (int c = 0; c < nx; ++c) {
       const double v = buf[std::size_t(r) * nx + c];
       g.elevation(c, northUp ? ny - 1 - r : r) = (hasNodata && v == nodata) || !std::isfinite(v)
-                                       ? std::numeric_limits<double>::quiet_NaN()
-                                       : v;
+                                                     ? std::numeric_limits<double>::quiet_NaN()
+                                                     : v;
     }
   g.validate();
   return g;

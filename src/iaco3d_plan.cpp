@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/refine.hpp"
 #include "iaco3d/presets.hpp"
+#include "iaco3d/refine.hpp"
 #include "map_io.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "iaco3d/octomap.hpp"
@@ -37,7 +37,7 @@ struct Args {
   bool optionsTable = false;
   iaco3d::PlannerOptions planner;
   iaco3d::BathymetryOptions bathy;
-  iaco3d::RefineOptions refine;  ///< path refinement and vehicle limits (refine.hpp)
+  iaco3d::RefineOptions refine;      ///< path refinement and vehicle limits (refine.hpp)
   std::string boundsMin, boundsMax;  ///< OctoMap planning region (default: the tree's known box)
 #ifdef IACO3D_HAVE_OCTOMAP
   iaco3d::OctomapOptions octomap;
@@ -55,8 +55,10 @@ std::array<T, 3> parseTriple(const std::string& text, const char* option) {
     if (n == 3) break;
     std::size_t used = 0;
     try {
-      if constexpr (std::is_integral_v<T>) out[n] = T(std::stoll(part, &used));
-      else out[n] = T(std::stod(part, &used));
+      if constexpr (std::is_integral_v<T>)
+        out[n] = T(std::stoll(part, &used));
+      else
+        out[n] = T(std::stod(part, &used));
     } catch (const std::exception&) {
       used = 0;
     }
@@ -102,7 +104,8 @@ void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f,
   if constexpr (std::is_same_v<T, bool>) {
     std::string name = f.name;
     std::replace(name.begin(), name.end(), '_', '-');
-    app.add_flag_callback("--no-" + name, [&value] { value = false; }, "do not " + help);
+    app.add_flag_callback(
+        "--no-" + name, [&value] { value = false; }, "do not " + help);
   } else if constexpr (std::is_enum_v<T>) {
     std::map<std::string, T> m;
     for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
@@ -173,7 +176,8 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw iaco3d::InvalidInput("cannot write --json '" + path + "': cannot create " + tmp);
+    if (!out)
+      throw iaco3d::InvalidInput("cannot write --json '" + path + "': cannot create " + tmp);
     out << text;
     out.flush();
     if (!out) throw iaco3d::InvalidInput("cannot write --json '" + path + "': write failed");
@@ -186,10 +190,14 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
 template <class Map>
 int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   Index3 s, g;
-  if (!a.startIndex.empty()) s = parseIndex(a.startIndex, "--start-index");
-  else s = iaco3d::snapToLattice(lattice, map, parseVec(a.start, "--start"), "start");
-  if (!a.goalIndex.empty()) g = parseIndex(a.goalIndex, "--goal-index");
-  else g = iaco3d::snapToLattice(lattice, map, parseVec(a.goal, "--goal"), "goal");
+  if (!a.startIndex.empty())
+    s = parseIndex(a.startIndex, "--start-index");
+  else
+    s = iaco3d::snapToLattice(lattice, map, parseVec(a.start, "--start"), "start");
+  if (!a.goalIndex.empty())
+    g = parseIndex(a.goalIndex, "--goal-index");
+  else
+    g = iaco3d::snapToLattice(lattice, map, parseVec(a.goal, "--goal"), "goal");
 
   iaco3d::PlannerOptions po = a.planner;
   po.syncColony();
@@ -210,8 +218,8 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
                     {"spacing", {geo.spacing.x(), geo.spacing.y(), geo.spacing.z()}}};
   doc["start_index"] = {s[0], s[1], s[2]};
   doc["goal_index"] = {g[0], g[1], g[2]};
-  doc["main_axis"] = std::string(graph.sign() > 0 ? "+" : "-") +
-                     (graph.axis() == iaco3d::Axis::kX ? "x" : "y");
+  doc["main_axis"] =
+      std::string(graph.sign() > 0 ? "+" : "-") + (graph.axis() == iaco3d::Axis::kX ? "x" : "y");
   doc["graph"] = {{"live_nodes", graph.liveNodeCount()},
                   {"edges", graph.edgeCount()},
                   {"build_time_s", graph.buildTime()},
@@ -219,11 +227,15 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
   Json options;
   po.visit([&options](auto& value, const iaco3d::FieldInfo& f) {
     using T = std::decay_t<decltype(value)>;
-    if constexpr (std::is_enum_v<T>) options[f.name] = f.choices[std::size_t(value)];
+    if constexpr (std::is_enum_v<T>)
+      options[f.name] = f.choices[std::size_t(value)];
     else if constexpr (std::is_floating_point_v<T>) {
-      if (std::isfinite(value)) options[f.name] = value;
-      else options[f.name] = nullptr;  // no time limit
-    } else options[f.name] = value;
+      if (std::isfinite(value))
+        options[f.name] = value;
+      else
+        options[f.name] = nullptr;  // no time limit
+    } else
+      options[f.name] = value;
   });
   iaco3d::BathymetryOptions bo = a.bathy;
   bo.visit([&options](auto& value, const iaco3d::FieldInfo& f) { options[f.name] = value; });
@@ -234,9 +246,9 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
     std::cout << "no path: " << opt.message << " (start " << iaco3d::detail::str(s) << ", goal "
               << iaco3d::detail::str(g) << ")\n";
     const std::string pitch =
-        ro.limitsPitch() ? iaco3d::pitchConflict(geo, s, g, po.search.window_vertical,
-                                                 ro.max_pitch_deg)
-                         : std::string();
+        ro.limitsPitch()
+            ? iaco3d::pitchConflict(geo, s, g, po.search.window_vertical, ro.max_pitch_deg)
+            : std::string();
     if (!pitch.empty()) std::cout << "the vehicle's pitch limit rules it out: " << pitch << "\n";
     doc["limits_message"] = pitch;
     doc["runs"] = Json::array();
@@ -277,8 +289,10 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
     for (const Vec3& p : ref.positions) refined.push_back({{"position", {p.x(), p.y(), p.z()}}});
     jr["refined_status"] = iaco3d::toString(ref.status);
     if (!ref.message.empty()) jr["refined_message"] = ref.message;
-    if (ref) jr["refined_length_m"] = ref.length_m;
-    else jr["refined_length_m"] = nullptr;
+    if (ref)
+      jr["refined_length_m"] = ref.length_m;
+    else
+      jr["refined_length_m"] = nullptr;
     jr["refine_time_s"] = ref.time_s;
     jr["refined_path"] = refined;
     if (ref) refinedLengths.push_back(ref.length_m);
@@ -309,10 +323,11 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
     doc["summary"]["mean_refined_length_m"] = nullptr;
   doc["optimum_length_m"] = opt.length_m;
   doc["optimum_time_s"] = opt.time_s;
-  std::printf("%s mean length %.4f km over %d run(s); exact optimum on this lattice %.4f km "
-              "(gap %+.3f %%); mean time %.3f ms\n",
-              iaco3d::toString(po.algorithm), mean / 1000, runs, opt.length_m / 1000,
-              100 * (mean / opt.length_m - 1), 1000 * meanT);
+  std::printf(
+      "%s mean length %.4f km over %d run(s); exact optimum on this lattice %.4f km "
+      "(gap %+.3f %%); mean time %.3f ms\n",
+      iaco3d::toString(po.algorithm), mean / 1000, runs, opt.length_m / 1000,
+      100 * (mean / opt.length_m - 1), 1000 * meanT);
   if (!a.json.empty()) {
     writeFileAtomically(a.json, doc.dump(1) + "\n");
     std::cout << "wrote " << a.json << "\n";
@@ -348,8 +363,8 @@ int runOnOctomap(const Args& a) {
   if (a.boundsMin.empty() != a.boundsMax.empty())
     throw iaco3d::InvalidInput("give both --bounds-min and --bounds-max, or neither");
   if (!a.boundsMin.empty())
-    bounds = iaco3d::Box3{parseVec(a.boundsMin, "--bounds-min"),
-                          parseVec(a.boundsMax, "--bounds-max")};
+    bounds =
+        iaco3d::Box3{parseVec(a.boundsMin, "--bounds-min"), parseVec(a.boundsMax, "--bounds-max")};
   const iaco3d::OctomapMap map(iaco3d::readOcTree(a.map), oo, bounds);
   const iaco3d::LatticeGeometry geo =
       a.spacing.empty() ? map.defaultGeometry()
@@ -365,13 +380,15 @@ int run(const Args& a) {
   if (a.goal.empty() == a.goalIndex.empty())
     throw iaco3d::InvalidInput("give exactly one of --goal X,Y,Z or --goal-index I,J,K");
   if (a.runs < 1 || a.runs > 100000)
-    throw iaco3d::InvalidInput("--runs " + std::to_string(a.runs) + " is out of range: allowed 1 .. 100000");
+    throw iaco3d::InvalidInput("--runs " + std::to_string(a.runs) +
+                               " is out of range: allowed 1 .. 100000");
   const std::string ext = iaco3d::lowerExtension(a.map);
   if (ext == "bt" || ext == "ot") {
 #ifdef IACO3D_HAVE_OCTOMAP
     return runOnOctomap(a);
 #else
-    throw iaco3d::InvalidInput("'" + a.map + "' is an OctoMap tree, but this iaco3d_plan was built "
+    throw iaco3d::InvalidInput("'" + a.map +
+                               "' is an OctoMap tree, but this iaco3d_plan was built "
                                "without OctoMap (install liboctomap-dev and rebuild)");
 #endif
   }
@@ -381,8 +398,10 @@ int run(const Args& a) {
   bo.validate();
   const iaco3d::BathymetryMap map(iaco3d::readBathymetry(a.map), bo);
   iaco3d::LatticeGeometry geo;
-  if (a.spacing.empty()) geo = map.defaultGeometry(a.levels);
-  else geo = map.geometryWithSpacing(parseVec(a.spacing, "--spacing"));
+  if (a.spacing.empty())
+    geo = map.defaultGeometry(a.levels);
+  else
+    geo = map.geometryWithSpacing(parseVec(a.spacing, "--spacing"));
   const iaco3d::Lattice lattice = iaco3d::Lattice::fromMap(map, geo);
   return runOnMap(a, map, lattice);
 }
@@ -391,24 +410,32 @@ int run(const Args& a) {
 
 int main(int argc, char** argv) {
   Args a;
-  CLI::App app{"iaco3d_plan: 3D underwater path planning with IACO, classic ACO or the exact "
-               "lattice optimum.\nExit codes: 0 path found, 2 bad input, 3 no path."};
-  app.add_option("--map", a.map, "bathymetry grid (.asc; .tif/.nc through GDAL) or OctoMap tree (.bt, .ot)");
+  CLI::App app{
+      "iaco3d_plan: 3D underwater path planning with IACO, classic ACO or the exact "
+      "lattice optimum.\nExit codes: 0 path found, 2 bad input, 3 no path."};
+  app.add_option("--map", a.map,
+                 "bathymetry grid (.asc; .tif/.nc through GDAL) or OctoMap tree (.bt, .ot)");
   app.add_option("--start", a.start, "start X,Y,Z in the map's CRS [m], z = elevation (up)");
   app.add_option("--goal", a.goal, "goal X,Y,Z [m]");
   app.add_option("--start-index", a.startIndex, "start as lattice index I,J,K");
   app.add_option("--goal-index", a.goalIndex, "goal as lattice index I,J,K");
-  app.add_option("--spacing", a.spacing, "lattice spacing DX,DY,DZ [m] (default: the map's cells, --levels)");
-  app.add_option("--levels", a.levels, "depth levels NZ of the default lattice")->capture_default_str();
-  app.add_option("--runs", a.runs, "colonies to run, with seeds S, S+1, ...")->capture_default_str();
+  app.add_option("--spacing", a.spacing,
+                 "lattice spacing DX,DY,DZ [m] (default: the map's cells, --levels)");
+  app.add_option("--levels", a.levels, "depth levels NZ of the default lattice")
+      ->capture_default_str();
+  app.add_option("--runs", a.runs, "colonies to run, with seeds S, S+1, ...")
+      ->capture_default_str();
   app.add_option("--json", a.json, "write the result as JSON to this file");
-  app.add_flag("--options-table", a.optionsTable, "print every option as a Markdown table and exit");
+  app.add_flag("--options-table", a.optionsTable,
+               "print every option as a Markdown table and exit");
   // --preset sets every planner option first; the other flags then override single options.
   std::string presetName = "default";
   for (int n = 1; n < argc; ++n) {
     const std::string arg = argv[n];
-    if (arg == "--preset" && n + 1 < argc) presetName = argv[n + 1];
-    else if (arg.rfind("--preset=", 0) == 0) presetName = arg.substr(9);
+    if (arg == "--preset" && n + 1 < argc)
+      presetName = argv[n + 1];
+    else if (arg.rfind("--preset=", 0) == 0)
+      presetName = arg.substr(9);
   }
   try {
     a.planner = iaco3d::preset(presetName);

@@ -39,8 +39,7 @@ void writeTiff(const iaco3d::BathymetryGrid& g, const std::string& path, bool so
     }
   GDALRasterBand* band = ds->GetRasterBand(1);
   band->SetNoDataValue(nodata);
-  ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, nx, ny, buf.data(), nx, ny, GDT_Float32, 0, 0),
-            CE_None);
+  ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, nx, ny, buf.data(), nx, ny, GDT_Float32, 0, 0), CE_None);
   GDALClose(ds);
 }
 

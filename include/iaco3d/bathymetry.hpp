@@ -61,8 +61,7 @@ struct BathymetryGrid {
 
   /// Throws MapError if the grid is not usable.
   void validate() const {
-    if (elevation.rows() < 1 || elevation.cols() < 1)
-      throw MapError("bathymetry grid is empty");
+    if (elevation.rows() < 1 || elevation.cols() < 1) throw MapError("bathymetry grid is empty");
     if (!(cell > 0) || !std::isfinite(cell))
       throw MapError("bathymetry cellsize " + detail::str(cell) + " must be a finite number > 0");
     if (!std::isfinite(xll) || !std::isfinite(yll))
@@ -97,15 +96,24 @@ inline BathymetryGrid readEsriAscii(const std::string& path) {
     const double value = std::strtod(valueText.c_str(), &end);
     if (end == valueText.c_str() || *end != '\0')
       throw fail("header '" + key + "' has a non-numeric value '" + valueText + "'");
-    if (lower == "ncols") ncols = value;
-    else if (lower == "nrows") nrows = value;
-    else if (lower == "xllcorner") x = value;
-    else if (lower == "xllcenter") x = value, xCenter = true;
-    else if (lower == "yllcorner") y = value;
-    else if (lower == "yllcenter") y = value, yCenter = true;
-    else if (lower == "cellsize") cell = value;
-    else if (lower == "nodata_value") nodata = value, hasNodata = true;
-    else throw fail("unknown header key '" + key + "'");
+    if (lower == "ncols")
+      ncols = value;
+    else if (lower == "nrows")
+      nrows = value;
+    else if (lower == "xllcorner")
+      x = value;
+    else if (lower == "xllcenter")
+      x = value, xCenter = true;
+    else if (lower == "yllcorner")
+      y = value;
+    else if (lower == "yllcenter")
+      y = value, yCenter = true;
+    else if (lower == "cellsize")
+      cell = value;
+    else if (lower == "nodata_value")
+      nodata = value, hasNodata = true;
+    else
+      throw fail("unknown header key '" + key + "'");
     ++headerLines;
     dataStart = in.tellg();
   }
@@ -193,10 +201,8 @@ class BathymetryMap {
       return "the map has no data there (NODATA)";
     }
     if (p.z() > -opts_.min_depth)
-      return "it is above the minimum depth (z must be <= " + detail::str(-opts_.min_depth) +
-             " m)";
-    if (p.z() <= s)
-      return "it is inside the seabed (seabed at z = " + detail::str(s) + " m)";
+      return "it is above the minimum depth (z must be <= " + detail::str(-opts_.min_depth) + " m)";
+    if (p.z() <= s) return "it is inside the seabed (seabed at z = " + detail::str(s) + " m)";
     if (p.z() - s < opts_.clearance)
       return "it is " + detail::str(p.z() - s) + " m above the seabed, less than the clearance " +
              detail::str(opts_.clearance) + " m";
@@ -219,8 +225,8 @@ class BathymetryMap {
     std::vector<double> heap;
     double* ts = buf;
     int n = 0;
-    const int cap = 2 + crossingCount(a.x(), b.x(), grid_.ncols()) +
-                    crossingCount(a.y(), b.y(), grid_.nrows());
+    const int cap =
+        2 + crossingCount(a.x(), b.x(), grid_.ncols()) + crossingCount(a.y(), b.y(), grid_.nrows());
     if (cap > 64) {
       heap.resize(std::size_t(cap));
       ts = heap.data();
@@ -239,8 +245,7 @@ class BathymetryMap {
       const double t0 = ts[i], t1 = ts[i + 1];
       if (t1 - t0 < 1e-12) continue;
       const double gm = gap(0.5 * (t0 + t1)), g1 = gap(t1);
-      if (!(g0 >= need && g1 >= need && gm >= need) || !(g0 > 0 && g1 > 0 && gm > 0))
-        return false;
+      if (!(g0 >= need && g1 >= need && gm >= need) || !(g0 > 0 && g1 > 0 && gm > 0)) return false;
       // Quadratic through the three samples, in s = (t − t0)/(t1 − t0) ∈ [0, 1].
       const double c2 = 2 * (g0 - 2 * gm + g1), c1 = -3 * g0 + 4 * gm - g1;
       if (c2 > 0) {
@@ -259,7 +264,8 @@ class BathymetryMap {
   /// centres, and `levels` depth levels from the deepest seabed point up to the surface.
   LatticeGeometry defaultGeometry(int levels = 11) const {
     if (levels < 2 || levels > 100000)
-      throw InvalidInput("levels = " + detail::str(levels) + " is out of range: allowed 2 .. 100000");
+      throw InvalidInput("levels = " + detail::str(levels) +
+                         " is out of range: allowed 2 .. 100000");
     const double zmin = grid_.minElevation();
     if (!(zmin < 0))
       throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +

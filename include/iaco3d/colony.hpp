@@ -28,10 +28,10 @@ namespace iaco3d {
 
 /// What an observer sees after each iteration.
 struct IterationRecord {
-  int iteration = 0;             ///< 1-based number of the iteration just finished
-  double best_length_m = 0;      ///< best length found so far [m]
-  double iteration_best_m = 0;   ///< best length of this iteration [m]
-  double elapsed_s = 0;          ///< planning time so far [s]
+  int iteration = 0;            ///< 1-based number of the iteration just finished
+  double best_length_m = 0;     ///< best length found so far [m]
+  double iteration_best_m = 0;  ///< best length of this iteration [m]
+  double elapsed_s = 0;         ///< planning time so far [s]
 };
 /// Called after each iteration; returning false stops the run (status kCancelled).
 using IterationCallback = std::function<bool(const IterationRecord&)>;
@@ -69,9 +69,12 @@ class ExclusionPheromone {
   using Options = IacoOptions;
 
   ExclusionPheromone(const SearchGraph& g, const Options& o)
-      : o_(o), ants_(o.ants), t_(checkedSize(g, o), o.tau0),
+      : o_(o),
+        ants_(o.ants),
+        t_(checkedSize(g, o), o.tau0),
         logw_(t_.size(), o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
-        nodeVersion_(std::size_t(g.nodeCount()), 0), entryVersion_(t_.size(), 0) {}
+        nodeVersion_(std::size_t(g.nodeCount()), 0),
+        entryVersion_(t_.size(), 0) {}
   // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere)
 
   /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
@@ -91,9 +94,9 @@ class ExclusionPheromone {
 
   /// Eq. 12 then eq. 15, after all ants have built their paths.
   void onIterationEnd(const ColonyPaths& it) {
-    s_ *= 1.0 - o_.rho;  // eq. 12 for every field at once
-    const double f = it.reinforcedLength / o_.cost_unit_m;  // f(x^k(t)), the best fitness
-    const double add = o_.deposit / f / s_;                 // eq. 15: Q^k / f
+    s_ *= 1.0 - o_.rho;                                       // eq. 12 for every field at once
+    const double f = it.reinforcedLength / o_.cost_unit_m;    // f(x^k(t)), the best fitness
+    const double add = o_.deposit / f / s_;                   // eq. 15: Q^k / f
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
       const int node = it.reinforced[n];
       double* tb = &t_[std::size_t(node) * ants_];
@@ -152,7 +155,7 @@ class ExclusionPheromone {
 
   Options o_;
   int ants_;
-  std::vector<double> t_;     // node-major: t_[node * ants + k]
+  std::vector<double> t_;  // node-major: t_[node * ants + k]
   // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
   // node's (a deposit at a node bumps the node's version). Not part of the observable state.
   mutable std::vector<double> logw_;
@@ -168,7 +171,8 @@ class SharedPheromone {
   using Options = AcoOptions;
 
   SharedPheromone(const SearchGraph& g, const Options& o)
-      : o_(o), logTau_(std::size_t(g.nodeCount()), std::log(o.tau0)),
+      : o_(o),
+        logTau_(std::size_t(g.nodeCount()), std::log(o.tau0)),
         logDecay_(std::log1p(-o.zeta)) {}
 
   /// ln τ(b)^α for each candidate.

@@ -128,7 +128,8 @@ class SearchGraph {
   /// Length [m] of a path given as plane-frame ids.
   double length(const std::vector<int>& ids) const {
     double L = 0;
-    for (std::size_t n = 1; n < ids.size(); ++n) L += (position(ids[n]) - position(ids[n - 1])).norm();
+    for (std::size_t n = 1; n < ids.size(); ++n)
+      L += (position(ids[n]) - position(ids[n - 1])).norm();
     return L;
   }
 

@@ -23,17 +23,15 @@ struct LatticeGeometry {
   /// 1.6 GB).
   static constexpr long long kMaxNodes = 200000000LL;
 
-  Vec3 origin = Vec3::Zero();    ///< position of node (0, 0, 0) [m]
-  Vec3 spacing = Vec3::Ones();   ///< node spacing along x, y, z [m], each > 0
-  Index3 shape = Index3::Ones(); ///< number of nodes along x, y, z, each >= 1
+  Vec3 origin = Vec3::Zero();     ///< position of node (0, 0, 0) [m]
+  Vec3 spacing = Vec3::Ones();    ///< node spacing along x, y, z [m], each > 0
+  Index3 shape = Index3::Ones();  ///< number of nodes along x, y, z, each >= 1
 
   Vec3 position(const Index3& n) const {
     return origin + (n.cast<double>() * spacing.array()).matrix();
   }
   bool contains(const Index3& n) const { return (n >= 0).all() && (n < shape).all(); }
-  long long size() const {
-    return static_cast<long long>(shape[0]) * shape[1] * shape[2];
-  }
+  long long size() const { return static_cast<long long>(shape[0]) * shape[1] * shape[2]; }
   /// The node nearest to a world position (may lie outside the lattice: check contains()).
   Index3 nearest(const Vec3& p) const {
     const Eigen::Array3d f = (p - origin).array() / spacing.array();
@@ -103,9 +101,7 @@ class Lattice {
   const FeasibilityTensor& feasibility() const { return feasible_; }
   FeasibilityTensor& feasibility() { return feasible_; }
   bool contains(const Index3& n) const { return geometry_.contains(n); }
-  bool feasible(const Index3& n) const {
-    return contains(n) && feasible_(n[0], n[1], n[2]) != 0;
-  }
+  bool feasible(const Index3& n) const { return contains(n) && feasible_(n[0], n[1], n[2]) != 0; }
   Vec3 position(const Index3& n) const { return geometry_.position(n); }
 
  private:

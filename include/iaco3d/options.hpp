@@ -84,12 +84,18 @@ struct SearchOptions {
 
   template <class V>
   void visit(V&& v) {
-    v(window_lateral, FieldInfo{"window_lateral", "nodes", 0, 7, "lateral half-width of the move window (L_y,max/2)"});
-    v(window_vertical, FieldInfo{"window_vertical", "nodes", 0, 7, "vertical half-height of the move window (L_z,max/2)"});
-    v(edge_check, FieldInfo{"edge_check", "", 0, 1, "check segments between consecutive nodes against the map"});
-    v(safety_lookahead, FieldInfo{"safety_lookahead", "planes", 1, 64, "planes ahead in the visual domain of S (L_x,max)"});
-    v(safety_lateral, FieldInfo{"safety_lateral", "nodes", 0, 64, "lateral half-width of the visual domain of S"});
-    v(safety_vertical, FieldInfo{"safety_vertical", "nodes", 0, 64, "vertical half-height of the visual domain of S"});
+    v(window_lateral, FieldInfo{"window_lateral", "nodes", 0, 7,
+                                "lateral half-width of the move window (L_y,max/2)"});
+    v(window_vertical, FieldInfo{"window_vertical", "nodes", 0, 7,
+                                 "vertical half-height of the move window (L_z,max/2)"});
+    v(edge_check, FieldInfo{"edge_check", "", 0, 1,
+                            "check segments between consecutive nodes against the map"});
+    v(safety_lookahead, FieldInfo{"safety_lookahead", "planes", 1, 64,
+                                  "planes ahead in the visual domain of S (L_x,max)"});
+    v(safety_lateral,
+      FieldInfo{"safety_lateral", "nodes", 0, 64, "lateral half-width of the visual domain of S"});
+    v(safety_vertical, FieldInfo{"safety_vertical", "nodes", 0, 64,
+                                 "vertical half-height of the visual domain of S"});
     v(w_distance, FieldInfo{"w_distance", "", 0, 100, "weight of D (step length), H ~ D^-w"});
     v(w_safety, FieldInfo{"w_safety", "", 0, 100, "weight of S (safety grade), H ~ S^w"});
     v(w_goal, FieldInfo{"w_goal", "", 0, 1000, "weight of Q (distance to goal), H ~ Q^-w"});
@@ -102,11 +108,11 @@ enum class BestPath : std::uint8_t { kIterationBest = 0, kGlobalBest = 1 };
 
 /// Options shared by both colonies (IACO and the classic ACO).
 struct ColonyOptions {
-  int ants = 10;             ///< colony size (Table 1: 10)
-  int iterations = 100;      ///< iteration cap (Table 1: 100)
-  double alpha = 5.0;        ///< pheromone exponent α (Table 1: 5)
-  double rho = 0.5;          ///< evaporation / global-update rate ρ (Table 1: 0.5)
-  double tau0 = 1.0;         ///< initial pheromone τ0 on every node (Table 1: 1)
+  int ants = 10;         ///< colony size (Table 1: 10)
+  int iterations = 100;  ///< iteration cap (Table 1: 100)
+  double alpha = 5.0;    ///< pheromone exponent α (Table 1: 5)
+  double rho = 0.5;      ///< evaporation / global-update rate ρ (Table 1: 0.5)
+  double tau0 = 1.0;     ///< initial pheromone τ0 on every node (Table 1: 1)
   /// ACS "pseudo-random proportional" exploitation: with probability q0 an ant takes the
   /// candidate of highest probability instead of spinning the roulette. 0 = pure roulette,
   /// which is what eq. 9 and Step (4) of §3.3.2 describe (the paper's value, `paperPreset()`).
@@ -116,19 +122,27 @@ struct ColonyOptions {
   /// (1000: kilometres, the unit of the paper's tables).
   double cost_unit_m = 1000.0;
   BestPath best_path = BestPath::kIterationBest;  ///< whose path the global update reinforces
-  std::uint64_t seed = 1;    ///< random seed: the same seed gives the same path, bit for bit
-  double time_limit_s = kInf;  ///< wall-clock budget; when it runs out the best path so far is returned
+  std::uint64_t seed = 1;  ///< random seed: the same seed gives the same path, bit for bit
+  double time_limit_s =
+      kInf;  ///< wall-clock budget; when it runs out the best path so far is returned
 
   template <class V>
   void visitColony(V&& v) {
     v(ants, FieldInfo{"ants", "", 1, 100000, "number of ants"});
     v(iterations, FieldInfo{"iterations", "", 1, 100000000, "iteration cap"});
     v(alpha, FieldInfo{"alpha", "", 0, 100, "pheromone exponent alpha"});
-    v(rho, FieldInfo{"rho", "", 1e-9, 1 - 1e-9, "evaporation / global-update rate rho, 0 < rho < 1"});
+    v(rho,
+      FieldInfo{"rho", "", 1e-9, 1 - 1e-9, "evaporation / global-update rate rho, 0 < rho < 1"});
     v(tau0, FieldInfo{"tau0", "", 1e-100, 1e100, "initial pheromone tau0"});
     v(q0, FieldInfo{"q0", "", 0, 1, "probability of taking the best candidate (ACS rule)"});
-    v(cost_unit_m, FieldInfo{"cost_unit_m", "m", 1e-6, 1e12, "length unit of the fitness in K/length and Q/f"});
-    v(best_path, FieldInfo{"best_path", "", 0, 1, "path reinforced by the global update", {"iteration_best", "global_best"}});
+    v(cost_unit_m,
+      FieldInfo{"cost_unit_m", "m", 1e-6, 1e12, "length unit of the fitness in K/length and Q/f"});
+    v(best_path, FieldInfo{"best_path",
+                           "",
+                           0,
+                           1,
+                           "path reinforced by the global update",
+                           {"iteration_best", "global_best"}});
     v(seed, FieldInfo{"seed", "", 0, 1.8446744073709552e19, "random seed"});
     v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
   }
@@ -158,8 +172,14 @@ struct IacoOptions : ColonyOptions {
   template <class V>
   void visitOwn(V&& v) {
     v(deposit, FieldInfo{"deposit", "", 0, 1e100, "Q^k, pheromone deposit of eq. 11 and 15"});
-    v(local_factor, FieldInfo{"local_factor", "", 0, 1e6, "scale of the local update eq. 11 (1: the paper)"});
-    v(global_deposit, FieldInfo{"global_deposit", "", 0, 1, "whose field gets the global deposit", {"best_ant", "all_ants"}});
+    v(local_factor,
+      FieldInfo{"local_factor", "", 0, 1e6, "scale of the local update eq. 11 (1: the paper)"});
+    v(global_deposit, FieldInfo{"global_deposit",
+                                "",
+                                0,
+                                1,
+                                "whose field gets the global deposit",
+                                {"best_ant", "all_ants"}});
   }
   void validate() {
     detail::validateFields("iaco", *this);
@@ -172,7 +192,7 @@ struct IacoOptions : ColonyOptions {
 /// The paper's classic ACO baseline, §3.4, eq. 10, 13, 14: one shared node pheromone.
 struct AcoOptions : ColonyOptions {
   double zeta = 0.2;  ///< local decay ζ: τ = (1 − ζ) τ on each node an ant passes (Table 1: 0.2)
-  double k = 100.0;   ///< K of eq. 14: Δτ = K / min length (Table 1: 100)
+  double k = 100.0;  ///< K of eq. 14: Δτ = K / min length (Table 1: 100)
 
   template <class V>
   void visit(V&& v) {

@@ -92,11 +92,10 @@ Index3 snapToLattice(const Lattice& lattice, const Map& map, const Vec3& p, cons
   if (!lattice.contains(n) && (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
     n = n.max(0).min(g.shape - 1);
   if (!lattice.contains(n)) {
-    throw InvalidInput(std::string(what) + " " + detail::str(p) +
-                       " is outside the lattice: allowed x " + detail::str(lo.x()) + " .. " +
-                       detail::str(hi.x()) + ", y " + detail::str(lo.y()) + " .. " +
-                       detail::str(hi.y()) + ", z " + detail::str(lo.z()) + " .. " +
-                       detail::str(hi.z()) + " m");
+    throw InvalidInput(
+        std::string(what) + " " + detail::str(p) + " is outside the lattice: allowed x " +
+        detail::str(lo.x()) + " .. " + detail::str(hi.x()) + ", y " + detail::str(lo.y()) + " .. " +
+        detail::str(hi.y()) + ", z " + detail::str(lo.z()) + " .. " + detail::str(hi.z()) + " m");
   }
   if (!lattice.feasible(n)) {
     std::string why = map.whyNotFree(lattice.position(n));

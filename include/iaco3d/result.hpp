@@ -13,16 +13,16 @@ namespace iaco3d {
 /// The outcome of one planning run.
 struct PlanResult {
   Status status = Status::kNoPath;
-  std::string message;               ///< why, when there is no path
-  std::vector<Index3> indices;       ///< the path as lattice indices, start first
-  std::vector<Vec3> positions;       ///< the same path as world positions [m]
+  std::string message;          ///< why, when there is no path
+  std::vector<Index3> indices;  ///< the path as lattice indices, start first
+  std::vector<Vec3> positions;  ///< the same path as world positions [m]
   double length_m = std::numeric_limits<double>::infinity();  ///< path length [m]
-  std::vector<double> history;       ///< best length so far after each iteration [m]
-  int iterations = 0;                ///< iterations completed
-  long long ant_steps = 0;           ///< node choices made by all ants
-  double time_s = 0;                 ///< planning time (graph excluded) [s]
-  double graph_time_s = 0;           ///< graph build time (edge checks, pruning, S) [s]
-  std::uint64_t seed = 0;            ///< the seed the run used
+  std::vector<double> history;  ///< best length so far after each iteration [m]
+  int iterations = 0;           ///< iterations completed
+  long long ant_steps = 0;      ///< node choices made by all ants
+  double time_s = 0;            ///< planning time (graph excluded) [s]
+  double graph_time_s = 0;      ///< graph build time (edge checks, pruning, S) [s]
+  std::uint64_t seed = 0;       ///< the seed the run used
 
   /// True when the result carries a path (finished, or the best so far when stopped early).
   explicit operator bool() const { return !indices.empty(); }

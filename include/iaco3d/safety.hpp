@@ -13,15 +13,16 @@ namespace iaco3d {
 class SummedVolumeTable {
  public:
   explicit SummedVolumeTable(const FeasibilityTensor& f)
-      : nx_(int(f.dimension(0))), ny_(int(f.dimension(1))), nz_(int(f.dimension(2))),
+      : nx_(int(f.dimension(0))),
+        ny_(int(f.dimension(1))),
+        nz_(int(f.dimension(2))),
         sum_(std::size_t(nx_ + 1) * (ny_ + 1) * (nz_ + 1), 0) {
     for (int k = 0; k < nz_; ++k)
       for (int j = 0; j < ny_; ++j)
         for (int i = 0; i < nx_; ++i)
           at(i + 1, j + 1, k + 1) = (f(i, j, k) ? 1 : 0) + at(i, j + 1, k + 1) +
-                                    at(i + 1, j, k + 1) + at(i + 1, j + 1, k) -
-                                    at(i, j, k + 1) - at(i, j + 1, k) - at(i + 1, j, k) +
-                                    at(i, j, k);
+                                    at(i + 1, j, k + 1) + at(i + 1, j + 1, k) - at(i, j, k + 1) -
+                                    at(i, j + 1, k) - at(i + 1, j, k) + at(i, j, k);
   }
 
   /// Number of feasible nodes in the box [lo, hi] (inclusive), clipped to the lattice.
@@ -36,8 +37,8 @@ class SummedVolumeTable {
     if (volume)
       *volume = (long long)(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
     const int x0 = lo[0], y0 = lo[1], z0 = lo[2], x1 = hi[0] + 1, y1 = hi[1] + 1, z1 = hi[2] + 1;
-    return get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) +
-           get(x0, y0, z1) + get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
+    return get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) + get(x0, y0, z1) +
+           get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
   }
 
  private:

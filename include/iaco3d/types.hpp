@@ -33,10 +33,10 @@ class MapError : public std::runtime_error {
 
 /// Outcome of a planning request (tier 3: "no path" is a status, never an exception).
 enum class Status : std::uint8_t {
-  kSuccess = 0,   ///< a path was found and the run finished its iterations
-  kTimedOut,      ///< the wall-clock budget ran out; the path is the best found so far
-  kNoPath,        ///< no lattice path connects start and goal under the move rules
-  kCancelled,     ///< a caller's callback stopped the run; the path is the best so far
+  kSuccess = 0,  ///< a path was found and the run finished its iterations
+  kTimedOut,     ///< the wall-clock budget ran out; the path is the best found so far
+  kNoPath,       ///< no lattice path connects start and goal under the move rules
+  kCancelled,    ///< a caller's callback stopped the run; the path is the best so far
 };
 
 inline const char* toString(Status s) {
