@@ -502,15 +502,14 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
   st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
   if (hasRaw) {
     char buf[320];
-    const std::string refined = o.refined ? "refined " + detail::str(o.refined.length_m) + " m"
-                                          : std::string("no refined path");
+    char refined[64] = "no refined path";
+    if (o.refined) std::snprintf(refined, sizeof refined, "refined %.1f m", o.refined.length_m);
     std::snprintf(buf, sizeof buf,
                   "%s path of %zu poses (%s): %s, raw lattice path %.1f m, %+.2f %% from the "
                   "exact optimum %.1f m, %.1f ms + refinement %.1f ms",
                   toString(cfg_.planner.algorithm), o.path.size(),
-                  hasPath ? o.path_kind.c_str() : "nothing published", refined.c_str(),
-                  o.result.length_m, 100 * gap, o.optimum_m, 1000 * o.result.time_s,
-                  1000 * o.refined.time_s);
+                  hasPath ? o.path_kind.c_str() : "nothing published", refined, o.result.length_m,
+                  100 * gap, o.optimum_m, 1000 * o.result.time_s, 1000 * o.refined.time_s);
     st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
   }
   st.values = {kv("status", o.status),

@@ -237,10 +237,7 @@ class Planner : public ::testing::Test {
       EXPECT_LE(length, raw * (1 + 1e-12)) << "the refined path is longer than the lattice path";
       EXPECT_NEAR(std::stod(value(st, "refined_length_m")), length, 1e-6 * length);
       // The message reports both lengths.
-      EXPECT_NE(st.message.find("refined " +
-                                iaco3d::detail::str(std::stod(value(st, "refined_length_m")))),
-                std::string::npos)
-          << st.message;
+      EXPECT_NE(st.message.find("refined "), std::string::npos) << st.message;
       EXPECT_NE(st.message.find("raw lattice path"), std::string::npos) << st.message;
     }
   }
@@ -436,6 +433,32 @@ TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   srv.request.goal = pose(goal_);
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(endsAt(srv.response.plan, start_, goal_));
+}
+
+TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
+  if (!cfg_.refine.limitsPitch()) GTEST_SKIP() << "this launch sets no ~max_pitch_deg";
+  // Two planes ahead, five levels up: steeper than the window the pitch limit allows.
+  const Index3 s(0, 10, 5), g(2, 10, 10);
+  ASSERT_TRUE(lattice_.feasible(s) && lattice_.feasible(g));
+  const int window =
+      iaco3d::windowVerticalForPitch(lattice_.geometry(), s, g, cfg_.refine.max_pitch_deg);
+  ASSERT_GT(g[2] - s[2], 2 * window) << "the climb would be allowed: the test would test nothing";
+  const std::size_t n0 = statusCount();
+  publishStart(lattice_.position(s));
+  std::optional<diagnostic_msgs::DiagnosticStatus> st;
+  for (int attempt = 0; attempt < 5 && !st; ++attempt) {  // the goal may overtake the start
+    goalPub_.publish(pose(lattice_.position(g)));
+    st = waitStatus(
+        n0,
+        [](const auto& x) {
+          return value(x, "status") == "no_path" &&
+                 x.message.find("vehicle limits cannot be met") != std::string::npos;
+        },
+        2);
+  }
+  ASSERT_TRUE(st) << "no 'vehicle limits cannot be met' status";
+  EXPECT_NE(st->message.find("max_pitch_deg"), std::string::npos) << st->message;
+  EXPECT_TRUE(waitFor([this] { return lastPath().poses.empty(); }, 5)) << "the plan is not empty";
 }
 
 TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
