@@ -266,10 +266,7 @@ class BathymetryMap {
     if (levels < 2 || levels > 100000)
       throw InvalidInput("levels = " + detail::str(levels) +
                          " is out of range: allowed 2 .. 100000");
-    const double zmin = grid_.minElevation();
-    if (!(zmin < 0))
-      throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
-                     " m, not below sea level: there is no water to plan in");
+    const double zmin = deepestWater();
     LatticeGeometry g;
     g.origin = Vec3(grid_.xll + grid_.cell / 2, grid_.yll + grid_.cell / 2, zmin);
     g.spacing = Vec3(grid_.cell, grid_.cell, -zmin / (levels - 1));
@@ -284,10 +281,7 @@ class BathymetryMap {
     if (!spacing.allFinite() || (spacing.array() <= 0).any())
       throw InvalidInput("spacing " + detail::str(spacing) +
                          " is invalid: each component must be a finite number > 0 m");
-    const double zmin = grid_.minElevation();
-    if (!(zmin < 0))
-      throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
-                     " m, not below sea level: there is no water to plan in");
+    const double zmin = deepestWater();
     const double w = grid_.xmax() - grid_.xll, h = grid_.ymax() - grid_.yll;
     const auto count = [](double extent, double step) {
       return std::max(1.0, std::floor(extent / step + 1e-9));
@@ -307,6 +301,16 @@ class BathymetryMap {
   }
 
  private:
+  /// The deepest seabed point [m], the bottom of every lattice; throws MapError when the grid
+  /// holds no water.
+  double deepestWater() const {
+    const double zmin = grid_.minElevation();
+    if (!(zmin < 0))
+      throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
+                     " m, not below sea level: there is no water to plan in");
+    return zmin;
+  }
+
   /// Signed margin: >= 0 when the point is free.
   double margin(const Vec3& p) const {
     if (!p.allFinite()) return -1;
