@@ -123,6 +123,25 @@ struct Row {
   std::vector<double> cpu_s;                 // CPU time of planner + refinement [s]
 };
 
+/// One timed colony run plus its refinement, recorded in the row when both succeed.
+template <class Map>
+void timedRefinedRun(const Map& map, const SearchGraph& graph, const PlannerOptions& run,
+                     const RefineOptions& ro, Row& row) {
+  const double c0 = cpuSeconds();
+  const auto t0 = Clock::now();
+  const PlanResult res = plan(graph, run);
+  const auto t1 = Clock::now();
+  const RefinedPath ref = res ? refinePath(map, res.positions, ro) : RefinedPath{};
+  const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
+  ++row.tries;
+  if (!res || !ref) return;
+  row.raw.push_back(res.length_m);
+  row.refined.push_back(ref.length_m);
+  row.time_s.push_back(t);
+  row.refine_s.push_back(tr);
+  row.cpu_s.push_back(tc);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -263,19 +282,7 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
       PlannerOptions run = po;
       run.algorithm = alg;
       run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
-      const double c0 = cpuSeconds();
-      const auto t0 = Clock::now();
-      const PlanResult res = plan(graph, run);
-      const auto t1 = Clock::now();
-      const RefinedPath ref = res ? refinePath(map, res.positions) : RefinedPath{};
-      const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
-      ++row.tries;
-      if (!res || !ref) continue;
-      row.raw.push_back(res.length_m);
-      row.refined.push_back(ref.length_m);
-      row.time_s.push_back(t);
-      row.refine_s.push_back(tr);
-      row.cpu_s.push_back(tc);
+      timedRefinedRun(map, graph, run, RefineOptions{}, row);
     }
     if (alg == Algorithm::kIaco) {
       const Stats L = stats(row.refined);
@@ -303,19 +310,7 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
                  detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
     for (int k = 0; k < seeds && limited.reachable(); ++k) {
       run.iaco.seed = std::uint64_t(k + 1);
-      const double c0 = cpuSeconds();
-      const auto t0 = Clock::now();
-      const PlanResult res = plan(limited, run);
-      const auto t1 = Clock::now();
-      const RefinedPath ref = res ? refinePath(map, res.positions, lim) : RefinedPath{};
-      const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
-      ++row.tries;
-      if (!res || !ref) continue;
-      row.raw.push_back(res.length_m);
-      row.refined.push_back(ref.length_m);
-      row.time_s.push_back(t);
-      row.refine_s.push_back(tr);
-      row.cpu_s.push_back(tc);
+      timedRefinedRun(map, limited, run, lim, row);
     }
     if (!limited.reachable()) row.tries = seeds;
     rows.push_back(row);

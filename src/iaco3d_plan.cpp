@@ -94,6 +94,9 @@ std::string flagName(const char* field) {
   return "--" + s;
 }
 
+/// The flag that turns off a switch which defaults to on: edge_check -> --no-edge-check.
+std::string switchName(const char* field) { return "--no-" + flagName(field).substr(2); }
+
 /// Registers one option of an Options table as a CLI flag; a switch that defaults to on
 /// (edge_check, smoothing, ...) becomes --no-NAME.
 template <class T>
@@ -102,10 +105,8 @@ void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f,
   std::string help = helpPrefix + f.help;
   if (f.unit[0]) help += std::string(" [") + f.unit + "]";
   if constexpr (std::is_same_v<T, bool>) {
-    std::string name = f.name;
-    std::replace(name.begin(), name.end(), '_', '-');
     app.add_flag_callback(
-        "--no-" + name, [&value] { value = false; }, "do not " + help);
+        switchName(f.name), [&value] { value = false; }, "do not " + help);
   } else if constexpr (std::is_enum_v<T>) {
     std::map<std::string, T> m;
     for (std::size_t i = 0; i < f.choices.size(); ++i) m[f.choices[i]] = T(i);
@@ -137,9 +138,7 @@ void printOptionsTable() {
     if constexpr (std::is_same_v<T, bool>) {
       def = value ? "on" : "off";
       allowed = "on/off";
-      std::string name = f.name;
-      std::replace(name.begin(), name.end(), '_', '-');
-      flag = "--no-" + name;
+      flag = switchName(f.name);
     } else if constexpr (std::is_enum_v<T>) {
       def = f.choices[std::size_t(value)];
       for (std::size_t i = 0; i < f.choices.size(); ++i)
