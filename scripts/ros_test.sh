@@ -12,11 +12,17 @@ WS="${IACO3D_WS:-/tmp/iaco3d_ws}"
 JOBS="${IACO3D_JOBS:-2}"
 PY=(-DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3)
 
-mkdir -p "$WS/src" "$WS/ros_home" "$WS/ros_log"
-if [ -e "$WS/src/iaco3d" ] && [ "$(readlink -f "$WS/src/iaco3d")" != "$REPO" ]; then
-  echo "ros_test.sh: $WS/src/iaco3d exists and is not a link to $REPO" >&2
+mkdir -p "$WS/src"
+if [ -L "$WS/src/iaco3d" ] && [ "$(readlink -f "$WS/src/iaco3d")" != "$REPO" ]; then
+  # A workspace this script made for another checkout: its CMake cache names the other source
+  # tree, so start it afresh (only the script's own build products are removed).
+  echo "ros_test.sh: $WS was built from $(readlink -f "$WS/src/iaco3d"); rebuilding it for $REPO"
+  rm -rf "$WS/build" "$WS/devel" "$WS/ros_home" "$WS/ros_log" "$WS/src/iaco3d" "$WS/src/CMakeLists.txt"
+elif [ -e "$WS/src/iaco3d" ] && [ ! -L "$WS/src/iaco3d" ]; then
+  echo "ros_test.sh: $WS/src/iaco3d exists and is not a link made by this script; set IACO3D_WS" >&2
   exit 2
 fi
+mkdir -p "$WS/ros_home" "$WS/ros_log"
 ln -sfn "$REPO" "$WS/src/iaco3d"
 
 export PATH="/usr/bin:$PATH"  # Debian's python3 (catkin_pkg, rospkg), not a pyenv one
