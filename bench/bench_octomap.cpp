@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "iaco3d/graph.hpp"
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/maps/octomap.hpp"
 
 namespace {
 

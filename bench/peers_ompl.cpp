@@ -32,9 +32,9 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/refine.hpp"
+#include "iaco3d/refine/refine.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #endif
 
 namespace ob = ompl::base;

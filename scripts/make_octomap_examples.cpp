@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #include "octomap_fixtures.hpp"
 
 int main(int argc, char** argv) {

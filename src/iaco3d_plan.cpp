@@ -13,11 +13,11 @@
 #include <sstream>
 
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/presets.hpp"
-#include "iaco3d/refine.hpp"
+#include "iaco3d/planners/presets.hpp"
+#include "iaco3d/refine/refine.hpp"
 #include "map_io.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #endif
 
 namespace {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <string>
 
-#include "iaco3d/bathymetry.hpp"
+#include "iaco3d/maps/bathymetry.hpp"
 
 namespace iaco3d {
 

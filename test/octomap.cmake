@@ -10,6 +10,6 @@ else()
   iaco3d_add_test(iaco3d_test_conformance SOURCES test_conformance.cpp)
 endif()
 
-# Layering: include/iaco3d/octomap.hpp is the only core header that includes octomap/.
+# Layering: include/iaco3d/maps/octomap.hpp is the only core header that includes octomap/.
 add_test(NAME only_octomap_hpp_includes_octomap
-  COMMAND bash -c "! grep -l -E '#include *[<\"]octomap/' \"${PROJECT_SOURCE_DIR}\"/include/iaco3d/*.hpp | grep -v '/octomap.hpp$'")
+  COMMAND bash -c "! grep -l -E '#include *[<\"]octomap/' \"${PROJECT_SOURCE_DIR}\"/include/iaco3d/*/*.hpp \"${PROJECT_SOURCE_DIR}\"/include/iaco3d/*.hpp | grep -v '/octomap.hpp$'")

@@ -17,9 +17,9 @@
 #include <memory>
 #include <string>
 
-#include "iaco3d/bathymetry.hpp"
-#include "iaco3d/lattice.hpp"
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/bathymetry.hpp"
+#include "iaco3d/search/lattice.hpp"
+#include "iaco3d/maps/octomap.hpp"
 
 namespace iaco3d::fixtures {
 

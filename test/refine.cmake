@@ -1,4 +1,4 @@
-# Path refinement and vehicle limits (include/iaco3d/refine.hpp), and their CLI flags / JSON.
+# Path refinement and vehicle limits (include/iaco3d/refine/refine.hpp), and their CLI flags / JSON.
 iaco3d_add_test(iaco3d_refine_tests SOURCES test_refine.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(iaco3d_refine_tests PRIVATE IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
 add_dependencies(iaco3d_refine_tests iaco3d_plan)

@@ -18,7 +18,7 @@
 #include "iaco3d/iaco3d.hpp"
 
 #ifdef IACO3D_HAVE_OCTOMAP
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #include "octomap_fixtures.hpp"
 #endif
 

@@ -33,7 +33,7 @@ std::vector<std::string> forbiddenIncludes(const std::string& text, bool octomap
 TEST(CoreHeaders, TheScannerCatchesForbiddenIncludes) {
   const std::string text =
       "#include <Eigen/Core>\n#include <ros/ros.h>\n  #  include \"octomap/OcTree.h\"\n"
-      "// #include <ros/commented.h> is not an include\n#include \"iaco3d/types.hpp\"\n";
+      "// #include <ros/commented.h> is not an include\n#include \"iaco3d/core/types.hpp\"\n";
   EXPECT_EQ(forbiddenIncludes(text, false),
             (std::vector<std::string>{"ros/ros.h", "octomap/OcTree.h"}));
   EXPECT_EQ(forbiddenIncludes(text, true), (std::vector<std::string>{"ros/ros.h"}));

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "iaco3d/bathymetry.hpp"
+#include "iaco3d/maps/bathymetry.hpp"
 #include "map_io.hpp"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <memory>
 #include <random>
 
-#include "iaco3d/obstacle_map.hpp"
+#include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/planner.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <octomap/ColorOcTree.h>
 
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #include "octomap_fixtures.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <numeric>
 
 #include "fixtures.hpp"
-#include "iaco3d/presets.hpp"
+#include "iaco3d/planners/presets.hpp"
 
 namespace iaco3d::test {
 namespace {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/presets.hpp"
+#include "iaco3d/planners/presets.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Tests of the path refinement (include/iaco3d/refine.hpp): validity under the map's own check,
+// Tests of the path refinement (include/iaco3d/refine/refine.hpp): validity under the map's own check,
 // never longer than the lattice path, exact end points, vehicle limits, clear failures.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -12,7 +12,7 @@
 
 #include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
-#include "iaco3d/refine.hpp"
+#include "iaco3d/refine/refine.hpp"
 
 namespace iaco3d {
 namespace {

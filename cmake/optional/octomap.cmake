@@ -1,4 +1,4 @@
-# OctoMap adapter (include/iaco3d/octomap.hpp), optional: without OctoMap the CLI reads
+# OctoMap adapter (include/iaco3d/maps/octomap.hpp), optional: without OctoMap the CLI reads
 # bathymetry only and says so for .bt / .ot files.
 # OctoMap 1.9's config defines the un-namespaced imported targets `octomap` and `octomath`: link
 # the target (not ${OCTOMAP_INCLUDE_DIRS}) and never name a target of ours `octomap`.

@@ -1,17 +1,17 @@
 // iaco3d — umbrella header of the ROS-free, Eigen-only core (the OctoMap adapter,
-// iaco3d/octomap.hpp, is included separately).
+// iaco3d/maps/octomap.hpp, is included separately).
 #pragma once
 
-#include "iaco3d/bathymetry.hpp"
-#include "iaco3d/colony.hpp"
-#include "iaco3d/graph.hpp"
-#include "iaco3d/lattice.hpp"
-#include "iaco3d/obstacle_map.hpp"
-#include "iaco3d/optimal.hpp"
-#include "iaco3d/options.hpp"
+#include "iaco3d/maps/bathymetry.hpp"
+#include "iaco3d/planners/colony.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/search/lattice.hpp"
+#include "iaco3d/maps/obstacle_map.hpp"
+#include "iaco3d/planners/optimal.hpp"
+#include "iaco3d/core/options.hpp"
 #include "iaco3d/planner.hpp"
-#include "iaco3d/presets.hpp"
-#include "iaco3d/refine.hpp"
-#include "iaco3d/result.hpp"
-#include "iaco3d/safety.hpp"
-#include "iaco3d/types.hpp"
+#include "iaco3d/planners/presets.hpp"
+#include "iaco3d/refine/refine.hpp"
+#include "iaco3d/core/result.hpp"
+#include "iaco3d/search/safety.hpp"
+#include "iaco3d/core/types.hpp"

@@ -3,12 +3,12 @@
 
 #include <string>
 
-#include "iaco3d/colony.hpp"
-#include "iaco3d/graph.hpp"
-#include "iaco3d/lattice.hpp"
-#include "iaco3d/optimal.hpp"
-#include "iaco3d/options.hpp"
-#include "iaco3d/result.hpp"
+#include "iaco3d/planners/colony.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/search/lattice.hpp"
+#include "iaco3d/planners/optimal.hpp"
+#include "iaco3d/core/options.hpp"
+#include "iaco3d/core/result.hpp"
 
 namespace iaco3d {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "iaco3d/lattice.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d::ros1 {
 

@@ -16,12 +16,12 @@
 #include <type_traits>
 #include <vector>
 
-#include "iaco3d/bathymetry.hpp"
+#include "iaco3d/maps/bathymetry.hpp"
 #include "iaco3d/planner.hpp"
-#include "iaco3d/presets.hpp"
-#include "iaco3d/refine.hpp"
+#include "iaco3d/planners/presets.hpp"
+#include "iaco3d/refine/refine.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP  // set by the iaco3d_octomap target (cmake/optional/octomap.cmake)
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #endif
 
 namespace iaco3d::ros1 {

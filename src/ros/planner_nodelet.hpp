@@ -36,7 +36,7 @@
 #include <thread>
 
 #include "any_map.hpp"
-#include "iaco3d/obstacle_map.hpp"
+#include "iaco3d/maps/obstacle_map.hpp"
 #include "parameters.hpp"
 
 namespace iaco3d::ros1 {

@@ -28,9 +28,9 @@
 
 #include "../../src/map_io.hpp"
 #include "../../src/ros/parameters.hpp"
-#include "iaco3d/obstacle_map.hpp"
+#include "iaco3d/maps/obstacle_map.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
-#include "iaco3d/octomap.hpp"
+#include "iaco3d/maps/octomap.hpp"
 #endif
 
 namespace {

@@ -20,9 +20,9 @@
 #include <random>
 #include <vector>
 
-#include "iaco3d/graph.hpp"
-#include "iaco3d/options.hpp"
-#include "iaco3d/result.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/core/options.hpp"
+#include "iaco3d/core/result.hpp"
 
 namespace iaco3d {
 

@@ -8,7 +8,7 @@
 #include <unsupported/Eigen/CXX11/Tensor>
 #include <utility>
 
-#include "iaco3d/types.hpp"
+#include "iaco3d/core/types.hpp"
 
 namespace iaco3d {
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/lattice.hpp"
-#include "iaco3d/options.hpp"
-#include "iaco3d/safety.hpp"
+#include "iaco3d/search/lattice.hpp"
+#include "iaco3d/core/options.hpp"
+#include "iaco3d/search/safety.hpp"
 
 namespace iaco3d {
 

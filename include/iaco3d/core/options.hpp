@@ -12,7 +12,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "iaco3d/types.hpp"
+#include "iaco3d/core/types.hpp"
 
 namespace iaco3d {
 

@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "iaco3d/graph.hpp"
-#include "iaco3d/result.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/core/result.hpp"
 
 namespace iaco3d {
 

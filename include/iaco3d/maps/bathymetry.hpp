@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/lattice.hpp"
-#include "iaco3d/options.hpp"
+#include "iaco3d/search/lattice.hpp"
+#include "iaco3d/core/options.hpp"
 
 namespace iaco3d {
 

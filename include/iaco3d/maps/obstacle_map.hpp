@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "iaco3d/lattice.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "iaco3d/lattice.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 

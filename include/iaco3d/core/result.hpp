@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/graph.hpp"
-#include "iaco3d/types.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/core/types.hpp"
 
 namespace iaco3d {
 
