@@ -17,6 +17,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # iaco3d/core/parallel.hpp (std::thread)
 
 # catkin_package() must come before the first target (the ROS targets link those defined below).
 if(IACO3D_ROS)
@@ -30,7 +31,7 @@ set_target_properties(iaco3d_core PROPERTIES EXPORT_NAME core)
 target_include_directories(iaco3d_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(iaco3d_core INTERFACE Eigen3::Eigen)
+target_link_libraries(iaco3d_core INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(iaco3d_core INTERFACE cxx_std_17)
 
 # --- map file reading for the front ends (GDAL optional) --------------------------------------

@@ -14,4 +14,6 @@
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/core/result.hpp"
 #include "iaco3d/search/safety.hpp"
+#include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
