@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# Sanitizer runs of iaco3d (docs/reliability.md, "Sanitizers").
+#
+#   scripts/sanitize.sh asan [CTEST_REGEX]   the ctest suite built with clang 14 and
+#                                            -fsanitize=address,undefined -fno-sanitize-recover=undefined,
+#                                            WITHOUT NDEBUG (the core's asserts are live: this is
+#                                            also the Debug/assert pass), in build-asan/
+#                                            (every test, or only those matching CTEST_REGEX)
+#   scripts/sanitize.sh tsan                 the ROS planner node under ThreadSanitizer: a catkin
+#                                            build with clang 14 and -fsanitize=thread in its own
+#                                            workspace (${IACO3D_TSAN_WS:-/tmp/iaco3d_ws_tsan}),
+#                                            then the rostests that run planner_node (and the ROS
+#                                            stress test when the package has one); any TSan report
+#                                            fails the run
+#   scripts/sanitize.sh all                  both (the default)
+#
+# Environment: IACO3D_ASAN_BUILD_DIR (default build-asan), IACO3D_JOBS (default: nproc).
+# Exits non-zero when a test fails or a sanitizer reports anything.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REPO="$(pwd)"
+MODE="${1:-all}"
+JOBS="${IACO3D_JOBS:-$(nproc)}"
+CC_BIN="${IACO3D_SAN_CC:-clang-14}"
+CXX_BIN="${IACO3D_SAN_CXX:-clang++-14}"
+SUPP="$REPO/scripts/sanitizer_suppressions"
+
+# -O1 keeps the colony tests fast enough; no -DNDEBUG, so assert() is compiled in.
+ASAN_FLAGS="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined"
+TSAN_FLAGS="-O1 -g -fno-omit-frame-pointer -fsanitize=thread"
+
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
+export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || command -v llvm-symbolizer || true)}"
+
+run_asan() {
+  local build="${IACO3D_ASAN_BUILD_DIR:-build-asan}" regex="${1:-}"
+  echo "== ASan/UBSan build (clang 14, asserts live) in $build"
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_C_COMPILER="$CC_BIN" -DCMAKE_CXX_COMPILER="$CXX_BIN" \
+    -DCMAKE_CXX_FLAGS_SANITIZE="$ASAN_FLAGS" -DCMAKE_C_FLAGS_SANITIZE="$ASAN_FLAGS" \
+    -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="-fsanitize=address,undefined" \
+    -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="-fsanitize=address,undefined" \
+    -DIACO3D_BUILD_TESTS=ON -DIACO3D_BUILD_BENCH=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+    ${CMAKE_CXX_COMPILER_LAUNCHER:+-DCMAKE_CXX_COMPILER_LAUNCHER="$CMAKE_CXX_COMPILER_LAUNCHER"} >/dev/null
+  # The asserts must be live: no compile command of this build may define NDEBUG.
+  if grep -q -- '-DNDEBUG' "$build/compile_commands.json"; then
+    echo "sanitize.sh: NDEBUG is set in $build: the asserts would be compiled out" >&2
+    exit 1
+  fi
+  local targets=()
+  if [ -n "$regex" ]; then
+    # Build only the executables of the selected tests (and the CLI the CLI tests run).
+    mapfile -t targets < <(sed -n 's/^add_executable(\([A-Za-z0-9_]*\).*/\1/p;s/^ *iaco3d_add_test(\([A-Za-z0-9_]*\).*/\1/p' \
+      test/*.cmake | grep -E "$regex" || true)
+    targets+=(iaco3d_plan)
+  fi
+  if [ ${#targets[@]} -gt 0 ]; then
+    cmake --build "$build" -j"$JOBS" --target "${targets[@]}"
+  else
+    cmake --build "$build" -j"$JOBS"
+  fi
+  echo "== ctest under ASan/UBSan${regex:+ (tests matching '$regex')}"
+  local sel=()
+  [ -n "$regex" ] && sel=(-R "$regex")
+  ctest --test-dir "$build" --output-on-failure -j"$JOBS" --timeout 1200 "${sel[@]}"
+}
+
+run_tsan() {
+  local ws="${IACO3D_TSAN_WS:-/tmp/iaco3d_ws_tsan}"
+  local logdir="$ws/tsan_reports"
+  local py=(-DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3)
+  echo "== ThreadSanitizer catkin build of the ROS planner in $ws"
+  mkdir -p "$ws/src" "$ws/ros_home" "$ws/ros_log"
+  if [ -L "$ws/src/iaco3d" ] && [ "$(readlink -f "$ws/src/iaco3d")" != "$REPO" ]; then
+    rm -rf "$ws/build" "$ws/devel" "$ws/src/CMakeLists.txt"
+  fi
+  ln -sfn "$REPO" "$ws/src/iaco3d"
+  export PATH="/usr/bin:$PATH"
+  export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_log" ROS_HOSTNAME=localhost
+  unset ROS_MASTER_URI ROS_IP
+  (cd "$ws" && catkin_make -j"$JOBS" "${py[@]}" -DCMAKE_BUILD_TYPE=Sanitize \
+    -DCMAKE_C_COMPILER="$CC_BIN" -DCMAKE_CXX_COMPILER="$CXX_BIN" \
+    -DCMAKE_CXX_FLAGS_SANITIZE="$TSAN_FLAGS" -DCMAKE_C_FLAGS_SANITIZE="$TSAN_FLAGS" \
+    -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="-fsanitize=thread" \
+    -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="-fsanitize=thread" tests)
+  set +u
+  # shellcheck disable=SC1091
+  source "$ws/devel/setup.bash"
+  set -u
+  rm -rf "$logdir" && mkdir -p "$logdir"
+  # Every TSan-built process writes its reports to $logdir/tsan.PID; exitcode 66 makes a raced
+  # node fail its test as well.
+  export TSAN_OPTIONS="log_path=$logdir/tsan:exitcode=66:second_deadlock_stack=1:suppressions=$SUPP/tsan.supp:history_size=4"
+  # Only tests whose nodes are TSan-built executables: the nodelet manager (/usr/lib/nodelet)
+  # is not instrumented and cannot load an instrumented plugin, so the nodelet test's settings run
+  # in planner_node here (scripts/tsan/planner_node_threads.test).
+  local tests=("iaco3d planner_node.test" "iaco3d planner_octomap.test"
+               "$REPO/scripts/tsan/planner_node_threads.test")
+  for t in stress.test ros_stress.test; do [ -f "test/ros/$t" ] && tests+=("iaco3d $t"); done
+  local failed=0 t
+  for t in "${tests[@]}"; do
+    echo "== rostest $t under ThreadSanitizer"
+    # shellcheck disable=SC2086  # "PKG FILE" or one path
+    rostest --text $t || failed=1
+  done
+  if compgen -G "$logdir/tsan.*" >/dev/null; then
+    echo "sanitize.sh: ThreadSanitizer reported (full reports in $logdir):" >&2
+    grep -h -A12 'WARNING: ThreadSanitizer' "$logdir"/tsan.* | head -80 >&2
+    failed=1
+  fi
+  [ "$failed" = 0 ] || exit 1
+  echo "== ThreadSanitizer: rostests passed, no report"
+}
+
+case "$MODE" in
+  asan) run_asan "${2:-}" ;;
+  tsan) run_tsan ;;
+  all) run_asan "${2:-}" && run_tsan ;;
+  *) echo "usage: scripts/sanitize.sh [asan [CTEST_REGEX]|tsan|all]" >&2; exit 2 ;;
+esac
