@@ -39,9 +39,9 @@ PlannerOptions fuzzedOptions(FuzzedDataProvider& in) {
   o.search.window_vertical = in.ConsumeIntegralInRange(0, 3);
   o.search.edge_check = true;  // the invariants below hold for edge-checked paths
   o.search.safety_lookahead = in.ConsumeIntegralInRange(1, 3);
-  o.setColony(in.ConsumeIntegral<std::uint64_t>(), in.ConsumeIntegralInRange(1, 4),
-              in.ConsumeIntegralInRange(1, 6), std::numeric_limits<double>::infinity());
-  o.syncColony();
+  o.colony.seed = in.ConsumeIntegral<std::uint64_t>();
+  o.colony.ants = in.ConsumeIntegralInRange(1, 4);
+  o.colony.iterations = in.ConsumeIntegralInRange(1, 6);
   return o;
 }
 

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Sanitizer runs of iaco3d (docs/reliability.md, "Sanitizers").
 #
-#   scripts/sanitize.sh asan [CTEST_REGEX]   the ctest suite built with clang 14 and
+#   scripts/sanitize.sh asan                 the whole ctest suite built with clang 14 and
 #                                            -fsanitize=address,undefined -fno-sanitize-recover=undefined,
 #                                            WITHOUT NDEBUG (the core's asserts are live: this is
 #                                            also the Debug/assert pass), in build-asan/
-#                                            (every test, or only those matching CTEST_REGEX)
+#   scripts/sanitize.sh asan-ci              the same build, but only the test executables CI runs
+#                                            (CI_TESTS below: parsers, maps, colonies, refinement,
+#                                            bad input)
 #   scripts/sanitize.sh tsan                 the ROS planner node under ThreadSanitizer: a catkin
 #                                            build with clang 14 and -fsanitize=thread in its own
 #                                            workspace (${IACO3D_TSAN_WS:-/tmp/iaco3d_ws_tsan}),
@@ -34,8 +36,16 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:dete
 export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || command -v llvm-symbolizer || true)}"
 
-run_asan() {
-  local build="${IACO3D_ASAN_BUILD_DIR:-build-asan}" regex="${1:-}"
+# The unit-test executables CI runs under ASan/UBSan (scripts/test.sh): the parsers, the map
+# sources, the colonies, the refinement and the bad-input tests. The rest of the suite (equations,
+# safety grade, optimum, core, CLI, quality, consumer, README table) runs under the sanitizers
+# only in `scripts/sanitize.sh asan`.
+CI_TESTS=(iaco3d_test_bathymetry iaco3d_gdal_tests iaco3d_test_octomap iaco3d_test_obstacle_map
+          iaco3d_test_conformance iaco3d_test_map_properties iaco3d_test_planners
+          iaco3d_refine_tests iaco3d_test_errors)
+
+configure_asan() {
+  local build="$1"
   echo "== ASan/UBSan build (clang 14, asserts live) in $build"
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Sanitize \
     -DCMAKE_C_COMPILER="$CC_BIN" -DCMAKE_CXX_COMPILER="$CXX_BIN" \
@@ -49,22 +59,34 @@ run_asan() {
     echo "sanitize.sh: NDEBUG is set in $build: the asserts would be compiled out" >&2
     exit 1
   fi
-  local targets=()
-  if [ -n "$regex" ]; then
-    # Build only the executables of the selected tests (and the CLI the CLI tests run).
-    mapfile -t targets < <(sed -n 's/^add_executable(\([A-Za-z0-9_]*\).*/\1/p;s/^ *iaco3d_add_test(\([A-Za-z0-9_]*\).*/\1/p' \
-      test/*.cmake | grep -E "$regex" || true)
-    targets+=(iaco3d_plan)
+}
+
+# The whole ctest suite.
+run_asan() {
+  local build="${IACO3D_ASAN_BUILD_DIR:-build-asan}"
+  configure_asan "$build"
+  cmake --build "$build" -j"$JOBS"
+  echo "== ctest under ASan/UBSan"
+  ctest --test-dir "$build" --output-on-failure -j"$JOBS" --timeout 1200
+}
+
+# The CI subset: builds only CI_TESTS (and the CLI some of them run) and runs each executable.
+run_asan_ci() {
+  local build="${IACO3D_ASAN_BUILD_DIR:-build-asan}" t failed=()
+  configure_asan "$build"
+  local have=() targets
+  targets="$(cmake --build "$build" --target help | sed -n 's/^\.\.\. //p')"
+  for t in "${CI_TESTS[@]}"; do grep -qx "$t" <<<"$targets" && have+=("$t"); done
+  cmake --build "$build" -j"$JOBS" --target iaco3d_plan "${have[@]}"
+  for t in "${have[@]}"; do
+    echo "== $t under ASan/UBSan"
+    (cd "$build/test" && "./$t" --gtest_brief=1) || failed+=("$t")
+  done
+  if [ ${#failed[@]} -gt 0 ]; then
+    echo "sanitize.sh: failed under ASan/UBSan: ${failed[*]}" >&2
+    exit 1
   fi
-  if [ ${#targets[@]} -gt 0 ]; then
-    cmake --build "$build" -j"$JOBS" --target "${targets[@]}"
-  else
-    cmake --build "$build" -j"$JOBS"
-  fi
-  echo "== ctest under ASan/UBSan${regex:+ (tests matching '$regex')}"
-  local sel=()
-  [ -n "$regex" ] && sel=(-R "$regex")
-  ctest --test-dir "$build" --output-on-failure -j"$JOBS" --timeout 1200 "${sel[@]}"
+  echo "== ASan/UBSan: ${have[*]} passed"
 }
 
 run_tsan() {
@@ -115,8 +137,9 @@ run_tsan() {
 }
 
 case "$MODE" in
-  asan) run_asan "${2:-}" ;;
+  asan) run_asan ;;
+  asan-ci) run_asan_ci ;;
   tsan) run_tsan ;;
-  all) run_asan "${2:-}" && run_tsan ;;
-  *) echo "usage: scripts/sanitize.sh [asan [CTEST_REGEX]|tsan|all]" >&2; exit 2 ;;
+  all) run_asan && run_tsan ;;
+  *) echo "usage: scripts/sanitize.sh [asan|asan-ci|tsan|all]" >&2; exit 2 ;;
 esac

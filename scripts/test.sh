@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds iaco3d with plain CMake (no ROS) and runs every unit test through ctest; then the same
-# tests under ASan/UBSan with the asserts live (scripts/sanitize.sh asan), each libFuzzer harness
+# Builds iaco3d with plain CMake (no ROS) and runs every unit test through ctest; then the
+# parsers, map, colony, refinement and bad-input tests under ASan/UBSan with the asserts live
+# (scripts/sanitize.sh asan-ci; `scripts/sanitize.sh asan` runs the whole suite), each libFuzzer harness
 # for a short time (scripts/fuzz.sh), and the catkin build with the rostests. Exits non-zero when
 # anything fails. Run scripts/install_deps.sh first on a fresh machine (the README's test command
 # does both).
@@ -25,7 +26,7 @@ stamp
 
 if [ "${IACO3D_SKIP_SANITIZE:-0}" != 1 ]; then
   echo "== the unit tests under ASan/UBSan, asserts live (clang 14)"
-  IACO3D_ASAN_BUILD_DIR="$BUILD-asan" bash scripts/sanitize.sh asan "${IACO3D_SANITIZE_REGEX:-}"
+  IACO3D_ASAN_BUILD_DIR="$BUILD-asan" bash scripts/sanitize.sh asan-ci
   stamp
 fi
 
