@@ -248,7 +248,7 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
                  const Vec3& hi, int seeds, double budget, std::vector<Summary>& summaries) {
   const Vec3 s = lattice.position(sc.start), g = lattice.position(sc.goal);
   PlannerOptions po;
-  po.syncColony();
+
   const auto tg = Clock::now();
   const SearchGraph graph(lattice, map, sc.start, sc.goal, po.search);
   const double graphTime = seconds(tg);
@@ -281,7 +281,7 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
     for (int k = 0; k < n; ++k) {
       PlannerOptions run = po;
       run.algorithm = alg;
-      run.iaco.seed = run.aco.seed = std::uint64_t(k + 1);
+      run.colony.seed = std::uint64_t(k + 1);
       timedRefinedRun(map, graph, run, RefineOptions{}, row);
     }
     if (alg == Algorithm::kIaco) {
@@ -309,7 +309,7 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
     row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " +
                  detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
     for (int k = 0; k < seeds && limited.reachable(); ++k) {
-      run.iaco.seed = std::uint64_t(k + 1);
+      run.colony.seed = std::uint64_t(k + 1);
       timedRefinedRun(map, limited, run, lim, row);
     }
     if (!limited.reachable()) row.tries = seeds;

@@ -199,7 +199,7 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
     g = iaco3d::snapToLattice(lattice, map, parseVec(a.goal, "--goal"), "goal");
 
   iaco3d::PlannerOptions po = a.planner;
-  po.syncColony();
+
   iaco3d::RefineOptions ro = a.refine;
   ro.validate();
   // The pitch limit sets the vertical move window, so every lattice step respects it.
@@ -266,8 +266,8 @@ int runOnMap(const Args& a, const Map& map, const iaco3d::Lattice& lattice) {
             << doc["main_axis"].get<std::string>() << "\n";
   for (int r = 0; r < runs; ++r) {
     iaco3d::PlannerOptions run = po;
-    const std::uint64_t seed = po.iaco.seed + std::uint64_t(r);
-    run.iaco.seed = run.aco.seed = seed;
+    const std::uint64_t seed = po.colony.seed + std::uint64_t(r);
+    run.colony.seed = seed;
     const iaco3d::PlanResult res =
         po.algorithm == iaco3d::Algorithm::kOptimal ? opt : iaco3d::plan(graph, run);
     lengths.push_back(res.length_m);

@@ -130,7 +130,7 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
   const std::string missing = "--map '" + dir.path("nope.asc") + "'";
   const std::string broken = "--map '" + dir.file("broken.asc", "ncols 2\nnrows 1\n") + "'";
   const std::vector<std::pair<std::string, std::string>> cases{
-      {kMap + kEnds + " --alpha -1", "iaco.alpha = -1 is out of range"},
+      {kMap + kEnds + " --alpha -1", "colony.alpha = -1 is out of range"},
       {kMap + kEnds + " --algorithm aco --zeta 1", "aco.zeta = 1"},
       {kMap + kEnds + " --window-vertical 9", "search.window_vertical = 9"},
       {kMap + kEnds + " --runs 0", "--runs 0"},

@@ -114,7 +114,10 @@ class Conformance : public ::testing::Test {
   static PlannerOptions options(Algorithm a, std::uint64_t seed) {
     PlannerOptions o;
     o.algorithm = a;
-    o.setColony(seed, 10, 60, kInf);
+    o.colony.seed = seed;
+    o.colony.ants = 10;
+    o.colony.iterations = 60;
+    o.colony.time_limit_s = kInf;
     return o;
   }
 

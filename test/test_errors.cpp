@@ -162,8 +162,8 @@ TEST(BadOptions, PlanningEntryPointsValidate) {
   const Index3 s(0, 1, 1), g(3, 1, 1);
   {
     PlannerOptions po;
-    po.iaco.alpha = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }), "iaco.alpha = nan");
+    po.colony.alpha = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }), "colony.alpha = nan");
     po.algorithm = Algorithm::kOptimal;  // the optimum has no colony options to check
     EXPECT_NO_THROW(plan(lat, map, s, g, po));
   }
@@ -175,10 +175,10 @@ TEST(BadOptions, PlanningEntryPointsValidate) {
   }
   {
     PlannerOptions po;
-    po.iaco.ants = 1;  // in range for ACO, but exclusion (eq. 7) needs another ant
-    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }), "iaco.ants = 1");
+    po.colony.ants = 1;  // in range for ACO, but exclusion (eq. 7) needs another ant
+    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }), "ants = 1 is out of range for IACO");
     po.algorithm = Algorithm::kAco;
-    po.aco.ants = 1;
+    po.colony.ants = 1;
     EXPECT_NO_THROW(plan(lat, map, s, g, po));
   }
   {

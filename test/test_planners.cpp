@@ -19,7 +19,10 @@ constexpr Algorithm kAll[] = {Algorithm::kIaco, Algorithm::kAco, Algorithm::kOpt
 PlannerOptions quick(Algorithm a, std::uint64_t seed = 1, int ants = 6, int iterations = 15) {
   PlannerOptions po;
   po.algorithm = a;
-  po.setColony(seed, ants, iterations, kInf);
+  po.colony.seed = seed;
+  po.colony.ants = ants;
+  po.colony.iterations = iterations;
+  po.colony.time_limit_s = kInf;
   return po;
 }
 
@@ -93,9 +96,8 @@ TEST(Planners, ValidPathsOnRandomLattices) {
       for (const Algorithm a : kAll) {
         PlannerOptions po = base;
         po.algorithm = a;
-        po.iaco.q0 = po.aco.q0 = seed % 3 == 0 ? 0.3 : 0.0;  // the ACS rule too
-        po.iaco.best_path = po.aco.best_path =
-            seed % 2 ? BestPath::kGlobalBest : BestPath::kIterationBest;
+        po.colony.q0 = seed % 3 == 0 ? 0.3 : 0.0;  // the ACS rule too
+        po.colony.best_path = seed % 2 ? BestPath::kGlobalBest : BestPath::kIterationBest;
         const PlanResult r = plan(graph, po);
         SCOPED_TRACE(std::string(toString(a)) + " seed " + std::to_string(seed) + " edge check " +
                      std::to_string(edgeCheck));
@@ -246,7 +248,7 @@ TEST(Planners, SeededRunsStayWithinAFactorOfTheOptimum) {
     double sum = 0, worst = 0;
     int success = 0;
     for (int r = 0; r < kRuns; ++r) {
-      po.iaco.seed = po.aco.seed = std::uint64_t(r + 1);
+      po.colony.seed = std::uint64_t(r + 1);
       const PlanResult res = plan(graph, po);
       success += res.status == Status::kSuccess;
       EXPECT_GE(res.length_m, opt * (1 - 1e-12)) << b.file << " seed " << r + 1;
@@ -268,8 +270,8 @@ TEST(Planners, ThousandsOfIterationsWithStrongEvaporationStayFinite) {
   const Index3 s = p.over(0, 10), g = p.over(20, 4);
   for (const Algorithm a : {Algorithm::kIaco, Algorithm::kAco}) {
     PlannerOptions po = quick(a, 5, 10, 3000);
-    po.iaco.alpha = po.aco.alpha = 5;
-    po.iaco.rho = po.aco.rho = 0.9;
+    po.colony.alpha = 5;
+    po.colony.rho = 0.9;
     const PlanResult r = plan(p.lattice, p.map, s, g, po);
     ASSERT_EQ(r.status, Status::kSuccess) << toString(a);
     EXPECT_TRUE(consistentHistory(r, 3000)) << toString(a);
@@ -325,7 +327,7 @@ TEST(Planners, TinyTimeBudgetTimesOutWithTheBestPathSoFar) {
       // 20000 iterations take about 2 s here: a budget that is not honoured fails the test
       // instead of hanging it.
       PlannerOptions po = quick(a, 1, 10, 20000);
-      po.iaco.time_limit_s = po.aco.time_limit_s = budget;
+      po.colony.time_limit_s = budget;
       const auto t0 = std::chrono::steady_clock::now();
       const PlanResult r = plan(p.lattice, p.map, s, g, po);
       const double dt =

@@ -43,7 +43,7 @@ Measured run(const Scenario& s, PlannerOptions opts) {
   EXPECT_TRUE(opt);
   m.optimum_m = opt.length_m;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    opts.iaco.seed = opts.aco.seed = seed;
+    opts.colony.seed = seed;
     const PlanResult r = plan(graph, opts);
     EXPECT_TRUE(r) << s.map << " seed " << seed;
     // The optimum is exact on this graph, so no colony can beat it (independent of any run).
@@ -88,26 +88,24 @@ namespace {
 // paper's Table 1 and §3.3–3.4); the default differs from it exactly in the three tuned options.
 TEST(Presets, PaperIsTable1AndTheDefaultDiffersInTheTunedOptions) {
   const PlannerOptions p = preset("paper"), d = preset("default");
-  EXPECT_EQ(p.iaco.ants, 10);
-  EXPECT_EQ(p.iaco.iterations, 100);
-  EXPECT_EQ(p.iaco.alpha, 5.0);
-  EXPECT_EQ(p.iaco.rho, 0.5);
-  EXPECT_EQ(p.iaco.tau0, 1.0);
+  EXPECT_EQ(p.colony.ants, 10);
+  EXPECT_EQ(p.colony.iterations, 100);
+  EXPECT_EQ(p.colony.alpha, 5.0);
+  EXPECT_EQ(p.colony.rho, 0.5);
+  EXPECT_EQ(p.colony.tau0, 1.0);
   EXPECT_EQ(p.iaco.deposit, 100.0);
   EXPECT_EQ(p.iaco.local_factor, 1.0);
-  EXPECT_EQ(p.iaco.q0, 0.0);
-  EXPECT_EQ(p.aco.q0, 0.0);
+  EXPECT_EQ(p.colony.q0, 0.0);
   EXPECT_EQ(p.aco.zeta, 0.2);
   EXPECT_EQ(p.aco.k, 100.0);
   EXPECT_EQ(p.search.w_distance, 1.0);
   EXPECT_EQ(p.search.w_safety, 1.0);
   EXPECT_EQ(p.search.w_goal, 1.0);
   EXPECT_EQ(d.iaco.local_factor, 0.0);
-  EXPECT_EQ(d.iaco.q0, 0.7);
-  EXPECT_EQ(d.aco.q0, 0.7);
+  EXPECT_EQ(d.colony.q0, 0.7);
   EXPECT_EQ(d.search.w_goal, 10.0);
   // Everything else is shared.
-  EXPECT_EQ(d.iaco.alpha, p.iaco.alpha);
+  EXPECT_EQ(d.colony.alpha, p.colony.alpha);
   EXPECT_EQ(d.iaco.deposit, p.iaco.deposit);
   EXPECT_EQ(d.aco.zeta, p.aco.zeta);
 }

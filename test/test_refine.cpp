@@ -90,15 +90,15 @@ TEST(Refine, RandomRequestsOnBothGridsGiveValidShorterPaths) {
       const BathymetryMap map(readEsriAscii(file), bo);
       const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
       PlannerOptions po;
-      po.iaco.iterations = 20;
-      po.syncColony();
+      po.colony.iterations = 20;
+
       int n = 0;
       for (const Case& c : randomCases(lattice, map, po.search, 6, 42)) {
         const SearchGraph graph(lattice, map, c.start, c.goal, po.search);
         for (Algorithm alg : {Algorithm::kIaco, Algorithm::kOptimal}) {
           PlannerOptions run = po;
           run.algorithm = alg;
-          run.iaco.seed = std::uint64_t(++n);
+          run.colony.seed = std::uint64_t(++n);
           const PlanResult res = plan(graph, run);
           ASSERT_TRUE(bool(res));
           const RefineOptions ro;
@@ -127,15 +127,15 @@ TEST(Refine, VehicleLimitsAreMetOnSeededRuns) {
     ro.min_turn_radius_m = 150;
     ro.densify_spacing_m = 250;
     PlannerOptions po;
-    po.iaco.iterations = 20;
-    po.syncColony();
+    po.colony.iterations = 20;
+
     for (const Case& c0 : randomCases(lattice, map, po.search, 8, 7)) {
       PlannerOptions run = po;
       run.search.window_vertical =
           windowVerticalForPitch(lattice.geometry(), c0.start, c0.goal, ro.max_pitch_deg);
       const SearchGraph graph(lattice, map, c0.start, c0.goal, run.search);
       if (!graph.reachable()) continue;  // the limit (or the terrain under it) rules it out
-      run.iaco.seed = std::uint64_t(total + 1);
+      run.colony.seed = std::uint64_t(total + 1);
       const PlanResult res = plan(graph, run);
       ASSERT_TRUE(bool(res));
       ++total;

@@ -3,12 +3,12 @@
 
 #include <string>
 
-#include "iaco3d/planners/colony.hpp"
-#include "iaco3d/search/graph.hpp"
-#include "iaco3d/search/lattice.hpp"
-#include "iaco3d/planners/optimal.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/planners/colony.hpp"
+#include "iaco3d/planners/optimal.hpp"
+#include "iaco3d/search/graph.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
@@ -31,38 +31,48 @@ inline Algorithm parseAlgorithm(const std::string& s) {
   throw InvalidInput("algorithm '" + s + "' is unknown: allowed iaco, aco, optimal");
 }
 
-/// Everything a planning request needs besides the map, the lattice and the endpoints.
+/// Everything a planning request needs besides the map, the lattice and the endpoints. The
+/// options both colonies share (ants, iterations, seed, time budget, ...) are held once, in
+/// `colony`; `iaco` and `aco` hold only what is particular to each.
 struct PlannerOptions {
   Algorithm algorithm = Algorithm::kIaco;
   SearchOptions search;
-  IacoOptions iaco;
-  AcoOptions aco;
+  ColonyOptions colony;   ///< shared by IACO and the classic ACO
+  ExclusionOptions iaco;  ///< IACO only (eq. 11, 15)
+  SharedOptions aco;      ///< classic ACO only (eq. 10, 14)
 
-  /// Sets the options common to both colonies on both (seed, ants, iterations, time budget).
-  void setColony(std::uint64_t seed, int ants, int iterations, double timeLimit) {
-    iaco.seed = aco.seed = seed;
-    iaco.ants = aco.ants = ants;
-    iaco.iterations = aco.iterations = iterations;
-    iaco.time_limit_s = aco.time_limit_s = timeLimit;
+  /// The full option set of IACO (the shared colony options plus the IACO-only ones).
+  IacoOptions iacoOptions() const {
+    IacoOptions o;
+    static_cast<ColonyOptions&>(o) = colony;
+    static_cast<ExclusionOptions&>(o) = iaco;
+    return o;
   }
-  /// Visits every option once, for table-driven front ends (CLI, ROS parameters, YAML, docs):
-  /// the algorithm, the search options, the colony options (set on iaco; call syncColony()
-  /// afterwards to copy them to aco), then the IACO-only and the ACO-only options.
+  /// The full option set of the classic ACO.
+  AcoOptions acoOptions() const {
+    AcoOptions o;
+    static_cast<ColonyOptions&>(o) = colony;
+    static_cast<SharedOptions&>(o) = aco;
+    return o;
+  }
+  /// Visits every option once, for table-driven front ends (CLI, ROS parameters, YAML, docs).
   template <class V>
   void visit(V&& v) {
     v(algorithm, FieldInfo{"algorithm", "", 0, 2, "planner", {"iaco", "aco", "optimal"}});
     search.visit(v);
-    iaco.visitColony(v);
-    iaco.visitOwn(v);
-    aco.visitOwn(v);
+    colony.visitColony(v);
+    iaco.visit(v);
+    aco.visit(v);
   }
-  /// Copies the colony options shared by both colonies from iaco to aco.
-  void syncColony() { static_cast<ColonyOptions&>(aco) = static_cast<const ColonyOptions&>(iaco); }
-
-  void validate() {
-    search.validate();
-    if (algorithm == Algorithm::kIaco) iaco.validate();
-    if (algorithm == Algorithm::kAco) aco.validate();
+  /// Throws InvalidInput naming the first option out of range (those of the chosen algorithm).
+  void validate() const {
+    SearchOptions s = search;
+    s.validate();
+    if (algorithm == Algorithm::kOptimal) return;  // the optimum has no colony options
+    ColonyOptions c = colony;
+    detail::validateFields("colony", c);
+    if (algorithm == Algorithm::kIaco) iacoOptions().validate();
+    if (algorithm == Algorithm::kAco) acoOptions().validate();
   }
 };
 
@@ -71,8 +81,8 @@ inline PlanResult plan(const SearchGraph& graph, PlannerOptions opts,
                        const IterationCallback& onIteration = {}) {
   opts.validate();
   switch (opts.algorithm) {
-    case Algorithm::kIaco: return Iaco(graph, opts.iaco).run(onIteration);
-    case Algorithm::kAco: return Aco(graph, opts.aco).run(onIteration);
+    case Algorithm::kIaco: return Iaco(graph, opts.iacoOptions()).run(onIteration);
+    case Algorithm::kAco: return Aco(graph, opts.acoOptions()).run(onIteration);
     case Algorithm::kOptimal: break;
   }
   return planOptimal(graph);

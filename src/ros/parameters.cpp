@@ -184,7 +184,6 @@ Config readParameters(const ros::NodeHandle& pnh) {
 #endif
   c.planner.visit(read);
   c.refine.visit(read);
-  c.planner.syncColony();
   try {  // cross-field rules (e.g. IACO needs two ants)
     PlannerOptions check = c.planner;
     check.validate();

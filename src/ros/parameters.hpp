@@ -19,7 +19,7 @@ struct Config {
   OctomapOptions octomap;  ///< its clearance is ignored: map.clearance is used
 #endif
   std::string preset = "default";  ///< ~preset: the planner options before the parameters
-  PlannerOptions planner;          ///< colony options already copied to aco (syncColony)
+  PlannerOptions planner;          ///< every planner option (colony options held once)
   RefineOptions refine;            ///< path refinement and vehicle limits
 };
 

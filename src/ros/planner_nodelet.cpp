@@ -409,7 +409,7 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     case Status::kSuccess: o.status = "planned"; break;
     case Status::kTimedOut:
       o.status = "timed_out";
-      o.message = "the time limit " + detail::str(cfg_.planner.iaco.time_limit_s) +
+      o.message = "the time limit " + detail::str(cfg_.planner.colony.time_limit_s) +
                   " s ran out after " + detail::str(o.result.iterations) +
                   " iteration(s): " + (o.result ? "this is the best path so far" : "no path yet");
       break;

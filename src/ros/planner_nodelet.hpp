@@ -35,7 +35,7 @@
 #include <optional>
 #include <thread>
 
-#include "any_map.hpp"
+#include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "parameters.hpp"
 

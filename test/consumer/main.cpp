@@ -11,7 +11,10 @@ int main() {
   const iaco3d::BathymetryMap map(grid);
   const iaco3d::Lattice lattice = iaco3d::Lattice::fromMap(map, map.defaultGeometry(6));
   iaco3d::PlannerOptions opts;
-  opts.setColony(/*seed=*/1, /*ants=*/4, /*iterations=*/20, iaco3d::kInf);
+  opts.colony.seed = 1;
+  opts.colony.ants = 4;
+  opts.colony.iterations = 20;
+  opts.colony.time_limit_s = iaco3d::kInf;
   const iaco3d::Index3 start(0, 1, 2), goal(5, 2, 3);
   const iaco3d::PlanResult r = iaco3d::plan(lattice, map, start, goal, opts);
   opts.algorithm = iaco3d::Algorithm::kOptimal;

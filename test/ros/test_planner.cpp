@@ -279,13 +279,13 @@ TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
   const double gap = std::stod(value(*st, "gap"));
   EXPECT_GE(gap, -1e-9) << "a path shorter than the exact optimum on the same graph";
   if (cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal) EXPECT_NEAR(gap, 0, 1e-12);
-  if (std::isfinite(cfg_.planner.iaco.time_limit_s)) {  // ~time_limit bounds the plan
-    EXPECT_LT(std::stod(value(*st, "plan_time_s")), cfg_.planner.iaco.time_limit_s + 0.5);
+  if (std::isfinite(cfg_.planner.colony.time_limit_s)) {  // ~time_limit bounds the plan
+    EXPECT_LT(std::stod(value(*st, "plan_time_s")), cfg_.planner.colony.time_limit_s + 0.5);
   }
 }
 
 TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
-  if (!std::isfinite(cfg_.planner.iaco.time_limit_s) ||
+  if (!std::isfinite(cfg_.planner.colony.time_limit_s) ||
       cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal)
     GTEST_SKIP() << "this launch sets no ~time_limit";
   const std::size_t n0 = statusCount();
@@ -296,10 +296,10 @@ TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
   ASSERT_FALSE(p.poses.empty());
   expectValidPath(p, *map_);
   const auto st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "timed_out"; });
-  ASSERT_TRUE(st) << "with iterations " << cfg_.planner.iaco.iterations << " and time_limit "
-                  << cfg_.planner.iaco.time_limit_s << " s the plan should time out";
+  ASSERT_TRUE(st) << "with iterations " << cfg_.planner.colony.iterations << " and time_limit "
+                  << cfg_.planner.colony.time_limit_s << " s the plan should time out";
   EXPECT_GT(std::stoi(value(*st, "iterations")), 0);
-  EXPECT_LT(waited, cfg_.planner.iaco.time_limit_s + 5);
+  EXPECT_LT(waited, cfg_.planner.colony.time_limit_s + 5);
 }
 
 TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
@@ -462,7 +462,7 @@ TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
 }
 
 TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
-  if (std::isfinite(cfg_.planner.iaco.time_limit_s))
+  if (std::isfinite(cfg_.planner.colony.time_limit_s))
     GTEST_SKIP() << "with a ~time_limit two runs may differ";
   const nav_msgs::Path topic = planByTopics(start_, goal_);
   ASSERT_TRUE(endsAt(topic, start_, goal_));
@@ -499,7 +499,7 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
   const auto& poses = srv.response.plan.poses;
   // planner_octomap.test starts the node with ~preset paper through planner.launch.
   EXPECT_EQ(cfg.preset, "paper");
-  EXPECT_EQ(cfg.planner.iaco.q0, iaco3d::paperPreset().iaco.q0);
+  EXPECT_EQ(cfg.planner.colony.q0, iaco3d::paperPreset().colony.q0);
   EXPECT_EQ(cfg.planner.iaco.local_factor, iaco3d::paperPreset().iaco.local_factor);
   // The refined path by default: fewer poses than planes, no longer than the lattice path.
   ASSERT_GE(poses.size(), 2u);
@@ -539,7 +539,6 @@ std::vector<std::string> flatten(iaco3d::ros1::Config c) {
   c.node.visit(add);
   c.map.visit(add);
   c.planner.visit(add);
-  c.planner.aco.visitColony(add);
   c.refine.visit(add);
   return out;
 }
@@ -550,10 +549,9 @@ TEST(Parameters, TheYamlLoadsAsTheLibraryDefaults) {
   const iaco3d::ros1::Config fromYaml =
       iaco3d::ros1::readParameters(ros::NodeHandle("/yaml_defaults"));
   iaco3d::ros1::Config defaults;
-  defaults.planner.syncColony();
   EXPECT_EQ(flatten(fromYaml), flatten(defaults));
   EXPECT_TRUE(
-      std::isinf(fromYaml.planner.iaco.time_limit_s));  // .inf survives the parameter server
+      std::isinf(fromYaml.planner.colony.time_limit_s));  // .inf survives the parameter server
   EXPECT_TRUE(iaco3d::ros1::unknownParameters(ros::NodeHandle("/yaml_defaults")).empty());
 }
 
@@ -611,19 +609,19 @@ TEST(Parameters, ThePresetComesFirstAndSingleParametersOverrideIt) {
   nh.setParam("preset", "paper");
   iaco3d::ros1::Config c = iaco3d::ros1::readParameters(nh);
   iaco3d::PlannerOptions paper = iaco3d::paperPreset();
-  paper.syncColony();
+
   iaco3d::ros1::Config expected;
   expected.preset = "paper";
   expected.planner = paper;
   EXPECT_EQ(flatten(c), flatten(expected));
-  ASSERT_NE(paper.iaco.q0, iaco3d::PlannerOptions().iaco.q0) << "the presets do not differ in q0";
+  ASSERT_NE(paper.colony.q0, iaco3d::PlannerOptions().colony.q0)
+      << "the presets do not differ in q0";
   // A single parameter overrides its option of the preset and leaves the others.
   nh.setParam("ants", 20);
   nh.setParam("max_pitch_deg", 30.0);
   c = iaco3d::ros1::readParameters(nh);
-  EXPECT_EQ(c.planner.iaco.ants, 20);
-  EXPECT_EQ(c.planner.aco.ants, 20);
-  EXPECT_EQ(c.planner.iaco.q0, paper.iaco.q0);
+  EXPECT_EQ(c.planner.colony.ants, 20);
+  EXPECT_EQ(c.planner.colony.q0, paper.colony.q0);
   EXPECT_EQ(c.planner.iaco.local_factor, paper.iaco.local_factor);
   EXPECT_EQ(c.refine.max_pitch_deg, 30.0);
   EXPECT_TRUE(iaco3d::ros1::unknownParameters(nh).empty());

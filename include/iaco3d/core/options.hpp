@@ -38,8 +38,11 @@ void checkField(const char* owner, const T& value, const FieldInfo& f) {
       throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(i) +
                          " is not one of the allowed choices");
   } else {
-    const double v = static_cast<double>(value);
-    if (std::isnan(v) || v < f.min || v > f.max) {
+    // Integers compare in long double (exact for 64-bit integers on x86-64: a seed of
+    // 2^64 - 2047 must not round down onto the bound 2^64 - 2048).
+    using Wide = std::conditional_t<std::is_integral_v<T>, long double, double>;
+    const Wide v = static_cast<Wide>(value);
+    if (std::isnan(v) || v < Wide(f.min) || v > Wide(f.max)) {
       throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(value) +
                          " is out of range: allowed " + str(f.min) + " .. " + str(f.max) +
                          (f.unit[0] ? std::string(" ") + f.unit : std::string()));
@@ -54,6 +57,12 @@ void validateFields(const char* owner, Opts& o) {
 }  // namespace detail
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The largest move-window half-width / half-height (window_lateral, window_vertical): the one
+/// capacity limit every per-move buffer and index type is sized from.
+constexpr int kMaxWindow = 7;
+/// Moves out of one node at most: (2 w_lat + 1) · (2 w_vert + 1) at the maximum window.
+constexpr int kMaxMoves = (2 * kMaxWindow + 1) * (2 * kMaxWindow + 1);
 
 /// How an ant's move set and the heuristic are laid out on the lattice (shared by every planner,
 /// including the exact optimum, so all of them search the same graph).
@@ -81,12 +90,15 @@ struct SearchOptions {
   /// Default 10 (the paper: 1): the best of the ablation and the held-out crossings in
   /// docs/results.md; `paperPreset()` (presets.hpp) restores 1.
   double w_goal = 10.0;
+  /// Threads for the parallel stages (graph build, independent runs, ...); 0 = every core.
+  /// Never changes a result: the same seed gives the same path for any thread count.
+  int threads = 0;
 
   template <class V>
   void visit(V&& v) {
-    v(window_lateral, FieldInfo{"window_lateral", "nodes", 0, 7,
+    v(window_lateral, FieldInfo{"window_lateral", "nodes", 0, kMaxWindow,
                                 "lateral half-width of the move window (L_y,max/2)"});
-    v(window_vertical, FieldInfo{"window_vertical", "nodes", 0, 7,
+    v(window_vertical, FieldInfo{"window_vertical", "nodes", 0, kMaxWindow,
                                  "vertical half-height of the move window (L_z,max/2)"});
     v(edge_check, FieldInfo{"edge_check", "", 0, 1,
                             "check segments between consecutive nodes against the map"});
@@ -99,6 +111,9 @@ struct SearchOptions {
     v(w_distance, FieldInfo{"w_distance", "", 0, 100, "weight of D (step length), H ~ D^-w"});
     v(w_safety, FieldInfo{"w_safety", "", 0, 100, "weight of S (safety grade), H ~ S^w"});
     v(w_goal, FieldInfo{"w_goal", "", 0, 1000, "weight of Q (distance to goal), H ~ Q^-w"});
+    v(threads, FieldInfo{"threads", "", 0, 1024,
+                         "threads of every parallel stage (0: all cores); results do not depend "
+                         "on it"});
   }
   void validate() { detail::validateFields("search", *this); }
 };
@@ -108,6 +123,10 @@ enum class BestPath : std::uint8_t { kIterationBest = 0, kGlobalBest = 1 };
 
 /// Options shared by both colonies (IACO and the classic ACO).
 struct ColonyOptions {
+  template <class V>
+  void visit(V&& v) {
+    visitColony(v);
+  }
   int ants = 10;         ///< colony size (Table 1: 10)
   int iterations = 100;  ///< iteration cap (Table 1: 100)
   double alpha = 5.0;    ///< pheromone exponent α (Table 1: 5)
@@ -143,7 +162,8 @@ struct ColonyOptions {
                            1,
                            "path reinforced by the global update",
                            {"iteration_best", "global_best"}});
-    v(seed, FieldInfo{"seed", "", 0, 1.8446744073709552e19, "random seed"});
+    // 2^64 - 2048: the largest double below 2^64, so that the check's bound is a uint64_t
+    v(seed, FieldInfo{"seed", "", 0, 18446744073709549568.0, "random seed"});
     v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
   }
 };
@@ -154,8 +174,8 @@ enum class GlobalDeposit : std::uint8_t {
   kAllAnts = 1,  ///< every ant's field (all ants attracted to the best path)
 };
 
-/// The paper's IACO (pheromone exclusion), §3.3–3.4, eq. 5–9, 11, 12, 15.
-struct IacoOptions : ColonyOptions {
+/// The IACO-only options (pheromone exclusion), §3.3–3.4, eq. 5–9, 11, 12, 15.
+struct ExclusionOptions {
   double deposit = 100.0;  ///< Q^k, the fixed pheromone amount of eq. 11 and 15 (Table 1: 100)
   /// Scale of the local update (eq. 11): τ^k += local_factor · Q^k when ant k passes a node.
   /// 1 is the paper (`paperPreset()`); 0, the default, switches the local update off: as printed,
@@ -165,12 +185,6 @@ struct IacoOptions : ColonyOptions {
 
   template <class V>
   void visit(V&& v) {
-    visitColony(v);
-    visitOwn(v);
-  }
-  /// The IACO-only options.
-  template <class V>
-  void visitOwn(V&& v) {
     v(deposit, FieldInfo{"deposit", "", 0, 1e100, "Q^k, pheromone deposit of eq. 11 and 15"});
     v(local_factor,
       FieldInfo{"local_factor", "", 0, 1e6, "scale of the local update eq. 11 (1: the paper)"});
@@ -181,29 +195,42 @@ struct IacoOptions : ColonyOptions {
                                 "whose field gets the global deposit",
                                 {"best_ant", "all_ants"}});
   }
-  void validate() {
-    detail::validateFields("iaco", *this);
-    if (ants < 2)
-      throw InvalidInput("iaco.ants = " + detail::str(ants) +
-                         " is out of range: pheromone exclusion (eq. 7) needs at least 2 ants");
-  }
 };
 
-/// The paper's classic ACO baseline, §3.4, eq. 10, 13, 14: one shared node pheromone.
-struct AcoOptions : ColonyOptions {
+/// The classic-ACO-only options (one shared node pheromone), §3.4, eq. 10, 13, 14.
+struct SharedOptions {
   double zeta = 0.2;  ///< local decay ζ: τ = (1 − ζ) τ on each node an ant passes (Table 1: 0.2)
   double k = 100.0;  ///< K of eq. 14: Δτ = K / min length (Table 1: 100)
 
   template <class V>
   void visit(V&& v) {
-    visitColony(v);
-    visitOwn(v);
-  }
-  /// The ACO-only options.
-  template <class V>
-  void visitOwn(V&& v) {
     v(zeta, FieldInfo{"zeta", "", 0, 1 - 1e-9, "local decay zeta, 0 <= zeta < 1"});
     v(k, FieldInfo{"k", "", 0, 1e100, "K of eq. 14"});
+  }
+};
+
+/// Everything the paper's IACO takes (what `Iaco` is constructed with).
+struct IacoOptions : ColonyOptions, ExclusionOptions {
+  template <class V>
+  void visit(V&& v) {
+    visitColony(v);
+    ExclusionOptions::visit(v);
+  }
+  void validate() {
+    detail::validateFields("iaco", *this);
+    if (ants < 2)
+      throw InvalidInput("ants = " + detail::str(ants) +
+                         " is out of range for IACO: pheromone exclusion (eq. 7) needs at least 2 "
+                         "ants");
+  }
+};
+
+/// Everything the paper's classic ACO baseline takes (what `Aco` is constructed with).
+struct AcoOptions : ColonyOptions, SharedOptions {
+  template <class V>
+  void visit(V&& v) {
+    visitColony(v);
+    SharedOptions::visit(v);
   }
   void validate() { detail::validateFields("aco", *this); }
 };

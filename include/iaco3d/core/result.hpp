@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/search/graph.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/search/graph.hpp"
 
 namespace iaco3d {
 

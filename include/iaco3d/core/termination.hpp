@@ -26,7 +26,9 @@ class Termination {
   /// True when the request must stop now.
   bool operator()() const { return expired() || cancelled(); }
   /// The deadline has passed.
-  bool expired() const { return deadline_ != Clock::time_point::max() && Clock::now() >= deadline_; }
+  bool expired() const {
+    return deadline_ != Clock::time_point::max() && Clock::now() >= deadline_;
+  }
   /// The stop predicate fired (a newer request, a shutdown).
   bool cancelled() const { return stop_ && stop_(); }
   /// Seconds left before the deadline (inf when there is none).
@@ -46,8 +48,8 @@ class Termination {
   static Clock::time_point deadlineAfter(double seconds) {
     if (!(seconds < 1e9)) return Clock::time_point::max();  // inf, NaN, or beyond 30 years
     if (seconds <= 0) return Clock::now();
-    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(seconds));
+    return Clock::now() +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   }
 
   Clock::time_point deadline_ = Clock::time_point::max();

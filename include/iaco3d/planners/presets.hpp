@@ -24,19 +24,19 @@ inline PlannerOptions paperPreset() {
   s.w_distance = 1.0;
   s.w_safety = 1.0;
   s.w_goal = 1.0;
-  IacoOptions& i = p.iaco;
-  i.ants = 10;             // Table 1
-  i.iterations = 100;      // Table 1
-  i.alpha = 5.0;           // Table 1
-  i.rho = 0.5;             // Table 1
-  i.tau0 = 1.0;            // Table 1
-  i.q0 = 0.0;              // §3.3.2 (4): pure roulette
-  i.cost_unit_m = 1000.0;  // lengths in km, as in Tables 2–7
-  i.best_path = BestPath::kIterationBest;
+  ColonyOptions& c = p.colony;
+  c.ants = 10;             // Table 1
+  c.iterations = 100;      // Table 1
+  c.alpha = 5.0;           // Table 1
+  c.rho = 0.5;             // Table 1
+  c.tau0 = 1.0;            // Table 1
+  c.q0 = 0.0;              // §3.3.2 (4): pure roulette
+  c.cost_unit_m = 1000.0;  // lengths in km, as in Tables 2–7
+  c.best_path = BestPath::kIterationBest;
+  ExclusionOptions& i = p.iaco;
   i.deposit = 100.0;     // Q^k (Table 1: ϱ' = 100)
   i.local_factor = 1.0;  // eq. 11 as printed
   i.global_deposit = GlobalDeposit::kBestAnt;
-  static_cast<ColonyOptions&>(p.aco) = static_cast<const ColonyOptions&>(i);
   p.aco.zeta = 0.2;  // Table 1
   p.aco.k = 100.0;   // Table 1
   return p;

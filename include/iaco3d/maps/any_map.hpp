@@ -1,5 +1,5 @@
-// iaco3d ROS front end — a type-erased map, so the node can hold whichever map source the
-// ~map_file parameter names (bathymetry grid, OctoMap) behind one type. ROS-free.
+// iaco3d — a type-erased map (the map concept behind one type), so a front end can hold whichever
+// map source a file names (bathymetry grid, OctoMap, ...). Costs one virtual call per check.
 #pragma once
 
 #include <memory>
@@ -8,7 +8,7 @@
 
 #include "iaco3d/search/lattice.hpp"
 
-namespace iaco3d::ros1 {
+namespace iaco3d {
 
 /// Models the map concept (isFree, isSegmentFree, whyNotFree) for any map type it wraps.
 class AnyMap {
@@ -41,4 +41,4 @@ class AnyMap {
   std::shared_ptr<const Concept> self_;
 };
 
-}  // namespace iaco3d::ros1
+}  // namespace iaco3d
