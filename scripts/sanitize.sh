@@ -12,8 +12,10 @@
 #                                            build with clang 14 and -fsanitize=thread in its own
 #                                            workspace (${IACO3D_TSAN_WS:-/tmp/iaco3d_ws_tsan}),
 #                                            then the rostests that run planner_node (and the ROS
-#                                            stress test when the package has one); any TSan report
-#                                            fails the run
+#                                            stress test when the package has one); a TSan report
+#                                            whose racing access or lock is in the planner's code
+#                                            (src/, include/iaco3d/) fails the run
+#                                            (scripts/tsan/triage.py sorts them)
 #   scripts/sanitize.sh all                  both (the default)
 #
 # Environment: IACO3D_ASAN_BUILD_DIR (default build-asan), IACO3D_JOBS (default: nproc).
@@ -128,12 +130,13 @@ run_tsan() {
     rostest --text $t || failed=1
   done
   if compgen -G "$logdir/tsan.*" >/dev/null; then
-    echo "sanitize.sh: ThreadSanitizer reported (full reports in $logdir):" >&2
-    grep -h -A12 'WARNING: ThreadSanitizer' "$logdir"/tsan.* | head -80 >&2
-    failed=1
+    # Debian's roscpp/nodelet/tf2/boost are not instrumented: sort the reports (scripts/tsan/triage.py
+    # says how) and fail on those made by the planner's own code.
+    echo "== ThreadSanitizer reports (full reports in $logdir):"
+    python3 scripts/tsan/triage.py "$logdir" "$REPO" || failed=1
   fi
   [ "$failed" = 0 ] || exit 1
-  echo "== ThreadSanitizer: rostests passed, no report"
+  echo "== ThreadSanitizer: rostests passed, no report in the planner's code"
 }
 
 case "$MODE" in
