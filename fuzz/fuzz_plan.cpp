@@ -51,12 +51,27 @@ Index3 fuzzedIndex(FuzzedDataProvider& in, const Index3& shape) {
                 in.ConsumeIntegralInRange(0, shape[2] - 1));
 }
 
-/// Dense sampling: no point of the segment lies in or under the seabed (or outside the grid).
+/// Seabed elevation at p, or where p touches a region with data: a point within 1e-9 cell of
+/// the edge of a NODATA cell's bilinear support (say a cell centre next to it, reached with
+/// rounding) reads NaN although a neighbour 1e-9 cell away has data. Such a point is on the
+/// edge, not inside the unknown region, and counts as free when it clears the neighbour's seabed.
+double seabedNear(const BathymetryMap& map, const Vec3& p) {
+  const BathymetryGrid& g = map.grid();
+  double s = g.seabed(p.x(), p.y());
+  const double e = 1e-9 * g.cell;
+  for (double dx : {-e, e})
+    for (double dy : {-e, e})
+      if (std::isnan(s)) s = g.seabed(p.x() + dx, p.y() + dy);
+  return s;
+}
+
+/// Dense sampling: no point of the segment lies in or under the seabed, over NODATA or outside
+/// the grid (beyond the tolerances of seabedNear and 1e-9 relative in z).
 bool sampledFree(const BathymetryMap& map, const Vec3& a, const Vec3& b) {
   constexpr int kSamples = 200;
   for (int s = 0; s <= kSamples; ++s) {
     const Vec3 p = a + (double(s) / kSamples) * (b - a);
-    const double seabed = map.grid().seabed(p.x(), p.y());
+    const double seabed = seabedNear(map, p);
     const double tol = 1e-9 * (1 + std::abs(seabed));
     if (!(p.z() > seabed - tol)) return false;
   }
