@@ -79,7 +79,10 @@ run_asan_ci() {
   local have=() targets
   targets="$(cmake --build "$build" --target help | sed -n 's/^\.\.\. //p')"
   for t in "${CI_TESTS[@]}"; do grep -qx "$t" <<<"$targets" && have+=("$t"); done
-  cmake --build "$build" -j"$JOBS" --target iaco3d_plan "${have[@]}"
+  # The CLI (and the io library) first; then the test executables JOBS at a time: make builds
+  # several goals of one invocation one after another, and each is one source file.
+  cmake --build "$build" -j"$JOBS" --target iaco3d_plan
+  printf '%s\n' "${have[@]}" | xargs -P "$JOBS" -I{} cmake --build "$build" --target {}
   for t in "${have[@]}"; do
     echo "== $t under ASan/UBSan"
     (cd "$build/test" && "./$t" --gtest_brief=1) || failed+=("$t")
