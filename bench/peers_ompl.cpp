@@ -123,23 +123,24 @@ struct Row {
   std::vector<double> cpu_s;                 // CPU time of planner + refinement [s]
 };
 
-/// One timed colony run plus its refinement, recorded in the row when both succeed.
+/// One timed request through the pipeline every front end uses (planRequest: graph, optimum,
+/// colony, refinement), recorded in the row when it delivers a refined path.
 template <class Map>
-void timedRefinedRun(const Map& map, const SearchGraph& graph, const PlannerOptions& run,
-                     const RefineOptions& ro, Row& row) {
+PlanOutcome timedRequest(const Map& map, const Lattice& lattice, const Index3& start,
+                         const Index3& goal, const RequestOptions& ro, Row& row) {
+  const PlanRequest req{Endpoint::node(start), Endpoint::node(goal), 1};
   const double c0 = cpuSeconds();
-  const auto t0 = Clock::now();
-  const PlanResult res = plan(graph, run);
-  const auto t1 = Clock::now();
-  const RefinedPath ref = res ? refinePath(map, res.positions, ro) : RefinedPath{};
-  const double t = seconds(t0), tr = seconds(t1), tc = cpuSeconds() - c0;
+  PlanOutcome o = planRequest(map, lattice, req, ro);
+  const double tc = cpuSeconds() - c0;
   ++row.tries;
-  if (!res || !ref) return;
-  row.raw.push_back(res.length_m);
-  row.refined.push_back(ref.length_m);
-  row.time_s.push_back(t);
-  row.refine_s.push_back(tr);
+  if (o.runs.empty() || !o.runs[0].raw || !o.runs[0].refined) return o;
+  const RunOutcome& r = o.runs[0];
+  row.raw.push_back(r.raw.length_m);
+  row.refined.push_back(r.refined.length_m);
+  row.time_s.push_back(o.time_s);  // the whole request, graph build included
+  row.refine_s.push_back(r.refined.time_s);
   row.cpu_s.push_back(tc);
+  return o;
 }
 
 double median(std::vector<double> v) {
@@ -247,11 +248,8 @@ template <class Map>
 void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, const Vec3& lo,
                  const Vec3& hi, int seeds, double budget, std::vector<Summary>& summaries) {
   const Vec3 s = lattice.position(sc.start), g = lattice.position(sc.goal);
-  PlannerOptions po;
-
-  const auto tg = Clock::now();
-  const SearchGraph graph(lattice, map, sc.start, sc.goal, po.search);
-  const double graphTime = seconds(tg);
+  RequestOptions base;
+  base.planner.search.threads = 1;  // one core, as OMPL's planners use
   Summary sum;
   sum.name = sc.name;
   sum.unitM = gUnitM;
@@ -259,18 +257,6 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
   sum.unit = gUnit;
   sum.straight = (g - s).norm();
   sum.blocked = !map.isSegmentFree(s, g);
-  const Index3 shape = lattice.shape();
-  std::printf(
-      "### %s\n\n%s; start %s → goal %s (lattice %d×%d×%d, %s), straight line %s %s, %s. "
-      "Lengths in %s. Graph build %s ms (shared by IACO, ACO and the optimum).\n\n",
-      sc.name.c_str(), sc.note.c_str(), detail::str(sc.start).c_str(), detail::str(sc.goal).c_str(),
-      shape[0], shape[1], shape[2], sc.file.substr(sc.file.rfind('/') + 1).c_str(),
-      km(sum.straight).c_str(), gUnit.c_str(), sum.blocked ? "**blocked**" : "free", gUnit.c_str(),
-      ms(graphTime).c_str());
-  if (!graph.reachable()) {
-    std::printf("No lattice path: skipped.\n\n");
-    return;
-  }
   std::vector<Row> rows;
   for (Algorithm alg : {Algorithm::kOptimal, Algorithm::kIaco, Algorithm::kAco}) {
     Row row;
@@ -279,10 +265,13 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
                                             : "iaco3d ACO (defaults: 10 ants, 100 iterations)";
     const int n = alg == Algorithm::kOptimal ? 1 : seeds;
     for (int k = 0; k < n; ++k) {
-      PlannerOptions run = po;
-      run.algorithm = alg;
-      run.colony.seed = std::uint64_t(k + 1);
-      timedRefinedRun(map, graph, run, RefineOptions{}, row);
+      RequestOptions run = base;
+      run.planner.algorithm = alg;
+      run.planner.colony.seed = std::uint64_t(k + 1);
+      const PlanOutcome o = timedRequest(map, lattice, sc.start, sc.goal, run, row);
+      if (!std::isnan(sum.graphTime)) continue;
+      sum.graphTime = o.graph.build_time_s;
+      if (o.status == RequestStatus::kNoPath) break;
     }
     if (alg == Algorithm::kIaco) {
       const Stats L = stats(row.refined);
@@ -291,32 +280,39 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
       sum.iacoTotalMedian = median(row.time_s);
       sum.iacoTotalMax = stats(row.time_s).max;
       sum.iacoCpuMedian = median(row.cpu_s);
-      sum.graphTime = graphTime;
     }
     rows.push_back(row);
   }
-  // What the vehicle limits cost: IACO on the window derived from a 10 deg pitch limit, refined
-  // with that limit and 100 m turns (not part of the verdicts: OMPL runs without limits).
+  const Index3 shape = lattice.shape();
+  std::printf(
+      "### %s\n\n%s; start %s → goal %s (lattice %d×%d×%d, %s), straight line %s %s, %s. "
+      "Lengths in %s. Graph build %s ms (inside every request's time below).\n\n",
+      sc.name.c_str(), sc.note.c_str(), detail::str(sc.start).c_str(), detail::str(sc.goal).c_str(),
+      shape[0], shape[1], shape[2], sc.file.substr(sc.file.rfind('/') + 1).c_str(),
+      km(sum.straight).c_str(), gUnit.c_str(), sum.blocked ? "**blocked**" : "free", gUnit.c_str(),
+      ms(sum.graphTime).c_str());
+  if (rows[0].raw.empty()) {
+    std::printf("No lattice path: skipped.\n\n");
+    return;
+  }
+  // What the vehicle limits cost: IACO with a 10 deg pitch limit (the request derives the
+  // vertical window from it) and 100 m turns (not part of the verdicts: OMPL runs without limits).
   {
-    RefineOptions lim;
-    lim.max_pitch_deg = 10;
-    lim.min_turn_radius_m = 100;
-    PlannerOptions run = po;
-    run.search.window_vertical =
-        windowVerticalForPitch(lattice.geometry(), sc.start, sc.goal, lim.max_pitch_deg);
-    const SearchGraph limited(lattice, map, sc.start, sc.goal, run.search);
+    RequestOptions lim = base;
+    lim.refine.max_pitch_deg = 10;
+    lim.refine.min_turn_radius_m = 100;
     Row row;
-    row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " +
-                 detail::str(run.search.window_vertical) + "), turns ≥ 100 m";
-    for (int k = 0; k < seeds && limited.reachable(); ++k) {
-      run.colony.seed = std::uint64_t(k + 1);
-      timedRefinedRun(map, limited, run, lim, row);
+    std::string window = "—";
+    for (int k = 0; k < seeds; ++k) {
+      lim.planner.colony.seed = std::uint64_t(k + 1);
+      const PlanOutcome o = timedRequest(map, lattice, sc.start, sc.goal, lim, row);
+      window = detail::str(o.search.window_vertical);
     }
-    if (!limited.reachable()) row.tries = seeds;
+    row.method = "iaco3d IACO, limits: pitch 10° (window_vertical " + window + "), turns ≥ 100 m";
     rows.push_back(row);
   }
   // OMPL with the full budget, then with iaco3d's time (IACO + refinement + graph build).
-  const double equal = sum.iacoTotalMedian + graphTime;
+  const double equal = sum.iacoTotalMedian;  // the request time includes the graph build
   sum.equalBudget = equal;
   for (int pass = 0; pass < 2; ++pass) {
     const double b = pass == 0 ? budget : equal;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 

@@ -1,0 +1,392 @@
+// iaco3d — one planning request, every stage, one outcome: the pipeline that the CLI, the ROS
+// node and the benchmarks share (OMPL's SimpleSetup, MoveIt's PlanningPipeline). The front ends
+// only build a PlanRequest and format the PlanOutcome.
+//
+//   snap start and goal -> vehicle limits set the vertical window -> search graph (edge checks,
+//   pruning, S) -> exact optimum -> colony runs (in parallel, one seed each) -> refinement and
+//   vehicle limits per run -> status
+//
+// Errors: bad options throw InvalidInput (tier 1: configuration, checked before any work); a bad
+// start or goal, no path, limits that cannot be met, a timeout or a cancellation are a
+// RequestStatus in the outcome (tier 3), because a vehicle sends them at run time.
+#pragma once
+
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/planner.hpp"
+#include "iaco3d/refine/refine.hpp"
+
+namespace iaco3d {
+
+/// One end of a request: a world position [m] (snapped to the nearest feasible lattice node,
+/// within `tolerance_m` when the nearest node is infeasible) or a lattice index.
+struct Endpoint {
+  std::optional<Vec3> position;
+  std::optional<Index3> index;
+  double tolerance_m = 0;
+
+  static Endpoint at(const Vec3& p, double tolerance_m = 0) {
+    return {p, std::nullopt, tolerance_m};
+  }
+  static Endpoint node(const Index3& n) { return {std::nullopt, n, 0}; }
+};
+
+/// What to plan: the ends, and how many independent colonies to run (seeds colony.seed,
+/// colony.seed + 1, ...; the optimum runs once).
+struct PlanRequest {
+  Endpoint start, goal;
+  int runs = 1;
+};
+
+/// Every option of a request: the planners' and the refinement's (vehicle limits).
+struct RequestOptions {
+  PlannerOptions planner;
+  RefineOptions refine;
+
+  /// Throws InvalidInput naming the first option out of range.
+  void validate() const {
+    planner.validate();
+    RefineOptions r = refine;
+    r.validate();
+  }
+};
+
+enum class RequestStatus : std::uint8_t {
+  kSuccess = 0,        ///< a path (every run finished)
+  kTimedOut = 1,       ///< time_limit_s ran out: the best path so far, if any
+  kCancelled = 2,      ///< the termination predicate fired (a newer request, a shutdown)
+  kNoPath = 3,         ///< no lattice path joins start and goal
+  kLimitsUnmet = 4,    ///< lattice paths exist, but none meets the vehicle limits
+  kInvalidStart = 5,   ///< the start is outside the lattice, infeasible or not finite
+  kInvalidGoal = 6,    ///< likewise the goal
+  kInvalidRequest = 7  ///< start and goal cannot form a request (e.g. the same node column)
+};
+
+inline const char* toString(RequestStatus s) {
+  switch (s) {
+    case RequestStatus::kSuccess: return "success";
+    case RequestStatus::kTimedOut: return "timed_out";
+    case RequestStatus::kCancelled: return "cancelled";
+    case RequestStatus::kNoPath: return "no_path";
+    case RequestStatus::kLimitsUnmet: return "limits_unmet";
+    case RequestStatus::kInvalidStart: return "invalid_start";
+    case RequestStatus::kInvalidGoal: return "invalid_goal";
+    case RequestStatus::kInvalidRequest: return "invalid_request";
+  }
+  return "unknown";
+}
+
+/// Which stage a request is in, for progress reports on long requests.
+enum class Stage : std::uint8_t { kGraph, kOptimum, kColony, kRefine };
+
+inline const char* toString(Stage s) {
+  switch (s) {
+    case Stage::kGraph: return "search graph";
+    case Stage::kOptimum: return "exact optimum";
+    case Stage::kColony: return "colony";
+    case Stage::kRefine: return "refinement";
+  }
+  return "unknown";
+}
+
+/// A progress report: the stage, and in the colony stage the run, the iteration and the best
+/// length so far. Called from the planning threads, one call at a time.
+struct Progress {
+  Stage stage = Stage::kGraph;
+  int run = 0, runs = 0;              ///< colony / refinement: this run of `runs`
+  int iteration = 0, iterations = 0;  ///< colony: iteration of the cap
+  double best_m = 0;                  ///< colony: best length so far [m]
+  double elapsed_s = 0;               ///< since the request began
+};
+using ProgressCallback = std::function<void(const Progress&)>;
+
+/// One colony run (or the optimum) and its refinement.
+struct RunOutcome {
+  PlanResult raw;       ///< the lattice path
+  RefinedPath refined;  ///< the refined, vehicle-feasible path (status says when there is none)
+};
+
+/// The search graph's figures.
+struct GraphSummary {
+  Axis axis = Axis::kX;
+  int sign = 1;
+  long long live_nodes = 0, edges = 0;
+  double build_time_s = 0;
+};
+
+/// Everything a request produced.
+struct PlanOutcome {
+  RequestStatus status = RequestStatus::kNoPath;
+  std::string message;                                   ///< why, for every status but success
+  Index3 start = Index3::Zero(), goal = Index3::Zero();  ///< the lattice nodes used
+  SearchOptions search;  ///< the search options used (the pitch window applied)
+  GraphSummary graph;
+  PlanResult optimum;            ///< the exact optimum on the same graph
+  std::vector<RunOutcome> runs;  ///< one per run, seeds in order
+  std::string limits_message;    ///< why the vehicle limits rule a path out ("" when they do not)
+  bool vehicle_limits = false;   ///< pitch or turning-radius limits were active
+  double time_s = 0;             ///< the whole request [s]
+
+  /// True when some run delivers a path (see deliveredPath).
+  explicit operator bool() const { return best() != nullptr; }
+
+  /// The path a vehicle gets from a run: the refined path when the refinement succeeded; the raw
+  /// lattice path when it failed and no vehicle limit is active; nothing otherwise.
+  const std::vector<Vec3>* deliveredPath(const RunOutcome& r) const {
+    if (r.refined) return &r.refined.positions;
+    if (!vehicle_limits && r.raw) return &r.raw.positions;
+    return nullptr;
+  }
+  /// The run whose delivered path is shortest (nullptr when none delivers one).
+  const RunOutcome* best() const {
+    const RunOutcome* b = nullptr;
+    double bestLen = kInf;
+    for (const RunOutcome& r : runs) {
+      const std::vector<Vec3>* p = deliveredPath(r);
+      if (!p) continue;
+      const double len = polylineLength(*p);
+      if (len < bestLen) bestLen = len, b = &r;
+    }
+    return b;
+  }
+};
+
+namespace detail {
+
+/// The feasible node nearest to p within `tolerance` [m], searched in the box p ± tolerance
+/// clipped to the lattice; nullopt when there is none.
+inline std::optional<Index3> nearestFeasibleNode(const Lattice& lattice, const Vec3& p,
+                                                 double tolerance) {
+  const LatticeGeometry& g = lattice.geometry();
+  Index3 lo, hi;
+  for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
+    const double f0 = (p[a] - tolerance - g.origin[a]) / g.spacing[a];
+    const double f1 = (p[a] + tolerance - g.origin[a]) / g.spacing[a];
+    if (f1 < 0 || f0 > g.shape[a] - 1) return std::nullopt;  // the box misses the lattice
+    lo[a] = int(std::clamp(std::floor(f0), 0.0, double(g.shape[a] - 1)));
+    hi[a] = int(std::clamp(std::ceil(f1), 0.0, double(g.shape[a] - 1)));
+  }
+  double best = tolerance;
+  std::optional<Index3> found;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const Index3 n(i, j, k);
+        const double d = (lattice.position(n) - p).norm();
+        if (d <= best && lattice.feasible(n)) best = d, found = n;
+      }
+  return found;
+}
+
+/// The lattice node of one endpoint; throws InvalidInput naming `what`, the value and the reason.
+template <class Map>
+Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e,
+                       const char* what) {
+  if (e.index) {
+    const Index3 n = *e.index;
+    if (!lattice.contains(n))
+      throw InvalidInput(std::string(what) + " index " + str(n) + " is outside the lattice " +
+                         str(lattice.shape()));
+    if (!lattice.feasible(n))
+      throw InvalidInput(std::string(what) + " index " + str(n) + " at " +
+                         str(lattice.position(n)) +
+                         " is infeasible: " + map.whyNotFree(lattice.position(n)));
+    return n;
+  }
+  if (!e.position) throw InvalidInput(std::string(what) + " is missing: give a position or index");
+  try {
+    return snapToLattice(lattice, map, *e.position, what);
+  } catch (const InvalidInput& first) {
+    if (!(e.tolerance_m > 0) || !e.position->allFinite()) throw;
+    const std::optional<Index3> n = nearestFeasibleNode(lattice, *e.position, e.tolerance_m);
+    if (!n)
+      throw InvalidInput(std::string(first.what()) +
+                         "; no feasible node lies within the tolerance " + str(e.tolerance_m) +
+                         " m");
+    return *n;
+  }
+}
+
+/// Elapsed seconds since t0.
+inline double secondsSince(Termination::Clock::time_point t0) {
+  return std::chrono::duration<double>(Termination::Clock::now() - t0).count();
+}
+
+/// A status from how a stage stopped.
+inline RequestStatus statusOf(Status s) {
+  switch (s) {
+    case Status::kSuccess: return RequestStatus::kSuccess;
+    case Status::kTimedOut: return RequestStatus::kTimedOut;
+    case Status::kCancelled: return RequestStatus::kCancelled;
+    case Status::kNoPath: break;
+  }
+  return RequestStatus::kNoPath;
+}
+
+/// The whole request's status from its runs: the worst stop of any run (cancelled before timed
+/// out before success), then whether any run delivers a path within the vehicle limits.
+inline void settleStatus(PlanOutcome& o) {
+  RequestStatus stop = RequestStatus::kSuccess;
+  for (const RunOutcome& r : o.runs) {
+    const RequestStatus s = statusOf(r.raw.status);
+    if (s == RequestStatus::kCancelled) stop = s;
+    if (s == RequestStatus::kTimedOut && stop == RequestStatus::kSuccess) stop = s;
+  }
+  o.status = stop;
+  if (stop == RequestStatus::kCancelled) o.message = "superseded by a newer request";
+  if (o) return;
+  if (stop != RequestStatus::kSuccess) {
+    if (stop == RequestStatus::kTimedOut) o.message = "the time limit ran out before any path";
+    return;
+  }
+  o.status = RequestStatus::kLimitsUnmet;
+  for (const RunOutcome& r : o.runs)
+    if (!r.refined && !r.refined.message.empty()) o.message = r.refined.message;
+  o.message = "no path meets the vehicle limits: " + o.message;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// Reports progress, one call at a time, with the time since the request began.
+class ProgressReporter {
+ public:
+  ProgressReporter(const ProgressCallback& cb, Termination::Clock::time_point t0)
+      : cb_(cb), t0_(t0) {}
+  void operator()(Progress p) {
+    if (!cb_) return;
+    p.elapsed_s = secondsSince(t0_);
+    std::lock_guard<std::mutex> lk(mutex_);
+    cb_(p);
+  }
+
+ private:
+  const ProgressCallback& cb_;
+  Termination::Clock::time_point t0_;
+  std::mutex mutex_;
+};
+
+/// Stage 1: the lattice nodes of start and goal; false (status and message set) when one is bad.
+template <class Map>
+bool resolveEnds(const Map& map, const Lattice& lattice, const PlanRequest& request,
+                 PlanOutcome& o) {
+  try {
+    o.start = resolveEndpoint(lattice, map, request.start, "start");
+  } catch (const InvalidInput& e) {
+    o.status = RequestStatus::kInvalidStart, o.message = e.what();
+    return false;
+  }
+  try {
+    o.goal = resolveEndpoint(lattice, map, request.goal, "goal");
+  } catch (const InvalidInput& e) {
+    o.status = RequestStatus::kInvalidGoal, o.message = e.what();
+    return false;
+  }
+  return true;
+}
+
+/// Why the graph joins no start to goal: the move window, or the pitch limit behind it.
+inline void explainNoPath(const Lattice& lattice, const RefineOptions& refine, PlanOutcome& o) {
+  if (refine.limitsPitch())
+    o.limits_message = pitchConflict(lattice.geometry(), o.start, o.goal, o.search.window_vertical,
+                                     refine.max_pitch_deg);
+  o.status = RequestStatus::kNoPath;
+  o.message = "no lattice path joins start node " + str(o.start) + " and goal node " + str(o.goal) +
+              " under the move window (window_lateral " + str(o.search.window_lateral) +
+              ", window_vertical " + str(o.search.window_vertical) + ")";
+  if (!o.limits_message.empty()) o.message = "vehicle limits cannot be met: " + o.limits_message;
+}
+
+/// Stage 3: one colony run (seed colony.seed + r), or the optimum, then its refinement.
+template <class Map>
+void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& options,
+            const Termination& until, std::size_t r, int runs, ProgressReporter& report,
+            PlanOutcome& o) {
+  const PlannerOptions& po = options.planner;
+  RunOutcome& run = o.runs[r];
+  if (po.algorithm == Algorithm::kOptimal) {
+    run.raw = o.optimum;
+  } else {
+    PlannerOptions one = po;
+    one.colony.seed = po.colony.seed + std::uint64_t(r);
+    one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
+    run.raw = plan(graph, one, [&](const IterationRecord& it) {
+      if (r == 0)
+        report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
+                        it.best_length_m});
+      return !until();
+    });
+    if (run.raw.status == Status::kCancelled && until.expired()) run.raw.status = Status::kTimedOut;
+  }
+  if (!run.raw) return;
+  if (r == 0) report(Progress{Stage::kRefine, 0, runs});
+  run.refined = refinePath(map, run.raw.positions, options.refine);
+}
+
+}  // namespace detail
+
+/// Runs every stage of one request on a map and its lattice (see the top of this file).
+/// `stop` ends the request early (a deadline or a predicate); options.planner.colony.time_limit_s
+/// bounds the whole request too. Thread-safe for concurrent calls on the same map.
+template <class Map>
+PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanRequest& request,
+                        const RequestOptions& options, const Termination& stop = {},
+                        const ProgressCallback& progress = {}) {
+  options.validate();
+  if (request.runs < 1 || request.runs > 100000)
+    throw InvalidInput("runs = " + detail::str(request.runs) +
+                       " is out of range: allowed 1 .. 100000");
+  const auto t0 = Termination::Clock::now();
+  const Termination until = stop.within(options.planner.colony.time_limit_s);
+  detail::ProgressReporter report(progress, t0);
+  PlanOutcome o;
+  o.vehicle_limits = options.refine.limitsPitch() ||
+                     (options.refine.smoothing && options.refine.min_turn_radius_m > 0);
+  auto done = [&] {
+    o.time_s = detail::secondsSince(t0);
+    return o;
+  };
+  if (!detail::resolveEnds(map, lattice, request, o)) return done();
+
+  // Stage 2: the pitch limit sets the vertical move window, then the search graph.
+  o.search = options.planner.search;
+  applyPitchWindow(o.search, lattice.geometry(), o.start, o.goal, options.refine);
+  report(Progress{Stage::kGraph});
+  std::optional<SearchGraph> graph;
+  try {
+    graph.emplace(lattice, map, o.start, o.goal, o.search);
+  } catch (const InvalidInput& e) {
+    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
+    return done();
+  }
+  o.graph = GraphSummary{graph->axis(), graph->sign(), graph->liveNodeCount(), graph->edgeCount(),
+                         graph->buildTime()};
+  if (!graph->reachable()) {
+    detail::explainNoPath(lattice, options.refine, o);
+    return done();
+  }
+  report(Progress{Stage::kOptimum});
+  o.optimum = planOptimal(*graph);
+
+  // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
+  // gives the same outcome.
+  const int runs = options.planner.algorithm == Algorithm::kOptimal ? 1 : request.runs;
+  o.runs.resize(std::size_t(runs));
+  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+    detail::runOne(map, *graph, options, until, r, runs, report, o);
+  });
+  detail::settleStatus(o);
+  if (o.status == RequestStatus::kTimedOut && o)
+    o.message = "the time limit " + detail::str(options.planner.colony.time_limit_s) +
+                " s ran out: this is the best path so far";
+  return done();
+}
+
+}  // namespace iaco3d

@@ -1,0 +1,176 @@
+// The one request pipeline (include/iaco3d/request.hpp): statuses, runs, determinism across
+// thread counts, the whole-request time limit, cancellation, vehicle limits.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+
+namespace iaco3d {
+namespace {
+
+const test::BundledProblem& shelf() {
+  static const test::BundledProblem p("a_flat_shelf_21x21.asc");
+  return p;
+}
+
+bool sameIndices(const std::vector<Index3>& a, const std::vector<Index3>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t n = 0; n < a.size(); ++n)
+    if ((a[n] != b[n]).any()) return false;
+  return true;
+}
+
+PlanRequest crossing(int runs = 1) {
+  return PlanRequest{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 4, 6)), runs};
+}
+
+TEST(Request, PlansEveryStageAndReportsTheOptimumBesideTheRuns) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.seed = 7;
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(3), o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  ASSERT_TRUE(out);
+  ASSERT_EQ(out.runs.size(), 3u);
+  EXPECT_TRUE(out.optimum);
+  for (std::size_t r = 0; r < out.runs.size(); ++r) {
+    const RunOutcome& run = out.runs[r];
+    EXPECT_EQ(run.raw.seed, 7 + r) << "run r uses seed colony.seed + r";
+    EXPECT_GE(run.raw.length_m, out.optimum.length_m - 1e-9);
+    ASSERT_TRUE(run.refined);
+    EXPECT_LE(run.refined.length_m, run.raw.length_m + 1e-9);
+    EXPECT_EQ(run.refined.positions.front(), run.raw.positions.front());
+    EXPECT_EQ(run.refined.positions.back(), run.raw.positions.back());
+  }
+  EXPECT_GT(out.graph.live_nodes, 0);
+  EXPECT_NE(out.best(), nullptr);
+}
+
+TEST(Request, TheSameSeedGivesTheSameOutcomeForAnyThreadCount) {
+  const auto& p = shelf();
+  std::vector<PlanOutcome> outs;
+  for (int threads : {1, 2, 3}) {
+    RequestOptions o;
+    o.planner.search.threads = threads;
+    outs.push_back(planRequest(p.map, p.lattice, crossing(4), o));
+  }
+  for (std::size_t t = 1; t < outs.size(); ++t)
+    for (std::size_t r = 0; r < outs[0].runs.size(); ++r) {
+      EXPECT_TRUE(sameIndices(outs[t].runs[r].raw.indices, outs[0].runs[r].raw.indices));
+      EXPECT_EQ(outs[t].runs[r].raw.history, outs[0].runs[r].raw.history);
+      EXPECT_EQ(outs[t].runs[r].refined.positions, outs[0].runs[r].refined.positions);
+    }
+}
+
+TEST(Request, TheSameRequestAsTheOneCallPlannerGivesTheSamePath) {
+  // planRequest's run 0 is exactly plan() on the same graph with the same options.
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kAco;
+  o.planner.colony.ants = 3;  // held once: the ACO gets it (it used to need syncColony())
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o);
+  const SearchGraph graph(p.lattice, p.map, Index3(0, 10, 5), Index3(20, 4, 6), o.planner.search);
+  AcoOptions aco;
+  aco.ants = 3;
+  const PlanResult direct = Aco(graph, aco).run();
+  ASSERT_TRUE(out);
+  EXPECT_TRUE(sameIndices(out.runs[0].raw.indices, direct.indices));
+  EXPECT_EQ(out.runs[0].raw.ant_steps, direct.ant_steps);
+}
+
+TEST(Request, BadEndsAreStatusesThatNameTheValue) {
+  const auto& p = shelf();
+  PlanRequest r = crossing();
+  r.start = Endpoint::at(Vec3(0, 0, 0));
+  PlanOutcome out = planRequest(p.map, p.lattice, r, RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidStart);
+  EXPECT_NE(out.message.find("outside the lattice"), std::string::npos) << out.message;
+  EXPECT_FALSE(out);
+  r = crossing();
+  r.goal = Endpoint::node(Index3(20, 4, 0));  // in the seabed
+  out = planRequest(p.map, p.lattice, r, RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidGoal);
+  EXPECT_NE(out.message.find("goal index"), std::string::npos) << out.message;
+  r = crossing();
+  r.goal = Endpoint::node(Index3(0, 10, 8));  // above the start: no main axis
+  out = planRequest(p.map, p.lattice, r, RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidRequest) << out.message;
+}
+
+TEST(Request, APositionInTheSeabedSnapsWithinTheTolerance) {
+  const auto& p = shelf();
+  const Vec3 inSeabed = p.lattice.position(Index3(20, 4, 0));
+  PlanRequest r = crossing();
+  r.goal = Endpoint::at(inSeabed);
+  EXPECT_EQ(planRequest(p.map, p.lattice, r, RequestOptions{}).status, RequestStatus::kInvalidGoal);
+  r.goal = Endpoint::at(inSeabed, 6 * p.lattice.geometry().spacing.z());
+  const PlanOutcome out = planRequest(p.map, p.lattice, r, RequestOptions{});
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  EXPECT_TRUE(p.lattice.feasible(out.goal));
+  EXPECT_LE((p.lattice.position(out.goal) - inSeabed).norm(),
+            6 * p.lattice.geometry().spacing.z() + 1e-9);
+}
+
+TEST(Request, BadOptionsThrowBeforeAnyWork) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.rho = 2;
+  EXPECT_THROW(planRequest(p.map, p.lattice, crossing(), o), InvalidInput);
+  EXPECT_THROW(planRequest(p.map, p.lattice, crossing(0), RequestOptions{}), InvalidInput);
+}
+
+TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.iterations = 100000000;  // would run for hours
+  o.planner.colony.time_limit_s = 0.2;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  EXPECT_TRUE(out) << "a timed-out request keeps its best path so far";
+  EXPECT_LT(took, 0.2 + 2.0) << "the deadline bounds the request";
+}
+
+TEST(Request, TheStopPredicateCancels) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.iterations = 100000000;
+  std::atomic<int> polls{0};
+  const Termination stop([&polls] { return ++polls > 50; }, kInf);
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o, stop);
+  EXPECT_EQ(out.status, RequestStatus::kCancelled) << out.message;
+}
+
+TEST(Request, LimitsThatNoRefinementMeetsAreLimitsUnmetNotARawPath) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.refine.min_turn_radius_m = 1e7;  // no corner can be rounded with a 10,000 km radius
+  o.planner.search.window_lateral = 1;
+  const PlanRequest r{Endpoint::node(Index3(0, 2, 5)), Endpoint::node(Index3(20, 18, 6)), 1};
+  const PlanOutcome out = planRequest(p.map, p.lattice, r, o);
+  if (out.status == RequestStatus::kSuccess) {  // the refined path is straight: no corner
+    ASSERT_TRUE(out.best());
+    EXPECT_TRUE(out.best()->refined);
+    return;
+  }
+  EXPECT_EQ(out.status, RequestStatus::kLimitsUnmet) << out.message;
+  EXPECT_FALSE(out);
+  EXPECT_EQ(out.deliveredPath(out.runs[0]), nullptr) << "never a path that breaks the limits";
+}
+
+TEST(Request, ProgressIsReportedStageByStage) {
+  const auto& p = shelf();
+  std::vector<Stage> stages;
+  planRequest(p.map, p.lattice, crossing(), RequestOptions{}, Termination(),
+              [&stages](const Progress& pr) {
+                if (stages.empty() || stages.back() != pr.stage) stages.push_back(pr.stage);
+              });
+  const std::vector<Stage> want{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
+  EXPECT_EQ(stages, want);
+}
+
+}  // namespace
+}  // namespace iaco3d
