@@ -68,11 +68,13 @@ endif()
 # master, no catkin): sensor_msgs, roscpp_serialization/roscpp_traits, tf2_eigen's Eigen types.
 set(IACO3D_CLOUD_HEADER ${IACO3D_ROOT}/src/ros/cloud_conversion.hpp)
 find_path(IACO3D_SENSOR_MSGS_INCLUDE sensor_msgs/PointCloud2.h PATHS /usr/include /opt/ros/noetic/include)
-if(EXISTS ${IACO3D_CLOUD_HEADER} AND IACO3D_SENSOR_MSGS_INCLUDE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cloud.cpp)
+if(EXISTS ${IACO3D_CLOUD_HEADER} AND EXISTS ${IACO3D_ROOT}/src/ros/cloud_conversion.cpp
+   AND IACO3D_SENSOR_MSGS_INCLUDE)
   find_library(IACO3D_ROSCPP_SERIALIZATION roscpp_serialization)
   find_library(IACO3D_ROSTIME rostime)
   find_library(IACO3D_CPP_COMMON cpp_common)
-  iaco3d_add_fuzzer(cloud SOURCES fuzz_cloud.cpp INCLUDES ${IACO3D_SENSOR_MSGS_INCLUDE}
+  iaco3d_add_fuzzer(cloud SOURCES fuzz_cloud.cpp ${IACO3D_ROOT}/src/ros/cloud_conversion.cpp
+                    INCLUDES ${IACO3D_SENSOR_MSGS_INCLUDE}
                     LIBS ${IACO3D_ROSCPP_SERIALIZATION} ${IACO3D_ROSTIME} ${IACO3D_CPP_COMMON})
 else()
   message(STATUS "iaco3d fuzz: no src/ros/cloud_conversion.hpp (or no sensor_msgs headers): no cloud harness")

@@ -51,8 +51,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cloud.is_bigendian = in.ConsumeBool() && in.ConsumeBool();
   cloud.point_step = plausible ? in.ConsumeIntegralInRange<std::uint32_t>(0, 48)
                                : in.ConsumeIntegral<std::uint32_t>();
-  cloud.row_step = in.ConsumeBool() ? cloud.point_step * cloud.width
-                                    : in.ConsumeIntegral<std::uint32_t>();
+  cloud.row_step =
+      in.ConsumeBool() ? cloud.point_step * cloud.width : in.ConsumeIntegral<std::uint32_t>();
   cloud.is_dense = in.ConsumeBool();
   const Eigen::Isometry3d t = fuzzedTransform(in);
   const std::vector<std::uint8_t> bytes = in.ConsumeRemainingBytes<std::uint8_t>();

@@ -44,7 +44,7 @@ export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolize
 # only in `scripts/sanitize.sh asan`.
 CI_TESTS=(iaco3d_test_bathymetry iaco3d_gdal_tests iaco3d_test_octomap iaco3d_test_obstacle_map
           iaco3d_test_conformance iaco3d_test_map_properties iaco3d_test_planners
-          iaco3d_refine_tests iaco3d_test_errors)
+          iaco3d_test_request iaco3d_refine_tests iaco3d_refine_stage_tests iaco3d_test_errors)
 
 configure_asan() {
   local build="$1"
