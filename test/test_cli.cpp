@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -164,6 +165,45 @@ TEST(Cli, NoPathExitsWithThree) {
   const Json doc = Json::parse(slurp(json));
   EXPECT_EQ(doc["status"], "no_path");
   EXPECT_TRUE(doc["runs"].empty());
+}
+
+TEST(Cli, AnUnwritableJsonIsRefusedBeforePlanningAndLeavesNoTemporaryFile) {
+  const TempDir dir("cli");
+  // --json into a directory: exit 4 before any planning, no <path>.tmp left behind.
+  const std::string sub = dir.path("adir");
+  std::filesystem::create_directory(sub);
+  CliRun r = cli(dir, kMap + kEnds + " --json '" + sub + "'");
+  EXPECT_EQ(r.code, 4) << r.out << r.err;
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("run 1"), std::string::npos) << "nothing was planned: " << r.out;
+  EXPECT_FALSE(std::filesystem::exists(sub + ".tmp"));
+  // A missing directory: the same, named.
+  r = cli(dir, kMap + kEnds + " --json '" + dir.path("no/such/dir/out.json") + "'");
+  EXPECT_EQ(r.code, 4) << r.out << r.err;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+}
+
+TEST(Cli, EnumChoicesAreListedAndANegativeSeedIsRefused) {
+  const TempDir dir("cli");
+  const CliRun help = cli(dir, "--help");
+  EXPECT_NE(help.out.find("(iaco, aco, optimal)"), std::string::npos) << help.out;
+  EXPECT_EQ(help.out.find("->"), std::string::npos) << "no garbled CLI11 transformer text";
+  const CliRun bad = cli(dir, kMap + kEnds + " --algorithm foo");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--algorithm 'foo' is not allowed: allowed iaco, aco, optimal"),
+            std::string::npos)
+      << bad.err;
+  const CliRun seed = cli(dir, kMap + kEnds + " --seed -1");
+  EXPECT_EQ(seed.code, 2) << seed.out;
+  EXPECT_NE(seed.err.find("negative"), std::string::npos) << seed.err;
+  // The preset comes first and a flag overrides it, wherever it stands on the line.
+  const std::string json = dir.path("p.json");
+  const CliRun p =
+      cli(dir, kMap + kEnds + " --ants 4 --preset paper --iterations 3 --json '" + json + "'");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["options"]["ants"], 4);
+  EXPECT_EQ(doc["options"]["local_factor"], 1.0);  // from the paper preset
 }
 
 TEST(Cli, OptionsTableListsEveryOption) {

@@ -1,0 +1,20 @@
+# Every public header compiles on its own (no reliance on transitive includes): one generated
+# translation unit per header, each including only that header, built with the tests.
+file(GLOB_RECURSE IACO3D_PUBLIC_HEADERS CONFIGURE_DEPENDS
+  RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/iaco3d/*.hpp)
+set(IACO3D_HEADER_TUS "")
+foreach(h ${IACO3D_PUBLIC_HEADERS})
+  if(h STREQUAL "iaco3d/maps/octomap.hpp" AND NOT IACO3D_HAVE_OCTOMAP)
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${h}" id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+  file(GENERATE OUTPUT ${tu} CONTENT "#include \"${h}\"\n#include \"${h}\"  // and include guards\n")
+  list(APPEND IACO3D_HEADER_TUS ${tu})
+endforeach()
+add_library(iaco3d_header_check OBJECT ${IACO3D_HEADER_TUS})
+target_link_libraries(iaco3d_header_check PRIVATE iaco3d_core)
+if(IACO3D_HAVE_OCTOMAP)
+  target_link_libraries(iaco3d_header_check PRIVATE iaco3d_octomap)
+endif()
+target_compile_options(iaco3d_header_check PRIVATE -Wall -Wextra)
