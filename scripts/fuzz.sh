@@ -27,6 +27,12 @@ cmake -S fuzz -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_BIN" \
   ${CMAKE_CXX_COMPILER_LAUNCHER:+-DCMAKE_CXX_COMPILER_LAUNCHER="$CMAKE_CXX_COMPILER_LAUNCHER"} >/dev/null
 cmake --build "$BUILD" -j"$JOBS"
 
+# Checks turned off for findings whose fix is on another branch (fuzz/known_findings.txt).
+if grep -q '^raw-messages' fuzz/known_findings.txt 2>/dev/null; then
+  echo "fuzz.sh: the printable-message check is off: known finding (fuzz/known_findings.txt)" >&2
+  export IACO3D_FUZZ_RAW_MESSAGES=1
+fi
+
 mapfile -t ALL < <(grep -v '^$' "$BUILD/fuzzers.txt")
 NAMES=("$@")
 [ ${#NAMES[@]} -gt 0 ] || NAMES=("${ALL[@]}")

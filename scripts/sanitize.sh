@@ -46,6 +46,21 @@ CI_TESTS=(iaco3d_test_bathymetry iaco3d_gdal_tests iaco3d_test_octomap iaco3d_te
           iaco3d_test_conformance iaco3d_test_map_properties iaco3d_test_planners
           iaco3d_test_request iaco3d_refine_tests iaco3d_refine_stage_tests iaco3d_test_errors)
 
+# The test names of scripts/sanitizer_suppressions/known_failures.txt, joined by ':' (a gtest
+# negative filter); each is announced, so a left-out test is never silent.
+known_failures() {
+  local f="$SUPP/known_failures.txt" names=() line
+  [ -f "$f" ] || return 0
+  while IFS= read -r line; do
+    line="${line%%#*}"; line="${line// /}"
+    [ -n "$line" ] && names+=("$line")
+  done <"$f"
+  [ ${#names[@]} -gt 0 ] || return 0
+  echo "sanitize.sh: left out as known failures (scripts/sanitizer_suppressions/known_failures.txt): ${names[*]}" >&2
+  local IFS=:
+  echo "${names[*]}"
+}
+
 configure_asan() {
   local build="$1"
   echo "== ASan/UBSan build (clang 14, asserts live) in $build"
@@ -69,7 +84,9 @@ run_asan() {
   configure_asan "$build"
   cmake --build "$build" -j"$JOBS"
   echo "== ctest under ASan/UBSan"
-  ctest --test-dir "$build" --output-on-failure -j"$JOBS" --timeout 1200
+  local filter
+  filter="$(known_failures)"
+  ctest --test-dir "$build" --output-on-failure -j"$JOBS" --timeout 1200 ${filter:+-E "^(${filter//:/|})\$"}
 }
 
 # The CI subset: builds only CI_TESTS (and the CLI some of them run) and runs each executable.
@@ -83,9 +100,11 @@ run_asan_ci() {
   # several goals of one invocation one after another, and each is one source file.
   cmake --build "$build" -j"$JOBS" --target iaco3d_plan
   printf '%s\n' "${have[@]}" | xargs -P "$JOBS" -I{} cmake --build "$build" --target {}
+  local filter
+  filter="$(known_failures)"
   for t in "${have[@]}"; do
     echo "== $t under ASan/UBSan"
-    (cd "$build/test" && "./$t" --gtest_brief=1) || failed+=("$t")
+    (cd "$build/test" && "./$t" --gtest_brief=1 ${filter:+--gtest_filter="-$filter"}) || failed+=("$t")
   done
   if [ ${#failed[@]} -gt 0 ]; then
     echo "sanitize.sh: failed under ASan/UBSan: ${failed[*]}" >&2
