@@ -18,8 +18,8 @@
 #include <string>
 
 #include "iaco3d/maps/bathymetry.hpp"
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/maps/octomap.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d::fixtures {
 
@@ -187,6 +187,19 @@ inline Scene gapAndOverhang() {
   };
   s.start = Index3(0, 6, 3);
   s.goal = Index3(40, 6, 6);
+  return s;
+}
+
+/// A thick wall x in [20, 22) m across the whole block of 44 x 32 x 8 voxels of 1 m, free
+/// elsewhere: long segments from one side to the other must always be blocked (issue 10 item 1).
+/// Start (0, 10, 5), goal (43, 31, 2): no path.
+inline Scene thickWall() {
+  Scene s;
+  s.name = "thick_wall";
+  s.shape = Index3(44, 32, 8);
+  s.voxel = [](int i, int, int) { return i == 20 || i == 21 ? kOcc : kFree; };
+  s.start = Index3(0, 10, 5);
+  s.goal = Index3(43, 31, 2);
   return s;
 }
 

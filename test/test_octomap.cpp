@@ -301,6 +301,29 @@ TEST(OctomapGeometry, SegmentBoxDistanceIsExact) {
   EXPECT_DOUBLE_EQ(detail::segmentBoxDist2(Vec3(-2, 1.5, 3), Vec3(2, 1.5, 3), box), 2.0);
 }
 
+// Issue 10 item 1: a long segment through a thick wall was reported free at clearance 0 (491 of
+// 10,001 evenly spaced points on it lie in occupied voxels): the distance of a piece of the
+// segment inside a box was evaluated at the piece's end, a point on a face that rounding moves
+// just outside, giving a tiny positive distance instead of 0.
+TEST(OctomapGeometry, LongSegmentThroughAWallIsBlocked) {
+  const fx::Scene s = fx::thickWall();
+  const OctomapMap m = mapOf(s);
+  const Vec3 a(2.5, 10.5, 5.5), b(43.24791183348605, 31.36106173426197, 2.5592642675220283);
+  EXPECT_FALSE(m.isSegmentFree(a, b));
+  EXPECT_FALSE(m.isSegmentFree(b, a));
+  // Every voxel of the wall that the segment passes through is at distance exactly 0.
+  EXPECT_EQ(detail::segmentBoxDist2(a, b, s.voxelBox(20, 19, 4)), 0.0);
+  // Random long segments from one side of the wall to the other: never free.
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> xl(0, 20), xr(22, 44), y(0, 32), z(0, 8);
+  int wronglyFree = 0;
+  for (int n = 0; n < 10000; ++n) {
+    const Vec3 p(xl(gen), y(gen), z(gen)), q(xr(gen), y(gen), z(gen));
+    wronglyFree += m.isSegmentFree(p, q);
+  }
+  EXPECT_EQ(wronglyFree, 0);
+}
+
 TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   const fx::Scene s = fx::wallWithGap();
   const OctomapMap m(fx::buildTree(s));  // bounds from the tree's known box

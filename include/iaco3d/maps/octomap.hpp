@@ -30,9 +30,9 @@
 #include <utility>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
@@ -97,12 +97,11 @@ inline double pointBoxDist2(const Vec3& p, const Box3& b) {
   return s;
 }
 
-/// Exact squared distance [m²] between the segment a–b and a closed box. Along the segment the
-/// squared distance is convex and quadratic between the parameters where the segment crosses a
-/// face plane of the box, so each piece's minimum is found in closed form.
-inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
-  const Vec3 d = b - a;
-  std::array<double, 8> ts{0.0, 1.0};  // 1 stays last: every t inserted is < 1
+/// The parameters in (0, 1) where the segment a + t·d crosses a face plane of `box`, with 0 and
+/// 1, sorted; returns how many of `ts` are used.
+inline int facePlaneCrossings(const Vec3& a, const Vec3& d, const Box3& box,
+                              std::array<double, 8>& ts) {
+  ts[0] = 0.0, ts[1] = 1.0;  // 1 stays last: every t inserted is < 1
   int n = 2;
   for (int ax = 0; ax < 3; ++ax) {
     if (d[ax] == 0) continue;
@@ -114,27 +113,49 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
       ts[m] = t;
     }
   }
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i + 1 < n; ++i) {
-    const double t0 = ts[i], t1 = ts[i + 1];
-    const double tm = 0.5 * (t0 + t1);
-    double A = 0, B = 0;  // f(t) = A t² + B t + C on this piece
-    for (int ax = 0; ax < 3; ++ax) {
-      const double p = a[ax] + tm * d[ax];
-      double c0, e;
-      if (p < box.min[ax])
-        c0 = box.min[ax] - a[ax], e = -d[ax];
-      else if (p > box.max[ax])
-        c0 = a[ax] - box.max[ax], e = d[ax];
-      else
-        continue;
-      A += e * e;
-      B += 2 * c0 * e;
-    }
-    const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : t0;
-    best = std::min(best, pointBoxDist2(a + t * d, box));
-    if (best == 0) break;
+  return n;
+}
+
+/// Minimum over [t0, t1] of the squared distance between a + t·d and `box`, for a piece of the
+/// segment that crosses no face plane inside (t0, t1). On such a piece each axis is inside the
+/// slab of the box or on one side of it throughout (decided at the piece's midpoint, away from
+/// any plane), so the squared distance is f(t) = Σ (c + e·t)² over the outside axes. The minimum
+/// is taken from f itself, never from a point a + t·d recomputed on a face (rounding would move
+/// it just outside and turn a distance of 0 into 1e-30): a piece inside the box is at 0 exactly.
+inline double pieceBoxDist2(const Vec3& a, const Vec3& d, const Box3& box, double t0, double t1) {
+  const double tm = 0.5 * (t0 + t1);
+  std::array<double, 3> c{}, e{};
+  double A = 0, B = 0;  // f(t) = A t² + B t + C
+  for (int ax = 0; ax < 3; ++ax) {
+    const double p = a[ax] + tm * d[ax];
+    if (p < box.min[ax])
+      c[ax] = box.min[ax] - a[ax], e[ax] = -d[ax];
+    else if (p > box.max[ax])
+      c[ax] = a[ax] - box.max[ax], e[ax] = d[ax];
+    else
+      continue;  // inside the slab: contributes 0
+    A += e[ax] * e[ax];
+    B += 2 * c[ax] * e[ax];
   }
+  const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : tm;
+  double f = 0;
+  for (int ax = 0; ax < 3; ++ax) {
+    const double g = std::max(0.0, c[ax] + e[ax] * t);
+    f += g * g;
+  }
+  return f;
+}
+
+/// Exact squared distance [m²] between the segment a–b and a closed box. Along the segment the
+/// squared distance is convex and quadratic between the parameters where the segment crosses a
+/// face plane of the box, so each piece's minimum is found in closed form (pieceBoxDist2).
+inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
+  const Vec3 d = b - a;
+  std::array<double, 8> ts{};
+  const int n = facePlaneCrossings(a, d, box, ts);
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n && best > 0; ++i)
+    best = std::min(best, pieceBoxDist2(a, d, box, ts[i], ts[i + 1]));
   return best;
 }
 
