@@ -136,5 +136,101 @@ TEST(BathymetryMap, DefaultAndSpacedLattices) {
   EXPECT_FALSE(s.contains(Index3(0, -1, 0)));
 }
 
+// --- the ESRI ASCII reader: bounds before allocation, escaped content, degrees, depths ---------
+
+/// The MapError message of readEsriAscii(path), "" when it reads.
+std::string ascError(const std::string& path) {
+  try {
+    readEsriAscii(path);
+  } catch (const MapError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kMetricCorner = "xllcorner 280000\nyllcorner 5300000\ncellsize 100\n";
+
+// Issue 10 item 3: 50000 × 50000 overflowed an int ("expected -1794967296 values") and
+// 8·ncols·nrows bytes were reserved before any value was read (100k × 100k: bad_alloc).
+TEST(EsriAscii, HugeHeadersAreRefusedBeforeAllocating) {
+  const TempDir dir("asc");
+  for (const char* n : {"50000", "100000"}) {
+    const std::string path =
+        dir.file(std::string("huge_") + n + ".asc",
+                 std::string("ncols ") + n + "\nnrows " + n + "\n" + kMetricCorner + "-1 -2 -3\n");
+    const std::string m = ascError(path);
+    EXPECT_NE(m.find("ncols × nrows = " + std::string(n) + " × " + n), std::string::npos) << m;
+    EXPECT_NE(m.find("at most " + detail::str(BathymetryGrid::kMaxCells) + " cells"),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(m.find('-' + std::string("1794967296")), std::string::npos) << m;
+  }
+  // Within the cell bound but far more values promised than the file holds: refused from the
+  // file's size, before the grid (800 MB here) is allocated.
+  const std::string path = dir.file(
+      "promises.asc", std::string("ncols 10000\nnrows 10000\n") + kMetricCorner + "-1 -2 -3\n");
+  const std::string m = ascError(path);
+  EXPECT_NE(m.find("expected 100000000 values (ncols × nrows), but only 10 bytes follow"),
+            std::string::npos)
+      << m;
+}
+
+// Issue 10 item 6: raw binary bytes of a file were echoed in the map error.
+TEST(EsriAscii, BinaryContentIsEscapedInErrors) {
+  const TempDir dir("asc");
+  const std::string header = std::string("ncols 2\nnrows 1\n") + kMetricCorner;
+  const std::string bad[] = {
+      header + "-1 \x01\x02\xff\x1b[31m\n",                         // a value
+      std::string("ncols 2\nnrows 1\nx\x7f\x80ll\x1b 3\n-1 -2\n"),  // a header key
+      std::string("ncols \x01\x02\n"),                              // a header value
+      header + "-1 " + std::string(300, '7') + "e\n",               // a long token
+  };
+  for (const std::string& content : bad) {
+    const std::string m = ascError(dir.file("binary.asc", content));
+    ASSERT_FALSE(m.empty());
+    for (const char c : m)
+      EXPECT_TRUE(static_cast<unsigned char>(c) >= 0x20 || c == '\n') << "raw byte in: " << m;
+    EXPECT_LT(m.size(), 400u) << m;
+  }
+  EXPECT_NE(ascError(dir.file("v.asc", bad[0])).find("'\\x01\\x02\\xFF\\x1B[31m'"),
+            std::string::npos);
+}
+
+// Issue 10 item 8: a grid in degrees was planned on as metres.
+TEST(EsriAscii, DegreesWithoutAPrjAreRefusedSayingHowToStateTheCrs) {
+  const TempDir dir("asc");
+  const std::string degrees =
+      "ncols 2\nnrows 1\nxllcorner -125.97\nyllcorner 48.62\ncellsize 0.0166667\n-1 -2\n";
+  const std::string m = ascError(dir.file("deg.asc", degrees));
+  EXPECT_NE(m.find("looks like geographic degrees"), std::string::npos) << m;
+  EXPECT_NE(m.find(".prj"), std::string::npos) << m;
+  EXPECT_NE(m.find("EPSG:4326"), std::string::npos) << m;
+  // A metric CRS stated in a .prj: read as it is, its name reported.
+  dir.file("local.prj", "PROJCS[\"tank survey, local metres\",LOCAL_DATUM[\"x\"]]");
+  const BathymetryGrid g = readEsriAscii(dir.file("local.asc", degrees));
+  EXPECT_EQ(g.crs, "tank survey, local metres");
+  // A geographic .prj: the core reader cannot reproject and says which reader does.
+  dir.file("geo.prj", "GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\"]]");
+  EXPECT_NE(ascError(dir.file("geo.asc", degrees)).find("readBathymetry"), std::string::npos);
+  // Metric headers need no .prj.
+  EXPECT_EQ(readEsriAscii(
+                dir.file("m.asc", "ncols 2\nnrows 1\n" + std::string(kMetricCorner) + "-1 -2\n"))
+                .crs,
+            "");
+}
+
+TEST(BathymetryMap, PositiveDepthsAreRecognisedAndTheOptionNamed) {
+  const BathymetryMap map(flatGrid(4, 4, 40.1));
+  try {
+    map.defaultGeometry();
+    FAIL() << "expected MapError";
+  } catch (const MapError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("z = 40.1 m"), std::string::npos) << m;
+    EXPECT_NE(m.find("depths positive down"), std::string::npos) << m;
+    EXPECT_NE(m.find("depth_positive_down = true"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace iaco3d::test

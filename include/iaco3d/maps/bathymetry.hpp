@@ -3,14 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
+#include "iaco3d/maps/printable.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
@@ -22,6 +28,15 @@ struct BathymetryGrid {
   double xll = 0;             ///< x of the grid's lower-left corner [m]
   double yll = 0;             ///< y of the grid's lower-left corner [m]
   double cell = 1;            ///< cell size [m]
+  /// The grid's coordinate reference system, metric: "EPSG:32610", a CRS name, or "" when the
+  /// file does not state one (then the coordinates are taken as metres).
+  std::string crs;
+  /// The CRS the file was in when the reader reprojected it to `crs` (e.g. "EPSG:4326"), else "".
+  std::string crs_source;
+
+  /// Largest grid accepted [cells]: the smallest lattice over a grid has 2 levels per cell, so
+  /// a larger grid could not be planned on anyway; 8 bytes a cell, 800 MB.
+  static constexpr long long kMaxCells = LatticeGeometry::kMaxNodes / 2;
 
   int ncols() const { return int(elevation.rows()); }
   int nrows() const { return int(elevation.cols()); }
@@ -71,88 +86,202 @@ struct BathymetryGrid {
   }
 };
 
-/// Reads an ESRI ASCII grid (.asc): header ncols, nrows, xllcorner|xllcenter,
-/// yllcorner|yllcenter, cellsize, optional NODATA_value; then nrows rows north → south.
-/// Throws MapError naming the file, the line and what is wrong.
-inline BathymetryGrid readEsriAscii(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw MapError("cannot open bathymetry file '" + path + "'");
-  auto fail = [&](const std::string& what) -> MapError {
+namespace detail {
+
+/// A MapError that names the file it is about.
+struct FileError {
+  std::string path;
+  MapError operator()(const std::string& what) const {
     return MapError("bathymetry file '" + path + "': " + what);
-  };
+  }
+};
+
+/// Throws unless ncols × nrows fits the memory bound (BathymetryGrid::kMaxCells); counted in 64
+/// bits, before anything is allocated.
+inline void checkGridCells(double ncols, double nrows, const FileError& fail) {
+  const double cells = ncols * nrows;
+  if (cells > double(BathymetryGrid::kMaxCells))
+    throw fail("ncols × nrows = " + str(ncols) + " × " + str(nrows) + " = " + str(cells) +
+               " cells; at most " + str(BathymetryGrid::kMaxCells) +
+               " cells are allowed (8 bytes each; resample the grid coarser)");
+}
+
+/// True when a grid's corner and cell size look like geographic degrees rather than metres.
+inline bool looksLikeDegrees(double xll, double yll, double cell) {
+  return std::abs(xll) <= 180 && std::abs(yll) <= 90 && cell < 1;
+}
+
+/// The header of an ESRI ASCII grid.
+struct EsriHeader {
   double ncols = -1, nrows = -1, x = NAN, y = NAN, cell = NAN, nodata = NAN;
   bool xCenter = false, yCenter = false, hasNodata = false;
+  int lines = 0;
+  std::streampos dataStart = 0;  ///< where the first value starts
+};
+
+/// Stores one header entry; returns false for an unknown key.
+inline bool setEsriKey(EsriHeader& h, const std::string& lower, double value) {
+  if (lower == "ncols")
+    h.ncols = value;
+  else if (lower == "nrows")
+    h.nrows = value;
+  else if (lower == "xllcorner" || lower == "xllcenter")
+    h.x = value, h.xCenter = lower == "xllcenter";
+  else if (lower == "yllcorner" || lower == "yllcenter")
+    h.y = value, h.yCenter = lower == "yllcenter";
+  else if (lower == "cellsize")
+    h.cell = value;
+  else if (lower == "nodata_value")
+    h.nodata = value, h.hasNodata = true;
+  else
+    return false;
+  return true;
+}
+
+/// Reads "key value" lines up to the first value of the grid.
+inline EsriHeader readEsriHeader(std::istream& in, const FileError& fail) {
+  EsriHeader h;
+  h.dataStart = in.tellg();
   std::string key;
-  std::streampos dataStart = in.tellg();
-  int headerLines = 0;
   while (in >> key) {
     std::string lower = key;
     std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
-    const bool isKey = !lower.empty() && std::isalpha(static_cast<unsigned char>(lower[0]));
-    if (!isKey) break;
+    if (!std::isalpha(static_cast<unsigned char>(lower[0]))) break;
     std::string valueText;
-    if (!(in >> valueText)) throw fail("header key '" + key + "' has no value");
+    if (!(in >> valueText)) throw fail("header key '" + printable(key) + "' has no value");
     char* end = nullptr;
     const double value = std::strtod(valueText.c_str(), &end);
     if (end == valueText.c_str() || *end != '\0')
-      throw fail("header '" + key + "' has a non-numeric value '" + valueText + "'");
-    if (lower == "ncols")
-      ncols = value;
-    else if (lower == "nrows")
-      nrows = value;
-    else if (lower == "xllcorner")
-      x = value;
-    else if (lower == "xllcenter")
-      x = value, xCenter = true;
-    else if (lower == "yllcorner")
-      y = value;
-    else if (lower == "yllcenter")
-      y = value, yCenter = true;
-    else if (lower == "cellsize")
-      cell = value;
-    else if (lower == "nodata_value")
-      nodata = value, hasNodata = true;
-    else
-      throw fail("unknown header key '" + key + "'");
-    ++headerLines;
-    dataStart = in.tellg();
+      throw fail("header '" + printable(key) + "' has a non-numeric value '" +
+                 printable(valueText) + "'");
+    if (!setEsriKey(h, lower, value)) throw fail("unknown header key '" + printable(key) + "'");
+    ++h.lines;
+    h.dataStart = in.tellg();
   }
-  if (headerLines == 0) throw fail("not an ESRI ASCII grid (no header)");
-  if (!(ncols >= 1 && ncols <= 100000 && ncols == std::floor(ncols)))
-    throw fail("ncols = " + detail::str(ncols) + " must be a whole number in 1 .. 100000");
-  if (!(nrows >= 1 && nrows <= 100000 && nrows == std::floor(nrows)))
-    throw fail("nrows = " + detail::str(nrows) + " must be a whole number in 1 .. 100000");
-  if (!std::isfinite(x) || !std::isfinite(y))
+  if (h.lines == 0) throw fail("not an ESRI ASCII grid (no header)");
+  return h;
+}
+
+inline void checkEsriHeader(const EsriHeader& h, const FileError& fail) {
+  if (!(h.ncols >= 1 && h.ncols <= 100000 && h.ncols == std::floor(h.ncols)))
+    throw fail("ncols = " + str(h.ncols) + " must be a whole number in 1 .. 100000");
+  if (!(h.nrows >= 1 && h.nrows <= 100000 && h.nrows == std::floor(h.nrows)))
+    throw fail("nrows = " + str(h.nrows) + " must be a whole number in 1 .. 100000");
+  checkGridCells(h.ncols, h.nrows, fail);
+  if (!std::isfinite(h.x) || !std::isfinite(h.y))
     throw fail("header needs finite xllcorner (or xllcenter) and yllcorner (or yllcenter)");
-  if (!(cell > 0) || !std::isfinite(cell))
-    throw fail("cellsize = " + detail::str(cell) + " must be a finite number > 0");
-  BathymetryGrid g;
-  g.cell = cell;
-  g.xll = xCenter ? x - cell / 2 : x;
-  g.yll = yCenter ? y - cell / 2 : y;
-  const int nx = int(ncols), ny = int(nrows);
+  if (!(h.cell > 0) || !std::isfinite(h.cell))
+    throw fail("cellsize = " + str(h.cell) + " must be a finite number > 0");
+}
+
+/// Each value takes at least one character and one separator: refuses a header that promises
+/// more values than the file can hold, before the grid is allocated.
+inline void checkEsriDataSize(const EsriHeader& h, const std::string& path, const FileError& fail) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec || h.dataStart < 0) return;  // not a regular file: the reader counts the values
+  const long long cells = static_cast<long long>(h.ncols) * static_cast<long long>(h.nrows);
+  const long long left = static_cast<long long>(bytes) - static_cast<long long>(h.dataStart);
+  if (left < 2 * cells - 1)
+    throw fail("expected " + str(cells) + " values (ncols × nrows), but only " + str(left) +
+               " bytes follow the header");
+}
+
+/// The .prj file beside a grid (same name, extension .prj), or "" when there is none.
+inline std::string prjPathOf(const std::string& path) {
+  for (const char* ext : {".prj", ".PRJ"}) {
+    std::filesystem::path p(path);
+    p.replace_extension(ext);
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec)) return p.string();
+  }
+  return "";
+}
+
+/// The first quoted name of a WKT CRS (PROJCS["NAD83 / UTM zone 10N", ...] gives that name).
+inline std::string wktName(const std::string& wkt) {
+  const auto a = wkt.find('"');
+  const auto b = a == std::string::npos ? a : wkt.find('"', a + 1);
+  return b == std::string::npos ? "" : wkt.substr(a + 1, b - a - 1);
+}
+
+/// The CRS of an ESRI ASCII grid without GDAL: its .prj names it. A grid that looks like degrees
+/// and states no CRS is refused (it would be planned on as metres), and so is a .prj in
+/// geographic coordinates, which only the GDAL reader (readBathymetry) can reproject.
+inline std::string esriCrs(const std::string& path, double xll, double yll, double cell,
+                           const FileError& fail) {
+  const std::string prj = prjPathOf(path);
+  if (prj.empty()) {
+    if (looksLikeDegrees(xll, yll, cell))
+      throw fail("the header looks like geographic degrees (xllcorner " + str(xll) +
+                 ", yllcorner " + str(yll) + ", cellsize " + str(cell) +
+                 " < 1) and no .prj file states the coordinate reference system; iaco3d plans in "
+                 "metres. State the CRS in a .prj file beside the grid (for degrees: gdalsrsinfo "
+                 "-o wkt1_esri EPSG:4326 > " +
+                 std::filesystem::path(path).replace_extension(".prj").string() +
+                 ", then the reader reprojects to UTM; for a metric grid the EPSG code of its "
+                 "CRS), or reproject it yourself (gdalwarp -t_srs EPSG:<metric code>)");
+    return "";
+  }
+  std::ifstream in(prj);
+  std::string wkt((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string upper = wkt.substr(0, 16);
+  std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
+  if (upper.rfind("GEOGCS", 0) == 0 || upper.rfind("GEOGCRS", 0) == 0)
+    throw fail(".prj file '" + prj +
+               "' states geographic coordinates (degrees); readEsriAscii reads metres only: "
+               "read the grid with readBathymetry (GDAL), which reprojects it to UTM");
+  return printable(wktName(wkt), 120);
+}
+
+/// Reads the nrows × ncols values (rows north → south) into g.elevation.
+inline void readEsriValues(std::istream& in, const EsriHeader& h, BathymetryGrid& g,
+                           const FileError& fail) {
+  const int nx = int(h.ncols), ny = int(h.nrows);
+  const long long cells = static_cast<long long>(nx) * ny;
   g.elevation.resize(nx, ny);
-  in.clear();
-  in.seekg(dataStart);
   std::string tok;
   for (int r = 0; r < ny; ++r) {
     for (int c = 0; c < nx; ++c) {
       if (!(in >> tok))
-        throw fail("expected " + detail::str(nx * ny) + " values, found " +
-                   detail::str(r * nx + c));
+        throw fail("expected " + str(cells) + " values, found " +
+                   str(static_cast<long long>(r) * nx + c));
+      const std::string where = " at row " + str(r + 1) + ", column " + str(c + 1);
       char* end = nullptr;
       const double v = std::strtod(tok.c_str(), &end);
       if (end == tok.c_str() || *end != '\0')
-        throw fail("value '" + tok + "' at row " + detail::str(r + 1) + ", column " +
-                   detail::str(c + 1) + " is not a number");
-      const bool missing = (hasNodata && v == nodata) || std::isnan(v);
+        throw fail("value '" + printable(tok) + "'" + where + " is not a number");
+      const bool missing = (h.hasNodata && v == h.nodata) || std::isnan(v);
       if (!missing && !std::isfinite(v))
-        throw fail("value '" + tok + "' at row " + detail::str(r + 1) + ", column " +
-                   detail::str(c + 1) + " is not finite");
+        throw fail("value '" + printable(tok) + "'" + where + " is not finite");
       g.elevation(c, ny - 1 - r) = missing ? std::numeric_limits<double>::quiet_NaN() : v;
     }
   }
-  if (in >> tok) throw fail("more values than ncols × nrows = " + detail::str(nx * ny));
+  if (in >> tok) throw fail("more values than ncols × nrows = " + str(cells));
+}
+
+}  // namespace detail
+
+/// Reads an ESRI ASCII grid (.asc): header ncols, nrows, xllcorner|xllcenter,
+/// yllcorner|yllcenter, cellsize, optional NODATA_value; then nrows rows north → south.
+/// The grid must be metric: a header that looks like degrees (|xll| <= 180, |yll| <= 90,
+/// cellsize < 1) needs a .prj beside it, and a geographic .prj needs readBathymetry (GDAL).
+/// Throws MapError naming the file, the line and what is wrong; quoted file content is escaped.
+inline BathymetryGrid readEsriAscii(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MapError("cannot open bathymetry file '" + path + "'");
+  const detail::FileError fail{path};
+  const detail::EsriHeader h = detail::readEsriHeader(in, fail);
+  detail::checkEsriHeader(h, fail);
+  BathymetryGrid g;
+  g.cell = h.cell;
+  g.xll = h.xCenter ? h.x - h.cell / 2 : h.x;
+  g.yll = h.yCenter ? h.y - h.cell / 2 : h.y;
+  g.crs = detail::esriCrs(path, g.xll, g.yll, g.cell, fail);
+  detail::checkEsriDataSize(h, path, fail);
+  in.clear();
+  in.seekg(h.dataStart);
+  detail::readEsriValues(in, h, g, fail);
   try {
     g.validate();
   } catch (const MapError& e) {
@@ -307,7 +436,9 @@ class BathymetryMap {
     const double zmin = grid_.minElevation();
     if (!(zmin < 0))
       throw MapError("the deepest seabed point is at z = " + detail::str(zmin) +
-                     " m, not below sea level: there is no water to plan in");
+                     " m, not below sea level: there is no water to plan in. Every value of the "
+                     "grid is >= 0 (elevation z up expects the seabed below 0): if the grid holds "
+                     "depths positive down, read it with depth_positive_down = true");
     return zmin;
   }
 

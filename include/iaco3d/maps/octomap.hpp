@@ -32,6 +32,7 @@
 
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/maps/printable.hpp"
 #include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
@@ -192,13 +193,14 @@ inline void checkOctreeFile(const std::string& path, bool binary) {
       std::getline(in, line);
       data = true;
     } else {
-      throw fail("unknown header keyword '" + token + "'");
+      throw fail("unknown header keyword '" + detail::printable(token) + "'");
     }
-    if (!in) throw fail("header keyword '" + token + "' has no valid value");
+    if (!in) throw fail("header keyword '" + detail::printable(token) + "' has no valid value");
   }
   if (!data) throw fail("the header has no 'data' line");
   if (id != "OcTree")
-    throw fail("holds a tree of type '" + id + "'; iaco3d reads OcTree (occupancy) files only");
+    throw fail("holds a tree of type '" + detail::printable(id) +
+               "'; iaco3d reads OcTree (occupancy) files only");
   if (!(res > 0) || !std::isfinite(res))
     throw fail("resolution " + detail::str(res) + " must be a finite number > 0 m");
   if (size < 0) throw fail("the header has no valid 'size'");
@@ -275,7 +277,7 @@ inline std::shared_ptr<octomap::OcTree> readOcTree(const std::string& path) {
   if (!any) throw MapError("octree file '" + path + "': OctoMap cannot read it (see its message)");
   auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
   if (!tree)
-    throw MapError("octree file '" + path + "' holds a " + any->getTreeType() +
+    throw MapError("octree file '" + path + "' holds a " + detail::printable(any->getTreeType()) +
                    "; iaco3d reads OcTree (occupancy) files only");
   any.release();
   return std::shared_ptr<octomap::OcTree>(tree);
