@@ -324,6 +324,20 @@ TEST(OctomapGeometry, LongSegmentThroughAWallIsBlocked) {
   EXPECT_EQ(wronglyFree, 0);
 }
 
+// Found by the property tests: a point exactly on a face of an occupied voxel, where OctoMap's key
+// (floor(x / res)) selects the free voxel on the other side, was free at clearance 0 although it
+// lies on the obstacle's boundary. Both voxels that touch a face are now visited.
+TEST(OctomapGeometry, APointOnAnObstacleFaceIsNotFree) {
+  const fx::Scene s = fx::thickWall();
+  const OctomapMap m = mapOf(s);
+  EXPECT_FALSE(m.isFree(Vec3(22, 8.5, 2.25)));  // the wall's face x = 22, free voxel beyond
+  EXPECT_FALSE(m.isFree(Vec3(21.5, 32, 5.5)));  // the bounds' edge y = 32, unknown beyond
+  EXPECT_FALSE(m.isFree(Vec3(20, 8.5, 2.25)));  // the face x = 20 (key of the wall voxel)
+  EXPECT_TRUE(m.isFree(Vec3(22.000000001, 8.5, 2.25)));
+  EXPECT_FALSE(m.isSegmentFree(Vec3(22, 1.5, 1.5), Vec3(22, 30.5, 6.5)));  // along the face
+  EXPECT_NE(m.whyNotFree(Vec3(22, 8.5, 2.25)).find("boundary"), std::string::npos);
+}
+
 TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   const fx::Scene s = fx::wallWithGap();
   const OctomapMap m(fx::buildTree(s));  // bounds from the tree's known box

@@ -504,8 +504,8 @@ class OctomapMap {
     std::array<int, 3> kmin{0, 0, 0};
     std::array<int, 3> klo, khi;
     for (int a = 0; a < 3; ++a) {
-      klo[a] = keyOf(region.min[a]);
-      khi[a] = keyOf(region.max[a]);
+      klo[a] = lowestKeyAt(region.min[a]);
+      khi[a] = highestKeyAt(region.max[a]);
     }
     int depth = 0;
     while (depth < kDepth && tree_->nodeHasChildren(node)) {
@@ -557,23 +557,43 @@ class OctomapMap {
     }
   }
 
-  /// The cube of the node at `depth` whose smallest key is `kmin`.
+  /// The cube of the node at `depth` whose smallest key is `kmin`. Both faces come from face(),
+  /// so cells of every depth share their faces bit for bit.
   Box3 cellBox(const std::array<int, 3>& kmin, int depth) const {
-    const double size = res_ * double(1 << (kDepth - depth));
+    const int size = 1 << (kDepth - depth);
     Box3 b;
     for (int a = 0; a < 3; ++a) {
-      b.min[a] = double(kmin[a] - (1 << (kDepth - 1))) * res_;
-      b.max[a] = b.min[a] + size;
+      b.min[a] = face(kmin[a]);
+      b.max[a] = face(kmin[a] + size);
     }
     return b;
   }
-  /// OctoMap's key of a coordinate, clamped to the addressable range.
-  int keyOf(double x) const {
+  /// The coordinate [m] of the lower face of the voxels with key n.
+  double face(int n) const { return double(n - (1 << (kDepth - 1))) * res_; }
+  static constexpr int kMaxKey = (1 << kDepth) - 1;
+  /// The smallest key whose closed voxel contains x: on a face, the voxel below it, which
+  /// touches x too (OctoMap's key, floor(x / res), would miss it). Clamped to the key range.
+  int lowestKeyAt(double x) const {
+    int n = keyEstimate(x);
+    while (n > 0 && face(n) >= x) --n;
+    while (n < kMaxKey && face(n + 1) < x) ++n;
+    return n;
+  }
+  /// The largest key whose closed voxel contains x (on a face, the voxel above it).
+  int highestKeyAt(double x) const {
+    int n = keyEstimate(x);
+    while (n < kMaxKey && face(n + 1) <= x) ++n;
+    while (n > 0 && face(n) > x) --n;
+    return n;
+  }
+  int keyEstimate(double x) const {
     const double k = std::floor(x / res_) + double(1 << (kDepth - 1));
-    return int(std::clamp(k, 0.0, double((1 << kDepth) - 1)));
+    return int(std::clamp(k, 0.0, double(kMaxKey)));
   }
   /// The obstacle part of a cell, if any: an occupied leaf, or (safe policy) the part of an
-  /// unknown cube inside the bounds with a positive volume.
+  /// unknown cube inside the bounds at least a millionth of a voxel thick along every axis.
+  /// (Bounds given as decimals, -2.7 at 0.3 m voxels, sit an ulp off the tree's faces,
+  /// -9 · 0.3 = -2.6999999999999997: the sliver between them is rounding, not unknown space.)
   bool obstacle(const Box3& cell, Occupancy o, Box3& out) const {
     if (o == Occupancy::kOccupied) {
       out = cell;
@@ -581,7 +601,7 @@ class OctomapMap {
     }
     if (o == Occupancy::kUnknown && opts_.unknown == UnknownSpace::kOccupied) {
       out = cell.intersection(bounds_);
-      return out.solid();
+      return ((out.max - out.min).array() > 1e-6 * res_).all();
     }
     return false;
   }
