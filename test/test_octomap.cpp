@@ -338,6 +338,32 @@ TEST(OctomapGeometry, APointOnAnObstacleFaceIsNotFree) {
   EXPECT_NE(m.whyNotFree(Vec3(22, 8.5, 2.25)).find("boundary"), std::string::npos);
 }
 
+// Issue 13 item 8: the library's messages named a CLI flag (--unknown free), wrong for ROS and
+// library users, and the node limit (2e9) disagreed with the lattice's (kMaxNodes = 2e8).
+TEST(OctomapGeometry, MessagesNameTheOptionAndTheLatticeNodeLimitHolds) {
+  const fx::Scene s = fx::wallWithGap();
+  const OctomapMap m = mapOf(s);
+  const std::string why = m.whyNotFree(Vec3(10.5, 2.5, 2.5));  // inside the wall
+  const OctomapMap holes = mapOf(fx::wallWithGap(fx::kUnknown));
+  const std::string unknown = holes.whyNotFree(Vec3(10.5, 2.5, 2.5));
+  EXPECT_NE(unknown.find("unknown = free"), std::string::npos) << unknown;
+  EXPECT_EQ(unknown.find("--"), std::string::npos) << unknown;
+  EXPECT_NE(why.find("occupied voxel"), std::string::npos) << why;
+  // 21 x 9 x 7 m at 0.005 m: 4200 x 1800 x 1400 = 1.06e10 nodes; at 0.01 m 1.3e9 (was
+  // accepted up to 2e9 here, then refused by the lattice).
+  for (const double spacing : {0.005, 0.01}) {
+    try {
+      m.geometryWithSpacing(Vec3::Constant(spacing));
+      ADD_FAILURE() << "spacing " << spacing << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("at most " + detail::str(LatticeGeometry::kMaxNodes)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NO_THROW(m.geometryWithSpacing(Vec3::Constant(0.05)).validate());  // 1.06e7 nodes
+}
+
 TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   const fx::Scene s = fx::wallWithGap();
   const OctomapMap m(fx::buildTree(s));  // bounds from the tree's known box

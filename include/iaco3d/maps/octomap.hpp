@@ -384,7 +384,7 @@ class OctomapMap {
         bestKind == Occupancy::kOccupied
             ? "occupied voxel " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max)
             : "unknown space " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max) +
-                  " (unknown space counts as occupied; --unknown free plans through it)";
+                  " (unknown space counts as occupied; the option unknown = free plans through it)";
     if (best == 0) return "it is inside or on the boundary of " + what;
     return "it is " + detail::str(std::sqrt(best)) + " m from " + what +
            ", less than the clearance " + detail::str(opts_.clearance) + " m";
@@ -400,9 +400,10 @@ class OctomapMap {
     const Vec3 ext = bounds_.max - bounds_.min;
     Eigen::Array3d n;
     for (int a = 0; a < 3; ++a) n[a] = std::max(1.0, std::floor(ext[a] / spacing[a] + 1e-9));
-    if (n.prod() > 2e9)
+    if (n.prod() > double(LatticeGeometry::kMaxNodes))
       throw InvalidInput("spacing " + detail::str(spacing) + " gives " + detail::str(n.prod()) +
-                         " nodes; at most 2e9 are allowed");
+                         " nodes; at most " + detail::str(LatticeGeometry::kMaxNodes) +
+                         " are allowed (use a coarser spacing)");
     LatticeGeometry g;
     g.spacing = spacing;
     g.shape = n.cast<int>();
