@@ -123,3 +123,187 @@ TEST(Gdal, NetCdfGridMatchesTheAsciiGrid) {
   std::filesystem::remove(path);
 }
 }  // namespace
+
+// --- geographic rasters, CRS, depths positive down (issue 10 item 8) ---------------------------
+#include <gdal_utils.h>
+#include <ogr_spatialref.h>
+
+#include "iaco3d/iaco3d.hpp"
+
+namespace {
+
+const std::string kShelf = std::string(IACO3D_SOURCE_DIR) + "/data/a_flat_shelf_21x21.asc";
+
+/// Runs a GDAL utility's C API on one dataset: translate (gdal_translate) or warp (gdalwarp).
+void gdalTranslate(const std::string& src, const std::string& dst, std::vector<std::string> args) {
+  GDALAllRegister();
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALTranslateOptions* o = GDALTranslateOptionsNew(argv.data(), nullptr);
+  GDALDatasetH in = GDALOpen(src.c_str(), GA_ReadOnly);
+  ASSERT_NE(in, nullptr) << src;
+  GDALDatasetH out = GDALTranslate(dst.c_str(), in, o, nullptr);
+  ASSERT_NE(out, nullptr) << dst;
+  GDALClose(out);
+  GDALClose(in);
+  GDALTranslateOptionsFree(o);
+}
+
+void gdalWarp(const std::string& src, const std::string& dst, std::vector<std::string> args) {
+  GDALAllRegister();
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  GDALWarpAppOptions* o = GDALWarpAppOptionsNew(argv.data(), nullptr);
+  GDALDatasetH in = GDALOpen(src.c_str(), GA_ReadOnly);
+  ASSERT_NE(in, nullptr) << src;
+  GDALDatasetH out = GDALWarp(dst.c_str(), nullptr, 1, &in, o, nullptr);
+  ASSERT_NE(out, nullptr) << dst;
+  GDALClose(out);
+  GDALClose(in);
+  GDALWarpAppOptionsFree(o);
+}
+
+bool haveNetCdf() {
+  GDALAllRegister();
+  return GetGDALDriverManager()->GetDriverByName("netCDF") != nullptr;
+}
+
+/// The exact optimum between two world points on the lattice `g` over the grid [m].
+double optimumLength(const iaco3d::BathymetryGrid& grid, const iaco3d::LatticeGeometry& g,
+                     const iaco3d::Vec3& a, const iaco3d::Vec3& b) {
+  const iaco3d::BathymetryMap map(grid);
+  const iaco3d::Lattice lattice = iaco3d::Lattice::fromMap(map, g);
+  const iaco3d::SearchGraph graph(lattice, map, iaco3d::snapToLattice(lattice, map, a, "start"),
+                                  iaco3d::snapToLattice(lattice, map, b, "goal"), {});
+  const iaco3d::PlanResult r = iaco3d::planOptimal(graph);
+  EXPECT_TRUE(bool(r));
+  return r.length_m;
+}
+
+// The GEBCO-like NetCDF of the issue (the shelf grid labelled as 1' cells in EPSG:4326) was
+// planned on with 0.0167 "m" cells: a 9.9 m path across 35 km. It is now reprojected to the UTM
+// zone of its centre (10N): cells of ~1.5 km, 25.7 km × 38.9 km.
+TEST(GdalCrs, GeographicNetCdfIsReprojectedToTheUtmZoneOfItsCentre) {
+  if (!haveNetCdf()) GTEST_SKIP() << "this GDAL has no netCDF driver";
+  const std::string nc = tempPath("shelf.nc");
+  gdalTranslate(
+      kShelf, nc,
+      {"-of", "netCDF", "-a_srs", "EPSG:4326", "-a_ullr", "-125.97", "48.97", "-125.62", "48.62"});
+  const iaco3d::BathymetryGrid g = iaco3d::readBathymetry(nc);
+  EXPECT_EQ(g.crs, "EPSG:32610");
+  EXPECT_EQ(g.crs_source, "EPSG:4326");
+  EXPECT_GT(g.cell, 1000);
+  EXPECT_LT(g.cell, 2000);
+  EXPECT_NEAR(g.xmax() - g.xll, 0.35 * 111320 * std::cos(48.795 * M_PI / 180), 2500);
+  EXPECT_NEAR(g.ymax() - g.yll, 0.35 * 111200, 2500);
+  // Zone 10N: x around 500 km ± 3°, y = 5.4e6 m at 48.8° N.
+  EXPECT_GT(g.xll, 200000);
+  EXPECT_LT(g.xmax(), 800000);
+  EXPECT_NEAR(0.5 * (g.yll + g.ymax()), 5.405e6, 2e4);
+  // An explicit target CRS: UTM 9N (the zone west of it) is honoured; a geographic one refused.
+  iaco3d::RasterOptions o;
+  o.target_epsg = 32609;
+  EXPECT_EQ(iaco3d::readBathymetry(nc, o).crs, "EPSG:32609");
+  o.target_epsg = 4326;
+  EXPECT_THROW(iaco3d::readBathymetry(nc, o), iaco3d::MapError);
+  std::filesystem::remove(nc);
+}
+
+// Round trip: the UTM original warped to EPSG:4326 (as GEBCO distributes it) and read back is
+// the same seabed (mean |difference| at the original's cell centres < 1 m, after two bilinear
+// resamplings) and plans the same route: on the original's lattice, the exact optimum between the
+// same two points differs by less than 1 %.
+TEST(GdalCrs, GeographicCopyPlansTheRouteOfItsUtmOriginal) {
+  if (!haveNetCdf()) GTEST_SKIP() << "this GDAL has no netCDF driver";
+  const std::string utm = tempPath("shelf_utm.tif"), geo = tempPath("shelf_geo.nc");
+  gdalTranslate(kShelf, utm, {"-of", "GTiff", "-a_srs", "EPSG:32610"});
+  gdalWarp(utm, geo, {"-of", "netCDF", "-t_srs", "EPSG:4326", "-r", "bilinear"});
+  const iaco3d::BathymetryGrid original = iaco3d::readEsriAscii(kShelf);
+  const iaco3d::BathymetryGrid back = iaco3d::readBathymetry(geo);
+  EXPECT_EQ(back.crs, "EPSG:32610");
+  EXPECT_EQ(back.crs_source, "EPSG:4326");
+  double sum = 0;
+  int n = 0;
+  for (int j = 1; j + 1 < original.nrows(); ++j)
+    for (int i = 1; i + 1 < original.ncols(); ++i) {
+      const double x = original.xll + (i + 0.5) * original.cell;
+      const double y = original.yll + (j + 0.5) * original.cell;
+      const double d = back.seabed(x, y) - original.elevation(i, j);
+      if (std::isfinite(d)) sum += std::abs(d), ++n;
+    }
+  EXPECT_GT(n, 300);
+  EXPECT_LT(sum / n, 1.0) << "mean |seabed difference| [m]";
+  const iaco3d::LatticeGeometry g = iaco3d::BathymetryMap(original).defaultGeometry(11);
+  const double y = original.yll + 10500, z = -60;
+  const iaco3d::Vec3 a(original.xll + 3500, y, z), b(original.xmax() - 3500, y + 4000, z);
+  const double lo = optimumLength(original, g, a, b), lg = optimumLength(back, g, a, b);
+  EXPECT_NEAR(lg, lo, 0.01 * lo) << "UTM original " << lo << " m, via EPSG:4326 " << lg << " m";
+  std::filesystem::remove(utm);
+  std::filesystem::remove(geo);
+}
+
+TEST(GdalCrs, EsriGridWithAGeographicPrjIsReprojected) {
+  const std::string dir = tempPath("prj_dir");
+  std::filesystem::create_directories(dir);
+  const std::string asc = dir + "/deg.asc";
+  {
+    std::ofstream(asc) << "ncols 3\nnrows 2\nxllcorner -125.97\nyllcorner 48.62\n"
+                          "cellsize 0.0166666667\n-50 -60 -70\n-55 -65 -75\n";
+  }
+  EXPECT_THROW(iaco3d::readBathymetry(asc), iaco3d::MapError);  // no .prj: refused
+  OGRSpatialReference wgs;
+  wgs.importFromEPSG(4326);
+  wgs.morphToESRI();
+  char* wkt = nullptr;
+  wgs.exportToWkt(&wkt);
+  { std::ofstream(dir + "/deg.prj") << wkt; }
+  CPLFree(wkt);
+  const iaco3d::BathymetryGrid g = iaco3d::readBathymetry(asc);
+  EXPECT_EQ(g.crs, "EPSG:32610");
+  EXPECT_GT(g.cell, 100);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GdalCrs, MetricRasterKeepsItsCrs) {
+  const std::string utm = tempPath("keep_utm.tif");
+  gdalTranslate(kShelf, utm, {"-of", "GTiff", "-a_srs", "EPSG:32610"});
+  const iaco3d::BathymetryGrid g = iaco3d::readBathymetry(utm);
+  EXPECT_EQ(g.crs, "EPSG:32610");
+  EXPECT_EQ(g.crs_source, "");
+  EXPECT_DOUBLE_EQ(g.cell, 1000);
+  std::filesystem::remove(utm);
+}
+
+TEST(GdalCrs, DepthsPositiveDownAreRecognisedAndReadWithTheOption) {
+  const iaco3d::BathymetryGrid asc = iaco3d::readEsriAscii(kGrid);
+  iaco3d::BathymetryGrid depths = asc;
+  depths.elevation = -asc.elevation;
+  const std::string path = tempPath("depths.tif");
+  writeTiff(depths, path, false, -9999, 4, 4);
+  try {
+    iaco3d::BathymetryMap(iaco3d::readBathymetry(path)).defaultGeometry();
+    ADD_FAILURE() << "positive depths accepted as elevations";
+  } catch (const iaco3d::MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_positive_down = true"), std::string::npos)
+        << e.what();
+  }
+  iaco3d::RasterOptions o;
+  o.depth_positive_down = true;
+  expectSame(asc, iaco3d::readBathymetry(path, o), 4, 4);
+  std::filesystem::remove(path);
+}
+
+TEST(GdalCrs, RasterOptionsAreValidatedFromTheirTable) {
+  iaco3d::RasterOptions o;
+  o.target_epsg = -1;
+  EXPECT_THROW(iaco3d::readBathymetry(kGrid, o), iaco3d::InvalidInput);
+  o.target_epsg = 32610;  // a grid without a stated CRS cannot be reprojected
+  EXPECT_THROW(iaco3d::readBathymetry(kGrid, o), iaco3d::MapError);
+  int fields = 0;
+  o.visit([&](const auto&, const iaco3d::FieldInfo&) { ++fields; });
+  EXPECT_EQ(fields, 2);
+}
+
+}  // namespace
