@@ -134,35 +134,41 @@ namespace {
 
 const std::string kShelf = std::string(IACO3D_SOURCE_DIR) + "/data/a_flat_shelf_21x21.asc";
 
-/// Runs a GDAL utility's C API on one dataset: translate (gdal_translate) or warp (gdalwarp).
-void gdalTranslate(const std::string& src, const std::string& dst, std::vector<std::string> args) {
+/// Runs a GDAL utility's C API (gdal_translate, gdalwarp) on one dataset: make(argv) creates
+/// its options, run(in, options) writes the output, done(options) frees them.
+template <class Make, class Run, class Done>
+void gdalUtility(const std::string& src, std::vector<std::string> args, Make make, Run run,
+                 Done done) {
   GDALAllRegister();
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  GDALTranslateOptions* o = GDALTranslateOptionsNew(argv.data(), nullptr);
+  auto* options = make(argv.data(), nullptr);
   GDALDatasetH in = GDALOpen(src.c_str(), GA_ReadOnly);
   ASSERT_NE(in, nullptr) << src;
-  GDALDatasetH out = GDALTranslate(dst.c_str(), in, o, nullptr);
-  ASSERT_NE(out, nullptr) << dst;
+  GDALDatasetH out = run(in, options);
+  ASSERT_NE(out, nullptr);
   GDALClose(out);
   GDALClose(in);
-  GDALTranslateOptionsFree(o);
+  done(options);
+}
+
+void gdalTranslate(const std::string& src, const std::string& dst, std::vector<std::string> args) {
+  gdalUtility(
+      src, std::move(args), GDALTranslateOptionsNew,
+      [&](GDALDatasetH in, GDALTranslateOptions* o) {
+        return GDALTranslate(dst.c_str(), in, o, nullptr);
+      },
+      GDALTranslateOptionsFree);
 }
 
 void gdalWarp(const std::string& src, const std::string& dst, std::vector<std::string> args) {
-  GDALAllRegister();
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  GDALWarpAppOptions* o = GDALWarpAppOptionsNew(argv.data(), nullptr);
-  GDALDatasetH in = GDALOpen(src.c_str(), GA_ReadOnly);
-  ASSERT_NE(in, nullptr) << src;
-  GDALDatasetH out = GDALWarp(dst.c_str(), nullptr, 1, &in, o, nullptr);
-  ASSERT_NE(out, nullptr) << dst;
-  GDALClose(out);
-  GDALClose(in);
-  GDALWarpAppOptionsFree(o);
+  gdalUtility(
+      src, std::move(args), GDALWarpAppOptionsNew,
+      [&](GDALDatasetH in, GDALWarpAppOptions* o) {
+        return GDALWarp(dst.c_str(), nullptr, 1, &in, o, nullptr);
+      },
+      GDALWarpAppOptionsFree);
 }
 
 bool haveNetCdf() {
