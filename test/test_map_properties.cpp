@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "iaco3d/maps/distance_field.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 
 #ifdef IACO3D_HAVE_OCTOMAP
@@ -236,6 +237,45 @@ TEST(MapProperties, ObstacleMapOverBathymetry) {
     expectPointsAgree(map, ref, pts);
     expectSegmentsSound(map, ref, randomSegments(gen, ref, pts, 3 * grid.cell, 2000), 10.0);
   }
+}
+
+// --- the distance field under the OctoMap source's quick answers
+
+/// Exact distance [m] from p to the closed box [lo, hi].
+double boxDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+}
+
+// The field's bound never exceeds the true distance to a marked box (nor to the grid's outside),
+// and it is not vacuous: far from every box it is within two cell diagonals of the truth.
+TEST(MapProperties, DistanceFieldIsALowerBound) {
+  std::mt19937_64 gen(42);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Vec3 origin(-3.3, 1.1, -7.0);
+  const double cell = 0.37;
+  detail::DistanceField field(origin, cell, Eigen::Array3i(40, 30, 20));
+  const Vec3 extent = Vec3(40, 30, 20) * cell;
+  std::vector<std::pair<Vec3, Vec3>> boxes;
+  for (int n = 0; n < 25; ++n) {
+    const Vec3 lo = origin + Vec3(u(gen), u(gen), u(gen)).cwiseProduct(extent);
+    const Vec3 hi = lo + Vec3(u(gen), u(gen), u(gen)) * 1.5;
+    boxes.emplace_back(lo, hi);
+    field.mark(lo, hi);
+  }
+  field.finish();
+  int tight = 0, far = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Vec3 p = origin + Vec3(u(gen), u(gen), u(gen)).cwiseProduct(extent);
+    double truth = kInf;
+    for (const auto& [lo, hi] : boxes) truth = std::min(truth, boxDistance(p, lo, hi));
+    const Vec3 toEdge = (p - origin).cwiseMin(origin + extent - p);
+    truth = std::min(truth, toEdge.minCoeff());
+    const double bound = field.lowerBound(p);
+    ASSERT_LE(bound, truth) << detail::str(p);
+    if (truth > 3 * cell) ++far, tight += bound >= truth - 2 * std::sqrt(3.0) * cell;
+  }
+  EXPECT_GT(far, 1000);
+  EXPECT_EQ(tight, far);
 }
 
 // --- the OctoMap source

@@ -364,6 +364,36 @@ TEST(OctomapGeometry, MessagesNameTheOptionAndTheLatticeNodeLimitHolds) {
   EXPECT_NO_THROW(m.geometryWithSpacing(Vec3::Constant(0.05)).validate());  // 1.06e7 nodes
 }
 
+// The distance field's quick "free" (issue 12 item 4) never changes an answer: on random short
+// and long segments over every scene, with and without clearance, isSegmentFree equals the exact
+// test alone, and the field decides a good share of them.
+TEST(OctomapGeometry, DistanceFieldAnswersEqualTheExactTest) {
+  std::mt19937_64 gen(5);
+  long long quick = 0, total = 0;
+  for (const fx::Scene& s :
+       {fx::wallWithGap(), fx::tunnel(), fx::overhang(), fx::seamount(), fx::thickWall()})
+    for (const double c : {0.0, 0.7})
+      for (const UnknownSpace u : {UnknownSpace::kOccupied, UnknownSpace::kFree}) {
+        const OctomapMap m = mapOf(s, {c, u});
+        const Box3 b = s.bounds();
+        std::uniform_real_distribution<double> x(b.min.x(), b.max.x()), y(b.min.y(), b.max.y()),
+            z(b.min.z(), b.max.z()), step(-1.5, 1.5);
+        for (int n = 0; n < 1500; ++n) {
+          const Vec3 p(x(gen), y(gen), z(gen));
+          const Vec3 q =
+              n % 3 ? p + Vec3(step(gen), step(gen), step(gen)) : Vec3(x(gen), y(gen), z(gen));
+          if (!m.isFree(p) || !m.isFree(q)) continue;
+          const bool exact = m.isSegmentFreeExactly(p, q);
+          ASSERT_EQ(m.isSegmentFree(p, q), exact)
+              << s.name << " " << detail::str(p) << " -> " << detail::str(q);
+          ++total;
+          quick += m.provenFreeByField(p, q);
+        }
+      }
+  EXPECT_GT(total, 5000);
+  EXPECT_GT(quick, total / 5) << "the field decides too few segments to be worth it";
+}
+
 TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   const fx::Scene s = fx::wallWithGap();
   const OctomapMap m(fx::buildTree(s));  // bounds from the tree's known box

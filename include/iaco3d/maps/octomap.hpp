@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -32,6 +33,7 @@
 
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/maps/distance_field.hpp"
 #include "iaco3d/maps/printable.hpp"
 #include "iaco3d/search/lattice.hpp"
 
@@ -343,7 +345,25 @@ class OctomapMap {
     return !blocked;
   }
 
+  /// Exact. A segment whose every point the distance field (built on first use) proves far
+  /// enough from every obstacle is free at once; any other goes through the exact test.
   bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+    if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
+      return false;
+    if (provenFreeByField(a, b)) return true;
+    return isSegmentFreeExactly(a, b);
+  }
+
+  /// True when the distance field alone proves every point of the segment a–b (inside the
+  /// bounds) free: each piece of at most one field cell keeps the clearance (and a positive
+  /// distance) by the field's lower bound at its centre minus its half length. False says nothing.
+  bool provenFreeByField(const Vec3& a, const Vec3& b) const {
+    return field().segmentClears(a, b, opts_.clearance);
+  }
+
+  /// The exact test alone: the distance between the segment and every obstacle the tree holds
+  /// near it, in closed form (segmentBoxDist2).
+  bool isSegmentFreeExactly(const Vec3& a, const Vec3& b) const {
     if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
       return false;
     bool blocked = false;
@@ -619,10 +639,52 @@ class OctomapMap {
     return detail::str(bounds_.min[a]) + " .. " + detail::str(bounds_.max[a]);
   }
 
+  /// Largest distance field [cells]: coarser cells (resolution · 2^k) beyond it.
+  static constexpr long long kMaxFieldCells = 1LL << 23;
+
+  /// The distance field over the bounds grown by the clearance and two cells, on the tree's own
+  /// voxel faces; built once, on first use, by whichever thread asks first.
+  const detail::DistanceField& field() const {
+    std::call_once(lazy_->once,
+                   [&] { lazy_->field = std::make_unique<detail::DistanceField>(buildField()); });
+    return *lazy_->field;
+  }
+  detail::DistanceField buildField() const {
+    double s = res_;
+    Vec3 lo, hi;
+    Eigen::Array3i n;
+    for (;;) {
+      const double margin = opts_.clearance + 2 * s;
+      lo = ((bounds_.min.array() - margin) / s).floor() * s;
+      hi = ((bounds_.max.array() + margin) / s).ceil() * s;
+      n = ((hi - lo).array() / s).round().cast<int>().max(1);
+      if (double(n[0]) * n[1] * n[2] <= double(kMaxFieldCells)) break;
+      s *= 2;
+    }
+    detail::DistanceField f(lo, s, n);
+    descend(
+        Box3{lo, hi},
+        [&](const Box3& cell) {
+          return cell.overlaps(Box3{lo, hi});
+        },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (obstacle(cell, o, ob)) f.mark(ob.min, ob.max);
+        });
+    f.finish();
+    return f;
+  }
+
+  struct LazyField {
+    std::once_flag once;
+    std::unique_ptr<detail::DistanceField> field;
+  };
+
   std::shared_ptr<const octomap::OcTree> tree_;
   OctomapOptions opts_;
   double res_ = 0;
   Box3 root_, known_, bounds_;
+  std::shared_ptr<LazyField> lazy_ = std::make_shared<LazyField>();  // shared by copies
 };
 
 static_assert(IsMap<OctomapMap>::value, "OctomapMap must model the map concept of lattice.hpp");
