@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "iaco3d/search/graph.hpp"
 #include "iaco3d/maps/octomap.hpp"
+#include "iaco3d/search/graph.hpp"
 
 namespace {
 
@@ -133,6 +133,77 @@ BENCHMARK(BM_SearchGraph)
     ->ArgName("edge_check")
     ->Arg(0)
     ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// --- a harbour (issue 12 item 4) --------------------------------------------------------------
+
+/// What the harbour holds at a point [m] (x 0..100, y 0..50, z -25..0): a wavy seabed, a quay
+/// wall along y = 0, a pier on pillars, a moored hull and a breakwater with a 30 m mouth.
+bool harbourOccupied(double x, double y, double z) {
+  if (z < -22 + 1.5 * std::sin(x / 13.0) + 1.0 * std::cos(y / 7.0)) return true;  // seabed
+  if (y < 3) return true;                                                         // quay wall
+  if (x >= 30 && x < 36 && y < 30) {                                              // pier
+    if (z >= -3) return true;                                                     // deck
+    if (std::fmod(x - 30, 6.0) < 1 && std::fmod(y, 6.0) < 1) return true;         // pillars
+  }
+  if (x >= 55 && x < 85 && y >= 20 && y < 30 && z >= -8) return true;  // a moored hull
+  return y >= 45 && x < 70;                                            // breakwater
+}
+
+/// The harbour at 0.5 m: 200 × 100 × 50 = 10^6 voxels, each known free or occupied.
+const std::shared_ptr<octomap::OcTree>& harbourTree() {
+  static const std::shared_ptr<octomap::OcTree> tree = [] {
+    auto t = std::make_shared<octomap::OcTree>(0.5);
+    for (int k = 0; k < 50; ++k)
+      for (int j = 0; j < 100; ++j)
+        for (int i = 0; i < 200; ++i) {
+          const double x = 0.5 * i + 0.25, y = 0.5 * j + 0.25, z = -25 + 0.5 * k + 0.25;
+          t->updateNode(octomap::point3d(float(x), float(y), float(z)), harbourOccupied(x, y, z),
+                        true);
+        }
+    t->updateInnerOccupancy();
+    t->prune();
+    return t;
+  }();
+  return tree;
+}
+
+// The lattice at the tree's resolution (10^6 nodes) and the search graph with an edge check for
+// every candidate move, from the west edge to the east edge. Arg: clearance [cm]; arg 2: 1 for
+// the exact test alone (the distance field off), as before it.
+void BM_HarbourLatticeAndGraph(benchmark::State& state) {
+  const double clearance = state.range(0) / 100.0;
+  const bool exactOnly = state.range(1) != 0;
+  struct ExactOnly : OctomapMap {
+    using OctomapMap::OctomapMap;
+    bool isSegmentFree(const Vec3& a, const Vec3& b) const { return isSegmentFreeExactly(a, b); }
+  };
+  const ExactOnly map(harbourTree(), {clearance, UnknownSpace::kOccupied});
+  long long edges = 0, nodes = 0;
+  for (auto _ : state) {
+    const OctomapMap fresh(harbourTree(), {clearance, UnknownSpace::kOccupied});  // field unbuilt
+    const Lattice l = fresh.lattice(fresh.geometryWithSpacing(Vec3::Constant(0.5)));
+    nodes = l.geometry().size();
+    const Index3 s = l.geometry().nearest(Vec3(0.25, 38.25, -12.25));
+    const Index3 g = l.geometry().nearest(Vec3(99.75, 38.25, -12.25));
+    if (exactOnly) {
+      const SearchGraph graph(l, map, s, g, SearchOptions{});
+      edges = graph.edgeCount();
+    } else {
+      const SearchGraph graph(l, fresh, s, g, SearchOptions{});
+      edges = graph.edgeCount();
+    }
+    benchmark::DoNotOptimize(edges);
+  }
+  state.counters["nodes"] = double(nodes);
+  state.counters["edges"] = double(edges);
+}
+BENCHMARK(BM_HarbourLatticeAndGraph)
+    ->ArgNames({"clearance_cm", "exact_only"})
+    ->Args({0, 0})
+    ->Args({100, 0})
+    ->Args({100, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
