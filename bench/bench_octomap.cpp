@@ -179,10 +179,21 @@ void BM_HarbourLatticeAndGraph(benchmark::State& state) {
     using OctomapMap::OctomapMap;
     bool isSegmentFree(const Vec3& a, const Vec3& b) const { return isSegmentFreeExactly(a, b); }
   };
+  /// The map with its field, counting the checks and those the field decided.
+  struct Counting : OctomapMap {
+    using OctomapMap::OctomapMap;
+    mutable long long checks = 0, byField = 0;
+    bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+      ++checks;
+      if (provenFreeByField(a, b)) return ++byField, true;
+      return isSegmentFreeExactly(a, b);
+    }
+  };
+  long long checks = 0, byField = 0;
   const ExactOnly map(harbourTree(), {clearance, UnknownSpace::kOccupied});
   long long edges = 0, nodes = 0;
   for (auto _ : state) {
-    const OctomapMap fresh(harbourTree(), {clearance, UnknownSpace::kOccupied});  // field unbuilt
+    const Counting fresh(harbourTree(), {clearance, UnknownSpace::kOccupied});  // field unbuilt
     const Lattice l = fresh.lattice(fresh.geometryWithSpacing(Vec3::Constant(0.5)));
     nodes = l.geometry().size();
     const Index3 s = l.geometry().nearest(Vec3(0.25, 38.25, -12.25));
@@ -193,11 +204,14 @@ void BM_HarbourLatticeAndGraph(benchmark::State& state) {
     } else {
       const SearchGraph graph(l, fresh, s, g, SearchOptions{});
       edges = graph.edgeCount();
+      checks = fresh.checks, byField = fresh.byField;
     }
     benchmark::DoNotOptimize(edges);
   }
   state.counters["nodes"] = double(nodes);
   state.counters["edges"] = double(edges);
+  state.counters["checks"] = double(checks);
+  state.counters["field_share"] = checks ? double(byField) / double(checks) : 0.0;
 }
 BENCHMARK(BM_HarbourLatticeAndGraph)
     ->ArgNames({"clearance_cm", "exact_only"})
