@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -32,7 +33,9 @@
 
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/maps/distance_field.hpp"
 #include "iaco3d/maps/octomap_options.hpp"
+#include "iaco3d/maps/printable.hpp"
 #include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
@@ -61,12 +64,11 @@ inline double pointBoxDist2(const Vec3& p, const Box3& b) {
   return s;
 }
 
-/// Exact squared distance [m²] between the segment a–b and a closed box. Along the segment the
-/// squared distance is convex and quadratic between the parameters where the segment crosses a
-/// face plane of the box, so each piece's minimum is found in closed form.
-inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
-  const Vec3 d = b - a;
-  std::array<double, 8> ts{0.0, 1.0};  // 1 stays last: every t inserted is < 1
+/// The parameters in (0, 1) where the segment a + t·d crosses a face plane of `box`, with 0 and
+/// 1, sorted; returns how many of `ts` are used.
+inline int facePlaneCrossings(const Vec3& a, const Vec3& d, const Box3& box,
+                              std::array<double, 8>& ts) {
+  ts[0] = 0.0, ts[1] = 1.0;  // 1 stays last: every t inserted is < 1
   int n = 2;
   for (int ax = 0; ax < 3; ++ax) {
     if (d[ax] == 0) continue;
@@ -78,27 +80,49 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
       ts[m] = t;
     }
   }
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i + 1 < n; ++i) {
-    const double t0 = ts[i], t1 = ts[i + 1];
-    const double tm = 0.5 * (t0 + t1);
-    double A = 0, B = 0;  // f(t) = A t² + B t + C on this piece
-    for (int ax = 0; ax < 3; ++ax) {
-      const double p = a[ax] + tm * d[ax];
-      double c0, e;
-      if (p < box.min[ax])
-        c0 = box.min[ax] - a[ax], e = -d[ax];
-      else if (p > box.max[ax])
-        c0 = a[ax] - box.max[ax], e = d[ax];
-      else
-        continue;
-      A += e * e;
-      B += 2 * c0 * e;
-    }
-    const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : t0;
-    best = std::min(best, pointBoxDist2(a + t * d, box));
-    if (best == 0) break;
+  return n;
+}
+
+/// Minimum over [t0, t1] of the squared distance between a + t·d and `box`, for a piece of the
+/// segment that crosses no face plane inside (t0, t1). On such a piece each axis is inside the
+/// slab of the box or on one side of it throughout (decided at the piece's midpoint, away from
+/// any plane), so the squared distance is f(t) = Σ (c + e·t)² over the outside axes. The minimum
+/// is taken from f itself, never from a point a + t·d recomputed on a face (rounding would move
+/// it just outside and turn a distance of 0 into 1e-30): a piece inside the box is at 0 exactly.
+inline double pieceBoxDist2(const Vec3& a, const Vec3& d, const Box3& box, double t0, double t1) {
+  const double tm = 0.5 * (t0 + t1);
+  std::array<double, 3> c{}, e{};
+  double A = 0, B = 0;  // f(t) = A t² + B t + C
+  for (int ax = 0; ax < 3; ++ax) {
+    const double p = a[ax] + tm * d[ax];
+    if (p < box.min[ax])
+      c[ax] = box.min[ax] - a[ax], e[ax] = -d[ax];
+    else if (p > box.max[ax])
+      c[ax] = a[ax] - box.max[ax], e[ax] = d[ax];
+    else
+      continue;  // inside the slab: contributes 0
+    A += e[ax] * e[ax];
+    B += 2 * c[ax] * e[ax];
   }
+  const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : tm;
+  double f = 0;
+  for (int ax = 0; ax < 3; ++ax) {
+    const double g = std::max(0.0, c[ax] + e[ax] * t);
+    f += g * g;
+  }
+  return f;
+}
+
+/// Exact squared distance [m²] between the segment a–b and a closed box. Along the segment the
+/// squared distance is convex and quadratic between the parameters where the segment crosses a
+/// face plane of the box, so each piece's minimum is found in closed form (pieceBoxDist2).
+inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
+  const Vec3 d = b - a;
+  std::array<double, 8> ts{};
+  const int n = facePlaneCrossings(a, d, box, ts);
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n && best > 0; ++i)
+    best = std::min(best, pieceBoxDist2(a, d, box, ts[i], ts[i + 1]));
   return best;
 }
 
@@ -135,13 +159,14 @@ inline void checkOctreeFile(const std::string& path, bool binary) {
       std::getline(in, line);
       data = true;
     } else {
-      throw fail("unknown header keyword '" + token + "'");
+      throw fail("unknown header keyword '" + detail::printable(token) + "'");
     }
-    if (!in) throw fail("header keyword '" + token + "' has no valid value");
+    if (!in) throw fail("header keyword '" + detail::printable(token) + "' has no valid value");
   }
   if (!data) throw fail("the header has no 'data' line");
   if (id != "OcTree")
-    throw fail("holds a tree of type '" + id + "'; iaco3d reads OcTree (occupancy) files only");
+    throw fail("holds a tree of type '" + detail::printable(id) +
+               "'; iaco3d reads OcTree (occupancy) files only");
   if (!(res > 0) || !std::isfinite(res))
     throw fail("resolution " + detail::str(res) + " must be a finite number > 0 m");
   if (size < 0) throw fail("the header has no valid 'size'");
@@ -218,7 +243,7 @@ inline std::shared_ptr<octomap::OcTree> readOcTree(const std::string& path) {
   if (!any) throw MapError("octree file '" + path + "': OctoMap cannot read it (see its message)");
   auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
   if (!tree)
-    throw MapError("octree file '" + path + "' holds a " + any->getTreeType() +
+    throw MapError("octree file '" + path + "' holds a " + detail::printable(any->getTreeType()) +
                    "; iaco3d reads OcTree (occupancy) files only");
   any.release();
   return std::shared_ptr<octomap::OcTree>(tree);
@@ -284,7 +309,25 @@ class OctomapMap {
     return !blocked;
   }
 
+  /// Exact. A segment whose every point the distance field (built on first use) proves far
+  /// enough from every obstacle is free at once; any other goes through the exact test.
   bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+    if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
+      return false;
+    if (provenFreeByField(a, b)) return true;
+    return isSegmentFreeExactly(a, b);
+  }
+
+  /// True when the distance field alone proves every point of the segment a–b (inside the
+  /// bounds) free: each piece of at most one field cell keeps the clearance (and a positive
+  /// distance) by the field's lower bound at its centre minus its half length. False says nothing.
+  bool provenFreeByField(const Vec3& a, const Vec3& b) const {
+    return field().segmentClears(a, b, opts_.clearance);
+  }
+
+  /// The exact test alone: the distance between the segment and every obstacle the tree holds
+  /// near it, in closed form (segmentBoxDist2).
+  bool isSegmentFreeExactly(const Vec3& a, const Vec3& b) const {
     if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
       return false;
     bool blocked = false;
@@ -325,7 +368,7 @@ class OctomapMap {
         bestKind == Occupancy::kOccupied
             ? "occupied voxel " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max)
             : "unknown space " + detail::str(bestBox.min) + " .. " + detail::str(bestBox.max) +
-                  " (unknown space counts as occupied; --unknown free plans through it)";
+                  " (unknown space counts as occupied; the option unknown = free plans through it)";
     if (best == 0) return "it is inside or on the boundary of " + what;
     return "it is " + detail::str(std::sqrt(best)) + " m from " + what +
            ", less than the clearance " + detail::str(opts_.clearance) + " m";
@@ -341,9 +384,10 @@ class OctomapMap {
     const Vec3 ext = bounds_.max - bounds_.min;
     Eigen::Array3d n;
     for (int a = 0; a < 3; ++a) n[a] = std::max(1.0, std::floor(ext[a] / spacing[a] + 1e-9));
-    if (n.prod() > 2e9)
+    if (n.prod() > double(LatticeGeometry::kMaxNodes))
       throw InvalidInput("spacing " + detail::str(spacing) + " gives " + detail::str(n.prod()) +
-                         " nodes; at most 2e9 are allowed");
+                         " nodes; at most " + detail::str(LatticeGeometry::kMaxNodes) +
+                         " are allowed (use a coarser spacing)");
     LatticeGeometry g;
     g.spacing = spacing;
     g.shape = n.cast<int>();
@@ -445,8 +489,8 @@ class OctomapMap {
     std::array<int, 3> kmin{0, 0, 0};
     std::array<int, 3> klo, khi;
     for (int a = 0; a < 3; ++a) {
-      klo[a] = keyOf(region.min[a]);
-      khi[a] = keyOf(region.max[a]);
+      klo[a] = lowestKeyAt(region.min[a]);
+      khi[a] = highestKeyAt(region.max[a]);
     }
     int depth = 0;
     while (depth < kDepth && tree_->nodeHasChildren(node)) {
@@ -498,23 +542,43 @@ class OctomapMap {
     }
   }
 
-  /// The cube of the node at `depth` whose smallest key is `kmin`.
+  /// The cube of the node at `depth` whose smallest key is `kmin`. Both faces come from face(),
+  /// so cells of every depth share their faces bit for bit.
   Box3 cellBox(const std::array<int, 3>& kmin, int depth) const {
-    const double size = res_ * double(1 << (kDepth - depth));
+    const int size = 1 << (kDepth - depth);
     Box3 b;
     for (int a = 0; a < 3; ++a) {
-      b.min[a] = double(kmin[a] - (1 << (kDepth - 1))) * res_;
-      b.max[a] = b.min[a] + size;
+      b.min[a] = face(kmin[a]);
+      b.max[a] = face(kmin[a] + size);
     }
     return b;
   }
-  /// OctoMap's key of a coordinate, clamped to the addressable range.
-  int keyOf(double x) const {
+  /// The coordinate [m] of the lower face of the voxels with key n.
+  double face(int n) const { return double(n - (1 << (kDepth - 1))) * res_; }
+  static constexpr int kMaxKey = (1 << kDepth) - 1;
+  /// The smallest key whose closed voxel contains x: on a face, the voxel below it, which
+  /// touches x too (OctoMap's key, floor(x / res), would miss it). Clamped to the key range.
+  int lowestKeyAt(double x) const {
+    int n = keyEstimate(x);
+    while (n > 0 && face(n) >= x) --n;
+    while (n < kMaxKey && face(n + 1) < x) ++n;
+    return n;
+  }
+  /// The largest key whose closed voxel contains x (on a face, the voxel above it).
+  int highestKeyAt(double x) const {
+    int n = keyEstimate(x);
+    while (n < kMaxKey && face(n + 1) <= x) ++n;
+    while (n > 0 && face(n) > x) --n;
+    return n;
+  }
+  int keyEstimate(double x) const {
     const double k = std::floor(x / res_) + double(1 << (kDepth - 1));
-    return int(std::clamp(k, 0.0, double((1 << kDepth) - 1)));
+    return int(std::clamp(k, 0.0, double(kMaxKey)));
   }
   /// The obstacle part of a cell, if any: an occupied leaf, or (safe policy) the part of an
-  /// unknown cube inside the bounds with a positive volume.
+  /// unknown cube inside the bounds at least a millionth of a voxel thick along every axis.
+  /// (Bounds given as decimals, -2.7 at 0.3 m voxels, sit an ulp off the tree's faces,
+  /// -9 · 0.3 = -2.6999999999999997: the sliver between them is rounding, not unknown space.)
   bool obstacle(const Box3& cell, Occupancy o, Box3& out) const {
     if (o == Occupancy::kOccupied) {
       out = cell;
@@ -522,7 +586,7 @@ class OctomapMap {
     }
     if (o == Occupancy::kUnknown && opts_.unknown == UnknownSpace::kOccupied) {
       out = cell.intersection(bounds_);
-      return out.solid();
+      return ((out.max - out.min).array() > 1e-6 * res_).all();
     }
     return false;
   }
@@ -539,10 +603,52 @@ class OctomapMap {
     return detail::str(bounds_.min[a]) + " .. " + detail::str(bounds_.max[a]);
   }
 
+  /// Largest distance field [cells]: coarser cells (resolution · 2^k) beyond it.
+  static constexpr long long kMaxFieldCells = 1LL << 23;
+
+  /// The distance field over the bounds grown by the clearance and two cells, on the tree's own
+  /// voxel faces; built once, on first use, by whichever thread asks first.
+  const detail::DistanceField& field() const {
+    std::call_once(lazy_->once,
+                   [&] { lazy_->field = std::make_unique<detail::DistanceField>(buildField()); });
+    return *lazy_->field;
+  }
+  detail::DistanceField buildField() const {
+    double s = res_;
+    Vec3 lo, hi;
+    Eigen::Array3i n;
+    for (;;) {
+      const double margin = opts_.clearance + 2 * s;
+      lo = ((bounds_.min.array() - margin) / s).floor() * s;
+      hi = ((bounds_.max.array() + margin) / s).ceil() * s;
+      n = ((hi - lo).array() / s).round().cast<int>().max(1);
+      if (double(n[0]) * n[1] * n[2] <= double(kMaxFieldCells)) break;
+      s *= 2;
+    }
+    detail::DistanceField f(lo, s, n);
+    descend(
+        Box3{lo, hi},
+        [&](const Box3& cell) {
+          return cell.overlaps(Box3{lo, hi});
+        },
+        [&](const Box3& cell, Occupancy o) {
+          Box3 ob;
+          if (obstacle(cell, o, ob)) f.mark(ob.min, ob.max);
+        });
+    f.finish();
+    return f;
+  }
+
+  struct LazyField {
+    std::once_flag once;
+    std::unique_ptr<detail::DistanceField> field;
+  };
+
   std::shared_ptr<const octomap::OcTree> tree_;
   OctomapOptions opts_;
   double res_ = 0;
   Box3 root_, known_, bounds_;
+  std::shared_ptr<LazyField> lazy_ = std::make_shared<LazyField>();  // shared by copies
 };
 
 static_assert(IsMap<OctomapMap>::value, "OctomapMap must model the map concept of lattice.hpp");
