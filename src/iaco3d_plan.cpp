@@ -111,8 +111,12 @@ void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f) {
   std::string help = f.help;
   if (f.unit[0]) help += std::string(" [") + f.unit + "]";
   if constexpr (std::is_same_v<T, bool>) {
-    app.add_flag_callback(
-        switchName(f.name), [&value] { value = false; }, "do not " + help);
+    if (value)  // a switch that defaults to on: --no-NAME
+      app.add_flag_callback(
+          switchName(f.name), [&value] { value = false; }, "do not " + help);
+    else
+      app.add_flag_callback(
+          flagName(f.name), [&value] { value = true; }, help);
   } else if constexpr (std::is_enum_v<T>) {
     const iaco3d::FieldInfo info = f;
     app.add_option_function<std::string>(
@@ -165,7 +169,7 @@ void printOptionsTable() {
     if constexpr (std::is_same_v<T, bool>) {
       def = value ? "on" : "off";
       allowed = "on/off";
-      flag = switchName(f.name);
+      if (value) flag = switchName(f.name);
     } else if constexpr (std::is_enum_v<T>) {
       def = f.choices[std::size_t(value)];
       allowed = choiceList(f);
@@ -253,6 +257,10 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
   doc["algorithm"] = iaco3d::toString(a.request.planner.algorithm);
   doc["map"] = a.map.file;
   doc["map_source"] = m.source;
+  if (const auto* b = std::get_if<iaco3d::BathymetryMap>(&m.map)) {
+    doc["crs"] = b->grid().crs;
+    doc["crs_source"] = b->grid().crs_source;
+  }
   doc["lattice"] = {{"shape", {geo.shape[0], geo.shape[1], geo.shape[2]}},
                     {"origin", vecJson(geo.origin)},
                     {"spacing", vecJson(geo.spacing)}};

@@ -38,6 +38,7 @@ struct MapSourceOptions {
   int levels = 11;                                 ///< bathymetry's default lattice: depth levels
   std::optional<Vec3> spacing;  ///< lattice spacing [m] (default: the source's own)
   std::optional<Box3> bounds;   ///< OctoMap only: the planning region (default: known box)
+  RasterOptions raster;         ///< rasters only: depth sign, reprojection (map_io.hpp)
 
   template <class V>
   void visit(V&& v) {
@@ -52,8 +53,12 @@ struct MapSourceOptions {
                          "unknown space inside the bounds is (OctoMap maps)",
                          {"occupied", "free"}});
     v(levels, FieldInfo{"levels", "", 2, 100000, "depth levels of the default bathymetry lattice"});
+    raster.visit(v);
   }
-  void validate() { detail::validateFields("map", *this); }
+  void validate() {
+    detail::validateFields("map", *this);
+    raster.validate();
+  }
 
   BathymetryOptions bathymetry() const { return {clearance, min_depth}; }
   OctomapOptions octomap() const { return {clearance, unknown}; }
@@ -68,7 +73,7 @@ struct BathymetrySource {
     if (o.bounds)
       throw InvalidInput("bounds apply to OctoMap trees (.bt, .ot) only, not to the raster '" +
                          o.file + "'");
-    return Map(readBathymetry(o.file), o.bathymetry());
+    return Map(readBathymetry(o.file, o.raster), o.bathymetry());
   }
   static LatticeGeometry geometry(const Map& m, const MapSourceOptions& o) {
     return o.spacing ? m.geometryWithSpacing(*o.spacing) : m.defaultGeometry(o.levels);
@@ -86,6 +91,9 @@ struct OctomapSource {
       throw InvalidInput("min_depth = " + detail::str(o.min_depth) +
                          " applies to bathymetry maps only, not to the octree '" + o.file +
                          "' (a tree has no sea surface): allowed 0");
+    if (o.raster.depth_positive_down || o.raster.target_epsg != 0)
+      throw InvalidInput("depth_positive_down and target_epsg apply to rasters only, not to the "
+                         "octree '" + o.file + "'");
     return Map(readOcTree(o.file), o.octomap(), o.bounds);
   }
   static LatticeGeometry geometry(const Map& m, const MapSourceOptions& o) {
