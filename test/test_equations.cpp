@@ -288,8 +288,11 @@ TEST(EquationIaco, LogWeightsMatchTheLiteralNormalisedEquations) {
   io.deposit = 1;
   io.local_factor = 1;  // deposits make the fields differ
   ExclusionPheromone pher(g, io);
+  std::vector<int> live;  // the pheromone lives on the live nodes only
+  for (int nid = 0; nid < g.nodeCount(); ++nid)
+    if (g.liveIndex(nid) >= 0) live.push_back(nid);
   for (int r = 0; r < 60; ++r)
-    pher.onVisit(int(unit(2 * r) * io.ants), int(unit(2 * r + 1) * g.nodeCount()));
+    pher.onVisit(int(unit(2 * r) * io.ants), live[std::size_t(unit(2 * r + 1) * live.size())]);
   const int node = g.startId();
   const int n = g.successorCount(node);
   ASSERT_EQ(n, 9);
@@ -460,6 +463,7 @@ TEST(EquationUpdates, RepeatedUpdatesReachTheirFixedPointsAndStayFinite) {
   const int targets[2] = {a, b};
   for (int k = 0; k < io.ants; ++k)
     for (int node = 0; node < g.nodeCount(); ++node) {
+      if (g.liveIndex(node) < 0) continue;  // the pheromone lives on the live nodes only
       EXPECT_TRUE(std::isfinite(ip.tau(k, node)) && ip.tau(k, node) >= 0) << k << " " << node;
       EXPECT_TRUE(std::isfinite(ap.tau(k, node)) && ap.tau(k, node) >= 0) << k << " " << node;
     }

@@ -20,9 +20,10 @@
 #include <random>
 #include <vector>
 
-#include "iaco3d/search/graph.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/search/graph.hpp"
 
 namespace iaco3d {
 
@@ -56,7 +57,8 @@ struct ColonyPaths {
   int reinforcedAnt = 0;                       ///< the ant that built it
 };
 
-/// IACO pheromone (eq. 5–9, 11, 12, 15): ant k keeps its own field τ^k over the nodes.
+/// IACO pheromone (eq. 5–9, 11, 12, 15): ant k keeps its own field τ^k over the live nodes
+/// (SearchGraph::liveIndex), so its memory follows the live part of the graph.
 ///
 /// All fields evaporate by the same factor at the same time (eq. 12), so they are stored as
 /// τ^k = s · t^k with one shared scale s: evaporation is O(1), and eq. 8–9 depend only on ratios
@@ -69,11 +71,12 @@ class ExclusionPheromone {
   using Options = IacoOptions;
 
   ExclusionPheromone(const SearchGraph& g, const Options& o)
-      : o_(o),
+      : g_(&g),
+        o_(o),
         ants_(o.ants),
         t_(checkedSize(g, o), o.tau0),
         logw_(t_.size(), o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
-        nodeVersion_(std::size_t(g.nodeCount()), 0),
+        nodeVersion_(std::size_t(g.liveNodeCount()), 0),
         entryVersion_(t_.size(), 0) {}
   // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere)
 
@@ -87,8 +90,9 @@ class ExclusionPheromone {
   /// Eq. 11: τ^k(b) += Q^k when ant k passes node b.
   void onVisit(int k, int node) {
     if (o_.local_factor > 0) {
-      t_[std::size_t(node) * ants_ + k] += o_.local_factor * o_.deposit / s_;
-      ++nodeVersion_[node];
+      const std::size_t c = live(node);
+      t_[c * ants_ + k] += o_.local_factor * o_.deposit / s_;
+      ++nodeVersion_[c];
     }
   }
 
@@ -98,8 +102,8 @@ class ExclusionPheromone {
     const double f = it.reinforcedLength / o_.cost_unit_m;    // f(x^k(t)), the best fitness
     const double add = o_.deposit / f / s_;                   // eq. 15: Q^k / f
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
-      const int node = it.reinforced[n];
-      double* tb = &t_[std::size_t(node) * ants_];
+      const std::size_t node = live(it.reinforced[n]);
+      double* tb = &t_[node * ants_];
       if (o_.global_deposit == GlobalDeposit::kBestAnt) {
         tb[it.reinforcedAnt] += add;
       } else {
@@ -111,28 +115,36 @@ class ExclusionPheromone {
   }
 
   /// τ^k at a node (tests, pictures).
-  double tau(int k, int node) const { return s_ * t_[std::size_t(node) * ants_ + k]; }
+  double tau(int k, int node) const { return s_ * t_[live(node) * ants_ + k]; }
   /// ln of ant k's pheromone factor (τ^k / Π^k)^α at a node (tests).
   double logFactor(int k, int node) const {
-    const std::size_t e = std::size_t(node) * ants_ + k;
-    if (entryVersion_[e] != nodeVersion_[node]) {  // a deposit changed this node since
-      entryVersion_[e] = nodeVersion_[node];
-      logw_[e] = o_.alpha * std::log(t_[e] / exclusion(k, node));
+    const std::size_t c = live(node), e = c * ants_ + k;
+    if (entryVersion_[e] != nodeVersion_[c]) {  // a deposit changed this node since
+      entryVersion_[e] = nodeVersion_[c];
+      logw_[e] = o_.alpha * std::log(t_[e] / exclusion(k, c));
     }
     return logw_[e];
   }
+  /// Bytes of per-ant state per live node (τ, the cached factor and its version: 3 × 8 B).
+  static constexpr double bytesPerNodeAndAnt() { return 24.0; }
 
  private:
   static constexpr double kFloor = 1e-250;
   /// Largest per-ant pheromone store accepted (three 8-byte values per node and ant).
   static constexpr double kMaxBytes = 8.0 * (1ull << 30);
 
+  /// The compact index of a live node (every node an ant can stand on is live).
+  std::size_t live(int node) const {
+    assert(g_->liveIndex(node) >= 0 && "pheromone is held on live nodes only");
+    return std::size_t(g_->liveIndex(node));
+  }
+
   static std::size_t checkedSize(const SearchGraph& g, const Options& o) {
-    const double entries = double(g.nodeCount()) * o.ants;
-    if (entries * 24 > kMaxBytes)
+    const double entries = double(g.liveNodeCount()) * o.ants;
+    if (entries * bytesPerNodeAndAnt() > kMaxBytes)
       throw InvalidInput("iaco.ants = " + detail::str(o.ants) + " on a graph of " +
-                         detail::str(g.nodeCount()) + " nodes needs " +
-                         detail::str(entries * 24 / (1 << 30)) +
+                         detail::str(g.liveNodeCount()) + " live nodes needs " +
+                         detail::str(entries * bytesPerNodeAndAnt() / (1 << 30)) +
                          " GiB of per-ant pheromone; at most 8 GiB are allowed (fewer ants or a "
                          "coarser lattice)");
     return std::size_t(entries);
@@ -140,8 +152,8 @@ class ExclusionPheromone {
 
   /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
   /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.
-  double exclusion(int k, int node) const {
-    const double* tb = &t_[std::size_t(node) * ants_];
+  double exclusion(int k, std::size_t node) const {
+    const double* tb = &t_[node * ants_];
     double others = 0;
     for (int m = 0; m < k; ++m) others += tb[m];
     for (int m = k + 1; m < ants_; ++m) others += tb[m];
@@ -153,9 +165,10 @@ class ExclusionPheromone {
     for (auto& v : nodeVersion_) ++v;  // every cached factor is out of date
   }
 
+  const SearchGraph* g_;
   Options o_;
   int ants_;
-  std::vector<double> t_;  // node-major: t_[node * ants + k]
+  std::vector<double> t_;  // live-node-major: t_[liveIndex(node) * ants + k]
   // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
   // node's (a deposit at a node bumps the node's version). Not part of the observable state.
   mutable std::vector<double> logw_;
@@ -164,39 +177,46 @@ class ExclusionPheromone {
   double s_ = 1.0;
 };
 
-/// Classic ACO pheromone (eq. 10, 13, 14): one field shared by all ants, held as ln τ so that
-/// any number of local decays stays finite.
+/// Classic ACO pheromone (eq. 10, 13, 14): one field shared by all ants over the live nodes,
+/// held as ln τ so that any number of local decays stays finite.
 class SharedPheromone {
  public:
   using Options = AcoOptions;
 
   SharedPheromone(const SearchGraph& g, const Options& o)
-      : o_(o),
-        logTau_(std::size_t(g.nodeCount()), std::log(o.tau0)),
+      : g_(&g),
+        o_(o),
+        logTau_(std::size_t(g.liveNodeCount()), std::log(o.tau0)),
         logDecay_(std::log1p(-o.zeta)) {}
 
   /// ln τ(b)^α for each candidate.
   void logWeights(int, const int* targets, int n, double* out) const {
-    for (int c = 0; c < n; ++c) out[c] = o_.alpha * logTau_[targets[c]];
+    for (int c = 0; c < n; ++c) out[c] = o_.alpha * logTau_[live(targets[c])];
   }
 
   /// Eq. 10: τ = (1 − ζ) τ on the node the ant just passed.
-  void onVisit(int, int node) { logTau_[node] += logDecay_; }
+  void onVisit(int, int node) { logTau_[live(node)] += logDecay_; }
 
   /// Eq. 13–14 on the nodes of the reinforced path: τ = (1 − ρ) τ + ρ K / min length.
   void onIterationEnd(const ColonyPaths& it) {
     const double delta = o_.k / (it.reinforcedLength / o_.cost_unit_m);  // eq. 14
     const double a = std::log1p(-o_.rho), b = std::log(o_.rho * delta);
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {
-      double& l = logTau_[it.reinforced[n]];
+      double& l = logTau_[live(it.reinforced[n])];
       const double x = a + l, hi = std::max(x, b);  // ln((1 − ρ) τ + ρ Δτ), eq. 13
       l = hi + std::log1p(std::exp(std::min(x, b) - hi));
     }
   }
 
-  double tau(int, int node) const { return std::exp(logTau_[node]); }
+  double tau(int, int node) const { return std::exp(logTau_[live(node)]); }
 
  private:
+  std::size_t live(int node) const {
+    assert(g_->liveIndex(node) >= 0 && "pheromone is held on live nodes only");
+    return std::size_t(g_->liveIndex(node));
+  }
+
+  const SearchGraph* g_;
   Options o_;
   std::vector<double> logTau_;
   double logDecay_;
@@ -213,12 +233,24 @@ class Colony {
 
   /// Runs the colony until the iteration cap, the time budget or the callback stops it.
   PlanResult run(const IterationCallback& onIteration = {}) const {
+    return run(Termination(), onIteration);
+  }
+
+  /// The same, also stopped by `stop` (polled after every ant): its deadline gives kTimedOut,
+  /// its predicate kCancelled, each with the best path so far. A graph whose build was stopped
+  /// gives its status and no path.
+  PlanResult run(const Termination& stop, const IterationCallback& onIteration = {}) const {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
     PlanResult r;
     r.seed = o_.seed;
     r.graph_time_s = g_.buildTime();
+    if (g_.status() != Status::kSuccess) {
+      r.status = g_.status();
+      r.message = "the search graph was not finished: the request was stopped while building it";
+      return r;
+    }
     if (!g_.reachable()) {
       r.status = Status::kNoPath;
       r.message = "no lattice path joins start and goal under the move window";
@@ -245,8 +277,12 @@ class Colony {
           best = paths[k];
           bestAnt = k;
         }
-        if (elapsed() > o_.time_limit_s) {
+        if (elapsed() > o_.time_limit_s || stop.expired()) {
           status = Status::kTimedOut;
+          break;
+        }
+        if (stop.cancelled()) {
+          status = Status::kCancelled;
           break;
         }
       }
@@ -278,8 +314,9 @@ class Colony {
   void logTransitionWeights(const Pheromone& pher, int k, int node, int* targets,
                             double* logw) const {
     const auto& moves = g_.moves();
-    const std::uint8_t* e0 = g_.successorsBegin(node);
+    const MoveIndex* e0 = g_.successorsBegin(node);
     const int n = g_.successorCount(node);
+    assert(n <= kMaxMoves && "a node has at most kMaxMoves successors");
     for (int c = 0; c < n; ++c) targets[c] = g_.target(node, moves[e0[c]]);
     pher.logWeights(k, targets, n, logw);  // eq. 5–8 (IACO) or τ^α (ACO)
     for (int c = 0; c < n; ++c)            // ln(η · H), eq. 1 and 9
@@ -294,11 +331,13 @@ class Colony {
     path.clear();
     int node = g_.startId();
     path.push_back(node);
-    int targets[256];
-    double logw[256];
+    // One slot per move of the largest window: SearchOptions bounds the window by kMaxWindow, so
+    // a node never has more than kMaxMoves successors.
+    int targets[kMaxMoves];
+    double logw[kMaxMoves];
     int choices = 0;
     while (node != g_.goalId()) {
-      const std::uint8_t* e0 = g_.successorsBegin(node);
+      const MoveIndex* e0 = g_.successorsBegin(node);
       const int n = g_.successorCount(node);
       assert(n > 0 && "pruning guarantees a successor on every live node");
       int pick = 0;

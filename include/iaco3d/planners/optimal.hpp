@@ -3,21 +3,29 @@
 // truth every colony is measured against, and a planner in its own right.
 #pragma once
 
+#include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <limits>
 #include <vector>
 
-#include "iaco3d/search/graph.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/search/graph.hpp"
 
 namespace iaco3d {
 
-/// Shortest start–goal path [m] on the graph; status kNoPath when none exists.
-/// Ties are broken towards the lowest move index, so the result is deterministic.
+/// Shortest start–goal path [m] on the graph; status kNoPath when none exists (or the graph's
+/// status when its build was stopped). Ties are broken towards the lowest move index, so the
+/// result is deterministic. Memory: two values per live node.
 inline PlanResult planOptimal(const SearchGraph& g) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   r.graph_time_s = g.buildTime();
+  if (g.status() != Status::kSuccess) {
+    r.status = g.status();
+    r.message = "the search graph was not finished: the request was stopped while building it";
+    return r;
+  }
   if (!g.reachable()) {
     r.status = Status::kNoPath;
     r.message = "no lattice path joins start and goal under the move window";
@@ -25,16 +33,18 @@ inline PlanResult planOptimal(const SearchGraph& g) {
   }
   const int N = g.nodeCount();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(N, inf);
-  std::vector<int> prev(N, -1);
-  dist[g.startId()] = 0;
+  const auto L = std::size_t(g.liveNodeCount());
+  std::vector<double> dist(L, inf);  // by live index
+  std::vector<int> prev(L, -1);      // node id of the predecessor
+  dist[std::size_t(g.liveIndex(g.startId()))] = 0;
   const auto& moves = g.moves();
   for (int a = 0; a < N; ++a) {  // ids increase plane by plane: a topological order
-    const double da = dist[a];
+    if (g.liveIndex(a) < 0) continue;
+    const double da = dist[std::size_t(g.liveIndex(a))];
     if (da == inf) continue;
-    for (const std::uint8_t* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
       const Move& m = moves[*e];
-      const int b = g.target(a, m);
+      const auto b = std::size_t(g.liveIndex(g.target(a, m)));  // successors are live
       const double nd = da + m.length;
       if (nd < dist[b]) {
         dist[b] = nd;
@@ -43,7 +53,7 @@ inline PlanResult planOptimal(const SearchGraph& g) {
     }
   }
   std::vector<int> ids;
-  for (int n = g.goalId(); n != -1; n = prev[n]) ids.push_back(n);
+  for (int n = g.goalId(); n != -1; n = prev[std::size_t(g.liveIndex(n))]) ids.push_back(n);
   std::reverse(ids.begin(), ids.end());
   assert(ids.front() == g.startId());
   detail::setPath(r, g, ids);

@@ -4,22 +4,39 @@
 // vehicle moves plane Π_i -> Π_{i+1}), lists each node's admissible moves inside the visual
 // domain, drops moves whose segment hits the map (edge check), prunes every node from which the
 // goal cannot be reached, and precomputes the heuristic terms of eq. 1–4.
+//
+// Scale: the edge checks run plane by plane on `SearchOptions::threads` threads (each plane
+// writes only its own slot, so the graph is identical for any thread count); every per-node
+// array a planner reads is indexed by a compact live index (liveIndex()), so memory follows the
+// live nodes; the memory the build needs is estimated and bounded before any work is done; a
+// Termination is polled once per plane.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
+#include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/search/safety.hpp"
 
 namespace iaco3d {
+
+/// Index of a move in SearchGraph::moves(): the smallest unsigned type that holds every move of
+/// the largest window, so that raising kMaxWindow widens it instead of wrapping silently.
+using MoveIndex = std::conditional_t<(kMaxMoves <= 0x100), std::uint8_t, std::uint16_t>;
+static_assert(kMaxMoves >= 1 && kMaxMoves - 1 <= std::numeric_limits<MoveIndex>::max(),
+              "MoveIndex cannot hold every move index of the largest window (kMaxMoves)");
 
 /// One admissible step from plane p to plane p + 1 (plane frame: u across, v vertical).
 struct Move {
@@ -29,46 +46,70 @@ struct Move {
   double logHeur = 0;  ///< −w_distance · ln D, the D-part of ln H (eq. 1)
 };
 
+/// What building a graph will take at most, known before it is built.
+struct GraphFootprint {
+  long long nodes = 0;           ///< plane-frame nodes (planes × across × levels)
+  long long feasible_nodes = 0;  ///< feasible ones among them: an upper bound on live nodes
+  int moves = 0;                 ///< moves per node (the window)
+  double edge_checks = 0;        ///< segment checks at most (feasible nodes × moves)
+  double bytes = 0;              ///< peak memory of the build at most [B]
+};
+
 /// The search graph in the plane frame (p along the travel direction, u across, v up).
 /// Node id = (p · nu + u) · nv + v; p = 0 is the start plane, p = planes − 1 the goal plane.
 class SearchGraph {
  public:
+  /// Largest build accepted (GraphFootprint::bytes): 4 GiB.
+  static constexpr double kMaxBytes = 4.0 * (1ull << 30);
+  /// Edges are addressed with 32-bit offsets.
+  static constexpr double kMaxEdges = double(std::numeric_limits<std::uint32_t>::max());
+
   /// Builds the graph. Throws InvalidInput when start or goal are outside the lattice,
-  /// infeasible, or in the same plane; an unreachable goal is not an error (reachable() false).
+  /// infeasible or in the same plane, or when the build would need more than kMaxBytes (checked
+  /// before any work); an unreachable goal is not an error (reachable() false). `stop` is polled
+  /// once per plane: when it fires, the graph is left empty with status() kTimedOut or
+  /// kCancelled and every planner returns that status.
   template <class Map>
   SearchGraph(const Lattice& lattice, const Map& map, const Index3& start, const Index3& goal,
-              SearchOptions opts)
+              SearchOptions opts, const Termination& stop = Termination())
       : lattice_(&lattice), opts_(opts), start_(start), goal_(goal) {
     const auto t0 = std::chrono::steady_clock::now();
     opts_.validate();
-    checkEndpoint(lattice, start, "start");
-    checkEndpoint(lattice, goal, "goal");
-    const Index3 d = goal - start;
-    if (d[0] == 0 && d[1] == 0)
-      throw InvalidInput("start " + detail::str(start) + " and goal " + detail::str(goal) +
-                         " lie in the same vertical column: the planner moves plane to plane along "
-                         "x or y, so they must differ in i or j");
-    axis_ = std::abs(d[0]) >= std::abs(d[1]) ? Axis::kX : Axis::kY;
-    main_ = axis_ == Axis::kX ? 0 : 1;
-    lat_ = 1 - main_;
-    sign_ = d[main_] > 0 ? 1 : -1;
-    planes_ = std::abs(d[main_]) + 1;
-    nu_ = lattice.shape()[lat_];
-    nv_ = lattice.shape()[2];
-    for (int dv = -opts_.window_vertical; dv <= opts_.window_vertical; ++dv)
-      for (int du = -opts_.window_lateral; du <= opts_.window_lateral; ++du) {
-        Move m;
-        m.du = du;
-        m.dv = dv;
-        const Vec3 step(lattice.geometry().spacing[main_], du * lattice.geometry().spacing[lat_],
-                        dv * lattice.geometry().spacing[2]);
-        m.length = step.norm();
-        m.logHeur = -opts_.w_distance * std::log(m.length);
-        m.delta = nu_ * nv_ + du * nv_ + dv;
-        moves_.push_back(m);
-      }
-    build(map);
+    setFrame(lattice, start, goal);
+    checkFootprint(footprint(lattice, start, goal, opts_));
+    makeMoves();
+    build(map, stop);
     buildTime_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// The memory and work a graph on this lattice would take at most (throws InvalidInput on
+  /// bad endpoints or options, like the constructor). Costs one pass over the feasibility of
+  /// the lattice between the start and goal planes.
+  static GraphFootprint footprint(const Lattice& lattice, const Index3& start, const Index3& goal,
+                                  SearchOptions opts) {
+    opts.validate();
+    SearchGraph frame(lattice, start, goal, opts);
+    GraphFootprint f;
+    f.nodes = (long long)frame.planes_ * frame.nu_ * frame.nv_;
+    f.moves = (2 * opts.window_lateral + 1) * (2 * opts.window_vertical + 1);
+    const FeasibilityTensor& F = lattice.feasibility();
+    const std::uint8_t* d = F.data();
+    const long long lo = std::min(start[frame.main_], goal[frame.main_]);
+    const long long hi = std::max(start[frame.main_], goal[frame.main_]);
+    const Index3 s = lattice.shape();
+    for (long long k = 0; k < s[2]; ++k)
+      for (long long j = 0; j < s[1]; ++j)
+        for (long long i = 0; i < s[0]; ++i) {
+          const long long m = frame.main_ == 0 ? i : j;
+          if (m >= lo && m <= hi) f.feasible_nodes += d[(k * s[1] + j) * s[0] + i] != 0;
+        }
+    f.edge_checks = double(f.feasible_nodes) * f.moves;
+    // Per node: offsets, per-plane offsets and live index (3 × 4 B), reachability flags (2 B);
+    // over the lattice: the safety grade and its summed-volume table (4 + 4 B); per possible
+    // edge its move index twice (the unpruned and the kept edges).
+    f.bytes = double(f.nodes) * 14 + double(lattice.geometry().size()) * 8 +
+              2 * f.edge_checks * sizeof(MoveIndex);
+    return f;
   }
 
   // --- geometry of the plane frame ------------------------------------------------------------
@@ -89,6 +130,8 @@ class SearchGraph {
   const std::vector<Move>& moves() const { return moves_; }
   /// Seconds spent building this graph (edge checks, pruning, heuristic terms).
   double buildTime() const { return buildTime_; }
+  /// kSuccess when the build finished; kTimedOut / kCancelled when the Termination fired.
+  Status status() const { return status_; }
 
   /// Lattice index (i, j, k) of a plane-frame node.
   Index3 index(int nid) const {
@@ -106,13 +149,16 @@ class SearchGraph {
   bool reachable() const { return reachable_; }
   /// Admissible successors of a node: indices into moves(); each leads to a node that can still
   /// reach the goal, so an ant that follows them always completes its path.
-  const std::uint8_t* successorsBegin(int nid) const { return succ_.data() + offs_[nid]; }
-  const std::uint8_t* successorsEnd(int nid) const { return succ_.data() + offs_[nid + 1]; }
+  const MoveIndex* successorsBegin(int nid) const { return succ_.data() + offs_[nid]; }
+  const MoveIndex* successorsEnd(int nid) const { return succ_.data() + offs_[nid + 1]; }
   int successorCount(int nid) const { return int(offs_[nid + 1] - offs_[nid]); }
   /// The node a move leads to.
   int target(int nid, const Move& m) const { return nid + m.delta; }
-  /// w_safety · ln S(b) − w_goal · ln Q(b): the node part of ln H (eq. 1, 3, 4).
-  double nodeLogHeur(int nid) const { return nodeLogHeur_[nid]; }
+  /// Position of a live node in 0 .. liveNodeCount() − 1 (in id order), −1 for any other node:
+  /// the index of every per-node array of the planners.
+  int liveIndex(int nid) const { return live_[nid]; }
+  /// w_safety · ln S(b) − w_goal · ln Q(b): the node part of ln H (eq. 1, 3, 4), live nodes.
+  double nodeLogHeur(int nid) const { return nodeLogHeur_[std::size_t(live_[nid])]; }
   /// S of eq. 3 at a plane-frame node.
   float safety(int nid) const {
     const Index3 n = index(nid);
@@ -134,6 +180,13 @@ class SearchGraph {
   }
 
  private:
+  /// The frame only (footprint()): no moves, no build.
+  SearchGraph(const Lattice& lattice, const Index3& start, const Index3& goal,
+              const SearchOptions& opts)
+      : lattice_(&lattice), opts_(opts), start_(start), goal_(goal) {
+    setFrame(lattice, start, goal);
+  }
+
   static void checkEndpoint(const Lattice& l, const Index3& n, const char* what) {
     if (!l.contains(n))
       throw InvalidInput(std::string(what) + " index " + detail::str(n) +
@@ -144,82 +197,198 @@ class SearchGraph {
                          detail::str(l.position(n)) + " is an infeasible node");
   }
 
+  static void checkFootprint(const GraphFootprint& f) {
+    if (f.bytes > kMaxBytes)
+      throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes (" +
+                         detail::str(f.feasible_nodes) + " feasible, " + detail::str(f.moves) +
+                         " moves each) needs up to " + detail::str(f.bytes / (1 << 20)) +
+                         " MiB; at most " + detail::str(kMaxBytes / (1 << 20)) +
+                         " MiB are allowed (a coarser lattice or a smaller window)");
+    if (f.edge_checks > kMaxEdges)
+      throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes may have " +
+                         detail::str(f.edge_checks) + " edges; at most " + detail::str(kMaxEdges) +
+                         " are allowed (a coarser lattice)");
+  }
+
+  /// Main axis, its sign and the plane frame (paper §3.3.1).
+  void setFrame(const Lattice& lattice, const Index3& start, const Index3& goal) {
+    checkEndpoint(lattice, start, "start");
+    checkEndpoint(lattice, goal, "goal");
+    const Index3 d = goal - start;
+    if (d[0] == 0 && d[1] == 0)
+      throw InvalidInput("start " + detail::str(start) + " and goal " + detail::str(goal) +
+                         " lie in the same vertical column: the planner moves plane to plane along "
+                         "x or y, so they must differ in i or j");
+    axis_ = std::abs(d[0]) >= std::abs(d[1]) ? Axis::kX : Axis::kY;
+    main_ = axis_ == Axis::kX ? 0 : 1;
+    lat_ = 1 - main_;
+    sign_ = d[main_] > 0 ? 1 : -1;
+    planes_ = std::abs(d[main_]) + 1;
+    nu_ = lattice.shape()[lat_];
+    nv_ = lattice.shape()[2];
+  }
+
+  /// The visual-domain window of moves with D (eq. 2) and its part of ln H (eq. 1).
+  void makeMoves() {
+    const Vec3& h = lattice_->geometry().spacing;
+    for (int dv = -opts_.window_vertical; dv <= opts_.window_vertical; ++dv)
+      for (int du = -opts_.window_lateral; du <= opts_.window_lateral; ++du) {
+        Move m;
+        m.du = du;
+        m.dv = dv;
+        m.length = Vec3(h[main_], du * h[lat_], dv * h[2]).norm();
+        m.logHeur = -opts_.w_distance * std::log(m.length);
+        m.delta = nu_ * nv_ + du * nv_ + dv;
+        moves_.push_back(m);
+      }
+    assert(int(moves_.size()) <= kMaxMoves && "options.hpp bounds the window by kMaxWindow");
+  }
+
+  /// Admissible moves of one plane before pruning (window, feasibility, edge check); offsets
+  /// are local to the plane.
+  struct PlaneMoves {
+    std::vector<std::uint32_t> offs;  // nu · nv + 1
+    std::vector<MoveIndex> moves;
+  };
+
+  bool isFeasible(int nid) const {
+    const Index3 n = index(nid);
+    return lattice_->feasibility()(n[0], n[1], n[2]) != 0;
+  }
+
   template <class Map>
-  void build(const Map& map) {
-    const int N = nodeCount(), plane = nu_ * nv_;
-    const FeasibilityTensor& F = lattice_->feasibility();
-    auto free = [&](int nid) {
-      const Index3 n = index(nid);
-      return F(n[0], n[1], n[2]) != 0;
-    };
-    // Admissible moves per node, before pruning (window, feasibility, edge check).
-    std::vector<std::uint32_t> offs(N + 1, 0);
-    std::vector<std::uint8_t> raw;
-    raw.reserve(std::size_t(N) * 4);
-    for (int p = 0; p + 1 < planes_; ++p)
-      for (int u = 0; u < nu_; ++u)
-        for (int v = 0; v < nv_; ++v) {
-          const int a = id(p, u, v);
-          offs[a] = std::uint32_t(raw.size());
-          if (!free(a)) continue;
-          const Vec3 pa = position(a);
-          for (std::size_t m = 0; m < moves_.size(); ++m) {
-            const int u2 = u + moves_[m].du, v2 = v + moves_[m].dv;
-            if (u2 < 0 || u2 >= nu_ || v2 < 0 || v2 >= nv_) continue;
-            const int b = a + plane + moves_[m].du * nv_ + moves_[m].dv;
-            if (!free(b)) continue;
-            if (opts_.edge_check && !map.isSegmentFree(pa, position(b))) continue;
-            raw.push_back(std::uint8_t(m));
-          }
+  PlaneMoves collectPlane(const Map& map, int p) const {
+    PlaneMoves pm;
+    pm.offs.reserve(std::size_t(nu_) * nv_ + 1);
+    for (int u = 0; u < nu_; ++u)
+      for (int v = 0; v < nv_; ++v) {
+        const int a = id(p, u, v);
+        pm.offs.push_back(std::uint32_t(pm.moves.size()));
+        if (!isFeasible(a)) continue;
+        const Vec3 pa = position(a);
+        for (std::size_t m = 0; m < moves_.size(); ++m) {
+          const int u2 = u + moves_[m].du, v2 = v + moves_[m].dv;
+          if (u2 < 0 || u2 >= nu_ || v2 < 0 || v2 >= nv_) continue;
+          const int b = a + moves_[m].delta;
+          if (!isFeasible(b)) continue;
+          if (opts_.edge_check && !map.isSegmentFree(pa, position(b))) continue;
+          pm.moves.push_back(MoveIndex(m));
         }
-    for (int a = (planes_ - 1) * plane; a <= N; ++a) offs[a] = std::uint32_t(raw.size());
-    // Backward reachability from the goal (pruning), forward from the start (liveness).
-    std::vector<std::uint8_t> toGoal(N, 0), fromStart(N, 0);
+      }
+    pm.offs.push_back(std::uint32_t(pm.moves.size()));
+    return pm;
+  }
+
+  /// Every plane's moves, planes in parallel; false when `stop` fired (polled once per plane,
+  /// under a lock, so the predicate needs no thread safety of its own).
+  template <class Map>
+  bool collectMoves(const Map& map, const Termination& stop, std::vector<PlaneMoves>& planes) {
+    planes.assign(std::size_t(planes_ - 1), PlaneMoves{});
+    std::atomic<bool> fired{false};
+    std::mutex pollLock;
+    parallelFor(planes.size(), opts_.threads, [&](std::size_t p) {
+      if (fired.load(std::memory_order_relaxed)) return;
+      {
+        const std::lock_guard<std::mutex> lock(pollLock);
+        if (stop()) {
+          status_ = stop.cancelled() ? Status::kCancelled : Status::kTimedOut;
+          fired = true;
+          return;
+        }
+      }
+      planes[p] = collectPlane(map, int(p));
+    });
+    return !fired;
+  }
+
+  /// Backward reachability from the goal: toGoal[a] = 1 when some path leads from a to the goal.
+  std::vector<std::uint8_t> markGoalReachable(const std::vector<PlaneMoves>& planes) const {
+    const int plane = nu_ * nv_;
+    std::vector<std::uint8_t> toGoal(std::size_t(nodeCount()), 0);
     toGoal[goalId()] = 1;
-    for (int p = planes_ - 2; p >= 0; --p)
-      for (int a = p * plane; a < (p + 1) * plane; ++a)
-        for (std::uint32_t e = offs[a]; e < offs[a + 1]; ++e)
-          if (toGoal[target(a, moves_[raw[e]])]) {
+    for (int p = planes_ - 2; p >= 0; --p) {
+      const PlaneMoves& pm = planes[p];
+      for (int l = 0; l < plane; ++l) {
+        const int a = p * plane + l;
+        for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
+          if (toGoal[target(a, moves_[pm.moves[e]])]) {
             toGoal[a] = 1;
             break;
           }
-    reachable_ = toGoal[startId()] != 0;
-    offs_.assign(N + 1, 0);
-    succ_.clear();
-    if (reachable_) fromStart[startId()] = 1;
-    for (int a = 0; a < N; ++a) {
-      offs_[a] = std::uint32_t(succ_.size());
-      if (!fromStart[a] || !toGoal[a]) continue;
-      for (std::uint32_t e = offs[a]; e < offs[a + 1]; ++e) {
-        const int b = target(a, moves_[raw[e]]);
-        if (toGoal[b]) {
-          succ_.push_back(raw[e]);
-          fromStart[b] = 1;
-        }
       }
     }
-    offs_[N] = std::uint32_t(succ_.size());
+    return toGoal;
+  }
+
+  /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
+  /// towards nodes that reach the goal) and numbers those nodes (live_).
+  void keepLiveEdges(std::vector<PlaneMoves>& planes, const std::vector<std::uint8_t>& toGoal) {
+    const int N = nodeCount(), plane = nu_ * nv_;
+    std::vector<std::uint8_t> fromStart(std::size_t(N), 0);
+    offs_.assign(std::size_t(N) + 1, 0);
+    live_.assign(std::size_t(N), -1);
+    succ_.clear();
+    if (reachable_) fromStart[startId()] = 1;
     liveNodes_ = 0;
-    for (int a = 0; a < N; ++a) liveNodes_ += fromStart[a] && toGoal[a];
-    // Heuristic node terms: S (eq. 3) through the summed-volume table, Q (eq. 4).
+    for (int p = 0; p < planes_; ++p) {
+      for (int l = 0; l < plane; ++l) {
+        const int a = p * plane + l;
+        offs_[a] = std::uint32_t(succ_.size());
+        if (!fromStart[a] || !toGoal[a]) continue;
+        live_[a] = int(liveNodes_++);
+        if (p == planes_ - 1) continue;  // the goal plane has no moves
+        const PlaneMoves& pm = planes[p];
+        for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e) {
+          const int b = target(a, moves_[pm.moves[e]]);
+          if (toGoal[b]) {
+            succ_.push_back(pm.moves[e]);
+            fromStart[b] = 1;
+          }
+        }
+      }
+      if (p < planes_ - 1) planes[p] = PlaneMoves{};  // this plane's raw moves are done with
+    }
+    offs_[N] = std::uint32_t(succ_.size());
+    succ_.shrink_to_fit();
+  }
+
+  /// Heuristic node terms of the live nodes: S (eq. 3) through the summed-volume table, Q (eq. 4).
+  void computeNodeHeuristic() {
     VisualDomain dom;
     dom.axis = axis_;
     dom.sign = sign_;
     dom.lookahead = opts_.safety_lookahead;
     dom.lateral = opts_.safety_lateral;
     dom.vertical = opts_.safety_vertical;
-    safety_ = safetyGrade(F, dom);
-    nodeLogHeur_.assign(N, 0.0);
+    safety_ = safetyGrade(lattice_->feasibility(), dom, opts_.threads);
+    std::vector<int> liveIds;
+    liveIds.reserve(std::size_t(liveNodes_));
+    for (int a = 0; a < nodeCount(); ++a)
+      if (live_[a] >= 0) liveIds.push_back(a);
+    nodeLogHeur_.assign(liveIds.size(), 0.0);
     const Vec3 g = lattice_->position(goal_);
     const double qFloor = 1e-6 * lattice_->geometry().spacing.minCoeff();
     constexpr double kSFloor = 1e-6;  // S = 0 only where nothing ahead is free; keep ln finite
-    for (int a = 0; a < N; ++a) {
-      if (!fromStart[a] || !toGoal[a]) continue;
-      const Index3 n = index(a);
+    parallelFor(liveIds.size(), opts_.threads, [&](std::size_t c) {
+      const Index3 n = index(liveIds[c]);
       const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
       const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
-      nodeLogHeur_[a] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
+      nodeLogHeur_[c] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
+    });
+  }
+
+  template <class Map>
+  void build(const Map& map, const Termination& stop) {
+    std::vector<PlaneMoves> planes;
+    if (!collectMoves(map, stop, planes)) {  // stopped: an empty graph, reachable() false
+      offs_.assign(std::size_t(nodeCount()) + 1, 0);
+      live_.assign(std::size_t(nodeCount()), -1);
+      return;
     }
+    const std::vector<std::uint8_t> toGoal = markGoalReachable(planes);
+    reachable_ = toGoal[startId()] != 0;
+    keepLiveEdges(planes, toGoal);
+    computeNodeHeuristic();
   }
 
   const Lattice* lattice_;
@@ -229,9 +398,11 @@ class SearchGraph {
   int main_ = 0, lat_ = 1, sign_ = 1, planes_ = 0, nu_ = 0, nv_ = 0;
   std::vector<Move> moves_;
   std::vector<std::uint32_t> offs_;
-  std::vector<std::uint8_t> succ_;
-  std::vector<double> nodeLogHeur_;
+  std::vector<MoveIndex> succ_;
+  std::vector<int> live_;            // liveIndex() of every node
+  std::vector<double> nodeLogHeur_;  // by live index
   FieldTensor safety_;
+  Status status_ = Status::kSuccess;
   bool reachable_ = false;
   long long liveNodes_ = 0;
   double buildTime_ = 0;

@@ -3,13 +3,17 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
-/// Inclusive prefix sums of a feasibility tensor: box counts in O(1) (8 look-ups).
+/// Inclusive prefix sums of a feasibility tensor: box counts in O(1) (8 look-ups). The sums are
+/// held modulo 2^32 (4 B a node): every box count is below 2^32 (the lattice bound), and
+/// unsigned arithmetic is exact modulo 2^32, so the differences of eq. 3's counts stay exact.
 class SummedVolumeTable {
  public:
   explicit SummedVolumeTable(const FeasibilityTensor& f)
@@ -37,19 +41,21 @@ class SummedVolumeTable {
     if (volume)
       *volume = (long long)(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
     const int x0 = lo[0], y0 = lo[1], z0 = lo[2], x1 = hi[0] + 1, y1 = hi[1] + 1, z1 = hi[2] + 1;
-    return get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) + get(x0, y0, z1) +
-           get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
+    const std::uint32_t c = get(x1, y1, z1) - get(x0, y1, z1) - get(x1, y0, z1) - get(x1, y1, z0) +
+                            get(x0, y0, z1) + get(x0, y1, z0) + get(x1, y0, z0) - get(x0, y0, z0);
+    return (long long)c;
   }
 
  private:
-  long long& at(int i, int j, int k) {
+  static_assert(LatticeGeometry::kMaxNodes < (1LL << 32), "box counts must fit 32 bits");
+  std::uint32_t& at(int i, int j, int k) {
     return sum_[(std::size_t(k) * (ny_ + 1) + j) * (nx_ + 1) + i];
   }
-  long long get(int i, int j, int k) const {
+  std::uint32_t get(int i, int j, int k) const {
     return sum_[(std::size_t(k) * (ny_ + 1) + j) * (nx_ + 1) + i];
   }
   int nx_, ny_, nz_;
-  std::vector<long long> sum_;
+  std::vector<std::uint32_t> sum_;
 };
 
 /// The visual domain of Definition 1 for the safety grade: `lookahead` planes ahead of the node
@@ -66,14 +72,16 @@ struct VisualDomain {
 /// visual domain (Num = all nodes of the domain clipped to the lattice, UNum = its infeasible
 /// ones; the literal "Num = feasible nodes" would make S negative). S = 0 for an infeasible node
 /// ("0 if the points cannot choose"); S = 1 where the domain lies wholly outside the lattice.
-/// O(N) whatever the size of the domain.
-inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d) {
+/// O(N) whatever the size of the domain; depth levels in parallel on `threads` threads (0: all
+/// cores), each writing only its own level, so S does not depend on the thread count.
+inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d, int threads = 1) {
   const SummedVolumeTable svt(f);
   const int nx = int(f.dimension(0)), ny = int(f.dimension(1)), nz = int(f.dimension(2));
   FieldTensor s(nx, ny, nz);
   const int a = d.axis == Axis::kX ? 0 : 1;  // main axis
   const int l = 1 - a;                       // lateral axis
-  for (int k = 0; k < nz; ++k)
+  parallelFor(std::size_t(nz), threads, [&](std::size_t kk) {
+    const int k = int(kk);
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         if (!f(i, j, k)) {
@@ -93,6 +101,7 @@ inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d
         const long long num = svt.count(lo, hi, &vol);
         s(i, j, k) = vol == 0 ? 1.f : float(double(num) / double(vol));
       }
+  });
   return s;
 }
 
