@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/CXX11/Tensor>
 #include <utility>
 
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/types.hpp"
 
 namespace iaco3d {
@@ -60,6 +61,7 @@ struct LatticeGeometry {
 ///   bool isFree(const Vec3& p) const;                        // the vehicle may be at p
 ///   bool isSegmentFree(const Vec3& a, const Vec3& b) const;  // ... and along the segment a-b
 ///   std::string whyNotFree(const Vec3& p) const;             // "" when free, else a reason
+/// The const members are called from several threads at once (Lattice::fromMap, SearchGraph).
 template <class M, class = void>
 struct IsMap : std::false_type {};
 template <class M>
@@ -81,18 +83,20 @@ class Lattice {
                          detail::str(g.shape));
   }
 
-  /// Builds the lattice by asking the map about every node.
+  /// Builds the lattice by asking the map about every node, rows of nodes on `threads` threads
+  /// (0: all cores; each row writes only its own nodes, so the result does not depend on it).
   template <class Map>
-  static Lattice fromMap(const Map& map, const LatticeGeometry& g) {
+  static Lattice fromMap(const Map& map, const LatticeGeometry& g, int threads = 0) {
     static_assert(IsMap<Map>::value,
                   "iaco3d::Lattice::fromMap: the map type needs isFree(Vec3), "
                   "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
     g.validate();
     FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
-    for (int k = 0; k < g.shape[2]; ++k)
-      for (int j = 0; j < g.shape[1]; ++j)
-        for (int i = 0; i < g.shape[0]; ++i)
-          f(i, j, k) = map.isFree(g.position(Index3(i, j, k))) ? 1 : 0;
+    parallelFor(std::size_t(g.shape[1]) * g.shape[2], threads, [&](std::size_t row) {
+      const int j = int(row % std::size_t(g.shape[1])), k = int(row / std::size_t(g.shape[1]));
+      for (int i = 0; i < g.shape[0]; ++i)
+        f(i, j, k) = map.isFree(g.position(Index3(i, j, k))) ? 1 : 0;
+    });
     return Lattice(g, std::move(f));
   }
 

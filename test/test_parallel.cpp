@@ -1,0 +1,208 @@
+// Scale (issue 12): every thread count gives the same lattice, graph and paths bit for bit; the
+// move capacity is one constant; memory follows the live nodes and is bounded before the build;
+// a Termination stops the graph build and the colony.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+
+namespace iaco3d::test {
+namespace {
+
+const BathymetryMap& steepSlope() {
+  static const BathymetryMap map(readEsriAscii(sourcePath("data/b_steep_slope_21x21.asc")));
+  return map;
+}
+
+std::vector<int> successorsOf(const SearchGraph& g) {
+  std::vector<int> all;
+  for (int n = 0; n < g.nodeCount(); ++n) {
+    all.push_back(g.liveIndex(n));
+    for (auto e = g.successorsBegin(n); e != g.successorsEnd(n); ++e) all.push_back(int(*e));
+    all.push_back(-2);
+  }
+  return all;
+}
+
+void expectSameResult(const PlanResult& a, const PlanResult& b, const std::string& what) {
+  EXPECT_EQ(a.status, b.status) << what;
+  EXPECT_EQ(a.indices.size(), b.indices.size()) << what;
+  for (std::size_t n = 0; n < std::min(a.indices.size(), b.indices.size()); ++n)
+    EXPECT_TRUE((a.indices[n] == b.indices[n]).all()) << what << " node " << n;
+  EXPECT_EQ(a.length_m, b.length_m) << what;  // bit for bit, not within a tolerance
+  EXPECT_EQ(a.history, b.history) << what;
+  EXPECT_EQ(a.ant_steps, b.ant_steps) << what;
+}
+
+TEST(Parallel, AnyThreadCountGivesTheSameLatticeGraphAndPaths) {
+  const BathymetryMap& map = steepSlope();
+  const LatticeGeometry geo = map.defaultGeometry(31);
+  const Lattice ref = Lattice::fromMap(map, geo, 1);
+  const Index3 start(0, 17, 12), goal(20, 4, 24);
+  for (int preset = 0; preset < 2; ++preset) {
+    PlannerOptions o = preset ? paperPreset() : PlannerOptions{};
+    o.search.threads = 1;
+    const SearchGraph g1(ref, map, start, goal, o.search);
+    ASSERT_TRUE(g1.reachable());
+    const std::vector<int> succ1 = successorsOf(g1);
+    std::vector<PlanResult> r1;
+    for (Algorithm a : {Algorithm::kIaco, Algorithm::kAco, Algorithm::kOptimal}) {
+      o.algorithm = a;
+      r1.push_back(plan(g1, o));
+    }
+    for (int threads : {2, 3}) {
+      const std::string what =
+          "preset " + std::to_string(preset) + ", threads " + std::to_string(threads);
+      const Lattice lat = Lattice::fromMap(map, geo, threads);
+      const Eigen::Tensor<bool, 0> same = (lat.feasibility() == ref.feasibility()).all();
+      ASSERT_TRUE(same()) << what;
+      o.search.threads = threads;
+      const SearchGraph g(lat, map, start, goal, o.search);
+      EXPECT_EQ(g.liveNodeCount(), g1.liveNodeCount()) << what;
+      EXPECT_EQ(successorsOf(g), succ1) << what;
+      for (int n = 0; n < g.nodeCount(); ++n) {
+        if (g.liveIndex(n) < 0) continue;
+        ASSERT_EQ(g.nodeLogHeur(n), g1.nodeLogHeur(n)) << what;
+      }
+      int i = 0;
+      for (Algorithm a : {Algorithm::kIaco, Algorithm::kAco, Algorithm::kOptimal}) {
+        o.algorithm = a;
+        expectSameResult(plan(g, o), r1[std::size_t(i++)],
+                         what + " algorithm " + std::to_string(int(a)));
+      }
+    }
+  }
+}
+
+TEST(Parallel, MoveCapacityIsOneConstant) {
+  static_assert(std::numeric_limits<MoveIndex>::max() >= kMaxMoves - 1,
+                "every move of the largest window has an index");
+  // The largest window on an open lattice: some node has every move, and ants use them all.
+  const LatticeGeometry geo = geometry(Index3(6, 2 * kMaxWindow + 3, 2 * kMaxWindow + 3));
+  const TensorMap map(geo, allFeasible(geo.shape));
+  const Lattice lat = map.lattice();
+  SearchOptions so;
+  so.window_lateral = so.window_vertical = kMaxWindow;
+  const Index3 start(0, kMaxWindow + 1, kMaxWindow + 1), goal(5, kMaxWindow + 1, kMaxWindow + 1);
+  const SearchGraph g(lat, map, start, goal, so);
+  ASSERT_EQ(int(g.moves().size()), kMaxMoves);
+  int most = 0;
+  for (int n = 0; n < g.nodeCount(); ++n) most = std::max(most, g.successorCount(n));
+  EXPECT_EQ(most, kMaxMoves);
+  IacoOptions io;
+  io.iterations = 20;
+  const PlanResult r = Iaco(g, io).run();
+  ASSERT_TRUE(r);
+  EXPECT_GE(r.length_m, planOptimal(g).length_m - 1e-9);
+  for (std::size_t n = 1; n < r.indices.size(); ++n) {
+    const Index3 d = (r.indices[n] - r.indices[n - 1]).abs();
+    EXPECT_EQ(d[0], 1);
+    EXPECT_LE(d[1], kMaxWindow);
+    EXPECT_LE(d[2], kMaxWindow);
+  }
+}
+
+TEST(Parallel, GraphMemoryIsRefusedBeforeAnyEdgeIsChecked) {
+  // 2e7 open nodes with the largest window: up to 4.5e9 edges, far beyond the bound.
+  const LatticeGeometry geo = geometry(Index3(200, 1000, 100));
+  const Lattice lat(geo, allFeasible(geo.shape));
+  struct CountingMap {
+    mutable std::atomic<long long> checks{0};
+    bool isFree(const Vec3&) const { return true; }
+    bool isSegmentFree(const Vec3&, const Vec3&) const { return ++checks, true; }
+    std::string whyNotFree(const Vec3&) const { return ""; }
+  } map;
+  SearchOptions so;
+  so.window_lateral = so.window_vertical = kMaxWindow;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    SearchGraph g(lat, map, Index3(0, 500, 50), Index3(199, 500, 50), so);
+    FAIL() << "a graph needing more than SearchGraph::kMaxBytes was built";
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("20000000 nodes"), std::string::npos) << m;
+    EXPECT_NE(m.find("MiB"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most"), std::string::npos) << m;
+  }
+  EXPECT_EQ(map.checks.load(), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  const GraphFootprint f =
+      SearchGraph::footprint(lat, Index3(0, 500, 50), Index3(199, 500, 50), so);
+  EXPECT_EQ(f.nodes, 20000000LL);
+  EXPECT_EQ(f.feasible_nodes, 20000000LL);
+  EXPECT_GT(f.bytes, SearchGraph::kMaxBytes);
+}
+
+TEST(Parallel, PheromoneMemoryFollowsTheLiveNodes) {
+  // 250,000 nodes of which only a narrow cone is live: 2,000 ants need 12 GB over every node
+  // but a few MB over the live ones, so the colony must run.
+  const LatticeGeometry geo = geometry(Index3(5, 1000, 50));
+  const TensorMap map(geo, allFeasible(geo.shape));
+  const Lattice lat = map.lattice();
+  SearchOptions so;
+  so.window_lateral = so.window_vertical = 1;
+  const SearchGraph g(lat, map, Index3(0, 500, 25), Index3(4, 500, 25), so);
+  ASSERT_LT(g.liveNodeCount(), 100);
+  IacoOptions io;
+  io.ants = 2000;
+  io.iterations = 2;
+  const PlanResult r = Iaco(g, io).run();
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(r.length_m, planOptimal(g).length_m, 1e-9);
+}
+
+struct Fixture {
+  const BathymetryMap& map = steepSlope();
+  Lattice lat = Lattice::fromMap(map, map.defaultGeometry(11));
+  Index3 start{0, 17, 4}, goal{20, 4, 8};
+};
+
+TEST(Parallel, TerminationStopsTheGraphBuild) {
+  const Fixture f;
+  const Termination cancelled([] { return true; }, kInf);
+  const SearchGraph gc(f.lat, f.map, f.start, f.goal, SearchOptions{}, cancelled);
+  EXPECT_EQ(gc.status(), Status::kCancelled);
+  EXPECT_FALSE(gc.reachable());
+  EXPECT_EQ(planOptimal(gc).status, Status::kCancelled);
+  EXPECT_EQ(Iaco(gc, IacoOptions{}).run().status, Status::kCancelled);
+  EXPECT_EQ(Aco(gc, AcoOptions{}).run().status, Status::kCancelled);
+  const SearchGraph gt(f.lat, f.map, f.start, f.goal, SearchOptions{}, Termination(0.0));
+  EXPECT_EQ(gt.status(), Status::kTimedOut);
+  EXPECT_EQ(Iaco(gt, IacoOptions{}).run().status, Status::kTimedOut);
+  EXPECT_FALSE(Iaco(gt, IacoOptions{}).run());
+  const SearchGraph g(f.lat, f.map, f.start, f.goal, SearchOptions{}, Termination(1e6));
+  EXPECT_EQ(g.status(), Status::kSuccess);
+  EXPECT_TRUE(g.reachable());
+}
+
+TEST(Parallel, TerminationStopsTheColonyWithTheBestPathSoFar) {
+  const Fixture f;
+  const SearchGraph g(f.lat, f.map, f.start, f.goal, SearchOptions{});
+  IacoOptions io;
+  io.iterations = 1000;
+  int polls = 0;  // fires after 35 ants: 3 iterations and a half
+  const Termination stop([&] { return ++polls > 35; }, kInf);
+  const PlanResult r = Iaco(g, io).run(stop);
+  EXPECT_EQ(r.status, Status::kCancelled);
+  EXPECT_EQ(r.iterations, 3);
+  ASSERT_TRUE(r);
+  EXPECT_LE(r.length_m, r.history.back());
+  // The deadline gives timed_out; the callback still works beside the Termination.
+  const PlanResult t = Iaco(g, io).run(Termination(0.0));
+  EXPECT_EQ(t.status, Status::kTimedOut);
+  EXPECT_TRUE(t);  // the first ant's path
+  int calls = 0;
+  const PlanResult c =
+      Aco(g, AcoOptions{}).run(Termination(), [&](const IterationRecord&) { return ++calls < 5; });
+  EXPECT_EQ(c.status, Status::kCancelled);
+  EXPECT_EQ(c.iterations, 5);
+}
+
+}  // namespace
+}  // namespace iaco3d::test
