@@ -1,5 +1,6 @@
-// bench_core — the paper's configuration (21x21x11 lattice, 10 ants, 100 iterations, Table 1)
-// timed on the bundled grids: median, min and max over many runs, single-threaded.
+// bench_core — the paper-sized lattice (21x21x11, 10 ants, 100 iterations) timed on the bundled
+// grids with the library defaults and with the paper preset: median, min and max over many runs,
+// single-threaded.
 // Reports only; the tests assert. Usage: bench_core [RUNS]
 #include <algorithm>
 #include <chrono>
@@ -57,8 +58,9 @@ int main(int argc, char** argv) {
                 "max");
     iaco3d::Lattice lattice;
     row("lattice (feasibility of 4851 nodes)",
-        timeIt(runs, [&](int) { lattice = iaco3d::Lattice::fromMap(map, geo); }));
+        timeIt(runs, [&](int) { lattice = iaco3d::Lattice::fromMap(map, geo, 1); }));
     iaco3d::SearchOptions so;
+    so.threads = 1;
     row("search graph (edge checks, pruning, S)",
         timeIt(runs, [&](int) { iaco3d::SearchGraph g(lattice, map, c.start, c.goal, so); }));
     const iaco3d::SearchGraph graph(lattice, map, c.start, c.goal, so);
@@ -69,13 +71,21 @@ int main(int argc, char** argv) {
           o.seed = 1 + r;
           sumI += iaco3d::Iaco(graph, o).run().length_m;
         }));
+    double sumP = 0;
+    row("IACO, paper preset (Table 1)", timeIt(runs, [&](int r) {
+          iaco3d::IacoOptions o = iaco3d::paperPreset().iacoOptions();
+          o.seed = 1 + r;
+          sumP += iaco3d::Iaco(graph, o).run().length_m;
+        }));
     row("classic ACO, 10 ants x 100 iterations", timeIt(runs, [&](int r) {
           iaco3d::AcoOptions o;
           o.seed = 1 + r;
           sumA += iaco3d::Aco(graph, o).run().length_m;
         }));
-    std::printf("\nmean length over the runs: IACO %.1f m, ACO %.1f m, optimum %.1f m\n\n",
-                sumI / runs, sumA / runs, iaco3d::planOptimal(graph).length_m);
+    std::printf(
+        "\nmean length over the runs: IACO %.1f m, IACO paper preset %.1f m, ACO %.1f m, "
+        "optimum %.1f m\n\n",
+        sumI / runs, sumP / runs, sumA / runs, iaco3d::planOptimal(graph).length_m);
   }
   return 0;
 }

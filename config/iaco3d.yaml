@@ -42,6 +42,7 @@ cost_unit_m: 1000            # length unit of the fitness in K/length and Q/f [m
 best_path: iteration_best    # path reinforced by the global update (iteration_best, global_best)
 seed: 1                      # random seed (0 .. 1.8446744073709552e+19)
 time_limit: .inf             # wall-clock budget (inf: none) [s] (0 .. .inf)
+local_search: 1              # corridor half-width of the local search on each iteration's best path (0: off, the paper) [nodes] (0 .. 7)
 deposit: 100                 # Q^k, pheromone deposit of eq. 11 and 15 (0 .. 1.0e+100)
 local_factor: 0              # scale of the local update eq. 11 (1: the paper) (0 .. 1000000)
 global_deposit: best_ant     # whose field gets the global deposit (best_ant, all_ants)

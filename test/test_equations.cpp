@@ -338,7 +338,8 @@ TEST(Roulette, SeededFrequenciesFollowP) {
   AcoOptions ao;
   ao.ants = 1;
   ao.iterations = 1;
-  ao.q0 = 0;  // pure roulette (the paper; the library default is 0.7)
+  ao.q0 = 0;            // pure roulette (the paper; the library default is 0.7)
+  ao.local_search = 0;  // the roulette's own choice, not the local search's
   constexpr int kRuns = 4000;
   int b = 0;
   for (int s = 0; s < kRuns; ++s) {

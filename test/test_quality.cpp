@@ -84,6 +84,96 @@ TEST(Quality, PaperIacoIsReproducedAndTheDefaultBeatsIt) {
 
 namespace {
 
+// --- colonies at scale: the local search on each iteration's best path (issue 12 item 5) ------
+
+/// Every crossing of the paper-sized lattices that tests and docs use, both grids.
+const Scenario kCrossings[] = {
+    kFlat,
+    kDiagonal,
+    {"a_flat_shelf_21x21.asc", Index3(0, 0, 5), Index3(20, 20, 5)},
+    {"a_flat_shelf_21x21.asc", Index3(0, 17, 4), Index3(20, 4, 8)},
+    {"b_steep_slope_21x21.asc", Index3(0, 18, 5), Index3(20, 16, 8)},
+    {"b_steep_slope_21x21.asc", Index3(18, 0, 6), Index3(18, 20, 6)},
+    {"b_steep_slope_21x21.asc", Index3(5, 20, 7), Index3(15, 0, 7)},
+};
+
+// Measured with local_search 0 (seeds 1..10): worst mean gap +7.06 % (flat shelf corner to
+// corner), worst run +7.21 %; with local_search 1: 0.00 % on every crossing and seed. Bound: every
+// run of both colonies within 1 % of the optimum (the target of issue 12).
+TEST(Quality, DefaultColoniesAreWithinOnePercentOnEveryCrossingAndSeed) {
+  for (const Scenario& s : kCrossings)
+    for (Algorithm a : {Algorithm::kIaco, Algorithm::kAco}) {
+      PlannerOptions o;
+      o.algorithm = a;
+      const Measured m = run(s, o);
+      for (double l : m.lengths_m)
+        EXPECT_LE(l / m.optimum_m - 1, 0.01)
+            << s.map << " " << s.start.transpose() << " algorithm " << int(a);
+    }
+}
+
+// The local search is the exact optimum of a corridor that holds its input, so it never returns
+// a longer path, returns its input at radius 0, and only uses edges of the graph.
+TEST(Quality, CorridorOptimumNeverLengthensAPath) {
+  const BathymetryMap map(readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/" + kDiagonal.map));
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
+  const SearchGraph g(lattice, map, kDiagonal.start, kDiagonal.goal, SearchOptions{});
+  PlannerOptions o = paperPreset();  // poor paths: room to improve
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    o.colony.seed = seed;
+    const PlanResult r = plan(g, o);
+    ASSERT_TRUE(r);
+    std::vector<int> ids;
+    for (std::size_t n = 0; n < r.indices.size(); ++n) {
+      const Index3& x = r.indices[n];
+      ids.push_back(g.id(int(n), x[g.axis() == Axis::kX ? 1 : 0], x[2]));
+    }
+    EXPECT_EQ(corridorOptimum(g, ids, 0), ids);
+    double previous = g.length(ids);
+    for (int radius = 1; radius <= 3; ++radius) {
+      const std::vector<int> better = corridorOptimum(g, ids, radius);
+      ASSERT_EQ(better.size(), ids.size());
+      EXPECT_EQ(better.front(), g.startId());
+      EXPECT_EQ(better.back(), g.goalId());
+      for (std::size_t n = 1; n < better.size(); ++n) {
+        bool edge = false;
+        for (auto e = g.successorsBegin(better[n - 1]); e != g.successorsEnd(better[n - 1]); ++e)
+          edge = edge || g.target(better[n - 1], g.moves()[*e]) == better[n];
+        ASSERT_TRUE(edge) << "seed " << seed << " radius " << radius << " step " << n;
+      }
+      EXPECT_LE(g.length(better), previous * (1 + 1e-12)) << "a wider corridor holds the narrower";
+      previous = g.length(better);
+    }
+    EXPECT_LT(previous, r.length_m) << "the paper's path is improvable (17.9 % mean gap)";
+  }
+}
+
+// A fine lattice (about 1e5 nodes: 74 × 74 × 18 over the steep slope, bench_scale's series):
+// without the local search the default IACO ends +9.9 % above the optimum (seeds 1..3); with it
+// 0.00 %. Bound: 3 % (issue 12).
+TEST(Quality, DefaultIacoStaysWithinThreePercentOnAFineLattice) {
+  const BathymetryMap map(readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/" + kDiagonal.map));
+  const LatticeGeometry base = map.defaultGeometry(18);
+  const Lattice lattice = Lattice::fromMap(
+      map, map.geometryWithSpacing(Vec3(21000.0 / 74, 21000.0 / 74, base.spacing.z())));
+  ASSERT_EQ(lattice.shape()[0], 74);
+  auto feasibleNear = [&](int i, int j, int k) {  // as bench_scale picks its end points
+    for (int d = 0; d < lattice.shape()[2]; ++d)
+      for (int kk : {k - d, k + d})
+        if (lattice.feasible(Index3(i, j, kk))) return Index3(i, j, kk);
+    return Index3(i, j, k);
+  };
+  const Index3 start = feasibleNear(0, 62, 6), goal = feasibleNear(73, 15, 13);
+  ASSERT_TRUE(lattice.feasible(start) && lattice.feasible(goal));
+  const SearchGraph g(lattice, map, start, goal, SearchOptions{});
+  const double opt = planOptimal(g).length_m;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    PlannerOptions o;
+    o.colony.seed = seed;
+    EXPECT_LE(plan(g, o).length_m / opt - 1, 0.03) << "seed " << seed;
+  }
+}
+
 // The paper preset is Table 1 and the literal reading of eq. 1–15 (independent reason: the
 // paper's Table 1 and §3.3–3.4); the default differs from it exactly in the three tuned options.
 TEST(Presets, PaperIsTable1AndTheDefaultDiffersInTheTunedOptions) {
@@ -104,6 +194,8 @@ TEST(Presets, PaperIsTable1AndTheDefaultDiffersInTheTunedOptions) {
   EXPECT_EQ(d.iaco.local_factor, 0.0);
   EXPECT_EQ(d.colony.q0, 0.7);
   EXPECT_EQ(d.search.w_goal, 10.0);
+  EXPECT_EQ(p.colony.local_search, 0);  // not in the paper
+  EXPECT_EQ(d.colony.local_search, 1);
   // Everything else is shared.
   EXPECT_EQ(d.colony.alpha, p.colony.alpha);
   EXPECT_EQ(d.iaco.deposit, p.iaco.deposit);

@@ -144,6 +144,12 @@ struct ColonyOptions {
   std::uint64_t seed = 1;  ///< random seed: the same seed gives the same path, bit for bit
   double time_limit_s =
       kInf;  ///< wall-clock budget; when it runs out the best path so far is returned
+  /// Local search on each iteration's best path (not in the paper; `paperPreset()`: 0 = off):
+  /// the exact shortest path through the corridor of nodes within this many nodes across and
+  /// up/down of it, kept when shorter, before the global update. Default 1: with it the
+  /// colonies reach the lattice optimum on the bundled crossings and at 1e5–1e7 nodes
+  /// (docs/performance.md, "colonies at scale").
+  int local_search = 1;
 
   template <class V>
   void visitColony(V&& v) {
@@ -165,6 +171,9 @@ struct ColonyOptions {
     // 2^64 - 2048: the largest double below 2^64, so that the check's bound is a uint64_t
     v(seed, FieldInfo{"seed", "", 0, 18446744073709549568.0, "random seed"});
     v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
+    v(local_search, FieldInfo{"local_search", "nodes", 0, kMaxWindow,
+                              "corridor half-width of the local search on each iteration's best "
+                              "path (0: off, the paper)"});
   }
 };
 

@@ -92,7 +92,7 @@ class ExclusionPheromone {
     if (o_.local_factor > 0) {
       const std::size_t c = live(node);
       t_[c * ants_ + k] += o_.local_factor * o_.deposit / s_;
-      ++nodeVersion_[c];
+      touch(c);
     }
   }
 
@@ -109,7 +109,7 @@ class ExclusionPheromone {
       } else {
         for (int m = 0; m < ants_; ++m) tb[m] += add;
       }
-      ++nodeVersion_[node];
+      touch(node);
     }
     if (s_ < 1e-100) rescale();
   }
@@ -125,8 +125,8 @@ class ExclusionPheromone {
     }
     return logw_[e];
   }
-  /// Bytes of per-ant state per live node (τ, the cached factor and its version: 3 × 8 B).
-  static constexpr double bytesPerNodeAndAnt() { return 24.0; }
+  /// Bytes of per-ant state per live node (τ and the cached factor, 8 B each, its version 4 B).
+  static constexpr double bytesPerNodeAndAnt() { return 20.0; }
 
  private:
   static constexpr double kFloor = 1e-250;
@@ -159,10 +159,18 @@ class ExclusionPheromone {
     for (int m = k + 1; m < ants_; ++m) others += tb[m];
     return others > 0 ? others : kFloor;
   }
+  /// A deposit changed the fields at live node c: its cached factors are out of date. Versions
+  /// are 32-bit; before one wraps, every cache is invalidated at once (version 1 everywhere,
+  /// entries 0), so a stale entry can never match its node's version again.
+  void touch(std::size_t c) {
+    if (++nodeVersion_[c] != std::numeric_limits<std::uint32_t>::max()) return;
+    std::fill(nodeVersion_.begin(), nodeVersion_.end(), 1u);
+    std::fill(entryVersion_.begin(), entryVersion_.end(), 0u);
+  }
   void rescale() {
     for (double& v : t_) v = std::max(v * s_, kFloor);
     s_ = 1.0;
-    for (auto& v : nodeVersion_) ++v;  // every cached factor is out of date
+    for (std::size_t c = 0; c < nodeVersion_.size(); ++c) touch(c);  // every cache out of date
   }
 
   const SearchGraph* g_;
@@ -172,8 +180,8 @@ class ExclusionPheromone {
   // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
   // node's (a deposit at a node bumps the node's version). Not part of the observable state.
   mutable std::vector<double> logw_;
-  std::vector<std::uint64_t> nodeVersion_;
-  mutable std::vector<std::uint64_t> entryVersion_;
+  std::vector<std::uint32_t> nodeVersion_;
+  mutable std::vector<std::uint32_t> entryVersion_;
   double s_ = 1.0;
 };
 
@@ -221,6 +229,50 @@ class SharedPheromone {
   std::vector<double> logTau_;
   double logDecay_;
 };
+
+/// The shortest path on the graph among those that stay, in every plane, within `radius` nodes
+/// across and up/down of `path` (one node per plane, start to goal): dynamic programming over
+/// the corridor, planes × (2 radius + 1)^2 nodes. Never longer than `path`, which lies in it.
+inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<int>& path,
+                                        int radius) {
+  const int w = 2 * radius + 1, cells = w * w, P = int(path.size());
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(std::size_t(P) * cells, inf);
+  std::vector<int> prev(dist.size(), -1);
+  // Corridor cell of node `nid` in plane p, or -1 outside.
+  auto cell = [&](int p, int nid) {
+    const int du = (nid / g.nv()) % g.nu() - (path[p] / g.nv()) % g.nu();
+    const int dv = nid % g.nv() - path[p] % g.nv();
+    if (du < -radius || du > radius || dv < -radius || dv > radius) return -1;
+    return (du + radius) * w + (dv + radius);
+  };
+  auto node = [&](int p, int c) { return path[p] + (c / w - radius) * g.nv() + (c % w - radius); };
+  const int center = radius * w + radius;
+  dist[std::size_t(center)] = 0;
+  const auto& moves = g.moves();
+  for (int p = 0; p + 1 < P; ++p)
+    for (int c = 0; c < cells; ++c) {
+      const double da = dist[std::size_t(p) * cells + c];
+      if (da == inf) continue;
+      const int a = node(p, c);
+      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+        const int cb = cell(p + 1, g.target(a, moves[*e]));
+        if (cb < 0) continue;
+        const std::size_t ib = std::size_t(p + 1) * cells + cb;
+        if (da + moves[*e].length < dist[ib]) {
+          dist[ib] = da + moves[*e].length;
+          prev[ib] = c;
+        }
+      }
+    }
+  std::vector<int> ids(static_cast<std::size_t>(P));
+  int c = center;  // the goal is the centre of the last plane
+  for (int p = P - 1; p >= 0; --p) {
+    ids[std::size_t(p)] = node(p, c);
+    if (p > 0) c = prev[std::size_t(p) * cells + c];
+  }
+  return ids;
+}
 
 /// The colony: the paper's main loop with a pheromone policy.
 template <class Pheromone>
@@ -287,6 +339,8 @@ class Colony {
         }
       }
       if (status != Status::kSuccess) break;
+      if (o_.local_search > 0)  // local search on the iteration-best path (not in the paper)
+        improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest);
       // Step 5: global update with the iteration-best or the global-best path.
       const bool useGlobal = o_.best_path == BestPath::kGlobalBest;
       pher.onIterationEnd(ColonyPaths{paths, lengths, useGlobal ? best : paths[iterBest],
@@ -324,6 +378,23 @@ class Colony {
   }
 
  private:
+  /// Local search on the iteration-best path: the exact shortest path through its corridor
+  /// (nodes within local_search across and up/down of the path in each plane), kept when it is
+  /// shorter. Deterministic (no random draw), so the ants' random stream is untouched.
+  void improveIterationBest(std::vector<int>& path, double& len, std::vector<int>& best,
+                            double& bestLen, int& bestAnt, int ant) const {
+    std::vector<int> better = corridorOptimum(g_, path, o_.local_search);
+    const double l = g_.length(better);
+    if (!(l < len)) return;
+    path = std::move(better);
+    len = l;
+    if (len < bestLen) {
+      bestLen = len;
+      best = path;
+      bestAnt = ant;
+    }
+  }
+
   /// Steps 2–3 for one ant: from the start, choose the next node plane by plane with eq. 9 and
   /// the roulette, applying the local update after each move. Returns the number of choices.
   int construct(Pheromone& pher, Rng& rng, int k, std::vector<int>& path) const {

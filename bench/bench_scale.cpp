@@ -1,0 +1,97 @@
+// bench_scale — one lattice size of the scale series (issue 12): the steep-slope grid resampled
+// to about NODES lattice nodes (q × q nodes a level, q / 4 levels), crossed from the west edge
+// to the east edge along the paper's crossing (0,17,4) -> (20,4,8) scaled to the lattice.
+// Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
+// edges, the colonies' gaps to the exact optimum and the peak RSS. Reports only; the tests
+// assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "iaco3d/iaco3d.hpp"
+
+namespace {
+using namespace iaco3d;
+
+template <class F>
+double seconds(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// The feasible node of column (i, j) nearest to level k (the crossing's end points).
+Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
+  for (int d = 0; d < lat.shape()[2]; ++d)
+    for (int kk : {k - d, k + d})
+      if (lat.feasible(Index3(i, j, kk))) return Index3(i, j, kk);
+  return Index3(i, j, k);
+}
+
+double peakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double target = argc > 1 ? std::atof(argv[1]) : 1e5;
+  const int seeds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  const int ls = argc > 3 ? std::atoi(argv[3]) : -1;  // local_search (-1: the default)
+  const BathymetryMap map(
+      readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/b_steep_slope_21x21.asc"));
+  const int q = std::max(8, int(std::lround(std::cbrt(4 * target))));
+  const int nz = std::max(3, q / 4);
+  const LatticeGeometry base = map.defaultGeometry(nz);
+  const double width = 21 * 1000.0;  // the grid's extent [m]
+  const LatticeGeometry geo = map.geometryWithSpacing(Vec3(width / q, width / q, base.spacing.z()));
+  Lattice lat;
+  const double lat1 = seconds([&] { lat = Lattice::fromMap(map, geo, 1); });
+  const double lat2 = seconds([&] { lat = Lattice::fromMap(map, geo, 2); });
+  const Index3 s = lat.shape() - 1;
+  const Index3 start = feasibleNear(lat, 0, int(std::lround(s[1] * 0.85)), int(s[2] * 0.4));
+  const Index3 goal = feasibleNear(lat, s[0], int(std::lround(s[1] * 0.2)), int(s[2] * 0.8));
+  PlannerOptions o;
+  if (ls >= 0) o.colony.local_search = ls;
+  o.search.threads = 1;
+  double graph1 = 0, graph2 = 0;
+  {
+    graph1 = seconds([&] { SearchGraph g(lat, map, start, goal, o.search); });
+  }
+  o.search.threads = 2;
+  const GraphFootprint fp = SearchGraph::footprint(lat, start, goal, o.search);
+  SearchGraph* gp = nullptr;
+  graph2 = seconds([&] { gp = new SearchGraph(lat, map, start, goal, o.search); });
+  const SearchGraph& g = *gp;
+  PlanResult opt;
+  const double optT = seconds([&] { opt = planOptimal(g); });
+  double iacoT = 0, acoT = 0, iacoGap = 0, acoGap = 0, iacoWorst = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    o.colony.seed = std::uint64_t(seed);
+    PlanResult r;
+    o.algorithm = Algorithm::kIaco;
+    iacoT += seconds([&] { r = plan(g, o); });
+    const double gi = 100 * (r.length_m / opt.length_m - 1);
+    iacoGap += gi;
+    iacoWorst = std::max(iacoWorst, gi);
+    o.algorithm = Algorithm::kAco;
+    acoT += seconds([&] { r = plan(g, o); });
+    acoGap += 100 * (r.length_m / opt.length_m - 1);
+  }
+  std::printf(
+      "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
+      "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
+      "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
+      "local_search=%d rss_mib=%.1f\n",
+      target, (long long)g.nodeCount(), lat.shape()[0], lat.shape()[1], lat.shape()[2], g.planes(),
+      g.liveNodeCount(), g.edgeCount(), fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT,
+      iacoT / seeds, acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, peakRssMiB());
+  delete gp;
+  return 0;
+}
