@@ -347,14 +347,19 @@ def main():
         L.append("![Quality and time against lattice size](%s/results_fine.png)\n" % img)
         L.append("Example command (largest lattice, scenario 2): `%s`.\n" % [
             r for r in fi["rows"] if r["scenario"] == 2][-1]["default_iaco"]["command"])
-        L.append("On finer lattices a path makes ten times more choices (210 planes instead of 21), the "
-                 "goal term of the heuristic differs less between neighbouring candidates, and 10 ants × "
-                 "100 iterations explore a far smaller share of the paths: every colony's gap grows; the "
-                 "default IACO's reaches %s on the 100 m lattices (scenarios 1 / 2 / 3), so the 2 %% target "
-                 "does not hold there with Table 1's budget. The exact optimum, by contrast, stays cheap "
-                 "(one sweep over the graph, column *optimum time*) and is the better planner at these "
-                 "sizes.\n" % " / ".join(pct(r["default_iaco"]["gap_mean_pct"]) for r in fi["rows"]
-                                          if r["spacing"] and r["spacing"][0] == 100))
+        fine100 = [r for r in fi["rows"] if r["spacing"] and r["spacing"][0] == 100]
+        worst = max(r["default_iaco"]["gap_mean_pct"] for r in fine100) if fine100 else float("nan")
+        L.append("On finer lattices a path makes ten times more choices (210 planes instead of 21) and "
+                 "10 ants × 100 iterations explore a far smaller share of the paths. The paper preset's "
+                 "colonies reach %s (ACO) and %s (IACO) on the 100 m lattices (scenarios 1 / 2 / 3); the "
+                 "default IACO, whose local search (`local_search 1`: the exact optimum of the corridor "
+                 "one node wide around each iteration's best path, `corridorOptimum` in planners/colony.hpp) the paper does not "
+                 "have, reaches %s there, so the 2 %% target %s on every 100 m lattice. The scale series "
+                 "up to 1e7 nodes is in [performance.md](performance.md).\n" % (
+                     " / ".join(pct(r["paper_aco"]["gap_mean_pct"]) for r in fine100),
+                     " / ".join(pct(r["paper_iaco"]["gap_mean_pct"]) for r in fine100),
+                     " / ".join(pct(r["default_iaco"]["gap_mean_pct"]) for r in fine100),
+                     "holds" if worst <= 2 else "does not hold"))
     L.append("## Notes\n")
     L.append("* Bit-for-bit: each run is seeded (seeds 1..8, `--seed 1 --runs 8`), so the tables regenerate "
              "identically on the same build; times vary (the machine's 2 cores were shared with other "

@@ -49,6 +49,17 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo
   printf '%s' "$scale" | python3 bench/scale_report.py
   echo
+  echo "What runs on several threads (\`search.threads\`, std::thread through core/parallel.hpp: static"
+  echo "blocks, each item writes only its own slot, so every result is bit for bit the same for any"
+  echo "thread count — test/test_parallel.cpp): the lattice's feasibility (rows), the graph's edge checks"
+  echo "(planes), the safety grade S (levels) and the heuristic node terms. What does not: the ants of one"
+  echo "iteration draw from one random stream in turn (the number of draws of an ant depends on its path),"
+  echo "so parallel ants would need per-ant streams, which would change every default and paper-preset"
+  echo "result; they stay sequential, and independent runs (\`--runs\`) are the parallel unit of the"
+  echo "colonies. Memory: every per-node array a planner reads and both colonies' pheromone are held over"
+  echo "the live nodes only (SearchGraph::liveIndex); the graph's peak memory is estimated from nodes ×"
+  echo "moves and refused above 4 GiB before any edge is checked (SearchGraph::footprint)."
+  echo
   echo "Other figures: OctoMap lattice building in [octomap.md](octomap.md); planner comparisons"
   echo "against OMPL in [peers.md](peers.md); quality against the optimum in [results.md](results.md)."
 } > docs/performance.md
