@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
       "local_search=%d rss_mib=%.1f\n",
       target, (long long)g.nodeCount(), lat.shape()[0], lat.shape()[1], lat.shape()[2], g.planes(),
       g.liveNodeCount(), g.edgeCount(), fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT,
-      iacoT / seeds, acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, peakRssMiB());
+      iacoT / seeds, acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, seeds,
+      o.colony.local_search, peakRssMiB());
   delete gp;
   return 0;
 }

@@ -3,13 +3,16 @@
 #   bench_core   the paper-sized lattice (21x21x11, 10 ants, 100 iterations) on the bundled grids,
 #   bench_scale  the scale series 1e4 ... 1e7 nodes (bench/scale_report.py formats the table).
 # usage: scripts/performance.sh [RUNS] [SIZES]   (default 50 runs per row; sizes "1e4 1e5 1e6 1e7")
+#        IACO3D_BUILD_DIR (default build-bench), IACO3D_NO_BUILD=1 to skip the build
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-50}
 SIZES=${2:-"1e4 1e5 1e6 1e7"}
 BUILD=${IACO3D_BUILD_DIR:-build-bench}
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIACO3D_BUILD_BENCH=ON >/dev/null
-cmake --build "$BUILD" -j2 --target bench_core bench_scale >/dev/null
+if [ -z "${IACO3D_NO_BUILD:-}" ]; then  # IACO3D_NO_BUILD=1: use the programs in $BUILD as they are
+  cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIACO3D_BUILD_BENCH=ON >/dev/null
+  cmake --build "$BUILD" -j2 --target bench_core bench_scale >/dev/null
+fi
 load0=$(cut -d" " -f1-3 /proc/loadavg)
 out=$("$BUILD"/bench/bench_core "$RUNS")
 scale=""
