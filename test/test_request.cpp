@@ -134,6 +134,16 @@ TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   EXPECT_LT(took, 0.2 + 2.0) << "the deadline bounds the request";
 }
 
+TEST(Request, TheTimeLimitAlsoBoundsTheGraphBuild) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.time_limit_s = 0;  // expired before the first plane's edge checks
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o);
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  EXPECT_NE(out.message.find("graph build"), std::string::npos) << out.message;
+  EXPECT_FALSE(out);
+}
+
 TEST(Request, TheStopPredicateCancels) {
   const auto& p = shelf();
   RequestOptions o;

@@ -361,13 +361,21 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {
-    graph.emplace(lattice, map, o.start, o.goal, o.search);
+    graph.emplace(lattice, map, o.start, o.goal, o.search, until);
   } catch (const InvalidInput& e) {
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return done();
   }
   o.graph = GraphSummary{graph->axis(), graph->sign(), graph->liveNodeCount(), graph->edgeCount(),
                          graph->buildTime()};
+  if (graph->status() != Status::kSuccess) {  // stopped inside the graph build: no path yet
+    o.status = detail::statusOf(graph->status());
+    o.message = o.status == RequestStatus::kTimedOut
+                    ? "the time limit " + detail::str(options.planner.colony.time_limit_s) +
+                          " s ran out in the graph build, before any path"
+                    : "superseded by a newer request";
+    return done();
+  }
   if (!graph->reachable()) {
     detail::explainNoPath(lattice, options.refine, o);
     return done();
