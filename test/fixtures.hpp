@@ -157,7 +157,7 @@ template <class Map>
     return AssertionFailure() << "path ends at " << detail::str(r.indices.back()) << ", not at "
                               << detail::str(goal);
   const Index3 d = goal - start;
-  const int a = std::abs(d[0]) >= std::abs(d[1]) ? 0 : 1, lat = 1 - a;
+  const int a = mainAxis(start, goal), lat = 1 - a;
   const int sign = d[a] > 0 ? 1 : -1;
   if (int(r.indices.size()) != std::abs(d[a]) + 1)
     return AssertionFailure() << r.indices.size() << " nodes, expected one per plane ("

@@ -15,11 +15,19 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
+#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/search/safety.hpp"
 
 namespace iaco3d {
+
+/// The main axis of a request (paper §3.3.1): the one of x (0) and y (1) along which start and
+/// goal lie farther apart, x on a tie. The graph advances one plane along it per step; the pitch
+/// window and the test fixtures use the same rule.
+inline int mainAxis(const Index3& start, const Index3& goal) {
+  const Index3 d = goal - start;
+  return std::abs(d[0]) >= std::abs(d[1]) ? 0 : 1;
+}
 
 /// One admissible step from plane p to plane p + 1 (plane frame: u across, v vertical).
 struct Move {
@@ -48,8 +56,8 @@ class SearchGraph {
       throw InvalidInput("start " + detail::str(start) + " and goal " + detail::str(goal) +
                          " lie in the same vertical column: the planner moves plane to plane along "
                          "x or y, so they must differ in i or j");
-    axis_ = std::abs(d[0]) >= std::abs(d[1]) ? Axis::kX : Axis::kY;
-    main_ = axis_ == Axis::kX ? 0 : 1;
+    main_ = mainAxis(start, goal);
+    axis_ = main_ == 0 ? Axis::kX : Axis::kY;
     lat_ = 1 - main_;
     sign_ = d[main_] > 0 ? 1 : -1;
     planes_ = std::abs(d[main_]) + 1;
