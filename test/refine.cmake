@@ -2,3 +2,5 @@
 iaco3d_add_test(iaco3d_refine_tests SOURCES test_refine.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(iaco3d_refine_tests PRIVATE IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
 add_dependencies(iaco3d_refine_tests iaco3d_plan)
+# The refinement's stages one by one, on analytic maps (test_refine_stages.cpp).
+iaco3d_add_test(iaco3d_refine_stage_tests SOURCES test_refine_stages.cpp)

@@ -1,5 +1,5 @@
-// Tests of the path refinement (include/iaco3d/refine/refine.hpp): validity under the map's own check,
-// never longer than the lattice path, exact end points, vehicle limits, clear failures.
+// Tests of the path refinement (include/iaco3d/refine/refine.hpp): validity under the map's own
+// check, never longer than the lattice path, exact end points, vehicle limits, clear failures.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -21,7 +21,10 @@ const char* kGrids[] = {IACO3D_SOURCE_DIR "/data/a_flat_shelf_21x21.asc",
                         IACO3D_SOURCE_DIR "/data/b_steep_slope_21x21.asc"};
 
 /// A random west→east or south→north request on the paper lattice (21x21x11) with a reachable
-/// goal; the generator is seeded, so the cases are the same on every run.
+/// goal; the generator is seeded, so the cases are the same on every run. Each draw is its own
+/// statement: the order in which a constructor's arguments are evaluated is unspecified (g++
+/// goes right to left, clang left to right), and drawing inside one call gave each compiler
+/// other cases.
 struct Case {
   Index3 start, goal;
 };
@@ -32,7 +35,11 @@ std::vector<Case> randomCases(const Lattice& lattice, const BathymetryMap& map,
   std::vector<Case> out;
   for (int tries = 0; int(out.size()) < count && tries < 1000; ++tries) {
     const bool alongX = pick(0, 1) == 0;
-    Index3 s(pick(0, 3), pick(0, 20), 0), g(pick(17, 20), pick(0, 20), 0);
+    Index3 s, g;
+    s[0] = pick(0, 3);
+    s[1] = pick(0, 20);
+    g[0] = pick(17, 20);
+    g[1] = pick(0, 20);
     if (!alongX) std::swap(s[0], s[1]), std::swap(g[0], g[1]);
     std::vector<int> ks, kg;
     for (int k = 0; k < lattice.shape()[2]; ++k) {
@@ -56,8 +63,10 @@ void expectValid(const BathymetryMap& map, const std::vector<Vec3>& lattice, con
   // The exact start and goal, bit for bit.
   EXPECT_EQ(r.positions.front(), lattice.front()) << what;
   EXPECT_EQ(r.positions.back(), lattice.back()) << what;
-  // Never longer than the lattice path, never shorter than the straight line.
-  EXPECT_LE(r.length_m, polylineLength(lattice) + 1e-9) << what;
+  // Never longer than the lattice path (exactly, under the same summation; densified points
+  // change the sum only by rounding), never shorter than the straight line.
+  const double rounding = ro.densify_spacing_m > 0 ? 1e-12 * polylineLength(lattice) : 0.0;
+  EXPECT_LE(r.length_m, polylineLength(lattice) + rounding) << what;
   EXPECT_GE(r.length_m, (lattice.back() - lattice.front()).norm() - 1e-9) << what;
   EXPECT_NEAR(r.length_m, polylineLength(r.positions), 1e-9 * r.length_m) << what;
   for (std::size_t n = 0; n + 1 < r.positions.size(); ++n) {
@@ -106,8 +115,13 @@ TEST(Refine, RandomRequestsOnBothGridsGiveValidShorterPaths) {
           expectValid(map, res.positions, r, ro,
                       std::string(file) + " " + toString(alg) + " " + detail::str(c.start) +
                           " -> " + detail::str(c.goal));
-          // The lattice path zig-zags plane by plane: refining it must pay off.
-          EXPECT_LT(r.length_m, res.length_m * (1 - 1e-4));
+          // The lattice path zig-zags plane by plane: refining it must pay off. Where the straight
+          // line is free the refinement is that line, however close to straight the lattice path
+          // already was (a lattice diagonal); elsewhere it gains at least 0.01 %.
+          if (map.isSegmentFree(res.positions.front(), res.positions.back()))
+            EXPECT_EQ(r.positions.size(), 2u);
+          else
+            EXPECT_LT(r.length_m, res.length_m * (1 - 1e-4));
         }
       }
       EXPECT_GE(n, 8) << file << ": too few reachable random requests";

@@ -64,13 +64,14 @@ inline RefinedPath& finishRefined(RefinedPath& r, Status s, std::string msg,
   return r;
 }
 
-/// What a stopped refinement says about the stage it skipped.
-inline std::string stoppedMessage(Status s, bool turnsSkipped, double R) {
+/// What a stopped refinement says about the stages it cut short.
+inline std::string stoppedMessage(Status s, bool turnsSkipped, double R, int notDensified) {
   std::string m = std::string("the refinement was ") +
                   (s == Status::kTimedOut ? "timed out" : "cancelled") +
                   ": the path is the best valid one found so far";
   if (turnsSkipped)
-    m += " (its corners do not meet min_turn_radius_m = " + str(R) + " m: no arcs were fitted)";
+    m += "; its corners do not meet min_turn_radius_m = " + str(R) + " m (no arcs were fitted)";
+  if (notDensified > 0) m += "; " + str(notDensified) + " segment(s) were not densified";
   return m;
 }
 
@@ -130,7 +131,8 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
   r.positions.front() = path.front();
   r.positions.back() = path.back();
   if (test.hasStopped())
-    return done(test.stopStatus(), detail::stoppedMessage(test.stopStatus(), turnsSkipped, R));
+    return done(test.stopStatus(),
+                detail::stoppedMessage(test.stopStatus(), turnsSkipped, R, whole));
   if (whole > 0)
     return done(Status::kSuccess,
                 detail::str(whole) + " segment(s) graze an obstacle and were not densified");

@@ -90,10 +90,11 @@ std::vector<Vec3> shortcutOnce(const ShortcutPoints& sp, SegmentTest<Map>& test,
 template <class Map>
 std::vector<Vec3> coarsen(std::vector<Vec3> cur, SegmentTest<Map>& test) {
   while (cur.size() > 2) {
+    const bool global = cur.size() <= std::size_t(kShortcutStations) + 1;  // every link allowed
     std::vector<Vec3> next = shortcutOnce(verticesOf(cur, true), test, kShortcutStations);
-    const bool shrank = next.size() < cur.size();
-    if (shrank) cur = std::move(next);
-    if (!shrank || cur.size() <= std::size_t(kShortcutStations) + 1) break;
+    if (next.size() >= cur.size()) break;
+    cur = std::move(next);
+    if (global) break;
   }
   return cur;
 }
