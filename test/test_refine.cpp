@@ -221,7 +221,7 @@ TEST(Refine, PitchLimitDerivesTheWindowAndExplainsImpossiblePairs) {
   // tan(30°)·1000 / 121.5 = 4.75 levels per plane.
   EXPECT_EQ(windowVerticalForPitch(geo, s, g, 30), 4);
   EXPECT_EQ(windowVerticalForPitch(geo, s, g, 5), 0);
-  EXPECT_EQ(windowVerticalForPitch(geo, s, g, 89), 7);  // capped at the SearchOptions maximum
+  EXPECT_EQ(windowVerticalForPitch(geo, s, g, 89), kMaxWindow);  // capped at the maximum window
   // Four planes cannot climb four levels with window 0; they can with window 1.
   const std::string why = pitchConflict(geo, s, g, 0, 5);
   EXPECT_NE(why.find("max_pitch_deg = 5"), std::string::npos) << why;

@@ -18,9 +18,6 @@
 
 namespace iaco3d {
 
-// TEMPORARY until core/options.hpp on main has it (merge main, then delete these two lines).
-inline constexpr int kMaxWindow = 7;
-
 /// The largest vertical move window whose lattice steps respect max_pitch_deg: a step of dv
 /// levels across one plane climbs dv·dz over at least the main-axis spacing, so
 /// window_vertical = floor(tan(pitch)·d_main/dz), capped at kMaxWindow. The main axis is the one
