@@ -53,8 +53,9 @@ bool slideAlongObstacle(const Vec3& a, Vec3& v, const Vec3& b, SegmentTest<Map>&
   for (int level = 0; level < 5 && moves < 256; ++level, step /= 4) {
     bool better = false;
     for (int dir = 0; dir < 27 && !better; ++dir) {
-      if (dir == 13) continue;  // (0, 0, 0)
-      const Vec3 y = x + step * Vec3(dir % 3 - 1, dir / 3 % 3 - 1, dir / 9 - 1);
+      if (dir == 13) continue;                                             // (0, 0, 0)
+      const int dx = dir % 3 - 1, dy = dir / 3 % 3 - 1, dz = dir / 9 - 1;  // a cube's neighbours
+      const Vec3 y = x + step * Vec3(dx, dy, dz);
       const double fy = cornerCost(a, y, b);
       if (fy < fx && test(a, y) && test(y, b)) {
         x = y;
@@ -90,7 +91,7 @@ std::vector<Vec3> relaxCorners(std::vector<Vec3> cur, const RefineOptions& opts,
       }
     }
     for (std::size_t i = 1; i + 1 < cur.size(); ++i)
-      active[i] = movedNow[i - 1] || movedNow[i] || movedNow[i + 1];
+      active[i] = movedNow[i - 1] || movedNow[i] || movedNow[i + 1] ? 1 : 0;
     if (gain < opts.refine_tolerance_m) break;
   }
   return cur;

@@ -81,7 +81,9 @@ std::vector<Vec3> dropCollinear(const std::vector<Vec3>& p, Valid&& valid, doubl
   if (p.size() < 3) return p;
   std::vector<Vec3> out{p.front()};
   for (std::size_t n = 1; n + 1 < p.size(); ++n) {
-    const Vec3 a = out.back(), b = p[n + 1], d = b - a;
+    const Vec3 a = out.back();  // a copy: out grows below
+    const Vec3& b = p[n + 1];
+    const Vec3 d = b - a;
     const double L2 = d.squaredNorm();
     bool onLine = false;
     if (L2 > 0) {
