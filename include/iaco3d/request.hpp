@@ -327,7 +327,7 @@ void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& opti
   }
   if (!run.raw) return;
   if (r == 0) report(Progress{Stage::kRefine, 0, runs});
-  run.refined = refinePath(map, run.raw.positions, options.refine);
+  run.refined = refinePath(map, run.raw.positions, options.refine, until);
 }
 
 }  // namespace detail
