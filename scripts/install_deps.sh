@@ -6,7 +6,7 @@ APT="apt-get install -y -q -o DPkg::Lock::Timeout=600 --no-install-recommends"
 if [ "${IACO3D_SKIP_APT_UPDATE:-0}" != 1 ]; then apt-get update -q; fi
 $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-dev \
   nlohmann-json3-dev libgdal-dev liboctomap-dev octomap-tools libbenchmark-dev libompl-dev \
-  python3-numpy python3-matplotlib clang-format \
+  python3-numpy python3-matplotlib clang-format clang-14 \
   catkin ros-cmake-modules libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev \
   libvisualization-msgs-dev libsensor-msgs-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev \
   librostest-dev python3-rostest python3-roslaunch rospack-tools rosbash catkin-lint \

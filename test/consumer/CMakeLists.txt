@@ -7,3 +7,7 @@ if(DEFINED EXPECTED_PREFIX AND NOT iaco3d_DIR MATCHES "^${EXPECTED_PREFIX}/")
 endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE iaco3d::core)
+if(DEFINED README_EXAMPLE)  # the C++ block of README.md's "Using the library"
+  add_executable(readme_example ${README_EXAMPLE})
+  target_link_libraries(readme_example PRIVATE iaco3d::core)
+endif()
