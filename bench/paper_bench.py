@@ -380,6 +380,7 @@ def main():
         {"scenarios": stage_scenarios, "ablation": stage_ablation, "sweep": stage_sweep,
          "fine": stage_fine, "validation": stage_validation}[st](b, res)
     res["bench_time_s"] = time.time() - b.t0
+    res["machine"]["load_end"] = list(os.getloadavg())  # 1, 5, 15 min load averages (uptime)
     with open(res_path + ".tmp", "w") as f:
         json.dump(res, f, indent=1)
     os.replace(res_path + ".tmp", res_path)
@@ -393,7 +394,8 @@ def machine():
         except OSError:
             return ""
     return {"nproc": sh("nproc"), "cpu": sh("lscpu | grep 'Model name' | sed 's/.*: *//'"),
-            "date": time.strftime("%Y-%m-%d %H:%M %Z"), "commit": sh("git -C '%s' rev-parse --short HEAD" % ROOT)}
+            "date": time.strftime("%Y-%m-%d %H:%M %Z"), "commit": sh("git -C '%s' rev-parse --short HEAD" % ROOT),
+            "load_start": list(os.getloadavg())}
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ usage: paper_report.py RESULTS_JSON DOCS_MD IMG_REL_DIR
 import json
 import os
 import statistics
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -24,6 +25,28 @@ def f3(x):
 
 def pct(x):
     return "%+.2f %%" % x if abs(x) >= 0.005 else "%+.3f %%" % x
+
+
+def report_commit():
+    """The commit this page is generated at (`git rev-parse --short HEAD`)."""
+    try:
+        return subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(__file__)), "rev-parse",
+                               "--short", "HEAD"], stdout=subprocess.PIPE, text=True).stdout.strip()
+    except OSError:
+        return "unknown"
+
+
+COMMIT = report_commit()
+
+
+def commentary(text):
+    """Prose that interprets the numbers rather than being computed from them: marked as such,
+    with the commit it was written for, so that a reader can tell when it may have gone stale."""
+    return "*Commentary (written for commit %s; not computed from the numbers):* %s" % (COMMIT, text)
+
+
+def count_text(k, n):
+    return "none of %d" % n if k == 0 else "all %d" % n if k == n else "%d of %d" % (k, n)
 
 
 def improved_after_first(s):
@@ -101,6 +124,36 @@ def cmp(a, b, tol=0.0005):
     return "tie" if abs(a - b) <= tol else yes(a < b)
 
 
+def ablation_verdict(abl, runs, gaps, tol=0.05):
+    """The ablation's verdict paragraph, every comparison computed (tol: percentage points that
+    count as equal)."""
+    base = abl.get("paper IACO (faithful, Table 1)")
+    single = [(k, g) for k, g in abl.items() if base and k != "paper IACO (faithful, Table 1)"
+              and "+" not in k and not k.startswith(("default", "paper ACO"))]
+    moved = sorted(((statistics.mean(base) - statistics.mean(g), k) for k, g in single), reverse=True)
+    big = [k for d, k in moved if d > 1.0]
+    t = ("The ablation below changes one ambiguous choice at a time (%d seeds). Of the %d single changes "
+         "to the faithful IACO (%s), %s lower its mean gap (over the three scenarios) by more than one "
+         "percentage point: %s. " % (
+             runs, len(single), gaps("paper IACO (faithful, Table 1)"), count_text(len(big), len(single)),
+             "; ".join("%s (%s)" % (k, gaps(k)) for k in big) or "none"))
+    dflt, a0 = abl.get("default IACO"), abl.get("default, alpha = 0 (pheromone off: heuristic only)")
+    if dflt:
+        t += "The library default (local update off, q0 = 0.7, w_goal = 10 together) reaches %s. " % gaps("default IACO")
+    if "paper ACO (Table 1)" in abl and "default ACO" in abl:
+        t += "The same q0 and w_goal take the classic ACO from %s to %s. " % (gaps("paper ACO (Table 1)"), gaps("default ACO"))
+    if dflt and a0:
+        better = sum(x < y - tol for x, y in zip(a0, dflt))
+        worse = sum(x > y + tol for x, y in zip(a0, dflt))
+        t += ("The default IACO with its pheromone switched off (α = 0, heuristic and exploitation only) "
+              "reaches %s: better than with the pheromone in %s scenarios, worse in %s (equal within "
+              "%.2f percentage points otherwise). " % (gaps("default, alpha = 0 (pheromone off: heuristic only)"),
+                                                      count_text(better, len(dflt)), count_text(worse, len(dflt)), tol))
+        t = ("**%s** " % ("The pheromone exclusion is not what makes the default IACO good." if worse == 0 else
+                          "The pheromone exclusion helps the default IACO in %s scenarios." % count_text(worse, len(dflt)))) + t
+    return t + "\n"
+
+
 def yes(b):
     return "yes" if b else "**no**"
 
@@ -119,10 +172,18 @@ def main():
              "bench/paper_report.py); do not edit by hand -->\n")
     L.append("Regenerate everything on this page (tables and pictures) from a clean build with one "
              "command:\n\n```sh\nscripts/results.sh\n```\n")
-    L.append("Machine: `nproc` = %s, `lscpu | grep 'Model name'` = %s; run %s at commit %s; the whole "
-             "benchmark took %.0f s. Times are wall-clock per colony (one run of %s), without the graph "
-             "build.\n" % (m["nproc"], m["cpu"], m["date"], m["commit"], res.get("bench_time_s", 0),
-                           "the colony"))
+    load = ""
+    if "load_start" in m:
+        load = " Load average (1 / 5 / 15 min, `uptime`) at the start %s, at the end %s: %s." % (
+            " / ".join("%.1f" % x for x in m["load_start"]),
+            " / ".join("%.1f" % x for x in m.get("load_end", [float("nan")] * 3)),
+            "the 2 cores were shared with other jobs, so times are inflated and noisy"
+            if max(m["load_start"][0], m.get("load_end", [0])[0]) > float(m["nproc"] or 1) else
+            "the machine was not oversubscribed")
+    L.append("Machine: `nproc` = %s, `lscpu | grep 'Model name'` = %s; benchmark run %s at commit %s, "
+             "page generated at commit %s; the whole benchmark took %.0f s.%s Times are wall-clock per "
+             "colony (one run of the colony), without the graph build.\n" % (
+                 m["nproc"], m["cpu"], m["date"], m["commit"], COMMIT, res.get("bench_time_s", 0), load))
     # ---- verdict
     L.append("## Verdict\n")
     L.append("The paper claims (Tables 2–7) that IACO finds shorter and more stable paths than the "
@@ -147,43 +208,40 @@ def main():
             pct(da["gap_mean_pct"])))
     L.append("")
     n_short = sum(v["shorter"] for v in V)
+    imp_iaco = [improved_after_first(v["iaco"]) for v in V]
+    imp_aco = [improved_after_first(v["aco"]) for v in V]
+    n_col = len(V[0]["iaco"]["lengths_km"])
+    head = ("The faithful reading of the paper does not reproduce its claim" if n_short == 0 else
+            "The faithful reading of the paper reproduces its ordering" if n_short == len(V) else
+            "The faithful reading of the paper reproduces its claim only in part")
+    lock = ("The faithful IACO never improves after its first iteration (%s of its %d colonies per "
+            "scenario do; ACO: %s)" if sum(imp_iaco) == 0 else
+            "The faithful IACO improves after its first iteration in %s of its %d colonies per "
+            "scenario (ACO: %s)") % (" / ".join(map(str, imp_iaco)), n_col, " / ".join(map(str, imp_aco)))
     L.append(
-        "**The faithful reading of the paper does not reproduce its claim.** With Table 1's parameters "
-        "and eq. 1–15 as printed, IACO's mean path is shorter than ACO's in %d of %d scenarios; "
-        "it is %s above the exact optimum where the classic ACO is %s. The reason is visible in the "
-        "column *improved after iteration 1*: the faithful IACO never improves after its first "
-        "iteration (%s of its %d colonies per scenario do). Eq. 11 adds Q^k = 100 to the ant's own "
-        "τ^k = τ0 = 1 on every node it passes, and eq. 8 weighs a node by (τ^k / Σ_{m≠k} τ^m)^α "
-        "with α = 5: after one walk an ant prefers its own nodes by a factor ≈ (101)^5 ≈ 10^10 and "
-        "avoids every other ant's, so each ant replays its first path for ever and the colony's "
-        "result is the best of ten first walks. And because the exclusion is a ratio between ants, "
-        "no deposit can attract the whole colony to a good path (deposited on every field it "
-        "cancels, on one ant's field it repels the other nine), so the pheromone cannot learn.\n" % (
-            n_short, len(V), " / ".join(pct(v["iaco"]["gap_mean_pct"]) for v in V),
-            " / ".join(pct(v["aco"]["gap_mean_pct"]) for v in V),
-            " / ".join(str(improved_after_first(v["iaco"])) for v in V), len(V[0]["iaco"]["lengths_km"])))
+        "**%s.** With Table 1's parameters and eq. 1–15 as printed, IACO's mean path is shorter than "
+        "ACO's in %s scenarios; it is %s above the exact optimum where the classic ACO is %s. "
+        "%s (column *improved after iteration 1*).\n" % (
+            head, count_text(n_short, len(V)), " / ".join(pct(v["iaco"]["gap_mean_pct"]) for v in V),
+            " / ".join(pct(v["aco"]["gap_mean_pct"]) for v in V), lock))
+    L.append(commentary(
+        "why the faithful IACO locks in. Eq. 11 adds Q^k = 100 to the ant's own τ^k = τ0 = 1 on every "
+        "node it passes, and eq. 8 weighs a node by (τ^k / Σ_{m≠k} τ^m)^α with α = 5: after one walk "
+        "an ant prefers its own nodes by a factor ≈ (101)^5 ≈ 10^10 and avoids every other ant's, so "
+        "an ant tends to replay its first path and the colony's result is close to the best of ten "
+        "first walks. Because the exclusion is a ratio between ants, no deposit can attract the whole "
+        "colony to a good path (deposited on every field it cancels, on one ant's field it repels the "
+        "other nine).") + "\n")
     abl = {row["label"]: [x["gap_mean_pct"] for x in row["scenarios"]] for row in res.get("ablation", {}).get("rows", [])}
 
     def gaps(label):
         return " / ".join(pct(x) for x in abl[label]) if label in abl else "(not run)"
 
-    L.append(
-        "**What makes IACO good is not the pheromone exclusion.** The ablation below changes one "
-        "ambiguous choice at a time (%d seeds). Only three matter: switching the additive local update "
-        "(eq. 11) off removes the lock-in (%s); ACS exploitation q0 = 0.7 (take the best candidate with "
-        "probability q0 — §3.3.2 names a \"pseudo-random proportional rule\" but prints only the "
-        "roulette) makes the walks follow the heuristic; a stronger goal term w_goal = 10 in eq. 1 "
-        "makes the heuristic point at the goal. Together (the library default) they bring IACO to %s "
-        "of the optimum. The same q0 and w_goal take the classic ACO from %s to %s, and the default "
-        "IACO with its pheromone switched off (α = 0, heuristic and exploitation only) reaches %s, "
-        "as good as with it or better: the quality comes from the exploitation and the heuristic, not "
-        "from the exclusion.\n" % (
-            res.get("ablation", {}).get("runs", 0), gaps("local update eq. 11 off"),
-            gaps("default IACO"), gaps("paper ACO (Table 1)"), gaps("default ACO"),
-            gaps("default, alpha = 0 (pheromone off: heuristic only)")))
+    if abl:
+        L.append(ablation_verdict(abl, res.get("ablation", {}).get("runs", 0), gaps))
     # The paper's lengths against the straight line between its own points (1 km planes and nodes,
     # heights in metres): how far above a straight crossing its IACO and its ACO were.
-    rows = []
+    rows, paper_vs_ours = [], []
     for scn, v in zip(res["scenarios"], V):
         a, b = scn["paper_start"], scn["paper_goal"]
         straight = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2 + ((b[2] - a[2]) / 1000.0) ** 2) ** 0.5
@@ -192,41 +250,63 @@ def main():
                         scn["id"], pct(100 * (statistics.mean(scn["paper"]["iaco"]) / straight - 1)),
                         pct(100 * (statistics.mean(scn["paper"]["aco"]) / straight - 1)), straight,
                         pct(v["iaco"]["gap_mean_pct"]), pct(v["aco"]["gap_mean_pct"])))
-    L.append("**Where the paper's ratio likely comes from.** Measured against the straight line between "
-             "the paper's own start and goal, its IACO is about as far from a short path as our faithful "
-             "IACO is from the optimum, but its classic ACO is far worse than ours (" + "; ".join(rows) +
-             "). The paper's IACO/ACO ratios of 0.76–0.86 therefore reflect a weak ACO baseline more than a "
-             "strong IACO; a classic ACO with Table 1's parameters, implemented as eq. 10, 13 and 14 "
-             "describe, beats the faithful IACO in %d of %d scenarios here.\n" % (
-                 sum(not v["shorter"] for v in V), len(V)))
+        paper_vs_ours.append((100 * (statistics.mean(scn["paper"]["aco"]) / straight - 1), v["aco"]["gap_mean_pct"]))
+    worse_aco = sum(pa_gap > oa_gap for pa_gap, oa_gap in paper_vs_ours)
+    L.append("**The paper's own lengths against the straight line** between its start and goal, beside "
+             "ours against the exact optimum (" + "; ".join(rows) + "): the paper's classic ACO is further "
+             "above its straight line than our classic ACO is above the optimum in %s scenarios, and a "
+             "classic ACO with Table 1's parameters, implemented as eq. 10, 13 and 14 describe, beats the "
+             "faithful IACO here in %s scenarios.\n" % (
+                 count_text(worse_aco, len(V)), count_text(sum(not v["shorter"] for v in V), len(V))))
+    if worse_aco == len(V):
+        L.append(commentary("the paper's IACO/ACO ratios of 0.76–0.86 then reflect a weak ACO baseline "
+                            "more than a strong IACO (the straight line is a lower bound, not the "
+                            "optimum of the paper's terrain, so this is an estimate).") + "\n")
     nd = sum(cmp(v["def"]["mean_km"], v["def_aco"]["mean_km"]) != "**no**" for v in V)
     ns = sum(cmp(v["def"]["std_km"], v["def_aco"]["std_km"]) != "**no**" for v in V)
+    margin = sum(v["def_ratio"] > v["paper_ratio"] for v in V)
     txt = ("**With the tuned defaults on both colonies**, IACO's mean is shorter than ACO's (or equal within half a metre) "
            "in %d of %d scenarios and its spread smaller (or equal) in %d of %d: %s" % (
                nd, len(V), ns, len(V),
-               "on these three crossings the paper's ordering holds, by a much smaller margin than the "
-               "paper's (ratios in the table above)." if nd == len(V) and ns == len(V) else
+               "on these three crossings the paper's ordering holds (IACO/ACO %s against the paper's %s)." % (
+                   " / ".join("%.4f" % v["def_ratio"] for v in V), " / ".join("%.3f" % v["paper_ratio"] for v in V))
+               if nd == len(V) and ns == len(V) else
                "the paper's ordering holds only in part." if nd or ns else "the paper's ordering does not hold."))
+    if nd == len(V) and margin == len(V):
+        txt += " The margin is smaller than the paper's in every scenario."
     if "validation" in res and res["validation"].get("aco_per_pair"):
         va = res["validation"]
         d = [g for g in va["grid"] if g["q0"] == 0.7 and g["w_goal"] == 10]
         if d:
-            txt += (" It does not generalise: on the %d held-out crossings the classic ACO with the same "
-                    "settings averages %s to IACO's %s (worst crossing %s against %s), and IACO with "
-                    "its pheromone switched off (α = 0) averages %s (worst %s): ACO's pheromone learns, "
-                    "IACO's makes little difference." % (
-                        len(va["pairs"]), pct(statistics.mean(va["aco_per_pair"])), pct(d[0]["gap_mean_pct"]),
-                        pct(max(va["aco_per_pair"])), pct(d[0]["gap_max_of_means_pct"]),
-                        pct(statistics.mean(va.get("alpha0_per_pair", [float("nan")]))),
-                        pct(max(va.get("alpha0_per_pair", [float("nan")])))))
+            aco_mean, iaco_mean = statistics.mean(va["aco_per_pair"]), d[0]["gap_mean_pct"]
+            a0 = va.get("alpha0_per_pair", [float("nan")])
+            txt += (" On the %d held-out crossings %s: the classic ACO with the same settings averages %s "
+                    "to IACO's %s (worst crossing %s against %s), and IACO with its pheromone switched off "
+                    "(α = 0) averages %s (worst %s), %.2f percentage points from IACO with it." % (
+                        len(va["pairs"]),
+                        "the ordering reverses" if aco_mean < iaco_mean else "the ordering holds",
+                        pct(aco_mean), pct(iaco_mean), pct(max(va["aco_per_pair"])),
+                        pct(d[0]["gap_max_of_means_pct"]), pct(statistics.mean(a0)), pct(max(a0)),
+                        abs(statistics.mean(a0) - iaco_mean)))
     L.append(txt + "\n")
     ok = [v["def"]["gap_mean_pct"] <= 2.0 for v in V]
+    elsewhere = []
+    va = res.get("validation", {})
+    dv = [g for g in va.get("grid", []) if g["q0"] == 0.7 and g["w_goal"] == 10]
+    if dv:
+        elsewhere.append("on the held-out crossings (below) the default IACO's mean is within 2 %% on %d of "
+                         "%d (worst %s)" % (dv[0]["pairs_within_2pct"], len(va["pairs"]),
+                                           pct(dv[0]["gap_max_of_means_pct"])))
+    fine_rows = [r for r in res.get("fine", {}).get("rows", []) if r["spacing"]]
+    if fine_rows:
+        within = sum(r["default_iaco"]["gap_mean_pct"] <= 2.0 for r in fine_rows)
+        elsewhere.append("on the finer lattices on %d of %d (worst %s)" % (
+            within, len(fine_rows), pct(max(r["default_iaco"]["gap_mean_pct"] for r in fine_rows))))
     L.append("**Quality target** (default IACO mean within 2 %% of the exact optimum in every "
              "scenario): %s.%s\n" % (
                  "met in all %d scenarios" % len(V) if all(ok) else "missed in scenario(s) %s" % ", ".join(
                      str(v["id"]) for v, o in zip(V, ok) if not o),
-                 " On held-out crossings (below) and on finer lattices it is not met everywhere; "
-                 "see those sections for by how much and why." ))
+                 (" Elsewhere: " + "; ".join(elsewhere) + ".") if elsewhere else ""))
     # ---- configurations
     L.append("## Set-up\n")
     L.append("* Lattice: the paper's Table 1 layout, 21 planes × 21 nodes × 11 depth levels: one plane "
@@ -265,16 +345,22 @@ def main():
                 " / ".join("%.3f" % s["std_km"] for s in row["scenarios"])))
         L.append("")
         L.append("![Ablation: mean gap per variant and scenario](%s/results_ablation.png)\n" % img)
-        L.append("Reading the table: the global-deposit target (best ant or every ant), iteration- "
-                 "versus global-best and the units of Q^k / f barely move the faithful IACO, because "
-                 "with the local update on the ants are locked before any global deposit counts. Q^k = 1 "
-                 "or α = 1 weaken the lock a little. Switching eq. 11 off halves the gap; q0 then lets "
-                 "the walks exploit the heuristic, and w_goal points the heuristic at the goal. In the "
-                 "default configuration, a global deposit on every ant's field gives exactly the result "
-                 "of α = 0 (%s against %s): a deposit common to all fields cancels in the ratio of eq. 8, "
-                 "so the exclusion pheromone can only repel, never gather the colony.\n" % (
-                     gaps("default, global deposit to every ant"),
-                     gaps("default, alpha = 0 (pheromone off: heuristic only)")))
+        all_ants = abl.get("default, global deposit to every ant")
+        alpha0 = abl.get("default, alpha = 0 (pheromone off: heuristic only)")
+        if all_ants and alpha0:
+            L.append("In the default configuration, a global deposit on every ant's field gives %s of "
+                     "α = 0 (%s against %s)." % (
+                         "exactly the result" if all_ants == alpha0 else "a different result from that",
+                         gaps("default, global deposit to every ant"),
+                         gaps("default, alpha = 0 (pheromone off: heuristic only)")) +
+                     (" A deposit common to all fields cancels in the ratio of eq. 8, so the exclusion "
+                      "pheromone can only repel, never gather the colony.\n" if all_ants == alpha0 else "\n"))
+        L.append(commentary(
+            "reading the table, the global-deposit target (best ant or every ant), iteration- versus "
+            "global-best and the units of Q^k / f barely move the faithful IACO, because with the local "
+            "update on the ants are locked before any global deposit counts; Q^k = 1 or α = 1 weaken the "
+            "lock a little; with eq. 11 off, q0 lets the walks exploit the heuristic, and w_goal points "
+            "the heuristic at the goal.") + "\n")
     # ---- validation
     if "validation" in res:
         va = res["validation"]
@@ -301,17 +387,22 @@ def main():
             rank_mean = 1 + sum(g["gap_mean_pct"] < d["gap_mean_pct"] for g in va["grid"])
             rank_max = 1 + sum(g["gap_max_of_means_pct"] < d["gap_max_of_means_pct"] for g in va["grid"])
             hard = [p for p, g in zip(va["pairs"], d["per_pair"]) if g > 2]
+            aco_better = sum(a < g for a, g in zip(va["aco_per_pair"], d["per_pair"]))
+            hard_aco_better = sum(a < g for a, g in zip(va["aco_per_pair"], d["per_pair"]) if g > 2)
             L.append("The defaults q0 = 0.7, w_goal = 10 rank %d of %d by mean gap (%s) and %d of %d by "
-                     "the worst crossing (%s). They are within 2 %% on %d of %d crossings; the others "
-                     "(%s) are long diagonal crossings, where IACO stays several per cent above the "
-                     "optimum because its pheromone cannot concentrate the colony on the best path (see "
-                     "the verdict). The classic ACO with the same q0 and w_goal learns and does better "
-                     "there: mean %s, worst crossing %s, per crossing %s.\n" % (
+                     "the worst crossing (%s). They are within 2 %% on %d of %d crossings; the others: "
+                     "%s. The classic ACO with the same q0 and w_goal has mean %s, worst crossing %s, per "
+                     "crossing %s: shorter than IACO on %s crossings, and on %s of those where IACO is "
+                     "above 2 %%.\n" % (
                          rank_mean, len(va["grid"]), pct(d["gap_mean_pct"]), rank_max, len(va["grid"]),
                          pct(d["gap_max_of_means_pct"]), d["pairs_within_2pct"], len(va["pairs"]),
-                         ", ".join("%d (%s)" % (p["id"], pct(g)) for p, g in zip(va["pairs"], d["per_pair"]) if g > 2),
+                         ", ".join("%d (%s)" % (p["id"], pct(g)) for p, g in zip(va["pairs"], d["per_pair"]) if g > 2) or "none",
                          pct(statistics.mean(va["aco_per_pair"])), pct(max(va["aco_per_pair"])),
-                         " / ".join("%.2f" % g for g in va["aco_per_pair"])))
+                         " / ".join("%.2f" % g for g in va["aco_per_pair"]),
+                         count_text(aco_better, len(va["pairs"])), count_text(hard_aco_better, len(hard))))
+            if hard:
+                L.append(commentary("the crossings above 2 % are long diagonal ones, where IACO's pheromone "
+                                    "cannot concentrate the colony on the best path (see the verdict).") + "\n")
     # ---- sweep
     if "sweep" in res:
         sw = res["sweep"]
@@ -347,18 +438,31 @@ def main():
         L.append("![Quality and time against lattice size](%s/results_fine.png)\n" % img)
         L.append("Example command (largest lattice, scenario 2): `%s`.\n" % [
             r for r in fi["rows"] if r["scenario"] == 2][-1]["default_iaco"]["command"])
-        L.append("On finer lattices a path makes ten times more choices (210 planes instead of 21), the "
-                 "goal term of the heuristic differs less between neighbouring candidates, and 10 ants × "
-                 "100 iterations explore a far smaller share of the paths: every colony's gap grows; the "
-                 "default IACO's reaches %s on the 100 m lattices (scenarios 1 / 2 / 3), so the 2 %% target "
-                 "does not hold there with Table 1's budget. The exact optimum, by contrast, stays cheap "
-                 "(one sweep over the graph, column *optimum time*) and is the better planner at these "
-                 "sizes.\n" % " / ".join(pct(r["default_iaco"]["gap_mean_pct"]) for r in fi["rows"]
-                                          if r["spacing"] and r["spacing"][0] == 100))
+        base = {scn["id"]: scn["runs"] for scn in res["scenarios"]}
+        finest = [r for r in fi["rows"] if r["spacing"] and r["spacing"][0] == min(
+            q["spacing"][0] for q in fi["rows"] if q["spacing"])]
+        keys = ["paper_aco", "paper_iaco", "default_aco", "default_iaco"]
+        grows = sum(r[k]["gap_mean_pct"] > base[r["scenario"]][k]["gap_mean_pct"] for r in finest for k in keys
+                    if r["scenario"] in base)
+        opt_faster = sum(r.get("optimum_time_s", float("inf")) < r["default_iaco"]["mean_time_s"] for r in fi["rows"])
+        L.append("On the finest lattices (%g m) the mean gap of a colony is larger than on the paper's lattice "
+                 "in %s (colony, scenario) cells; the default IACO's mean gap there is %s (scenarios %s), "
+                 "within 2 %% in %s. The exact optimum (gap 0 by definition) takes less time than one "
+                 "default IACO colony on %s rows (column *optimum time*).\n" % (
+                     finest[0]["spacing"][0] if finest else float("nan"),
+                     count_text(grows, len(finest) * len(keys)),
+                     " / ".join(pct(r["default_iaco"]["gap_mean_pct"]) for r in finest),
+                     " / ".join(str(r["scenario"]) for r in finest),
+                     count_text(sum(r["default_iaco"]["gap_mean_pct"] <= 2 for r in finest), len(finest)),
+                     count_text(opt_faster, len(fi["rows"]))))
+        L.append(commentary("on finer lattices a path makes ten times more choices (210 planes instead of "
+                            "21), the goal term of the heuristic differs less between neighbouring "
+                            "candidates, and 10 ants × 100 iterations explore a far smaller share of the "
+                            "paths.") + "\n")
     L.append("## Notes\n")
     L.append("* Bit-for-bit: each run is seeded (seeds 1..8, `--seed 1 --runs 8`), so the tables regenerate "
-             "identically on the same build; times vary (the machine's 2 cores were shared with other "
-             "jobs during the run, so single timings are noisy; compare orders of magnitude).\n"
+             "identically on the same build; times vary with the machine's load (above), so "
+             "compare orders of magnitude.\n"
              "* The regression test `test/test_quality.cpp` checks, on scenarios 1 and 3 with seeds 1..8, "
              "that the default IACO's mean gap stays within the measured value plus a margin.\n"
              "* The paper's lengths (≈ 25–30 km for a 20–21 km crossing) and ours are on different terrain "

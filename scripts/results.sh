@@ -14,7 +14,8 @@ step() { printf '\n== %s (%s)\n' "$1" "$(date +%H:%M:%S)" >&2; }
 
 step "clean build of iaco3d_plan in $BUILD"
 rm -rf "$BUILD"
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIACO3D_BUILD_TESTS=OFF >/dev/null
+LAUNCHER=(); if command -v ccache >/dev/null; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIACO3D_BUILD_TESTS=OFF "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j"$JOBS" --target iaco3d_plan >/dev/null
 
 step "benchmark (progress: [step/total elapsed] what)"

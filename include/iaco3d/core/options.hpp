@@ -135,7 +135,8 @@ struct ColonyOptions {
   /// ACS "pseudo-random proportional" exploitation: with probability q0 an ant takes the
   /// candidate of highest probability instead of spinning the roulette. 0 = pure roulette,
   /// which is what eq. 9 and Step (4) of §3.3.2 describe (the paper's value, `paperPreset()`).
-  /// Default 0.7: with it IACO's mean stays within 2 % of the optimum (docs/results.md).
+  /// Default 0.7, chosen on held-out crossings (docs/results.md: with it the default IACO's mean
+  /// is within 2 % of the optimum on the paper's three scenarios, not on every held-out crossing).
   double q0 = 0.7;
   /// Path lengths enter K / length (eq. 14) and Q^k / f (eq. 15) in units of this many metres
   /// (1000: kilometres, the unit of the paper's tables).

@@ -37,7 +37,8 @@ struct IterationRecord {
 using IterationCallback = std::function<bool(const IterationRecord&)>;
 
 /// The random source: std::mt19937_64 (fully specified by the C++ standard) and a portable
-/// mapping to [0, 1), so the same seed gives the same path on every platform and compiler.
+/// mapping to [0, 1), so the same seed gives the same path for any thread count; the test
+/// iaco3d_consumer checks that g++ and clang++ builds (x86-64 Linux) print the same paths.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : gen_(seed) {}
