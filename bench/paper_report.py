@@ -114,7 +114,7 @@ def verdict_rows(res):
             "paper_ratio": pi / pa, "ratio": i["mean_km"] / a["mean_km"],
             "shorter": i["mean_km"] < a["mean_km"], "tighter": i["std_km"] < a["std_km"],
             "def_shorter": d["mean_km"] < a["mean_km"], "def_tighter": d["std_km"] < a["std_km"],
-            "def_ratio": d["mean_km"] / a["mean_km"],
+            "def_ratio": d["mean_km"] / r["default_aco"]["mean_km"],
         })
     return rows
 
