@@ -30,9 +30,9 @@
 #include <utility>
 #include <vector>
 
-#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
@@ -119,6 +119,7 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
     const double t0 = ts[i], t1 = ts[i + 1];
     const double tm = 0.5 * (t0 + t1);
     double A = 0, B = 0;  // f(t) = A t² + B t + C on this piece
+    bool inside = true;
     for (int ax = 0; ax < 3; ++ax) {
       const double p = a[ax] + tm * d[ax];
       double c0, e;
@@ -128,9 +129,13 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
         c0 = a[ax] - box.max[ax], e = d[ax];
       else
         continue;
+      inside = false;
       A += e * e;
       B += 2 * c0 * e;
     }
+    // The piece's midpoint lies in the box: the segment meets it. (Evaluating the piece's end
+    // instead can land a rounding error outside the face it crosses: d² ~ 1e-29 > 0.)
+    if (inside) return 0;
     const double t = A > 0 ? std::clamp(-B / (2 * A), t0, t1) : t0;
     best = std::min(best, pointBoxDist2(a + t * d, box));
     if (best == 0) break;

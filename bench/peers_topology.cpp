@@ -1,0 +1,300 @@
+// iaco3d_peers_topology — planning in any topology (issue 9) beside a 26-connected A* (the
+// resolution-complete reference on the same lattice) and OMPL on the same maps, validity rule,
+// start and goal. Prints a Markdown section (scripts/peers_topology.sh adds the header).
+//
+// Scenes: the topology fixtures of test/route_fixtures.hpp (OctoMap trees: harbour basin,
+// breakwater with a far gap, goal behind a block; a bathymetry fjord with two arms) and the real
+// coast data/e_juan_de_fuca_coast_179x106.asc on two lattices (31 levels, and 53 levels =
+// ~1e6 nodes). iaco3d runs as the request pipeline does: the single axis-aligned plane lattice
+// first, planAlongRoute when it cannot join start and goal; then refinePath.
+//
+// Usage: iaco3d_peers_topology [--seeds N] [--budget S]
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "iaco3d/iaco3d.hpp"
+#include "iaco3d/planners/route_planner.hpp"
+#include "route_fixtures.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using namespace iaco3d;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+Vec3 asVec(const ob::State* s) {
+  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
+  return Vec3(r->values[0], r->values[1], r->values[2]);
+}
+
+/// OMPL motions checked with the map's own segment test.
+template <class Map>
+class MapMotions : public ob::MotionValidator {
+ public:
+  MapMotions(const ob::SpaceInformationPtr& si, const Map& map)
+      : ob::MotionValidator(si), map_(map) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    return map_.isSegmentFree(asVec(a), asVec(b));
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last) const override {
+    if (checkMotion(a, b)) return true;
+    last.second = 0;  // the planners used here only need the verdict
+    if (last.first) si_->copyState(last.first, a);
+    return false;
+  }
+
+ private:
+  const Map& map_;
+};
+
+enum class Peer { kRrtConnect, kRrtStar, kBitStar };
+const char* name(Peer p) {
+  return p == Peer::kRrtConnect ? "RRT-Connect + simplify" : p == Peer::kRrtStar ? "RRT*" : "BIT*";
+}
+
+/// One OMPL run in the box [lo, hi] with a wall-clock budget [s]; the length [m] or NaN.
+template <class Map>
+double omplLength(const Map& map, const Vec3& lo, const Vec3& hi, const Vec3& s, const Vec3& g,
+                  Peer peer, double budget) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds b(3);
+  for (int a = 0; a < 3; ++a) b.setLow(a, lo[a]), b.setHigh(a, hi[a]);
+  space->setBounds(b);
+  og::SimpleSetup ss(space);
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  ss.setStateValidityChecker(
+      [&map, si](const ob::State* st) { return si->satisfiesBounds(st) && map.isFree(asVec(st)); });
+  si->setMotionValidator(std::make_shared<MapMotions<Map>>(si, map));
+  ob::ScopedState<> from(space), to(space);
+  for (int a = 0; a < 3; ++a) from[a] = s[a], to[a] = g[a];
+  ss.setStartAndGoalStates(from, to);
+  auto obj = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  obj->setCostThreshold(ob::Cost(0.0));
+  ss.setOptimizationObjective(obj);
+  if (peer == Peer::kRrtConnect) ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+  if (peer == Peer::kRrtStar) ss.setPlanner(std::make_shared<og::RRTstar>(si));
+  if (peer == Peer::kBitStar) ss.setPlanner(std::make_shared<og::BITstar>(si));
+  const auto t0 = Clock::now();
+  if (ss.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) return NAN;
+  og::PathGeometric path = ss.getSolutionPath();
+  if (peer == Peer::kRrtConnect)
+    og::PathSimplifier(si).simplify(path, std::max(0.0, budget - since(t0)));
+  return path.length();
+}
+
+/// What one iaco3d request delivers.
+struct Delivered {
+  bool routed = false;  ///< planAlongRoute (false: the single plane lattice joined the ends)
+  double raw = NAN, refined = NAN, optimum = NAN, time_s = NAN;
+  std::size_t legs = 1;
+  bool valid = false;
+};
+
+/// Every point free, every segment free under the map's check and dense sampling.
+template <class Map>
+bool validPath(const Map& map, const std::vector<Vec3>& p, double step) {
+  for (std::size_t n = 1; n < p.size(); ++n) {
+    if (!map.isSegmentFree(p[n - 1], p[n])) return false;
+    const int k = int(std::ceil((p[n] - p[n - 1]).norm() / step));
+    for (int t = 0; t <= k; ++t)
+      if (!map.isFree(p[n - 1] + (p[n] - p[n - 1]) * (double(t) / std::max(k, 1)))) return false;
+  }
+  return !p.empty();
+}
+
+/// The request as the pipeline runs it: plane lattice first, the route when it cannot.
+template <class Map>
+Delivered request(const Map& map, const Lattice& l, const Index3& s, const Index3& g,
+                  std::uint64_t seed) {
+  PlannerOptions po;
+  po.setColony(seed, po.iaco.ants, po.iaco.iterations, kInf);
+  Delivered d;
+  const auto t0 = Clock::now();
+  std::vector<Vec3> raw;
+  const SearchGraph graph(l, map, s, g, po.search);
+  if (graph.reachable()) {
+    const PlanResult r = plan(graph, po);
+    raw = r.positions;
+    d.optimum = planOptimal(graph).length_m;
+  } else {
+    const RouteResult r = planAlongRoute(map, l, s, g, po);
+    raw = r.positions;
+    d.routed = true;
+    d.optimum = r.optimum_length_m;
+    d.legs = r.legs.size();
+  }
+  if (raw.empty()) return d;
+  const RefinedPath ref = refinePath(map, raw, RefineOptions{});
+  d.time_s = since(t0);
+  d.raw = polylineLength(raw);
+  d.refined = ref ? ref.length_m : NAN;
+  d.valid = ref && validPath(map, ref.positions, l.geometry().spacing.minCoeff() / 20) &&
+            validPath(map, raw, l.geometry().spacing.minCoeff() / 20);
+  return d;
+}
+
+struct Scene {
+  std::string name, unit;  // unit: "m" or "km"
+  std::function<void(int seeds, double budget)> run;
+};
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  int n = 0;
+  for (double x : v)
+    if (!std::isnan(x)) s += x, ++n;
+  return n ? s / n : NAN;
+}
+double maxOf(const std::vector<double>& v) {
+  double m = NAN;
+  for (double x : v)
+    if (!std::isnan(x) && !(x <= m)) m = x;
+  return m;
+}
+double minOf(const std::vector<double>& v) {
+  double m = NAN;
+  for (double x : v)
+    if (!std::isnan(x) && !(x >= m)) m = x;
+  return m;
+}
+
+/// Runs one scene and prints its table rows.
+template <class Map>
+void runScene(const std::string& title, const Map& map, const Lattice& l, const Index3& s,
+              const Index3& g, const Vec3& lo, const Vec3& hi, int seeds, double budget) {
+  const double unit = l.geometry().spacing.x() >= 100 ? 1000 : 1;
+  const char* u = unit == 1000 ? "km" : "m";
+  const Vec3 ps = l.position(s), pg = l.position(g);
+  const auto t0 = Clock::now();
+  const GlobalRoute astar = findRoute(l, map, s, g);
+  const double astarTime = since(t0);
+  std::vector<double> raw, ref, time;
+  Delivered d;
+  int valid = 0;
+  for (int k = 0; k < seeds; ++k) {
+    d = request(map, l, s, g, 1 + std::uint64_t(k));
+    raw.push_back(d.raw);
+    ref.push_back(d.refined);
+    time.push_back(d.time_s);
+    valid += d.valid;
+  }
+  std::printf("### %s\n\n", title.c_str());
+  std::printf("Lattice %d × %d × %d = %lld nodes, start %s, goal %s. iaco3d: %s (%zu leg(s)).\n\n",
+              l.shape()[0], l.shape()[1], l.shape()[2], l.geometry().size(), detail::str(s).c_str(),
+              detail::str(g).c_str(),
+              d.routed ? "the plane lattice cannot join them: planAlongRoute"
+                       : "the single axis-aligned plane lattice joins them",
+              d.legs);
+  std::printf("| method | length [%s] mean (min .. max) | vs A* | time [s] | valid |\n", u);
+  std::printf("|---|---|---|---|---|\n");
+  const double A = astar.length_m;
+  std::printf("| straight line (lower bound) | %.3f | %.3f | | |\n", (pg - ps).norm() / unit,
+              (pg - ps).norm() / A);
+  std::printf("| 26-connected A* (exact on the lattice graph) | %.3f | 1 | %.3f | yes |\n",
+              A / unit, astarTime);
+  std::printf("| iaco3d exact optimum over what the colonies search | %.3f | %.4f | | |\n",
+              d.optimum / unit, d.optimum / A);
+  std::printf("| iaco3d IACO raw, %d seeds | %.3f (%.3f .. %.3f) | %.4f max | %.3f | %d/%d |\n",
+              seeds, mean(raw) / unit, minOf(raw) / unit, maxOf(raw) / unit, maxOf(raw) / A,
+              mean(time), valid, seeds);
+  std::printf(
+      "| iaco3d IACO refined (delivered) | %.3f (%.3f .. %.3f) | %.4f max | (incl.) | %d/%d |\n",
+      mean(ref) / unit, minOf(ref) / unit, maxOf(ref) / unit, maxOf(ref) / A, valid, seeds);
+  double bestOmpl = NAN;
+  const double own = mean(time);
+  for (Peer p : {Peer::kRrtConnect, Peer::kRrtStar, Peer::kBitStar})
+    for (double b : {budget, own}) {
+      if (b == own && p != Peer::kRrtConnect) continue;  // at iaco3d's own time: RRT-Connect only
+      std::vector<double> len;
+      int found = 0;
+      for (int k = 0; k < seeds; ++k) {
+        ompl::RNG::setSeed(1 + k);
+        len.push_back(omplLength(map, lo, hi, ps, pg, p, b));
+        found += !std::isnan(len.back());
+      }
+      if (b == budget)
+        bestOmpl = std::isnan(bestOmpl) ? minOf(len) : std::min(bestOmpl, minOf(len));
+      std::printf("| OMPL %s, %.3f s | %.3f (%.3f .. %.3f) | %.4f min | %.3f | found %d/%d |\n",
+                  name(p), b, mean(len) / unit, minOf(len) / unit, maxOf(len) / unit,
+                  minOf(len) / A, b, found, seeds);
+    }
+  std::printf(
+      "\niaco3d delivered / A*: max %.4f; mean delivered / best OMPL path in %.3g s: %.4f; "
+      "mean request time %.3f s.\n\n",
+      maxOf(ref) / A, budget, mean(ref) / bestOmpl, own);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 3;
+  double budget = 1.0;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const std::string k = argv[a];
+    if (k == "--seeds")
+      seeds = std::atoi(argv[a + 1]);
+    else if (k == "--budget")
+      budget = std::atof(argv[a + 1]);
+    else {
+      std::fprintf(stderr, "usage: iaco3d_peers_topology [--seeds N] [--budget S]\n");
+      return 2;
+    }
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  namespace rf = route_fixtures;
+#ifdef IACO3D_HAVE_OCTOMAP
+  for (const rf::OctoCase& c : {rf::harbourBasin(), rf::breakwater(), rf::behindBlock()}) {
+    const OctomapMap map(fixtures::buildTree(c.scene), {}, c.scene.bounds());
+    const Lattice l = map.lattice(c.scene.geometry());
+    runScene("OctoMap: " + c.scene.name, map, l, c.scene.start, c.scene.goal, map.bounds().min,
+             map.bounds().max, seeds, budget);
+  }
+#endif
+  const auto grid = [&](const std::string& title, const BathymetryMap& map, const Lattice& l,
+                        const Index3& s, const Index3& g) {
+    const BathymetryGrid& gr = map.grid();
+    runScene(title, map, l, s, g, Vec3(gr.xll, gr.yll, l.geometry().origin.z()),
+             Vec3(gr.xmax(), gr.ymax(), -map.options().min_depth), seeds, budget);
+  };
+  {
+    const rf::GridCase c = rf::fjord();
+    const BathymetryMap map(c.grid, c.options);
+    grid("bathymetry: fjord with two arms", map,
+         Lattice::fromMap(map, map.defaultGeometry(c.levels)), c.start, c.goal);
+  }
+  const BathymetryMap coast(
+      readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/e_juan_de_fuca_coast_179x106.asc"),
+      {20.0, 0.0});
+  for (int levels : {31, 53}) {
+    const Lattice l = Lattice::fromMap(coast, coast.defaultGeometry(levels));
+    const Index3 s = snapToLattice(l, coast, Vec3(427200, 5347300, -120), "start");
+    const Index3 g = snapToLattice(l, coast, Vec3(297200, 5417300, -40), "goal");
+    grid("real coast: Strait of Juan de Fuca to off Barkley Sound, " + std::to_string(levels) +
+             " levels",
+         coast, l, s, g);
+  }
+  return 0;
+}

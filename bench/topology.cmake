@@ -1,0 +1,15 @@
+# Planning in any topology (issue 9): iaco3d (plane lattice, else planAlongRoute, then refinePath)
+# beside a 26-connected A* and OMPL on the topology fixtures and the real coast.
+# Run: scripts/peers_topology.sh
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  add_executable(iaco3d_peers_topology peers_topology.cpp)
+  target_include_directories(iaco3d_peers_topology SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_include_directories(iaco3d_peers_topology PRIVATE ${PROJECT_SOURCE_DIR}/test)
+  target_link_libraries(iaco3d_peers_topology PRIVATE iaco3d_core ${OMPL_LIBRARIES})
+  target_compile_options(iaco3d_peers_topology PRIVATE -Wall -Wextra)
+  target_compile_definitions(iaco3d_peers_topology PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET iaco3d_octomap)
+    target_link_libraries(iaco3d_peers_topology PRIVATE iaco3d_octomap)
+  endif()
+endif()

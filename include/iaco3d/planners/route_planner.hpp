@@ -1,0 +1,224 @@
+// iaco3d — the paper's method along a global route, for topologies one axis-aligned plane
+// lattice cannot represent (a goal behind the start's basin wall, a far gap, a fjord arm).
+//
+//   1. the global route: exact 26-connected A* on the map's lattice (search/route.hpp) — finds a
+//      path whenever one exists on that lattice; its length is the route optimum;
+//   2. any-angle waypoints: string pulling of the A* path with the map's isSegmentFree;
+//   3. legs: consecutive waypoints are merged greedily while one plane lattice, with planes
+//      perpendicular to the merged piece's chord, still joins its ends (the exact DP on that leg
+//      lattice reaches the end); a piece no leg lattice joins is kept as its free straight segment;
+//   4. per leg: SearchGraph (S and the heuristic of eq. 1–4 in the leg's frame), the exact DP and
+//      the chosen planner (IACO / ACO / DP); the legs' paths are chained at the junctions.
+//
+// Exact: the A* route (shortest on the 26-connected lattice graph) and each leg's DP (shortest
+// on its leg lattice between its junctions). Heuristic: where the junctions are (string pulling
+// and the greedy merge), so the sum of the legs' optima is the exact optimum over the chained
+// legs, not over every possible chain.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/planner.hpp"
+#include "iaco3d/refine/refine.hpp"
+#include "iaco3d/search/leg_lattice.hpp"
+#include "iaco3d/search/route.hpp"
+
+namespace iaco3d {
+
+/// One leg of a route.
+struct RouteLeg {
+  /// true: planned on its own plane lattice; false: kept as the free straight segment between
+  /// its junctions (no plane lattice joins them).
+  bool plane_lattice = false;
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero();  ///< junctions [m]
+  Vec3 direction = Vec3::UnitX();    ///< unit horizontal normal of the leg's planes (x, y, 0)
+  Index3 shape = Index3::Zero();     ///< leg lattice (planes, nodes across, levels); 0 if straight
+  double optimum_m = 0;              ///< exact shortest path on the leg lattice [m]
+  double length_m = 0;               ///< the delivered path of this leg [m]
+  Status status = Status::kSuccess;  ///< the leg planner's status
+  int iterations = 0;                ///< colony iterations run on this leg
+  std::size_t first = 0, last = 0;   ///< its points in RouteResult::positions (inclusive)
+};
+
+/// What planAlongRoute returns.
+struct RouteResult {
+  Status status = Status::kNoPath;
+  std::string message;          ///< why there is no path (with the component diagnostic)
+  std::vector<Vec3> positions;  ///< the chained raw path [m], start first, goal last
+  double length_m = std::numeric_limits<double>::infinity();  ///< its length [m]
+  std::vector<RouteLeg> legs;
+  GlobalRoute route;  ///< the A* route (route.length_m: the route optimum)
+  double optimum_length_m = std::numeric_limits<double>::infinity();  ///< Σ legs' optima [m]
+  double time_s = 0;                                                  ///< whole call [s]
+
+  explicit operator bool() const { return !positions.empty(); }
+};
+
+namespace detail {
+
+/// A leg lattice with its graph (the graph points into the lattice, hence the indirection).
+struct LegPlan {
+  LegLayout layout;
+  std::unique_ptr<Lattice> lattice;
+  std::unique_ptr<SearchGraph> graph;
+};
+
+/// True when the waypoints way[i..j] advance monotonically along the chord way[i] → way[j]:
+/// a plane lattice only advances, so a piece that turns back is not worth a graph.
+inline bool advancesAlongChord(const std::vector<Vec3>& pts, const std::vector<int>& way, int i,
+                               int j) {
+  const Vec3 a = pts[std::size_t(way[i])], b = pts[std::size_t(way[j])];
+  const Eigen::Vector2d h(b.x() - a.x(), b.y() - a.y());
+  double prev = 0;
+  for (int w = i + 1; w <= j; ++w) {
+    const Vec3& p = pts[std::size_t(way[w])];
+    const double s = h.dot(Eigen::Vector2d(p.x() - a.x(), p.y() - a.y()));
+    if (s < prev) return false;
+    prev = s;
+  }
+  return prev > 0;
+}
+
+/// The leg lattice of route points [first, last] of `pts`, or null when it cannot join them.
+template <class Map>
+std::unique_ptr<LegPlan> tryLeg(const Map& map, const Lattice& world, const std::vector<Vec3>& pts,
+                                int first, int last, const SearchOptions& search) {
+  const LatticeGeometry& wg = world.geometry();
+  const double step = std::min(wg.spacing.x(), wg.spacing.y());
+  const Vec3 a = pts[std::size_t(first)], b = pts[std::size_t(last)];
+  const std::vector<Vec3> piece(pts.begin() + first, pts.begin() + last + 1);
+  constexpr int kMaxHalfWidth = 200;  // nodes across; wider pieces are split into more legs
+  const int margin = std::max(2, search.window_lateral);
+  const int half = int(std::ceil(corridorHalfWidth(a, b, piece) / step)) + margin;
+  if (half > kMaxHalfWidth) return nullptr;
+  auto leg = std::make_unique<LegPlan>();
+  if (!layoutLeg(a, b, step, half, wg, leg->layout)) return nullptr;
+  const FramedMap<Map> local(map, leg->layout.frame);
+  leg->lattice = std::make_unique<Lattice>(Lattice::fromMap(local, leg->layout.geometry));
+  if (!leg->lattice->feasible(leg->layout.start) || !leg->lattice->feasible(leg->layout.goal))
+    return nullptr;
+  leg->graph = std::make_unique<SearchGraph>(*leg->lattice, local, leg->layout.start,
+                                             leg->layout.goal, search);
+  if (!leg->graph->reachable()) return nullptr;
+  return leg;
+}
+
+/// Runs the chosen planner on one leg graph, stopping when `stop` fires.
+inline PlanResult planLeg(const SearchGraph& graph, const PlannerOptions& opts,
+                          const Termination& stop, std::uint64_t seed) {
+  if (opts.algorithm == Algorithm::kOptimal) return planOptimal(graph);
+  PlannerOptions o = opts;
+  o.iaco.seed = o.aco.seed = seed;
+  PlanResult r = plan(graph, o, [&stop](const IterationRecord&) { return !stop(); });
+  if (r.status == Status::kCancelled && stop.expired()) r.status = Status::kTimedOut;
+  return r;
+}
+
+/// Appends a leg's points to the chained path (its first point is the previous leg's last).
+inline void appendLeg(RouteResult& out, RouteLeg& leg, const std::vector<Vec3>& pts) {
+  if (out.positions.empty()) out.positions.push_back(pts.front());
+  leg.first = out.positions.size() - 1;
+  for (std::size_t n = 1; n < pts.size(); ++n) out.positions.push_back(pts[n]);
+  leg.last = out.positions.size() - 1;
+  leg.length_m = polylineLength(pts);
+}
+
+/// The straight leg a → b (a free segment of the string-pulled route).
+inline RouteLeg straightLeg(const Vec3& a, const Vec3& b) {
+  RouteLeg leg;
+  leg.from = a;
+  leg.to = b;
+  const Eigen::Vector2d h(b.x() - a.x(), b.y() - a.y());
+  if (h.norm() > 0) leg.direction = Vec3(h.x(), h.y(), 0) / h.norm();
+  leg.optimum_m = (b - a).norm();
+  return leg;
+}
+
+/// The leg planned on its own lattice: world positions with the junctions exact.
+template <class Map>
+std::vector<Vec3> legPath(const Map& map, const LegPlan& lp, const PlanResult& r, const Vec3& a,
+                          const Vec3& b, bool edgeCheck) {
+  std::vector<Vec3> pts;
+  for (const Vec3& p : r.positions) pts.push_back(lp.layout.frame.toWorld(p));
+  pts.front() = a;  // the same node, up to rounding of the frame
+  pts.back() = b;
+  if (edgeCheck)
+    for (std::size_t n = 1; n < pts.size(); ++n)
+      if (!map.isSegmentFree(pts[n - 1], pts[n])) return {};  // re-checked in the world
+  return pts;
+}
+
+}  // namespace detail
+
+/// Plans from `start` to `goal` (lattice indices) in any topology: the global route, its legs,
+/// the chosen planner on each leg. Status kNoPath with the component diagnostic when no
+/// collision-free lattice path exists; kTimedOut when `stop` fires (before the route is found:
+/// no path; after it: the remaining legs are kept straight, which is the best so far).
+/// @throw InvalidInput for infeasible or out-of-lattice endpoints, or invalid options.
+template <class Map>
+RouteResult planAlongRoute(const Map& map, const Lattice& lattice, const Index3& start,
+                           const Index3& goal, const PlannerOptions& opts,
+                           const Termination& stop = Termination()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlannerOptions po = opts;
+  po.validate();
+  RouteResult out;
+  out.route = findRoute(lattice, map, start, goal, po.search.edge_check, stop);
+  const auto finish = [&](RouteResult& r) -> RouteResult& {
+    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  if (!out.route) {
+    out.status = out.route.status;
+    out.message = out.route.message;
+    return finish(out);
+  }
+  const std::vector<Vec3>& pts = out.route.positions;
+  const std::vector<int> way = stringPull(map, pts);
+  out.status = Status::kSuccess;
+  out.optimum_length_m = 0;
+  for (std::size_t i = 0; i + 1 < way.size();) {
+    // Greedy merge: extend the leg while one plane lattice still joins its ends.
+    std::unique_ptr<detail::LegPlan> best;
+    std::size_t j = i + 1;
+    for (std::size_t k = i + 1; k < way.size() && !stop(); ++k) {
+      if (!detail::advancesAlongChord(pts, way, int(i), int(k))) break;
+      auto leg = detail::tryLeg(map, lattice, pts, way[i], way[k], po.search);
+      if (!leg) break;
+      best = std::move(leg);
+      j = k;
+    }
+    const Vec3 a = pts[std::size_t(way[i])], b = pts[std::size_t(way[j])];
+    RouteLeg leg = detail::straightLeg(a, b);
+    std::vector<Vec3> legPts{a, b};
+    if (best) {
+      const PlanResult opt = planOptimal(*best->graph);
+      const PlanResult r = detail::planLeg(*best->graph, po, stop, po.iaco.seed + out.legs.size());
+      std::vector<Vec3> p =
+          r ? detail::legPath(map, *best, r, a, b, po.search.edge_check) : std::vector<Vec3>{};
+      if (!p.empty()) {
+        legPts = std::move(p);
+        leg.plane_lattice = true;
+        leg.shape = best->layout.geometry.shape;
+        leg.optimum_m = opt.length_m;
+        leg.status = r.status;
+        leg.iterations = r.iterations;
+        if (r.status != Status::kSuccess) out.status = r.status;
+      }
+    } else if (stop()) {
+      leg.status = out.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+    }
+    detail::appendLeg(out, leg, legPts);
+    out.optimum_length_m += leg.optimum_m;
+    out.legs.push_back(leg);
+    i = j;
+  }
+  out.length_m = polylineLength(out.positions);
+  return finish(out);
+}
+
+}  // namespace iaco3d

@@ -1,0 +1,227 @@
+// iaco3d — the global route: a resolution-complete search over the lattice the map provides, in
+// any topology (harbour basins, breakwaters, fjords, coasts).
+//
+// 26-connected A* over the lattice nodes: a node is usable when the Lattice marks it feasible,
+// an edge when the map's own isSegmentFree accepts its segment (with SearchOptions::edge_check;
+// without it, nodes only, as the plane graph does). Edge cost = Euclidean length [m]; the
+// heuristic is the Euclidean distance to the goal, admissible and consistent, so the first time
+// the goal is expanded its cost is the exact shortest path on this graph (the route optimum).
+// When the goal cannot be reached, the search has exhausted the start's free component, and the
+// result says so: its size, the node of it nearest to the goal, and what the map says about the
+// first blocked point beyond that node towards the goal (land, seabed, clearance, min depth,
+// unknown space...).
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/core/types.hpp"
+#include "iaco3d/search/lattice.hpp"
+
+namespace iaco3d {
+
+/// The shortest 26-connected lattice path between two nodes, or why none exists.
+struct GlobalRoute {
+  Status status = Status::kNoPath;
+  std::string message;          ///< why, when there is no route
+  std::vector<Index3> indices;  ///< the route as lattice indices, start first
+  std::vector<Vec3> positions;  ///< the same route as world positions [m]
+  double length_m = std::numeric_limits<double>::infinity();  ///< exact shortest length [m]
+  long long expanded = 0;                                     ///< nodes expanded by the search
+  long long component = 0;                ///< no route: nodes of the start's free component
+  Index3 nearest = Index3::Constant(-1);  ///< no route: reachable node nearest to the goal
+  double nearest_gap_m = std::numeric_limits<double>::infinity();  ///< its distance to the goal
+  std::string blocked_by;  ///< no route: the map's reason beyond `nearest` towards the goal
+  double time_s = 0;       ///< search time [s]
+
+  explicit operator bool() const { return !indices.empty(); }
+};
+
+/// Largest lattice the route search accepts: its per-node state takes 13 bytes (cost, parent,
+/// flag), so this caps it at ~650 MB.
+constexpr long long kMaxRouteNodes = 50000000LL;
+
+namespace detail {
+
+/// The 26 neighbour offsets of a lattice node and their lengths [m].
+struct Neighbourhood {
+  std::array<Index3, 26> offset;
+  std::array<double, 26> length;
+  std::array<long long, 26> delta;  ///< linear id difference
+
+  Neighbourhood(const LatticeGeometry& g) {
+    int n = 0;
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          offset[n] = Index3(di, dj, dk);
+          length[n] = (offset[n].cast<double>() * g.spacing.array()).matrix().norm();
+          delta[n] = di + (long long)g.shape[0] * (dj + (long long)g.shape[1] * dk);
+          ++n;
+        }
+  }
+};
+
+inline long long linearId(const LatticeGeometry& g, const Index3& n) {
+  return n[0] + (long long)g.shape[0] * (n[1] + (long long)g.shape[1] * n[2]);
+}
+inline Index3 fromLinearId(const LatticeGeometry& g, long long id) {
+  const long long nx = g.shape[0], ny = g.shape[1];
+  return Index3(int(id % nx), int((id / nx) % ny), int(id / (nx * ny)));
+}
+
+/// What blocks the way from `from` towards `to`: the map's reason at the first point of the
+/// straight line (sampled every tenth of the smallest spacing) that is not free; "" if none.
+template <class Map>
+std::string firstBlockBetween(const Map& map, const Vec3& from, const Vec3& to, double step) {
+  const double d = (to - from).norm();
+  const int n = std::max(1, int(std::ceil(d / step)));
+  for (int s = 1; s <= n; ++s) {
+    const Vec3 p = from + (to - from) * (double(s) / n);
+    if (!map.isFree(p)) return "at " + str(p) + ": " + map.whyNotFree(p);
+  }
+  return "";
+}
+
+template <class Map>
+void diagnoseNoRoute(GlobalRoute& r, const Lattice& lattice, const Map& map,
+                     const std::vector<std::uint8_t>& state, const Index3& goal) {
+  const LatticeGeometry& g = lattice.geometry();
+  const Vec3 pg = lattice.position(goal);
+  long long best = -1;
+  for (long long id = 0; id < (long long)state.size(); ++id) {
+    if (state[std::size_t(id)] != 2) continue;
+    ++r.component;
+    const double d = (lattice.position(fromLinearId(g, id)) - pg).norm();
+    if (d < r.nearest_gap_m) r.nearest_gap_m = d, best = id;
+  }
+  r.nearest = fromLinearId(g, best);
+  const Vec3 pn = lattice.position(r.nearest);
+  r.blocked_by = firstBlockBetween(map, pn, pg, 0.1 * g.spacing.minCoeff());
+  if (r.blocked_by.empty()) r.blocked_by = "the segments between the lattice nodes";
+  r.message =
+      "no collision-free path exists on the lattice: start and goal lie in different "
+      "free components (the start's holds " +
+      str(r.component) + " nodes); the nearest reachable node to the goal is " + str(r.nearest) +
+      " at " + str(pn) + ", " + str(r.nearest_gap_m) + " m from it; beyond it, blocked " +
+      r.blocked_by;
+}
+
+}  // namespace detail
+
+/// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
+/// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
+/// the result is kTimedOut (or kCancelled) with no route.
+/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), or the
+///        lattice exceeds kMaxRouteNodes.
+template <class Map>
+GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
+                      const Index3& goal, bool edgeCheck = true,
+                      const Termination& stop = Termination()) {
+  static_assert(IsMap<Map>::value,
+                "iaco3d::findRoute: the map type needs isFree(Vec3), "
+                "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
+  const auto t0 = std::chrono::steady_clock::now();
+  const LatticeGeometry& g = lattice.geometry();
+  for (const auto& [n, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
+    if (!lattice.contains(n))
+      throw InvalidInput(std::string(what) + " index " + detail::str(n) +
+                         " is outside the lattice: allowed 0 .. " +
+                         detail::str(Index3(g.shape - 1)));
+    if (!lattice.feasible(n)) {
+      std::string why = map.whyNotFree(lattice.position(n));
+      throw InvalidInput(std::string(what) + " index " + detail::str(n) + " at " +
+                         detail::str(lattice.position(n)) + " is infeasible" +
+                         (why.empty() ? std::string() : ": " + why));
+    }
+  }
+  if (g.size() > kMaxRouteNodes)
+    throw InvalidInput("the route search over " + detail::str(g.size()) +
+                       " lattice nodes exceeds "
+                       "its limit of " +
+                       detail::str(kMaxRouteNodes) + " (use a coarser spacing)");
+  const detail::Neighbourhood nb(g);
+  const std::size_t N = std::size_t(g.size());
+  std::vector<double> cost(N, std::numeric_limits<double>::infinity());
+  std::vector<std::int64_t> parent(N, -1);
+  std::vector<std::uint8_t> state(N, 0);  // 0 new, 1 open, 2 closed
+  const Vec3 pg = lattice.position(goal);
+  const long long sid = detail::linearId(g, start), gid = detail::linearId(g, goal);
+  using Entry = std::pair<double, long long>;  // (f, id): ties towards the lower id
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  cost[std::size_t(sid)] = 0;
+  state[std::size_t(sid)] = 1;
+  open.push({(lattice.position(start) - pg).norm(), sid});
+  GlobalRoute r;
+  while (!open.empty()) {
+    const auto [f, id] = open.top();
+    open.pop();
+    if (state[std::size_t(id)] == 2) continue;  // a stale entry
+    state[std::size_t(id)] = 2;
+    if (id == gid) break;
+    if ((++r.expanded & 1023) == 0 && stop()) {
+      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+      r.message = "the route search stopped before reaching the goal";
+      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    }
+    const Index3 a = detail::fromLinearId(g, id);
+    const Vec3 pa = lattice.position(a);
+    for (int m = 0; m < 26; ++m) {
+      const Index3 b = a + nb.offset[m];
+      if (!lattice.feasible(b)) continue;
+      const long long bid = id + nb.delta[m];
+      const double c = cost[std::size_t(id)] + nb.length[m];
+      if (state[std::size_t(bid)] == 2 || c >= cost[std::size_t(bid)]) continue;
+      const Vec3 pb = lattice.position(b);
+      if (edgeCheck && !map.isSegmentFree(pa, pb)) continue;
+      cost[std::size_t(bid)] = c;
+      parent[std::size_t(bid)] = id;
+      state[std::size_t(bid)] = 1;
+      open.push({c + (pb - pg).norm(), bid});
+    }
+  }
+  if (state[std::size_t(gid)] != 2) {
+    detail::diagnoseNoRoute(r, lattice, map, state, goal);
+  } else {
+    for (long long id = gid; id != -1; id = parent[std::size_t(id)])
+      r.indices.push_back(detail::fromLinearId(g, id));
+    std::reverse(r.indices.begin(), r.indices.end());
+    for (const Index3& n : r.indices) r.positions.push_back(lattice.position(n));
+    r.length_m = cost[std::size_t(gid)];
+    r.status = Status::kSuccess;
+  }
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+/// Any-angle waypoints of a route (string pulling): from each anchor, the furthest later route
+/// point that the map's isSegmentFree still sees in a straight line. Returns indices into
+/// `points`, first and last included; consecutive waypoints are joined by free segments.
+template <class Map>
+std::vector<int> stringPull(const Map& map, const std::vector<Vec3>& points) {
+  std::vector<int> way;
+  if (points.empty()) return way;
+  int anchor = 0;
+  way.push_back(0);
+  const int last = int(points.size()) - 1;
+  while (anchor < last) {
+    int j = anchor + 1;  // route neighbours are joined by checked segments
+    while (j < last && map.isSegmentFree(points[std::size_t(anchor)], points[std::size_t(j + 1)]))
+      ++j;
+    way.push_back(j);
+    anchor = j;
+  }
+  return way;
+}
+
+}  // namespace iaco3d

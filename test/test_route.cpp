@@ -1,0 +1,278 @@
+// Planning in any topology (issue 9): the global A* route, the leg lattices in their own frames,
+// planAlongRoute on every topology fixture and on the real coast, and the diagnostics when no
+// path exists.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+#include "iaco3d/planners/route_planner.hpp"
+#include "route_fixtures.hpp"
+
+namespace iaco3d {
+namespace {
+
+namespace rf = route_fixtures;
+
+/// The raw chained path of IACO (library defaults) against the A* route optimum: measured at
+/// most 1.085 × over seeds 1..10 on every fixture and the coast (bench/peers_topology.cpp); the
+/// exact optimum over the chained legs stays within 1.02 × (any-angle legs cut the corners of
+/// the 26-connected route, the plane spacing adds a little). The delivered (refined) path must
+/// be within 1.02 × A* (issue 9); measured at most 0.95 ×.
+constexpr double kRawFactor = 1.10;
+constexpr double kChainedOptimumFactor = 1.02;
+constexpr double kDeliveredFactor = 1.02;
+
+/// Checks a route result: exact ends, every point free, every segment free under the map's own
+/// check and under dense sampling (every 1/20 of the smallest spacing), legs joined end to end,
+/// the length that of the points.
+template <class Map>
+void expectValidPath(const Map& map, const Lattice& l, const RouteResult& r, const Index3& s,
+                     const Index3& g) {
+  ASSERT_TRUE(r) << r.message;
+  ASSERT_GE(r.positions.size(), 2u);
+  EXPECT_EQ(r.positions.front(), l.position(s));
+  EXPECT_EQ(r.positions.back(), l.position(g));
+  const double step = l.geometry().spacing.minCoeff() / 20;
+  for (std::size_t n = 0; n < r.positions.size(); ++n) {
+    EXPECT_TRUE(map.isFree(r.positions[n])) << "point " << n << " " << detail::str(r.positions[n]);
+    if (n == 0) continue;
+    const Vec3 a = r.positions[n - 1], b = r.positions[n];
+    EXPECT_TRUE(map.isSegmentFree(a, b)) << "segment " << n;
+    const int samples = int(std::ceil((b - a).norm() / step));
+    for (int t = 1; t < samples; ++t)
+      ASSERT_TRUE(map.isFree(a + (b - a) * (double(t) / samples)))
+          << "segment " << n << " sample " << t;
+  }
+  EXPECT_NEAR(r.length_m, polylineLength(r.positions), 1e-9 * r.length_m);
+  ASSERT_FALSE(r.legs.empty());
+  EXPECT_EQ(r.legs.front().from, r.positions.front());
+  EXPECT_EQ(r.legs.back().to, r.positions.back());
+  double sum = 0;
+  for (std::size_t i = 0; i < r.legs.size(); ++i) {
+    const RouteLeg& leg = r.legs[i];
+    EXPECT_EQ(r.positions[leg.first], leg.from);
+    EXPECT_EQ(r.positions[leg.last], leg.to);
+    if (i > 0) {
+      EXPECT_EQ(r.legs[i - 1].to, leg.from);
+      EXPECT_EQ(r.legs[i - 1].last, leg.first);
+    }
+    EXPECT_GE(leg.length_m, leg.optimum_m - 1e-9) << "leg " << i << " beats its exact optimum";
+    sum += leg.optimum_m;
+  }
+  EXPECT_NEAR(sum, r.optimum_length_m, 1e-9 * sum);
+}
+
+/// The plane lattice of today cannot join the endpoints (what makes the fixture a topology case).
+template <class Map>
+bool planeLatticeJoins(const Lattice& l, const Map& map, const Index3& s, const Index3& g) {
+  return SearchGraph(l, map, s, g, SearchOptions{}).reachable();
+}
+
+/// Plans a topology case with seeds 1..3 and checks everything a delivered path must satisfy.
+template <class Map>
+RouteResult expectRoutedWithin(const Map& map, const Lattice& l, const Index3& s, const Index3& g,
+                               double lowerBound, double bruteForce) {
+  EXPECT_FALSE(planeLatticeJoins(l, map, s, g));
+  RouteResult r;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    PlannerOptions o;
+    o.setColony(seed, o.iaco.ants, o.iaco.iterations, kInf);
+    r = planAlongRoute(map, l, s, g, o);
+    EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+    expectValidPath(map, l, r, s, g);
+    EXPECT_NEAR(r.route.length_m, bruteForce, 1e-9 * bruteForce) << "A* is not the exact optimum";
+    EXPECT_GE(r.route.length_m, lowerBound);
+    EXPECT_GE(r.length_m, lowerBound);
+    EXPECT_GE(r.optimum_length_m, lowerBound);
+    EXPECT_LE(r.length_m, kRawFactor * r.route.length_m);
+    EXPECT_LE(r.optimum_length_m, kChainedOptimumFactor * r.route.length_m);
+    // The refinement over the whole route stays valid and never gets longer (issue 9, item 5).
+    const RefinedPath ref = refinePath(map, r.positions, RefineOptions{});
+    EXPECT_TRUE(ref) << ref.message;
+    EXPECT_LE(ref.length_m, r.length_m + 1e-9);
+    EXPECT_GE(ref.length_m, lowerBound) << "the refined path cuts through an obstacle";
+    EXPECT_LE(ref.length_m, kDeliveredFactor * r.route.length_m);
+  }
+  return r;
+}
+
+// --- bathymetry ----------------------------------------------------------------------------------
+
+struct GridProblem {
+  BathymetryMap map;
+  Lattice lattice;
+  explicit GridProblem(const rf::GridCase& c)
+      : map(c.grid, c.options), lattice(Lattice::fromMap(map, map.defaultGeometry(c.levels))) {}
+};
+
+TEST(Route, FjordArmToArmRoundTheMouth) {
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  const double brute = rf::bruteForceShortest(p.lattice, p.map, c.start, c.goal);
+  const RouteResult r =
+      expectRoutedWithin(p.map, p.lattice, c.start, c.goal, c.lower_bound_m, brute);
+  EXPECT_GE(r.legs.size(), 2u);  // down one arm, up the other
+}
+
+TEST(Route, EnclosedLakeHasNoPathAndSaysWhy) {
+  const rf::GridCase c = rf::enclosedLake();
+  const GridProblem p(c);
+  EXPECT_EQ(rf::bruteForceShortest(p.lattice, p.map, c.start, c.goal),
+            std::numeric_limits<double>::infinity());
+  const RouteResult r = planAlongRoute(p.map, p.lattice, c.start, c.goal, PlannerOptions{});
+  EXPECT_EQ(r.status, Status::kNoPath);
+  EXPECT_FALSE(r);
+  EXPECT_NE(r.message.find("different free components"), std::string::npos) << r.message;
+  EXPECT_NE(r.route.blocked_by.find("seabed"), std::string::npos) << r.route.blocked_by;
+  // The nearest reachable node lies on the sea side of the land bar, next to it.
+  EXPECT_EQ(r.route.nearest[0], 9) << detail::str(r.route.nearest);
+  EXPECT_GT(r.route.component, 0);
+}
+
+TEST(Route, AnyDirectionLegIsOneRotatedPlaneLattice) {
+  // Open water, a goal at 37° from the start: one leg whose planes are perpendicular to it, whose
+  // exact DP runs straight along the chord.
+  const BathymetryMap map(rf::flatGrid(30, 30, 100, -60.0), {5, 0});
+  const Lattice l = Lattice::fromMap(map, map.defaultGeometry(7));
+  const Index3 s(2, 3, 3), g(26, 21, 3);
+  PlannerOptions o;
+  o.algorithm = Algorithm::kOptimal;
+  const RouteResult r = planAlongRoute(map, l, s, g, o);
+  expectValidPath(map, l, r, s, g);
+  ASSERT_EQ(r.legs.size(), 1u);
+  EXPECT_TRUE(r.legs[0].plane_lattice);
+  const Vec3 d = l.position(g) - l.position(s);
+  EXPECT_NEAR(r.legs[0].direction.x(), 0.8, 1e-12);  // (24, 18) / 30
+  EXPECT_NEAR(r.legs[0].direction.y(), 0.6, 1e-12);
+  EXPECT_NEAR(r.optimum_length_m, d.norm(), 1e-6);
+  EXPECT_NEAR(r.length_m, d.norm(), 1e-6);
+  EXPECT_LT(r.length_m, r.route.length_m);  // any angle beats the 26-connected route
+}
+
+TEST(Route, SameSeedSamePathBitForBit) {
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  const RouteResult a = planAlongRoute(p.map, p.lattice, c.start, c.goal, PlannerOptions{});
+  const RouteResult b = planAlongRoute(p.map, p.lattice, c.start, c.goal, PlannerOptions{});
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a.positions, b.positions);
+  PlannerOptions other;
+  other.setColony(99, other.iaco.ants, other.iaco.iterations, kInf);
+  const RouteResult d = planAlongRoute(p.map, p.lattice, c.start, c.goal, other);
+  expectValidPath(p.map, p.lattice, d, c.start, c.goal);
+}
+
+TEST(Route, EveryAlgorithmFindsTheFjordRoute) {
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  for (Algorithm alg : {Algorithm::kIaco, Algorithm::kAco, Algorithm::kOptimal}) {
+    PlannerOptions o;
+    o.algorithm = alg;
+    const RouteResult r = planAlongRoute(p.map, p.lattice, c.start, c.goal, o);
+    expectValidPath(p.map, p.lattice, r, c.start, c.goal);
+    if (alg == Algorithm::kOptimal) {
+      EXPECT_NEAR(r.length_m, r.optimum_length_m, 1e-9 * r.length_m);
+    }
+  }
+}
+
+TEST(Route, InfeasibleEndpointIsBadInputNamingWhy) {
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  try {
+    findRoute(p.lattice, p.map, c.start, Index3(20, 20, 3));  // on land
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("goal index (20, 20, 3)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("seabed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(findRoute(p.lattice, p.map, Index3(-1, 0, 0), c.goal), InvalidInput);
+}
+
+// --- the real coast: Strait of Juan de Fuca to the open Pacific off Barkley Sound ----------------
+
+struct Coast {
+  BathymetryMap map{readEsriAscii(test::sourcePath("data/e_juan_de_fuca_coast_179x106.asc")),
+                    {20.0, 0.0}};
+  Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(31));
+  Index3 start = snapToLattice(lattice, map, Vec3(427200, 5347300, -120), "start");
+  Index3 goal = snapToLattice(lattice, map, Vec3(297200, 5417300, -40), "goal");
+};
+
+TEST(Route, RoundsVancouverIslandOnTheRealCoast) {
+  const Coast c;
+  // The straight line crosses the island.
+  EXPECT_FALSE(c.map.isSegmentFree(c.lattice.position(c.start), c.lattice.position(c.goal)));
+  const RouteResult r = planAlongRoute(c.map, c.lattice, c.start, c.goal, PlannerOptions{});
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  expectValidPath(c.map, c.lattice, r, c.start, c.goal);
+  const double straight = (c.lattice.position(c.goal) - c.lattice.position(c.start)).norm();
+  EXPECT_GT(r.length_m, straight);
+  EXPECT_LE(r.length_m, kRawFactor * r.route.length_m);
+  const RefinedPath ref = refinePath(c.map, r.positions, RefineOptions{});
+  EXPECT_TRUE(ref) << ref.message;
+  EXPECT_LE(ref.length_m, kDeliveredFactor * r.route.length_m);
+}
+
+TEST(Route, DeadlineStopsTheRouteSearch) {
+  const Coast c;
+  const RouteResult r =
+      planAlongRoute(c.map, c.lattice, c.start, c.goal, PlannerOptions{}, Termination(0.0));
+  EXPECT_EQ(r.status, Status::kTimedOut);
+  EXPECT_FALSE(r);
+}
+
+// --- OctoMap scenes
+// --------------------------------------------------------------------------------
+#ifdef IACO3D_HAVE_OCTOMAP
+struct TreeProblem {
+  OctomapMap map;
+  Lattice lattice;
+  explicit TreeProblem(const fixtures::Scene& s)
+      : map(fixtures::buildTree(s), {}, s.bounds()), lattice(map.lattice(s.geometry())) {}
+};
+
+void expectTreeCaseRouted(const rf::OctoCase& c) {
+  SCOPED_TRACE(c.scene.name);
+  const TreeProblem p(c.scene);
+  const double brute = rf::bruteForceShortest(p.lattice, p.map, c.scene.start, c.scene.goal);
+  expectRoutedWithin(p.map, p.lattice, c.scene.start, c.scene.goal, c.lower_bound_m, brute);
+}
+
+TEST(Route, HarbourBasinOutThroughTheMouth) { expectTreeCaseRouted(rf::harbourBasin()); }
+TEST(Route, BreakwaterFarGap) { expectTreeCaseRouted(rf::breakwater()); }
+TEST(Route, GoalBehindABlock) { expectTreeCaseRouted(rf::behindBlock()); }
+
+// A segment that crosses the breakwater's wall, found by refinePath on the route's path: the
+// exact segment-box distance of an ancestor cell [20, 24] x [8, 12] x [0, 4] came out 1.3e-29
+// instead of 0 (the piece's end evaluated just outside the face it crosses), so the descent
+// skipped the cell and the segment passed as free through the wall.
+TEST(Route, SegmentThroughTheBreakwaterIsBlocked) {
+  const rf::OctoCase c = rf::breakwater();
+  const TreeProblem p(c.scene);
+  const Vec3 a(4.1888888888888891, 10.501055130404549, 0.5);
+  const Vec3 b(30.139463718335197, 10.500541518139725, 0.5);
+  EXPECT_EQ(detail::segmentBoxDist2(a, b, Box3{Vec3(20, 8, 0), Vec3(24, 12, 4)}), 0.0);
+  EXPECT_FALSE(p.map.isSegmentFree(a, b));
+}
+
+TEST(Route, SealedWallHasNoPathAndNamesTheOccupiedVoxel) {
+  const fixtures::Scene s = fixtures::sealedWall();
+  const TreeProblem p(s);
+  EXPECT_EQ(rf::bruteForceShortest(p.lattice, p.map, s.start, s.goal),
+            std::numeric_limits<double>::infinity());
+  const RouteResult r = planAlongRoute(p.map, p.lattice, s.start, s.goal, PlannerOptions{});
+  EXPECT_EQ(r.status, Status::kNoPath);
+  EXPECT_NE(r.message.find("different free components"), std::string::npos) << r.message;
+  EXPECT_NE(r.route.blocked_by.find("occupied voxel"), std::string::npos) << r.route.blocked_by;
+  EXPECT_EQ(r.route.nearest[0], 9);
+  EXPECT_EQ(r.route.component, 10 * 9 * 7);  // every node of the start's side
+}
+#endif
+
+}  // namespace
+}  // namespace iaco3d
