@@ -30,9 +30,9 @@
 #include <utility>
 #include <vector>
 
+#include "iaco3d/search/lattice.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
-#include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
 
