@@ -9,6 +9,8 @@
 // first, planAlongRoute when it cannot join start and goal; then refinePath.
 //
 // Usage: iaco3d_peers_topology [--seeds N] [--budget S]
+//        iaco3d_peers_topology --picture OUT.json   (the data of docs/img/route_planes_fjord.png)
+//        iaco3d_peers_topology --picture OUT.json   (the data of docs/img/route_planes_fjord.png)
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -247,6 +249,49 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
       maxOf(ref) / A, budget, mean(ref) / bestOmpl, own);
 }
 
+/// Writes what docs/img/route_planes_fjord.png shows (scripts/plot_route.py draws it): the fjord
+/// grid, the A* route, each leg's junctions and lattice shape, the raw and the refined path.
+void writePicture(const std::string& file) {
+  const route_fixtures::GridCase c = route_fixtures::fjord();
+  const BathymetryMap map(c.grid, c.options);
+  const Lattice l = Lattice::fromMap(map, map.defaultGeometry(c.levels));
+  const RouteResult r = planAlongRoute(map, l, c.start, c.goal, PlannerOptions{});
+  const RefinedPath ref = refinePath(map, r.positions, RefineOptions{});
+  FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw InvalidInput("cannot write --picture '" + file + "'");
+  const auto points = [f](const char* key, const std::vector<Vec3>& p) {
+    std::fprintf(f, "\"%s\": [", key);
+    for (std::size_t n = 0; n < p.size(); ++n)
+      std::fprintf(f, "%s[%.6f, %.6f, %.6f]", n ? ", " : "", p[n].x(), p[n].y(), p[n].z());
+    std::fprintf(f, "],\n");
+  };
+  const BathymetryGrid& g = map.grid();
+  std::fprintf(f, "{\"cell\": %g, \"xll\": %g, \"yll\": %g, \"elevation\": [", g.cell, g.xll,
+               g.yll);
+  for (int j = 0; j < g.nrows(); ++j) {
+    std::fprintf(f, "%s[", j ? ", " : "");
+    for (int i = 0; i < g.ncols(); ++i) std::fprintf(f, "%s%g", i ? ", " : "", g.elevation(i, j));
+    std::fprintf(f, "]");
+  }
+  std::fprintf(f, "],\n\"spacing\": %g,\n", l.geometry().spacing.x());
+  points("route", r.route.positions);
+  points("raw", r.positions);
+  points("refined", ref.positions);
+  std::fprintf(
+      f, "\"lengths\": {\"route\": %.3f, \"optimum\": %.3f, \"raw\": %.3f, \"refined\": %.3f},\n",
+      r.route.length_m, r.optimum_length_m, r.length_m, ref.length_m);
+  std::fprintf(f, "\"legs\": [");
+  for (std::size_t n = 0; n < r.legs.size(); ++n) {
+    const RouteLeg& leg = r.legs[n];
+    std::fprintf(f,
+                 "%s{\"from\": [%.6f, %.6f], \"to\": [%.6f, %.6f], \"planes\": %d, \"across\": %d}",
+                 n ? ", " : "", leg.from.x(), leg.from.y(), leg.to.x(), leg.to.y(), leg.shape[0],
+                 leg.shape[1]);
+  }
+  std::fprintf(f, "]}\n");
+  std::fclose(f);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -254,12 +299,16 @@ int main(int argc, char** argv) {
   double budget = 1.0;
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a];
+    if (k == "--picture") {
+      writePicture(argv[a + 1]);
+      return 0;
+    }
     if (k == "--seeds")
       seeds = std::atoi(argv[a + 1]);
     else if (k == "--budget")
       budget = std::atof(argv[a + 1]);
     else {
-      std::fprintf(stderr, "usage: iaco3d_peers_topology [--seeds N] [--budget S]\n");
+      std::fprintf(stderr, "usage: iaco3d_peers_topology [--seeds N] [--budget S] | --picture F\n");
       return 2;
     }
   }

@@ -45,8 +45,8 @@ struct GlobalRoute {
   explicit operator bool() const { return !indices.empty(); }
 };
 
-/// Largest lattice the route search accepts: its per-node state takes 13 bytes (cost, parent,
-/// flag), so this caps it at ~650 MB.
+/// Largest lattice the route search accepts: its per-node state takes 17 bytes (cost, parent,
+/// flag), so this caps it at ~850 MB.
 constexpr long long kMaxRouteNodes = 50000000LL;
 
 namespace detail {
