@@ -218,6 +218,25 @@ TEST(Route, RoundsVancouverIslandOnTheRealCoast) {
   EXPECT_LE(ref.length_m, kDeliveredFactor * r.route.length_m);
 }
 
+// From inside the strait round Cape Flattery to the Pacific off the Olympic coast, south of the
+// strait's mouth: the route turns back east, which no plane lattice along x or y holds.
+TEST(Route, StraitRoundCapeFlatteryNeedsTheRoute) {
+  const Coast c;
+  const Index3 s = snapToLattice(c.lattice, c.map, Vec3(424200, 5346300, -100), "start");
+  const Index3 g = snapToLattice(c.lattice, c.map, Vec3(363200, 5333300, -50), "goal");
+  EXPECT_FALSE(planeLatticeJoins(c.lattice, c.map, s, g));
+  const RouteResult r = planAlongRoute(c.map, c.lattice, s, g, PlannerOptions{});
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  expectValidPath(c.map, c.lattice, r, s, g);
+  EXPECT_GE(r.legs.size(), 2u);
+  EXPECT_LE(r.length_m, kRawFactor * r.route.length_m);
+  EXPECT_LE(r.optimum_length_m, kChainedOptimumFactor * r.route.length_m);
+  const RefinedPath ref = refinePath(c.map, r.positions, RefineOptions{});
+  EXPECT_TRUE(ref) << ref.message;
+  EXPECT_LE(ref.length_m, kDeliveredFactor * r.route.length_m);
+  EXPECT_GT(ref.length_m, (c.lattice.position(g) - c.lattice.position(s)).norm());
+}
+
 TEST(Route, DeadlineStopsTheRouteSearch) {
   const Coast c;
   const RouteResult r =
