@@ -164,6 +164,11 @@ TEST(Route, SameSeedSamePathBitForBit) {
   other.setColony(99, other.iaco.ants, other.iaco.iterations, kInf);
   const RouteResult d = planAlongRoute(p.map, p.lattice, c.start, c.goal, other);
   expectValidPath(p.map, p.lattice, d, c.start, c.goal);
+  // One prepared route serves every run (the CLI's --runs): the same paths as fresh calls.
+  const RoutePlan<BathymetryMap> plan(p.map, p.lattice, c.start, c.goal, PlannerOptions{});
+  EXPECT_EQ(plan.run(PlannerOptions{}).positions, a.positions);
+  EXPECT_EQ(plan.run(other).positions, d.positions);
+  EXPECT_EQ(plan.optimumLength(), a.optimum_length_m);
 }
 
 TEST(Route, EveryAlgorithmFindsTheFjordRoute) {

@@ -154,71 +154,138 @@ std::vector<Vec3> legPath(const Map& map, const LegPlan& lp, const PlanResult& r
 
 }  // namespace detail
 
+/// The prepared route of one request: the A* route, its legs and their graphs and exact optima,
+/// built once; run() then plans the legs with a planner and a seed (the CLI's --runs reuse it,
+/// as they reuse one SearchGraph on the plane lattice).
+template <class Map>
+class RoutePlan {
+ public:
+  /// Finds the route and lays out its legs. Status kNoPath with the component diagnostic when no
+  /// collision-free lattice path exists; kTimedOut / kCancelled when `stop` fires first (before
+  /// the route: no path; during the legs: the remaining pieces stay straight).
+  /// @throw InvalidInput for infeasible or out-of-lattice endpoints, or invalid options.
+  RoutePlan(const Map& map, const Lattice& lattice, const Index3& start, const Index3& goal,
+            const PlannerOptions& opts, const Termination& stop = Termination())
+      : map_(&map), edgeCheck_(opts.search.edge_check) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlannerOptions po = opts;
+    po.validate();
+    route_ = findRoute(lattice, map, start, goal, po.search.edge_check, stop);
+    status_ = route_.status;
+    message_ = route_.message;
+    if (route_) layOutLegs(lattice, po.search, stop);
+    time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// True when a path exists (the route was found).
+  bool reachable() const { return bool(route_); }
+  Status status() const { return status_; }
+  const std::string& message() const { return message_; }
+  const GlobalRoute& route() const { return route_; }
+  /// The exact optimum over the chained legs: Σ of each leg's DP optimum [m].
+  double optimumLength() const { return optimum_; }
+  std::size_t legCount() const { return legs_.size(); }
+  /// Seconds spent on the route and the legs' lattices and graphs.
+  double buildTime() const { return time_s_; }
+
+  /// Plans every leg with opts.algorithm (leg l with seed opts.iaco.seed + l) and chains them.
+  RouteResult run(const PlannerOptions& opts, const Termination& stop = Termination()) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    RouteResult out;
+    out.route = route_;
+    out.status = status_;
+    out.message = message_;
+    if (route_) {
+      out.optimum_length_m = optimum_;
+      for (std::size_t l = 0; l < legs_.size(); ++l) runLeg(legs_[l], opts, stop, l, out);
+      out.length_m = polylineLength(out.positions);
+    }
+    out.time_s =
+        time_s_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+
+ private:
+  struct Slot {
+    RouteLeg leg;                           // junctions, shape, optimum
+    std::unique_ptr<detail::LegPlan> plan;  // null: a straight leg
+    PlanResult optimal;                     // the leg's DP path
+  };
+
+  /// Greedy merge: extend each leg while one plane lattice still joins its ends.
+  void layOutLegs(const Lattice& lattice, const SearchOptions& search, const Termination& stop) {
+    const std::vector<Vec3>& pts = route_.positions;
+    const std::vector<int> way = stringPull(*map_, pts);
+    optimum_ = 0;
+    for (std::size_t i = 0; i + 1 < way.size();) {
+      std::unique_ptr<detail::LegPlan> best;
+      std::size_t j = i + 1;
+      for (std::size_t k = i + 1; k < way.size(); ++k) {
+        if (stop()) {
+          status_ = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+          break;
+        }
+        if (!detail::advancesAlongChord(pts, way, int(i), int(k))) break;
+        auto leg = detail::tryLeg(*map_, lattice, pts, way[i], way[k], search);
+        if (!leg) break;
+        best = std::move(leg);
+        j = k;
+      }
+      Slot slot;
+      slot.leg = detail::straightLeg(pts[std::size_t(way[i])], pts[std::size_t(way[j])]);
+      if (best) {
+        slot.optimal = planOptimal(*best->graph);
+        slot.leg.plane_lattice = true;
+        slot.leg.shape = best->layout.geometry.shape;
+        slot.leg.optimum_m = slot.optimal.length_m;
+        slot.plan = std::move(best);
+      }
+      optimum_ += slot.leg.optimum_m;
+      legs_.push_back(std::move(slot));
+      i = j;
+    }
+  }
+
+  void runLeg(const Slot& s, const PlannerOptions& opts, const Termination& stop, std::size_t l,
+              RouteResult& out) const {
+    RouteLeg leg = s.leg;
+    std::vector<Vec3> pts{leg.from, leg.to};
+    if (s.plan) {
+      const PlanResult r = opts.algorithm == Algorithm::kOptimal
+                               ? s.optimal
+                               : detail::planLeg(*s.plan->graph, opts, stop, opts.iaco.seed + l);
+      std::vector<Vec3> p = r ? detail::legPath(*map_, *s.plan, r, leg.from, leg.to, edgeCheck_)
+                              : std::vector<Vec3>{};
+      if (p.empty() && r)  // the colony's path failed the world re-check: keep the DP's
+        p = detail::legPath(*map_, *s.plan, s.optimal, leg.from, leg.to, edgeCheck_);
+      if (!p.empty()) pts = std::move(p);
+      leg.status = r.status;
+      leg.iterations = r.iterations;
+      if (r.status != Status::kSuccess && out.status == Status::kSuccess) out.status = r.status;
+    }
+    detail::appendLeg(out, leg, pts);
+    out.legs.push_back(leg);
+  }
+
+  const Map* map_;
+  bool edgeCheck_ = true;
+  GlobalRoute route_;
+  Status status_ = Status::kNoPath;
+  std::string message_;
+  std::vector<Slot> legs_;
+  double optimum_ = std::numeric_limits<double>::infinity();
+  double time_s_ = 0;
+};
+
 /// Plans from `start` to `goal` (lattice indices) in any topology: the global route, its legs,
-/// the chosen planner on each leg. Status kNoPath with the component diagnostic when no
-/// collision-free lattice path exists; kTimedOut when `stop` fires (before the route is found:
-/// no path; after it: the remaining legs are kept straight, which is the best so far).
+/// the chosen planner on each leg (RoutePlan, then run()). Status kNoPath with the component
+/// diagnostic when no collision-free lattice path exists; kTimedOut when `stop` fires.
 /// @throw InvalidInput for infeasible or out-of-lattice endpoints, or invalid options.
 template <class Map>
 RouteResult planAlongRoute(const Map& map, const Lattice& lattice, const Index3& start,
                            const Index3& goal, const PlannerOptions& opts,
                            const Termination& stop = Termination()) {
-  const auto t0 = std::chrono::steady_clock::now();
-  PlannerOptions po = opts;
-  po.validate();
-  RouteResult out;
-  out.route = findRoute(lattice, map, start, goal, po.search.edge_check, stop);
-  const auto finish = [&](RouteResult& r) -> RouteResult& {
-    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
-  if (!out.route) {
-    out.status = out.route.status;
-    out.message = out.route.message;
-    return finish(out);
-  }
-  const std::vector<Vec3>& pts = out.route.positions;
-  const std::vector<int> way = stringPull(map, pts);
-  out.status = Status::kSuccess;
-  out.optimum_length_m = 0;
-  for (std::size_t i = 0; i + 1 < way.size();) {
-    // Greedy merge: extend the leg while one plane lattice still joins its ends.
-    std::unique_ptr<detail::LegPlan> best;
-    std::size_t j = i + 1;
-    for (std::size_t k = i + 1; k < way.size() && !stop(); ++k) {
-      if (!detail::advancesAlongChord(pts, way, int(i), int(k))) break;
-      auto leg = detail::tryLeg(map, lattice, pts, way[i], way[k], po.search);
-      if (!leg) break;
-      best = std::move(leg);
-      j = k;
-    }
-    const Vec3 a = pts[std::size_t(way[i])], b = pts[std::size_t(way[j])];
-    RouteLeg leg = detail::straightLeg(a, b);
-    std::vector<Vec3> legPts{a, b};
-    if (best) {
-      const PlanResult opt = planOptimal(*best->graph);
-      const PlanResult r = detail::planLeg(*best->graph, po, stop, po.iaco.seed + out.legs.size());
-      std::vector<Vec3> p =
-          r ? detail::legPath(map, *best, r, a, b, po.search.edge_check) : std::vector<Vec3>{};
-      if (!p.empty()) {
-        legPts = std::move(p);
-        leg.plane_lattice = true;
-        leg.shape = best->layout.geometry.shape;
-        leg.optimum_m = opt.length_m;
-        leg.status = r.status;
-        leg.iterations = r.iterations;
-        if (r.status != Status::kSuccess) out.status = r.status;
-      }
-    } else if (stop()) {
-      leg.status = out.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-    }
-    detail::appendLeg(out, leg, legPts);
-    out.optimum_length_m += leg.optimum_m;
-    out.legs.push_back(leg);
-    i = j;
-  }
-  out.length_m = polylineLength(out.positions);
-  return finish(out);
+  return RoutePlan<Map>(map, lattice, start, goal, opts, stop).run(opts, stop);
 }
 
 }  // namespace iaco3d
