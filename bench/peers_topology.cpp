@@ -132,7 +132,7 @@ template <class Map>
 Delivered request(const Map& map, const Lattice& l, const Index3& s, const Index3& g,
                   std::uint64_t seed) {
   PlannerOptions po;
-  po.setColony(seed, po.iaco.ants, po.iaco.iterations, kInf);
+  po.colony.seed = seed;
   Delivered d;
   const auto t0 = Clock::now();
   std::vector<Vec3> raw;

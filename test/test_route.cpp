@@ -80,7 +80,7 @@ RouteResult expectRoutedWithin(const Map& map, const Lattice& l, const Index3& s
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     PlannerOptions o;
-    o.setColony(seed, o.iaco.ants, o.iaco.iterations, kInf);
+    o.colony.seed = seed;
     r = planAlongRoute(map, l, s, g, o);
     EXPECT_EQ(r.status, Status::kSuccess) << r.message;
     expectValidPath(map, l, r, s, g);
@@ -161,7 +161,7 @@ TEST(Route, SameSeedSamePathBitForBit) {
   ASSERT_TRUE(a);
   EXPECT_EQ(a.positions, b.positions);
   PlannerOptions other;
-  other.setColony(99, other.iaco.ants, other.iaco.iterations, kInf);
+  other.colony.seed = 99;
   const RouteResult d = planAlongRoute(p.map, p.lattice, c.start, c.goal, other);
   expectValidPath(p.map, p.lattice, d, c.start, c.goal);
   // One prepared route serves every run (the CLI's --runs): the same paths as fresh calls.

@@ -112,7 +112,7 @@ inline PlanResult planLeg(const SearchGraph& graph, const PlannerOptions& opts,
                           const Termination& stop, std::uint64_t seed) {
   if (opts.algorithm == Algorithm::kOptimal) return planOptimal(graph);
   PlannerOptions o = opts;
-  o.iaco.seed = o.aco.seed = seed;
+  o.colony.seed = seed;
   PlanResult r = plan(graph, o, [&stop](const IterationRecord&) { return !stop(); });
   if (r.status == Status::kCancelled && stop.expired()) r.status = Status::kTimedOut;
   return r;
@@ -188,7 +188,7 @@ class RoutePlan {
   /// Seconds spent on the route and the legs' lattices and graphs.
   double buildTime() const { return time_s_; }
 
-  /// Plans every leg with opts.algorithm (leg l with seed opts.iaco.seed + l) and chains them.
+  /// Plans every leg with opts.algorithm (leg l with seed opts.colony.seed + l) and chains them.
   RouteResult run(const PlannerOptions& opts, const Termination& stop = Termination()) const {
     const auto t0 = std::chrono::steady_clock::now();
     RouteResult out;
@@ -253,7 +253,7 @@ class RoutePlan {
     if (s.plan) {
       const PlanResult r = opts.algorithm == Algorithm::kOptimal
                                ? s.optimal
-                               : detail::planLeg(*s.plan->graph, opts, stop, opts.iaco.seed + l);
+                               : detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l);
       std::vector<Vec3> p = r ? detail::legPath(*map_, *s.plan, r, leg.from, leg.to, edgeCheck_)
                               : std::vector<Vec3>{};
       if (p.empty() && r)  // the colony's path failed the world re-check: keep the DP's
