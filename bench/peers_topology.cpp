@@ -337,12 +337,13 @@ int main(int argc, char** argv) {
   const BathymetryMap coast(
       readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/e_juan_de_fuca_coast_179x106.asc"),
       {20.0, 0.0});
-  {
-    const Lattice l = Lattice::fromMap(coast, coast.defaultGeometry(31));
+  for (int levels : {31, 53}) {
+    const Lattice l = Lattice::fromMap(coast, coast.defaultGeometry(levels));
     const Index3 s = snapToLattice(l, coast, Vec3(424200, 5346300, -100), "start");
     const Index3 g = snapToLattice(l, coast, Vec3(363200, 5333300, -50), "goal");
-    grid("real coast: the strait round Cape Flattery to off the Olympic coast, 31 levels", coast, l,
-         s, g);
+    grid("real coast: the strait round Cape Flattery to off the Olympic coast, " +
+             std::to_string(levels) + " levels",
+         coast, l, s, g);
   }
   for (int levels : {31, 53}) {
     const Lattice l = Lattice::fromMap(coast, coast.defaultGeometry(levels));

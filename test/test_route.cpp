@@ -196,6 +196,20 @@ TEST(Route, InfeasibleEndpointIsBadInputNamingWhy) {
     EXPECT_NE(std::string(e.what()).find("seabed"), std::string::npos) << e.what();
   }
   EXPECT_THROW(findRoute(p.lattice, p.map, Index3(-1, 0, 0), c.goal), InvalidInput);
+  EXPECT_THROW(planAlongRoute(p.map, p.lattice, c.start, c.start, PlannerOptions{}), InvalidInput);
+}
+
+TEST(Route, VerticalRouteIsOneStraightLeg) {
+  // Start and goal in one column: no plane lattice has planes to advance through, the route
+  // still joins them.
+  const BathymetryMap map(rf::flatGrid(10, 10, 100, -60.0), {5, 0});
+  const Lattice l = Lattice::fromMap(map, map.defaultGeometry(7));
+  const Index3 s(4, 4, 1), g(4, 4, 5);
+  const RouteResult r = planAlongRoute(map, l, s, g, PlannerOptions{});
+  expectValidPath(map, l, r, s, g);
+  ASSERT_EQ(r.legs.size(), 1u);
+  EXPECT_FALSE(r.legs[0].plane_lattice);
+  EXPECT_NEAR(r.length_m, 40.0, 1e-9);
 }
 
 // --- the real coast: Strait of Juan de Fuca to the open Pacific off Barkley Sound ----------------

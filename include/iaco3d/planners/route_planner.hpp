@@ -163,13 +163,17 @@ class RoutePlan {
   /// Finds the route and lays out its legs. Status kNoPath with the component diagnostic when no
   /// collision-free lattice path exists; kTimedOut / kCancelled when `stop` fires first (before
   /// the route: no path; during the legs: the remaining pieces stay straight).
-  /// @throw InvalidInput for infeasible or out-of-lattice endpoints, or invalid options.
+  /// @throw InvalidInput for infeasible or out-of-lattice endpoints, start == goal, or invalid
+  ///        options.
   RoutePlan(const Map& map, const Lattice& lattice, const Index3& start, const Index3& goal,
             const PlannerOptions& opts, const Termination& stop = Termination())
       : map_(&map), edgeCheck_(opts.search.edge_check) {
     const auto t0 = std::chrono::steady_clock::now();
     PlannerOptions po = opts;
     po.validate();
+    if ((start == goal).all())
+      throw InvalidInput("start and goal are the same lattice node " + detail::str(start) +
+                         ": there is nothing to plan");
     route_ = findRoute(lattice, map, start, goal, po.search.edge_check, stop);
     status_ = route_.status;
     message_ = route_.message;
