@@ -25,7 +25,9 @@ struct PlanResult {
   std::uint64_t seed = 0;       ///< the seed the run used
 
   /// True when the result carries a path (finished, or the best so far when stopped early).
-  explicit operator bool() const { return !indices.empty(); }
+  /// A path planned along a route (planAlongRoute) has positions only: its leg lattices'
+  /// nodes are no nodes of the map's lattice, so `indices` stays empty.
+  explicit operator bool() const { return !positions.empty(); }
 };
 
 namespace detail {

@@ -191,6 +191,12 @@ class RoutePlan {
   std::size_t legCount() const { return legs_.size(); }
   /// Seconds spent on the route and the legs' lattices and graphs.
   double buildTime() const { return time_s_; }
+  /// The legs as laid out (junctions, lattice shapes, exact optima; no planner run yet).
+  std::vector<RouteLeg> legs() const {
+    std::vector<RouteLeg> out;
+    for (const Slot& s : legs_) out.push_back(s.leg);
+    return out;
+  }
 
   /// Plans every leg with opts.algorithm (leg l with seed opts.colony.seed + l) and chains them.
   RouteResult run(const PlannerOptions& opts, const Termination& stop = Termination()) const {
@@ -280,6 +286,20 @@ class RoutePlan {
   double optimum_ = std::numeric_limits<double>::infinity();
   double time_s_ = 0;
 };
+
+/// A route run as a PlanResult (what the request pipeline and the front ends carry): the chained
+/// positions, no lattice indices (see PlanResult::operator bool), the colony iterations summed.
+inline PlanResult asPlanResult(const RouteResult& r) {
+  PlanResult p;
+  p.status = r.status;
+  p.message = r.message;
+  p.positions = r.positions;
+  p.length_m = r.length_m;
+  p.time_s = r.time_s;
+  for (const RouteLeg& leg : r.legs) p.iterations += leg.iterations;
+  p.history = {r.length_m};
+  return p;
+}
 
 /// Plans from `start` to `goal` (lattice indices) in any topology: the global route, its legs,
 /// the chosen planner on each leg (RoutePlan, then run()). Status kNoPath with the component
