@@ -58,6 +58,16 @@ struct RouteResult {
   explicit operator bool() const { return !positions.empty(); }
 };
 
+/// What a request planned along the route reports beside its runs: the A* route (its length is
+/// the route optimum, exact on the 26-connected lattice graph), the legs as laid out, and the
+/// exact optimum over the chained legs.
+struct RouteSummary {
+  GlobalRoute route;
+  std::vector<RouteLeg> legs;
+  double optimum_length_m = std::numeric_limits<double>::infinity();
+  double build_time_s = 0;  ///< route search + leg lattices and graphs [s]
+};
+
 namespace detail {
 
 /// A leg lattice with its graph (the graph points into the lattice, hence the indirection).
@@ -191,6 +201,8 @@ class RoutePlan {
   std::size_t legCount() const { return legs_.size(); }
   /// Seconds spent on the route and the legs' lattices and graphs.
   double buildTime() const { return time_s_; }
+  /// The route, the legs as laid out and the chained optimum.
+  RouteSummary summary() const { return {route_, legs(), optimum_, time_s_}; }
   /// The legs as laid out (junctions, lattice shapes, exact optima; no planner run yet).
   std::vector<RouteLeg> legs() const {
     std::vector<RouteLeg> out;
