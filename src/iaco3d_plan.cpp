@@ -2,6 +2,7 @@
 //
 // Exit codes: 0 a path was found, 2 bad input, 3 no path.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -182,10 +183,48 @@ Json vecJson(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
 Json pathJson(const iaco3d::PlanResult& r) {
   Json path = Json::array();
-  for (std::size_t n = 0; n < r.indices.size(); ++n)
-    path.push_back({{"index", {r.indices[n][0], r.indices[n][1], r.indices[n][2]}},
-                    {"position", vecJson(r.positions[n])}});
+  for (std::size_t n = 0; n < r.positions.size(); ++n) {
+    Json point = {{"position", vecJson(r.positions[n])}};
+    if (n < r.indices.size())  // a path along a route has positions only (off the lattice)
+      point["index"] = {r.indices[n][0], r.indices[n][1], r.indices[n][2]};
+    path.push_back(point);
+  }
   return path;
+}
+
+/// The global route of a request the plane lattice could not join (issue 9): the A* route and
+/// its length (the route optimum, exact on the 26-connected lattice), the legs with their plane
+/// directions and junctions, the exact optimum over the chained legs; or why no path exists.
+Json routeJson(const iaco3d::RouteSummary& r) {
+  Json j;
+  j["status"] = iaco3d::toString(r.route.status);
+  j["length_m"] = r.route ? Json(r.route.length_m) : Json(nullptr);
+  j["chained_optimum_length_m"] = r.route ? Json(r.optimum_length_m) : Json(nullptr);
+  j["time_s"] = r.build_time_s;
+  Json legs = Json::array();
+  for (const iaco3d::RouteLeg& leg : r.legs)
+    legs.push_back(
+        {{"kind", leg.plane_lattice ? "plane_lattice" : "straight"},
+         {"direction", vecJson(leg.direction)},
+         {"heading_deg", std::atan2(leg.direction.y(), leg.direction.x()) * 180 / iaco3d::kPi},
+         {"from", vecJson(leg.from)},
+         {"to", vecJson(leg.to)},
+         {"lattice_shape", {leg.shape[0], leg.shape[1], leg.shape[2]}},
+         {"optimum_m", leg.optimum_m}});
+  j["legs"] = legs;
+  Json path = Json::array();
+  for (const Vec3& p : r.route.positions) path.push_back(vecJson(p));
+  j["path"] = path;
+  if (!r.route) {
+    j["message"] = r.route.message;
+    j["component_nodes"] = r.route.component;
+    if (r.route.component > 0)
+      j["nearest_reachable_index"] = {r.route.nearest[0], r.route.nearest[1], r.route.nearest[2]};
+    j["nearest_gap_m"] =
+        std::isfinite(r.route.nearest_gap_m) ? Json(r.route.nearest_gap_m) : Json(nullptr);
+    j["blocked_by"] = r.route.blocked_by;
+  }
+  return j;
 }
 
 /// Checks that `path` can be written before any work is done (exit 4 otherwise).
@@ -269,6 +308,7 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
   doc["message"] = o.message;
   doc["limits_message"] = o.limits_message;
   doc["time_s"] = o.time_s;
+  if (o.route) doc["route"] = routeJson(*o.route);
   return doc;
 }
 
@@ -384,6 +424,17 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
             << ", start " << iaco3d::detail::str(o.start) << " -> goal "
             << iaco3d::detail::str(o.goal) << " along " << doc["main_axis"].get<std::string>()
             << "\n";
+  if (o.route) {  // the plane lattice could not join them: planned along the global route
+    std::printf(
+        "  the plane lattice cannot join them: along the global route (A* %.4f km), "
+        "%zu leg(s), exact optimum over the legs %.4f km\n",
+        o.route->route.length_m / 1000, o.route->legs.size(), o.route->optimum_length_m / 1000);
+    for (const iaco3d::RouteLeg& leg : o.route->legs)
+      std::printf("    leg %s -> %s, heading %.1f deg, %s\n", iaco3d::detail::str(leg.from).c_str(),
+                  iaco3d::detail::str(leg.to).c_str(),
+                  std::atan2(leg.direction.y(), leg.direction.x()) * 180 / iaco3d::kPi,
+                  leg.plane_lattice ? "plane lattice" : "straight segment");
+  }
   for (std::size_t r = 0; r < o.runs.size(); ++r) {
     doc["runs"].push_back(runJson(o.runs[r], o.optimum.length_m));
     printRun(r, o.runs[r], o.optimum.length_m);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -80,6 +81,18 @@ inline BathymetryGrid flatGrid(int nx, int ny, double cell, double elevation) {
   g.cell = cell;
   g.elevation = Eigen::ArrayXXd::Constant(nx, ny, elevation);
   return g;
+}
+
+/// Writes a grid as an ESRI ASCII file (rows north to south, NODATA -9999), for the CLI tests.
+inline void writeEsriAscii(const BathymetryGrid& g, const std::string& path) {
+  std::ofstream out(path);
+  out << "ncols " << g.ncols() << "\nnrows " << g.nrows() << "\nxllcorner " << g.xll
+      << "\nyllcorner " << g.yll << "\ncellsize " << g.cell << "\nNODATA_value -9999\n";
+  for (int j = g.nrows() - 1; j >= 0; --j) {
+    for (int i = 0; i < g.ncols(); ++i)
+      out << (i ? " " : "") << (std::isnan(g.elevation(i, j)) ? -9999.0 : g.elevation(i, j));
+    out << "\n";
+  }
 }
 
 /// A fjord with two arms joined at the mouth: 40 × 40 cells of 100 m, water 60 m deep, land at

@@ -3,7 +3,12 @@
 // path exists.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "fixtures.hpp"
@@ -210,6 +215,130 @@ TEST(Route, VerticalRouteIsOneStraightLeg) {
   ASSERT_EQ(r.legs.size(), 1u);
   EXPECT_FALSE(r.legs[0].plane_lattice);
   EXPECT_NEAR(r.length_m, 40.0, 1e-9);
+}
+
+// --- the request pipeline (planRequest) and the CLI ---------------------------------------------
+
+RequestOptions defaultRequest() { return RequestOptions{}; }
+
+TEST(RouteRequest, PlaneLatticeCasesAreUnchanged) {
+  // Where the single axis-aligned plane lattice joins the ends, the request never routes and its
+  // paths are those of the plane lattice, bit for bit (the paper preset's numbers stay).
+  const BathymetryMap map(readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc")));
+  const Lattice l = Lattice::fromMap(map, map.defaultGeometry(11));
+  const Index3 s(0, 17, 4), g(20, 4, 8);
+  RequestOptions o;
+  o.planner = paperPreset();
+  PlanRequest req;
+  req.start = Endpoint::node(s);
+  req.goal = Endpoint::node(g);
+  const PlanOutcome out = planRequest(map, l, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  EXPECT_FALSE(out.route);
+  const SearchGraph graph(l, map, s, g, o.planner.search);
+  const PlanResult direct = plan(graph, o.planner);
+  EXPECT_EQ(out.runs[0].raw.positions, direct.positions);
+  EXPECT_EQ(out.optimum.length_m, planOptimal(graph).length_m);
+}
+
+TEST(RouteRequest, FjordIsPlannedAlongTheRoute) {
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  PlanRequest req;
+  req.start = Endpoint::node(c.start);
+  req.goal = Endpoint::node(c.goal);
+  req.runs = 2;
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, defaultRequest());
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  ASSERT_TRUE(out.route);
+  EXPECT_GE(out.route->legs.size(), 2u);
+  EXPECT_NEAR(out.optimum.length_m, out.route->optimum_length_m, 1e-9 * out.optimum.length_m);
+  ASSERT_EQ(out.runs.size(), 2u);
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.raw);
+    EXPECT_EQ(run.raw.positions.front(), p.lattice.position(c.start));
+    EXPECT_EQ(run.raw.positions.back(), p.lattice.position(c.goal));
+    for (std::size_t n = 1; n < run.raw.positions.size(); ++n)
+      EXPECT_TRUE(p.map.isSegmentFree(run.raw.positions[n - 1], run.raw.positions[n]));
+    ASSERT_TRUE(run.refined) << run.refined.message;
+    EXPECT_LE(run.refined.length_m, kDeliveredFactor * out.route->route.length_m);
+  }
+  EXPECT_EQ(out.runs[0].raw.seed + 1, out.runs[1].raw.seed);
+  EXPECT_TRUE(out.best());
+}
+
+TEST(RouteRequest, EnclosedLakeIsNoPathWithTheDiagnostic) {
+  const rf::GridCase c = rf::enclosedLake();
+  const GridProblem p(c);
+  PlanRequest req;
+  req.start = Endpoint::node(c.start);
+  req.goal = Endpoint::node(c.goal);
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, defaultRequest());
+  EXPECT_EQ(out.status, RequestStatus::kNoPath);
+  EXPECT_FALSE(out);
+  EXPECT_NE(out.message.find("different free components"), std::string::npos) << out.message;
+}
+
+/// Runs iaco3d_plan; returns its exit code and fills `out` with stdout.
+int runCli(const test::TempDir& dir, const std::string& args, std::string& out) {
+  const std::string file = dir.path("stdout.txt");
+  const int status =
+      std::system(("'" + std::string(IACO3D_PLAN_EXE) + "' " + args + " > '" + file + "'").c_str());
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(RouteCli, JsonHasTheRouteLegsAndOptima) {
+  const test::TempDir dir("route");
+  const std::string asc = dir.path("fjord.asc"), json = dir.path("fjord.json");
+  rf::writeEsriAscii(rf::fjord().grid, asc);
+  std::string out;
+  const int code = runCli(dir,
+                          "--map '" + asc +
+                              "' --clearance 5 --levels 7 --start-index 12,33,3 "
+                              "--goal-index 28,33,3 --runs 2 --json '" +
+                              json + "'",
+                          out);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("the plane lattice cannot join them"), std::string::npos) << out;
+  const nlohmann::json doc = nlohmann::json::parse(std::ifstream(json));
+  ASSERT_TRUE(doc.contains("route")) << doc.dump(1);
+  const auto& route = doc["route"];
+  EXPECT_EQ(route["status"], "success");
+  EXPECT_GE(route["legs"].size(), 2u);
+  EXPECT_EQ(route["legs"][0]["kind"], "plane_lattice");
+  EXPECT_NEAR(doc["optimum_length_m"].get<double>(),
+              route["chained_optimum_length_m"].get<double>(), 1e-6);
+  const double astar = route["length_m"];
+  for (const auto& run : doc["runs"]) {
+    EXPECT_FALSE(run["path"].empty());
+    EXPECT_FALSE(run["path"][0].contains("index"));  // off the map's lattice
+    EXPECT_LE(run["refined_length_m"].get<double>(), kDeliveredFactor * astar);
+    EXPECT_GE(run["length_m"].get<double>(), doc["optimum_length_m"].get<double>() - 1e-9);
+  }
+}
+
+TEST(RouteCli, NoPathExitsThreeAndSaysWhy) {
+  const test::TempDir dir("route");
+  const std::string asc = dir.path("lake.asc"), json = dir.path("lake.json");
+  rf::writeEsriAscii(rf::enclosedLake().grid, asc);
+  std::string out;
+  const int code = runCli(dir,
+                          "--map '" + asc +
+                              "' --clearance 5 --levels 7 --start-index 3,10,3 "
+                              "--goal-index 22,10,3 --json '" +
+                              json + "'",
+                          out);
+  EXPECT_EQ(code, 3) << out;
+  EXPECT_NE(out.find("different free components"), std::string::npos) << out;
+  const nlohmann::json doc = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_EQ(doc["status"], "no_path");
+  EXPECT_EQ(doc["route"]["status"], "no_path");
+  EXPECT_NE(doc["route"]["blocked_by"].get<std::string>().find("seabed"), std::string::npos);
+  EXPECT_GT(doc["route"]["component_nodes"].get<long long>(), 0);
 }
 
 // --- the real coast: Strait of Juan de Fuca to the open Pacific off Barkley Sound ----------------

@@ -11,6 +11,7 @@
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/planner.hpp"
 #include "iaco3d/request.hpp"
+#include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/planners/presets.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/core/result.hpp"

@@ -20,6 +20,7 @@
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/planner.hpp"
+#include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
 
 namespace iaco3d {
@@ -132,6 +133,10 @@ struct PlanOutcome {
   std::string limits_message;    ///< why the vehicle limits rule a path out ("" when they do not)
   bool vehicle_limits = false;   ///< pitch or turning-radius limits were active
   double time_s = 0;             ///< the whole request [s]
+  /// Set when the single axis-aligned plane lattice could not join start and goal and the request
+  /// was planned along the global route (issue 9): the A* route, the legs, the chained optimum.
+  /// `optimum` and `runs` then hold the chained paths (positions only, no lattice indices).
+  std::optional<RouteSummary> route;
 
   /// True when some run delivers a path (see deliveredPath).
   explicit operator bool() const { return best() != nullptr; }
@@ -330,6 +335,46 @@ void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& opti
   run.refined = refinePath(map, run.raw.positions, options.refine);
 }
 
+// --- planning along the global route (issue 9): when the single plane lattice cannot join the
+// ends, the route and its legs are laid out once (RoutePlan), then every run plans the legs ---
+
+/// Plans the request along the global route: o.route, o.optimum (the exact DP over the chained
+/// legs), one run per seed on the legs and its refinement; or kNoPath with the route's diagnostic.
+template <class Map>
+void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOptions& options,
+                        const Termination& until, int requestRuns, ProgressReporter& report,
+                        PlanOutcome& o) {
+  PlannerOptions po = options.planner;
+  po.search = o.search;  // the pitch window applied
+  const RoutePlan<Map> route(map, lattice, o.start, o.goal, po, until);
+  o.route = route.summary();
+  if (!route.reachable()) {
+    o.status = statusOf(route.status());
+    o.message = route.message();
+    if (!o.limits_message.empty())
+      o.message +=
+          "; the plane lattice is also ruled out by the vehicle limits: " + o.limits_message;
+    return;
+  }
+  PlannerOptions dp = po;
+  dp.algorithm = Algorithm::kOptimal;
+  report(Progress{Stage::kOptimum});
+  o.optimum = asPlanResult(route.run(dp, until));
+  const int runs = po.algorithm == Algorithm::kOptimal ? 1 : requestRuns;
+  o.runs.resize(std::size_t(runs));
+  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+    RunOutcome& run = o.runs[r];
+    PlannerOptions one = po;
+    one.colony.seed = po.colony.seed + std::uint64_t(r);
+    run.raw = po.algorithm == Algorithm::kOptimal ? o.optimum : asPlanResult(route.run(one, until));
+    run.raw.seed = one.colony.seed;
+    if (!run.raw) return;
+    if (r == 0) report(Progress{Stage::kRefine, 0, runs});
+    run.refined = refinePath(map, run.raw.positions, options.refine);
+  });
+  settleStatus(o);
+}
+
 }  // namespace detail
 
 /// Runs every stage of one request on a map and its lattice (see the top of this file).
@@ -370,6 +415,9 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
                          graph->buildTime()};
   if (!graph->reachable()) {
     detail::explainNoPath(lattice, options.refine, o);
+    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);  // issue 9
+    if (o.status == RequestStatus::kTimedOut && o)
+      o.message = "the time limit ran out: this is the best path so far";
     return done();
   }
   report(Progress{Stage::kOptimum});
