@@ -12,6 +12,7 @@
 // unknown space...).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
