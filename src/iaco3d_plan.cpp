@@ -450,6 +450,8 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
         1000 * s["mean_time_s"].get<double>());
   if (o.status != RequestStatus::kSuccess)
     std::cout << toString(o.status) << ": " << o.message << "\n";
+  if (!o && !o.limits_message.empty())  // the plane lattice, then the route's refinement
+    std::cout << "the vehicle's pitch limit rules it out: " << o.limits_message << "\n";
   if (!a.json.empty()) {
     writeFileAtomically(a.json, doc.dump(1) + "\n");
     std::cout << "wrote " << a.json << "\n";

@@ -155,16 +155,18 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
   EXPECT_EQ(cli(dir, kMap + kEnds + " --ants many").code, 2);
 }
 
-TEST(Cli, NoPathExitsWithThree) {
+TEST(Cli, NoPlaneLatticePathIsPlannedAlongTheRoute) {
   const TempDir dir("cli");
   const std::string json = dir.path("none.json");
-  // Goal 6 rows across, but no lateral moves allowed.
+  // Goal 6 rows across, but no lateral moves allowed: the plane lattice has no path, a
+  // collision-free path exists, so the request plans along the global route (issue 9; exit 3 only
+  // when no path exists at all: test_route.cpp, RouteCli.NoPathExitsThreeAndSaysWhy).
   const CliRun r = cli(dir, kMap + kEnds + " --window-lateral 0 --json '" + json + "'");
-  EXPECT_EQ(r.code, 3) << r.out << r.err;
-  EXPECT_NE(r.out.find("no path"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
   const Json doc = Json::parse(slurp(json));
-  EXPECT_EQ(doc["status"], "no_path");
-  EXPECT_TRUE(doc["runs"].empty());
+  EXPECT_EQ(doc["status"], "success");
+  EXPECT_TRUE(doc.contains("route"));
+  EXPECT_FALSE(doc["runs"].empty());
 }
 
 TEST(Cli, AnUnwritableJsonIsRefusedBeforePlanningAndLeavesNoTemporaryFile) {
