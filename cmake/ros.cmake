@@ -23,10 +23,19 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # --- the nodelet library and the node -------------------------------------------------------------
+# PointCloud2 -> points, validated: a library of its own, with no node handle (unit tests and the
+# libFuzzer harness call it directly).
+add_library(iaco3d_cloud_conversion STATIC src/ros/cloud_conversion.cpp)
+set_target_properties(iaco3d_cloud_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(iaco3d_cloud_conversion SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(iaco3d_cloud_conversion PUBLIC iaco3d_core)
+target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
+add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
+
 add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
-target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
+target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -58,6 +67,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(iaco3d_defaults_yaml_test test/ros/test_defaults_yaml.cpp)
   target_link_libraries(iaco3d_defaults_yaml_test iaco3d_core $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> GTest::gtest_main)
   target_compile_definitions(iaco3d_defaults_yaml_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # cloudToPoints on malformed clouds (no ROS master needed).
+  catkin_add_gtest(iaco3d_cloud_conversion_test test/ros/test_cloud_conversion.cpp)
+  target_link_libraries(iaco3d_cloud_conversion_test iaco3d_cloud_conversion ${catkin_LIBRARIES} GTest::gtest_main)
 
   # One gtest client, run against the node and against the nodelet in a manager.
   add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)

@@ -12,4 +12,5 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   librostest-dev python3-rostest python3-roslaunch rospack-tools rosbash catkin-lint \
   libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libdiagnostic-updater-dev \
   python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
-  python3-rosservice python3-diagnostic-msgs
+  python3-rosservice python3-diagnostic-msgs \
+  python3-sensor-msgs python3-tf2-msgs python3-visualization-msgs python3-nodelet

@@ -69,7 +69,16 @@ class Reader {
                            allowed);
       value = T(it - f.choices.begin());
     } else if constexpr (std::is_integral_v<T>) {
-      if (t != Type::TypeInt) throw bad("a whole number in " + range(f));
+      // XmlRpc integers have 32 bits: a 64-bit option (the seed) also takes a string of digits.
+      constexpr bool wide = sizeof(T) > sizeof(int);
+      if (wide && t == Type::TypeString) {
+        value = parseWhole<T>(static_cast<std::string>(x), full, f);
+        check(value, f, full);
+        return;
+      }
+      if (t != Type::TypeInt)
+        throw bad("a whole number in " + range(f) +
+                  (wide ? " (a quoted string of digits for values above 2147483647)" : ""));
       const int i = x;
       if (i < f.min || i > f.max || (std::is_unsigned_v<T> && i < 0))
         throw outOfRange(full, std::to_string(i), f);
@@ -97,11 +106,31 @@ class Reader {
     return InvalidInput("parameter " + full + " = " + v + " is out of range: allowed " + range(f) +
                         " (" + f.help + ")");
   }
+  /// A whole number written as a string of decimal digits (all 64 bits of a seed).
+  template <class T>
+  static T parseWhole(const std::string& s, const std::string& full, const FieldInfo& f) {
+    const bool digits = !s.empty() && s.size() <= 20 && std::all_of(s.begin(), s.end(), [](char c) {
+      return c >= '0' && c <= '9';
+    });
+    unsigned long long u = 0;
+    try {
+      if (digits) u = std::stoull(s);
+    } catch (const std::out_of_range&) {
+      throw outOfRange(full, "'" + s + "'", f);
+    }
+    if (!digits)
+      throw InvalidInput("parameter " + full + " = '" + s +
+                         "' is not a whole number: expected decimal digits in " + range(f));
+    if (u > std::numeric_limits<T>::max()) throw outOfRange(full, "'" + s + "'", f);
+    return T(u);
+  }
   template <class T>
   static void check(const T& value, const FieldInfo& f, const std::string& full) {
     if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
-      const double v = double(value);
-      if (std::isnan(v) || v < f.min || v > f.max)
+      // Integers compare in long double: exact for 64-bit seeds next to the bound.
+      using Wide = std::conditional_t<std::is_integral_v<T>, long double, double>;
+      const Wide v = Wide(value);
+      if (std::isnan(v) || v < Wide(f.min) || v > Wide(f.max))
         throw outOfRange(full, std::is_integral_v<T> ? std::to_string(value) : yamlNumber(v), f);
     }
   }

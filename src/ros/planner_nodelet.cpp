@@ -2,15 +2,16 @@
 #include "planner_nodelet.hpp"
 
 #include <diagnostic_msgs/KeyValue.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <cassert>
 #include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "cloud_conversion.hpp"
 #include "map_io.hpp"
 
 namespace iaco3d::ros1 {
@@ -42,6 +43,22 @@ std::shared_ptr<const AnyMap> loadMap(const Config& c, Lattice& lattice) {
   return std::make_shared<const AnyMap>(std::move(map));
 }
 
+/// The length of the box the lattice's nodes span [m]: the largest useful snap tolerance.
+double latticeDiagonal(const LatticeGeometry& g) {
+  return (g.spacing.array() * (g.shape - 1).cast<double>().array()).matrix().norm();
+}
+
+/// make_plan's tolerance [m], checked: finite, >= 0 and at most the lattice's diagonal.
+/// @throw InvalidInput naming the value and the allowed range.
+double checkTolerance(float tolerance, const LatticeGeometry& g) {
+  const double diag = latticeDiagonal(g);
+  if (!(tolerance >= 0) || !(tolerance <= diag))
+    throw InvalidInput("make_plan tolerance " + detail::str(tolerance) +
+                       " m is not allowed: allowed 0 .. " + detail::str(diag) +
+                       " m (the diagonal of the lattice)");
+  return tolerance;
+}
+
 /// snapToLattice, or with tolerance > 0 the feasible node nearest to p within tolerance [m].
 template <class Map>
 Index3 snap(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
@@ -51,6 +68,9 @@ Index3 snap(const Lattice& lattice, const Map& map, const Vec3& p, double tolera
   } catch (const InvalidInput& first) {
     if (!(tolerance > 0) || !p.allFinite()) throw;
     const LatticeGeometry& g = lattice.geometry();
+    // No tolerance reaches further than the lattice's diagonal (checkTolerance refuses more), so a
+    // point far outside the lattice is never snapped onto it.
+    assert(tolerance <= latticeDiagonal(g));
     Index3 lo, hi;
     for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
       const double f0 = (p[a] - tolerance - g.origin[a]) / g.spacing[a];
@@ -73,6 +93,23 @@ Index3 snap(const Lattice& lattice, const Map& map, const Vec3& p, double tolera
                          " m");
     return *found;
   }
+}
+
+/// An input pose's orientation as move_base checks it: refused when a component is NaN or
+/// infinite or its length is below 1e-6 (e.g. the all-zero default of a message), normalised
+/// otherwise (a non-unit quaternion is accepted as the rotation it stands for).
+/// @throw InvalidInput naming the quaternion.
+Eigen::Quaterniond checkedOrientation(const geometry_msgs::Quaternion& q, const char* what) {
+  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
+  const auto text = [&] {
+    return std::string(what) + " orientation (x, y, z, w) = (" + detail::str(q.x) + ", " +
+           detail::str(q.y) + ", " + detail::str(q.z) + ", " + detail::str(q.w) + ")";
+  };
+  if (!e.coeffs().allFinite()) throw InvalidInput(text() + " is not finite");
+  if (!(e.norm() >= 1e-6))
+    throw InvalidInput(text() + " has length " + detail::str(e.norm()) +
+                       ", below 1e-6: give a unit quaternion (w = 1 for no rotation)");
+  return e.normalized();
 }
 
 geometry_msgs::Quaternion alongDirection(const Vec3& d) {
@@ -134,21 +171,37 @@ void PlannerNodelet::onInit() {
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
 
   publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
-  worker_ = std::thread([this] { workerLoop(); });
+  worker_ = std::thread([this] {
+    while (!stop_) guarded("the planning worker", [this] { workerLoop(); });
+  });
 
   servicePnh_ = pnh_;
   servicePnh_.setCallbackQueue(&serviceQueue_);
-  planSrv_ = servicePnh_.advertiseService("make_plan", &PlannerNodelet::onMakePlan, this);
+  planSrv_ = servicePnh_.advertiseService<nav_msgs::GetPlan::Request, nav_msgs::GetPlan::Response>(
+      "make_plan", [this](nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
+        res.plan = toPath({}, ros::Time::now());  // an empty plan unless onMakePlan completes
+        guarded("~make_plan", [&] { onMakePlan(req, res); });
+        return true;
+      });
   serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
   serviceSpinner_->start();
 
   topicPnh_ = pnh_;
   topicPnh_.setCallbackQueue(&topicQueue_);
-  startSub_ = topicPnh_.subscribe("start", 1, &PlannerNodelet::onStart, this);
-  goalSub_ = topicPnh_.subscribe("goal", 1, &PlannerNodelet::onGoal, this);
-  cloudSub_ = topicPnh_.subscribe("cloud_in", 1, &PlannerNodelet::onCloud, this);
+  // Every callback runs under guarded(): one odd message never takes the manager down.
+  using Pose = geometry_msgs::PoseStamped;
+  startSub_ = topicPnh_.subscribe<Pose>(
+      "start", 1, [this](const Pose::ConstPtr& m) { guarded("~start", [&] { onStart(m); }); });
+  goalSub_ = topicPnh_.subscribe<Pose>(
+      "goal", 1, [this](const Pose::ConstPtr& m) { guarded("~goal", [&] { onGoal(m); }); });
+  cloudSub_ = topicPnh_.subscribe<sensor_msgs::PointCloud2>(
+      "cloud_in", 1, [this](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        guarded("~cloud_in", [&] { onCloud(m); });
+      });
   if (cfg_.node.start_from_odom)
-    odomSub_ = topicPnh_.subscribe("odom", 1, &PlannerNodelet::onOdom, this);
+    odomSub_ = topicPnh_.subscribe<nav_msgs::Odometry>(
+        "odom", 1,
+        [this](const nav_msgs::Odometry::ConstPtr& m) { guarded("~odom", [&] { onOdom(m); }); });
   topicSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &topicQueue_);
   topicSpinner_->start();
 
@@ -191,25 +244,51 @@ std::shared_ptr<const World> PlannerNodelet::buildWorld(std::vector<Vec3> obstac
   return w;
 }
 
+void PlannerNodelet::guarded(const char* callback, const std::function<void()>& body) noexcept {
+  std::string what;
+  try {
+    body();
+    return;
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+    what = "an unknown exception";
+  }
+  try {
+    publishRejection("error", std::string(callback) + " failed: " + what, callback, false);
+  } catch (...) {  // even the report failed (e.g. out of memory): the log is all that is left
+    NODELET_ERROR("%s failed: %s (and its status could not be published)", callback, what.c_str());
+  }
+}
+
 // --- inputs -------------------------------------------------------------------------------------
 
+Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frame, const ros::Time& stamp,
+                                         const char* what) const {
+  try {
+    const auto t = tf_->lookupTransform(cfg_.node.frame_id, frame, stamp,
+                                        ros::Duration(cfg_.node.transform_timeout));
+    return tf2::transformToEigen(t);
+  } catch (const std::exception& e) {
+    // tf2::TransformException, and std::runtime_error from ros::Time/Duration arithmetic on a
+    // stamp far from now (e.g. "Duration is out of dual 32-bit range" for secs = 4294967295).
+    throw InvalidInput(std::string(what) + " is in frame '" + frame + "' at stamp " +
+                       std::to_string(stamp.sec) + "." + std::to_string(stamp.nsec) +
+                       ", which cannot be transformed into the planning frame '" +
+                       cfg_.node.frame_id + "': " + e.what());
+  }
+}
+
 Vec3 PlannerNodelet::toPlanningFrame(const std::string& frameIn, const ros::Time& stamp,
-                                     const geometry_msgs::Point& p, const char* what) const {
-  const Vec3 v(p.x, p.y, p.z);
+                                     const geometry_msgs::Pose& pose, const char* what) const {
+  checkedOrientation(pose.orientation, what);
+  const Vec3 v(pose.position.x, pose.position.y, pose.position.z);
   if (!v.allFinite())
     throw InvalidInput(std::string(what) + " " + detail::str(v) + " is not a finite position");
   std::string frame = frameIn;
   if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
   if (frame.empty() || frame == cfg_.node.frame_id) return v;
-  try {
-    const auto t = tf_->lookupTransform(cfg_.node.frame_id, frame, stamp,
-                                        ros::Duration(cfg_.node.transform_timeout));
-    return tf2::transformToEigen(t) * v;
-  } catch (const tf2::TransformException& e) {
-    throw InvalidInput(std::string(what) + " is in frame '" + frame +
-                       "', which cannot be transformed into the planning frame '" +
-                       cfg_.node.frame_id + "': " + e.what());
-  }
+  return lookup(frame, stamp, what) * v;
 }
 
 std::optional<Vec3> PlannerNodelet::currentStart(std::string& why) const {
@@ -224,13 +303,10 @@ std::optional<Vec3> PlannerNodelet::currentStart(std::string& why) const {
 void PlannerNodelet::onStart(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   Vec3 s;
   try {
-    s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.position, "start");
-  } catch (const InvalidInput& e) {
-    {
-      std::lock_guard<std::mutex> lk(mutex_);
-      start_.reset();
-    }
-    publishRejection("invalid_start", e.what(), "start");
+    s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose, "start");
+  } catch (const InvalidInput& e) {  // the last good start stays
+    publishRejection("invalid_start", e.what() + std::string("; the last good start is kept"),
+                     "start");
     return;
   }
   std::optional<Vec3> goal;
@@ -245,8 +321,7 @@ void PlannerNodelet::onStart(const geometry_msgs::PoseStamped::ConstPtr& msg) {
 
 void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   try {
-    const Vec3 s =
-        toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.pose.position, "odom");
+    const Vec3 s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.pose, "odom");
     std::lock_guard<std::mutex> lk(mutex_);
     odomStart_ = s;
   } catch (const InvalidInput& e) {
@@ -257,7 +332,7 @@ void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
 void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   Vec3 g;
   try {
-    g = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.position, "goal");
+    g = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose, "goal");
   } catch (const InvalidInput& e) {
     {
       std::lock_guard<std::mutex> lk(mutex_);
@@ -287,16 +362,10 @@ void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     std::string frame = msg->header.frame_id;
     if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
     if (!frame.empty() && frame != cfg_.node.frame_id)
-      T = tf2::transformToEigen(tf_->lookupTransform(cfg_.node.frame_id, frame, msg->header.stamp,
-                                                     ros::Duration(cfg_.node.transform_timeout)));
-    pts.reserve(std::size_t(msg->width) * msg->height);
-    sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
-    for (; x != x.end(); ++x, ++y, ++z) {
-      const Vec3 p(*x, *y, *z);
-      if (p.allFinite()) pts.push_back(T * p);
-    }
-  } catch (const std::exception& e) {  // tf2::TransformException, or no x/y/z float fields
-    NODELET_ERROR("ignoring ~cloud_in (frame '%s'): %s", msg->header.frame_id.c_str(), e.what());
+      T = lookup(frame, msg->header.stamp, "cloud");
+    pts = cloudToPoints(*msg, T);
+  } catch (const std::exception& e) {  // a bad layout, or no transform
+    publishRejection("invalid_cloud", e.what(), "cloud", false);
     return;
   }
   NODELET_INFO("~cloud_in: %zu obstacle points; rebuilding the lattice", pts.size());
@@ -535,42 +604,44 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
 }
 
 void PlannerNodelet::publishRejection(const std::string& status, const std::string& message,
-                                      const std::string& origin) {
+                                      const std::string& origin, bool replaces) {
   std::lock_guard<std::mutex> pl(publishMutex_);
-  cancelAll();  // a new (bad) goal also stops the plan of the previous one
+  if (replaces) cancelAll();  // a new (bad) goal also stops the plan of the previous one
   Outcome o;
   o.status = status;
   o.message = message;
-  publish(o, Request{Vec3::Zero(), Vec3::Zero(), 0, origin});
+  publish(o, Request{Vec3::Zero(), Vec3::Zero(), 0, origin}, replaces);
 }
 
 bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
   Request r;
   r.origin = "make_plan";
-  r.tolerance = std::isfinite(req.tolerance) && req.tolerance > 0 ? double(req.tolerance) : 0.0;
   Outcome o;
-  try {
-    r.start = toPlanningFrame(req.start.header.frame_id, req.start.header.stamp,
-                              req.start.pose.position, "start");
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_start", o.message = e.what();
+  std::shared_ptr<const World> w;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    w = world_;
   }
+  try {
+    r.tolerance = checkTolerance(req.tolerance, w->lattice.geometry());
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_goal", o.message = e.what();
+  }
+  if (o.status.empty()) try {
+      r.start = toPlanningFrame(req.start.header.frame_id, req.start.header.stamp, req.start.pose,
+                                "start");
+    } catch (const InvalidInput& e) {
+      o.status = "invalid_start", o.message = e.what();
+    }
   if (o.status.empty()) {
     try {
-      r.goal = toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp,
-                               req.goal.pose.position, "goal");
+      r.goal =
+          toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp, req.goal.pose, "goal");
     } catch (const InvalidInput& e) {
       o.status = "invalid_goal", o.message = e.what();
     }
   }
-  if (o.status.empty()) {
-    std::shared_ptr<const World> w;
-    {
-      std::lock_guard<std::mutex> lk(mutex_);
-      w = world_;
-    }
-    o = solveSafely(*w, r, [this] { return !stop_; });
-  }
+  if (o.status.empty()) o = solveSafely(*w, r, [this] { return !stop_; });
   res.plan = toPath(o.path, ros::Time::now());  // the path ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path

@@ -35,6 +35,8 @@
 #include <optional>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "parameters.hpp"
@@ -83,9 +85,17 @@ class PlannerNodelet : public nodelet::Nodelet {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
 
-  /// Transforms a pose's position into frame_id; throws InvalidInput naming both frames.
+  /// The transform frame -> frame_id at stamp; throws InvalidInput naming both frames and the
+  /// stamp for any failure of tf2 (unknown frame, extrapolation, a stamp out of range).
+  Eigen::Isometry3d lookup(const std::string& frame, const ros::Time& stamp,
+                           const char* what) const;
+  /// Transforms a pose's position into frame_id after checking its orientation (see
+  /// checkedOrientation); throws InvalidInput naming the problem.
   Vec3 toPlanningFrame(const std::string& frame, const ros::Time& stamp,
-                       const geometry_msgs::Point& p, const char* what) const;
+                       const geometry_msgs::Pose& p, const char* what) const;
+  /// Runs a callback body; any exception becomes status "error" naming the callback, never a
+  /// crash (a nodelet's exception would take the whole manager down).
+  void guarded(const char* callback, const std::function<void()>& body) noexcept;
   /// The start to plan from: the latest ~odom when start_from_odom, else the latest ~start.
   /// Call with mutex_ held.
   std::optional<Vec3> currentStart(std::string& why) const;
@@ -103,8 +113,10 @@ class PlannerNodelet : public nodelet::Nodelet {
                       const std::function<bool()>& keepGoing) const;
   /// Publishes ~status (and the path on ~plan when planTopic). Call with publishMutex_ held.
   void publish(const Outcome& o, const Request& r, bool planTopic = true);
+  /// Publishes a refused input's status. With `replaces` (a goal or a start) it also cancels the
+  /// current request and clears ~plan; a refused cloud leaves both alone.
   void publishRejection(const std::string& status, const std::string& message,
-                        const std::string& origin);
+                        const std::string& origin, bool replaces = true);
   nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp) const;
   /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
   void publishMarkers(const World& world, const nav_msgs::Path* path);

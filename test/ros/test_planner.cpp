@@ -16,8 +16,10 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
 
 #include <Eigen/Geometry>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -47,6 +49,13 @@ geometry_msgs::PoseStamped pose(const Vec3& p, const std::string& frame = "map")
   s.pose.position.x = p.x(), s.pose.position.y = p.y(), s.pose.position.z = p.z();
   s.pose.orientation.w = 1;
   return s;
+}
+
+geometry_msgs::PoseStamped withOrientation(geometry_msgs::PoseStamped p, double x, double y,
+                                           double z, double w) {
+  p.pose.orientation.x = x, p.pose.orientation.y = y, p.pose.orientation.z = z;
+  p.pose.orientation.w = w;
+  return p;
 }
 
 std::string value(const diagnostic_msgs::DiagnosticStatus& st, const std::string& key) {
@@ -316,6 +325,8 @@ TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
       {"outside the map", pose(outside), {"outside"}},
       {"NaN", pose(nan), {"not a finite"}},
       {"in an unknown frame", pose(goal_, "nowhere"), {"'nowhere'", "'map'"}},
+      {"with a NaN orientation", withOrientation(pose(goal_), NAN, 0, 0, 1), {"not finite"}},
+      {"with a zero orientation", withOrientation(pose(goal_), 0, 0, 0, 0), {"below 1e-6"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
@@ -461,6 +472,150 @@ TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
   EXPECT_TRUE(waitFor([this] { return lastPath().poses.empty(); }, 5)) << "the plan is not empty";
 }
 
+/// Broadcasts map -> `child` (identity) at 20 Hz until destroyed: a live, non-static transform.
+class LiveTransform {
+ public:
+  explicit LiveTransform(const std::string& child)
+      : thread_([this, child] {
+          tf2_ros::TransformBroadcaster tfb;
+          while (!stop_ && ros::ok()) {
+            geometry_msgs::TransformStamped t;
+            t.header.frame_id = "map", t.header.stamp = ros::Time::now();
+            t.child_frame_id = child;
+            t.transform.rotation.w = 1;
+            tfb.sendTransform(t);
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          }
+        }) {}
+  ~LiveTransform() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// Issue 10 item 2(a): a stamp of 4294967295 s in a frame with a live transform made tf2 throw
+// std::runtime_error ("Duration is out of dual 32-bit range") out of the callback: the node
+// aborted (and a nodelet took its manager down).
+TEST_F(Planner, AFarFutureStampInALiveFrameIsRefusedAndTheNodeLives) {
+  LiveTransform live("live");
+  ros::Duration(0.3).sleep();
+  geometry_msgs::PoseStamped far = pose(goal_, "live");
+  far.header.stamp = ros::Time(4294967295u, 0);
+  std::size_t n0 = statusCount();
+  goalPub_.publish(far);
+  auto st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_goal"; });
+  ASSERT_TRUE(st) << "no invalid_goal status for a goal stamped 4294967295 s";
+  EXPECT_NE(st->message.find("4294967295"), std::string::npos) << st->message;
+  EXPECT_NE(st->message.find("'live'"), std::string::npos) << st->message;
+
+  if (!cfg_.node.start_from_odom) {
+    n0 = statusCount();
+    startPub_.publish(far);
+    st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_start"; });
+    ASSERT_TRUE(st) << "no invalid_start status for a start stamped 4294967295 s";
+  } else {
+    nav_msgs::Odometry o;
+    o.header = far.header, o.pose.pose = far.pose;
+    odomPub_.publish(o);  // refused with a warning in the log only: the node must live on
+  }
+  sensor_msgs::PointCloud2 c;
+  sensor_msgs::PointCloud2Modifier(c).setPointCloud2FieldsByString(1, "xyz");
+  c.header = far.header;
+  n0 = statusCount();
+  cloudPub_.publish(c);
+  st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_cloud"; });
+  ASSERT_TRUE(st) << "no invalid_cloud status for a cloud stamped 4294967295 s";
+  EXPECT_NE(st->message.find("4294967295"), std::string::npos) << st->message;
+
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(start_), srv.request.goal = far;
+  ASSERT_TRUE(client.call(srv)) << "make_plan failed on a far-future stamp";
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+
+  const nav_msgs::Path p = planByTopics(start_, goal_);
+  EXPECT_TRUE(endsAt(p, start_, goal_)) << "the planner did not answer a good goal afterwards";
+}
+
+// Issue 10 item 2(b, c): malformed clouds crashed the node (13 bytes for a 12-byte point) or
+// made it loop and allocate (point_step 0); now each is refused, naming the problem, and the
+// map is kept.
+TEST_F(Planner, MalformedCloudsAreRefusedAndTheNodeLives) {
+  sensor_msgs::PointCloud2 good;
+  sensor_msgs::PointCloud2Modifier mod(good);
+  mod.setPointCloud2FieldsByString(1, "xyz");
+  mod.resize(1);
+  good.header.frame_id = "map";
+  sensor_msgs::PointCloud2 thirteen = good, stepZero = good;
+  thirteen.data.resize(13);
+  stepZero.point_step = 0;
+  for (const auto& [cloud, mention] :
+       {std::pair{thirteen, "13 bytes"}, std::pair{stepZero, "point_step is 0"}}) {
+    SCOPED_TRACE(mention);
+    const std::size_t n0 = statusCount();
+    cloudPub_.publish(cloud);
+    const auto st =
+        waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_cloud"; });
+    ASSERT_TRUE(st) << "no invalid_cloud status";
+    EXPECT_NE(st->message.find(mention), std::string::npos) << st->message;
+  }
+  const nav_msgs::Path p = planByTopics(start_, goal_);
+  EXPECT_TRUE(endsAt(p, start_, goal_)) << "the planner did not answer a good goal afterwards";
+}
+
+// Issue 10 item 6: one bad ~start cleared the stored start.
+TEST_F(Planner, ABadStartKeepsTheLastGoodStart) {
+  if (cfg_.node.start_from_odom) GTEST_SKIP() << "this launch plans from ~odom";
+  const nav_msgs::Path first = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(first, start_, goal_));
+  std::size_t n0 = statusCount();
+  startPub_.publish(pose(Vec3(NAN, 0, 0)));
+  const auto st =
+      waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_start"; });
+  ASSERT_TRUE(st);
+  EXPECT_NE(st->message.find("last good start is kept"), std::string::npos) << st->message;
+  // A goal alone now plans from the last good start.
+  const Vec3 goal2 = lattice_.position(Index3(20, 6, 6));
+  ASSERT_TRUE(lattice_.feasible(Index3(20, 6, 6)));
+  nav_msgs::Path p;
+  for (int attempt = 0; attempt < 5 && !endsAt(p, start_, goal2); ++attempt) {
+    goalPub_.publish(pose(goal2));
+    waitFor([&] { return endsAt(p = lastPath(), start_, goal2); }, 2);
+  }
+  EXPECT_TRUE(endsAt(p, start_, goal2)) << "no path from the last good start";
+}
+
+// Issue 10 item 6: a tolerance of 3.4e38 snapped a goal at (1e9, 1e9, 1e9) onto the lattice.
+TEST_F(Planner, MakePlanRefusesAnAbsurdTolerance) {
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(start_);
+  srv.request.goal = pose(Vec3(1e9, 1e9, 1e9));
+  for (float tol : {3.4e38f, -1.0f, NAN}) {
+    SCOPED_TRACE(tol);
+    srv.request.tolerance = tol;
+    const std::size_t n0 = statusCount();
+    ASSERT_TRUE(client.call(srv));
+    EXPECT_TRUE(srv.response.plan.poses.empty()) << "a goal at 1e9 m was snapped onto the lattice";
+    const auto st =
+        waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+    ASSERT_TRUE(st);
+    EXPECT_EQ(value(*st, "status"), "invalid_goal");
+    EXPECT_NE(st->message.find("tolerance"), std::string::npos) << st->message;
+    EXPECT_NE(st->message.find("diagonal of the lattice"), std::string::npos) << st->message;
+  }
+  // The largest tolerance allowed still refuses a goal that far away.
+  const auto& g = lattice_.geometry();
+  srv.request.tolerance =
+      float(0.999 * (g.spacing.array() * (g.shape - 1).cast<double>()).matrix().norm());
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+}
+
 TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
   if (std::isfinite(cfg_.planner.colony.time_limit_s))
     GTEST_SKIP() << "with a ~time_limit two runs may differ";
@@ -583,6 +738,14 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
       {"max_pitch_deg", XmlRpc::XmlRpcValue(0.0), {"/bad/max_pitch_deg", "0", "0.1 .. 90 deg"}},
       {"min_turn_radius_m", XmlRpc::XmlRpcValue(-5.0), {"/bad/min_turn_radius_m", "-5", "0 .. "}},
       {"publish_raw_path", XmlRpc::XmlRpcValue("yes"), {"/bad/publish_raw_path", "true or false"}},
+      {"seed", XmlRpc::XmlRpcValue(-1), {"/bad/seed", "-1", "out of range"}},
+      {"seed", XmlRpc::XmlRpcValue("-1"), {"/bad/seed", "'-1'", "decimal digits"}},
+      {"seed", XmlRpc::XmlRpcValue("12abc"), {"/bad/seed", "'12abc'", "decimal digits"}},
+      {"seed", XmlRpc::XmlRpcValue(1.5), {"/bad/seed", "quoted string of digits"}},
+      // 2^64 - 1: above the bound 2^64 - 2048; and 2^64 itself, which does not fit 64 bits.
+      {"seed", XmlRpc::XmlRpcValue("18446744073709551615"), {"/bad/seed", "out of range"}},
+      {"seed", XmlRpc::XmlRpcValue("18446744073709551616"), {"/bad/seed", "out of range"}},
+      {"ants", XmlRpc::XmlRpcValue("12"), {"/bad/ants", "'12'", "whole number"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -601,6 +764,19 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
   ros::NodeHandle("/bad").setParam("ants", 1);  // valid alone, but IACO's exclusion needs two ants
   EXPECT_THROW(iaco3d::ros1::readParameters(ros::NodeHandle("/bad")), iaco3d::InvalidInput);
   ros::param::del("/bad");
+}
+
+// Issue 10 item 6: XmlRpc integers have 32 bits; the seed takes all 64 as a string of digits.
+TEST(Parameters, TheSeedTakesAll64BitsAsAString) {
+  ros::param::del("/seed_test");
+  ros::NodeHandle nh("/seed_test");
+  nh.setParam("seed", "18446744073709549568");  // 2^64 - 2048, the largest allowed
+  EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 18446744073709549568ull);
+  nh.setParam("seed", "4294967296");  // 2^32: beyond any XmlRpc integer
+  EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 4294967296ull);
+  nh.setParam("seed", 42);  // a plain integer still works
+  EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 42u);
+  ros::param::del("/seed_test");
 }
 
 TEST(Parameters, ThePresetComesFirstAndSingleParametersOverrideIt) {
