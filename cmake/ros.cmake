@@ -80,6 +80,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
+  # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
+  add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.
   find_package(octomap QUIET)
   if(octomap_FOUND)

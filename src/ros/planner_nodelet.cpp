@@ -168,7 +168,7 @@ void PlannerNodelet::onInit() {
   tfListener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_, true);
   planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
-  statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
+  statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
 
   publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
   worker_ = std::thread([this] {

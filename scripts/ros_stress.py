@@ -1,0 +1,317 @@
+#!/usr/bin/python3
+"""ROS stress test of the iaco3d planner (a rostest node: test/ros/stress.test).
+
+Sends at least 1,000 hostile messages and service calls to a running planner -- NaN, infinite
+and huge poses, bad quaternions, unknown, empty and absurd frames, far-future and far-past stamps
+in a frame with a live transform, every kind of malformed PointCloud2, make_plan with bad
+tolerances, and bursts of goals -- then checks that
+
+  * the planner (and, for a nodelet, its manager process) is still alive,
+  * it answers a valid make_plan request and a valid goal with a path from the start to the goal,
+  * the process's resident memory grew by at most ~max_rss_growth_mb (default 64 MB) over the
+    stress, measured from /proc/PID/status after a warm-up plan.
+
+Private parameters:
+  ~planner            namespace of the planner (default /iaco3d_planner)
+  ~process_node       node whose process is measured (default: ~planner; a nodelet's manager)
+  ~start, ~goal       a valid start and goal [x, y, z] in the planner's frame_id
+  ~max_rss_growth_mb  the RSS bound
+  ~seconds            wall-clock bound of the hostile phase (default 60 s)
+Prints the counts of what was sent and the RSS before and after.
+"""
+import math
+import os
+import random
+import struct
+import sys
+import threading
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseStamped, TransformStamped
+from nav_msgs.msg import Odometry, Path
+from nav_msgs.srv import GetPlan, GetPlanRequest
+from sensor_msgs.msg import PointCloud2, PointField
+from tf2_msgs.msg import TFMessage
+
+FAR_FUTURE = 4294967295
+NAN, INF = float("nan"), float("inf")
+
+
+def pose(xyz, frame="map", quat=(0.0, 0.0, 0.0, 1.0), stamp=None):
+    p = PoseStamped()
+    p.header.frame_id = frame
+    p.header.stamp = stamp if stamp is not None else rospy.Time(0)
+    p.pose.position.x, p.pose.position.y, p.pose.position.z = xyz
+    o = p.pose.orientation
+    o.x, o.y, o.z, o.w = quat
+    return p
+
+
+def xyz_cloud(points, frame="map", datatype=PointField.FLOAT32):
+    """A well-formed cloud (FLOAT32 or FLOAT64 x, y, z); the malformed ones are edits of it."""
+    size, fmt = (8, "<ddd") if datatype == PointField.FLOAT64 else (4, "<fff")
+    c = PointCloud2()
+    c.header.frame_id = frame
+    c.header.stamp = rospy.Time.now()
+    c.fields = [PointField(name=n, offset=i * size, datatype=datatype, count=1)
+                for i, n in enumerate("xyz")]
+    c.point_step = 3 * size
+    c.height, c.width = 1, len(points)
+    c.row_step = c.point_step * c.width
+    c.data = b"".join(struct.pack(fmt, *p) for p in points)
+    c.is_dense = False
+    return c
+
+
+def malformed_clouds(good_point):
+    """Every malformed layout of issue 10 item 2, and some more."""
+    out = []
+
+    def edit(f):
+        c = xyz_cloud([good_point])
+        f(c)
+        out.append(c)
+
+    edit(lambda c: setattr(c, "data", c.data + b"\0"))                  # 13 bytes
+    edit(lambda c: setattr(c, "point_step", 0))                         # point_step 0
+    edit(lambda c: setattr(c, "data", c.data[:7]))                       # short data
+    edit(lambda c: setattr(c, "row_step", 5))                            # wrong row_step
+    edit(lambda c: setattr(c, "row_step", 4000000000))                   # row_step >> data
+    edit(lambda c: (setattr(c, "width", 0xFFFFFFFF), setattr(c, "row_step", 0xFFFFFFFF)))
+    edit(lambda c: (setattr(c, "height", 0xFFFFFFFF)))                   # height >> data
+    edit(lambda c: setattr(c, "is_bigendian", True))
+    edit(lambda c: setattr(c.fields[0], "datatype", PointField.INT8))
+    edit(lambda c: setattr(c.fields[1], "datatype", PointField.UINT32))
+    edit(lambda c: setattr(c.fields[2], "datatype", 99))                 # unknown datatype
+    edit(lambda c: setattr(c.fields[2], "datatype", PointField.FLOAT64))  # leaves the point
+    edit(lambda c: setattr(c.fields[0], "offset", 4000000000))
+    edit(lambda c: setattr(c.fields[1], "count", 0))
+    edit(lambda c: c.fields.pop())                                       # no z
+    edit(lambda c: c.fields.append(c.fields[0]))                         # x twice
+    edit(lambda c: setattr(c, "fields", []))
+    edit(lambda c: setattr(c.header, "frame_id", "nowhere"))
+    edit(lambda c: setattr(c.header, "stamp", rospy.Time(FAR_FUTURE, 0)))
+    edit(lambda c: (setattr(c.header, "frame_id", "live"),
+                    setattr(c.header, "stamp", rospy.Time(FAR_FUTURE, 999999999))))
+    edit(lambda c: (setattr(c.header, "frame_id", "live"), setattr(c.header, "stamp", rospy.Time(1, 0))))
+    out.append(xyz_cloud([(NAN, NAN, NAN), (INF, 0, 0)]))                # only non-finite points
+    return out
+
+
+def rss_kb(pid):
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise RuntimeError("no VmRSS for pid %d" % pid)
+
+
+def node_pid(name):
+    uri = rosgraph.Master("/ros_stress").lookupNode(name)
+    code, msg, pid = xmlrpc.client.ServerProxy(uri).getPid("/ros_stress")
+    if code != 1:
+        raise RuntimeError("getPid(%s): %s" % (name, msg))
+    return pid
+
+
+class LiveTransform(threading.Thread):
+    """Publishes map -> live on /tf at 20 Hz: a live (non-static) transform."""
+
+    def __init__(self):
+        super().__init__(daemon=True)
+        self.pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
+        self.stop = False
+
+    def run(self):
+        while not self.stop and not rospy.is_shutdown():
+            t = TransformStamped()
+            t.header.frame_id, t.child_frame_id = "map", "live"
+            t.header.stamp = rospy.Time.now()
+            t.transform.rotation.w = 1
+            self.pub.publish(TFMessage([t]))
+            time.sleep(0.05)
+
+
+class Stress(unittest.TestCase):
+    def setUp(self):
+        self.ns = rospy.get_param("~planner", "/iaco3d_planner")
+        self.process_node = rospy.get_param("~process_node", self.ns)
+        self.start = tuple(rospy.get_param("~start"))
+        self.goal = tuple(rospy.get_param("~goal"))
+        self.max_growth_kb = 1024 * float(rospy.get_param("~max_rss_growth_mb", 64))
+        self.seconds = float(rospy.get_param("~seconds", 60))
+        rospy.wait_for_service(self.ns + "/make_plan", timeout=30)
+        self.make_plan = rospy.ServiceProxy(self.ns + "/make_plan", GetPlan)
+        self.pubs = {
+            "goal": rospy.Publisher(self.ns + "/goal", PoseStamped, queue_size=100),
+            "start": rospy.Publisher(self.ns + "/start", PoseStamped, queue_size=100),
+            "odom": rospy.Publisher(self.ns + "/odom", Odometry, queue_size=100),
+            "cloud_in": rospy.Publisher(self.ns + "/cloud_in", PointCloud2, queue_size=100),
+        }
+        self.lock = threading.Lock()
+        self.paths, self.statuses = [], []
+        rospy.Subscriber(self.ns + "/plan", Path, self._on(self.paths))
+        rospy.Subscriber(self.ns + "/status", DiagnosticStatus, self._on(self.statuses))
+        deadline = time.time() + 10
+        while time.time() < deadline and any(p.get_num_connections() == 0
+                                              for k, p in self.pubs.items() if k != "odom"):
+            time.sleep(0.05)
+        self.live = LiveTransform()
+        self.live.start()
+        self.sent = {}
+
+    def tearDown(self):
+        self.live.stop = True
+
+    def _on(self, store):
+        def cb(m):
+            with self.lock:
+                store.append(m)
+        return cb
+
+    def _count(self, kind):
+        self.sent[kind] = self.sent.get(kind, 0) + 1
+
+    def _call(self, start, goal, tolerance=0.0):
+        self._count("make_plan")
+        return self.make_plan(GetPlanRequest(start=start, goal=goal, tolerance=tolerance)).plan
+
+    def _ends_at(self, path, s, g):
+        if not path.poses:
+            return False
+        a, b = path.poses[0].pose.position, path.poses[-1].pose.position
+        return (math.dist((a.x, a.y, a.z), s) < 1e-6 and math.dist((b.x, b.y, b.z), g) < 1e-6)
+
+    def _valid_plan_by_topics(self, timeout=20):
+        """Publishes the valid start and goal until ~plan carries a path between them."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            self.pubs["start"].publish(pose(self.start))
+            odom = Odometry()
+            odom.header.frame_id, odom.pose.pose = "map", pose(self.start).pose
+            self.pubs["odom"].publish(odom)
+            time.sleep(0.2)
+            self.pubs["goal"].publish(pose(self.goal))
+            t = time.time() + 2
+            while time.time() < t:
+                with self.lock:
+                    if self.paths and self._ends_at(self.paths[-1], self.start, self.goal):
+                        return True
+                time.sleep(0.05)
+        return False
+
+    def _hostile_poses(self):
+        g = self.goal
+        huge = (1e300, -1e300, 1e300)
+        positions = [(NAN, g[1], g[2]), (g[0], INF, g[2]), (g[0], g[1], -INF), huge,
+                     (1e9, 1e9, 1e9), (-g[0], -g[1], -g[2]), (0.0, 0.0, 0.0), g]
+        quats = [(0, 0, 0, 1), (0, 0, 0, 0), (NAN, 0, 0, 1), (0, INF, 0, 1), (2.0, 0, 0, 0),
+                 (1e-9, 0, 0, 0), (1e300, 1e300, 0, 0)]
+        frames = ["map", "", "/", "nowhere", " ", "map/", "x" * 10000, "live", "/live"]
+        stamps = [rospy.Time(0), rospy.Time(FAR_FUTURE, 0), rospy.Time(FAR_FUTURE, 999999999),
+                  rospy.Time(1, 0), rospy.Time(2147483647, 0)]
+        out = []
+        for p in positions:
+            for q in quats:
+                out.append(pose(p, "map", q))
+        for f in frames:
+            for s in stamps:
+                out.append(pose(g, f, (0, 0, 0, 1), s))
+        return out
+
+    def test_the_planner_survives_hostile_input(self):
+        pid = node_pid(self.process_node)
+        self.assertTrue(self._valid_plan_by_topics(), "no valid plan before the stress")
+        before = rss_kb(pid)
+        t0 = time.time()
+        end = t0 + self.seconds
+        hostile = self._hostile_poses()
+        clouds = malformed_clouds(self.goal)
+        good = pose(self.goal)
+        rounds = 0
+        while time.time() < end and (rounds < 3 or sum(self.sent.values()) < 1000):
+            rounds += 1
+            for p in hostile:  # topics: goal, start, odom
+                self.pubs["goal"].publish(p)
+                self.pubs["start"].publish(p)
+                o = Odometry()
+                o.header, o.pose.pose = p.header, p.pose
+                self.pubs["odom"].publish(o)
+                for k in ("goal", "start", "odom"):
+                    self._count(k)
+            for c in clouds:
+                c.header.seq += 1
+                self.pubs["cloud_in"].publish(c)
+                self._count("cloud_in")
+            for p in hostile[::3]:  # the service: hostile goals and starts
+                self._call(pose(self.start), p)
+                self._call(p, good)
+            for tol in (NAN, INF, -1.0, 3.4e38, 1e30):
+                self._call(pose(self.start), pose((1e9, 1e9, 1e9)), tol)
+                self._call(pose(self.start), good, tol)
+            for _ in range(50):  # a burst of goals at random points (most replace the last)
+                r = random.Random(rounds)
+                p = tuple(c + r.uniform(-20000, 20000) for c in self.goal)
+                self.pubs["goal"].publish(pose(p))
+                self._count("goal burst")
+            time.sleep(0.05)
+        elapsed = time.time() - t0
+        self.pubs["cloud_in"].publish(xyz_cloud([]))  # clear any obstacles
+        self.pubs["start"].publish(pose(self.start))
+        time.sleep(0.5)
+
+        total = sum(self.sent.values())
+        print("ros_stress: %d hostile messages and calls in %.1f s (%d rounds): %s" %
+              (total, elapsed, rounds, ", ".join("%s %d" % kv for kv in sorted(self.sent.items()))))
+        self.assertGreaterEqual(total, 1000)
+        # Alive: the process is there, and answers a valid request with a correct path.
+        os.kill(pid, 0)
+        self.assertEqual(node_pid(self.process_node), pid, "the planner's process was restarted")
+        plan = self._call(pose(self.start), good)
+        self.assertTrue(self._ends_at(plan, self.start, self.goal),
+                        "make_plan does not answer a valid request after the stress")
+        self.assertTrue(self._valid_plan_by_topics(), "no valid plan on ~plan after the stress")
+        after = rss_kb(pid)
+        print("ros_stress: RSS of %s (pid %d) %.1f MB before, %.1f MB after (bound +%.0f MB)" %
+              (self.process_node, pid, before / 1024, after / 1024, self.max_growth_kb / 1024))
+        self.assertLessEqual(after - before, self.max_growth_kb,
+                             "RSS grew by %.1f MB" % ((after - before) / 1024))
+        with self.lock:
+            kinds = sorted({self._status(s) for s in self.statuses})
+            print("ros_stress: %d status messages received (~status keeps the latest: many are "
+                  "dropped on the way), kinds %s" % (len(self.statuses), kinds))
+        # One of each, alone: each is refused with its own status (and a path is not touched).
+        self.assertTrue(self._refused(lambda: self.pubs["cloud_in"].publish(clouds[0]),
+                                      "invalid_cloud", "13 bytes"))
+        far = pose(self.goal, "live", stamp=rospy.Time(FAR_FUTURE, 0))
+        self.assertTrue(self._refused(lambda: self.pubs["goal"].publish(far), "invalid_goal",
+                                      "4294967295"))
+
+    @staticmethod
+    def _status(s):
+        return next((kv.value for kv in s.values if kv.key == "status"), "?")
+
+    def _refused(self, send, status, mention, timeout=10):
+        with self.lock:
+            n0 = len(self.statuses)
+        send()
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            with self.lock:
+                for s in self.statuses[n0:]:
+                    if self._status(s) == status and mention in s.message:
+                        return True
+            time.sleep(0.05)
+        print("ros_stress: no status %s mentioning '%s'" % (status, mention))
+        return False
+
+
+if __name__ == "__main__":
+    rospy.init_node("ros_stress")
+    rostest.rosrun("iaco3d", "ros_stress", Stress, sys.argv)
