@@ -76,8 +76,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)
   target_link_libraries(iaco3d_ros_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(iaco3d_ros_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_compile_definitions(iaco3d_ros_tests PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet)
+  target_compile_definitions(iaco3d_ros_tests PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
+  target_link_libraries(iaco3d_ros_tests nlohmann_json::nlohmann_json)
+  # The CLI: the test compares its path with make_plan's for the same request.
+  add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet iaco3d_plan)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.

@@ -18,13 +18,18 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <unistd.h>
+
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
@@ -36,6 +41,8 @@
 #endif
 
 namespace {
+
+int run(const std::string& cmd, std::string& output);
 
 using iaco3d::Index3;
 using iaco3d::Vec3;
@@ -614,6 +621,69 @@ TEST_F(Planner, MakePlanRefusesAnAbsurdTolerance) {
       float(0.999 * (g.spacing.array() * (g.shape - 1).cast<double>()).matrix().norm());
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
+}
+
+/// The command-line flags of iaco3d_plan that give the planner options of `c` (the same tables).
+std::string cliFlags(const iaco3d::ros1::Config& c) {
+  std::string out = " --preset " + c.preset + " --levels " + std::to_string(c.node.levels);
+  const auto flag = [&out](const auto& v, const iaco3d::FieldInfo& f) {
+    using T = std::decay_t<decltype(v)>;
+    std::string name = iaco3d::ros1::parameterName(f.name);
+    std::replace(name.begin(), name.end(), '_', '-');
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v) out += " --no-" + name;  // the tables' booleans are all on by default
+    } else if constexpr (std::is_enum_v<T>) {
+      out += " --" + name + " " + f.choices[std::size_t(v)];
+    } else if constexpr (std::is_integral_v<T>) {
+      out += " --" + name + " " + std::to_string(v);
+    } else {
+      out += " --" + name + " " + (std::isinf(double(v)) ? "inf" : iaco3d::ros1::yamlNumber(v));
+    }
+  };
+  iaco3d::ros1::Config copy = c;
+  copy.planner.visit(flag);
+  copy.map.visit(flag);
+  copy.refine.visit(flag);
+  return out;
+}
+
+std::string csv(const Vec3& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g", v.x(), v.y(), v.z());
+  return buf;
+}
+
+// Issue 13: the CLI and the ROS node give the same path for the same request (map, start, goal
+// and options), bit for bit.
+TEST_F(Planner, MakePlanGivesThePathTheCliGives) {
+  if (std::isfinite(cfg_.planner.colony.time_limit_s))
+    GTEST_SKIP() << "with a ~time_limit two runs may differ";
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = pose(start_);
+  srv.request.goal = pose(goal_);
+  ASSERT_TRUE(client.call(srv));
+  ASSERT_TRUE(endsAt(srv.response.plan, start_, goal_));
+
+  const std::string json = "/tmp/iaco3d_cli_vs_ros_" + std::to_string(getpid()) + ".json";
+  std::string output;
+  const std::string cmd = std::string(IACO3D_PLAN_EXE) + " --map " + cfg_.map_file + " --start " +
+                          csv(start_) + " --goal " + csv(goal_) + cliFlags(cfg_) + " --json " +
+                          json;
+  ASSERT_EQ(run(cmd, output), 0) << cmd << "\n" << output;
+  std::ifstream in(json);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  std::remove(json.c_str());
+  const nlohmann::json& r = doc.at("runs").at(0);
+  const nlohmann::json& cli = r.at(cfg_.node.publish_raw_path ? "path" : "refined_path");
+  const auto& ros = srv.response.plan.poses;
+  ASSERT_EQ(cli.size(), ros.size()) << cmd;
+  for (std::size_t n = 0; n < ros.size(); ++n) {
+    const auto& p = cli[n].at("position");
+    EXPECT_EQ(Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()),
+              vec(ros[n].pose.position))
+        << "pose " << n << " (" << cmd << ")";
+  }
 }
 
 TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
