@@ -11,36 +11,38 @@
 #include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "../map_sources.hpp"
 #include "cloud_conversion.hpp"
-#include "map_io.hpp"
+#include "iaco3d/request.hpp"
 
 namespace iaco3d::ros1 {
 namespace {
 
-/// Loads ~map_file as the static map and builds its lattice.
-std::shared_ptr<const AnyMap> loadMap(const Config& c, Lattice& lattice) {
+/// The map options of the registry (src/map_sources.hpp) from the node's parameters.
+MapSourceOptions mapSourceOptions(const Config& c) {
+  MapSourceOptions o;
+  o.file = c.map_file;
+  o.clearance = c.map.clearance;
+  o.min_depth = c.map.min_depth;
+#ifdef IACO3D_HAVE_OCTOMAP
+  o.unknown = c.octomap.unknown;
+#endif
+  o.levels = c.node.levels;
+  if (!c.node.spacing.empty())
+    o.spacing = Vec3(c.node.spacing[0], c.node.spacing[1], c.node.spacing[2]);
+  return o;
+}
+
+/// Loads ~map_file through the map-source registry as the static map and builds its lattice.
+std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice) {
   if (c.map_file.empty())
     throw InvalidInput(
         "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
         "GDAL reads) or an OctoMap (.bt/.ot)");
-  const std::string ext = lowerExtension(c.map_file);
-  const auto& sp = c.node.spacing;
-  if (ext == "bt" || ext == "ot") {
-#ifdef IACO3D_HAVE_OCTOMAP
-    OctomapMap map(readOcTree(c.map_file), c.octomap);
-    lattice = map.lattice(sp.empty() ? map.defaultGeometry()
-                                     : map.geometryWithSpacing(Vec3(sp[0], sp[1], sp[2])));
-    return std::make_shared<const AnyMap>(std::move(map));
-#else
-    throw MapError("~map_file '" + c.map_file +
-                   "' is an OctoMap tree, but this build has no OctoMap adapter (liboctomap-dev "
-                   "was not found): use a bathymetry grid (.asc)");
-#endif
-  }
-  BathymetryMap map(readBathymetry(c.map_file), c.map);
-  lattice = Lattice::fromMap(map, sp.empty() ? map.defaultGeometry(c.node.levels)
-                                             : map.geometryWithSpacing(Vec3(sp[0], sp[1], sp[2])));
-  return std::make_shared<const AnyMap>(std::move(map));
+  LoadedMap m = loadMap(mapSourceOptions(c));
+  lattice = std::move(m.lattice);
+  return std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); },
+                    m.map);
 }
 
 /// The length of the box the lattice's nodes span [m]: the largest useful snap tolerance.
@@ -57,42 +59,6 @@ double checkTolerance(float tolerance, const LatticeGeometry& g) {
                        " m is not allowed: allowed 0 .. " + detail::str(diag) +
                        " m (the diagonal of the lattice)");
   return tolerance;
-}
-
-/// snapToLattice, or with tolerance > 0 the feasible node nearest to p within tolerance [m].
-template <class Map>
-Index3 snap(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
-            const char* what) {
-  try {
-    return snapToLattice(lattice, map, p, what);
-  } catch (const InvalidInput& first) {
-    if (!(tolerance > 0) || !p.allFinite()) throw;
-    const LatticeGeometry& g = lattice.geometry();
-    // No tolerance reaches further than the lattice's diagonal (checkTolerance refuses more), so a
-    // point far outside the lattice is never snapped onto it.
-    assert(tolerance <= latticeDiagonal(g));
-    Index3 lo, hi;
-    for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
-      const double f0 = (p[a] - tolerance - g.origin[a]) / g.spacing[a];
-      const double f1 = (p[a] + tolerance - g.origin[a]) / g.spacing[a];
-      lo[a] = int(std::clamp(std::floor(f0), 0.0, double(g.shape[a] - 1)));
-      hi[a] = int(std::clamp(std::ceil(f1), 0.0, double(g.shape[a] - 1)));
-    }
-    double best = tolerance;
-    std::optional<Index3> found;
-    for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i) {
-          const Index3 n(i, j, k);
-          const double d = (lattice.position(n) - p).norm();
-          if (d <= best && lattice.feasible(n)) best = d, found = n;
-        }
-    if (!found)
-      throw InvalidInput(std::string(first.what()) +
-                         "; no feasible node lies within the tolerance " + detail::str(tolerance) +
-                         " m");
-    return *found;
-  }
 }
 
 /// An input pose's orientation as move_base checks it: refused when a component is NaN or
@@ -153,7 +119,7 @@ void PlannerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
   try {
     cfg_ = readParameters(pnh_);
-    base_ = loadMap(cfg_, baseLattice_);
+    base_ = loadStaticMap(cfg_, baseLattice_);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -431,92 +397,39 @@ void PlannerNodelet::workerLoop() {
 
 Outcome PlannerNodelet::solve(const World& w, const Request& r,
                               const std::function<bool()>& keepGoing) const {
+  // make_plan's tolerance applies to both ends (checkTolerance bounds it by the lattice).
+  const PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance),
+                            1};
   Outcome o;
-  Index3 s, g;
-  try {
-    s = snap(w.lattice, *w.map, r.start, r.tolerance, "start");
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_start", o.message = e.what();
-    return o;
-  }
-  try {
-    g = snap(w.lattice, *w.map, r.goal, r.tolerance, "goal");
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_goal", o.message = e.what();
-    return o;
-  }
-  // With a pitch limit the vertical move window keeps every lattice step within it.
-  SearchOptions search = cfg_.planner.search;
-  applyPitchWindow(search, w.lattice.geometry(), s, g, cfg_.refine);
-  std::optional<SearchGraph> graph;
-  try {
-    graph.emplace(w.lattice, *w.map, s, g, search);
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_goal", o.message = e.what();
-    return o;
-  }
-  if (!graph->reachable()) {
-    o.status = "no_path";
-    o.message = "no lattice path joins start node " + detail::str(s) + " and goal node " +
-                detail::str(g) + " under the move window (window_lateral " +
-                detail::str(search.window_lateral) + ", window_vertical " +
-                detail::str(search.window_vertical) + ")";
-    const std::string pitch = cfg_.refine.limitsPitch()
-                                  ? pitchConflict(w.lattice.geometry(), s, g,
-                                                  search.window_vertical, cfg_.refine.max_pitch_deg)
-                                  : std::string();
-    if (!pitch.empty()) o.message = "vehicle limits cannot be met: " + pitch;
-    return o;
-  }
-  const PlanResult opt = planOptimal(*graph);
-  o.optimum_m = opt.length_m;
-  o.result = cfg_.planner.algorithm == Algorithm::kOptimal
-                 ? opt
-                 : plan(*graph, cfg_.planner,
-                        [&keepGoing](const IterationRecord&) { return keepGoing(); });
-  switch (o.result.status) {
-    case Status::kSuccess: o.status = "planned"; break;
-    case Status::kTimedOut:
-      o.status = "timed_out";
-      o.message = "the time limit " + detail::str(cfg_.planner.colony.time_limit_s) +
-                  " s ran out after " + detail::str(o.result.iterations) +
-                  " iteration(s): " + (o.result ? "this is the best path so far" : "no path yet");
-      break;
-    case Status::kCancelled:
-      o.status = "cancelled", o.message = "superseded by a newer request";
-      break;
-    case Status::kNoPath: o.status = "no_path", o.message = o.result.message; break;
-  }
-  if (!o.result) return o;
-  refine(w, o);
+  o.plan = planRequest(*w.map, w.lattice, request, RequestOptions{cfg_.planner, cfg_.refine},
+                       Termination([keepGoing] { return !keepGoing(); }, kInf));
+  o.status = toString(o.plan.status);
+  o.message = o.plan.message;
+  choosePath(o);
   return o;
 }
 
-void PlannerNodelet::refine(const World& w, Outcome& o) const {
-  const RefineOptions& ro = cfg_.refine;
-  o.refined = refinePath(*w.map, o.result.positions, ro);
+void PlannerNodelet::choosePath(Outcome& o) const {
+  const RunOutcome* run = o.run();
+  if (!run || !run->raw) return;
   const auto note = [&o](const std::string& m) {
     o.message = o.message.empty() ? m : o.message + "; " + m;
   };
   if (cfg_.node.publish_raw_path) {  // asked for: the lattice path, whatever the refinement got
-    o.path = o.result.positions, o.path_kind = "raw";
-    if (!o.refined) note("the refinement failed: " + o.refined.message);
+    o.path = run->raw.positions, o.path_kind = "raw";
+    if (!run->refined) note("the refinement failed: " + run->refined.message);
     return;
   }
-  if (o.refined) {
-    o.path = o.refined.positions, o.path_kind = "refined";
-    if (!o.refined.message.empty()) note("refinement: " + o.refined.message);
-    return;
+  const std::vector<Vec3>* delivered = o.plan.deliveredPath(*run);
+  if (!delivered) return;  // vehicle limits unmet: the status says so, nothing is published
+  o.path = *delivered;
+  if (delivered == &run->refined.positions) {
+    o.path_kind = "refined";
+    if (!run->refined.message.empty()) note("refinement: " + run->refined.message);
+  } else {
+    o.path_kind = "raw";
+    note("the refinement failed (" + run->refined.message + "): publishing the raw lattice path");
   }
-  const bool limits = ro.limitsPitch() || (ro.smoothing && ro.min_turn_radius_m > 0);
-  if (limits) {  // never a path that breaks the vehicle limits
-    o.status = "no_path";
-    o.message = "vehicle limits cannot be met: " + o.refined.message;
-    o.path.clear(), o.path_kind.clear();
-    return;
-  }
-  o.path = o.result.positions, o.path_kind = "raw";
-  note("the refinement failed (" + o.refined.message + "): publishing the raw lattice path");
 }
 
 Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
@@ -553,7 +466,7 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
 void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
   if (planTopic) {
     lastPath_ = toPath(o.path, ros::Time::now());
-    lastRaw_ = o.path_kind == "refined" ? o.result.positions : std::vector<Vec3>{};
+    lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
     planPub_.publish(lastPath_);
   }
   diagnostic_msgs::DiagnosticStatus st;
@@ -561,24 +474,31 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
   st.hardware_id = "iaco3d";
   // The raw path in place of a failed refinement is a warning; asked for (publish_raw_path), not.
   const bool fallback = o.path_kind == "raw" && !cfg_.node.publish_raw_path;
-  st.level = o.status == "planned" && !fallback ? diagnostic_msgs::DiagnosticStatus::OK
-             : o.status == "planned" || o.status == "timed_out"
+  const bool ok = o.status == toString(RequestStatus::kSuccess);
+  st.level = ok && !fallback ? diagnostic_msgs::DiagnosticStatus::OK
+             : ok || o.status == toString(RequestStatus::kTimedOut)
                  ? diagnostic_msgs::DiagnosticStatus::WARN
                  : diagnostic_msgs::DiagnosticStatus::ERROR;
-  const bool hasRaw = bool(o.result), hasPath = !o.path.empty();
-  const double gap = hasRaw ? o.result.length_m / o.optimum_m - 1 : std::nan("");
+  static const PlanResult kNoRaw;
+  static const RefinedPath kNoRefined;
+  const RunOutcome* run = o.run();
+  const PlanResult& raw = run ? run->raw : kNoRaw;
+  const RefinedPath& refined = run ? run->refined : kNoRefined;
+  const double optimum = o.plan.optimum ? o.plan.optimum.length_m : std::nan("");
+  const bool hasRaw = bool(raw), hasPath = !o.path.empty();
+  const double gap = hasRaw ? raw.length_m / optimum - 1 : std::nan("");
   const double length = hasPath ? polylineLength(o.path) : std::nan("");
   st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
   if (hasRaw) {
     char buf[320];
-    char refined[64] = "no refined path";
-    if (o.refined) std::snprintf(refined, sizeof refined, "refined %.1f m", o.refined.length_m);
+    char refinedText[64] = "no refined path";
+    if (refined) std::snprintf(refinedText, sizeof refinedText, "refined %.1f m", refined.length_m);
     std::snprintf(buf, sizeof buf,
                   "%s path of %zu poses (%s): %s, raw lattice path %.1f m, %+.2f %% from the "
                   "exact optimum %.1f m, %.1f ms + refinement %.1f ms",
                   toString(cfg_.planner.algorithm), o.path.size(),
-                  hasPath ? o.path_kind.c_str() : "nothing published", refined, o.result.length_m,
-                  100 * gap, o.optimum_m, 1000 * o.result.time_s, 1000 * o.refined.time_s);
+                  hasPath ? o.path_kind.c_str() : "nothing published", refinedText, raw.length_m,
+                  100 * gap, optimum, 1000 * raw.time_s, 1000 * refined.time_s);
     st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
   }
   st.values = {kv("status", o.status),
@@ -588,13 +508,14 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
                kv("path", o.path_kind),
                kv("poses", std::to_string(o.path.size())),
                kv("length_m", hasPath ? yamlNumber(length) : ""),
-               kv("raw_length_m", hasRaw ? yamlNumber(o.result.length_m) : ""),
-               kv("refined_length_m", o.refined ? yamlNumber(o.refined.length_m) : ""),
-               kv("optimum_m", std::isfinite(o.optimum_m) ? yamlNumber(o.optimum_m) : ""),
+               kv("raw_length_m", hasRaw ? yamlNumber(raw.length_m) : ""),
+               kv("refined_length_m", refined ? yamlNumber(refined.length_m) : ""),
+               kv("optimum_m", std::isfinite(optimum) ? yamlNumber(optimum) : ""),
                kv("gap", hasRaw ? yamlNumber(gap) : ""),
-               kv("iterations", std::to_string(o.result.iterations)),
-               kv("plan_time_s", yamlNumber(o.result.time_s)),
-               kv("refine_time_s", yamlNumber(o.refined.time_s)),
+               kv("iterations", std::to_string(raw.iterations)),
+               kv("plan_time_s", yamlNumber(raw.time_s)),
+               kv("refine_time_s", yamlNumber(refined.time_s)),
+               kv("request_time_s", yamlNumber(o.plan.time_s)),
                kv("reason", o.message)};
   statusPub_.publish(st);
   if (st.level == diagnostic_msgs::DiagnosticStatus::OK)

@@ -39,6 +39,7 @@
 
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
+#include "iaco3d/request.hpp"
 #include "parameters.hpp"
 
 namespace iaco3d::ros1 {
@@ -59,14 +60,17 @@ struct Request {
 
 /// What a request got: published on ~status, and the path on ~plan.
 struct Outcome {
-  std::string
-      status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled, error
+  /// toString(plan.status) for a planning request (success, timed_out, cancelled, no_path,
+  /// limits_unmet, invalid_start, invalid_goal, invalid_request); for an input refused before
+  /// any request, invalid_start, invalid_goal, invalid_cloud or error.
+  std::string status;
   std::string message;
-  PlanResult result;       ///< the raw lattice path (empty unless planned / timed_out with one)
-  RefinedPath refined;     ///< its refinement (refinePath), when there is a raw path
+  PlanOutcome plan;        ///< what planRequest returned (one run)
   std::vector<Vec3> path;  ///< what ~plan and make_plan give: refined, raw, or nothing
   std::string path_kind;   ///< "refined", "raw" or "" (no path)
-  double optimum_m = std::numeric_limits<double>::quiet_NaN();
+
+  /// The request's run (nullptr before the colony stage).
+  const RunOutcome* run() const { return plan.runs.empty() ? nullptr : &plan.runs.front(); }
 };
 
 class PlannerNodelet : public nodelet::Nodelet {
@@ -103,11 +107,12 @@ class PlannerNodelet : public nodelet::Nodelet {
   void cancelAll();
   void submit(const Request& r);
   void workerLoop();
+  /// planRequest (request.hpp) on the world's map and lattice: snap, pitch window, graph,
+  /// optimum, colony, refinement. keepGoing false cancels it.
   Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
-  /// Refines o.result (refinePath) and chooses what o.path is: the refined path by default,
-  /// the raw one with ~publish_raw_path or when refinement fails without vehicle limits, and
-  /// nothing (status no_path) when the vehicle limits cannot be met.
-  void refine(const World& world, Outcome& o) const;
+  /// What o.path is: the refined path by default, the raw one with ~publish_raw_path or when the
+  /// refinement fails without vehicle limits (PlanOutcome::deliveredPath), else nothing.
+  void choosePath(Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
   Outcome solveSafely(const World& world, const Request& r,
                       const std::function<bool()>& keepGoing) const;

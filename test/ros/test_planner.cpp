@@ -286,7 +286,7 @@ TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
       << "no path from the start to the goal on " << ns_ << "/plan";
   expectValidPath(p, *map_);
   const auto st = waitStatus(n0, [&p](const auto& s) {
-    return (value(s, "status") == "planned" || value(s, "status") == "timed_out") &&
+    return (value(s, "status") == "success" || value(s, "status") == "timed_out") &&
            value(s, "poses") == std::to_string(p.poses.size());
   });
   ASSERT_TRUE(st);
@@ -396,7 +396,7 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
   const auto st = waitStatus(
       n0, [](const auto& s) { return value(s, "request") == "cloud"; }, 15);
   ASSERT_TRUE(st) << "a cloud update did not trigger a replan of the current goal";
-  EXPECT_TRUE(value(*st, "status") == "planned" || value(*st, "status") == "timed_out")
+  EXPECT_TRUE(value(*st, "status") == "success" || value(*st, "status") == "timed_out")
       << st->message;
   nav_msgs::Path after;
   ASSERT_TRUE(waitFor(
