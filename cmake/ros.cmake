@@ -27,7 +27,7 @@ catkin_package(
 # libFuzzer harness call it directly).
 add_library(iaco3d_cloud_conversion STATIC src/ros/cloud_conversion.cpp)
 set_target_properties(iaco3d_cloud_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(iaco3d_cloud_conversion SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(iaco3d_cloud_conversion SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(iaco3d_cloud_conversion PUBLIC iaco3d_core)
 target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
@@ -71,6 +71,7 @@ if(CATKIN_ENABLE_TESTING)
   # cloudToPoints on malformed clouds (no ROS master needed).
   catkin_add_gtest(iaco3d_cloud_conversion_test test/ros/test_cloud_conversion.cpp)
   target_link_libraries(iaco3d_cloud_conversion_test iaco3d_cloud_conversion ${catkin_LIBRARIES} GTest::gtest_main)
+  target_include_directories(iaco3d_cloud_conversion_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 
   # One gtest client, run against the node and against the nodelet in a manager.
   add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)

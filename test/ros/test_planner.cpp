@@ -483,8 +483,7 @@ TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
 class LiveTransform {
  public:
   explicit LiveTransform(const std::string& child)
-      : thread_([this, child] {
-          tf2_ros::TransformBroadcaster tfb;
+      : thread_([this, child, &tfb = broadcaster()] {
           while (!stop_ && ros::ok()) {
             geometry_msgs::TransformStamped t;
             t.header.frame_id = "map", t.header.stamp = ros::Time::now();
@@ -497,6 +496,12 @@ class LiveTransform {
   ~LiveTransform() {
     stop_ = true;
     thread_.join();
+  }
+  /// One broadcaster for the whole test process: destroying a publisher while roscpp still sets
+  /// up its connections aborted the test process now and then.
+  static tf2_ros::TransformBroadcaster& broadcaster() {
+    static tf2_ros::TransformBroadcaster b;
+    return b;
   }
 
  private:
