@@ -301,6 +301,99 @@ TEST(OctomapGeometry, SegmentBoxDistanceIsExact) {
   EXPECT_DOUBLE_EQ(detail::segmentBoxDist2(Vec3(-2, 1.5, 3), Vec3(2, 1.5, 3), box), 2.0);
 }
 
+// Issue 10 item 1: a long segment through a thick wall was reported free at clearance 0 (491 of
+// 10,001 evenly spaced points on it lie in occupied voxels): the distance of a piece of the
+// segment inside a box was evaluated at the piece's end, a point on a face that rounding moves
+// just outside, giving a tiny positive distance instead of 0.
+TEST(OctomapGeometry, LongSegmentThroughAWallIsBlocked) {
+  const fx::Scene s = fx::thickWall();
+  const OctomapMap m = mapOf(s);
+  const Vec3 a(2.5, 10.5, 5.5), b(43.24791183348605, 31.36106173426197, 2.5592642675220283);
+  EXPECT_FALSE(m.isSegmentFree(a, b));
+  EXPECT_FALSE(m.isSegmentFree(b, a));
+  // Every voxel of the wall that the segment passes through is at distance exactly 0.
+  EXPECT_EQ(detail::segmentBoxDist2(a, b, s.voxelBox(20, 19, 4)), 0.0);
+  // Random long segments from one side of the wall to the other: never free.
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> xl(0, 20), xr(22, 44), y(0, 32), z(0, 8);
+  int wronglyFree = 0;
+  for (int n = 0; n < 10000; ++n) {
+    const Vec3 p(xl(gen), y(gen), z(gen)), q(xr(gen), y(gen), z(gen));
+    wronglyFree += m.isSegmentFree(p, q);
+  }
+  EXPECT_EQ(wronglyFree, 0);
+}
+
+// Found by the property tests: a point exactly on a face of an occupied voxel, where OctoMap's key
+// (floor(x / res)) selects the free voxel on the other side, was free at clearance 0 although it
+// lies on the obstacle's boundary. Both voxels that touch a face are now visited.
+TEST(OctomapGeometry, APointOnAnObstacleFaceIsNotFree) {
+  const fx::Scene s = fx::thickWall();
+  const OctomapMap m = mapOf(s);
+  EXPECT_FALSE(m.isFree(Vec3(22, 8.5, 2.25)));  // the wall's face x = 22, free voxel beyond
+  EXPECT_FALSE(m.isFree(Vec3(21.5, 32, 5.5)));  // the bounds' edge y = 32, unknown beyond
+  EXPECT_FALSE(m.isFree(Vec3(20, 8.5, 2.25)));  // the face x = 20 (key of the wall voxel)
+  EXPECT_TRUE(m.isFree(Vec3(22.000000001, 8.5, 2.25)));
+  EXPECT_FALSE(m.isSegmentFree(Vec3(22, 1.5, 1.5), Vec3(22, 30.5, 6.5)));  // along the face
+  EXPECT_NE(m.whyNotFree(Vec3(22, 8.5, 2.25)).find("boundary"), std::string::npos);
+}
+
+// Issue 13 item 8: the library's messages named a CLI flag (--unknown free), wrong for ROS and
+// library users, and the node limit (2e9) disagreed with the lattice's (kMaxNodes = 2e8).
+TEST(OctomapGeometry, MessagesNameTheOptionAndTheLatticeNodeLimitHolds) {
+  const fx::Scene s = fx::wallWithGap();
+  const OctomapMap m = mapOf(s);
+  const std::string why = m.whyNotFree(Vec3(10.5, 2.5, 2.5));  // inside the wall
+  const OctomapMap holes = mapOf(fx::wallWithGap(fx::kUnknown));
+  const std::string unknown = holes.whyNotFree(Vec3(10.5, 2.5, 2.5));
+  EXPECT_NE(unknown.find("unknown = free"), std::string::npos) << unknown;
+  EXPECT_EQ(unknown.find("--"), std::string::npos) << unknown;
+  EXPECT_NE(why.find("occupied voxel"), std::string::npos) << why;
+  // 21 x 9 x 7 m at 0.005 m: 4200 x 1800 x 1400 = 1.06e10 nodes; at 0.01 m 1.3e9 (was
+  // accepted up to 2e9 here, then refused by the lattice).
+  for (const double spacing : {0.005, 0.01}) {
+    try {
+      m.geometryWithSpacing(Vec3::Constant(spacing));
+      ADD_FAILURE() << "spacing " << spacing << " accepted";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("at most " + detail::str(LatticeGeometry::kMaxNodes)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NO_THROW(m.geometryWithSpacing(Vec3::Constant(0.05)).validate());  // 1.06e7 nodes
+}
+
+// The distance field's quick "free" (issue 12 item 4) never changes an answer: on random short
+// and long segments over every scene, with and without clearance, isSegmentFree equals the exact
+// test alone, and the field decides a good share of them.
+TEST(OctomapGeometry, DistanceFieldAnswersEqualTheExactTest) {
+  std::mt19937_64 gen(5);
+  long long quick = 0, total = 0;
+  for (const fx::Scene& s :
+       {fx::wallWithGap(), fx::tunnel(), fx::overhang(), fx::seamount(), fx::thickWall()})
+    for (const double c : {0.0, 0.7})
+      for (const UnknownSpace u : {UnknownSpace::kOccupied, UnknownSpace::kFree}) {
+        const OctomapMap m = mapOf(s, {c, u});
+        const Box3 b = s.bounds();
+        std::uniform_real_distribution<double> x(b.min.x(), b.max.x()), y(b.min.y(), b.max.y()),
+            z(b.min.z(), b.max.z()), step(-1.5, 1.5);
+        for (int n = 0; n < 1500; ++n) {
+          const Vec3 p(x(gen), y(gen), z(gen));
+          const Vec3 q =
+              n % 3 ? p + Vec3(step(gen), step(gen), step(gen)) : Vec3(x(gen), y(gen), z(gen));
+          if (!m.isFree(p) || !m.isFree(q)) continue;
+          const bool exact = m.isSegmentFreeExactly(p, q);
+          ASSERT_EQ(m.isSegmentFree(p, q), exact)
+              << s.name << " " << detail::str(p) << " -> " << detail::str(q);
+          ++total;
+          quick += m.provenFreeByField(p, q);
+        }
+      }
+  EXPECT_GT(total, 5000);
+  EXPECT_GT(quick, total / 5) << "the field decides too few segments to be worth it";
+}
+
 TEST(OctomapGeometry, DefaultLatticeAndBounds) {
   const fx::Scene s = fx::wallWithGap();
   const OctomapMap m(fx::buildTree(s));  // bounds from the tree's known box
