@@ -23,10 +23,19 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # --- the nodelet library and the node -------------------------------------------------------------
+# PointCloud2 -> points, validated: a library of its own, with no node handle (unit tests and the
+# libFuzzer harness call it directly).
+add_library(iaco3d_cloud_conversion STATIC src/ros/cloud_conversion.cpp)
+set_target_properties(iaco3d_cloud_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(iaco3d_cloud_conversion SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(iaco3d_cloud_conversion PUBLIC iaco3d_core)
+target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
+add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
+
 add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
-target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
+target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -59,14 +68,24 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(iaco3d_defaults_yaml_test iaco3d_core $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> GTest::gtest_main)
   target_compile_definitions(iaco3d_defaults_yaml_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  # cloudToPoints on malformed clouds (no ROS master needed).
+  catkin_add_gtest(iaco3d_cloud_conversion_test test/ros/test_cloud_conversion.cpp)
+  target_link_libraries(iaco3d_cloud_conversion_test iaco3d_cloud_conversion ${catkin_LIBRARIES} GTest::gtest_main)
+  target_include_directories(iaco3d_cloud_conversion_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+
   # One gtest client, run against the node and against the nodelet in a manager.
   add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)
   target_link_libraries(iaco3d_ros_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(iaco3d_ros_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_compile_definitions(iaco3d_ros_tests PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet)
+  target_compile_definitions(iaco3d_ros_tests PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
+  target_link_libraries(iaco3d_ros_tests nlohmann_json::nlohmann_json)
+  # The CLI: the test compares its path with make_plan's for the same request.
+  add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet iaco3d_plan)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
+  # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
+  add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.
   find_package(octomap QUIET)
   if(octomap_FOUND)

@@ -35,8 +35,11 @@
 #include <optional>
 #include <thread>
 
+#include <Eigen/Geometry>
+
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
+#include "iaco3d/request.hpp"
 #include "parameters.hpp"
 
 namespace iaco3d::ros1 {
@@ -57,14 +60,17 @@ struct Request {
 
 /// What a request got: published on ~status, and the path on ~plan.
 struct Outcome {
-  std::string
-      status;  ///< planned, timed_out, no_path, invalid_start, invalid_goal, cancelled, error
+  /// toString(plan.status) for a planning request (success, timed_out, cancelled, no_path,
+  /// limits_unmet, invalid_start, invalid_goal, invalid_request); for an input refused before
+  /// any request, invalid_start, invalid_goal, invalid_cloud or error.
+  std::string status;
   std::string message;
-  PlanResult result;       ///< the raw lattice path (empty unless planned / timed_out with one)
-  RefinedPath refined;     ///< its refinement (refinePath), when there is a raw path
+  PlanOutcome plan;        ///< what planRequest returned (one run)
   std::vector<Vec3> path;  ///< what ~plan and make_plan give: refined, raw, or nothing
   std::string path_kind;   ///< "refined", "raw" or "" (no path)
-  double optimum_m = std::numeric_limits<double>::quiet_NaN();
+
+  /// The request's run (nullptr before the colony stage).
+  const RunOutcome* run() const { return plan.runs.empty() ? nullptr : &plan.runs.front(); }
 };
 
 class PlannerNodelet : public nodelet::Nodelet {
@@ -83,9 +89,17 @@ class PlannerNodelet : public nodelet::Nodelet {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
 
-  /// Transforms a pose's position into frame_id; throws InvalidInput naming both frames.
+  /// The transform frame -> frame_id at stamp; throws InvalidInput naming both frames and the
+  /// stamp for any failure of tf2 (unknown frame, extrapolation, a stamp out of range).
+  Eigen::Isometry3d lookup(const std::string& frame, const ros::Time& stamp,
+                           const char* what) const;
+  /// Transforms a pose's position into frame_id after checking its orientation (see
+  /// checkedOrientation); throws InvalidInput naming the problem.
   Vec3 toPlanningFrame(const std::string& frame, const ros::Time& stamp,
-                       const geometry_msgs::Point& p, const char* what) const;
+                       const geometry_msgs::Pose& p, const char* what) const;
+  /// Runs a callback body; any exception becomes status "error" naming the callback, never a
+  /// crash (a nodelet's exception would take the whole manager down).
+  void guarded(const char* callback, const std::function<void()>& body) noexcept;
   /// The start to plan from: the latest ~odom when start_from_odom, else the latest ~start.
   /// Call with mutex_ held.
   std::optional<Vec3> currentStart(std::string& why) const;
@@ -93,18 +107,21 @@ class PlannerNodelet : public nodelet::Nodelet {
   void cancelAll();
   void submit(const Request& r);
   void workerLoop();
+  /// planRequest (request.hpp) on the world's map and lattice: snap, pitch window, graph,
+  /// optimum, colony, refinement. keepGoing false cancels it.
   Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
-  /// Refines o.result (refinePath) and chooses what o.path is: the refined path by default,
-  /// the raw one with ~publish_raw_path or when refinement fails without vehicle limits, and
-  /// nothing (status no_path) when the vehicle limits cannot be met.
-  void refine(const World& world, Outcome& o) const;
+  /// What o.path is: the refined path by default, the raw one with ~publish_raw_path or when the
+  /// refinement fails without vehicle limits (PlanOutcome::deliveredPath), else nothing.
+  void choosePath(Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
   Outcome solveSafely(const World& world, const Request& r,
                       const std::function<bool()>& keepGoing) const;
   /// Publishes ~status (and the path on ~plan when planTopic). Call with publishMutex_ held.
   void publish(const Outcome& o, const Request& r, bool planTopic = true);
+  /// Publishes a refused input's status. With `replaces` (a goal or a start) it also cancels the
+  /// current request and clears ~plan; a refused cloud leaves both alone.
   void publishRejection(const std::string& status, const std::string& message,
-                        const std::string& origin);
+                        const std::string& origin, bool replaces = true);
   nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp) const;
   /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
