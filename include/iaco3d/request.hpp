@@ -254,6 +254,8 @@ inline void settleStatus(PlanOutcome& o) {
   for (const RunOutcome& r : o.runs)
     if (!r.refined && !r.refined.message.empty()) o.message = r.refined.message;
   o.message = "no path meets the vehicle limits: " + o.message;
+  if (!o.limits_message.empty())
+    o.message += " (on the plane lattice, vehicle limits cannot be met: " + o.limits_message + ")";
 }
 
 }  // namespace detail

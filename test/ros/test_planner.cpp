@@ -469,7 +469,9 @@ TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
     st = waitStatus(
         n0,
         [](const auto& x) {
-          return value(x, "status") == "no_path" &&
+          // no_path on the plane lattice, or limits_unmet when the global route finds a path
+          // that no refinement brings within the pitch limit
+          return (value(x, "status") == "no_path" || value(x, "status") == "limits_unmet") &&
                  x.message.find("vehicle limits cannot be met") != std::string::npos;
         },
         2);
