@@ -29,8 +29,8 @@ void report(const std::string& name, const iaco3d::BathymetryMap& map, const Ind
   const auto t0 = std::chrono::steady_clock::now();
   const iaco3d::RefinedPath r = iaco3d::refinePath(map, res.positions, ro);
   const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s\t%.6f\t%.6f\t%s\t%lld\t%.6f\n", name.c_str(), res.length_m,
-              r ? r.length_m : -1.0, iaco3d::toString(r.status), r.segment_checks, t);
+  std::printf("%s\t%.6f\t%.6f\t%s\t%lld\t%.6f\n", name.c_str(), res.length_m, r ? r.length_m : -1.0,
+              iaco3d::toString(r.status), r.segment_checks, t);
 }
 
 iaco3d::RefineOptions vehicleLimits() {
@@ -57,7 +57,8 @@ void peerScenarios(const std::string& data) {
       {"A clearance", "a_flat_shelf_21x21.asc", 0, 10, {0, 10, 5}, {20, 2, 5}},
   };
   for (const Sc& sc : scenarios) {
-    const iaco3d::BathymetryMap map(iaco3d::readEsriAscii(data + sc.file), {sc.clearance, sc.minDepth});
+    const iaco3d::BathymetryMap map(iaco3d::readEsriAscii(data + sc.file),
+                                    {sc.clearance, sc.minDepth});
     const iaco3d::Lattice lattice = iaco3d::Lattice::fromMap(map, map.defaultGeometry(11));
     report(std::string("peers ") + sc.name, map, sc.s, sc.g, lattice, {});
     report(std::string("peers ") + sc.name + " limits", map, sc.s, sc.g, lattice, vehicleLimits());

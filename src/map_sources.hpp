@@ -92,8 +92,10 @@ struct OctomapSource {
                          " applies to bathymetry maps only, not to the octree '" + o.file +
                          "' (a tree has no sea surface): allowed 0");
     if (o.raster.depth_positive_down || o.raster.target_epsg != 0)
-      throw InvalidInput("depth_positive_down and target_epsg apply to rasters only, not to the "
-                         "octree '" + o.file + "'");
+      throw InvalidInput(
+          "depth_positive_down and target_epsg apply to rasters only, not to the "
+          "octree '" +
+          o.file + "'");
     return Map(readOcTree(o.file), o.octomap(), o.bounds);
   }
   static LatticeGeometry geometry(const Map& m, const MapSourceOptions& o) {

@@ -176,7 +176,8 @@ TEST(BadOptions, PlanningEntryPointsValidate) {
   {
     PlannerOptions po;
     po.colony.ants = 1;  // in range for ACO, but exclusion (eq. 7) needs another ant
-    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }), "ants = 1 is out of range for IACO");
+    EXPECT_CONTAINS(thrown<InvalidInput>([&] { plan(lat, map, s, g, po); }),
+                    "ants = 1 is out of range for IACO");
     po.algorithm = Algorithm::kAco;
     po.colony.ants = 1;
     EXPECT_NO_THROW(plan(lat, map, s, g, po));
