@@ -394,8 +394,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   const Termination until = stop.within(options.planner.colony.time_limit_s);
   detail::ProgressReporter report(progress, t0);
   PlanOutcome o;
-  o.vehicle_limits = options.refine.limitsPitch() ||
-                     (options.refine.smoothing && options.refine.min_turn_radius_m > 0);
+  o.vehicle_limits = options.refine.limitsVehicle();
   auto done = [&] {
     o.time_s = detail::secondsSince(t0);
     return o;

@@ -79,6 +79,10 @@ struct RefineOptions {
 
   /// True when the pitch limit is active.
   bool limitsPitch() const { return max_pitch_deg < 90; }
+  /// The horizontal turning radius the refinement enforces [m] (0: none).
+  double turnRadiusLimit() const { return smoothing ? min_turn_radius_m : 0.0; }
+  /// A vehicle limit is active: a path that breaks it is never delivered.
+  bool limitsVehicle() const { return limitsPitch() || turnRadiusLimit() > 0; }
 };
 
 /// A refined path: the continuous-space counterpart of a lattice path.

@@ -115,7 +115,7 @@ RefinedPath refinePath(const Map& map, const std::vector<Vec3>& path, RefineOpti
   r.rounds = taut.rounds;
   std::vector<Vec3> corners = std::move(taut.path);
   if (!(polylineLength(corners) <= inputLength)) corners = path;  // never longer (rounding)
-  const double R = opts.smoothing ? opts.min_turn_radius_m : 0.0;
+  const double R = opts.turnRadiusLimit();
   bool turnsSkipped = false;
   if (R > 0) {
     std::string err;
