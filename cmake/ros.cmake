@@ -12,14 +12,21 @@ set(CMAKE_INSTALL_INCLUDEDIR include)
 
 set(IACO3D_ROS_COMPONENTS
   roscpp nodelet pluginlib geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs
-  tf2 tf2_ros tf2_eigen)
-find_package(catkin REQUIRED COMPONENTS ${IACO3D_ROS_COMPONENTS})
+  tf2 tf2_ros tf2_eigen std_msgs diagnostic_updater dynamic_reconfigure)
+find_package(catkin REQUIRED COMPONENTS ${IACO3D_ROS_COMPONENTS} message_generation)
+
+# The package's own interfaces: ~map_bounds (msg/MapBounds.msg) and ~load_map (srv/LoadMap.srv);
+# gencpp and genpy generate them (C++ headers iaco3d/MapBounds.h, iaco3d/LoadMap.h; the Python
+# modules rostopic and rosservice need).
+add_message_files(FILES MapBounds.msg)
+add_service_files(FILES LoadMap.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 # The core is header-only: other catkin packages get its include path and no library
 # (scripts/ros_test.sh tells catkin_lint that missing_export_lib is intended).
 catkin_package(
   INCLUDE_DIRS include
-  CATKIN_DEPENDS ${IACO3D_ROS_COMPONENTS}
+  CATKIN_DEPENDS ${IACO3D_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3)
 
 # --- the nodelet library and the node -------------------------------------------------------------
@@ -32,12 +39,13 @@ target_link_libraries(iaco3d_cloud_conversion PUBLIC iaco3d_core)
 target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
 
-add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
+add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp
+  src/ros/diagnostics.cpp src/ros/map_loading.cpp src/ros/reconfigure.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
 target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
-add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS})
+add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS} ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
 add_executable(planner_node src/ros/planner_node.cpp)
 target_include_directories(planner_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -83,6 +91,11 @@ if(CATKIN_ENABLE_TESTING)
   # The CLI: the test compares its path with make_plan's for the same request.
   add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet iaco3d_plan)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
+  # /diagnostics, ~load_map / ~map_bounds and dynamic_reconfigure (services.test).
+  add_rostest_gtest(iaco3d_services_tests test/ros/services.test test/ros/test_services.cpp)
+  target_link_libraries(iaco3d_services_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(iaco3d_services_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(iaco3d_services_tests planner_node iaco3d_nodelet)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)

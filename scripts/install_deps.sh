@@ -17,3 +17,9 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
   python3-rosservice python3-diagnostic-msgs \
   python3-sensor-msgs python3-tf2-msgs python3-visualization-msgs python3-nodelet
+# The ROS node's own msg/srv (message_generation: gencpp, genpy; the std_msgs / geometry_msgs
+# definitions they include), /diagnostics (diagnostic_updater, above) and dynamic_reconfigure
+# (its messages, C++ headers and Python client dynparam); docs/ros.md.
+$APT ros-message-generation ros-message-runtime python3-gencpp python3-genmsg python3-genpy \
+  ros-std-msgs ros-geometry-msgs libstd-msgs-dev \
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure

@@ -14,35 +14,18 @@
 #include "../map_sources.hpp"
 #include "cloud_conversion.hpp"
 #include "iaco3d/request.hpp"
+#include "map_loading.hpp"
 
 namespace iaco3d::ros1 {
 namespace {
 
-/// The map options of the registry (src/map_sources.hpp) from the node's parameters.
-MapSourceOptions mapSourceOptions(const Config& c) {
-  MapSourceOptions o;
-  o.file = c.map_file;
-  o.clearance = c.map.clearance;
-  o.min_depth = c.map.min_depth;
-#ifdef IACO3D_HAVE_OCTOMAP
-  o.unknown = c.octomap.unknown;
-#endif
-  o.levels = c.node.levels;
-  if (!c.node.spacing.empty())
-    o.spacing = Vec3(c.node.spacing[0], c.node.spacing[1], c.node.spacing[2]);
-  return o;
-}
-
-/// Loads ~map_file through the map-source registry as the static map and builds its lattice.
-std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice) {
+/// Loads ~map_file through the map-source registry (map_loading.hpp) as the static map.
+BaseMap loadStaticMap(const Config& c) {
   if (c.map_file.empty())
     throw InvalidInput(
         "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
         "GDAL reads) or an OctoMap (.bt/.ot)");
-  LoadedMap m = loadMap(mapSourceOptions(c));
-  lattice = std::move(m.lattice);
-  return std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); },
-                    m.map);
+  return loadBaseMap(c, c.map_file);
 }
 
 /// The length of the box the lattice's nodes span [m]: the largest useful snap tolerance.
@@ -119,7 +102,8 @@ void PlannerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
   try {
     cfg_ = readParameters(pnh_);
-    base_ = loadStaticMap(cfg_, baseLattice_);
+    BaseMap m = loadStaticMap(cfg_);
+    base_ = m.map, baseLattice_ = std::move(m.lattice), mapFile_ = m.file, mapSource_ = m.source;
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -135,6 +119,12 @@ void PlannerNodelet::onInit() {
   planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
+  boundsPub_ = pnh_.advertise<iaco3d::MapBounds>("map_bounds", 1, true);
+  boundsPub_.publish(currentBounds());
+  diagnostics_ = std::make_unique<PlannerDiagnostics>(nh_, pnh_, getName());
+  reconfigure_ = std::make_unique<ReconfigureServer>(
+      pnh_, LiveOptions{cfg_.planner, cfg_.refine}, [this](const LiveOptions& o) { applyLiveOptions(o); },
+      [this](const std::string& m) { publishRejection("invalid_parameter", m, "set_parameters", false); });
 
   publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
   worker_ = std::thread([this] {
@@ -147,6 +137,12 @@ void PlannerNodelet::onInit() {
       "make_plan", [this](nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
         res.plan = toPath({}, ros::Time::now());  // an empty plan unless onMakePlan completes
         guarded("~make_plan", [&] { onMakePlan(req, res); });
+        return true;
+      });
+  loadMapSrv_ = servicePnh_.advertiseService<iaco3d::LoadMap::Request, iaco3d::LoadMap::Response>(
+      "load_map", [this](iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {
+        res.success = false;
+        guarded("~load_map", [&] { onLoadMap(req, res); });
         return true;
       });
   serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
@@ -367,6 +363,7 @@ void PlannerNodelet::workerLoop() {
       lk.unlock();
       std::shared_ptr<const World> w;
       try {
+        std::lock_guard<std::mutex> ml(mapMutex_);  // ~load_map may replace the map meanwhile
         w = buildWorld(std::move(pts));
       } catch (const std::exception& e) {
         NODELET_ERROR("cannot apply ~cloud_in: %s", e.what());
@@ -401,8 +398,15 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
   const PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance),
                             1};
   Outcome o;
-  o.plan = planRequest(*w.map, w.lattice, request, RequestOptions{cfg_.planner, cfg_.refine},
-                       Termination([keepGoing] { return !keepGoing(); }, kInf));
+  RequestOptions options;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);  // dynamic_reconfigure may change them
+    options = RequestOptions{cfg_.planner, cfg_.refine};
+  }
+  const PlannerDiagnostics::Scope running(diagnostics_.get(), r.origin);
+  o.plan = planRequest(*w.map, w.lattice, request, options,
+                       Termination([keepGoing] { return !keepGoing(); }, kInf),
+                       [this](const Progress& p) { diagnostics_->progress(p); });
   o.status = toString(o.plan.status);
   o.message = o.plan.message;
   choosePath(o);
@@ -518,6 +522,7 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
                kv("request_time_s", yamlNumber(o.plan.time_s)),
                kv("reason", o.message)};
   statusPub_.publish(st);
+  if (diagnostics_) diagnostics_->setLast(st);
   if (st.level == diagnostic_msgs::DiagnosticStatus::OK)
     NODELET_INFO("%s (%s)", st.message.c_str(), r.origin.c_str());
   else
@@ -567,6 +572,63 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
+}
+
+bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {
+  RasterOptions raster;
+  raster.depth_positive_down = req.depth_positive_down;
+  raster.target_epsg = req.target_epsg;
+  BaseMap m;
+  try {
+    m = loadBaseMap(cfg_, req.map_file, raster);  // outside every lock: plans go on meanwhile
+  } catch (const std::exception& e) {  // InvalidInput, MapError, bad_alloc: the map stays
+    std::lock_guard<std::mutex> ml(mapMutex_);
+    res.success = false;
+    res.message = "map file '" + req.map_file + "' refused: " + e.what() +
+                  "; the current map (" + mapFile_ + ") stays";
+    res.bounds = currentBounds();
+    NODELET_WARN("~load_map: %s", res.message.c_str());
+    return true;
+  }
+  std::shared_ptr<const World> w;
+  {
+    std::lock_guard<std::mutex> ml(mapMutex_);
+    std::vector<Vec3> points;  // the live ~cloud_in obstacles carry over
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      points = world_->map->points();
+    }
+    base_ = m.map, baseLattice_ = std::move(m.lattice), mapFile_ = m.file, mapSource_ = m.source;
+    w = buildWorld(std::move(points));
+    res.bounds = currentBounds();
+    std::lock_guard<std::mutex> lk(mutex_);
+    world_ = w;
+    ++generation_;  // the running plan's map is stale
+    std::string why;
+    const std::optional<Vec3> s = currentStart(why);
+    if (goal_ && s && !pending_) pending_ = Request{*s, *goal_, 0, "load_map"};
+    wake_.notify_one();
+  }
+  res.success = true;
+  res.message = "loaded " + describe(w->lattice, m.file, m.source);
+  NODELET_INFO("~load_map: %s", res.message.c_str());
+  std::lock_guard<std::mutex> pl(publishMutex_);
+  boundsPub_.publish(res.bounds);
+  publishMarkers(*w, &lastPath_);
+  return true;
+}
+
+iaco3d::MapBounds PlannerNodelet::currentBounds() const {
+  return boundsMessage(baseLattice_, mapFile_, mapSource_, cfg_.node.frame_id, ros::Time::now());
+}
+
+void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
+  std::lock_guard<std::mutex> pl(publishMutex_);  // publish() reads the algorithm
+  std::lock_guard<std::mutex> lk(mutex_);
+  cfg_.planner = o.planner;
+  cfg_.refine = o.refine;
+  NODELET_INFO("dynamic_reconfigure: the next plan uses the new options (%s, %d ants, %d iterations)",
+               toString(o.planner.algorithm), o.planner.colony.ants, o.planner.colony.iterations);
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {

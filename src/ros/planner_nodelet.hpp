@@ -4,8 +4,10 @@
 //             ~start_from_odom), ~cloud_in (sensor_msgs/PointCloud2: occupied points)
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
 //             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched),
-//             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got)
-// Service     ~make_plan (nav_msgs/GetPlan)
+//             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got),
+//             /diagnostics (diagnostics.hpp), ~map_bounds (iaco3d/MapBounds, latched)
+// Service     ~make_plan (nav_msgs/GetPlan), ~load_map (iaco3d/LoadMap: map_loading.hpp),
+//             ~set_parameters (dynamic_reconfigure: reconfigure.hpp)
 //
 // Threads: topic callbacks only store inputs and hand a request to the worker through a
 // one-slot mailbox (a newer request replaces an unstarted one and cancels the running one), so
@@ -37,10 +39,13 @@
 
 #include <Eigen/Geometry>
 
+#include "diagnostics.hpp"
+#include "iaco3d/LoadMap.h"
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/request.hpp"
 #include "parameters.hpp"
+#include "reconfigure.hpp"
 
 namespace iaco3d::ros1 {
 
@@ -88,6 +93,13 @@ class PlannerNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+  /// ~load_map: loads the file, then plans on it (the current goal is replanned); a refused file
+  /// leaves the current map in place and the reply names the problem.
+  bool onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res);
+  /// ~map_bounds of the current map. Call with mapMutex_ held.
+  iaco3d::MapBounds currentBounds() const;
+  /// dynamic_reconfigure accepted a change: the next plan uses it.
+  void applyLiveOptions(const LiveOptions& o);
 
   /// The transform frame -> frame_id at stamp; throws InvalidInput naming both frames and the
   /// stamp for any failure of tf2 (unknown frame, extrapolation, a stamp out of range).
@@ -137,8 +149,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::CallbackQueue topicQueue_, serviceQueue_;
   std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
-  ros::Publisher planPub_, markerPub_, statusPub_;
-  ros::ServiceServer planSrv_;
+  ros::Publisher planPub_, markerPub_, statusPub_, boundsPub_;
+  ros::ServiceServer planSrv_, loadMapSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tfListener_;
 
@@ -155,6 +167,13 @@ class PlannerNodelet : public nodelet::Nodelet {
   nav_msgs::Path lastPath_;
   std::vector<Vec3> lastRaw_;  // the raw lattice path behind lastPath_, for the markers
   std::thread worker_;
+  // ~load_map: guards base_, baseLattice_, mapFile_, mapSource_ and buildWorld(); taken before
+  // mutex_ and publishMutex_, never while holding them.
+  mutable std::mutex mapMutex_;
+  std::string mapFile_, mapSource_;
+  // Last, so that they go first: their threads call into the members above.
+  std::unique_ptr<PlannerDiagnostics> diagnostics_;
+  std::unique_ptr<ReconfigureServer> reconfigure_;
 };
 
 }  // namespace iaco3d::ros1
