@@ -38,7 +38,8 @@ PlannerDiagnostics::PlannerDiagnostics(const ros::NodeHandle& nh, const ros::Nod
   updater_->setHardwareID("iaco3d");
   updater_->add("planner", this, &PlannerDiagnostics::fill);
   // update() publishes once per ~diagnostic_period; poll it a few times per period.
-  timer_ = nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+  timer_ =
+      nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
   spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
   spinner_->start();
 }

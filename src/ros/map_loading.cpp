@@ -31,8 +31,8 @@ BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOption
   b.lattice = std::move(m.lattice);
   b.file = file;
   b.source = m.source;
-  b.map = std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); },
-                     m.map);
+  b.map =
+      std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); }, m.map);
   return b;
 }
 

@@ -129,8 +129,8 @@ class Reader {
       if (!s) throw wrongType("a string, one of " + choicesText(f));
       const auto it = std::find(f.choices.begin(), f.choices.end(), s->value);
       if (it == f.choices.end())
-        throw InvalidInput("parameter " + full + " = '" + s->value +
-                           "' is not allowed: allowed " + choicesText(f));
+        throw InvalidInput("parameter " + full + " = '" + s->value + "' is not allowed: allowed " +
+                           choicesText(f));
       value = T(it - f.choices.begin());
     } else if constexpr (std::is_integral_v<T>) {
       if (asInt) {
@@ -167,8 +167,9 @@ class Reader {
   }
   template <class T>
   static T parseWhole(const std::string& s, const FieldInfo& f, const std::string& full) {
-    const bool digits = !s.empty() && s.size() <= 20 &&
-                        std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+    const bool digits =
+        !s.empty() && s.size() <= 20 &&
+        std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
     if (!digits)
       throw InvalidInput("parameter " + full + " = '" + s +
                          "' is not a whole number: expected decimal digits in " + range(f));
@@ -191,7 +192,8 @@ class Reader {
 /// Every name in `c` must be a table field: a typo is refused, not ignored.
 void checkNamesKnown(const dr::Config& c, const std::string& ns) {
   std::vector<std::string> known;
-  LiveOptions().visit([&](const auto&, const FieldInfo& f) { known.push_back(parameterName(f.name)); });
+  LiveOptions().visit(
+      [&](const auto&, const FieldInfo& f) { known.push_back(parameterName(f.name)); });
   const auto check = [&](const std::string& name) {
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw InvalidInput("parameter " + ns + "/" + name +
@@ -232,7 +234,8 @@ dr::ConfigDescription describeOptions(const LiveOptions& dflt) {
 dr::Config toConfig(const LiveOptions& o) {
   dr::Config c;
   LiveOptions copy = o;
-  copy.visit([&](const auto& value, const FieldInfo& f) { put(c, parameterName(f.name), value, f); });
+  copy.visit(
+      [&](const auto& value, const FieldInfo& f) { put(c, parameterName(f.name), value, f); });
   c.groups.push_back(defaultGroupState());
   return c;
 }

@@ -4,9 +4,10 @@
 // Debian 12 has dynamic_reconfigure's messages, its Python client (dynparam, rqt_reconfigure)
 // and config_init_mutex, but not its C++ server generator; and the project keeps ONE options
 // table per algorithm. So, as ddynamic_reconfigure does, the node serves the protocol directly:
-//   ~set_parameters          dynamic_reconfigure/Reconfigure (the changed values in, every value out)
-//   ~parameter_descriptions  dynamic_reconfigure/ConfigDescription (latched; one group "Default")
-//   ~parameter_updates       dynamic_reconfigure/Config (latched; republished on every change)
+//   ~set_parameters          dynamic_reconfigure/Reconfigure (the changed values in, every value
+//   out) ~parameter_descriptions  dynamic_reconfigure/ConfigDescription (latched; one group
+//   "Default") ~parameter_updates       dynamic_reconfigure/Config (latched; republished on every
+//   change)
 // and builds all three from PlannerOptions::visit and RefineOptions::visit (FieldInfo: name,
 // unit, range, help, enum choices). Types: bool -> bool, enum -> str (with an enum edit_method),
 // an integer whose range fits 32 bits -> int, the 64-bit seed -> str of decimal digits, floating

@@ -82,21 +82,32 @@ class Services : public ::testing::Test {
           std::lock_guard<std::mutex> lk(mutex_);
           for (const auto& s : m->status) diagnostics_.push_back(s);
         });
-    boundsSub_ = nh_.subscribe<iaco3d::MapBounds>(
-        ns_ + "/map_bounds", 5, [this](const iaco3d::MapBounds::ConstPtr& m) {
-          std::lock_guard<std::mutex> lk(mutex_);
-          bounds_.push_back(*m);
-        });
+    boundsSub_ = nh_.subscribe<iaco3d::MapBounds>(ns_ + "/map_bounds", 5,
+                                                  [this](const iaco3d::MapBounds::ConstPtr& m) {
+                                                    std::lock_guard<std::mutex> lk(mutex_);
+                                                    bounds_.push_back(*m);
+                                                  });
     updatesSub_ = nh_.subscribe<dr::Config>(ns_ + "/parameter_updates", 5,
                                             [this](const dr::Config::ConstPtr& m) {
                                               std::lock_guard<std::mutex> lk(mutex_);
                                               updates_.push_back(*m);
                                             });
+    // ~status is latched: a case must not take the previous case's last status for its own.
+    waitFor([this] { return count(statuses_) > 0; }, 2);
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      for (const auto& st : statuses_) seqFloor_ = std::max(seqFloor_, seqOf(st));
+    }
     descriptionSub_ = nh_.subscribe<dr::ConfigDescription>(
         ns_ + "/parameter_descriptions", 1, [this](const dr::ConfigDescription::ConstPtr& m) {
           std::lock_guard<std::mutex> lk(mutex_);
           description_ = *m;
         });
+  }
+
+  static long seqOf(const diagnostic_msgs::DiagnosticStatus& st) {
+    const std::string v = value(st, "seq");
+    return v.empty() || v[0] == '<' ? -1 : std::stol(v);
   }
 
   /// make_plan, then the ~status it published (nullopt when none arrives).
@@ -118,7 +129,8 @@ class Services : public ::testing::Test {
         [&] {
           std::lock_guard<std::mutex> lk(mutex_);
           for (std::size_t n = before; n < statuses_.size(); ++n)
-            if (value(statuses_[n], "request") == origin) return found = statuses_[n], true;
+            if (value(statuses_[n], "request") == origin && seqOf(statuses_[n]) > seqFloor_)
+              return found = statuses_[n], true;
           return false;
         },
         10);
@@ -174,14 +186,23 @@ class Services : public ::testing::Test {
     return srv.response;
   }
 
+  /// A copy of the latest ~map_bounds (the default when none arrived).
+  iaco3d::MapBounds lastBounds(bool first = false) {
+    std::lock_guard<std::mutex> lk(mutex_);
+    if (bounds_.empty()) return {};
+    return first ? bounds_.front() : bounds_.back();
+  }
+
   ros::NodeHandle nh_;
   std::string ns_, data_;
-  ros::Subscriber statusSub_, diagSub_, boundsSub_, updatesSub_, descriptionSub_;
   std::mutex mutex_;
   std::vector<diagnostic_msgs::DiagnosticStatus> statuses_, diagnostics_;
   std::vector<iaco3d::MapBounds> bounds_;
   std::vector<dr::Config> updates_;
   std::optional<dr::ConfigDescription> description_;
+  long seqFloor_ = -1;  ///< the latched ~status's seq at SetUp
+  // Last: they go first, so that no callback runs into a destroyed member.
+  ros::Subscriber statusSub_, diagSub_, boundsSub_, updatesSub_, descriptionSub_;
 };
 
 // --- /diagnostics ------------------------------------------------------------------------------
@@ -346,7 +367,7 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
 
 TEST_F(Services, LoadMapRefusesABadFileAndKeepsTheMap) {
   ASSERT_TRUE(waitFor([&] { return count(bounds_) > 0; }, 10)) << "~map_bounds is not latched";
-  const iaco3d::MapBounds first = bounds_.front();
+  const iaco3d::MapBounds first = lastBounds(true);
   EXPECT_NE(first.map_file.find("a_flat_shelf_21x21.asc"), std::string::npos);
   EXPECT_EQ(first.shape[0], 21u);
   const std::string missing = data_ + "/no_such_map.asc";
@@ -390,7 +411,7 @@ TEST_F(Services, LoadMapReplacesTheMapAndPlansOnIt) {
   }
   ASSERT_TRUE(waitFor([&] { return count(bounds_) > boundsBefore; }, 5))
       << "~map_bounds was not republished";
-  EXPECT_EQ(bounds_.back().map_file, r.bounds.map_file);
+  EXPECT_EQ(lastBounds().map_file, r.bounds.map_file);
   nav_msgs::Path path;
   const auto st = makePlan(kSlopeStart, kSlopeGoal, &path);
   ASSERT_TRUE(st);
