@@ -123,8 +123,11 @@ void PlannerNodelet::onInit() {
   boundsPub_.publish(currentBounds());
   diagnostics_ = std::make_unique<PlannerDiagnostics>(nh_, pnh_, getName());
   reconfigure_ = std::make_unique<ReconfigureServer>(
-      pnh_, LiveOptions{cfg_.planner, cfg_.refine}, [this](const LiveOptions& o) { applyLiveOptions(o); },
-      [this](const std::string& m) { publishRejection("invalid_parameter", m, "set_parameters", false); });
+      pnh_, LiveOptions{cfg_.planner, cfg_.refine},
+      [this](const LiveOptions& o) { applyLiveOptions(o); },
+      [this](const std::string& m) {
+        publishRejection("invalid_parameter", m, "set_parameters", false);
+      });
 
   publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
   worker_ = std::thread([this] {
@@ -584,8 +587,8 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
   } catch (const std::exception& e) {  // InvalidInput, MapError, bad_alloc: the map stays
     std::lock_guard<std::mutex> ml(mapMutex_);
     res.success = false;
-    res.message = "map file '" + req.map_file + "' refused: " + e.what() +
-                  "; the current map (" + mapFile_ + ") stays";
+    res.message = "map file '" + req.map_file + "' refused: " + e.what() + "; the current map (" +
+                  mapFile_ + ") stays";
     res.bounds = currentBounds();
     NODELET_WARN("~load_map: %s", res.message.c_str());
     return true;
@@ -627,8 +630,9 @@ void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
   std::lock_guard<std::mutex> lk(mutex_);
   cfg_.planner = o.planner;
   cfg_.refine = o.refine;
-  NODELET_INFO("dynamic_reconfigure: the next plan uses the new options (%s, %d ants, %d iterations)",
-               toString(o.planner.algorithm), o.planner.colony.ants, o.planner.colony.iterations);
+  NODELET_INFO(
+      "dynamic_reconfigure: the next plan uses the new options (%s, %d ants, %d iterations)",
+      toString(o.planner.algorithm), o.planner.colony.ants, o.planner.colony.iterations);
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
