@@ -197,7 +197,9 @@ def main():
             v["iaco"]["std_km"], v["aco"]["std_km"], pct(v["iaco"]["gap_mean_pct"]),
             pct(v["aco"]["gap_mean_pct"])))
     L.append("")
-    L.append("Library defaults (both colonies with `local_factor = 0`, `q0 = 0.7`, `w_goal = 10`):\n")
+    L.append("Library defaults (both colonies with `local_factor = 0`, `q0 = 0.7`, `w_goal = 10`, "
+             "`local_search = 1`: the exact optimum of the corridor round each iteration's best path, "
+             "which the paper does not have):\n")
     L.append("| scenario | IACO/ACO | IACO shorter? | IACO smaller spread? (std dev) | IACO gap to optimum | ACO gap to optimum |")
     L.append("|---|---|---|---|---|---|")
     for v in V:
@@ -284,6 +286,8 @@ def main():
                     "to IACO's %s (worst crossing %s against %s), and IACO with its pheromone switched off "
                     "(α = 0) averages %s (worst %s), %.2f percentage points from IACO with it." % (
                         len(va["pairs"]),
+                        "the two colonies are level (within 0.01 percentage points)"
+                        if abs(aco_mean - iaco_mean) < 0.01 else
                         "the ordering reverses" if aco_mean < iaco_mean else "the ordering holds",
                         pct(aco_mean), pct(iaco_mean), pct(max(va["aco_per_pair"])),
                         pct(d[0]["gap_max_of_means_pct"]), pct(statistics.mean(a0)), pct(max(a0)),

@@ -1,6 +1,8 @@
 // The CLI iaco3d_plan, run as a program on the bundled grid: exit codes 0 / 2 / 3, the JSON
 // schema, messages on stderr, and seeds S, S+1, S+2 for --runs 3.
 #include <gtest/gtest.h>
+
+#include <chrono>
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -42,6 +44,8 @@ CliRun cli(const TempDir& dir, const std::string& args) {
 
 const std::string kMap = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") + "'";
 const std::string kEnds = " --start-index 0,10,5 --goal-index 20,4,6";
+// The same crossing by position (index ends depend on --levels).
+const std::string kWorldEnds = " --start 283200,5416800,-40 --goal 303200,5410800,-40";
 
 TEST(Cli, PlansAndWritesTheDocumentedJson) {
   const TempDir dir("cli");
@@ -138,7 +142,7 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
       {kMap + " --start-index 0,10,5 --goal-index 21,4,6",
        "goal index (21, 4, 6) is outside the lattice"},
       {kMap + " --start-index 0,10,0 --goal-index 20,4,6", "start index (0, 10, 0)"},
-      {kMap + " --start-index 3,10,5 --goal-index 3,10,7", "same vertical column"},
+      {kMap + kWorldEnds + " --levels 100000", "search.max_edge_checks allows 500000000"},
       {kMap + " --start-index 0,10 --goal-index 20,4,6", "three comma-separated numbers"},
       {kMap + " --start 1,2,3 --goal-index 20,4,6", "outside the lattice"},
       {kEnds, "--map is required"},
@@ -153,6 +157,39 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
   // CLI11's own parse errors (unknown flag, wrong type) are bad input too.
   EXPECT_EQ(cli(dir, kMap + kEnds + " --no-such-flag").code, 2);
   EXPECT_EQ(cli(dir, kMap + kEnds + " --ants many").code, 2);
+}
+
+TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {
+  // Issue 10 item 5: --levels 100000 (4.4e7 nodes, 6e8 segment checks) ran for minutes; now
+  // refused from the footprint, before the graph is built, naming the count and the bound.
+  const TempDir dir("cli");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = cli(dir, kMap + kWorldEnds + " --levels 100000");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("segment checks; search.max_edge_checks allows 500000000"), std::string::npos)
+      << r.err;
+  EXPECT_LT(s, 60) << "refused from the footprint, not after the build";
+  // The bound is an option: its value is the one named.
+  const CliRun raised = cli(dir, kMap + kWorldEnds + " --levels 100000 --max-edge-checks 1e3");
+  EXPECT_NE(raised.err.find("allows 1000"), std::string::npos) << raised.err;
+}
+
+TEST(Cli, StartAndGoalInOneVerticalColumnArePlannedAlongTheRoute) {
+  // No plane lattice joins two nodes of one column (the planes lie along x or y); the route does
+  // (issue 9: a path whenever one exists). Before, this was exit 2 "same vertical column".
+  const TempDir dir("cli");
+  const std::string json = dir.path("column.json");
+  const CliRun r = cli(dir, kMap + " --start-index 3,10,5 --goal-index 3,10,7 --json '" + json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["status"], "success");
+  ASSERT_FALSE(doc["runs"].empty());
+  const Json& path = doc["runs"][0]["path"];
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front()["position"][0], path.back()["position"][0]);
+  EXPECT_EQ(path.front()["position"][1], path.back()["position"][1]);
+  EXPECT_LT(path.front()["position"][2].get<double>(), path.back()["position"][2].get<double>());
 }
 
 TEST(Cli, NoPlaneLatticePathIsPlannedAlongTheRoute) {

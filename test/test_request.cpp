@@ -94,7 +94,7 @@ TEST(Request, BadEndsAreStatusesThatNameTheValue) {
   EXPECT_EQ(out.status, RequestStatus::kInvalidGoal);
   EXPECT_NE(out.message.find("goal index"), std::string::npos) << out.message;
   r = crossing();
-  r.goal = Endpoint::node(Index3(0, 10, 8));  // above the start: no main axis
+  r.goal = Endpoint::node(Index3(0, 10, 5));  // the start itself: nothing to plan
   out = planRequest(p.map, p.lattice, r, RequestOptions{});
   EXPECT_EQ(out.status, RequestStatus::kInvalidRequest) << out.message;
 }
@@ -142,6 +142,35 @@ TEST(Request, TheTimeLimitAlsoBoundsTheGraphBuild) {
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
   EXPECT_NE(out.message.find("graph build"), std::string::npos) << out.message;
   EXPECT_FALSE(out);
+}
+
+TEST(Request, AGraphBeyondTheEdgeCheckBoundIsAnInvalidRequestBeforeAnyWork) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.search.max_edge_checks = 1e3;
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o);
+  EXPECT_EQ(out.status, RequestStatus::kInvalidRequest) << out.message;
+  EXPECT_NE(out.message.find("search.max_edge_checks allows 1000"), std::string::npos)
+      << out.message;
+  EXPECT_EQ(out.graph.live_nodes, 0) << "refused before the build";
+}
+
+TEST(Request, OneVerticalColumnIsPlannedAlongTheRouteAndIsExact) {
+  const auto& p = shelf();
+  const Index3 low = p.over(3, 10, 1), high = p.over(3, 10, 4);
+  const PlanOutcome out =
+      planRequest(p.map, p.lattice, PlanRequest{Endpoint::node(low), Endpoint::node(high), 2},
+                  RequestOptions{});
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  ASSERT_TRUE(out.route.has_value());
+  const double straight = (p.lattice.position(high) - p.lattice.position(low)).norm();
+  EXPECT_NEAR(out.optimum.length_m, straight, 1e-9);
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.raw);
+    EXPECT_NEAR(run.raw.length_m, straight, 1e-9);
+    EXPECT_EQ(run.raw.positions.front(), p.lattice.position(low));
+    EXPECT_EQ(run.raw.positions.back(), p.lattice.position(high));
+  }
 }
 
 TEST(Request, TheStopPredicateCancels) {

@@ -404,6 +404,12 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   // Stage 2: the pitch limit sets the vertical move window, then the search graph.
   o.search = options.planner.search;
   applyPitchWindow(o.search, lattice.geometry(), o.start, o.goal, options.refine);
+  if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
+    // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
+    // route does (issue 9: a path whenever one exists).
+    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);
+    return done();
+  }
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {

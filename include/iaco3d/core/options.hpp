@@ -93,6 +93,12 @@ struct SearchOptions {
   /// Threads for the parallel stages (graph build, independent runs, ...); 0 = every core.
   /// Never changes a result: the same seed gives the same path for any thread count.
   int threads = 0;
+  /// The most segment checks one graph build may need (GraphFootprint::edge_checks: feasible
+  /// nodes between the start and goal planes × moves), refused before any work: a bound on the
+  /// request's time. Measured: ~65 ns a check on one core of the project machine (1.35e7 checks
+  /// at 1e6 nodes in 0.88 s, docs/performance.md), so the default 5e8 is about 30 s of checks;
+  /// the 1e7-node lattice of the scale series needs 1.4e8.
+  double max_edge_checks = 5e8;
 
   template <class V>
   void visit(V&& v) {
@@ -114,6 +120,9 @@ struct SearchOptions {
     v(threads, FieldInfo{"threads", "", 0, 1024,
                          "threads of every parallel stage (0: all cores); results do not depend "
                          "on it"});
+    v(max_edge_checks, FieldInfo{"max_edge_checks", "", 1e3, 4294967295.0,
+                                 "most segment checks of one graph build (feasible nodes x "
+                                 "moves), refused before any work"});
   }
   void validate() { detail::validateFields("search", *this); }
 };

@@ -84,7 +84,7 @@ class SearchGraph {
     const auto t0 = std::chrono::steady_clock::now();
     opts_.validate();
     setFrame(lattice, start, goal);
-    checkFootprint(footprint(lattice, start, goal, opts_));
+    checkFootprint(footprint(lattice, start, goal, opts_), opts_.max_edge_checks);
     makeMoves();
     build(map, stop);
     buildTime_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -205,13 +205,21 @@ class SearchGraph {
                          detail::str(l.position(n)) + " is an infeasible node");
   }
 
-  static void checkFootprint(const GraphFootprint& f) {
+  static void checkFootprint(const GraphFootprint& f, double maxEdgeChecks) {
     if (f.bytes > kMaxBytes)
       throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes (" +
                          detail::str(f.feasible_nodes) + " feasible, " + detail::str(f.moves) +
                          " moves each) needs up to " + detail::str(f.bytes / (1 << 20)) +
                          " MiB; at most " + detail::str(kMaxBytes / (1 << 20)) +
                          " MiB are allowed (a coarser lattice or a smaller window)");
+    if (f.edge_checks > maxEdgeChecks)
+      throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes (" +
+                         detail::str(f.feasible_nodes) + " feasible, " + detail::str(f.moves) +
+                         " moves each) needs up to " + detail::str(f.edge_checks) +
+                         " segment checks; search.max_edge_checks allows " +
+                         detail::str(maxEdgeChecks) +
+                         " (about 6 s a core per 1e8): a coarser lattice, fewer "
+                         "levels, a smaller window, or a larger search.max_edge_checks");
     if (f.edge_checks > kMaxEdges)
       throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes may have " +
                          detail::str(f.edge_checks) + " edges; at most " + detail::str(kMaxEdges) +
