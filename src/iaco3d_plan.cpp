@@ -305,8 +305,11 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
                     {"spacing", vecJson(geo.spacing)}};
   doc["start_index"] = {o.start[0], o.start[1], o.start[2]};
   doc["goal_index"] = {o.goal[0], o.goal[1], o.goal[2]};
-  doc["main_axis"] =
-      std::string(o.graph.sign > 0 ? "+" : "-") + (o.graph.axis == iaco3d::Axis::kX ? "x" : "y");
+  const bool oneColumn = o.start[0] == o.goal[0] && o.start[1] == o.goal[1];
+  doc["main_axis"] =  // one vertical column has none: it is planned along the route only
+      oneColumn ? std::string(o.goal[2] > o.start[2] ? "+z" : "-z")
+                : std::string(o.graph.sign > 0 ? "+" : "-") +
+                      (o.graph.axis == iaco3d::Axis::kX ? "x" : "y");
   doc["graph"] = {{"live_nodes", o.graph.live_nodes},
                   {"edges", o.graph.edges},
                   {"build_time_s", o.graph.build_time_s},

@@ -2,8 +2,8 @@
 // schema, messages on stderr, and seeds S, S+1, S+2 for --runs 3.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <sys/wait.h>
+#include <chrono>
 
 #include <filesystem>
 #include <fstream>
@@ -167,7 +167,8 @@ TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {
   const CliRun r = cli(dir, kMap + kWorldEnds + " --levels 100000");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("segment checks; search.max_edge_checks allows 500000000"), std::string::npos)
+  EXPECT_NE(r.err.find("segment checks; search.max_edge_checks allows 500000000"),
+            std::string::npos)
       << r.err;
   EXPECT_LT(s, 60) << "refused from the footprint, not after the build";
   // The bound is an option: its value is the one named.
@@ -180,10 +181,12 @@ TEST(Cli, StartAndGoalInOneVerticalColumnArePlannedAlongTheRoute) {
   // (issue 9: a path whenever one exists). Before, this was exit 2 "same vertical column".
   const TempDir dir("cli");
   const std::string json = dir.path("column.json");
-  const CliRun r = cli(dir, kMap + " --start-index 3,10,5 --goal-index 3,10,7 --json '" + json + "'");
+  const CliRun r =
+      cli(dir, kMap + " --start-index 3,10,5 --goal-index 3,10,7 --json '" + json + "'");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const Json doc = Json::parse(slurp(json));
   EXPECT_EQ(doc["status"], "success");
+  EXPECT_EQ(doc["main_axis"], "+z");
   ASSERT_FALSE(doc["runs"].empty());
   const Json& path = doc["runs"][0]["path"];
   ASSERT_GE(path.size(), 2u);
