@@ -81,6 +81,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(iaco3d_cloud_conversion_test iaco3d_cloud_conversion ${catkin_LIBRARIES} GTest::gtest_main)
   target_include_directories(iaco3d_cloud_conversion_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 
+  # dynamic_reconfigure from the options tables (no ROS master needed).
+  catkin_add_gtest(iaco3d_reconfigure_test test/ros/test_reconfigure.cpp)
+  target_link_libraries(iaco3d_reconfigure_test iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest_main)
+  target_include_directories(iaco3d_reconfigure_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+
   # One gtest client, run against the node and against the nodelet in a manager.
   add_rostest_gtest(iaco3d_ros_tests test/ros/planner_node.test test/ros/test_planner.cpp)
   target_link_libraries(iaco3d_ros_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)

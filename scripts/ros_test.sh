@@ -61,7 +61,8 @@ rm -rf "$WS/build/test_results/iaco3d"
 catkin_make -j1 "${PY[@]}" run_tests_iaco3d || true
 echo "== results"
 # Every test must have left its result file (a missing one would not count as a failure).
-for f in gtest-iaco3d_defaults_yaml_test gtest-iaco3d_cloud_conversion_test rostest-test_ros_planner_node rostest-test_ros_planner_nodelet \
+for f in gtest-iaco3d_defaults_yaml_test gtest-iaco3d_cloud_conversion_test gtest-iaco3d_reconfigure_test \
+         rostest-test_ros_planner_node rostest-test_ros_planner_nodelet \
          rostest-test_ros_bad_parameter rostest-test_ros_planner_octomap rostest-test_ros_stress \
          rostest-test_ros_services; do
   if [ ! -s "$WS/build/test_results/iaco3d/$f.xml" ]; then
