@@ -267,6 +267,26 @@ TEST(RouteRequest, FjordIsPlannedAlongTheRoute) {
   EXPECT_TRUE(out.best());
 }
 
+TEST(Route, TheRouteSearchHasAWorkBound) {
+  // Issue 10 item 5: search.max_edge_checks bounds the route's A* too (RoutePlan passes it; the
+  // checks are counted as the search runs): beyond it, bad input naming the bound, not minutes of
+  // work. planRequest turns it into invalid_request.
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  const GlobalRoute full = findRoute(p.lattice, p.map, c.start, c.goal);
+  ASSERT_TRUE(full);
+  std::string m;
+  try {
+    findRoute(p.lattice, p.map, c.start, c.goal, true, Termination(), 100.0);
+  } catch (const InvalidInput& e) {
+    m = e.what();
+  }
+  EXPECT_NE(m.find("search.max_edge_checks = 100 segment checks"), std::string::npos) << m;
+  PlannerOptions o;
+  o.search.max_edge_checks = 1e3;
+  EXPECT_THROW(RoutePlan<BathymetryMap>(p.map, p.lattice, c.start, c.goal, o), InvalidInput);
+}
+
 TEST(RouteRequest, EnclosedLakeIsNoPathWithTheDiagnostic) {
   const rf::GridCase c = rf::enclosedLake();
   const GridProblem p(c);

@@ -348,7 +348,14 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
                         PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
-  const RoutePlan<Map> route(map, lattice, o.start, o.goal, po, until);
+  std::optional<RoutePlan<Map>> built;
+  try {
+    built.emplace(map, lattice, o.start, o.goal, po, until);
+  } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
+    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
+    return;
+  }
+  const RoutePlan<Map>& route = *built;
   o.route = route.summary();
   if (!route.reachable()) {
     o.status = statusOf(route.status());

@@ -184,7 +184,8 @@ class RoutePlan {
     if ((start == goal).all())
       throw InvalidInput("start and goal are the same lattice node " + detail::str(start) +
                          ": there is nothing to plan");
-    route_ = findRoute(lattice, map, start, goal, po.search.edge_check, stop);
+    route_ =
+        findRoute(lattice, map, start, goal, po.search.edge_check, stop, po.search.max_edge_checks);
     status_ = route_.status;
     message_ = route_.message;
     if (route_) layOutLegs(lattice, po.search, stop);

@@ -122,12 +122,14 @@ void diagnoseNoRoute(GlobalRoute& r, const Lattice& lattice, const Map& map,
 /// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
 /// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
 /// the result is kTimedOut (or kCancelled) with no route.
-/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), or the
-///        lattice exceeds kMaxRouteNodes.
+/// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
+/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
+///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
 template <class Map>
 GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
                       const Index3& goal, bool edgeCheck = true,
-                      const Termination& stop = Termination()) {
+                      const Termination& stop = Termination(),
+                      double maxChecks = std::numeric_limits<double>::infinity()) {
   static_assert(IsMap<Map>::value,
                 "iaco3d::findRoute: the map type needs isFree(Vec3), "
                 "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
@@ -163,6 +165,7 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
   state[std::size_t(sid)] = 1;
   open.push({(lattice.position(start) - pg).norm(), sid});
   GlobalRoute r;
+  double checks = 0;
   while (!open.empty()) {
     const auto [f, id] = open.top();
     open.pop();
@@ -184,6 +187,12 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
       const double c = cost[std::size_t(id)] + nb.length[m];
       if (state[std::size_t(bid)] == 2 || c >= cost[std::size_t(bid)]) continue;
       const Vec3 pb = lattice.position(b);
+      if (edgeCheck && ++checks > maxChecks)
+        throw InvalidInput(
+            "the route search needs more than search.max_edge_checks = " + detail::str(maxChecks) +
+            " segment checks (" + detail::str(r.expanded) + " of " + detail::str(g.size()) +
+            " nodes expanded): a coarser lattice or a larger "
+            "search.max_edge_checks");
       if (edgeCheck && !map.isSegmentFree(pa, pb)) continue;
       cost[std::size_t(bid)] = c;
       parent[std::size_t(bid)] = id;
