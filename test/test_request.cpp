@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <limits>
 
 #include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -111,6 +112,18 @@ TEST(Request, APositionInTheSeabedSnapsWithinTheTolerance) {
   EXPECT_TRUE(p.lattice.feasible(out.goal));
   EXPECT_LE((p.lattice.position(out.goal) - inSeabed).norm(),
             6 * p.lattice.geometry().spacing.z() + 1e-9);
+}
+
+TEST(Request, ANegativeOrInfiniteToleranceIsRefusedNamingIt) {
+  const auto& p = shelf();
+  for (const double t :
+       {-1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    PlanRequest r = crossing();
+    r.goal = Endpoint::at(p.lattice.position(Index3(20, 4, 6)), t);
+    const PlanOutcome out = planRequest(p.map, p.lattice, r, RequestOptions{});
+    EXPECT_EQ(out.status, RequestStatus::kInvalidGoal) << t;
+    EXPECT_NE(out.message.find("goal tolerance"), std::string::npos) << out.message;
+  }
 }
 
 TEST(Request, BadOptionsThrowBeforeAnyWork) {

@@ -205,6 +205,9 @@ Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e
     return n;
   }
   if (!e.position) throw InvalidInput(std::string(what) + " is missing: give a position or index");
+  if (!(e.tolerance_m >= 0) || !std::isfinite(e.tolerance_m))
+    throw InvalidInput(std::string(what) + " tolerance = " + str(e.tolerance_m) +
+                       " m: allowed a finite distance >= 0");
   try {
     return snapToLattice(lattice, map, *e.position, what);
   } catch (const InvalidInput& first) {
