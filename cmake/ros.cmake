@@ -84,6 +84,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet iaco3d_plan)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
+  # REP 105 frames, the start from tf (a static transform in the launch), the goal pose itself.
+  add_rostest(test/ros/planner_frames.test DEPENDENCIES iaco3d_ros_tests)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.

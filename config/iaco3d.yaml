@@ -5,13 +5,17 @@
 # map_file is not here: give it to planner.launch (map_file:=...) or as _map_file:=...
 
 # --- node
-frame_id: map                # planning frame; poses in other frames are transformed with tf2
+frame_id: map                # output frame (REP 105 map): local, its origin map_origin in grid_frame
+grid_frame: utm              # the map's own coordinates (the planner runs in them); tf: grid_frame -> frame_id
+map_origin: []               # frame_id's origin [x, y, z] in grid_frame [m]; [] = the map's lower-left corner, z 0
+robot_frame: base_link       # the vehicle's frame: the start from tf
 spacing: []                  # lattice spacing [dx, dy, dz] [m]; [] = the map's cells and `levels`
 preset: default              # planner options to start from; the planner parameters set override it (paper, default)
 levels: 11                   # depth levels of the default lattice (unused when spacing is set) [levels] (2 .. 100000)
 cloud_clearance: 0           # margin around each ~cloud_in point, added to half the lattice spacing [m] (0 .. 1000000)
-start_from_odom: false       # plan from the latest ~odom pose instead of ~start (true/false)
-transform_timeout: 0.1       # how long to wait for a tf2 transform into frame_id [s] (0 .. 10)
+start_source: auto           # start of a ~goal's plan: auto = ~start, else ~odom, else tf (auto, topic, odom, tf)
+start_from_odom: false       # same as start_source odom (kept for old configurations) (true/false)
+transform_timeout: 0.1       # how long to wait for a tf2 transform into grid_frame [s] (0 .. 10)
 publish_raw_path: false      # publish the raw lattice path instead of the refined one (refine.hpp) (true/false)
 
 # --- map (bathymetry feasibility)

@@ -26,21 +26,36 @@
 
 namespace iaco3d::ros1 {
 
+/// Where the start of a ~goal's plan comes from (~start_source).
+enum class StartSource {
+  kAuto,   ///< the latest ~start, else the latest ~odom, else the robot's pose from tf
+  kTopic,  ///< the latest ~start only
+  kOdom,   ///< the latest ~odom only (what ~start_from_odom true selects)
+  kTf,     ///< the robot's pose from tf (robot_frame -> grid_frame, latest time) only
+};
+
 /// Options of the node itself (map discretisation, frames, live obstacles).
 struct NodeOptions {
-  std::string frame_id = "map";  ///< planning frame: the map's CRS; every output is in it
+  /// Output frame (REP 105 `map`): local, its origin `map_origin` in grid_frame (frames.hpp).
+  std::string frame_id = "map";
+  std::string grid_frame = "utm";  ///< the map source's own coordinates; the planner runs in them
+  /// frame_id's origin [x, y, z] in grid_frame [m]; empty: the map's lower-left corner at z = 0.
+  std::vector<double> map_origin = {};
+  std::string robot_frame = "base_link";  ///< the vehicle's frame: the start from tf
+  StartSource start_source = StartSource::kAuto;
   /// Depth levels of the default lattice (one plane per grid column, one node per grid row).
   int levels = 11;
   /// Lattice spacing dx, dy, dz [m]; empty: the map's cells and `levels` levels.
   std::vector<double> spacing = {};
   /// Extra margin around each ~cloud_in point [m], added to half the lattice spacing.
   double cloud_clearance = 0.0;
-  bool start_from_odom = false;    ///< plan from the latest ~odom instead of ~start
+  bool start_from_odom = false;    ///< kept for old configurations: start_source odom
   double transform_timeout = 0.1;  ///< how long to wait for a tf2 transform [s]
   /// Publish the raw lattice path (one pose per plane) instead of the refined one.
   bool publish_raw_path = false;
 
-  /// The numeric and boolean node options (frame_id and spacing are handled by name).
+  /// The numeric, boolean and enum node options (the frames, map_origin and spacing are handled
+  /// by name).
   template <class V>
   void visit(V&& v) {
     v(levels, FieldInfo{"levels", "levels", 2, 100000,
@@ -48,10 +63,16 @@ struct NodeOptions {
     v(cloud_clearance,
       FieldInfo{"cloud_clearance", "m", 0, 1e6,
                 "margin around each ~cloud_in point, added to half the lattice spacing"});
-    v(start_from_odom,
-      FieldInfo{"start_from_odom", "", 0, 1, "plan from the latest ~odom pose instead of ~start"});
+    v(start_source, FieldInfo{"start_source",
+                              "",
+                              0,
+                              3,
+                              "start of a ~goal's plan: auto = ~start, else ~odom, else tf",
+                              {"auto", "topic", "odom", "tf"}});
+    v(start_from_odom, FieldInfo{"start_from_odom", "", 0, 1,
+                                 "same as start_source odom (kept for old configurations)"});
     v(transform_timeout, FieldInfo{"transform_timeout", "s", 0, 10,
-                                   "how long to wait for a tf2 transform into frame_id"});
+                                   "how long to wait for a tf2 transform into grid_frame"});
     v(publish_raw_path,
       FieldInfo{"publish_raw_path", "", 0, 1,
                 "publish the raw lattice path instead of the refined one (refine.hpp)"});
@@ -133,9 +154,17 @@ inline std::string defaultsYaml() {
          "# map_file is not here: give it to planner.launch (map_file:=...) or as _map_file:=...\n"
          "\n# --- node\n";
   NodeOptions node;
-  std::string frame = "frame_id: " + node.frame_id;
-  frame.resize(std::max<std::size_t>(frame.size(), 28), ' ');
-  out << frame << " # planning frame; poses in other frames are transformed with tf2\n";
+  const auto named = [&out](std::string line, const char* help) {
+    line.resize(std::max<std::size_t>(line.size(), 28), ' ');
+    out << line << " # " << help << "\n";
+  };
+  named("frame_id: " + node.frame_id,
+        "output frame (REP 105 map): local, its origin map_origin in grid_frame");
+  named("grid_frame: " + node.grid_frame,
+        "the map's own coordinates (the planner runs in them); tf: grid_frame -> frame_id");
+  named("map_origin: []",
+        "frame_id's origin [x, y, z] in grid_frame [m]; [] = the map's lower-left corner, z 0");
+  named("robot_frame: " + node.robot_frame, "the vehicle's frame: the start from tf");
   std::string spacing = "spacing: []";
   spacing.resize(28, ' ');
   out << spacing << " # lattice spacing [dx, dy, dz] [m]; [] = the map's cells and `levels`\n";

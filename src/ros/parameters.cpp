@@ -139,7 +139,8 @@ class Reader {
 };
 
 std::set<std::string> knownNames() {
-  std::set<std::string> names{"map_file", "frame_id", "spacing", "preset"};
+  std::set<std::string> names{"map_file",    "frame_id", "grid_frame", "map_origin",
+                              "robot_frame", "spacing",  "preset"};
   const auto add = [&names](const auto&, const FieldInfo& f) {
     names.insert(parameterName(f.name));
   };
@@ -152,6 +153,57 @@ std::set<std::string> knownNames() {
   visitOctomapOwn(o, add);
 #endif
   return names;
+}
+
+/// Reads a frame name (when set): a non-empty string, a leading '/' dropped (tf2 names have none).
+void readFrame(const ros::NodeHandle& pnh, const char* name, std::string& out) {
+  XmlRpc::XmlRpcValue x;
+  if (!pnh.getParam(name, x)) return;
+  if (x.getType() != XmlRpc::XmlRpcValue::TypeString || static_cast<std::string>(x).empty() ||
+      static_cast<std::string>(x) == "/")
+    throw InvalidInput("parameter " + pnh.resolveName(name) + " = " + text(x) + " is " +
+                       (x.getType() == XmlRpc::XmlRpcValue::TypeString ? "empty" : typeName(x)) +
+                       "; expected a frame name");
+  out = static_cast<std::string>(x);
+  if (out[0] == '/') out.erase(0, 1);
+}
+
+/// Reads [] or a list of three finite numbers (positive ones when `positive`).
+std::vector<double> readTriple(const ros::NodeHandle& pnh, const char* name, const char* what,
+                               bool positive) {
+  std::vector<double> out;
+  XmlRpc::XmlRpcValue x;
+  if (!pnh.getParam(name, x)) return out;
+  const auto bad = [&] {
+    return InvalidInput("parameter " + pnh.resolveName(name) + " = " + text(x) +
+                        " is invalid: expected [] or a list of three " +
+                        (positive ? "numbers " : "finite numbers ") + what);
+  };
+  if (x.getType() != XmlRpc::XmlRpcValue::TypeArray || (x.size() != 0 && x.size() != 3))
+    throw bad();
+  for (int n = 0; n < x.size(); ++n) {
+    double d;
+    if (x[n].getType() == XmlRpc::XmlRpcValue::TypeInt)
+      d = static_cast<int>(x[n]);
+    else if (x[n].getType() == XmlRpc::XmlRpcValue::TypeDouble)
+      d = static_cast<double>(x[n]);
+    else
+      throw bad();
+    if (!std::isfinite(d) || (positive && !(d > 0))) throw bad();
+    out.push_back(d);
+  }
+  return out;
+}
+
+/// ~start_from_odom true is ~start_source odom; with another explicit source it is a conflict.
+void checkStartSource(const ros::NodeHandle& pnh, NodeOptions& n) {
+  if (!n.start_from_odom) return;
+  if (n.start_source != StartSource::kAuto && n.start_source != StartSource::kOdom)
+    throw InvalidInput("parameter " + pnh.resolveName("start_from_odom") +
+                       " = true conflicts with " + pnh.resolveName("start_source") + " = '" +
+                       (n.start_source == StartSource::kTopic ? "topic" : "tf") +
+                       "': set only start_source (auto, topic, odom or tf)");
+  n.start_source = StartSource::kOdom;
 }
 
 }  // namespace
@@ -176,33 +228,16 @@ Config readParameters(const ros::NodeHandle& pnh) {
     throw InvalidInput("parameter " + pnh.resolveName("preset") + " = '" + c.preset +
                        "' is not allowed: allowed " + allowed);
   }
-  readString("frame_id", c.node.frame_id);
-  if (c.node.frame_id.empty())
-    throw InvalidInput("parameter " + pnh.resolveName("frame_id") +
-                       " is empty; expected a frame name");
-  if (!c.node.frame_id.empty() && c.node.frame_id[0] == '/') c.node.frame_id.erase(0, 1);
-
-  XmlRpc::XmlRpcValue sp;
-  if (pnh.getParam("spacing", sp)) {
-    const std::string full = pnh.resolveName("spacing");
-    const auto bad = [&] {
-      return InvalidInput("parameter " + full + " = " + text(sp) +
-                          " is invalid: expected [] or a list of three numbers [dx, dy, dz] > 0 m");
-    };
-    if (sp.getType() != XmlRpc::XmlRpcValue::TypeArray || (sp.size() != 0 && sp.size() != 3))
-      throw bad();
-    for (int n = 0; n < sp.size(); ++n) {
-      double d;
-      if (sp[n].getType() == XmlRpc::XmlRpcValue::TypeInt)
-        d = static_cast<int>(sp[n]);
-      else if (sp[n].getType() == XmlRpc::XmlRpcValue::TypeDouble)
-        d = static_cast<double>(sp[n]);
-      else
-        throw bad();
-      if (!(d > 0) || !std::isfinite(d)) throw bad();
-      c.node.spacing.push_back(d);
-    }
-  }
+  readFrame(pnh, "frame_id", c.node.frame_id);
+  readFrame(pnh, "grid_frame", c.node.grid_frame);
+  readFrame(pnh, "robot_frame", c.node.robot_frame);
+  c.node.spacing = readTriple(pnh, "spacing", "[dx, dy, dz] > 0 m", true);
+  c.node.map_origin = readTriple(pnh, "map_origin", "[x, y, z] in grid_frame [m]", false);
+  if (c.node.frame_id == c.node.grid_frame && !c.node.map_origin.empty() &&
+      (c.node.map_origin[0] != 0 || c.node.map_origin[1] != 0 || c.node.map_origin[2] != 0))
+    throw InvalidInput("parameter " + pnh.resolveName("map_origin") +
+                       " must be [] or [0, 0, 0] when frame_id and grid_frame are both '" +
+                       c.node.frame_id + "' (the two frames are then one)");
 
   const Reader read(pnh);
   c.node.visit(read);
@@ -213,6 +248,7 @@ Config readParameters(const ros::NodeHandle& pnh) {
 #endif
   c.planner.visit(read);
   c.refine.visit(read);
+  checkStartSource(pnh, c.node);
   try {  // cross-field rules (e.g. IACO needs two ants)
     PlannerOptions check = c.planner;
     check.validate();

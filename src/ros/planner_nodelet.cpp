@@ -7,9 +7,11 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cassert>
 #include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
+#include <regex>
 
 #include "../map_sources.hpp"
 #include "cloud_conversion.hpp"
@@ -33,16 +35,80 @@ MapSourceOptions mapSourceOptions(const Config& c) {
   return o;
 }
 
-/// Loads ~map_file through the map-source registry as the static map and builds its lattice.
-std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice) {
+/// Loads ~map_file through the map-source registry as the static map and builds its lattice;
+/// `corner` gets the map's lower-left corner (the default map_origin, frames.hpp).
+std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice, Vec3& corner) {
   if (c.map_file.empty())
     throw InvalidInput(
         "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
         "GDAL reads) or an OctoMap (.bt/.ot)");
   LoadedMap m = loadMap(mapSourceOptions(c));
   lattice = std::move(m.lattice);
-  return std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); },
-                    m.map);
+  return std::visit(
+      [&corner](auto& map) {
+        corner = lowerLeftCorner(map);
+        return std::make_shared<const AnyMap>(std::move(map));
+      },
+      m.map);
+}
+
+/// The frames of REP 105 from the parameters: map_origin as given, else the map's corner.
+Frames framesOf(const NodeOptions& n, const Vec3& corner) {
+  Frames f;
+  f.grid_frame = n.grid_frame;
+  f.frame_id = n.frame_id;
+  f.map_origin =
+      n.map_origin.empty() ? corner : Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]);
+  if (f.grid_frame == f.frame_id) f.map_origin = Vec3::Zero();  // one frame (parameters.cpp)
+  return f;
+}
+
+/// Distance below which an exact end pose replaces its lattice node instead of adding a
+/// segment [m] (a node a rounding error away from the pose).
+constexpr double kSamePointM = 1e-6;
+
+/// Why the segment a -> b may not end a delivered path, or "" when it may: free under the map's
+/// check, within ~max_pitch_deg, and under a turning radius limit not turning tighter at a than
+/// min_turn_radius_m after `before` (the point ahead of a on the path, if any). Positions in the
+/// message are in frame_id.
+template <class Map>
+std::string whySegmentRefused(const Map& map, const RefineOptions& ro, const Frames& f,
+                              const Vec3* before, const Vec3& a, const Vec3& b) {
+  const std::string seg = "the segment " + detail::str(f.toOutput(a)) + " -> " +
+                          detail::str(f.toOutput(b)) + " (frame '" + f.frame_id + "') ";
+  if (!map.isFree(b)) return seg + "ends where the map is not free: " + map.whyNotFree(b);
+  if (!map.isSegmentFree(a, b)) return seg + "is not free under the map's check";
+  if (ro.limitsPitch() && std::abs(pitchDeg(a, b)) > ro.max_pitch_deg + 1e-9)
+    return seg + "has a pitch of " + detail::str(pitchDeg(a, b)) +
+           " deg, beyond max_pitch_deg = " + detail::str(ro.max_pitch_deg);
+  const double R = ro.turnRadiusLimit();
+  if (R > 0 && before) {
+    const Eigen::Vector2d u = (a - *before).head<2>(), w = (b - a).head<2>();
+    const double r = turnRadius(*before, a, b);
+    if (u.dot(w) < 0 || r < R * (1 - 1e-9))
+      return seg + "turns at its start with a radius of " + detail::str(u.dot(w) < 0 ? 0.0 : r) +
+             " m, below min_turn_radius_m = " + detail::str(R);
+  }
+  return "";
+}
+
+/// Ends `p` exactly at `end`: a segment after the last point, or `end` in the last point's place
+/// when it is less than kSamePointM away. Returns why not ("" when joined; p is then changed).
+template <class Map>
+std::string joinBack(std::vector<Vec3>& p, const Vec3& end, const Map& map, const RefineOptions& ro,
+                     const Frames& f) {
+  assert(!p.empty());
+  if (p.back() == end) return "";
+  const bool replace = (end - p.back()).norm() < kSamePointM && p.size() >= 2;
+  const std::size_t from = replace ? p.size() - 2 : p.size() - 1;  // the segment p[from] -> end
+  const Vec3* before = from >= 1 ? &p[from - 1] : nullptr;
+  const std::string why = whySegmentRefused(map, ro, f, before, p[from], end);
+  if (!why.empty()) return why;
+  if (replace)
+    p.back() = end;
+  else
+    p.push_back(end);
+  return "";
 }
 
 /// The length of the box the lattice's nodes span [m]: the largest useful snap tolerance.
@@ -76,6 +142,12 @@ Eigen::Quaterniond checkedOrientation(const geometry_msgs::Quaternion& q, const 
     throw InvalidInput(text() + " has length " + detail::str(e.norm()) +
                        ", below 1e-6: give a unit quaternion (w = 1 for no rotation)");
   return e.normalized();
+}
+
+geometry_msgs::Quaternion toMessage(const Eigen::Quaterniond& e) {
+  geometry_msgs::Quaternion q;
+  q.x = e.x(), q.y = e.y(), q.z = e.z(), q.w = e.w();
+  return q;
 }
 
 geometry_msgs::Quaternion alongDirection(const Vec3& d) {
@@ -119,7 +191,9 @@ void PlannerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
   try {
     cfg_ = readParameters(pnh_);
-    base_ = loadStaticMap(cfg_, baseLattice_);
+    Vec3 corner;
+    base_ = loadStaticMap(cfg_, baseLattice_, corner);
+    frames_ = framesOf(cfg_.node, corner);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -132,6 +206,7 @@ void PlannerNodelet::onInit() {
 
   tf_ = std::make_unique<tf2_ros::Buffer>();
   tfListener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_, true);
+  publishFrames();
   planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
@@ -164,7 +239,8 @@ void PlannerNodelet::onInit() {
       "cloud_in", 1, [this](const sensor_msgs::PointCloud2::ConstPtr& m) {
         guarded("~cloud_in", [&] { onCloud(m); });
       });
-  if (cfg_.node.start_from_odom)
+  const StartSource source = cfg_.node.start_source;
+  if (source == StartSource::kAuto || source == StartSource::kOdom)
     odomSub_ = topicPnh_.subscribe<nav_msgs::Odometry>(
         "odom", 1,
         [this](const nav_msgs::Odometry::ConstPtr& m) { guarded("~odom", [&] { onOdom(m); }); });
@@ -172,13 +248,34 @@ void PlannerNodelet::onInit() {
   topicSpinner_->start();
 
   const auto& g = baseLattice_.geometry();
+  const std::string tfStart = "tf " + cfg_.node.robot_frame + " -> " + frames_.grid_frame;
+  const std::string from =
+      source == StartSource::kTopic  ? startSub_.getTopic()
+      : source == StartSource::kOdom ? odomSub_.getTopic()
+      : source == StartSource::kTf
+          ? tfStart
+          : startSub_.getTopic() + ", else " + odomSub_.getTopic() + ", else " + tfStart;
   NODELET_INFO(
       "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "
-      "frame '%s', goals on %s, start from %s",
+      "grid frame '%s', outputs in frame '%s' (origin %s in '%s'), goals on %s, start from %s",
       toString(cfg_.planner.algorithm), cfg_.map_file.c_str(), g.shape[0], g.shape[1], g.shape[2],
-      g.spacing.x(), g.spacing.y(), g.spacing.z(), cfg_.node.frame_id.c_str(),
-      goalSub_.getTopic().c_str(),
-      cfg_.node.start_from_odom ? pnh_.resolveName("odom").c_str() : startSub_.getTopic().c_str());
+      g.spacing.x(), g.spacing.y(), g.spacing.z(), frames_.grid_frame.c_str(),
+      frames_.frame_id.c_str(), detail::str(frames_.map_origin).c_str(), frames_.grid_frame.c_str(),
+      goalSub_.getTopic().c_str(), from.c_str());
+}
+
+void PlannerNodelet::publishFrames() {
+  if (frames_.grid_frame == frames_.frame_id) return;  // one frame: nothing to publish
+  staticTf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time::now();
+  t.header.frame_id = frames_.grid_frame;
+  t.child_frame_id = frames_.frame_id;
+  t.transform.translation.x = frames_.map_origin.x();
+  t.transform.translation.y = frames_.map_origin.y();
+  t.transform.translation.z = frames_.map_origin.z();
+  t.transform.rotation.w = 1;  // frame_id's axes are grid_frame's
+  staticTf_->sendTransform(t);
 }
 
 std::shared_ptr<const World> PlannerNodelet::buildWorld(std::vector<Vec3> obstacles) const {
@@ -229,10 +326,15 @@ void PlannerNodelet::guarded(const char* callback, const std::function<void()>& 
 
 // --- inputs -------------------------------------------------------------------------------------
 
-Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frame, const ros::Time& stamp,
+Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frameIn, const ros::Time& stamp,
                                          const char* what) const {
+  std::string frame = frameIn;
+  if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
+  if (frame == frames_.grid_frame) return Eigen::Isometry3d::Identity();
+  if (frame.empty() || frame == frames_.frame_id)  // exact, without a round trip through tf2
+    return Eigen::Isometry3d(Eigen::Translation3d(frames_.map_origin));
   try {
-    const auto t = tf_->lookupTransform(cfg_.node.frame_id, frame, stamp,
+    const auto t = tf_->lookupTransform(frames_.grid_frame, frame, stamp,
                                         ros::Duration(cfg_.node.transform_timeout));
     return tf2::transformToEigen(t);
   } catch (const std::exception& e) {
@@ -240,54 +342,89 @@ Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frame, const ros::Ti
     // stamp far from now (e.g. "Duration is out of dual 32-bit range" for secs = 4294967295).
     throw InvalidInput(std::string(what) + " is in frame '" + frame + "' at stamp " +
                        std::to_string(stamp.sec) + "." + std::to_string(stamp.nsec) +
-                       ", which cannot be transformed into the planning frame '" +
-                       cfg_.node.frame_id + "': " + e.what());
+                       ", which cannot be transformed into the grid frame '" + frames_.grid_frame +
+                       "' (the planner's; the output frame is '" + frames_.frame_id +
+                       "'): " + e.what());
   }
 }
 
-Vec3 PlannerNodelet::toPlanningFrame(const std::string& frameIn, const ros::Time& stamp,
-                                     const geometry_msgs::Pose& pose, const char* what) const {
-  checkedOrientation(pose.orientation, what);
+GridPose PlannerNodelet::toPlanningFrame(const std::string& frame, const ros::Time& stamp,
+                                         const geometry_msgs::Pose& pose, const char* what) const {
+  const Eigen::Quaterniond q = checkedOrientation(pose.orientation, what);
   const Vec3 v(pose.position.x, pose.position.y, pose.position.z);
   if (!v.allFinite())
     throw InvalidInput(std::string(what) + " " + detail::str(v) + " is not a finite position");
-  std::string frame = frameIn;
-  if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
-  if (frame.empty() || frame == cfg_.node.frame_id) return v;
-  return lookup(frame, stamp, what) * v;
+  const Eigen::Isometry3d T = lookup(frame, stamp, what);
+  return GridPose{T * v, Eigen::Quaterniond(T.linear() * q.toRotationMatrix()).normalized()};
+}
+
+GridPose PlannerNodelet::robotPose(const char* what) const {
+  const std::string& robot = cfg_.node.robot_frame;
+  try {
+    const auto t = tf_->lookupTransform(frames_.grid_frame, robot, ros::Time(0),
+                                        ros::Duration(cfg_.node.transform_timeout));
+    const Eigen::Isometry3d T = tf2::transformToEigen(t);
+    return GridPose{T.translation(), Eigen::Quaterniond(T.linear()).normalized()};
+  } catch (const std::exception& e) {
+    throw InvalidInput(std::string(what) + " from tf: the robot's pose, robot_frame '" + robot +
+                       "' -> grid_frame '" + frames_.grid_frame + "' at the latest time (waited " +
+                       detail::str(cfg_.node.transform_timeout) +
+                       " s), is not available: " + e.what());
+  }
 }
 
 std::optional<Vec3> PlannerNodelet::currentStart(std::string& why) const {
-  if (cfg_.node.start_from_odom) {
-    if (!odomStart_) why = "no odometry received yet on " + pnh_.resolveName("odom");
-    return odomStart_;
+  const StartSource source = cfg_.node.start_source;
+  std::optional<Vec3> start, odom;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    start = start_, odom = odomStart_;
   }
-  if (!start_) why = "no start received yet on " + startSub_.getTopic();
-  return start_;
+  const bool topic = source == StartSource::kAuto || source == StartSource::kTopic;
+  const bool odometry = source == StartSource::kAuto || source == StartSource::kOdom;
+  if (topic && start) return start;
+  if (odometry && odom) return odom;
+  std::string none;
+  if (topic) none = "no start received yet on " + startSub_.getTopic();
+  if (odometry)
+    none += (none.empty() ? "no" : " nor") + std::string(" odometry on ") + odomSub_.getTopic();
+  if (source == StartSource::kAuto || source == StartSource::kTf) {
+    try {
+      return robotPose("the start").position;
+    } catch (const InvalidInput& e) {
+      why = none.empty() ? e.what() : none + ", and " + e.what();
+      return std::nullopt;
+    }
+  }
+  why = none;
+  return std::nullopt;
 }
 
 void PlannerNodelet::onStart(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   Vec3 s;
   try {
-    s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose, "start");
+    s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose, "start").position;
   } catch (const InvalidInput& e) {  // the last good start stays
     publishRejection("invalid_start", e.what() + std::string("; the last good start is kept"),
                      "start");
     return;
   }
-  std::optional<Vec3> goal;
+  std::optional<GridPose> goal;
   {
     std::lock_guard<std::mutex> lk(mutex_);
     start_ = s;
     goal = goal_;
   }
   // A new start replans the current goal (a start published after its goal is not lost).
-  if (goal && !cfg_.node.start_from_odom) submit(Request{s, *goal, 0, "start"});
+  const StartSource source = cfg_.node.start_source;
+  if (goal && (source == StartSource::kAuto || source == StartSource::kTopic))
+    submit(Request{s, goal->position, goal->orientation, 0, "start"});
 }
 
 void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   try {
-    const Vec3 s = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.pose, "odom");
+    const Vec3 s =
+        toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose.pose, "odom").position;
     std::lock_guard<std::mutex> lk(mutex_);
     odomStart_ = s;
   } catch (const InvalidInput& e) {
@@ -296,7 +433,7 @@ void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
 }
 
 void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
-  Vec3 g;
+  GridPose g;
   try {
     g = toPlanningFrame(msg->header.frame_id, msg->header.stamp, msg->pose, "goal");
   } catch (const InvalidInput& e) {
@@ -307,29 +444,23 @@ void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     publishRejection("invalid_goal", e.what(), "goal");
     return;
   }
-  std::optional<Vec3> s;
-  std::string why;
   {
     std::lock_guard<std::mutex> lk(mutex_);
     goal_ = g;
-    s = currentStart(why);
   }
+  std::string why;
+  const std::optional<Vec3> s = currentStart(why);
   if (!s) {
     publishRejection("invalid_start", why, "goal");
     return;
   }
-  submit(Request{*s, g, 0, "goal"});
+  submit(Request{*s, g.position, g.orientation, 0, "goal"});
 }
 
 void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   std::vector<Vec3> pts;
   try {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    std::string frame = msg->header.frame_id;
-    if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
-    if (!frame.empty() && frame != cfg_.node.frame_id)
-      T = lookup(frame, msg->header.stamp, "cloud");
-    pts = cloudToPoints(*msg, T);
+    pts = cloudToPoints(*msg, lookup(msg->header.frame_id, msg->header.stamp, "cloud"));
   } catch (const std::exception& e) {  // a bad layout, or no transform
     publishRejection("invalid_cloud", e.what(), "cloud", false);
     return;
@@ -374,9 +505,13 @@ void PlannerNodelet::workerLoop() {
       }
       lk.lock();
       world_ = w;
+      const std::optional<GridPose> goal = goal_;
+      lk.unlock();
       std::string why;
-      const std::optional<Vec3> s = currentStart(why);
-      if (goal_ && s && !pending_) pending_ = Request{*s, *goal_, 0, "cloud"};
+      const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;  // tf may wait
+      lk.lock();
+      if (goal && s && !pending_)
+        pending_ = Request{*s, goal->position, goal->orientation, 0, "cloud"};
       lk.unlock();
       std::lock_guard<std::mutex> pl(publishMutex_);
       publishMarkers(*w, &lastPath_);
@@ -405,8 +540,34 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
                        Termination([keepGoing] { return !keepGoing(); }, kInf));
   o.status = toString(o.plan.status);
   o.message = o.plan.message;
+  // The core's messages give positions in grid_frame, the coordinates it plans in: say so.
+  static const std::regex kPosition(R"(\(-?[0-9][^,()]*, -?[0-9][^,()]*, -?[0-9][^,()]*\))");
+  if (std::regex_search(o.message, kPosition) && frames_.grid_frame != frames_.frame_id)
+    o.message += " [positions in grid frame '" + frames_.grid_frame + "' = frame '" +
+                 frames_.frame_id + "' + " + detail::str(frames_.map_origin) + "]";
   choosePath(o);
+  joinEnds(w, r, o);
   return o;
+}
+
+void PlannerNodelet::joinEnds(const World& w, const Request& r, Outcome& o) const {
+  if (o.path.empty()) return;
+  const auto note = [&o](const std::string& m) {
+    o.message = o.message.empty() ? m : o.message + "; " + m;
+  };
+  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, frames_);
+  // The start: the same rule on the reversed path (the map's check and pitch are symmetric).
+  std::reverse(o.path.begin(), o.path.end());
+  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, frames_);
+  std::reverse(o.path.begin(), o.path.end());
+  if (!goalWhy.empty())
+    note("the path ends at the lattice node " + detail::str(frames_.toOutput(o.path.back())) +
+         ", not at the goal " + detail::str(frames_.toOutput(r.goal)) + " (frame '" +
+         frames_.frame_id + "'): " + goalWhy);
+  if (!startWhy.empty())
+    note("the path begins at the lattice node " + detail::str(frames_.toOutput(o.path.front())) +
+         ", not at the start " + detail::str(frames_.toOutput(r.start)) + " (frame '" +
+         frames_.frame_id + "'): " + startWhy);
 }
 
 void PlannerNodelet::choosePath(Outcome& o) const {
@@ -446,18 +607,17 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 // --- outputs ------------------------------------------------------------------------------------
 
-nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp) const {
+nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp,
+                                      const Eigen::Quaterniond& goal) const {
   nav_msgs::Path path;
-  path.header.frame_id = cfg_.node.frame_id;
+  path.header.frame_id = frames_.frame_id;
   path.header.stamp = stamp;
   for (std::size_t n = 0; n < p.size(); ++n) {
     geometry_msgs::PoseStamped ps;
     ps.header = path.header;
-    ps.pose.position = point(p[n]);
-    const Vec3 d = p.size() < 2       ? Vec3::Zero()
-                   : n + 1 < p.size() ? Vec3(p[n + 1] - p[n])
-                                      : Vec3(p[n] - p[n - 1]);
-    ps.pose.orientation = alongDirection(d);
+    ps.pose.position = point(frames_.toOutput(p[n]));
+    // Along the segment ahead (the direction of travel); the last pose is the goal's.
+    ps.pose.orientation = n + 1 < p.size() ? alongDirection(p[n + 1] - p[n]) : toMessage(goal);
     path.poses.push_back(ps);
   }
   return path;
@@ -465,7 +625,7 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
 
 void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
   if (planTopic) {
-    lastPath_ = toPath(o.path, ros::Time::now());
+    lastPath_ = toPath(o.path, ros::Time::now(), r.goal_orientation);
     lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
     planPub_.publish(lastPath_);
   }
@@ -531,7 +691,9 @@ void PlannerNodelet::publishRejection(const std::string& status, const std::stri
   Outcome o;
   o.status = status;
   o.message = message;
-  publish(o, Request{Vec3::Zero(), Vec3::Zero(), 0, origin}, replaces);
+  Request r;
+  r.origin = origin;
+  publish(o, r, replaces);
 }
 
 bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
@@ -548,22 +710,27 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
   } catch (const InvalidInput& e) {
     o.status = "invalid_goal", o.message = e.what();
   }
+  // move_base's convention: a start with an empty frame is no start; the robot's pose from tf.
   if (o.status.empty()) try {
-      r.start = toPlanningFrame(req.start.header.frame_id, req.start.header.stamp, req.start.pose,
-                                "start");
+      r.start = req.start.header.frame_id.empty()
+                    ? robotPose("make_plan's start (its frame is empty)").position
+                    : toPlanningFrame(req.start.header.frame_id, req.start.header.stamp,
+                                      req.start.pose, "start")
+                          .position;
     } catch (const InvalidInput& e) {
       o.status = "invalid_start", o.message = e.what();
     }
   if (o.status.empty()) {
     try {
-      r.goal =
+      const GridPose g =
           toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp, req.goal.pose, "goal");
+      r.goal = g.position, r.goal_orientation = g.orientation;
     } catch (const InvalidInput& e) {
       o.status = "invalid_goal", o.message = e.what();
     }
   }
   if (o.status.empty()) o = solveSafely(*w, r, [this] { return !stop_; });
-  res.plan = toPath(o.path, ros::Time::now());  // the path ~plan would carry
+  res.plan = toPath(o.path, ros::Time::now(), r.goal_orientation);  // what ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
@@ -575,7 +742,7 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
   const LatticeGeometry& g = w.lattice.geometry();
   auto marker = [&](const char* ns, int type) {
     visualization_msgs::Marker m;
-    m.header.frame_id = cfg_.node.frame_id;
+    m.header.frame_id = frames_.frame_id;
     m.header.stamp = now;
     m.ns = ns;
     m.id = 0;
@@ -597,8 +764,8 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
         if (c & 2) p[b2] = hi[b2];
         q = p;
         q[a] = hi[a];
-        m.points.push_back(point(p));
-        m.points.push_back(point(q));
+        m.points.push_back(point(frames_.toOutput(p)));
+        m.points.push_back(point(frames_.toOutput(q)));
       }
     m.scale.x = width / 2;
     m.color.r = m.color.g = m.color.b = 0.8f;
@@ -610,7 +777,7 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
     for (int k = 0; k < g.shape[2]; ++k)
       for (int j = 0; j < g.shape[1]; ++j)
         for (int i = 0; i < g.shape[0] && m.points.size() < 200000; ++i)
-          if (!F(i, j, k)) m.points.push_back(point(g.position(Index3(i, j, k))));
+          if (!F(i, j, k)) m.points.push_back(point(frames_.toOutput(g.position(Index3(i, j, k)))));
     m.scale.x = g.spacing.x() / 3, m.scale.y = g.spacing.y() / 3, m.scale.z = g.spacing.z() / 3;
     m.color.r = 0.8f, m.color.g = 0.3f, m.color.b = 0.1f, m.color.a = 0.35f;
     if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
@@ -618,7 +785,7 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
   }
   {  // live obstacle boxes from ~cloud_in
     auto m = marker("obstacles", visualization_msgs::Marker::CUBE_LIST);
-    for (const Vec3& p : w.map->points()) m.points.push_back(point(p));
+    for (const Vec3& p : w.map->points()) m.points.push_back(point(frames_.toOutput(p)));
     const Vec3 size = 2 * w.map->halfExtent();
     m.scale.x = size.x(), m.scale.y = size.y(), m.scale.z = size.z();
     m.color.r = 1.0f, m.color.g = 0.1f, m.color.b = 0.1f, m.color.a = 0.6f;
@@ -637,7 +804,7 @@ void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) 
   {  // the raw lattice path behind a refined one, thinner and blue
     auto m = marker("raw_path", visualization_msgs::Marker::LINE_STRIP);
     if (path)
-      for (const Vec3& p : lastRaw_) m.points.push_back(point(p));
+      for (const Vec3& p : lastRaw_) m.points.push_back(point(frames_.toOutput(p)));
     m.scale.x = width / 2;
     m.color.r = 0.2f, m.color.g = 0.4f, m.color.b = 1.0f, m.color.a = 0.8f;
     if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;

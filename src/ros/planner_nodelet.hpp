@@ -1,11 +1,20 @@
 // iaco3d ROS front end — the planner nodelet iaco3d/PlannerNodelet: all the ROS logic.
 //
 // Subscribes  ~start, ~goal (geometry_msgs/PoseStamped), ~odom (nav_msgs/Odometry, when
-//             ~start_from_odom), ~cloud_in (sensor_msgs/PointCloud2: occupied points)
+//             ~start_source is auto or odom), ~cloud_in (sensor_msgs/PointCloud2: occupied
+//             points); inputs in frame_id, grid_frame or any frame tf2 reaches
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
 //             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched),
-//             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got)
-// Service     ~make_plan (nav_msgs/GetPlan)
+//             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got),
+//             all in frame_id; the static transform grid_frame -> frame_id on /tf_static
+// Service     ~make_plan (nav_msgs/GetPlan; an empty start frame: the robot's pose from tf)
+// tf          reads robot_frame -> grid_frame for the start from tf (~start_source, make_plan)
+//
+// Frames (REP 105, frames.hpp): the planner runs in grid_frame, the map source's own
+// coordinates; every output is in the local frame_id (origin ~map_origin in grid_frame).
+// Paths begin at the start pose and end at the goal pose themselves when the segments to the
+// lattice path's end nodes are free and within the vehicle limits (else the nodes stay and the
+// status says why); each pose faces along the path, the last one as the goal.
 //
 // Threads: topic callbacks only store inputs and hand a request to the worker through a
 // one-slot mailbox (a newer request replaces an unstarted one and cancels the running one), so
@@ -24,6 +33,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
@@ -37,6 +47,7 @@
 
 #include <Eigen/Geometry>
 
+#include "frames.hpp"
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/request.hpp"
@@ -51,9 +62,16 @@ struct World {
   Lattice lattice;
 };
 
-/// One planning request, positions in frame_id [m].
+/// A pose in grid_frame: the position [m] and the orientation.
+struct GridPose {
+  Vec3 position = Vec3::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+/// One planning request, positions in grid_frame [m].
 struct Request {
   Vec3 start = Vec3::Zero(), goal = Vec3::Zero();
+  Eigen::Quaterniond goal_orientation = Eigen::Quaterniond::Identity();  ///< the last pose's
   double tolerance = 0;  ///< [m] snap to the nearest feasible node within it (make_plan)
   std::string origin;    ///< "goal", "start", "cloud" or "make_plan"
 };
@@ -66,7 +84,7 @@ struct Outcome {
   std::string status;
   std::string message;
   PlanOutcome plan;        ///< what planRequest returned (one run)
-  std::vector<Vec3> path;  ///< what ~plan and make_plan give: refined, raw, or nothing
+  std::vector<Vec3> path;  ///< what ~plan and make_plan give (grid_frame): refined, raw, or nothing
   std::string path_kind;   ///< "refined", "raw" or "" (no path)
 
   /// The request's run (nullptr before the colony stage).
@@ -89,19 +107,25 @@ class PlannerNodelet : public nodelet::Nodelet {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
 
-  /// The transform frame -> frame_id at stamp; throws InvalidInput naming both frames and the
-  /// stamp for any failure of tf2 (unknown frame, extrapolation, a stamp out of range).
+  /// The transform frame -> grid_frame at stamp: the identity for grid_frame, map_origin for
+  /// frame_id or an empty frame, else tf2's. Throws InvalidInput naming the frames and the stamp
+  /// for any failure of tf2 (unknown frame, extrapolation, a stamp out of range).
   Eigen::Isometry3d lookup(const std::string& frame, const ros::Time& stamp,
                            const char* what) const;
-  /// Transforms a pose's position into frame_id after checking its orientation (see
+  /// Transforms a pose into grid_frame after checking its orientation (see
   /// checkedOrientation); throws InvalidInput naming the problem.
-  Vec3 toPlanningFrame(const std::string& frame, const ros::Time& stamp,
-                       const geometry_msgs::Pose& p, const char* what) const;
+  GridPose toPlanningFrame(const std::string& frame, const ros::Time& stamp,
+                           const geometry_msgs::Pose& p, const char* what) const;
+  /// The robot's pose from tf: robot_frame -> grid_frame at the latest time, waiting up to
+  /// ~transform_timeout. Throws InvalidInput naming both frames and what tf2 said.
+  GridPose robotPose(const char* what) const;
+  /// Publishes grid_frame -> frame_id (translation map_origin) on /tf_static.
+  void publishFrames();
   /// Runs a callback body; any exception becomes status "error" naming the callback, never a
   /// crash (a nodelet's exception would take the whole manager down).
   void guarded(const char* callback, const std::function<void()>& body) noexcept;
-  /// The start to plan from: the latest ~odom when start_from_odom, else the latest ~start.
-  /// Call with mutex_ held.
+  /// The start to plan from, by ~start_source (auto: the latest ~start, else the latest ~odom,
+  /// else the robot's pose from tf). Takes mutex_ itself: call without it (tf may wait).
   std::optional<Vec3> currentStart(std::string& why) const;
   /// Drops the unstarted request and cancels the running one.
   void cancelAll();
@@ -113,6 +137,9 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// What o.path is: the refined path by default, the raw one with ~publish_raw_path or when the
   /// refinement fails without vehicle limits (PlanOutcome::deliveredPath), else nothing.
   void choosePath(Outcome& o) const;
+  /// Ends o.path at the request's goal and begins it at its start, where the map and the
+  /// vehicle limits allow (see joinBack); notes in o.message where they do not.
+  void joinEnds(const World& world, const Request& r, Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
   Outcome solveSafely(const World& world, const Request& r,
                       const std::function<bool()>& keepGoing) const;
@@ -122,11 +149,14 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// current request and clears ~plan; a refused cloud leaves both alone.
   void publishRejection(const std::string& status, const std::string& message,
                         const std::string& origin, bool replaces = true);
-  nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp) const;
+  /// The path in frame_id: each pose faces along the path, the last one takes `goal`.
+  nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp,
+                        const Eigen::Quaterniond& goal = Eigen::Quaterniond::Identity()) const;
   /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
 
   Config cfg_;
+  Frames frames_;                       // grid_frame, frame_id and map_origin (frames.hpp)
   std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
   Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
   ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;
@@ -141,14 +171,16 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::ServiceServer planSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tfListener_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> staticTf_;
 
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::shared_ptr<const World> world_;
   std::optional<Request> pending_;                 // the one-slot mailbox
   std::optional<std::vector<Vec3>> pendingCloud_;  // the latest unprocessed cloud
-  std::optional<Vec3> start_, odomStart_, goal_;   // latest inputs in frame_id
-  std::atomic<std::uint64_t> generation_{0};       // bumped by every submit: cancels older plans
+  std::optional<Vec3> start_, odomStart_;          // latest inputs in grid_frame
+  std::optional<GridPose> goal_;
+  std::atomic<std::uint64_t> generation_{0};  // bumped by every submit: cancels older plans
   std::atomic<bool> stop_{false};
   std::uint64_t statusSeq_ = 0;
   std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_ and lastRaw_

@@ -15,8 +15,10 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <unistd.h>
 
@@ -37,8 +39,11 @@
 #include "../../src/ros/parameters.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
+#include "../route_fixtures.hpp"
 #include "iaco3d/maps/octomap.hpp"
 #endif
+
+#include <signal.h>
 
 namespace {
 
@@ -93,6 +98,10 @@ class Planner : public ::testing::Test {
         << "the planner under test never advertised " << ns_ << "/make_plan";
     cfg_ = iaco3d::ros1::readParameters(planner);
     map_ = std::make_shared<iaco3d::BathymetryMap>(iaco3d::readBathymetry(cfg_.map_file), cfg_.map);
+    // frame map's origin in utm: ~map_origin, by default the grid's xllcorner, yllcorner, z 0.
+    origin_ = cfg_.node.map_origin.empty()
+                  ? Vec3(map_->grid().xll, map_->grid().yll, 0)
+                  : Vec3(cfg_.node.map_origin[0], cfg_.node.map_origin[1], cfg_.node.map_origin[2]);
     lattice_ = iaco3d::Lattice::fromMap(*map_, map_->defaultGeometry(cfg_.node.levels));
     startPub_ = nh_.advertise<geometry_msgs::PoseStamped>(ns_ + "/start", 1, true);
     odomPub_ = nh_.advertise<nav_msgs::Odometry>(ns_ + "/odom", 1, true);
@@ -119,6 +128,19 @@ class Planner : public ::testing::Test {
     goal_ = lattice_.position(Index3(20, 4, 6));
     ASSERT_TRUE(lattice_.feasible(Index3(0, 10, 5)) && lattice_.feasible(Index3(20, 4, 6)));
   }
+
+  /// A pose at the grid position `g` (utm) given in the local frame map (or in `frame`).
+  geometry_msgs::PoseStamped mapPose(const Vec3& g, const std::string& frame = "map") const {
+    return pose(g - origin_, frame);
+  }
+  /// True when tf2 can transform `frame` into utm within 1 s.
+  static bool tf2Knows(const std::string& frame) {
+    tf2_ros::Buffer buffer;
+    tf2_ros::TransformListener listener(buffer);
+    return buffer.canTransform("utm", frame, ros::Time(0), ros::Duration(1));
+  }
+  /// The grid position (utm) of a position the planner gave in frame map.
+  Vec3 gridOf(const geometry_msgs::Point& p) const { return vec(p) + origin_; }
 
   /// The goal topic: ~goal, or where the launch file remapped it (~goal_topic of this test).
   std::string goalTopic(const ros::NodeHandle&) const {
@@ -153,9 +175,9 @@ class Planner : public ::testing::Test {
     std::lock_guard<std::mutex> lk(mutex_);
     return paths_.empty() ? nav_msgs::Path() : paths_.back();
   }
-  static bool endsAt(const nav_msgs::Path& p, const Vec3& s, const Vec3& g) {
-    return !p.poses.empty() && (vec(p.poses.front().pose.position) - s).norm() < 1e-6 &&
-           (vec(p.poses.back().pose.position) - g).norm() < 1e-6;
+  bool endsAt(const nav_msgs::Path& p, const Vec3& s, const Vec3& g) const {
+    return !p.poses.empty() && (gridOf(p.poses.front().pose.position) - s).norm() < 1e-6 &&
+           (gridOf(p.poses.back().pose.position) - g).norm() < 1e-6;
   }
   /// Publishes start and goal and waits until ~plan holds a path between them.
   nav_msgs::Path planByTopics(const Vec3& s, const Vec3& g, const std::string& goalFrame = "map",
@@ -165,7 +187,7 @@ class Planner : public ::testing::Test {
     nav_msgs::Path out;
     // The goal is sent again every 2 s: it may overtake the start (another topic) or a transform.
     for (int attempt = 0; attempt < 7 && out.poses.empty(); ++attempt) {
-      goalPub_.publish(goalFrame == "map" ? pose(g) : pose(goalInFrame, goalFrame));
+      goalPub_.publish(goalFrame == "map" ? mapPose(g) : pose(goalInFrame, goalFrame));
       waitFor(
           [&] {
             std::lock_guard<std::mutex> lk(mutex_);
@@ -183,20 +205,23 @@ class Planner : public ::testing::Test {
   /// The start: on ~start, or as odometry on ~odom when the planner has ~start_from_odom.
   void publishStart(const Vec3& s) {
     if (!cfg_.node.start_from_odom) {
-      startPub_.publish(pose(s));
+      startPub_.publish(mapPose(s));
       return;
     }
     nav_msgs::Odometry o;
-    o.header = pose(s).header;
+    o.header = mapPose(s).header;
     o.child_frame_id = "auv";
-    o.pose.pose = pose(s).pose;
+    o.pose.pose = mapPose(s).pose;
     odomPub_.publish(o);
   }
   std::size_t pathCount() {
     std::lock_guard<std::mutex> lk(mutex_);
     return paths_.size();
   }
-  void publishCloud(const std::vector<Vec3>& pts) {
+  /// Publishes obstacle points given in utm, as FLOAT32 in the local frame map.
+  void publishCloud(const std::vector<Vec3>& utm) {
+    std::vector<Vec3> pts;
+    for (const Vec3& p : utm) pts.push_back(p - origin_);
     sensor_msgs::PointCloud2 c;
     c.header.frame_id = "map";
     c.header.stamp = ros::Time::now();
@@ -209,24 +234,29 @@ class Planner : public ::testing::Test {
     cloudPub_.publish(c);
   }
   /// The path is collision-free against `map` (nodes and the segments between them), is in
-  /// frame map, stamped, and each pose's x axis points along the path.
+  /// frame map, stamped, each pose's x axis points along the segment ahead, and the last pose has
+  /// the goal's orientation `goal` (the tests' goals have w = 1).
   template <class Map>
-  void expectValidPath(const nav_msgs::Path& p, const Map& map) {
+  void expectValidPath(const nav_msgs::Path& p, const Map& map,
+                       const Eigen::Quaterniond& goal = Eigen::Quaterniond::Identity()) {
     ASSERT_GE(p.poses.size(), 2u);
     EXPECT_EQ(p.header.frame_id, "map");
     EXPECT_FALSE(p.header.stamp.isZero());
     for (std::size_t n = 0; n < p.poses.size(); ++n) {
-      const Vec3 a = vec(p.poses[n].pose.position);
+      const Vec3 a = gridOf(p.poses[n].pose.position);
       EXPECT_TRUE(map.isFree(a)) << "pose " << n << ": " << map.whyNotFree(a);
       const auto& o = p.poses[n].pose.orientation;
       const Eigen::Quaterniond q(o.w, o.x, o.y, o.z);
       EXPECT_NEAR(q.norm(), 1.0, 1e-9);
-      const Vec3 d = n + 1 < p.poses.size() ? Vec3(vec(p.poses[n + 1].pose.position) - a)
-                                            : Vec3(a - vec(p.poses[n - 1].pose.position));
+      if (n + 1 == p.poses.size()) {
+        EXPECT_GT(std::abs(q.dot(goal)), 1 - 1e-9) << "the last pose does not face as the goal";
+        break;
+      }
+      const Vec3 d = gridOf(p.poses[n + 1].pose.position) - a;
       EXPECT_GT((q * Vec3::UnitX()).dot(d.normalized()), 1 - 1e-9)
           << "pose " << n << " is not oriented along the path";
       if (n + 1 < p.poses.size())
-        EXPECT_TRUE(map.isSegmentFree(a, vec(p.poses[n + 1].pose.position))) << "segment " << n;
+        EXPECT_TRUE(map.isSegmentFree(a, gridOf(p.poses[n + 1].pose.position))) << "segment " << n;
     }
   }
   /// The path ~plan carries under this planner's parameters: one pose per lattice plane (x here:
@@ -236,7 +266,7 @@ class Planner : public ::testing::Test {
     ASSERT_GE(p.poses.size(), 2u);
     double length = 0;
     for (std::size_t n = 0; n + 1 < p.poses.size(); ++n) {
-      const Vec3 a = vec(p.poses[n].pose.position), b = vec(p.poses[n + 1].pose.position);
+      const Vec3 a = gridOf(p.poses[n].pose.position), b = gridOf(p.poses[n + 1].pose.position);
       length += (b - a).norm();
       if (cfg_.refine.limitsPitch())
         EXPECT_LE(std::abs(iaco3d::pitchDeg(a, b)), cfg_.refine.max_pitch_deg + 1e-9)
@@ -277,6 +307,7 @@ class Planner : public ::testing::Test {
   std::vector<nav_msgs::Path> paths_;
   std::vector<diagnostic_msgs::DiagnosticStatus> statuses_;
   Vec3 start_, goal_;
+  Vec3 origin_;  ///< frame map's origin in utm
 };
 
 TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
@@ -328,12 +359,12 @@ TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
     std::vector<std::string> mention;
   };
   const std::vector<Case> cases = {
-      {"in the seabed", pose(lattice_.position(seabedNode())), {"seabed"}},
-      {"outside the map", pose(outside), {"outside"}},
-      {"NaN", pose(nan), {"not a finite"}},
-      {"in an unknown frame", pose(goal_, "nowhere"), {"'nowhere'", "'map'"}},
-      {"with a NaN orientation", withOrientation(pose(goal_), NAN, 0, 0, 1), {"not finite"}},
-      {"with a zero orientation", withOrientation(pose(goal_), 0, 0, 0, 0), {"below 1e-6"}},
+      {"in the seabed", mapPose(lattice_.position(seabedNode())), {"seabed"}},
+      {"outside the map", mapPose(outside), {"outside"}},
+      {"NaN", mapPose(nan), {"not a finite"}},
+      {"in an unknown frame", mapPose(goal_, "nowhere"), {"'nowhere'", "'map'"}},
+      {"with a NaN orientation", withOrientation(mapPose(goal_), NAN, 0, 0, 1), {"not finite"}},
+      {"with a zero orientation", withOrientation(mapPose(goal_), 0, 0, 0, 0), {"below 1e-6"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
@@ -380,10 +411,12 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
   double along = 0;  // half the path's length
   for (std::size_t n = 0; n + 1 < before.poses.size(); ++n)
     along +=
-        0.5 * (vec(before.poses[n + 1].pose.position) - vec(before.poses[n].pose.position)).norm();
+        0.5 *
+        (gridOf(before.poses[n + 1].pose.position) - gridOf(before.poses[n].pose.position)).norm();
   Vec3 mid = start_;
   for (std::size_t n = 0; n + 1 < before.poses.size() && along >= 0; ++n) {
-    const Vec3 a = vec(before.poses[n].pose.position), b = vec(before.poses[n + 1].pose.position);
+    const Vec3 a = gridOf(before.poses[n].pose.position),
+               b = gridOf(before.poses[n + 1].pose.position);
     const double L = (b - a).norm();
     if (along <= L) mid = a + (b - a) * (along / L);
     along -= L;
@@ -419,8 +452,8 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
 TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(start_);
-  srv.request.goal = pose(goal_);
+  srv.request.start = mapPose(start_);
+  srv.request.goal = mapPose(goal_);
   srv.request.tolerance = 0;
   ASSERT_TRUE(client.call(srv));
   ASSERT_TRUE(endsAt(srv.response.plan, start_, goal_));
@@ -429,7 +462,7 @@ TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   // A goal in the seabed: no plan without tolerance, ...
   const Index3 bad = seabedNode();
   const Vec3 seabedGoal = lattice_.position(bad);
-  srv.request.goal = pose(seabedGoal);
+  srv.request.goal = mapPose(seabedGoal);
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
   // ... the nearest feasible node within it with a tolerance of one level.
@@ -439,16 +472,16 @@ TEST_F(Planner, MakePlanServiceHonoursTolerance) {
   ASSERT_FALSE(srv.response.plan.poses.empty())
       << "tolerance " << srv.request.tolerance << " m ignored";
   expectValidPath(srv.response.plan, *map_);
-  const Vec3 end = vec(srv.response.plan.poses.back().pose.position);
+  const Vec3 end = gridOf(srv.response.plan.poses.back().pose.position);
   EXPECT_LE((end - seabedGoal).norm(), 1.01 * dz + 1e-6);
   EXPECT_NEAR((end - lattice_.position(bad + Index3(0, 0, 1))).norm(), 0, 1e-6);
 
   // An unknown frame is refused, and the next good request is answered.
   srv.request.tolerance = 0;
-  srv.request.goal = pose(goal_, "nowhere");
+  srv.request.goal = mapPose(goal_, "nowhere");
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
-  srv.request.goal = pose(goal_);
+  srv.request.goal = mapPose(goal_);
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(endsAt(srv.response.plan, start_, goal_));
 }
@@ -465,7 +498,7 @@ TEST_F(Planner, AClimbSteeperThanThePitchLimitGivesNoPathAndAnEmptyPlan) {
   publishStart(lattice_.position(s));
   std::optional<diagnostic_msgs::DiagnosticStatus> st;
   for (int attempt = 0; attempt < 5 && !st; ++attempt) {  // the goal may overtake the start
-    goalPub_.publish(pose(lattice_.position(g)));
+    goalPub_.publish(mapPose(lattice_.position(g)));
     st = waitStatus(
         n0,
         [](const auto& x) {
@@ -517,7 +550,7 @@ class LiveTransform {
 TEST_F(Planner, AFarFutureStampInALiveFrameIsRefusedAndTheNodeLives) {
   LiveTransform live("live");
   ros::Duration(0.3).sleep();
-  geometry_msgs::PoseStamped far = pose(goal_, "live");
+  geometry_msgs::PoseStamped far = mapPose(goal_, "live");
   far.header.stamp = ros::Time(4294967295u, 0);
   std::size_t n0 = statusCount();
   goalPub_.publish(far);
@@ -547,7 +580,7 @@ TEST_F(Planner, AFarFutureStampInALiveFrameIsRefusedAndTheNodeLives) {
 
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(start_), srv.request.goal = far;
+  srv.request.start = mapPose(start_), srv.request.goal = far;
   ASSERT_TRUE(client.call(srv)) << "make_plan failed on a far-future stamp";
   EXPECT_TRUE(srv.response.plan.poses.empty());
 
@@ -587,7 +620,7 @@ TEST_F(Planner, ABadStartKeepsTheLastGoodStart) {
   const nav_msgs::Path first = planByTopics(start_, goal_);
   ASSERT_TRUE(endsAt(first, start_, goal_));
   std::size_t n0 = statusCount();
-  startPub_.publish(pose(Vec3(NAN, 0, 0)));
+  startPub_.publish(mapPose(Vec3(NAN, 0, 0)));
   const auto st =
       waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_start"; });
   ASSERT_TRUE(st);
@@ -597,7 +630,7 @@ TEST_F(Planner, ABadStartKeepsTheLastGoodStart) {
   ASSERT_TRUE(lattice_.feasible(Index3(20, 6, 6)));
   nav_msgs::Path p;
   for (int attempt = 0; attempt < 5 && !endsAt(p, start_, goal2); ++attempt) {
-    goalPub_.publish(pose(goal2));
+    goalPub_.publish(mapPose(goal2));
     waitFor([&] { return endsAt(p = lastPath(), start_, goal2); }, 2);
   }
   EXPECT_TRUE(endsAt(p, start_, goal2)) << "no path from the last good start";
@@ -607,8 +640,8 @@ TEST_F(Planner, ABadStartKeepsTheLastGoodStart) {
 TEST_F(Planner, MakePlanRefusesAnAbsurdTolerance) {
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(start_);
-  srv.request.goal = pose(Vec3(1e9, 1e9, 1e9));
+  srv.request.start = mapPose(start_);
+  srv.request.goal = mapPose(Vec3(1e9, 1e9, 1e9));
   for (float tol : {3.4e38f, -1.0f, NAN}) {
     SCOPED_TRACE(tol);
     srv.request.tolerance = tol;
@@ -628,6 +661,143 @@ TEST_F(Planner, MakePlanRefusesAnAbsurdTolerance) {
       float(0.999 * (g.spacing.array() * (g.shape - 1).cast<double>()).matrix().norm());
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
+}
+
+// --- frames and ends (issue 11 part A) ----------------------------------------------------------
+
+/// The rotation by `deg` degrees about z (a heading).
+Eigen::Quaterniond yaw(double deg) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitZ()));
+}
+
+// The ends: a goal 3 m above its lattice node. Without a pitch limit the path ends at the goal
+// itself, with its orientation; under ~max_pitch_deg 1 (planner_node.test) the vertical last
+// segment is refused, so the path ends at the node and the status says why.
+TEST_F(Planner, ThePathEndsAtTheGoalPoseWhenTheLastSegmentIsAllowed) {
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  const Vec3 goal = goal_ + Vec3(0, 0, 3);
+  ASSERT_TRUE(map_->isFree(goal));
+  ASSERT_EQ(lattice_.geometry().nearest(goal), Index3(20, 4, 6)) << "the goal would snap elsewhere";
+  const Eigen::Quaterniond q = yaw(30);
+  srv.request.start = mapPose(start_);
+  srv.request.goal = withOrientation(mapPose(goal), q.x(), q.y(), q.z(), q.w());
+  const std::size_t n0 = statusCount();
+  ASSERT_TRUE(client.call(srv));
+  const nav_msgs::Path& p = srv.response.plan;
+  ASSERT_GE(p.poses.size(), 2u);
+  const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+  ASSERT_TRUE(st);
+  if (cfg_.refine.limitsPitch()) {
+    EXPECT_LT((gridOf(p.poses.back().pose.position) - goal_).norm(), 1e-6) << "not the node";
+    EXPECT_NE(st->message.find("not at the goal"), std::string::npos) << st->message;
+    EXPECT_NE(st->message.find("max_pitch_deg"), std::string::npos) << st->message;
+  } else {
+    EXPECT_LT((vec(p.poses.back().pose.position) - (goal - origin_)).norm(), 1e-9)
+        << "not the goal pose itself";
+    EXPECT_EQ(st->message.find("not at the goal"), std::string::npos) << st->message;
+  }
+  expectValidPath(p, *map_, q);  // the last pose faces as the goal in both cases
+}
+
+TEST_F(Planner, MakePlanWithAnEmptyStartFrameAndNoRobotInTfNamesTheFrames) {
+  if (tf2Knows(cfg_.node.robot_frame)) GTEST_SKIP() << "this launch has the robot in tf";
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start = mapPose(start_);
+  srv.request.start.header.frame_id = "";  // move_base: no start, the robot's pose
+  srv.request.goal = mapPose(goal_);
+  const std::size_t n0 = statusCount();
+  ASSERT_TRUE(client.call(srv));
+  EXPECT_TRUE(srv.response.plan.poses.empty());
+  const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+  ASSERT_TRUE(st);
+  EXPECT_EQ(value(*st, "status"), "invalid_start");
+  for (const std::string m :
+       {"'" + cfg_.node.robot_frame + "'", std::string("'utm'"), std::string("from tf")})
+    EXPECT_NE(st->message.find(m), std::string::npos) << st->message;
+}
+
+/// The frames launch (planner_frames.test): the robot in tf at a known pose, no ~start.
+class Frames : public Planner {
+ protected:
+  // static_transform_publisher map -> base_link in planner_frames.test.
+  const Vec3 robot_ = Vec3(700, 10400, -45);  // frame map
+  // The flat shelf's xllcorner, yllcorner (data/a_flat_shelf_21x21.asc): the default origin.
+  const Vec3 corner_ = Vec3(282700, 5406300, 0);
+  // A goal off its node (20, 4, 6), facing 30 deg left of x: frame map.
+  const Vec3 goalLocal_ = Vec3(20700, 4300, -40);
+  const Eigen::Quaterniond goalQ_ = yaw(30);
+
+  geometry_msgs::PoseStamped goalPose(const std::string& frame = "map") const {
+    const Vec3 p = frame == "map" ? goalLocal_ : Vec3(goalLocal_ + corner_);
+    return withOrientation(pose(p, frame), goalQ_.x(), goalQ_.y(), goalQ_.z(), goalQ_.w());
+  }
+  void expectFromRobotToGoal(const nav_msgs::Path& p) {
+    ASSERT_GE(p.poses.size(), 2u);
+    EXPECT_EQ(p.header.frame_id, "map");
+    EXPECT_LT((vec(p.poses.front().pose.position) - robot_).norm(), 1e-9)
+        << "the path does not begin at the robot's pose from tf";
+    EXPECT_LT((vec(p.poses.back().pose.position) - goalLocal_).norm(), 1e-9)
+        << "the path does not end at the goal pose itself";
+    expectValidPath(p, *map_, goalQ_);
+  }
+};
+
+// Runs first in its launch: no ~start and no ~odom were ever published.
+TEST_F(Frames, AGoalWithNoStartPlansFromTheRobotPoseInTf) {
+  ASSERT_EQ(origin_, corner_) << "the default map_origin is the grid's lower-left corner";
+  ASSERT_EQ(cfg_.node.start_source, iaco3d::ros1::StartSource::kAuto);
+  nav_msgs::Path p;
+  for (int attempt = 0; attempt < 7 && p.poses.empty(); ++attempt) {  // tf may come late
+    goalPub_.publish(goalPose());
+    waitFor([&] { return !(p = lastPath()).poses.empty(); }, 2);
+  }
+  expectFromRobotToGoal(p);
+}
+
+TEST_F(Frames, MakePlanWithAnEmptyStartFrameStartsAtTheRobotPoseInTf) {
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan srv;
+  srv.request.start.header.frame_id = "";  // and a zero pose: ignored, the robot's pose is used
+  srv.request.goal = goalPose("utm");      // the goal in grid_frame, with its orientation
+  ASSERT_TRUE(client.call(srv));
+  expectFromRobotToGoal(srv.response.plan);
+}
+
+TEST_F(Frames, TheStaticTransformUtmToMapIsPublished) {
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  geometry_msgs::TransformStamped t;
+  ASSERT_NO_THROW(t = buffer.lookupTransform("utm", "map", ros::Time(0), ros::Duration(5)));
+  EXPECT_EQ(Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z),
+            corner_);
+  EXPECT_EQ(t.transform.rotation.w, 1);
+  EXPECT_EQ(t.transform.rotation.x, 0);
+  EXPECT_EQ(t.transform.rotation.y, 0);
+  EXPECT_EQ(t.transform.rotation.z, 0);
+}
+
+TEST_F(Frames, AnInputInUtmAndTheSameInMapGiveTheSamePathInMap) {
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan inUtm, inMap;
+  inUtm.request.start = pose(start_, "utm"), inUtm.request.goal = pose(goal_, "utm");
+  inMap.request.start = pose(start_ - corner_), inMap.request.goal = pose(goal_ - corner_);
+  ASSERT_TRUE(client.call(inUtm));
+  ASSERT_TRUE(client.call(inMap));
+  const auto& a = inUtm.response.plan.poses;
+  const auto& b = inMap.response.plan.poses;
+  ASSERT_GE(a.size(), 2u);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(inUtm.response.plan.header.frame_id, "map");
+  // A known pose: the start node (283200, 5416800, z) in utm is (500, 10500, z) in map.
+  EXPECT_EQ(vec(a.front().pose.position), start_ - corner_);
+  EXPECT_EQ(vec(a.front().pose.position).head<2>(), Eigen::Vector2d(500, 10500));
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    EXPECT_LT((vec(a[n].pose.position) - vec(b[n].pose.position)).norm(), 1e-9) << "pose " << n;
+    EXPECT_LT(std::abs(vec(a[n].pose.position).x()), 1e5) << "pose " << n << " is not local";
+  }
+  expectValidPath(inUtm.response.plan, *map_);
 }
 
 /// The command-line flags of iaco3d_plan that give the planner options of `c` (the same tables).
@@ -667,8 +837,8 @@ TEST_F(Planner, MakePlanGivesThePathTheCliGives) {
     GTEST_SKIP() << "with a ~time_limit two runs may differ";
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(start_);
-  srv.request.goal = pose(goal_);
+  srv.request.start = mapPose(start_);
+  srv.request.goal = mapPose(goal_);
   ASSERT_TRUE(client.call(srv));
   ASSERT_TRUE(endsAt(srv.response.plan, start_, goal_));
 
@@ -687,7 +857,8 @@ TEST_F(Planner, MakePlanGivesThePathTheCliGives) {
   ASSERT_EQ(cli.size(), ros.size()) << cmd;
   for (std::size_t n = 0; n < ros.size(); ++n) {
     const auto& p = cli[n].at("position");
-    EXPECT_EQ(Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()),
+    // The CLI answers in grid coordinates, the node in frame map: grid - map_origin, exactly.
+    EXPECT_EQ(Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) - origin_,
               vec(ros[n].pose.position))
         << "pose " << n << " (" << cmd << ")";
   }
@@ -700,8 +871,8 @@ TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
   ASSERT_TRUE(endsAt(topic, start_, goal_));
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(start_);
-  srv.request.goal = pose(goal_);
+  srv.request.start = mapPose(start_);
+  srv.request.goal = mapPose(goal_);
   ASSERT_TRUE(client.call(srv));
   const auto& a = topic.poses;
   const auto& b = srv.response.plan.poses;
@@ -720,13 +891,19 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
   ASSERT_EQ(iaco3d::lowerExtension(cfg.map_file), "bt");
   const iaco3d::OctomapMap map(iaco3d::readOcTree(cfg.map_file), cfg.octomap);
   const iaco3d::Lattice lattice = map.lattice(map.defaultGeometry());
+  // Outputs are in frame map, whose origin is the tree's min corner (x, y) at z = 0.
+  const Vec3 origin(map.bounds().min.x(), map.bounds().min.y(), 0);
+  const auto local = [&](const Index3& n) { return pose(lattice.position(n) - origin); };
+  const auto grid = [&](const geometry_msgs::PoseStamped& p) {
+    return vec(p.pose.position) + origin;
+  };
   const Index3 s(0, 2, 2), g(lattice.shape()[0] - 1, 6, 2);
   ASSERT_TRUE(lattice.feasible(s) && lattice.feasible(g));
   ros::NodeHandle nh;
   ros::ServiceClient client = nh.serviceClient<nav_msgs::GetPlan>(ns + "/make_plan");
   nav_msgs::GetPlan srv;
-  srv.request.start = pose(lattice.position(s));
-  srv.request.goal = pose(lattice.position(g));
+  srv.request.start = local(s);
+  srv.request.goal = local(g);
   ASSERT_TRUE(client.call(srv));
   const auto& poses = srv.response.plan.poses;
   // planner_octomap.test starts the node with ~preset paper through planner.launch.
@@ -739,10 +916,10 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
     EXPECT_EQ(poses.size(), std::size_t(lattice.shape()[0]));
   else
     EXPECT_LE(poses.size(), std::size_t(lattice.shape()[0]));
-  EXPECT_NEAR((vec(poses.front().pose.position) - lattice.position(s)).norm(), 0, 1e-9);
-  EXPECT_NEAR((vec(poses.back().pose.position) - lattice.position(g)).norm(), 0, 1e-9);
+  EXPECT_NEAR((grid(poses.front()) - lattice.position(s)).norm(), 0, 1e-9);
+  EXPECT_NEAR((grid(poses.back()) - lattice.position(g)).norm(), 0, 1e-9);
   for (std::size_t n = 0; n + 1 < poses.size(); ++n)
-    EXPECT_TRUE(map.isSegmentFree(vec(poses[n].pose.position), vec(poses[n + 1].pose.position)))
+    EXPECT_TRUE(map.isSegmentFree(grid(poses[n]), grid(poses[n + 1])))
         << "segment " << n << " hits the tree";
   // A goal on an occupied node: an empty plan.
   std::optional<Index3> blocked;
@@ -751,9 +928,58 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
       for (int k = 0; k < lattice.shape()[2] && !blocked; ++k)
         if (!lattice.feasible(Index3(i, j, k))) blocked = Index3(i, j, k);
   ASSERT_TRUE(blocked) << "the tree has no obstacle: the test would test nothing";
-  srv.request.goal = pose(lattice.position(*blocked));
+  srv.request.goal = local(*blocked);
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
+}
+
+// Issue 9 item 8: a goal round a corner of a tree gets a path. The tree is route_fixtures'
+// behindBlock (a goal one metre behind a 6 x 24 m block), which no plane lattice along x or y
+// holds, so the node plans along the global route. A second planner node runs on it here.
+TEST(Octomap, AGoalRoundACornerOfATreeGetsAPath) {
+  const iaco3d::fixtures::Scene scene = iaco3d::route_fixtures::behindBlock().scene;
+  const std::string tree = "/tmp/iaco3d_behind_block_" + std::to_string(getpid()) + ".bt";
+  ASSERT_TRUE(iaco3d::fixtures::buildTree(scene)->writeBinary(tree));
+  const std::string ns = "/corner_planner", pidFile = tree + ".pid";
+  ros::param::del(ns);
+  // `timeout` bounds the node's life even if this test dies; its pid stops it below.
+  const std::string cmd =
+      "timeout 120 rosrun iaco3d planner_node __name:=corner_planner _map_file:=" + tree + " > " +
+      tree + ".log 2>&1 & echo $! > " + pidFile;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  int pid = 0;
+  std::ifstream(pidFile) >> pid;
+  ASSERT_GT(pid, 0);
+  const bool up = ros::service::waitForService(ns + "/make_plan", ros::Duration(60));
+  nav_msgs::GetPlan srv;
+  if (up) {
+    const iaco3d::LatticeGeometry g = scene.geometry();
+    srv.request.start = pose(g.position(scene.start));  // the tree's min corner is (0, 0, 0)
+    srv.request.goal = pose(g.position(scene.goal));
+    EXPECT_TRUE(ros::NodeHandle().serviceClient<nav_msgs::GetPlan>(ns + "/make_plan").call(srv));
+  }
+  kill(pid, SIGTERM);  // timeout passes it on to the node
+  ros::param::del(ns);
+  ASSERT_TRUE(up) << "the planner on " << tree << " never advertised make_plan";
+  const iaco3d::OctomapMap map(iaco3d::readOcTree(tree), iaco3d::OctomapOptions{});
+  std::remove(tree.c_str()), std::remove(pidFile.c_str());
+  const auto& poses = srv.response.plan.poses;
+  ASSERT_GE(poses.size(), 2u) << "no path round the block";
+  const iaco3d::LatticeGeometry g = scene.geometry();
+  EXPECT_LT((vec(poses.front().pose.position) - g.position(scene.start)).norm(), 1e-9);
+  EXPECT_LT((vec(poses.back().pose.position) - g.position(scene.goal)).norm(), 1e-9);
+  bool rounds = false;  // the block spans y 8 .. 32: the path passes beyond one of its ends
+  for (std::size_t n = 0; n < poses.size(); ++n) {
+    const Vec3 a = vec(poses[n].pose.position);
+    EXPECT_TRUE(map.isFree(a)) << "pose " << n << ": " << map.whyNotFree(a);
+    rounds = rounds || a.y() > 32 || a.y() < 8;
+    if (n + 1 == poses.size()) break;
+    const Vec3 b = vec(poses[n + 1].pose.position);
+    EXPECT_TRUE(map.isSegmentFree(a, b)) << "segment " << n << " hits the tree";
+    for (int t = 1; t < 100; ++t)  // and under dense sampling, independent of the segment check
+      EXPECT_TRUE(map.isFree(a + (b - a) * (t / 100.0))) << "segment " << n << " at " << t;
+  }
+  EXPECT_TRUE(rounds) << "the path does not go round the block";
 }
 #endif
 
