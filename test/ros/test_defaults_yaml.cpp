@@ -47,6 +47,9 @@ TEST(DefaultsYaml, EveryOptionHasOneLine) {
   iaco3d::ros1::visitOctomapOwn(o, collect);
 #endif
   names.insert("frame_id");
+  names.insert("grid_frame");
+  names.insert("map_origin");
+  names.insert("robot_frame");
   names.insert("spacing");
   names.insert("preset");
   std::istringstream in(yaml);

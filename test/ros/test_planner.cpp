@@ -395,9 +395,9 @@ TEST_F(Planner, GoalInAnotherFrameIsTransformed) {
   t.transform.translation.z = offset.z();
   t.transform.rotation.w = 1;
   tfb.sendTransform(t);
-  // The same point as goal_, in the survey frame (planByTopics resends the goal until the static
-  // transform has arrived).
-  const nav_msgs::Path p = planByTopics(start_, goal_, "survey", goal_ - offset);
+  // The same point as goal_, in the survey frame: utm - map_origin - offset (planByTopics resends
+  // the goal until the static transform has arrived).
+  const nav_msgs::Path p = planByTopics(start_, goal_, "survey", goal_ - origin_ - offset);
   EXPECT_TRUE(endsAt(p, start_, goal_))
       << "a goal in frame 'survey' did not give a path to the same point in 'map'";
 }
@@ -678,7 +678,8 @@ TEST_F(Planner, ThePathEndsAtTheGoalPoseWhenTheLastSegmentIsAllowed) {
   nav_msgs::GetPlan srv;
   const Vec3 goal = goal_ + Vec3(0, 0, 3);
   ASSERT_TRUE(map_->isFree(goal));
-  ASSERT_EQ(lattice_.geometry().nearest(goal), Index3(20, 4, 6)) << "the goal would snap elsewhere";
+  ASSERT_TRUE((lattice_.geometry().nearest(goal) == Index3(20, 4, 6)).all())
+      << "the goal would snap elsewhere";
   const Eigen::Quaterniond q = yaw(30);
   srv.request.start = mapPose(start_);
   srv.request.goal = withOrientation(mapPose(goal), q.x(), q.y(), q.z(), q.w());
@@ -894,7 +895,7 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
   // Outputs are in frame map, whose origin is the tree's min corner (x, y) at z = 0.
   const Vec3 origin(map.bounds().min.x(), map.bounds().min.y(), 0);
   const auto local = [&](const Index3& n) { return pose(lattice.position(n) - origin); };
-  const auto grid = [&](const geometry_msgs::PoseStamped& p) {
+  const auto grid = [&](const geometry_msgs::PoseStamped& p) -> Vec3 {
     return vec(p.pose.position) + origin;
   };
   const Index3 s(0, 2, 2), g(lattice.shape()[0] - 1, 6, 2);
@@ -1049,6 +1050,16 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
       {"seed", XmlRpc::XmlRpcValue("18446744073709551615"), {"/bad/seed", "out of range"}},
       {"seed", XmlRpc::XmlRpcValue("18446744073709551616"), {"/bad/seed", "out of range"}},
       {"ants", XmlRpc::XmlRpcValue("12"), {"/bad/ants", "'12'", "whole number"}},
+      {"map_origin",
+       [] {
+         XmlRpc::XmlRpcValue v;
+         v[0] = 1.0, v[1] = 2.0;
+         return v;
+       }(),
+       {"/bad/map_origin", "three finite numbers"}},
+      {"start_source", XmlRpc::XmlRpcValue("gps"), {"/bad/start_source", "auto, topic, odom, tf"}},
+      {"grid_frame", XmlRpc::XmlRpcValue(""), {"/bad/grid_frame", "expected a frame name"}},
+      {"robot_frame", XmlRpc::XmlRpcValue(3), {"/bad/robot_frame", "expected a frame name"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -1063,6 +1074,28 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
         EXPECT_NE(std::string(e.what()).find(m), std::string::npos) << e.what();
     }
   }
+  // The old ~start_from_odom is start_source odom; with another source it is a conflict.
+  ros::param::del("/bad");
+  ros::NodeHandle("/bad").setParam("start_from_odom", true);
+  EXPECT_EQ(iaco3d::ros1::readParameters(ros::NodeHandle("/bad")).node.start_source,
+            iaco3d::ros1::StartSource::kOdom);
+  ros::NodeHandle("/bad").setParam("start_source", "tf");
+  try {
+    iaco3d::ros1::readParameters(ros::NodeHandle("/bad"));
+    ADD_FAILURE() << "start_from_odom true with start_source tf was accepted";
+  } catch (const iaco3d::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("conflicts with /bad/start_source = 'tf'"),
+              std::string::npos)
+        << e.what();
+  }
+  // One frame: frame_id = grid_frame allows no origin but zero.
+  ros::param::del("/bad");
+  ros::NodeHandle one("/bad");
+  one.setParam("grid_frame", "map");
+  XmlRpc::XmlRpcValue origin;
+  origin[0] = 1.0, origin[1] = 0.0, origin[2] = 0.0;
+  one.setParam("map_origin", origin);
+  EXPECT_THROW(iaco3d::ros1::readParameters(one), iaco3d::InvalidInput);
   ros::param::del("/bad");
   ros::NodeHandle("/bad").setParam("ants", 1);  // valid alone, but IACO's exclusion needs two ants
   EXPECT_THROW(iaco3d::ros1::readParameters(ros::NodeHandle("/bad")), iaco3d::InvalidInput);
