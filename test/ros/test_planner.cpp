@@ -133,11 +133,16 @@ class Planner : public ::testing::Test {
   geometry_msgs::PoseStamped mapPose(const Vec3& g, const std::string& frame = "map") const {
     return pose(g - origin_, frame);
   }
+  /// One tf2 buffer and listener for the whole test process: destroying a listener while the
+  /// spinner may still run its callback crashed the test process (exit -11) now and then.
+  static tf2_ros::Buffer& tfBuffer() {
+    static tf2_ros::Buffer buffer;
+    static tf2_ros::TransformListener listener(buffer);
+    return buffer;
+  }
   /// True when tf2 can transform `frame` into utm within 1 s.
   static bool tf2Knows(const std::string& frame) {
-    tf2_ros::Buffer buffer;
-    tf2_ros::TransformListener listener(buffer);
-    return buffer.canTransform("utm", frame, ros::Time(0), ros::Duration(1));
+    return tfBuffer().canTransform("utm", frame, ros::Time(0), ros::Duration(1));
   }
   /// The grid position (utm) of a position the planner gave in frame map.
   Vec3 gridOf(const geometry_msgs::Point& p) const { return vec(p) + origin_; }
@@ -767,10 +772,8 @@ TEST_F(Frames, MakePlanWithAnEmptyStartFrameStartsAtTheRobotPoseInTf) {
 }
 
 TEST_F(Frames, TheStaticTransformUtmToMapIsPublished) {
-  tf2_ros::Buffer buffer;
-  tf2_ros::TransformListener listener(buffer);
   geometry_msgs::TransformStamped t;
-  ASSERT_NO_THROW(t = buffer.lookupTransform("utm", "map", ros::Time(0), ros::Duration(5)));
+  ASSERT_NO_THROW(t = tfBuffer().lookupTransform("utm", "map", ros::Time(0), ros::Duration(5)));
   EXPECT_EQ(Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z),
             corner_);
   EXPECT_EQ(t.transform.rotation.w, 1);
