@@ -1,5 +1,5 @@
 # The planner's current map: latched on ~map_bounds, republished on every map change (start-up,
-# ~load_map). Positions in header.frame_id, the planning frame.
+# ~load_map). Positions in header.frame_id, the local output frame (~frame_id, REP 105).
 Header header                 # stamp: when this map came into use
 string map_file               # the file it was loaded from
 string source                 # "bathymetry" or "octomap" (src/map_sources.hpp)

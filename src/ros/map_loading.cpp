@@ -31,8 +31,12 @@ BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOption
   b.lattice = std::move(m.lattice);
   b.file = file;
   b.source = m.source;
-  b.map =
-      std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); }, m.map);
+  b.map = std::visit(
+      [&b](auto& map) {
+        b.corner = lowerLeftCorner(map);
+        return std::make_shared<const AnyMap>(std::move(map));
+      },
+      m.map);
   return b;
 }
 
@@ -52,16 +56,16 @@ std::uint64_t feasibleNodes(const Lattice& l) {
 }  // namespace
 
 iaco3d::MapBounds boundsMessage(const Lattice& lattice, const std::string& file,
-                                const std::string& source, const std::string& frame_id,
+                                const std::string& source, const Frames& frames,
                                 const ros::Time& stamp) {
   const LatticeGeometry& g = lattice.geometry();
   iaco3d::MapBounds b;
-  b.header.frame_id = frame_id;
+  b.header.frame_id = frames.frame_id;
   b.header.stamp = stamp;
   b.map_file = file;
   b.source = source;
-  b.min = toPoint(g.origin - g.spacing / 2);
-  b.max = toPoint(g.position(g.shape - 1) + g.spacing / 2);
+  b.min = toPoint(frames.toOutput(g.origin - g.spacing / 2));
+  b.max = toPoint(frames.toOutput(g.position(g.shape - 1) + g.spacing / 2));
   for (int a = 0; a < 3; ++a) b.shape[a] = std::uint32_t(g.shape[a]), b.spacing[a] = g.spacing[a];
   b.feasible_nodes = feasibleNodes(lattice);
   return b;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../map_sources.hpp"
+#include "frames.hpp"
 #include "iaco3d/MapBounds.h"
 #include "iaco3d/maps/any_map.hpp"
 #include "parameters.hpp"
@@ -20,6 +21,7 @@ struct BaseMap {
   Lattice lattice;
   std::string file;    ///< the file it came from
   std::string source;  ///< kName of the map source that read it ("bathymetry", "octomap")
+  Vec3 corner = Vec3::Zero();  ///< its lower-left corner at z = 0: the default map_origin
 };
 
 /// The map-source options (src/map_sources.hpp) of `file` with the node's map parameters
@@ -31,9 +33,10 @@ MapSourceOptions mapSourceOptions(const Config& c, const std::string& file,
 /// @throw InvalidInput / MapError naming the file and the problem (the caller's map is untouched).
 BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOptions& raster = {});
 
-/// The ~map_bounds message of a map's lattice: its box in `frame_id` [m], shape and spacing.
+/// The ~map_bounds message of a map's lattice: its box in the output frame (Frames::frame_id)
+/// [m], shape and spacing.
 iaco3d::MapBounds boundsMessage(const Lattice& lattice, const std::string& file,
-                                const std::string& source, const std::string& frame_id,
+                                const std::string& source, const Frames& frames,
                                 const ros::Time& stamp);
 
 /// One line for the log and the ~load_map reply: file, source, lattice shape and spacing.
