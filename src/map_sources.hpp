@@ -98,6 +98,8 @@ struct OctomapSource {
           o.file + "'");
     return Map(readOcTree(o.file), o.octomap(), o.bounds);
   }
+  /// Without a spacing: the tree's resolution wherever the lattice at it has at most
+  /// OctomapMap::kDefaultMaxNodes nodes (the time budget, docs/octomap.md), else a whole multiple.
   static LatticeGeometry geometry(const Map& m, const MapSourceOptions& o) {
     return o.spacing ? m.geometryWithSpacing(*o.spacing) : m.defaultGeometry();
   }

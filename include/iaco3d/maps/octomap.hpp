@@ -319,8 +319,8 @@ class OctomapMap {
   }
 
   /// True when the distance field alone proves every point of the segment a–b (inside the
-  /// bounds) free: each piece of at most one field cell keeps the clearance (and a positive
-  /// distance) by the field's lower bound at its centre minus its half length. False says nothing.
+  /// bounds) free: sphere tracing on the field's exact sample distances keeps the clearance (and
+  /// a positive distance) at every point. False says nothing.
   bool provenFreeByField(const Vec3& a, const Vec3& b) const {
     return field().segmentClears(a, b, opts_.clearance);
   }
@@ -395,10 +395,15 @@ class OctomapMap {
     return g;
   }
 
+  /// Largest default lattice [nodes]: at the tree's resolution up to here. The budget: a whole
+  /// request on the 10^6-node harbour (edge checks, 1 m clearance) takes about a second on two
+  /// cores (docs/octomap.md, "Scale"); past it, time and memory grow with the nodes.
+  static constexpr long long kDefaultMaxNodes = 1000000;
+
   /// The CLI's default lattice: the spacing is the tree resolution times the smallest whole
-  /// factor that keeps the lattice within `maxNodes` nodes. (The default keeps the search
-  /// graph's edge checks against the tree, about 1 µs per candidate move, to seconds.)
-  LatticeGeometry defaultGeometry(long long maxNodes = 100000) const {
+  /// factor that keeps the lattice within `maxNodes` nodes (the resolution itself wherever the
+  /// lattice at it fits).
+  LatticeGeometry defaultGeometry(long long maxNodes = kDefaultMaxNodes) const {
     if (maxNodes < 1) throw InvalidInput("maxNodes = " + detail::str(maxNodes) + " must be >= 1");
     const Vec3 ext = bounds_.max - bounds_.min;
     const auto nodes = [&](double f) {  // as geometryWithSpacing counts them; falls as f grows
@@ -603,29 +608,30 @@ class OctomapMap {
     return detail::str(bounds_.min[a]) + " .. " + detail::str(bounds_.max[a]);
   }
 
-  /// Largest distance field [cells]: coarser cells (resolution · 2^k) beyond it.
-  static constexpr long long kMaxFieldCells = 1LL << 23;
+  /// Largest distance field [samples]: coarser samples (resolution · 2^(k−1)) beyond it.
+  static constexpr long long kMaxFieldSamples = 1LL << 24;
 
-  /// The distance field over the bounds grown by the clearance and two cells, on the tree's own
-  /// voxel faces; built once, on first use, by whichever thread asks first.
+  /// The distance field over the bounds grown by the clearance and two voxels, sampled at the
+  /// voxel faces and centres (half the resolution) when that fits kMaxFieldSamples; built once,
+  /// on first use, by whichever thread asks first.
   const detail::DistanceField& field() const {
     std::call_once(lazy_->once,
                    [&] { lazy_->field = std::make_unique<detail::DistanceField>(buildField()); });
     return *lazy_->field;
   }
   detail::DistanceField buildField() const {
-    double s = res_;
+    double s = res_;  // the field's cell: samples at its faces and centre
     Vec3 lo, hi;
     Eigen::Array3i n;
     for (;;) {
       const double margin = opts_.clearance + 2 * s;
       lo = ((bounds_.min.array() - margin) / s).floor() * s;
       hi = ((bounds_.max.array() + margin) / s).ceil() * s;
-      n = ((hi - lo).array() / s).round().cast<int>().max(1);
-      if (double(n[0]) * n[1] * n[2] <= double(kMaxFieldCells)) break;
+      n = (2 * ((hi - lo).array() / s).round()).cast<int>().max(1) + 1;
+      if (double(n[0]) * n[1] * n[2] <= double(kMaxFieldSamples)) break;
       s *= 2;
     }
-    detail::DistanceField f(lo, s, n);
+    detail::DistanceField f(lo, s / 2, n);
     descend(
         Box3{lo, hi},
         [&](const Box3& cell) {
