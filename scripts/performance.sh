@@ -67,3 +67,9 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo "against OMPL in [peers.md](peers.md); quality against the optimum in [results.md](results.md)."
 } > docs/performance.md
 echo "wrote docs/performance.md"
+
+# --- OctoMap scale series (issue 12 items 4, 8; its own section of docs/performance.md) -------
+if [ -x "$BUILD"/bench/bench_octoscale ] || [ -z "${IACO3D_NO_BUILD:-}" ]; then
+  IACO3D_BUILD_DIR="$BUILD" scripts/performance_octomap.sh
+fi
+# --- end of the OctoMap block ----------------------------------------------------------------
