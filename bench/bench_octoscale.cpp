@@ -4,8 +4,8 @@
 // mid-width and 12.25 m deep, with edge checks and a clearance. Prints one line of key=value
 // pairs: the lattice, the distance field, the graph with 1 and 2 threads, the whole request
 // (graph, optimum, default IACO, refinement; default threads), the colonies' gaps to the exact
-// optimum and the peak RSS. Reports only; the tests assert.
-// Usage: bench_octoscale NODES [CLEARANCE_M [SEEDS]]
+// optimum, the CPU seconds of the whole request (all threads) and the peak RSS. Reports only; the
+// tests assert. Usage: bench_octoscale NODES [CLEARANCE_M [SEEDS]]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 #include "harbour_tree.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -26,6 +27,13 @@ double seconds(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// CPU seconds of every thread of the process so far.
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 double peakRssMiB() {
@@ -79,11 +87,13 @@ int main(int argc, char** argv) {
   // The whole request on a fresh map (its distance field unbuilt): lattice, then planRequest.
   PlanRequest one{Endpoint::node(start), Endpoint::node(goal), 1};
   PlanOutcome whole;
+  const double cpu0 = cpuSeconds();
   const double wholeT = seconds([&] {
     const OctomapMap fresh(tree, oo, part);
     const Lattice l = fresh.lattice(geo);
     whole = planRequest(fresh, l, one, ro);
   });
+  const double wholeCpu = cpuSeconds() - cpu0;
 
   // Gaps over seeded runs, IACO and ACO (runs in parallel inside one request each).
   PlanRequest many{Endpoint::node(start), Endpoint::node(goal), seeds};
@@ -101,12 +111,14 @@ int main(int argc, char** argv) {
   const RunOutcome* r0 = whole.runs.empty() ? nullptr : &whole.runs[0];
   std::printf(
       "target=%.0f nodes=%lld shape=%dx%dx%d clearance=%.2f status=%s live=%lld edges=%lld "
-      "lattice=%.4f field=%.4f graph_1t=%.4f graph_2t=%.4f whole=%.4f whole_graph=%.4f "
+      "lattice=%.4f field=%.4f graph_1t=%.4f graph_2t=%.4f whole=%.4f whole_cpu=%.4f "
+      "whole_graph=%.4f "
       "optimum=%.4f iaco=%.4f refine=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
       "rss_mib=%.1f\n",
       target, (long long)geo.size(), geo.shape[0], geo.shape[1], geo.shape[2], clearance,
       toString(whole.status), whole.graph.live_nodes, whole.graph.edges, latT, fieldT, graph1,
-      graph2, wholeT, whole.graph.build_time_s, whole.optimum.time_s, r0 ? r0->raw.time_s : 0.0,
-      r0 ? r0->refined.time_s : 0.0, iacoGap, iacoWorst, acoGap, seeds, peakRssMiB());
+      graph2, wholeT, wholeCpu, whole.graph.build_time_s, whole.optimum.time_s,
+      r0 ? r0->raw.time_s : 0.0, r0 ? r0->refined.time_s : 0.0, iacoGap, iacoWorst, acoGap, seeds,
+      peakRssMiB());
   return 0;
 }

@@ -21,14 +21,16 @@ print("first use; \"graph 1 t / 2 t\": the search graph's edge checks with `thre
 print("already built); \"whole request\": a fresh map (field unbuilt), its lattice and `planRequest`")
 print("(graph, exact optimum, one default IACO run, refinement; default threads), of which \"graph\"")
 print("(field included) and the IACO run and refinement. Gaps: mean over seeds 1 … S against the")
-print("exact optimum of the same graph. RSS: the process's peak.")
+print("exact optimum of the same graph. \"its CPU\": the CPU seconds of all threads during the whole")
+print("request, which a loaded machine inflates far less than the wall time (on an idle 2-core")
+print("machine the wall time lies between half of it and all of it). RSS: the process's peak.")
 print()
-print("| nodes | shape | clearance | live | edges | lattice | field | graph 1 t / 2 t | speed-up | whole request | of it graph | IACO run | refine | IACO gap (worst) | ACO gap | peak RSS |")
-print("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| nodes | shape | clearance | live | edges | lattice | field | graph 1 t / 2 t | speed-up | whole request | its CPU (all threads) | of it graph | IACO run | refine | IACO gap (worst) | ACO gap | peak RSS |")
+print("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for r in rows:
     print(f"| {r['nodes']:.3g} | {r['shape']} | {r['clearance']:g} m | {r['live']:.3g} | {r['edges']:.3g} "
           f"| {r['lattice']:.3f} | {r['field']:.3f} | {r['graph_1t']:.3f} / {r['graph_2t']:.3f} "
-          f"| {r['graph_1t'] / r['graph_2t']:.2f}× | **{r['whole']:.3f}** | {r['whole_graph']:.3f} "
+          f"| {r['graph_1t'] / r['graph_2t']:.2f}× | **{r['whole']:.3f}** | {r['whole_cpu']:.3f} | {r['whole_graph']:.3f} "
           f"| {r['iaco']:.3f} | {r['refine']:.3f} "
           f"| {r['iaco_gap']:+.2f} % ({r['iaco_worst']:+.2f} %) | {r['aco_gap']:+.2f} % | {r['rss_mib']:.0f} MiB |")
 print()
@@ -53,7 +55,7 @@ if len(main) >= 2:
 big = max(main or rows, key=lambda r: r["nodes"])
 verdict = "meets" if big["whole"] <= 1.0 else "misses"
 print(f"At {big['nodes']:.3g} nodes and {big['clearance']:g} m clearance the whole request took "
-      f"{big['whole']:.3f} s: it {verdict} the issue's target of 1 s; the graph build with 2 threads was "
+      f"{big['whole']:.3f} s of wall time ({big['whole_cpu']:.3f} CPU seconds): it {verdict} the issue's target of 1 s; the graph build with 2 threads was "
       f"{big['graph_1t'] / big['graph_2t']:.2f}× faster than with 1 (a shared machine: see the load above).")
 fits = [r for r in main if r["whole"] <= 1.0]
 if fits:
