@@ -2,8 +2,9 @@
 // to about NODES lattice nodes (q × q nodes a level, q / 4 levels), crossed from the west edge
 // to the east edge along the paper's crossing (0,17,4) -> (20,4,8) scaled to the lattice.
 // Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
-// edges, the colonies' gaps to the exact optimum and the peak RSS. Reports only; the tests
-// assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
+// edges, the colonies' gaps to the exact optimum, the whole request (planRequest: graph, optimum,
+// one default IACO run, refinement) with 1 and 2 threads and its stages, and the peak RSS.
+// Reports only; the tests assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -31,6 +32,36 @@ Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
     for (int kk : {k - d, k + d})
       if (lat.feasible(Index3(i, j, kk))) return Index3(i, j, kk);
   return Index3(i, j, k);
+}
+
+/// One whole request through the pipeline every front end uses (request.hpp), timed per stage.
+struct RequestTiming {
+  double total = 0, graph = 0, optimum = 0, colony = 0, refine = 0, length = 0;
+};
+
+RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const Index3& start,
+                          const Index3& goal, int threads) {
+  RequestOptions ro;
+  ro.planner.search.threads = threads;
+  PlanRequest req;
+  req.start = Endpoint::node(start);
+  req.goal = Endpoint::node(goal);
+  double refineAt = 0;  // when the refinement began (the progress report of Stage::kRefine)
+  const ProgressCallback progress = [&](const Progress& p) {
+    if (p.stage == Stage::kRefine) refineAt = p.elapsed_s;
+  };
+  const PlanOutcome o = planRequest(map, lat, req, ro, Termination(), progress);
+  RequestTiming t;
+  t.total = o.time_s;
+  t.graph = o.graph.build_time_s;
+  t.optimum = o.optimum.time_s;
+  if (!o.runs.empty()) t.colony = o.runs[0].raw.time_s;
+  if (refineAt > 0) t.refine = o.time_s - refineAt;
+  if (const RunOutcome* b = o.best()) t.length = polylineLength(*o.deliveredPath(*b));
+  if (o.status != RequestStatus::kSuccess)
+    std::fprintf(stderr, "bench_scale: the request ended %s: %s\n", toString(o.status),
+                 o.message.c_str());
+  return t;
 }
 
 double peakRssMiB() {
@@ -84,15 +115,23 @@ int main(int argc, char** argv) {
     acoT += seconds([&] { r = plan(g, o); });
     acoGap += 100 * (r.length_m / opt.length_m - 1);
   }
+  const long long nodes = g.nodeCount(), live = g.liveNodeCount(), edges = g.edgeCount();
+  const int planes = g.planes();
+  delete gp;                 // the request below builds its own graph
+  RequestTiming req1, req2;  // the request runs the defaults: only in the default row
+  if (ls < 0) {
+    req1 = timeRequest(map, lat, start, goal, 1);
+    req2 = timeRequest(map, lat, start, goal, 2);
+  }
   std::printf(
       "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
       "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
-      "local_search=%d rss_mib=%.1f\n",
-      target, (long long)g.nodeCount(), lat.shape()[0], lat.shape()[1], lat.shape()[2], g.planes(),
-      g.liveNodeCount(), g.edgeCount(), fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT,
-      iacoT / seeds, acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, seeds,
-      o.colony.local_search, peakRssMiB());
-  delete gp;
+      "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
+      "request_colony=%.4f request_refine=%.4f request_length=%.1f rss_mib=%.1f\n",
+      target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
+      fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
+      iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
+      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, peakRssMiB());
   return 0;
 }
