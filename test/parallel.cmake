@@ -1,2 +1,4 @@
 # Scale (issue 12): thread-count independence, capacity, live-node memory, termination.
 iaco3d_add_test(iaco3d_test_parallel SOURCES test_parallel.cpp)
+# The fast graph build equals the plain exact one (SegmentFan, nodes out of reach).
+iaco3d_add_test(iaco3d_test_scale_graph SOURCES test_scale_graph.cpp)

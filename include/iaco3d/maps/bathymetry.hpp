@@ -303,6 +303,42 @@ struct BathymetryOptions {
   void validate() { detail::validateFields("map", *this); }
 };
 
+/// The seabed under one horizontal footprint, shared by every segment over it: the moves of one
+/// lattice column to one column of the next plane, at every level and every climb. Along the
+/// footprint the seabed h(t) is piecewise quadratic (one bilinear patch between two crossings of
+/// cell-centre lines), so for a climb r the highest point of h(t) − r·t, t ∈ [0, 1], is found in
+/// closed form per piece; a segment from height z_a climbing by r then clears the seabed by
+/// G = z_a − that, at its lowest. BathymetryMap::segmentFan builds it; verdict() decides a
+/// segment in O(1) where G is farther than a rounding bound from the threshold, and leaves the
+/// rest to the exact test (isSegmentFree), so every verdict equals the exact test's.
+class SegmentFan {
+ public:
+  enum Verdict : int { kUndecided = -1, kBlocked = 0, kFree = 1 };
+
+  /// The segment from height za climbing by climbs[r] (the r-th climb given to segmentFan):
+  /// kFree / kBlocked when its lowest clearance G is clear of the threshold, kUndecided
+  /// otherwise (NODATA under the footprint, or G within the rounding bound). Both ends must
+  /// already be known free (isFree): the fan judges the seabed along the segment only.
+  int verdict(double za, int r) const {
+    if (!usable_) return kUndecided;
+    const double G = za - highest_[std::size_t(r)];
+    const double m = slack_ + kRelative * std::abs(za);
+    if (G >= need_ + m) return kFree;
+    if (G < need_ - m) return kBlocked;
+    return kUndecided;
+  }
+
+ private:
+  friend class BathymetryMap;
+  /// Relative rounding bound: 1e-9 is ~4.5e6 times the double epsilon, far above the rounding
+  /// of the exact test's samples and of this closed form (a few operations each).
+  static constexpr double kRelative = 1e-9;
+  bool usable_ = false;
+  double need_ = 0;              ///< the clearance the exact test asks for (>= 0)
+  double slack_ = 0;             ///< the rounding bound of everything but z_a [m]
+  std::vector<double> highest_;  ///< max_t h(t) − climb·t, by climb
+};
+
 /// The bathymetry map source: a point is free when it lies over the grid, strictly above the
 /// seabed, at least `clearance` above it and at least `min_depth` below the surface.
 class BathymetryMap {
@@ -389,6 +425,54 @@ class BathymetryMap {
     return true;
   }
 
+  /// The seabed under the horizontal footprint of a–b (their z is ignored) for the segments
+  /// that share it, climbing by each of `climbs` [m] (SegmentFan::verdict). The footprint is cut
+  /// where it crosses lines of cell centres exactly as isSegmentFree cuts it.
+  SegmentFan segmentFan(const Vec3& a, const Vec3& b, const std::vector<double>& climbs) const {
+    SegmentFan f;
+    f.need_ = std::max(opts_.clearance, 0.0);
+    std::vector<double> ts{0.0, 1.0};
+    ts.resize(std::size_t(2 + crossingCount(a.x(), b.x(), grid_.ncols()) +
+                          crossingCount(a.y(), b.y(), grid_.nrows())));
+    int n = 2;
+    addCrossings(a.x(), b.x(), grid_.xll, grid_.ncols(), ts.data(), n);
+    addCrossings(a.y(), b.y(), grid_.yll, grid_.nrows(), ts.data(), n);
+    std::sort(ts.begin(), ts.begin() + n);
+    auto h = [&](double t) {
+      const Vec3 p = a + t * (b - a);
+      return grid_.seabed(p.x(), p.y());  // NaN over NODATA
+    };
+    // Per piece: h(s) = h0 + b1 s + b2 s² in s = (t − t0)/(t1 − t0), through three samples.
+    struct Piece {
+      double t0, dt, h0, b1, b2;
+    };
+    std::vector<Piece> pieces;
+    double h0 = h(0.0), hAbs = std::abs(h0);
+    for (int i = 0; i + 1 < n; ++i) {
+      const double t0 = ts[std::size_t(i)], t1 = ts[std::size_t(i) + 1];
+      if (t1 - t0 < 1e-12) continue;
+      const double hm = h(0.5 * (t0 + t1)), h1 = h(t1);
+      if (!std::isfinite(hm) || !std::isfinite(h1) || !std::isfinite(h0)) return f;  // NODATA
+      pieces.push_back({t0, t1 - t0, h0, -3 * h0 + 4 * hm - h1, 2 * (h0 - 2 * hm + h1)});
+      hAbs = std::max({hAbs, std::abs(hm), std::abs(h1)});
+      h0 = h1;
+    }
+    // Rounding bound: the samples' positions round by ~eps·|x| horizontally, which moves the
+    // seabed by up to its steepest slope (corner range / cell) times that; the rest is ~eps of
+    // the heights and climbs. kRelative of each term is far above either.
+    const double lo = minUnder(a, b), hi = maxUnder(a, b);
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return f;
+    const double slope = 2 * (hi - lo) / grid_.cell;
+    const double reach = 1 + std::abs(a.x()) + std::abs(a.y()) + std::abs(b.x()) + std::abs(b.y());
+    double climbAbs = 0;
+    for (double c : climbs) climbAbs = std::max(climbAbs, std::abs(c));
+    f.slack_ = SegmentFan::kRelative * (1 + hAbs + climbAbs + f.need_ + slope * reach);
+    f.highest_.reserve(climbs.size());
+    for (double c : climbs) f.highest_.push_back(highestBelow(pieces, c));
+    f.usable_ = true;
+    return f;
+  }
+
   /// The default lattice of the CLI: one plane per grid column and one node per row at the cell
   /// centres, and `levels` depth levels from the deepest seabed point up to the surface.
   LatticeGeometry defaultGeometry(int levels = 11) const {
@@ -470,9 +554,34 @@ class BathymetryMap {
     }
   }
 
+  /// max over t ∈ [0, 1] of h(t) − climb·t over the pieces of a footprint: on each piece
+  /// h(s) − climb·(t0 + s·dt) is a quadratic in s ∈ [0, 1], highest at an end or, when concave,
+  /// at its vertex.
+  template <class Pieces>
+  static double highestBelow(const Pieces& pieces, double climb) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (const auto& p : pieces) {
+      const double c1 = p.b1 - climb * p.dt;  // f(s) = h0 − climb·t0 + c1 s + b2 s²
+      const double base = p.h0 - climb * p.t0;
+      m = std::max({m, base, base + c1 + p.b2});
+      if (p.b2 < 0) {
+        const double sv = -c1 / (2 * p.b2);
+        if (sv > 0 && sv < 1) m = std::max(m, base + c1 * sv + p.b2 * sv * sv);
+      }
+    }
+    return m;
+  }
+
+  /// Lowest grid value in the bilinear support of the segment's horizontal footprint (NaN if a
+  /// NODATA cell is in it).
+  double minUnder(const Vec3& a, const Vec3& b) const { return -extremeUnder(a, b, -1.0); }
+
   /// Highest grid value in the bilinear support of the segment's horizontal footprint
   /// (NaN if a NODATA cell is in it).
-  double maxUnder(const Vec3& a, const Vec3& b) const {
+  double maxUnder(const Vec3& a, const Vec3& b) const { return extremeUnder(a, b, 1.0); }
+
+  /// max of sign·elevation over the bilinear support of the footprint (NaN on NODATA).
+  double extremeUnder(const Vec3& a, const Vec3& b, double sign) const {
     const int nx = grid_.ncols(), ny = grid_.nrows();
     auto range = [](double lo, double hi, double origin, double cell, int n, int& i0, int& i1) {
       i0 = std::clamp(int(std::floor((lo - origin) / cell - 0.5)), 0, n - 1);
@@ -486,7 +595,7 @@ class BathymetryMap {
       for (int i = i0; i <= i1; ++i) {
         const double e = grid_.elevation(i, j);
         if (std::isnan(e)) return e;
-        m = std::max(m, e);
+        m = std::max(m, sign * e);
       }
     return m;
   }

@@ -264,25 +264,134 @@ class SearchGraph {
     return lattice_->feasibility()(n[0], n[1], n[2]) != 0;
   }
 
-  template <class Map>
-  PlaneMoves collectPlane(const Map& map, int p) const {
-    PlaneMoves pm;
-    pm.offs.reserve(std::size_t(nu_) * nv_ + 1);
+  /// Lattice index of plane-frame node (p, u, v).
+  Index3 latticeIndex(int p, int u, int v) const {
+    Index3 n;
+    n[main_] = start_[main_] + sign_ * p;
+    n[lat_] = u;
+    n[2] = v;
+    return n;
+  }
+
+  /// False when no start–goal path can pass (p, u, v) whatever the map: a path advances one
+  /// plane a step and moves at most window_lateral across and window_vertical up or down, so
+  /// a node farther from the start or the goal than that many steps allow is never live. Its
+  /// edges are not checked; the graph is the same (no live node reaches such a node, so its
+  /// reachability never counts).
+  bool withinReach(int p, int u, int v) const {
+    const long long wl = opts_.window_lateral, wv = opts_.window_vertical;
+    const long long back = planes_ - 1 - p;
+    return std::abs(u - start_[lat_]) <= p * wl && std::abs(v - start_[2]) <= p * wv &&
+           std::abs(u - goal_[lat_]) <= back * wl && std::abs(v - goal_[2]) <= back * wv;
+  }
+
+  /// Per node of plane p: feasible and within reach (column-major u, v as the ids).
+  std::vector<std::uint8_t> planeCandidates(int p, bool reach) const {
+    const FeasibilityTensor& F = lattice_->feasibility();
+    std::vector<std::uint8_t> c(std::size_t(nu_) * nv_, 0);
     for (int u = 0; u < nu_; ++u)
       for (int v = 0; v < nv_; ++v) {
-        const int a = id(p, u, v);
+        const Index3 n = latticeIndex(p, u, v);
+        c[std::size_t(u) * nv_ + v] = F(n[0], n[1], n[2]) != 0 && (!reach || withinReach(p, u, v));
+      }
+    return c;
+  }
+
+  /// A map that judges the segments over one horizontal footprint at once (SegmentFan of the
+  /// bathymetry map); any other map is asked segment by segment.
+  template <class M, class = void>
+  struct HasSegmentFan : std::false_type {};
+  template <class M>
+  struct HasSegmentFan<M, std::void_t<decltype(std::declval<const M&>().segmentFan(
+                              Vec3(), Vec3(), std::vector<double>()))>> : std::true_type {};
+  /// The fan type of such a map (int, unused, for any other).
+  template <class M, bool = HasSegmentFan<M>::value>
+  struct FanOf {
+    using type = int;
+  };
+  template <class M>
+  struct FanOf<M, true> {
+    using type =
+        decltype(std::declval<const M&>().segmentFan(Vec3(), Vec3(), std::vector<double>()));
+  };
+
+  /// Per node of plane p: the map calls its position free (isFree), where `candidates` is set.
+  template <class Map>
+  std::vector<std::uint8_t> planeEndsFree(const Map& map, int p,
+                                          const std::vector<std::uint8_t>& candidates) const {
+    std::vector<std::uint8_t> f(candidates.size(), 0);
+    for (int u = 0; u < nu_; ++u)
+      for (int v = 0; v < nv_; ++v) {
+        const std::size_t l = std::size_t(u) * nv_ + v;
+        if (candidates[l]) f[l] = map.isFree(lattice_->position(latticeIndex(p, u, v)));
+      }
+    return f;
+  }
+
+  /// The edge check of one move: isSegmentFree(a, b), decided by the footprint's fan where it
+  /// can (Map with segmentFan: both ends free, then SegmentFan::verdict, the exact test only when
+  /// the verdict is too close to call), so the answer is the exact test's either way. `b` gives
+  /// the end position, computed only when the exact test needs it.
+  template <class Map, class Fan, class End>
+  static bool segmentFree(const Map& map, const Vec3& pa, End&& b, bool endsFree, const Fan* fan,
+                          int climb) {
+    if constexpr (HasSegmentFan<Map>::value) {
+      if (!endsFree) return false;
+      const int verdict = fan->verdict(pa.z(), climb);
+      if (verdict != Fan::kUndecided) return verdict == Fan::kFree;
+    }
+    return map.isSegmentFree(pa, b());
+  }
+
+  template <class Map>
+  PlaneMoves collectPlane(const Map& map, int p) const {
+    constexpr bool kFans = HasSegmentFan<Map>::value;
+    using Fan = typename FanOf<Map>::type;
+    const bool check = opts_.edge_check;
+    const std::vector<std::uint8_t> from = planeCandidates(p, true);
+    const std::vector<std::uint8_t> to = planeCandidates(p + 1, true);
+    std::vector<std::uint8_t> fromFree, toFree;
+    if (kFans && check)
+      fromFree = planeEndsFree(map, p, from), toFree = planeEndsFree(map, p + 1, to);
+    const int wl = opts_.window_lateral, wv = opts_.window_vertical;
+    std::vector<double> climbs;  // of the moves' dv, by dv + window_vertical
+    for (int dv = -wv; dv <= wv; ++dv) climbs.push_back(dv * lattice_->geometry().spacing.z());
+    std::vector<Fan> fans(std::size_t(2 * wl + 1));
+    PlaneMoves pm;
+    pm.offs.reserve(std::size_t(nu_) * nv_ + 1);
+    pm.moves.reserve(std::size_t(std::count(from.begin(), from.end(), 1)) * moves_.size());
+    for (int u = 0; u < nu_; ++u) {
+      bool fansMade = false;
+      for (int v = 0; v < nv_; ++v) {
         pm.offs.push_back(std::uint32_t(pm.moves.size()));
-        if (!isFeasible(a)) continue;
-        const Vec3 pa = position(a);
+        const std::size_t la = std::size_t(u) * nv_ + v;
+        if (!from[la]) continue;
+        const Vec3 pa = lattice_->position(latticeIndex(p, u, v));
+        if constexpr (kFans) {
+          if (check && !fansMade) {  // the fans of column u, once, when a node of it needs them
+            for (int du = -wl; du <= wl; ++du)
+              if (u + du >= 0 && u + du < nu_)
+                fans[std::size_t(du + wl)] =
+                    map.segmentFan(pa, lattice_->position(latticeIndex(p + 1, u + du, 0)), climbs);
+            fansMade = true;
+          }
+        }
         for (std::size_t m = 0; m < moves_.size(); ++m) {
           const int u2 = u + moves_[m].du, v2 = v + moves_[m].dv;
           if (u2 < 0 || u2 >= nu_ || v2 < 0 || v2 >= nv_) continue;
-          const int b = a + moves_[m].delta;
-          if (!isFeasible(b)) continue;
-          if (opts_.edge_check && !map.isSegmentFree(pa, position(b))) continue;
+          const std::size_t lb = std::size_t(u2) * nv_ + v2;
+          if (!to[lb]) continue;
+          if (check) {
+            const auto pb = [&] { return lattice_->position(latticeIndex(p + 1, u2, v2)); };
+            const bool endsFree = kFans && fromFree[la] && toFree[lb];
+            if (!segmentFree(map, pa, pb, endsFree, &fans[std::size_t(moves_[m].du + wl)],
+                             moves_[m].dv + wv))
+              continue;
+          }
           pm.moves.push_back(MoveIndex(m));
         }
       }
+    }
     pm.offs.push_back(std::uint32_t(pm.moves.size()));
     return pm;
   }
@@ -336,6 +445,9 @@ class SearchGraph {
     offs_.assign(std::size_t(N) + 1, 0);
     live_.assign(std::size_t(N), -1);
     succ_.clear();
+    std::size_t raw = 0;  // an upper bound on the kept edges: no regrowth while they are kept
+    for (const PlaneMoves& pm : planes) raw += pm.moves.size();
+    succ_.reserve(raw);
     if (reachable_) fromStart[startId()] = 1;
     liveNodes_ = 0;
     for (int p = 0; p < planes_; ++p) {
