@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -75,11 +76,16 @@ class ExclusionPheromone {
       : g_(&g),
         o_(o),
         ants_(o.ants),
-        t_(checkedSize(g, o), o.tau0),
-        logw_(t_.size(), o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
+        entries_(checkedSize(g, o)),
+        t_(new double[entries_]),
+        logw_(new double[entries_]),
+        entryVersion_(new std::uint32_t[entries_]),
+        initialLogw_(o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
         nodeVersion_(std::size_t(g.liveNodeCount()), 0),
-        entryVersion_(t_.size(), 0) {}
-  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere)
+        made_(std::size_t(g.liveNodeCount()), 0) {}
+  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere). The per-ant arrays are left
+  // uninitialised: a node's entries are written when an ant first deposits there (make()), so
+  // the memory and the time of a run follow the nodes the ants visit, not the live nodes.
 
   /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
   /// η ∝ (Λ^k / Φ^k)^α (eq. 8) and Λ^k / Φ^k ∝ τ^k(b) / Π^k(b) (eq. 5–7), the normalising sums
@@ -92,6 +98,7 @@ class ExclusionPheromone {
   void onVisit(int k, int node) {
     if (o_.local_factor > 0) {
       const std::size_t c = live(node);
+      make(c);
       t_[c * ants_ + k] += o_.local_factor * o_.deposit / s_;
       touch(c);
     }
@@ -104,6 +111,7 @@ class ExclusionPheromone {
     const double add = o_.deposit / f / s_;                   // eq. 15: Q^k / f
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
       const std::size_t node = live(it.reinforced[n]);
+      make(node);
       double* tb = &t_[node * ants_];
       if (o_.global_deposit == GlobalDeposit::kBestAnt) {
         tb[it.reinforcedAnt] += add;
@@ -116,10 +124,14 @@ class ExclusionPheromone {
   }
 
   /// τ^k at a node (tests, pictures).
-  double tau(int k, int node) const { return s_ * t_[live(node) * ants_ + k]; }
+  double tau(int k, int node) const {
+    const std::size_t c = live(node);
+    return s_ * (made_[c] ? t_[c * ants_ + k] : o_.tau0);
+  }
   /// ln of ant k's pheromone factor (τ^k / Π^k)^α at a node (tests).
   double logFactor(int k, int node) const {
     const std::size_t c = live(node), e = c * ants_ + k;
+    if (!made_[c]) return initialLogw_;         // no deposit here yet: every field still τ0
     if (entryVersion_[e] != nodeVersion_[c]) {  // a deposit changed this node since
       entryVersion_[e] = nodeVersion_[c];
       logw_[e] = o_.alpha * std::log(t_[e] / exclusion(k, c));
@@ -165,11 +177,26 @@ class ExclusionPheromone {
   /// entries 0), so a stale entry can never match its node's version again.
   void touch(std::size_t c) {
     if (++nodeVersion_[c] != std::numeric_limits<std::uint32_t>::max()) return;
+    makeAll();
     std::fill(nodeVersion_.begin(), nodeVersion_.end(), 1u);
-    std::fill(entryVersion_.begin(), entryVersion_.end(), 0u);
+    std::fill(entryVersion_.get(), entryVersion_.get() + entries_, 0u);
+  }
+  /// Writes live node c's entries as the constructor would have (τ0, the initial cached factor,
+  /// valid), the first time a deposit reaches c.
+  void make(std::size_t c) {
+    if (made_[c]) return;
+    made_[c] = 1;
+    const std::size_t e = c * ants_;
+    std::fill(t_.get() + e, t_.get() + e + ants_, o_.tau0);
+    std::fill(logw_.get() + e, logw_.get() + e + ants_, initialLogw_);
+    std::fill(entryVersion_.get() + e, entryVersion_.get() + e + ants_, nodeVersion_[c]);
+  }
+  void makeAll() {
+    for (std::size_t c = 0; c < made_.size(); ++c) make(c);
   }
   void rescale() {
-    for (double& v : t_) v = std::max(v * s_, kFloor);
+    makeAll();
+    for (std::size_t e = 0; e < entries_; ++e) t_[e] = std::max(t_[e] * s_, kFloor);
     s_ = 1.0;
     for (std::size_t c = 0; c < nodeVersion_.size(); ++c) touch(c);  // every cache out of date
   }
@@ -177,12 +204,15 @@ class ExclusionPheromone {
   const SearchGraph* g_;
   Options o_;
   int ants_;
-  std::vector<double> t_;  // live-node-major: t_[liveIndex(node) * ants + k]
+  std::size_t entries_;          // live nodes × ants
+  std::unique_ptr<double[]> t_;  // live-node-major: t_[liveIndex(node) * ants + k]
   // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
   // node's (a deposit at a node bumps the node's version). Not part of the observable state.
-  mutable std::vector<double> logw_;
-  std::vector<std::uint32_t> nodeVersion_;
-  mutable std::vector<std::uint32_t> entryVersion_;
+  mutable std::unique_ptr<double[]> logw_;
+  mutable std::unique_ptr<std::uint32_t[]> entryVersion_;
+  double initialLogw_;                      // the cached factor of every entry at the start
+  std::vector<std::uint32_t> nodeVersion_;  // by live node
+  std::vector<std::uint8_t> made_;          // by live node: its entries are written (make())
   double s_ = 1.0;
 };
 
