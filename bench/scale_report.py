@@ -50,3 +50,76 @@ worst = max(on, key=lambda r: abs(r["iaco_gap"]))
 print(f"Largest IACO mean gap with the local search: {worst['iaco_gap']:+.2f} % at {worst['nodes']:.3g} nodes; "
       f"speed-up of the graph build with 2 threads: {min(r['graph_1t'] / r['graph_2t'] for r in on):.2f}× "
       f"to {max(r['graph_1t'] / r['graph_2t'] for r in on):.2f}× (a shared machine: see the load above).")
+
+print()
+print("### The whole request")
+print()
+print("One request through `planRequest` (request.hpp, the pipeline of the CLI and the ROS node):")
+print("graph, exact optimum, one default IACO run and its refinement, in a fresh graph, with")
+print("`threads 1` and then `threads 2` in the same process; the stages are those of the 2-thread")
+print("request. \"end to end\" adds the lattice (2 t): map to refined path.")
+print()
+print("| nodes | lattice | graph | optimum | IACO | refinement | request 1 t / 2 t | speed-up | end to end | refined length |")
+print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+req = [r for r in on if r.get("request_2t", 0) > 0]
+for r in req:
+    r["e2e"] = r["lattice_2t"] + r["request_2t"]
+    print(f"| {r['nodes']:.3g} | {r['lattice_2t']:.3f} | {r['request_graph']:.3f} | {r['request_optimum']:.3f} "
+          f"| {r['request_colony']:.3f} | {r['request_refine']:.3f} "
+          f"| {r['request_1t']:.3f} / {r['request_2t']:.3f} | {r['request_1t'] / r['request_2t']:.2f}× "
+          f"| {r['e2e']:.3f} | {r['request_length']:.0f} m |")
+print()
+
+
+def fit(rows, key):
+    pts = [(math.log(r["nodes"]), math.log(r[key])) for r in rows if r[key] > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    b = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+    return my - b * mx, b
+
+
+def near(target):
+    rows = [r for r in req if abs(math.log(r["target"] / target)) < 0.2]
+    return rows[0] if rows else None
+
+
+verdicts = []
+for target, bound, rss in [(1e6, 0.5, None), (1e7, 5.0, 1024.0)]:
+    r = near(target)
+    if not r:
+        continue
+    met = r["request_2t"] <= bound and (rss is None or r["rss_mib"] <= rss)
+    text = (f"{r['nodes']:.3g} nodes: whole request {r['request_2t']:.3f} s with 2 threads "
+            f"(target ≤ {bound:g} s")
+    if rss is not None:
+        text += f"; peak RSS {r['rss_mib']:.0f} MiB, target ≤ 1 GiB"
+    else:
+        text += (f"; IACO gap {r['iaco_gap']:+.2f} %, target ≤ 3 %; speed-up "
+                 f"{r['request_1t'] / r['request_2t']:.2f}× against 1 thread, target ≥ 1.7×")
+        met = met and r["iaco_gap"] <= 3 and r["request_1t"] / r["request_2t"] >= 1.7
+    verdicts.append(text + ("): met" if met else "): not met"))
+if verdicts:
+    for v in verdicts:
+        print(f"- Target of issue 12 at {v}.")
+if req:
+    print(f"- Speed-up of the whole request with 2 threads: "
+          f"{min(r['request_1t'] / r['request_2t'] for r in req):.2f}× to "
+          f"{max(r['request_1t'] / r['request_2t'] for r in req):.2f}× (the colony run is one "
+          f"thread: its ants draw from one random stream in turn).")
+big = [r for r in req if r["nodes"] >= 5e4]
+f = fit(big, "e2e")
+for limit in (1.0, 10.0):
+    inside = [r for r in req if r["e2e"] <= limit]
+    measured = (f"{max(inside, key=lambda r: r['nodes'])['nodes']:.3g} nodes measured"
+                if inside else "no measured size")
+    fitted = ""
+    if f and f[1] > 0:
+        n = math.exp((math.log(limit) - f[0]) / f[1])
+        beyond = n > max(r["nodes"] for r in req)
+        fitted = (f", ~{n:.2g} nodes from the fitted growth (end to end ~ N^{f[1]:.2f} over the rows "
+                  f"from 5e4 nodes{'; an extrapolation beyond the largest row' if beyond else ''})")
+    print(f"- Largest lattice planned end to end (map to refined path, 2 threads) in {limit:g} s: "
+          f"{measured}{fitted}.")

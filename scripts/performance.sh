@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates docs/performance.md: builds the benchmarks (Release) and runs
 #   bench_core   the paper-sized lattice (21x21x11, 10 ants, 100 iterations) on the bundled grids,
-#   bench_scale  the scale series 1e4 ... 1e7 nodes (bench/scale_report.py formats the table).
-# usage: scripts/performance.sh [RUNS] [SIZES]   (default 50 runs per row; sizes "1e4 1e5 1e6 1e7")
+#   bench_scale  the scale series 1e4 ... 3e7 nodes, each with the whole request (planRequest) on 1
+#                and 2 threads (bench/scale_report.py formats the tables and derives the sentences).
+# usage: scripts/performance.sh [RUNS] [SIZES]   (default 50 runs per row; sizes
+#        "1e4 1e5 1e6 3e6 1e7 3e7"; from 1e7 nodes one seed and no run without the local search)
 #        IACO3D_BUILD_DIR (default build-bench), IACO3D_NO_BUILD=1 to skip the build
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-50}
-SIZES=${2:-"1e4 1e5 1e6 1e7"}
+SIZES=${2:-"1e4 1e5 1e6 3e6 1e7 3e7"}
 BUILD=${IACO3D_BUILD_DIR:-build-bench}
 if [ -z "${IACO3D_NO_BUILD:-}" ]; then  # IACO3D_NO_BUILD=1: use the programs in $BUILD as they are
   cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIACO3D_BUILD_BENCH=ON >/dev/null
@@ -18,10 +20,11 @@ out=$("$BUILD"/bench/bench_core "$RUNS")
 scale=""
 for n in $SIZES; do
   seeds=3
-  [ "$n" = 1e7 ] && seeds=1
+  large=$(awk -v n="$n" 'BEGIN { print (n >= 1e7) ? 1 : 0 }')
+  [ "$large" = 1 ] && seeds=1
   echo "bench_scale $n $seeds" >&2
   scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds")$'\n'
-  if [ "$n" != 1e7 ]; then  # the same lattice without the local search: the colonies' gap then
+  if [ "$large" = 0 ]; then  # the same lattice without the local search: the colonies' gap then
     scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" 0)$'\n'
   fi
 done
@@ -59,9 +62,21 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo "iteration draw from one random stream in turn (the number of draws of an ant depends on its path),"
   echo "so parallel ants would need per-ant streams, which would change every default and paper-preset"
   echo "result; they stay sequential, and independent runs (\`--runs\`) are the parallel unit of the"
-  echo "colonies. Memory: every per-node array a planner reads and both colonies' pheromone are held over"
-  echo "the live nodes only (SearchGraph::liveIndex); the graph's peak memory is estimated from nodes ×"
-  echo "moves and refused above 4 GiB before any edge is checked (SearchGraph::footprint)."
+  echo "colonies. That sequential run bounds the speed-up of a one-run request."
+  echo
+  echo "How the graph build stays exact and cheap (include/iaco3d/search/graph.hpp): a node farther from"
+  echo "the start or the goal than the move window can travel in the planes between is never on a path,"
+  echo "so its edges are not checked; on a bathymetry map the segments from one lattice column to one"
+  echo "column of the next plane share their footprint, whose seabed is piecewise quadratic, so"
+  echo "BathymetryMap::segmentFan finds for each climb the segment's lowest clearance in closed form and"
+  echo "decides every level at once; only a segment within a rounding bound of the threshold (or over"
+  echo "NODATA) goes to the exact test isSegmentFree. test/test_scale_graph.cpp checks on random grids that"
+  echo "the graph equals the plain definition (every segment through the exact test), edges, live nodes"
+  echo "and optimum. Memory: every per-node array a planner reads and both colonies' pheromone are held"
+  echo "over the live nodes only (SearchGraph::liveIndex), and IACO writes an ant's entries at a node only"
+  echo "when a deposit first reaches it, so the pages its run touches follow the nodes the ants visit; the"
+  echo "graph's peak memory is estimated from nodes × moves and refused above 4 GiB before any edge is"
+  echo "checked (SearchGraph::footprint)."
   echo
   echo "Other figures: OctoMap lattice building in [octomap.md](octomap.md); planner comparisons"
   echo "against OMPL in [peers.md](peers.md); quality against the optimum in [results.md](results.md)."

@@ -8,8 +8,11 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -190,6 +193,64 @@ TEST(ScaleGraph, AFanNeverCallsFreeWhatTheExactTestBlocks) {
   }
   // Without NODATA the fan decides nearly every segment itself.
   EXPECT_GT(decided, 100 * undecided) << decided << " decided, " << undecided << " undecided";
+}
+
+TEST(ScaleGraph, ParallelForKeepsSmallInputsOnTheCallingThread) {
+  auto threadsUsed = [](std::size_t n, int threads, std::size_t grain) {
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    std::vector<int> hits(n, 0);
+    parallelFor(
+        n, threads,
+        [&](std::size_t i) {
+          ++hits[i];
+          const std::lock_guard<std::mutex> lock(m);
+          ids.insert(std::this_thread::get_id());
+        },
+        grain);
+    for (int h : hits) EXPECT_EQ(h, 1);  // every item once, whatever the grain
+    return std::pair<std::size_t, bool>(ids.size(), ids.count(std::this_thread::get_id()) > 0);
+  };
+  EXPECT_EQ(threadsUsed(10, 4, 20), (std::pair<std::size_t, bool>(1, true)));  // below one grain
+  EXPECT_EQ(threadsUsed(0, 4, 1).first, 0u);
+  EXPECT_LE(threadsUsed(10, 4, 4).first, 2u);  // two blocks of at least 4 items
+  EXPECT_LE(threadsUsed(1000, 3, 1).first, 3u);
+}
+
+TEST(ScaleGraph, ALatticeLargeEnoughForThreadsGivesTheSameGraphAndPathsForAnyCount) {
+  // 60 × 60 × 30 nodes: enough candidate moves a plane that the build uses every thread.
+  const BathymetryMap map(readEsriAscii(sourcePath("data/b_steep_slope_21x21.asc")));
+  const LatticeGeometry base = map.defaultGeometry(30);
+  const LatticeGeometry geo = map.geometryWithSpacing(Vec3(350, 350, base.spacing.z()));
+  const Lattice lat = Lattice::fromMap(map, geo, 1);
+  ASSERT_EQ(lat.shape()[0], 60);
+  const Index3 start(0, 48, 12), goal(59, 12, 24);
+  ASSERT_TRUE(lat.feasible(start) && lat.feasible(goal));
+  PlannerOptions o;
+  o.colony.iterations = 30;
+  std::vector<int> ref;
+  std::vector<PlanResult> refPaths;
+  for (int threads : {1, 2, 3}) {
+    o.search.threads = threads;
+    const SearchGraph g(lat, map, start, goal, o.search);
+    ASSERT_TRUE(g.reachable());
+    std::vector<PlanResult> paths;
+    for (Algorithm a : {Algorithm::kIaco, Algorithm::kAco, Algorithm::kOptimal}) {
+      o.algorithm = a;
+      paths.push_back(plan(g, o));
+    }
+    if (threads == 1) {
+      ref = graphOf(g);
+      ASSERT_EQ(ref, referenceGraph(g, map));
+      refPaths = paths;
+      continue;
+    }
+    EXPECT_EQ(graphOf(g), ref) << threads << " threads";
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      EXPECT_EQ(paths[i].length_m, refPaths[i].length_m) << threads << " threads, planner " << i;
+      EXPECT_EQ(paths[i].history, refPaths[i].history) << threads << " threads, planner " << i;
+    }
+  }
 }
 
 }  // namespace

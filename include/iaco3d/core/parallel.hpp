@@ -3,7 +3,9 @@
 // Work item i always runs the same code on the same data whatever the thread count, and writes
 // only its own output slot, so results are bit-for-bit identical for any `threads` (the
 // determinism rule of the project). No thread pool: a request spawns at most `threads - 1`
-// threads per call, which costs ~20 µs — negligible beside the stages that use it.
+// threads per call, which costs ~20 µs on an idle machine but up to a scheduler time slice when
+// the cores are busy, so a call states its grain (the fewest items worth a thread of their own)
+// and small inputs run on the calling thread.
 #pragma once
 
 #include <algorithm>
@@ -22,11 +24,13 @@ inline int resolveThreads(int threads) {
 }
 
 /// Calls f(i) for every i in [0, n) on up to `threads` threads (0: all cores), in contiguous
-/// blocks; returns when all calls have returned. An exception thrown by any f(i) is rethrown
-/// here (the one of the lowest block), after every thread has finished.
+/// blocks of at least `grain` items (fewer threads when n is small); returns when all calls have
+/// returned. An exception thrown by any f(i) is rethrown here (the one of the lowest block),
+/// after every thread has finished. Which thread runs an item never changes what it computes.
 template <class F>
-void parallelFor(std::size_t n, int threads, F&& f) {
-  const std::size_t t = std::min<std::size_t>(std::size_t(resolveThreads(threads)), n);
+void parallelFor(std::size_t n, int threads, F&& f, std::size_t grain = 1) {
+  const std::size_t blocks = n / std::max<std::size_t>(grain, 1);
+  const std::size_t t = std::min<std::size_t>(std::size_t(resolveThreads(threads)), blocks);
   if (t <= 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;

@@ -411,18 +411,25 @@ class SearchGraph {
     planes.assign(std::size_t(planes_ - 1), PlaneMoves{});
     std::atomic<bool> fired{false};
     std::mutex pollLock;
-    parallelFor(planes.size(), opts_.threads, [&](std::size_t p) {
-      if (fired.load(std::memory_order_relaxed)) return;
-      {
-        const std::lock_guard<std::mutex> lock(pollLock);
-        if (stop()) {
-          status_ = stop.cancelled() ? Status::kCancelled : Status::kTimedOut;
-          fired = true;
-          return;
-        }
-      }
-      planes[p] = collectPlane(map, int(p));
-    });
+    // A thread of its own for at least ~2e5 candidate moves (~1 ms of checks): a paper-sized
+    // lattice (21 × 11 nodes a plane) is built on the calling thread.
+    const std::size_t perPlane = std::size_t(nu_) * nv_ * moves_.size();
+    const std::size_t grain = std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
+    parallelFor(
+        planes.size(), opts_.threads,
+        [&](std::size_t p) {
+          if (fired.load(std::memory_order_relaxed)) return;
+          {
+            const std::lock_guard<std::mutex> lock(pollLock);
+            if (stop()) {
+              status_ = stop.cancelled() ? Status::kCancelled : Status::kTimedOut;
+              fired = true;
+              return;
+            }
+          }
+          planes[p] = collectPlane(map, int(p));
+        },
+        grain);
     return !fired;
   }
 
@@ -496,13 +503,17 @@ class SearchGraph {
     nodeLogHeur_.assign(liveIds.size(), 0.0);
     const Vec3 g = lattice_->position(goal_);
     const double qFloor = 1e-6 * lattice_->geometry().spacing.minCoeff();
-    constexpr double kSFloor = 1e-6;  // S = 0 only where nothing ahead is free; keep ln finite
-    parallelFor(liveIds.size(), opts_.threads, [&](std::size_t c) {
-      const Index3 n = index(liveIds[c]);
-      const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
-      const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
-      nodeLogHeur_[c] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
-    });
+    constexpr double kSFloor = 1e-6;       // S = 0 only where nothing ahead is free; keep ln finite
+    constexpr std::size_t kGrain = 20000;  // nodes worth a thread (~0.5 ms of logs)
+    parallelFor(
+        liveIds.size(), opts_.threads,
+        [&](std::size_t c) {
+          const Index3 n = index(liveIds[c]);
+          const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
+          const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
+          nodeLogHeur_[c] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
+        },
+        kGrain);
   }
 
   template <class Map>

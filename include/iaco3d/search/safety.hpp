@@ -80,28 +80,32 @@ inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d
   FieldTensor s(nx, ny, nz);
   const int a = d.axis == Axis::kX ? 0 : 1;  // main axis
   const int l = 1 - a;                       // lateral axis
-  parallelFor(std::size_t(nz), threads, [&](std::size_t kk) {
-    const int k = int(kk);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        if (!f(i, j, k)) {
-          s(i, j, k) = 0.f;
-          continue;
-        }
-        const Index3 n(i, j, k);
-        Index3 lo = n, hi = n;
-        const int m0 = n[a] + d.sign, m1 = n[a] + d.sign * d.lookahead;
-        lo[a] = std::min(m0, m1);
-        hi[a] = std::max(m0, m1);
-        lo[l] = n[l] - d.lateral;
-        hi[l] = n[l] + d.lateral;
-        lo[2] = k - d.vertical;
-        hi[2] = k + d.vertical;
-        long long vol = 0;
-        const long long num = svt.count(lo, hi, &vol);
-        s(i, j, k) = vol == 0 ? 1.f : float(double(num) / double(vol));
-      }
-  });
+  const std::size_t grain = std::max<std::size_t>(1, 50000 / (std::size_t(nx) * ny));  // nodes
+  parallelFor(
+      std::size_t(nz), threads,
+      [&](std::size_t kk) {
+        const int k = int(kk);
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            if (!f(i, j, k)) {
+              s(i, j, k) = 0.f;
+              continue;
+            }
+            const Index3 n(i, j, k);
+            Index3 lo = n, hi = n;
+            const int m0 = n[a] + d.sign, m1 = n[a] + d.sign * d.lookahead;
+            lo[a] = std::min(m0, m1);
+            hi[a] = std::max(m0, m1);
+            lo[l] = n[l] - d.lateral;
+            hi[l] = n[l] + d.lateral;
+            lo[2] = k - d.vertical;
+            hi[2] = k + d.vertical;
+            long long vol = 0;
+            const long long num = svt.count(lo, hi, &vol);
+            s(i, j, k) = vol == 0 ? 1.f : float(double(num) / double(vol));
+          }
+      },
+      grain);
   return s;
 }
 
