@@ -37,7 +37,17 @@ Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
 /// One whole request through the pipeline every front end uses (request.hpp), timed per stage.
 struct RequestTiming {
   double total = 0, graph = 0, optimum = 0, colony = 0, refine = 0, length = 0;
+  double cpu = 0;  ///< CPU seconds of the process during the request (every thread)
 };
+
+/// CPU seconds of the process so far (user + system, every thread): unlike wall time, it
+/// hardly changes when other processes share the cores.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const Index3& start,
                           const Index3& goal, int threads) {
@@ -50,8 +60,10 @@ RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const In
   const ProgressCallback progress = [&](const Progress& p) {
     if (p.stage == Stage::kRefine) refineAt = p.elapsed_s;
   };
+  const double cpu0 = cpuSeconds();
   const PlanOutcome o = planRequest(map, lat, req, ro, Termination(), progress);
   RequestTiming t;
+  t.cpu = cpuSeconds() - cpu0;
   t.total = o.time_s;
   t.graph = o.graph.build_time_s;
   t.optimum = o.optimum.time_s;
@@ -128,7 +140,8 @@ int main(int argc, char** argv) {
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
       "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
       "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
-      "request_colony=%.4f request_refine=%.4f request_length=%.1f rss_mib=%.1f\n",
+      "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
+      "request_cpu_2t=%.4f rss_mib=%.1f\n",
       target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
       fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
       iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,

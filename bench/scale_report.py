@@ -57,17 +57,19 @@ print()
 print("One request through `planRequest` (request.hpp, the pipeline of the CLI and the ROS node):")
 print("graph, exact optimum, one default IACO run and its refinement, in a fresh graph, with")
 print("`threads 1` and then `threads 2` in the same process; the stages are those of the 2-thread")
-print("request. \"end to end\" adds the lattice (2 t): map to refined path.")
+print("request. \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
+print("of the 1-thread request (user + system): on a busy machine it stays near the idle wall time of")
+print("one thread, which the wall times do not.")
 print()
-print("| nodes | lattice | graph | optimum | IACO | refinement | request 1 t / 2 t | speed-up | end to end | refined length |")
-print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| nodes | lattice | graph | optimum | IACO | refinement | request 1 t / 2 t | speed-up | CPU 1 t / 2 t | end to end | refined length |")
+print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 req = [r for r in on if r.get("request_2t", 0) > 0]
 for r in req:
     r["e2e"] = r["lattice_2t"] + r["request_2t"]
     print(f"| {r['nodes']:.3g} | {r['lattice_2t']:.3f} | {r['request_graph']:.3f} | {r['request_optimum']:.3f} "
           f"| {r['request_colony']:.3f} | {r['request_refine']:.3f} "
           f"| {r['request_1t']:.3f} / {r['request_2t']:.3f} | {r['request_1t'] / r['request_2t']:.2f}× "
-          f"| {r['e2e']:.3f} | {r['request_length']:.0f} m |")
+          f"| {r['request_cpu_1t']:.3f} / {r['request_cpu_2t']:.3f} | {r['e2e']:.3f} | {r['request_length']:.0f} m |")
 print()
 
 
