@@ -205,6 +205,9 @@ Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e
     return n;
   }
   if (!e.position) throw InvalidInput(std::string(what) + " is missing: give a position or index");
+  if (!(e.tolerance_m >= 0) || !std::isfinite(e.tolerance_m))
+    throw InvalidInput(std::string(what) + " tolerance = " + str(e.tolerance_m) +
+                       " m: allowed a finite distance >= 0");
   try {
     return snapToLattice(lattice, map, *e.position, what);
   } catch (const InvalidInput& first) {
@@ -348,7 +351,14 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
                         PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
-  const RoutePlan<Map> route(map, lattice, o.start, o.goal, po, until);
+  std::optional<RoutePlan<Map>> built;
+  try {
+    built.emplace(map, lattice, o.start, o.goal, po, until);
+  } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
+    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
+    return;
+  }
+  const RoutePlan<Map>& route = *built;
   o.route = route.summary();
   if (!route.reachable()) {
     o.status = statusOf(route.status());
