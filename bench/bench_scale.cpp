@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
       target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
       fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
       iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
-      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, peakRssMiB());
+      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
+      req2.cpu, peakRssMiB());
   return 0;
 }
