@@ -95,9 +95,9 @@ struct SearchOptions {
   int threads = 0;
   /// The most segment checks one graph build may need (GraphFootprint::edge_checks: feasible
   /// nodes between the start and goal planes × moves), refused before any work: a bound on the
-  /// request's time. Measured: ~65 ns a check on one core of the project machine (1.35e7 checks
-  /// at 1e6 nodes in 0.88 s, docs/performance.md), so the default 5e8 is about 30 s of checks;
-  /// the 1e7-node lattice of the scale series needs 1.4e8.
+  /// request's time. The default 5e8 is several times what the 1e7-node lattice of the scale
+  /// series needs (1.4e8; docs/performance.md has the time per check) and refuses, e.g., a
+  /// 21 × 21 grid with 100,000 levels (7.4e8); the route's A* obeys it too.
   double max_edge_checks = 5e8;
 
   template <class V>

@@ -218,7 +218,7 @@ class SearchGraph {
                          " moves each) needs up to " + detail::str(f.edge_checks) +
                          " segment checks; search.max_edge_checks allows " +
                          detail::str(maxEdgeChecks) +
-                         " (about 6 s a core per 1e8): a coarser lattice, fewer "
+                         " (a bound on the request's time): a coarser lattice, fewer "
                          "levels, a smaller window, or a larger search.max_edge_checks");
     if (f.edge_checks > kMaxEdges)
       throw InvalidInput("the search graph of " + detail::str(f.nodes) + " nodes may have " +
