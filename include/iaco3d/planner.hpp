@@ -76,13 +76,15 @@ struct PlannerOptions {
   }
 };
 
-/// Runs the chosen planner on a prepared graph.
+/// Runs the chosen planner on a prepared graph; `fitness` scores ant paths when
+/// colony.fitness is refined (planners/fitness.hpp: refinedFitness).
 inline PlanResult plan(const SearchGraph& graph, PlannerOptions opts,
-                       const IterationCallback& onIteration = {}) {
+                       const IterationCallback& onIteration = {},
+                       const FitnessFunction& fitness = {}) {
   opts.validate();
   switch (opts.algorithm) {
-    case Algorithm::kIaco: return Iaco(graph, opts.iacoOptions()).run(onIteration);
-    case Algorithm::kAco: return Aco(graph, opts.acoOptions()).run(onIteration);
+    case Algorithm::kIaco: return Iaco(graph, opts.iacoOptions()).run(onIteration, fitness);
+    case Algorithm::kAco: return Aco(graph, opts.acoOptions()).run(onIteration, fitness);
     case Algorithm::kOptimal: break;
   }
   return planOptimal(graph);

@@ -20,6 +20,7 @@
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/planner.hpp"
+#include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
 
@@ -324,12 +325,15 @@ void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& opti
     PlannerOptions one = po;
     one.colony.seed = po.colony.seed + std::uint64_t(r);
     one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
-    run.raw = plan(graph, one, [&](const IterationRecord& it) {
-      if (r == 0)
-        report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
-                        it.best_length_m});
-      return !until();
-    });
+    run.raw = plan(
+        graph, one,
+        [&](const IterationRecord& it) {
+          if (r == 0)
+            report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
+                            it.best_length_m});
+          return !until();
+        },
+        colonyFitness(map, graph, po.colony, options.refine, until));
     if (run.raw.status == Status::kCancelled && until.expired()) run.raw.status = Status::kTimedOut;
   }
   if (!run.raw) return;

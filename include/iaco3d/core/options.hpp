@@ -121,6 +121,12 @@ struct SearchOptions {
 /// Which path receives the global update (eq. 13–15).
 enum class BestPath : std::uint8_t { kIterationBest = 0, kGlobalBest = 1 };
 
+/// What an ant path's fitness f (eq. 13–15, the best-so-far and the returned best) measures.
+enum class Fitness : std::uint8_t {
+  kLattice = 0,  ///< its lattice length (the paper)
+  kRefined = 1,  ///< the length of its refined, vehicle-feasible path (refinePath; issue 12)
+};
+
 /// Options shared by both colonies (IACO and the classic ACO).
 struct ColonyOptions {
   template <class V>
@@ -151,6 +157,14 @@ struct ColonyOptions {
   /// colonies reach the lattice optimum on the bundled crossings and at 1e5–1e7 nodes
   /// (docs/performance.md, "colonies at scale").
   int local_search = 1;
+  /// The fitness of an ant path (not in the paper; `paperPreset()`: lattice). kRefined scores a
+  /// path by the length of refinePath(map, path, the request's RefineOptions) — what the vehicle
+  /// flies — so a path whose corridor refines shorter wins even when its lattice length does not
+  /// (docs/algorithm.md, "Refined fitness"). Needs the map: planRequest supplies it.
+  Fitness fitness = Fitness::kLattice;
+  /// With fitness = refined: how many of each iteration's ant paths, the shortest distinct ones
+  /// by lattice length, are refined and compared by refined length (results are cached by path).
+  int fitness_ants = 3;
 
   template <class V>
   void visitColony(V&& v) {
@@ -175,6 +189,17 @@ struct ColonyOptions {
     v(local_search, FieldInfo{"local_search", "nodes", 0, kMaxWindow,
                               "corridor half-width of the local search on each iteration's best "
                               "path (0: off, the paper)"});
+    v(fitness, FieldInfo{"fitness",
+                         "",
+                         0,
+                         1,
+                         "what an ant path's fitness measures: its lattice length (the paper) or "
+                         "the length of its refined path",
+                         {"lattice", "refined"}});
+    v(fitness_ants,
+      FieldInfo{"fitness_ants", "", 1, 100000,
+                "fitness refined: the iteration's shortest distinct ant paths refined and "
+                "compared"});
   }
 };
 

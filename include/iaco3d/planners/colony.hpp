@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -36,6 +37,17 @@ struct IterationRecord {
 };
 /// Called after each iteration; returning false stops the run (status kCancelled).
 using IterationCallback = std::function<bool(const IterationRecord&)>;
+
+/// A path's fitness under Fitness::kRefined: the length of its refined path [m] (inf when no
+/// path meets the map and the vehicle limits), and whether the refinement was stopped early (its
+/// length is then that of the best valid path so far, and the colony stops too).
+struct FitnessValue {
+  double length_m = std::numeric_limits<double>::infinity();
+  bool stopped = false;
+};
+/// Scores an ant path (plane-frame node ids, start to goal) for Fitness::kRefined; must give the
+/// same value for the same path (refinedFitness in planners/fitness.hpp does).
+using FitnessFunction = std::function<FitnessValue(const std::vector<int>&)>;
 
 /// The random source: std::mt19937_64 (fully specified by the C++ standard) and a portable
 /// mapping to [0, 1), so the same seed gives the same path for any thread count; the test
@@ -285,14 +297,30 @@ class Colony {
   Colony(const SearchGraph& graph, Options opts) : g_(graph), o_(std::move(opts)) { o_.validate(); }
 
   /// Runs the colony until the iteration cap, the time budget or the callback stops it.
-  PlanResult run(const IterationCallback& onIteration = {}) const {
-    return run(Termination(), onIteration);
+  /// `fitness` scores ant paths when options().fitness is kRefined (ignored for kLattice).
+  PlanResult run(const IterationCallback& onIteration = {},
+                 const FitnessFunction& fitness = {}) const {
+    return run(Termination(), onIteration, fitness);
   }
 
   /// The same, also stopped by `stop` (polled after every ant): its deadline gives kTimedOut,
   /// its predicate kCancelled, each with the best path so far. A graph whose build was stopped
   /// gives its status and no path.
-  PlanResult run(const Termination& stop, const IterationCallback& onIteration = {}) const {
+  ///
+  /// With Fitness::kRefined, after the ants (and the local search) of an iteration, its
+  /// fitness_ants shortest distinct paths by lattice length are scored by `fitness` (cached by
+  /// path): the iteration-best, the global update (eq. 13–15), the best-so-far, the history and
+  /// the returned path use that score; the result's length_m stays the lattice length of the
+  /// returned path. Without any finite score (every refinement failed, or a stop before the
+  /// first iteration ended) the lattice-shortest path is returned.
+  /// @throw InvalidInput when the fitness is kRefined and `fitness` is empty.
+  PlanResult run(const Termination& stop, const IterationCallback& onIteration = {},
+                 const FitnessFunction& fitness = {}) const {
+    const bool refined = o_.fitness == Fitness::kRefined;
+    if (refined && !fitness)
+      throw InvalidInput(
+          "colony.fitness = refined needs the map to refine ant paths: plan through planRequest "
+          "(or pass refinedFitness(map, graph, refineOptions) to the colony)");
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -319,13 +347,16 @@ class Colony {
     double bestLen = std::numeric_limits<double>::infinity();
     int bestAnt = 0;
     Status status = Status::kSuccess;
+    RefinedScores scores{fitness, {}, {}, std::numeric_limits<double>::infinity()};
     for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
       int iterBest = -1;
       for (int k = 0; k < A; ++k) {  // Steps 2–4: each ant builds its path
         r.ant_steps += construct(pher, rng, k, paths[k]);
         lengths[k] = g_.length(paths[k]);
         if (iterBest < 0 || lengths[k] < lengths[iterBest]) iterBest = k;
-        if (lengths[k] < bestLen) {
+        if (refined) {
+          scores.keepLatticeShortest(paths[k], lengths[k]);
+        } else if (lengths[k] < bestLen) {
           bestLen = lengths[k];
           best = paths[k];
           bestAnt = k;
@@ -340,19 +371,31 @@ class Colony {
         }
       }
       if (status != Status::kSuccess) break;
-      if (o_.local_search > 0)  // local search on the iteration-best path (not in the paper)
-        improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest);
+      if (o_.local_search > 0) {  // local search on the iteration-best path (not in the paper)
+        improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest,
+                             !refined);
+        if (refined) scores.keepLatticeShortest(paths[iterBest], lengths[iterBest]);
+      }
+      double iterFit = lengths[iterBest];  // f of the iteration-best path
+      if (refined) {
+        iterBest = scoreIteration(paths, lengths, scores, iterFit, best, bestLen, bestAnt);
+        if (elapsed() > o_.time_limit_s || stop.expired() || scores.stopped)
+          status = Status::kTimedOut;
+        else if (stop.cancelled())
+          status = Status::kCancelled;
+      }
       // Step 5: global update with the iteration-best or the global-best path.
       const bool useGlobal = o_.best_path == BestPath::kGlobalBest;
       pher.onIterationEnd(ColonyPaths{paths, lengths, useGlobal ? best : paths[iterBest],
-                                      useGlobal ? bestLen : lengths[iterBest],
+                                      useGlobal ? bestLen : iterFit,
                                       useGlobal ? bestAnt : iterBest});
       ++r.iterations;
       r.history.push_back(bestLen);
-      if (onIteration &&
-          !onIteration(IterationRecord{r.iterations, bestLen, lengths[iterBest], elapsed()}))
+      if (onIteration && !onIteration(IterationRecord{r.iterations, bestLen, iterFit, elapsed()}) &&
+          status == Status::kSuccess)
         status = Status::kCancelled;
     }
+    if (refined && best.empty()) best = scores.latticeShortest;  // no finite refined score
     detail::setPath(r, g_, best);
     r.status = status;
     r.time_s = elapsed();
@@ -379,17 +422,78 @@ class Colony {
   }
 
  private:
+  /// The state of Fitness::kRefined within one run: the scoring function, its cache (one entry
+  /// per distinct path scored: at most iterations × fitness_ants), and the lattice-shortest path
+  /// seen, returned when no path ever gets a finite score.
+  struct RefinedScores {
+    const FitnessFunction& score;
+    std::map<std::vector<int>, double> cache;
+    std::vector<int> latticeShortest;
+    double latticeShortestLen;
+    bool stopped = false;  ///< a refinement was stopped by the termination
+
+    void keepLatticeShortest(const std::vector<int>& path, double len) {
+      if (!(len < latticeShortestLen)) return;
+      latticeShortestLen = len;
+      latticeShortest = path;
+    }
+    /// The refined length of a path, from the cache or from `score` (a stopped refinement's
+    /// length is used once and not cached).
+    double of(const std::vector<int>& path) {
+      if (auto hit = cache.find(path); hit != cache.end()) return hit->second;
+      const FitnessValue v = score(path);
+      if (v.stopped)
+        stopped = true;
+      else
+        cache.emplace(path, v.length_m);
+      return v.length_m;
+    }
+  };
+
+  /// Fitness::kRefined at the end of an iteration: scores the fitness_ants shortest distinct
+  /// paths by lattice length (ties: lower ant first), updates the best-so-far with the scores and
+  /// returns the ant of the lowest score (the first candidate on ties; the lattice-shortest ant
+  /// when none is finite), its score in `iterFit`. Stops scoring when a refinement was stopped.
+  int scoreIteration(const std::vector<std::vector<int>>& paths, const std::vector<double>& lengths,
+                     RefinedScores& scores, double& iterFit, std::vector<int>& best,
+                     double& bestLen, int& bestAnt) const {
+    std::vector<int> order(paths.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = int(k);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return lengths[a] < lengths[b]; });
+    int iterBest = order.front();
+    iterFit = std::numeric_limits<double>::infinity();
+    std::vector<int> scored;  // the candidates scored so far, distinct paths
+    for (std::size_t n = 0; n < order.size() && int(scored.size()) < o_.fitness_ants; ++n) {
+      const int k = order[n];
+      if (scores.stopped) break;
+      bool seen = false;  // the same path as a candidate already scored
+      for (int m : scored) seen = seen || paths[m] == paths[k];
+      if (seen) continue;
+      scored.push_back(k);
+      const double f = scores.of(paths[k]);
+      if (f < iterFit) iterFit = f, iterBest = k;
+    }
+    if (iterFit < bestLen) {
+      bestLen = iterFit;
+      best = paths[iterBest];
+      bestAnt = iterBest;
+    }
+    return iterBest;
+  }
+
   /// Local search on the iteration-best path: the exact shortest path through its corridor
   /// (nodes within local_search across and up/down of the path in each plane), kept when it is
-  /// shorter. Deterministic (no random draw), so the ants' random stream is untouched.
+  /// shorter. Deterministic (no random draw), so the ants' random stream is untouched. With
+  /// `updateBest` (lattice fitness) the best-so-far follows the lattice length.
   void improveIterationBest(std::vector<int>& path, double& len, std::vector<int>& best,
-                            double& bestLen, int& bestAnt, int ant) const {
+                            double& bestLen, int& bestAnt, int ant, bool updateBest) const {
     std::vector<int> better = corridorOptimum(g_, path, o_.local_search);
     const double l = g_.length(better);
     if (!(l < len)) return;
     path = std::move(better);
     len = l;
-    if (len < bestLen) {
+    if (updateBest && len < bestLen) {
       bestLen = len;
       best = path;
       bestAnt = ant;

@@ -33,7 +33,8 @@ inline PlannerOptions paperPreset() {
   c.q0 = 0.0;              // §3.3.2 (4): pure roulette
   c.cost_unit_m = 1000.0;  // lengths in km, as in Tables 2–7
   c.best_path = BestPath::kIterationBest;
-  c.local_search = 0;  // no local search: the paper's colonies only
+  c.local_search = 0;             // no local search: the paper's colonies only
+  c.fitness = Fitness::kLattice;  // f is the lattice path length (eq. 14–15)
   ExclusionOptions& i = p.iaco;
   i.deposit = 100.0;     // Q^k (Table 1: ϱ' = 100)
   i.local_factor = 1.0;  // eq. 11 as printed

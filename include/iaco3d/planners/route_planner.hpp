@@ -123,6 +123,7 @@ inline PlanResult planLeg(const SearchGraph& graph, const PlannerOptions& opts,
   if (opts.algorithm == Algorithm::kOptimal) return planOptimal(graph);
   PlannerOptions o = opts;
   o.colony.seed = seed;
+  o.colony.fitness = Fitness::kLattice;  // a leg alone has no refined length of the whole route
   PlanResult r = plan(graph, o, [&stop](const IterationRecord&) { return !stop(); });
   if (r.status == Status::kCancelled && stop.expired()) r.status = Status::kTimedOut;
   return r;
