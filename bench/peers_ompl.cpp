@@ -240,6 +240,11 @@ struct Summary {
   double iacoTotalMedian = NAN, iacoTotalMax = NAN, graphTime = NAN, iacoCpuMedian = NAN;
   double bestOmplEqual = NAN, equalBudget = NAN;
   int omplEqualFound = 0, omplEqualTries = 0;
+  /// colony.fitness: the refined exact lattice optimum (exact DP, then refinePath) beside the
+  /// refined colony paths per seed under the lattice and the refined fitness, and their times.
+  double dpRefined = NAN, dpTime = NAN;
+  std::vector<double> refinedBy[2][2];  // [IACO, ACO][lattice, refined fitness]: refined lengths
+  double timeBy[2][2] = {{NAN, NAN}, {NAN, NAN}};  // median request time [s]
 };
 
 /// One scenario: iaco3d's three lattice planners (raw and refined) and OMPL's three peers on the
@@ -273,6 +278,14 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
       sum.graphTime = o.graph.build_time_s;
       if (o.status == RequestStatus::kNoPath) break;
     }
+    if (alg == Algorithm::kOptimal && !row.refined.empty()) {
+      sum.dpRefined = row.refined[0];
+      sum.dpTime = median(row.time_s);
+    }
+    if (alg != Algorithm::kOptimal) {
+      sum.refinedBy[alg == Algorithm::kAco][0] = row.refined;
+      sum.timeBy[alg == Algorithm::kAco][0] = median(row.time_s);
+    }
     if (alg == Algorithm::kIaco) {
       const Stats L = stats(row.refined);
       sum.iacoRefinedMean = L.mean;
@@ -294,6 +307,22 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
   if (rows[0].raw.empty()) {
     std::printf("No lattice path: skipped.\n\n");
     return;
+  }
+  // The colonies with colony.fitness = refined (issue 12 item 6): scored by refined length.
+  for (Algorithm alg : {Algorithm::kIaco, Algorithm::kAco}) {
+    Row row;
+    row.method = std::string("iaco3d ") + (alg == Algorithm::kIaco ? "IACO" : "ACO") +
+                 ", fitness refined (otherwise defaults)";
+    for (int k = 0; k < seeds; ++k) {
+      RequestOptions run = base;
+      run.planner.algorithm = alg;
+      run.planner.colony.fitness = Fitness::kRefined;
+      run.planner.colony.seed = std::uint64_t(k + 1);
+      timedRequest(map, lattice, sc.start, sc.goal, run, row);
+    }
+    sum.refinedBy[alg == Algorithm::kAco][1] = row.refined;
+    sum.timeBy[alg == Algorithm::kAco][1] = median(row.time_s);
+    rows.push_back(row);
   }
   // What the vehicle limits cost: IACO with a 10 deg pitch limit (the request derives the
   // vertical window from it) and 100 m turns (not part of the verdicts: OMPL runs without limits).
@@ -353,6 +382,70 @@ void runScenario(const Scenario& sc, const Map& map, const Lattice& lattice, con
   }
   std::printf("\n");
   summaries.push_back(sum);
+}
+
+/// Seeds whose refined length is below `ref` by more than 0.005 % (a real gain, not rounding).
+int seedsBelow(const std::vector<double>& v, double ref) {
+  int n = 0;
+  for (double x : v) n += x < ref * (1 - 5e-5);
+  return n;
+}
+
+/// colony.fitness = refined against exact-DP-then-refine (issue 12 item 6), per scenario and
+/// over all: how often (seeds) and by how much the refined colony path is shorter.
+void printFitness(const std::vector<Summary>& summaries) {
+  std::printf("## Refined fitness against exact-DP-then-refine\n\n");
+  std::printf(
+      "`colony.fitness = refined` scores each iteration's 3 shortest distinct ant paths by the "
+      "length of their refined path (`refinePath`, the request's options) instead of their "
+      "lattice length. *DP then refine* is the exact lattice optimum refined. Per colony: the "
+      "refined length, mean (min – max) over the seeds, against DP then refine; *beats* counts "
+      "the seeds more than 0.005 %% shorter than DP then refine, *loses* those more than "
+      "0.005 %% longer. Times are the median whole request (graph, optimum, colony, "
+      "refinement).\n\n");
+  std::printf(
+      "| scenario | DP then refine | colony | fitness lattice: vs DP, mean (best – worst) | beats "
+      "/ "
+      "loses | fitness refined: vs DP, mean (best – worst) | beats / loses | request [ms] "
+      "lattice → refined |\n|---|---|---|---|---|---|---|---|\n");
+  int beats[2][2] = {}, loses[2][2] = {}, runs[2][2] = {};
+  double sumGap[2][2] = {}, bestGap[2][2] = {};
+  for (const Summary& s : summaries) {
+    if (std::isnan(s.dpRefined)) continue;
+    gUnitM = s.unitM;
+    for (int c = 0; c < 2; ++c) {
+      std::string cells[2];
+      for (int f = 0; f < 2; ++f) {
+        const std::vector<double>& v = s.refinedBy[c][f];
+        const Stats st = stats(v);
+        const int b = seedsBelow(v, s.dpRefined);
+        int l = 0;
+        for (double x : v) l += x > s.dpRefined * (1 + 5e-5);
+        beats[c][f] += b, loses[c][f] += l, runs[c][f] += int(v.size());
+        for (double x : v) {
+          sumGap[c][f] += x / s.dpRefined - 1;
+          bestGap[c][f] = std::min(bestGap[c][f], x / s.dpRefined - 1);
+        }
+        cells[f] = pct(st.mean / s.dpRefined - 1) + " (" + pct(st.min / s.dpRefined - 1) + " – " +
+                   pct(st.max / s.dpRefined - 1) + ") | " + std::to_string(b) + "/" +
+                   std::to_string(st.n) + " / " + std::to_string(l) + "/" + std::to_string(st.n);
+      }
+      std::printf("| %s | %s %s | %s | %s | %s | %s → %s |\n", c == 0 ? s.name.c_str() : "",
+                  c == 0 ? km(s.dpRefined).c_str() : "", c == 0 ? s.unit.c_str() : "",
+                  c == 0 ? "IACO" : "ACO", cells[0].c_str(), cells[1].c_str(),
+                  ms(s.timeBy[c][0]).c_str(), ms(s.timeBy[c][1]).c_str());
+    }
+  }
+  std::printf(
+      "\n| colony | fitness | runs | beat DP then refine | lost to it | mean vs DP | best vs "
+      "DP |\n|---|---|---|---|---|---|---|\n");
+  for (int c = 0; c < 2; ++c)
+    for (int f = 0; f < 2; ++f)
+      std::printf("| %s | %s | %d | %d | %d | %s | %s |\n", c == 0 ? "IACO" : "ACO",
+                  f == 0 ? "lattice" : "refined", runs[c][f], beats[c][f], loses[c][f],
+                  pct(runs[c][f] ? sumGap[c][f] / runs[c][f] : NAN).c_str(),
+                  pct(bestGap[c][f]).c_str());
+  std::printf("\n");
 }
 
 }  // namespace
@@ -483,5 +576,6 @@ int main(int argc, char** argv) {
         s.omplEqualFound, s.omplEqualTries, ahead.c_str());
   }
   std::printf("\n");
+  printFitness(summaries);
   return 0;
 }

@@ -1,15 +1,16 @@
 // iaco3d_peers_topology — planning in any topology (issue 9) beside a 26-connected A* (the
 // resolution-complete reference on the same lattice) and OMPL on the same maps, validity rule,
-// start and goal. Prints a Markdown section (scripts/peers_topology.sh adds the header).
+// start and goal. Prints the Markdown section "Planning in any topology" of docs/peers.md
+// (scripts/peers.sh adds the header and runs it after iaco3d_peers).
 //
 // Scenes: the topology fixtures of test/route_fixtures.hpp (OctoMap trees: harbour basin,
 // breakwater with a far gap, goal behind a block; a bathymetry fjord with two arms) and the real
 // coast data/e_juan_de_fuca_coast_179x106.asc on two lattices (31 levels, and 53 levels =
-// ~1e6 nodes). iaco3d runs as the request pipeline does: the single axis-aligned plane lattice
-// first, planAlongRoute when it cannot join start and goal; then refinePath.
+// ~1e6 nodes). iaco3d runs the request pipeline (planRequest, one thread as OMPL): the single
+// axis-aligned plane lattice first, the route when it cannot join start and goal; then
+// refinePath. Its time is the whole request, judged against issue 9's targets.
 //
 // Usage: iaco3d_peers_topology [--seeds N] [--budget S]
-//        iaco3d_peers_topology --picture OUT.json   (the data of docs/img/route_planes_fjord.png)
 //        iaco3d_peers_topology --picture OUT.json   (the data of docs/img/route_planes_fjord.png)
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
@@ -28,12 +29,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/planners/route_planner.hpp"
+#include "iaco3d/request.hpp"
 #include "route_fixtures.hpp"
 
 namespace ob = ompl::base;
@@ -42,6 +45,13 @@ using namespace iaco3d;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+/// CPU time of this process [s] (every thread; the requests here run on one).
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -109,8 +119,8 @@ double omplLength(const Map& map, const Vec3& lo, const Vec3& hi, const Vec3& s,
 
 /// What one iaco3d request delivers.
 struct Delivered {
-  bool routed = false;  ///< planAlongRoute (false: the single plane lattice joined the ends)
-  double raw = NAN, refined = NAN, optimum = NAN, time_s = NAN;
+  bool routed = false;  ///< along the route (false: the single plane lattice joined the ends)
+  double raw = NAN, refined = NAN, optimum = NAN, time_s = NAN, cpu_s = NAN;
   std::size_t legs = 1;
   bool valid = false;
 };
@@ -127,35 +137,50 @@ bool validPath(const Map& map, const std::vector<Vec3>& p, double step) {
   return !p.empty();
 }
 
-/// The request as the pipeline runs it: plane lattice first, the route when it cannot.
+/// One request through the pipeline every front end uses (planRequest: graph, optimum, route
+/// when the plane lattice cannot join the ends, colony, refinement), on one thread.
 template <class Map>
 Delivered request(const Map& map, const Lattice& l, const Index3& s, const Index3& g,
-                  std::uint64_t seed) {
-  PlannerOptions po;
-  po.colony.seed = seed;
+                  std::uint64_t seed, Fitness fitness = Fitness::kLattice) {
+  RequestOptions ro;
+  ro.planner.colony.seed = seed;
+  ro.planner.colony.fitness = fitness;
+  ro.planner.search.threads = 1;
   Delivered d;
-  const auto t0 = Clock::now();
-  std::vector<Vec3> raw;
-  const SearchGraph graph(l, map, s, g, po.search);
-  if (graph.reachable()) {
-    const PlanResult r = plan(graph, po);
-    raw = r.positions;
-    d.optimum = planOptimal(graph).length_m;
-  } else {
-    const RouteResult r = planAlongRoute(map, l, s, g, po);
-    raw = r.positions;
-    d.routed = true;
-    d.optimum = r.optimum_length_m;
-    d.legs = r.legs.size();
-  }
-  if (raw.empty()) return d;
-  const RefinedPath ref = refinePath(map, raw, RefineOptions{});
-  d.time_s = since(t0);
-  d.raw = polylineLength(raw);
-  d.refined = ref ? ref.length_m : NAN;
-  d.valid = ref && validPath(map, ref.positions, l.geometry().spacing.minCoeff() / 20) &&
-            validPath(map, raw, l.geometry().spacing.minCoeff() / 20);
+  const double c0 = cpuSeconds();
+  const PlanOutcome o =
+      planRequest(map, l, PlanRequest{Endpoint::node(s), Endpoint::node(g), 1}, ro);
+  d.cpu_s = cpuSeconds() - c0;
+  d.time_s = o.time_s;
+  d.routed = o.route.has_value();
+  if (o.route) d.legs = o.route->legs.size();
+  d.optimum = o.optimum.length_m;
+  if (o.runs.empty() || !o.runs[0].raw) return d;
+  const RunOutcome& r = o.runs[0];
+  d.raw = polylineLength(r.raw.positions);
+  d.refined = r.refined ? r.refined.length_m : NAN;
+  d.valid = r.refined &&
+            validPath(map, r.refined.positions, l.geometry().spacing.minCoeff() / 20) &&
+            validPath(map, r.raw.positions, l.geometry().spacing.minCoeff() / 20);
   return d;
+}
+
+/// One scene's figures for the targets table.
+struct SceneSummary {
+  std::string name;
+  long long nodes = 0;
+  bool routed = false;
+  double deliveredOverAstar = NAN, deliveredOverOmpl = NAN;
+  double wallMedian = NAN, wallMax = NAN, cpuMedian = NAN;
+};
+std::vector<SceneSummary> gSummaries;
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 struct Scene {
@@ -193,7 +218,7 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
   const auto t0 = Clock::now();
   const GlobalRoute astar = findRoute(l, map, s, g);
   const double astarTime = since(t0);
-  std::vector<double> raw, ref, time;
+  std::vector<double> raw, ref, time, cpu;
   Delivered d;
   int valid = 0;
   for (int k = 0; k < seeds; ++k) {
@@ -201,6 +226,7 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
     raw.push_back(d.raw);
     ref.push_back(d.refined);
     time.push_back(d.time_s);
+    cpu.push_back(d.cpu_s);
     valid += d.valid;
   }
   std::printf("### %s\n\n", title.c_str());
@@ -210,7 +236,7 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
               d.routed ? "the plane lattice cannot join them: planAlongRoute"
                        : "the single axis-aligned plane lattice joins them",
               d.legs);
-  std::printf("| method | length [%s] mean (min .. max) | vs A* | time [s] | valid |\n", u);
+  std::printf("| method | length [%s] mean (min .. max) | vs A* | time [s], mean | valid |\n", u);
   std::printf("|---|---|---|---|---|\n");
   const double A = astar.length_m;
   std::printf("| straight line (lower bound) | %.3f | %.3f | | |\n", (pg - ps).norm() / unit,
@@ -225,11 +251,25 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
   std::printf(
       "| iaco3d IACO refined (delivered) | %.3f (%.3f .. %.3f) | %.4f max | (incl.) | %d/%d |\n",
       mean(ref) / unit, minOf(ref) / unit, maxOf(ref) / unit, maxOf(ref) / A, valid, seeds);
+  if (!d.routed) {  // the refined fitness applies on the plane lattice (route legs: lattice)
+    std::vector<double> fit, fitTime;
+    int fitValid = 0;
+    for (int k = 0; k < seeds; ++k) {
+      const Delivered f = request(map, l, s, g, 1 + std::uint64_t(k), Fitness::kRefined);
+      fit.push_back(f.refined);
+      fitTime.push_back(f.time_s);
+      fitValid += f.valid;
+    }
+    std::printf(
+        "| iaco3d IACO refined, colony.fitness = refined | %.3f (%.3f .. %.3f) | %.4f max | %.3f "
+        "| %d/%d |\n",
+        mean(fit) / unit, minOf(fit) / unit, maxOf(fit) / unit, maxOf(fit) / A, mean(fitTime),
+        fitValid, seeds);
+  }
   double bestOmpl = NAN;
   const double own = mean(time);
   for (Peer p : {Peer::kRrtConnect, Peer::kRrtStar, Peer::kBitStar})
     for (double b : {budget, own}) {
-      if (b == own && p != Peer::kRrtConnect) continue;  // at iaco3d's own time: RRT-Connect only
       std::vector<double> len;
       int found = 0;
       for (int k = 0; k < seeds; ++k) {
@@ -239,14 +279,38 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
       }
       if (b == budget)
         bestOmpl = std::isnan(bestOmpl) ? minOf(len) : std::min(bestOmpl, minOf(len));
-      std::printf("| OMPL %s, %.3f s | %.3f (%.3f .. %.3f) | %.4f min | %.3f | found %d/%d |\n",
-                  name(p), b, mean(len) / unit, minOf(len) / unit, maxOf(len) / unit,
-                  minOf(len) / A, b, found, seeds);
+      std::printf("| OMPL %s, %.3f s%s | %.3f (%.3f .. %.3f) | %.4f min | %.3f | found %d/%d |\n",
+                  name(p), b, b == budget ? "" : " (iaco3d's time)", mean(len) / unit,
+                  minOf(len) / unit, maxOf(len) / unit, minOf(len) / A, b, found, seeds);
     }
   std::printf(
       "\niaco3d delivered / A*: max %.4f; mean delivered / best OMPL path in %.3g s: %.4f; "
-      "mean request time %.3f s.\n\n",
-      maxOf(ref) / A, budget, mean(ref) / bestOmpl, own);
+      "request time mean %.3f s (CPU %.3f s).\n\n",
+      maxOf(ref) / A, budget, mean(ref) / bestOmpl, own, mean(cpu));
+  gSummaries.push_back(SceneSummary{title, l.geometry().size(), d.routed, maxOf(ref) / A,
+                                    mean(ref) / bestOmpl, median(time), maxOf(time), median(cpu)});
+}
+
+/// The targets of issue 9 ("What must be shown"), judged on the numbers above: delivered path
+/// <= 1.02 x A* and within 2 % of the best OMPL path in the budget; the whole request under 1 s
+/// on paper-sized lattices (<= 1e5 nodes) and under 5 s up to 1e6 nodes.
+void printTargets(double budget) {
+  std::printf("### Targets of issue 9\n\n");
+  std::printf(
+      "| scene | nodes | delivered / A* (max) | <= 1.02? | mean delivered / best OMPL in %.3g s | "
+      "within 2 %%? | request [s] wall median (max) | CPU median | target | met (wall / CPU)? "
+      "|\n|---|---|---|---|---|---|---|---|---|---|\n",
+      budget);
+  for (const SceneSummary& s : gSummaries) {
+    const double target = s.nodes <= 100000 ? 1.0 : 5.0;
+    const bool astarOk = s.deliveredOverAstar <= 1.02, omplOk = s.deliveredOverOmpl <= 1.02;
+    std::printf("| %s | %lld | %.4f | %s | %.4f | %s | %.3f (%.3f) | %.3f | < %.0f s | %s / %s |\n",
+                s.name.c_str(), s.nodes, s.deliveredOverAstar, astarOk ? "yes" : "**no**",
+                s.deliveredOverOmpl, omplOk ? "yes" : "**no**", s.wallMedian, s.wallMax,
+                s.cpuMedian, target, s.wallMedian < target ? "yes" : "**no**",
+                s.cpuMedian < target ? "yes" : "**no**");
+  }
+  std::printf("\n");
 }
 
 /// Writes what docs/img/route_planes_fjord.png shows (scripts/plot_route.py draws it): the fjord
@@ -353,5 +417,6 @@ int main(int argc, char** argv) {
              " levels",
          coast, l, s, g);
   }
+  printTargets(budget);
   return 0;
 }

@@ -1,6 +1,6 @@
 # Planning in any topology (issue 9): iaco3d (plane lattice, else planAlongRoute, then refinePath)
 # beside a 26-connected A* and OMPL on the topology fixtures and the real coast.
-# Run: scripts/peers_topology.sh
+# Run: scripts/peers.sh (which writes its section of docs/peers.md)
 find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)
   add_executable(iaco3d_peers_topology peers_topology.cpp)

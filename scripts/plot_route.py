@@ -2,7 +2,7 @@
 
 Usage: /usr/bin/python3 scripts/plot_route.py ROUTE.json OUT.png
 ROUTE.json comes from `build/bench/iaco3d_peers_topology --picture ROUTE.json` (the fjord
-fixture of test/route_fixtures.hpp); scripts/peers_topology.sh runs both.
+fixture of test/route_fixtures.hpp); scripts/peers.sh runs both.
 """
 import json
 import sys
