@@ -158,7 +158,7 @@ for line in sect.splitlines():
     if len(c) == 7 and c[1] in ("lattice", "refined") and c[2].isdigit():
         fit[(c[0], c[1])] = dict(runs=int(c[2]), beats=int(c[3]), loses=int(c[4]),
                                  mean=float(c[5].split()[0]), best=float(c[6].split()[0]))
-    elif len(c) == 8 and "→" in c[7]:
+    elif len(c) == 8 and "→" in c[7] and c[0] != "scenario":
         a, b = [float(x) for x in c[7].split("→")]
         fitTimes.append(b / a)
 if fit:
@@ -178,7 +178,7 @@ if fit:
     out.append("- Its whole request takes %.1f× to %.1f× (median %.1f×) the time of the lattice "
                "fitness on the same scenario and colony." % (fitTimes[0], fitTimes[-1], med))
     rule = gain >= 0.5 and med <= 2
-    out.append("- Default rule (set before the numbers: a default must shorten the delivered path by "
+    out.append("- Default rule (stated by this script, applied to the numbers: a default must shorten the delivered path by "
                "at least 0.5 %% on average over the lattice fitness, at most doubling the request "
                "time): the mean gain over the lattice fitness is %.2f percentage points at a median "
                "%.1f× the time, so the default %s." % (gain, med,
@@ -231,8 +231,8 @@ out.append("- Delivered path ≤ 1.02 × A* on %d of %d scenes (worst %.4f); wit
            "path on %d of %d (worst %.4f)." % (
                sum(r["astar"] <= 1.02 for r in rows), len(rows), max(r["astar"] for r in rows),
                sum(r["ompl"] <= 1.02 for r in rows), len(rows), max(r["ompl"] for r in rows)))
-for group, label in ((small, "paper-sized scenes (≤ 1e5 nodes), target < 1 s"),
-                     (large, "scenes of 5.9e5–1e6 nodes, target < 5 s")):
+for group, label in ((small, "Paper-sized scenes (≤ 1e5 nodes), target < 1 s"),
+                     (large, "Scenes of 5.9e5–1e6 nodes, target < 5 s")):
     if not group:
         continue
     w = max(group, key=lambda r: r["wall"])

@@ -180,6 +180,34 @@ TEST(Fitness, RefinedFitnessGivesTheSameOutcomeForAnyThreadCount) {
     }
 }
 
+// docs/peers.md, "B slope, ridge as wall" (min_depth 480 m: the shelf edge is a wall): the
+// lattice optimum's corridor is not the one that refines shortest. Measured (scripts/peers.sh,
+// seeds 1..5): the refined fitness delivers 0.07–0.09 % less than DP then refine on every seed,
+// the lattice fitness +0.00 %. Bound: every seed shorter, the mean by at least 0.04 %.
+TEST(Fitness, RefinedFitnessBeatsDpThenRefineWhereTheOptimumsCorridorIsNotTheBest) {
+  BathymetryOptions bo;
+  bo.min_depth = 480;
+  const BathymetryMap map(readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc")), bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
+  const PlanRequest req{Endpoint::node(Index3(18, 0, 6)), Endpoint::node(Index3(18, 20, 6)), 3};
+  RequestOptions dp;
+  dp.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome exact = planRequest(map, lattice, req, dp);
+  ASSERT_TRUE(exact.runs.at(0).refined) << exact.message;
+  const double dpThenRefine = exact.runs[0].refined.length_m;
+  RequestOptions o;
+  o.planner.colony.fitness = Fitness::kRefined;
+  const PlanOutcome out = planRequest(map, lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  double sum = 0;
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.refined);
+    EXPECT_LT(run.refined.length_m, dpThenRefine) << "seed " << run.raw.seed;
+    sum += run.refined.length_m;
+  }
+  EXPECT_LE(sum / double(out.runs.size()), dpThenRefine * (1 - 4e-4));
+}
+
 TEST(Fitness, WithoutAnyFiniteScoreTheLatticeShortestPathIsReturned) {
   const auto& p = shelf();
   const SearchGraph g(p.lattice, p.map, kStart, kGoal, SearchOptions{});
