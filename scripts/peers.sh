@@ -231,16 +231,33 @@ out.append("- Delivered path ≤ 1.02 × A* on %d of %d scenes (worst %.4f); wit
            "path on %d of %d (worst %.4f)." % (
                sum(r["astar"] <= 1.02 for r in rows), len(rows), max(r["astar"] for r in rows),
                sum(r["ompl"] <= 1.02 for r in rows), len(rows), max(r["ompl"] for r in rows)))
-for group, label in ((small, "Paper-sized scenes (≤ 1e5 nodes), target < 1 s"),
-                     (large, "Scenes of 5.9e5–1e6 nodes, target < 5 s")):
+for group, label in ((small, "Paper-sized scenes (%s nodes, ≤ 1e5), target < 1 s"),
+                     (large, "Scenes of %s nodes (> 1e5), target < 5 s")):
     if not group:
         continue
+    label = label % ("%d–%d" % (min(r["nodes"] for r in group), max(r["nodes"] for r in group)))
     w = max(group, key=lambda r: r["wall"])
     out.append("- %s: the whole request meets it on %d of %d by the wall-clock median and on %d of %d "
                "by CPU time; slowest median %.3f s wall (%.3f s CPU) on %s." % (
                    label, sum(r["wall"] < r["target"] for r in group), len(group),
                    sum(r["cpu"] < r["target"] for r in group), len(group), w["wall"], w["cpu"],
                    w["name"]))
+# colony.fitness = refined where the plane lattice joins the ends (the scenes with its row)
+title, cur, fits = None, {}, []
+for line in open(sys.argv[1]).read().splitlines():
+    if line.startswith("### "):
+        title, cur = line[4:].strip(), {}
+    c = [x.strip() for x in line.strip().strip("|").split("|")]
+    if len(c) == 5 and c[0].startswith("iaco3d IACO raw"):
+        cur["time"] = float(c[3])
+    elif len(c) == 5 and c[0].startswith("iaco3d IACO refined (delivered)"):
+        cur["len"] = float(c[1].split()[0])
+    elif len(c) == 5 and "colony.fitness = refined" in c[0]:
+        fits.append((title, cur["len"], float(c[1].split()[0]), cur["time"], float(c[3])))
+for t, a, b, ta, tb in fits:
+    out.append("- colony.fitness = refined on %s (the plane lattice joins the ends): delivered mean %.3f → "
+               "%.3f (%+.2f %%), mean request %.3f s → %.3f s (%.1f×)." % (t, a, b, 100 * (b / a - 1),
+                                                                        ta, tb, tb / ta))
 print("\n".join(out))
 PY
 } > docs/peers.md
