@@ -32,7 +32,7 @@ target_link_libraries(iaco3d_cloud_conversion PUBLIC iaco3d_core)
 target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
 
-add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp)
+add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp src/ros/map_markers.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
 target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
@@ -84,11 +84,21 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(iaco3d_ros_tests planner_node iaco3d_nodelet iaco3d_plan)
   add_rostest(test/ros/planner_nodelet.test DEPENDENCIES iaco3d_ros_tests)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
+  # The RViz markers: built without a master (seabed bound, colours, voxel coarsening), then
+  # received from the node (latched, types, bounded, local frame) on a grid and on a tree.
+  catkin_add_gtest(iaco3d_map_markers_unit_test test/ros/test_map_markers_unit.cpp)
+  target_link_libraries(iaco3d_map_markers_unit_test iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest_main)
+  target_include_directories(iaco3d_map_markers_unit_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  add_rostest_gtest(iaco3d_map_markers_tests test/ros/map_markers.test test/ros/test_map_markers.cpp)
+  target_link_libraries(iaco3d_map_markers_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(iaco3d_map_markers_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(iaco3d_map_markers_tests planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.
   find_package(octomap QUIET)
   if(octomap_FOUND)
     add_rostest(test/ros/planner_octomap.test DEPENDENCIES iaco3d_ros_tests)
+    add_rostest(test/ros/map_markers_octomap.test DEPENDENCIES iaco3d_map_markers_tests)
   endif()
 endif()

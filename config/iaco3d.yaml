@@ -13,6 +13,7 @@ cloud_clearance: 0           # margin around each ~cloud_in point, added to half
 start_from_odom: false       # plan from the latest ~odom pose instead of ~start (true/false)
 transform_timeout: 0.1       # how long to wait for a tf2 transform into frame_id [s] (0 .. 10)
 publish_raw_path: false      # publish the raw lattice path instead of the refined one (refine.hpp) (true/false)
+marker_exaggeration: 1       # vertical exaggeration of the RViz markers (z times it; ~plan stays true) (0.01 .. 1000)
 
 # --- map (bathymetry feasibility)
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)

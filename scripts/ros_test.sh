@@ -62,7 +62,8 @@ catkin_make -j1 "${PY[@]}" run_tests_iaco3d || true
 echo "== results"
 # Every test must have left its result file (a missing one would not count as a failure).
 for f in gtest-iaco3d_defaults_yaml_test gtest-iaco3d_cloud_conversion_test rostest-test_ros_planner_node rostest-test_ros_planner_nodelet \
-         rostest-test_ros_bad_parameter rostest-test_ros_planner_octomap rostest-test_ros_stress; do
+         rostest-test_ros_bad_parameter rostest-test_ros_planner_octomap rostest-test_ros_stress \
+         gtest-iaco3d_map_markers_unit_test rostest-test_ros_map_markers rostest-test_ros_map_markers_octomap; do
   if [ ! -s "$WS/build/test_results/iaco3d/$f.xml" ]; then
     echo "ros_test.sh: no result file $f.xml: the test did not run" >&2
     exit 1

@@ -39,6 +39,8 @@ struct NodeOptions {
   double transform_timeout = 0.1;  ///< how long to wait for a tf2 transform [s]
   /// Publish the raw lattice path (one pose per plane) instead of the refined one.
   bool publish_raw_path = false;
+  /// Vertical exaggeration of the RViz markers (z multiplied by it; ~plan stays true).
+  double marker_exaggeration = 1.0;
 
   /// The numeric and boolean node options (frame_id and spacing are handled by name).
   template <class V>
@@ -55,6 +57,9 @@ struct NodeOptions {
     v(publish_raw_path,
       FieldInfo{"publish_raw_path", "", 0, 1,
                 "publish the raw lattice path instead of the refined one (refine.hpp)"});
+    v(marker_exaggeration,
+      FieldInfo{"marker_exaggeration", "", 0.01, 1000,
+                "vertical exaggeration of the RViz markers (z times it; ~plan stays true)"});
   }
 };
 

@@ -14,6 +14,7 @@
 #include "../map_sources.hpp"
 #include "cloud_conversion.hpp"
 #include "iaco3d/request.hpp"
+#include "map_markers.hpp"
 
 namespace iaco3d::ros1 {
 namespace {
@@ -33,14 +34,17 @@ MapSourceOptions mapSourceOptions(const Config& c) {
   return o;
 }
 
-/// Loads ~map_file through the map-source registry as the static map and builds its lattice.
-std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice) {
+/// Loads ~map_file through the map-source registry as the static map and builds its lattice;
+/// `source` keeps the map by its own type (the markers mesh it).
+std::shared_ptr<const AnyMap> loadStaticMap(const Config& c, Lattice& lattice,
+                                            std::shared_ptr<const AnySourceMap>& source) {
   if (c.map_file.empty())
     throw InvalidInput(
         "parameter ~map_file is not set: give a bathymetry grid (.asc, or a raster "
         "GDAL reads) or an OctoMap (.bt/.ot)");
   LoadedMap m = loadMap(mapSourceOptions(c));
   lattice = std::move(m.lattice);
+  source = std::make_shared<const AnySourceMap>(m.map);
   return std::visit([](auto& map) { return std::make_shared<const AnyMap>(std::move(map)); },
                     m.map);
 }
@@ -119,7 +123,8 @@ void PlannerNodelet::onInit() {
   pnh_ = getPrivateNodeHandle();
   try {
     cfg_ = readParameters(pnh_);
-    base_ = loadStaticMap(cfg_, baseLattice_);
+    base_ = loadStaticMap(cfg_, baseLattice_, source_);
+    frames_.frame_id = cfg_.node.frame_id;
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -134,9 +139,11 @@ void PlannerNodelet::onInit() {
   tfListener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh_, true);
   planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  mapMarkerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("map_markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
 
-  publishMarkers(*world_, nullptr);  // the lattice bounds and the infeasible region, at once
+  publishMapMarkers();               // the seabed (or voxels) and the lattice box, at once
+  publishMarkers(*world_, nullptr);
   worker_ = std::thread([this] {
     while (!stop_) guarded("the planning worker", [this] { workerLoop(); });
   });
@@ -570,80 +577,14 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
-  visualization_msgs::MarkerArray arr;
-  const ros::Time now = ros::Time::now();
-  const LatticeGeometry& g = w.lattice.geometry();
-  auto marker = [&](const char* ns, int type) {
-    visualization_msgs::Marker m;
-    m.header.frame_id = cfg_.node.frame_id;
-    m.header.stamp = now;
-    m.ns = ns;
-    m.id = 0;
-    m.type = type;
-    m.action = visualization_msgs::Marker::ADD;
-    m.pose.orientation.w = 1;
-    m.color.a = 1;
-    return m;
-  };
-  const double width = 0.05 * std::min(g.spacing.x(), g.spacing.y());
-  {  // lattice bounds: the 12 edges of the box the nodes span (± half a spacing)
-    auto m = marker("bounds", visualization_msgs::Marker::LINE_LIST);
-    const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
-    for (int a = 0; a < 3; ++a)
-      for (int c = 0; c < 4; ++c) {
-        Vec3 p = lo, q;
-        const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
-        if (c & 1) p[b1] = hi[b1];
-        if (c & 2) p[b2] = hi[b2];
-        q = p;
-        q[a] = hi[a];
-        m.points.push_back(point(p));
-        m.points.push_back(point(q));
-      }
-    m.scale.x = width / 2;
-    m.color.r = m.color.g = m.color.b = 0.8f;
-    arr.markers.push_back(m);
-  }
-  {  // infeasible nodes (seabed, depth limit, obstacles)
-    auto m = marker("infeasible", visualization_msgs::Marker::CUBE_LIST);
-    const auto& F = w.lattice.feasibility();
-    for (int k = 0; k < g.shape[2]; ++k)
-      for (int j = 0; j < g.shape[1]; ++j)
-        for (int i = 0; i < g.shape[0] && m.points.size() < 200000; ++i)
-          if (!F(i, j, k)) m.points.push_back(point(g.position(Index3(i, j, k))));
-    m.scale.x = g.spacing.x() / 3, m.scale.y = g.spacing.y() / 3, m.scale.z = g.spacing.z() / 3;
-    m.color.r = 0.8f, m.color.g = 0.3f, m.color.b = 0.1f, m.color.a = 0.35f;
-    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
-    arr.markers.push_back(m);
-  }
-  {  // live obstacle boxes from ~cloud_in
-    auto m = marker("obstacles", visualization_msgs::Marker::CUBE_LIST);
-    for (const Vec3& p : w.map->points()) m.points.push_back(point(p));
-    const Vec3 size = 2 * w.map->halfExtent();
-    m.scale.x = size.x(), m.scale.y = size.y(), m.scale.z = size.z();
-    m.color.r = 1.0f, m.color.g = 0.1f, m.color.b = 0.1f, m.color.a = 0.6f;
-    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
-    arr.markers.push_back(m);
-  }
-  {  // the path
-    auto m = marker("path", visualization_msgs::Marker::LINE_STRIP);
-    if (path)
-      for (const auto& ps : path->poses) m.points.push_back(ps.pose.position);
-    m.scale.x = width;
-    m.color.r = 0.1f, m.color.g = 0.9f, m.color.b = 0.2f;
-    if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;
-    arr.markers.push_back(m);
-  }
-  {  // the raw lattice path behind a refined one, thinner and blue
-    auto m = marker("raw_path", visualization_msgs::Marker::LINE_STRIP);
-    if (path)
-      for (const Vec3& p : lastRaw_) m.points.push_back(point(p));
-    m.scale.x = width / 2;
-    m.color.r = 0.2f, m.color.g = 0.4f, m.color.b = 1.0f, m.color.a = 0.8f;
-    if (m.points.size() < 2) m.action = visualization_msgs::Marker::DELETE;
-    arr.markers.push_back(m);
-  }
-  markerPub_.publish(arr);
+  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  markerPub_.publish(pathMarkers(path, lastRaw_, w.map->points(), w.map->halfExtent(),
+                                 w.lattice.geometry(), view));
+}
+
+void PlannerNodelet::publishMapMarkers() {
+  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  mapMarkerPub_.publish(mapMarkers(*source_, baseLattice_.geometry(), view));
 }
 
 }  // namespace iaco3d::ros1

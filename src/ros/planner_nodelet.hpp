@@ -3,7 +3,8 @@
 // Subscribes  ~start, ~goal (geometry_msgs/PoseStamped), ~odom (nav_msgs/Odometry, when
 //             ~start_from_odom), ~cloud_in (sensor_msgs/PointCloud2: occupied points)
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
-//             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched),
+//             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched: the plan),
+//             ~map_markers (visualization_msgs/MarkerArray, latched: the map, once per map),
 //             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got)
 // Service     ~make_plan (nav_msgs/GetPlan)
 //
@@ -39,6 +40,8 @@
 
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
+#include "../map_sources.hpp"
+#include "frames.hpp"
 #include "iaco3d/request.hpp"
 #include "parameters.hpp"
 
@@ -123,12 +126,17 @@ class PlannerNodelet : public nodelet::Nodelet {
   void publishRejection(const std::string& status, const std::string& message,
                         const std::string& origin, bool replaces = true);
   nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp) const;
-  /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
+  /// ~markers (map_markers.hpp pathMarkers): the path, and lastRaw_ (the raw lattice path) when
+  /// the path shown is the refined one, its ends, the live obstacles.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
+  /// ~map_markers, latched, once per map (map_markers.hpp mapMarkers): seabed or voxels, box.
+  void publishMapMarkers();
 
   Config cfg_;
   std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
   Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
+  std::shared_ptr<const AnySourceMap> source_;  // the same map by type, for ~map_markers
+  Frames frames_;                               // grid_frame -> frame_id (every output)
   ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;
   // Own callback queues and spinners for the topics and the service: the service may plan for a
   // while without delaying goals, and nothing goes through the nodelet's queue, which (nodelet
@@ -137,7 +145,7 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::CallbackQueue topicQueue_, serviceQueue_;
   std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
-  ros::Publisher planPub_, markerPub_, statusPub_;
+  ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_;
   ros::ServiceServer planSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tfListener_;
