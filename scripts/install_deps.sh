@@ -17,3 +17,6 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
   python3-rosservice python3-diagnostic-msgs \
   python3-sensor-msgs python3-tf2-msgs python3-visualization-msgs python3-nodelet
+# RViz and its screenshot (scripts/rviz_snapshot.sh): rviz under Xvfb (xvfb-run needs xauth), the
+# screen grab (python3-pil's ImageGrab over XCB), rospy and tf2 for the script's client.
+$APT rviz xvfb xauth python3-pil python3-rospy python3-tf2-ros python3-yaml

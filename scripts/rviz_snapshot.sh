@@ -72,7 +72,7 @@ snapshot() {
   # Wait for the map markers, send the ends, wait for the plan, write the view.
   if ! timeout 120 $PY - "$start" "$goal" "$REPO/config/iaco3d.rviz" "$TMP/view.rviz" \
     "$exaggeration" "$yaw" "$pitch" <<'EOF'; then
-import math, re, sys
+import math, os, re, sys
 import rospy, tf2_ros
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -133,9 +133,22 @@ if len(plan.poses) < 2:
     sys.exit("no path on ~plan: " + status[-1].message)
 
 # The view: orbit about the box's centre, far enough to show the whole box (45 deg field of view).
+# RViz's camera clips everything beyond 100 km (Ogre's default far clip distance, which RViz 1.14
+# does not change): a larger map is framed on the path instead (its box, half as large again).
+FAR_CLIP = 100000.0
 centre = [(a + b) / 2 for a, b in zip(lo, hi)]
 diag = math.dist(lo, hi)
-distance = 1.05 * diag
+distance = 1.1 * diag
+if distance + diag / 2 > 0.9 * FAR_CLIP:
+    xs = [q.pose.position.x for q in plan.poses]
+    ys = [q.pose.position.y for q in plan.poses]
+    plo = [min(xs), min(ys), lo[2]]
+    phi = [max(xs), max(ys), hi[2]]
+    centre = [(a + b) / 2 for a, b in zip(plo, phi)]
+    half = [max(0.75 * (b - a), 5000.0) for a, b in zip(plo[:2], phi[:2])]
+    diag = math.dist((0, 0, lo[2]), (2 * half[0], 2 * half[1], hi[2]))
+    distance = min(1.1 * diag, 0.6 * FAR_CLIP)
+    print("map larger than RViz's 100 km far clip: view framed on the path, distance %.0f m" % distance)
 view = """    Current:
       Class: rviz/Orbit
       Distance: %g
@@ -156,7 +169,8 @@ view = """    Current:
 """ % (distance, centre[0], centre[1], centre[2], distance / 1000, pitch, yaw)
 text = open(template).read()
 text = re.sub(r"    Current:\n(?:      .*\n|        .*\n)*    Saved: ~\n", view, text)
-text = text.replace("Hide Left Dock: false", "Hide Left Dock: true")
+if os.environ.get("IACO3D_SNAPSHOT_PANELS") != "1":  # the 3D view alone (=1: keep the panels)
+    text = re.sub(r"Panels:\n(?:  .*\n)*", "Panels: []\n", text, count=1)
 if exaggeration != 1:  # ~plan is true to scale: it would lie below the exaggerated markers
     text = re.sub(r"(      Enabled: )true(\n(?:      .*\n)*?      Name: iaco3d plan\n)", r"\1false\2", text)
 open(out, "w").write(text)
@@ -176,14 +190,22 @@ from PIL import ImageChops, ImageGrab
 time.sleep(15)
 last = None
 for attempt in range(24):
+    # The 3D view alone: below the menu and tool bars, above the status bar (its fps counter
+    # changes every frame), inside the two dock handles (RViz 1.14 at 1280 x 800, no panels).
     img = ImageGrab.grab(xdisplay=os.environ["DISPLAY"]).convert("RGB")
+    if os.environ.get("IACO3D_SNAPSHOT_PANELS") != "1":
+        img = img.crop((16, 62, 1264, 770))
     colours = len(img.getcolors(1 << 20) or [])
     if last is not None and colours > 500 and ImageChops.difference(img, last).getbbox() is None:
         img.save(sys.argv[1])
         print("saved", sys.argv[1], img.size, colours, "colours")
         sys.exit(0)
+    if last is not None:
+        print("attempt", attempt, colours, "colours, changed", ImageChops.difference(img, last).getbbox())
     last = img
     time.sleep(5)
+if last is not None:
+    last.save(sys.argv[1] + ".unsettled.png")
 sys.exit("the picture did not settle")
 EOF
     rc=$?
@@ -205,14 +227,15 @@ EOF
 
 case "$WHICH" in
   steep | all)
-    # The continental slope off Vancouver Island (README's first command), exaggerated 4 times.
-    snapshot steep_slope "$REPO/data/b_steep_slope_21x21.asc" 280300,5344800,-600 300300,5342800,-250 \
+    # The continental slope off Vancouver Island, exaggerated 4 times: README's index request
+    # (--start-index 0,17,4 --goal-index 20,4,8), from the deep north-west up to the south-east.
+    snapshot steep_slope "$REPO/data/b_steep_slope_21x21.asc" 280300,5343800,-729 300300,5330800,-243 \
       4 4.0 0.55
     ;;&
   coast | all)
     # Round Cape Flattery on the real coast (land and NODATA), README's routed request.
     snapshot coast "$REPO/data/e_juan_de_fuca_coast_179x106.asc" 424200,5346300,-100 363200,5333300,-50 \
-      15 4.5 0.7 _clearance:=20 _levels:=31
+      5 4.71 1.05 _clearance:=20 _levels:=31
     ;;
   steep | coast | all) ;;
   *) echo "usage: $0 [steep|coast|all]" >&2; exit 2 ;;

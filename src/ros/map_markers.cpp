@@ -162,7 +162,8 @@ int seabedStride(int ncols, int nrows, std::size_t maxTriangles) {
 }
 
 visualization_msgs::Marker seabedMesh(const BathymetryGrid& grid, const MarkerView& view) {
-  visualization_msgs::Marker m = blankMarker(view, "seabed", visualization_msgs::Marker::TRIANGLE_LIST);
+  visualization_msgs::Marker m =
+      blankMarker(view, "seabed", visualization_msgs::Marker::TRIANGLE_LIST);
   const SampledSeabed s = sample(grid);
   const auto [shallow, deep] = depthRange(grid);
   const double land = highestLand(grid);
@@ -193,7 +194,7 @@ visualization_msgs::Marker seabedMesh(const BathymetryGrid& grid, const MarkerVi
 double markerWidth(const LatticeGeometry& g) {
   const Vec3 extent = g.spacing.cwiseProduct((g.shape - 1).cast<double>().matrix());
   return std::max(0.05 * std::min(g.spacing.x(), g.spacing.y()),
-                  std::max(extent.x(), extent.y()) / 400);
+                  std::max(extent.x(), extent.y()) / 250);
 }
 
 visualization_msgs::Marker latticeBox(const LatticeGeometry& g, const MarkerView& view) {
@@ -220,7 +221,8 @@ visualization_msgs::Marker legend(const std::string& text, const LatticeGeometry
   visualization_msgs::Marker m =
       blankMarker(view, "legend", visualization_msgs::Marker::TEXT_VIEW_FACING);
   const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
-  const double height = 6 * markerWidth(g);
+  const Vec3 extent = hi - lo;
+  const double height = std::max(extent.x(), extent.y()) / 40;
   const Vec3 at((lo.x() + hi.x()) / 2, hi.y(), hi.z());
   m.pose.position = view.place(at);
   m.pose.position.z += 2 * height;
@@ -244,8 +246,8 @@ bool occupiedBins(const octomap::OcTree& tree, int level, std::size_t maxCubes,
     const long long n = std::max(1LL, std::llround(size / res));  // voxels per axis of this leaf
     const octomap::point3d c = it.getCoordinate();
     const double off = size / 2 - res / 2;
-    const octomap::OcTreeKey k0 =
-        tree.coordToKey(octomap::point3d(float(c.x() - off), float(c.y() - off), float(c.z() - off)));
+    const octomap::OcTreeKey k0 = tree.coordToKey(
+        octomap::point3d(float(c.x() - off), float(c.y() - off), float(c.z() - off)));
     std::array<std::uint32_t, 3> b0, b1;
     for (int a = 0; a < 3; ++a)
       b0[a] = std::uint32_t(k0[a]) >> level, b1[a] = std::uint32_t(k0[a] + n - 1) >> level;
@@ -340,7 +342,8 @@ visualization_msgs::MarkerArray mapMarkers(const AnySourceMap& map, const Lattic
   const visualization_msgs::MarkerArray own = std::visit(
       [&](const auto& m) {
         using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, BathymetryMap>) return bathymetryMarkers(m, g, view);
+        if constexpr (std::is_same_v<M, BathymetryMap>)
+          return bathymetryMarkers(m, g, view);
 #ifdef IACO3D_HAVE_OCTOMAP
         else
           return octomapMarkers(m, g, view);
@@ -367,15 +370,15 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
   if (path && path->poses.size() >= 2) {
     Marker m = blankMarker(view, "path", Marker::LINE_STRIP);
     for (const auto& ps : path->poses)
-      m.points.push_back(view.placeOutput(
-          Vec3(ps.pose.position.x, ps.pose.position.y, ps.pose.position.z)));
+      m.points.push_back(
+          view.placeOutput(Vec3(ps.pose.position.x, ps.pose.position.y, ps.pose.position.z)));
     m.scale.x = width;
-    m.color = rgba(1.0, 0.45, 0.0);  // orange: the path a vehicle follows
+    m.color = rgba(0.95, 0.05, 0.45);  // magenta-red: the path a vehicle follows
     add(m);
     const auto end = [&](const char* ns, const geometry_msgs::Point& p, std_msgs::ColorRGBA c) {
       Marker s = blankMarker(view, ns, Marker::SPHERE);
       s.pose.position = p;
-      s.scale.x = s.scale.y = s.scale.z = 5 * width;
+      s.scale.x = s.scale.y = s.scale.z = 6 * width;
       s.color = c;
       add(s);
     };
@@ -394,7 +397,7 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
     for (const Vec3& p : obstacles) m.points.push_back(view.place(p));
     m.scale.x = 2 * halfExtent.x(), m.scale.y = 2 * halfExtent.y();
     m.scale.z = 2 * halfExtent.z() * view.exaggeration;
-    m.color = rgba(0.9, 0.1, 0.8, 0.6);  // magenta: live ~cloud_in obstacles
+    m.color = rgba(1.0, 0.55, 0.0, 0.7);  // orange: live ~cloud_in obstacles
     add(m);
   }
   return arr;

@@ -66,8 +66,8 @@ visualization_msgs::Marker latticeBox(const LatticeGeometry& g, const MarkerView
 visualization_msgs::Marker legend(const std::string& text, const LatticeGeometry& g,
                                   const MarkerView& view);
 
-/// The marker line width [m] for a lattice: 5 % of a horizontal spacing, and at least 1/400 of
-/// the horizontal extent (about 3 px when RViz shows the whole map).
+/// The marker line width [m] for a lattice: 5 % of a horizontal spacing, and at least 1/250 of
+/// the horizontal extent (about 4 px when RViz shows the whole map).
 double markerWidth(const LatticeGeometry& g);
 
 #ifdef IACO3D_HAVE_OCTOMAP

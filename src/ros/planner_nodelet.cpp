@@ -142,7 +142,7 @@ void PlannerNodelet::onInit() {
   mapMarkerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("map_markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
 
-  publishMapMarkers();               // the seabed (or voxels) and the lattice box, at once
+  publishMapMarkers();  // the seabed (or voxels) and the lattice box, at once
   publishMarkers(*world_, nullptr);
   worker_ = std::thread([this] {
     while (!stop_) guarded("the planning worker", [this] { workerLoop(); });

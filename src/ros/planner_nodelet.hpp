@@ -38,10 +38,10 @@
 
 #include <Eigen/Geometry>
 
-#include "iaco3d/maps/any_map.hpp"
-#include "iaco3d/maps/obstacle_map.hpp"
 #include "../map_sources.hpp"
 #include "frames.hpp"
+#include "iaco3d/maps/any_map.hpp"
+#include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/request.hpp"
 #include "parameters.hpp"
 
@@ -133,8 +133,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   void publishMapMarkers();
 
   Config cfg_;
-  std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
-  Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
+  std::shared_ptr<const AnyMap> base_;          // the static map from ~map_file
+  Lattice baseLattice_;                         // its lattice, before any ~cloud_in obstacles
   std::shared_ptr<const AnySourceMap> source_;  // the same map by type, for ~map_markers
   Frames frames_;                               // grid_frame -> frame_id (every output)
   ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;

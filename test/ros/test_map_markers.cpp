@@ -16,6 +16,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -49,14 +50,18 @@ std::optional<Received> receive(const std::string& topic, double seconds) {
   std::mutex m;
   std::optional<Received> got;
   ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe<MarkerArray>(
-      topic, 1, [&](const ros::MessageEvent<MarkerArray const>& ev) {
+  // The full event carries the connection header, which says whether the topic is latched.
+  const boost::function<void(const ros::MessageEvent<MarkerArray const>&)> cb =
+      [&](const ros::MessageEvent<MarkerArray const>& ev) {
         std::lock_guard<std::mutex> lk(m);
         if (got) return;
         const auto& h = ev.getConnectionHeader();
         const auto it = h.find("latching");
         got = Received{*ev.getMessage(), it != h.end() && it->second == "1"};
-      });
+      };
+  ros::SubscribeOptions ops;
+  ops.initByFullCallbackType<const ros::MessageEvent<MarkerArray const>&>(topic, 1, cb);
+  ros::Subscriber sub = nh.subscribe(ops);
   waitFor(
       [&] {
         std::lock_guard<std::mutex> lk(m);
@@ -83,7 +88,7 @@ Vec3 gridToOutput(const iaco3d::ros1::Config& cfg) {
 /// The planner's map and lattice, loaded from its own parameters as the node does.
 struct Fixture {
   iaco3d::ros1::Config cfg;
-  iaco3d::LoadedMap map;
+  std::shared_ptr<iaco3d::LoadedMap> map;
   Vec3 shift;
   MarkerArray markers;
   std::map<std::string, Marker> byNs;
@@ -100,7 +105,7 @@ struct Fixture {
 #ifdef IACO3D_HAVE_OCTOMAP
     o.unknown = f.cfg.octomap.unknown;
 #endif
-    f.map = iaco3d::loadMap(o);
+    f.map = std::make_shared<iaco3d::LoadedMap>(iaco3d::loadMap(o));
     f.shift = gridToOutput(f.cfg);
     const auto got = receive(kNs + "/map_markers", 20);
     EXPECT_TRUE(got) << "no message on " << kNs << "/map_markers";
@@ -125,22 +130,23 @@ void expectLocalFrameAndBox(const Fixture& f) {
   const Marker& box = f.byNs.at("bounds");
   EXPECT_EQ(box.type, Marker::LINE_LIST);
   ASSERT_EQ(box.points.size(), 24u);
-  const iaco3d::LatticeGeometry& g = f.map.lattice.geometry();
-  const Vec3 lo = f.shown(g.origin - g.spacing / 2), hi = f.shown(g.position(g.shape - 1) + g.spacing / 2);
+  const iaco3d::LatticeGeometry& g = f.map->lattice.geometry();
+  const Vec3 lo = f.shown(g.origin - g.spacing / 2),
+             hi = f.shown(g.position(g.shape - 1) + g.spacing / 2);
   for (const auto& p : box.points)
     for (int a = 0; a < 3; ++a) {
       const double v = a == 0 ? p.x : a == 1 ? p.y : p.z;
       EXPECT_TRUE(std::abs(v - lo[a]) < 1e-6 * (1 + std::abs(lo[a])) ||
                   std::abs(v - hi[a]) < 1e-6 * (1 + std::abs(hi[a])))
-          << "box corner coordinate " << v << " on axis " << a << " is neither " << lo[a]
-          << " nor " << hi[a];
+          << "box corner coordinate " << v << " on axis " << a << " is neither " << lo[a] << " nor "
+          << hi[a];
     }
   EXPECT_TRUE(f.byNs.count("legend"));
 }
 
 TEST(MapMarkers, TheSeabedArrivesLatchedAsABoundedDepthColouredMeshInTheLocalFrame) {
   const Fixture f = Fixture::make();
-  ASSERT_EQ(f.map.source, "bathymetry");
+  ASSERT_EQ(f.map->source, "bathymetry");
   ASSERT_NE(f.cfg.node.marker_exaggeration, 1.0) << "map_markers.test sets an exaggeration";
   ASSERT_FALSE(f.markers.markers.empty());
   EXPECT_EQ(f.markers.markers.front().action, Marker::DELETEALL);  // a new map replaces the old
@@ -152,12 +158,13 @@ TEST(MapMarkers, TheSeabedArrivesLatchedAsABoundedDepthColouredMeshInTheLocalFra
   ASSERT_EQ(mesh.points.size() % 3, 0u);
   ASSERT_EQ(mesh.colors.size(), mesh.points.size());
   EXPECT_LE(mesh.points.size() / 3, iaco3d::ros1::kMaxSeabedTriangles);
-  const auto& grid = std::get<iaco3d::BathymetryMap>(f.map.map).grid();
+  const auto& grid = std::get<iaco3d::BathymetryMap>(f.map->map).grid();
   // Each vertex sits on a cell centre, local, with the cell's elevation exaggerated (NODATA: 0).
   std::size_t land = 0, noData = 0;
   for (const auto& p : mesh.points) {
     const Vec3 g = Vec3(p.x, p.y, 0) - f.shift;
-    const double fi = (g.x() - grid.xll) / grid.cell - 0.5, fj = (g.y() - grid.yll) / grid.cell - 0.5;
+    const double fi = (g.x() - grid.xll) / grid.cell - 0.5,
+                 fj = (g.y() - grid.yll) / grid.cell - 0.5;
     const int i = int(std::lround(fi)), j = int(std::lround(fj));
     ASSERT_NEAR(fi, i, 1e-6);
     ASSERT_NEAR(fj, j, 1e-6);
@@ -186,10 +193,11 @@ TEST(MapMarkers, APlanPutsThePathAndItsEndsOnTheSameExaggeratedPicture) {
   };
   std::mutex m;
   std::optional<nav_msgs::Path> plan;
-  ros::Subscriber sub = nh.subscribe<nav_msgs::Path>(kNs + "/plan", 5, [&](const nav_msgs::Path::ConstPtr& p) {
-    std::lock_guard<std::mutex> lk(m);
-    if (p->poses.size() >= 2) plan = *p;
-  });
+  ros::Subscriber sub =
+      nh.subscribe<nav_msgs::Path>(kNs + "/plan", 5, [&](const nav_msgs::Path::ConstPtr& p) {
+        std::lock_guard<std::mutex> lk(m);
+        if (p->poses.size() >= 2) plan = *p;
+      });
   ros::Publisher start = nh.advertise<geometry_msgs::PoseStamped>(kNs + "/start", 1, true);
   ros::Publisher goal = nh.advertise<geometry_msgs::PoseStamped>(kNs + "/goal", 1, true);
   ASSERT_TRUE(waitFor([&] { return start.getNumSubscribers() && goal.getNumSubscribers(); }, 10));
@@ -231,7 +239,7 @@ TEST(MapMarkers, APlanPutsThePathAndItsEndsOnTheSameExaggeratedPicture) {
 #ifdef IACO3D_HAVE_OCTOMAP
 TEST(MapMarkersOctomap, TheOccupiedVoxelsArriveLatchedAsABoundedCubeListInTheLocalFrame) {
   const Fixture f = Fixture::make();
-  ASSERT_EQ(f.map.source, "octomap");
+  ASSERT_EQ(f.map->source, "octomap");
   expectLocalFrameAndBox(f);
   EXPECT_FALSE(f.byNs.count("seabed"));
   ASSERT_TRUE(f.byNs.count("voxels"));
@@ -239,7 +247,7 @@ TEST(MapMarkersOctomap, TheOccupiedVoxelsArriveLatchedAsABoundedCubeListInTheLoc
   EXPECT_EQ(v.type, Marker::CUBE_LIST);
   EXPECT_LE(v.points.size(), iaco3d::ros1::kMaxVoxelCubes);
   ASSERT_FALSE(v.points.empty());
-  const auto& map = std::get<iaco3d::OctomapMap>(f.map.map);
+  const auto& map = std::get<iaco3d::OctomapMap>(f.map->map);
   const double e = f.cfg.node.marker_exaggeration;
   // The test tree is small: one cube per occupied voxel, each on an occupied voxel of the tree.
   EXPECT_DOUBLE_EQ(v.scale.x, map.resolution());

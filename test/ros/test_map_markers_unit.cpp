@@ -43,9 +43,7 @@ TEST(MapMarkers, TheStrideKeepsTheMeshWithinItsBoundAndNoCoarserThanNeeded) {
   EXPECT_EQ(seabedStride(179, 106), 1);  // the bundled coast: 2 * 178 * 105 triangles
   for (const auto& [nx, ny] : {std::pair{2000, 1500}, {5000, 5000}, {317, 20000}, {1, 500}}) {
     const int s = seabedStride(nx, ny);
-    const auto tris = [&](long long st) {
-      return 2 * ((nx - 2 + st) / st) * ((ny - 2 + st) / st);
-    };
+    const auto tris = [&](long long st) { return 2 * ((nx - 2 + st) / st) * ((ny - 2 + st) / st); };
     EXPECT_LE(tris(s), (long long)iaco3d::ros1::kMaxSeabedTriangles) << nx << " x " << ny;
     if (s > 1) EXPECT_GT(tris(s - 1), (long long)iaco3d::ros1::kMaxSeabedTriangles);
   }
