@@ -205,6 +205,9 @@ Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e
     return n;
   }
   if (!e.position) throw InvalidInput(std::string(what) + " is missing: give a position or index");
+  if (!(e.tolerance_m >= 0) || !std::isfinite(e.tolerance_m))
+    throw InvalidInput(std::string(what) + " tolerance = " + str(e.tolerance_m) +
+                       " m: allowed a finite distance >= 0");
   try {
     return snapToLattice(lattice, map, *e.position, what);
   } catch (const InvalidInput& first) {
@@ -348,7 +351,14 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
                         PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
-  const RoutePlan<Map> route(map, lattice, o.start, o.goal, po, until);
+  std::optional<RoutePlan<Map>> built;
+  try {
+    built.emplace(map, lattice, o.start, o.goal, po, until);
+  } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
+    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
+    return;
+  }
+  const RoutePlan<Map>& route = *built;
   o.route = route.summary();
   if (!route.reachable()) {
     o.status = statusOf(route.status());
@@ -404,6 +414,12 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   // Stage 2: the pitch limit sets the vertical move window, then the search graph.
   o.search = options.planner.search;
   applyPitchWindow(o.search, lattice.geometry(), o.start, o.goal, options.refine);
+  if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
+    // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
+    // route does (issue 9: a path whenever one exists).
+    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);
+    return done();
+  }
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {
