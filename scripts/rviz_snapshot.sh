@@ -133,8 +133,8 @@ if len(plan.poses) < 2:
     sys.exit("no path on ~plan: " + status[-1].message)
 
 # The view: orbit about the box's centre, far enough to show the whole box (45 deg field of view).
-# RViz's camera clips everything beyond 100 km (Ogre's default far clip distance, which RViz 1.14
-# does not change): a larger map is framed on the path instead (its box, half as large again).
+# RViz's camera showed nothing beyond 100 km (Ogre's default far clip distance, which RViz 1.14
+# appears to keep): a larger map is framed on the path instead (its box, half as large again).
 FAR_CLIP = 100000.0
 centre = [(a + b) / 2 for a, b in zip(lo, hi)]
 diag = math.dist(lo, hi)
@@ -204,9 +204,9 @@ for attempt in range(24):
         print("attempt", attempt, colours, "colours, changed", ImageChops.difference(img, last).getbbox())
     last = img
     time.sleep(5)
-if last is not None:
-    last.save(sys.argv[1] + ".unsettled.png")
-sys.exit("the picture did not settle")
+if last is not None:  # the last grab, to see what went wrong
+    last.save("/tmp/" + os.path.basename(sys.argv[1]) + ".unsettled.png")
+sys.exit("the picture did not settle (last grab: /tmp/" + os.path.basename(sys.argv[1]) + ".unsettled.png)")
 EOF
     rc=$?
     kill $rviz
