@@ -272,10 +272,13 @@ class Planner : public ::testing::Test {
   std::shared_ptr<iaco3d::BathymetryMap> map_;
   iaco3d::Lattice lattice_;
   ros::Publisher startPub_, odomPub_, goalPub_, cloudPub_;
-  ros::Subscriber pathSub_, statusSub_;
   std::mutex mutex_;
   std::vector<nav_msgs::Path> paths_;
   std::vector<diagnostic_msgs::DiagnosticStatus> statuses_;
+  // After the data their callbacks fill, so that they are destroyed (unsubscribed) first: a
+  // message arriving while the fixture is torn down crashed the client now and then (SIGSEGV
+  // after the last test, no result file).
+  ros::Subscriber pathSub_, statusSub_;
   Vec3 start_, goal_;
 };
 
