@@ -17,6 +17,7 @@ start_source: auto           # start of a ~goal's plan: auto = ~start, else ~odo
 start_from_odom: false       # same as start_source odom (kept for old configurations) (true/false)
 transform_timeout: 0.1       # how long to wait for a tf2 transform into grid_frame [s] (0 .. 10)
 publish_raw_path: false      # publish the raw lattice path instead of the refined one (refine.hpp) (true/false)
+marker_exaggeration: 1       # vertical exaggeration of the RViz markers (z times it; ~plan stays true) (0.01 .. 1000)
 
 # --- map (bathymetry feasibility)
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)

@@ -23,3 +23,6 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
 $APT ros-message-generation ros-message-runtime python3-gencpp python3-genmsg python3-genpy \
   ros-std-msgs ros-geometry-msgs libstd-msgs-dev \
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+# RViz and its screenshot (scripts/rviz_snapshot.sh): rviz under Xvfb (xvfb-run needs xauth), the
+# screen grab (python3-pil's ImageGrab over XCB), rospy and tf2 for the script's client.
+$APT rviz xvfb xauth python3-pil python3-rospy python3-tf2-ros python3-yaml

@@ -31,6 +31,7 @@ BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOption
   b.lattice = std::move(m.lattice);
   b.file = file;
   b.source = m.source;
+  b.typed = std::make_shared<const AnySourceMap>(m.map);
   b.map = std::visit(
       [&b](auto& map) {
         b.corner = lowerLeftCorner(map);

@@ -22,6 +22,7 @@ struct BaseMap {
   std::string file;    ///< the file it came from
   std::string source;  ///< kName of the map source that read it ("bathymetry", "octomap")
   Vec3 corner = Vec3::Zero();  ///< its lower-left corner at z = 0: the default map_origin
+  std::shared_ptr<const AnySourceMap> typed;  ///< the same map by its own type (~map_markers)
 };
 
 /// The map-source options (src/map_sources.hpp) of `file` with the node's map parameters

@@ -53,6 +53,8 @@ struct NodeOptions {
   double transform_timeout = 0.1;  ///< how long to wait for a tf2 transform [s]
   /// Publish the raw lattice path (one pose per plane) instead of the refined one.
   bool publish_raw_path = false;
+  /// Vertical exaggeration of the RViz markers (z multiplied by it; ~plan stays true).
+  double marker_exaggeration = 1.0;
 
   /// The numeric, boolean and enum node options (the frames, map_origin and spacing are handled
   /// by name).
@@ -76,6 +78,9 @@ struct NodeOptions {
     v(publish_raw_path,
       FieldInfo{"publish_raw_path", "", 0, 1,
                 "publish the raw lattice path instead of the refined one (refine.hpp)"});
+    v(marker_exaggeration,
+      FieldInfo{"marker_exaggeration", "", 0.01, 1000,
+                "vertical exaggeration of the RViz markers (z times it; ~plan stays true)"});
   }
 };
 

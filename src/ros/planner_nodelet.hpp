@@ -4,7 +4,8 @@
 //             ~start_source is auto or odom), ~cloud_in (sensor_msgs/PointCloud2: occupied
 //             points); inputs in frame_id, grid_frame or any frame tf2 reaches
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
-//             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched),
+//             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched: the plan),
+//             ~map_markers (visualization_msgs/MarkerArray, latched: the map, once per map),
 //             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got),
 //             /diagnostics (diagnostics.hpp), ~map_bounds (iaco3d/MapBounds, latched),
 //             all in frame_id; the static transform grid_frame -> frame_id on /tf_static
@@ -50,6 +51,7 @@
 
 #include <Eigen/Geometry>
 
+#include "../map_sources.hpp"
 #include "diagnostics.hpp"
 #include "frames.hpp"
 #include "iaco3d/LoadMap.h"
@@ -165,13 +167,17 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// The path in frame_id: each pose faces along the path, the last one takes `goal`.
   nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp,
                         const Eigen::Quaterniond& goal = Eigen::Quaterniond::Identity()) const;
-  /// Also shows lastRaw_ (the raw lattice path) when the path shown is the refined one.
+  /// ~markers (map_markers.hpp pathMarkers): the path, and lastRaw_ (the raw lattice path) when
+  /// the path shown is the refined one, its ends, the live obstacles.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
+  /// ~map_markers, latched, once per map (map_markers.hpp mapMarkers): seabed or voxels, box.
+  void publishMapMarkers();
 
   Config cfg_;
-  Frames frames_;                       // grid_frame, frame_id and map_origin (frames.hpp)
-  std::shared_ptr<const AnyMap> base_;  // the static map from ~map_file
-  Lattice baseLattice_;                 // its lattice, before any ~cloud_in obstacles
+  Frames frames_;                               // grid_frame, frame_id, map_origin (frames.hpp)
+  std::shared_ptr<const AnyMap> base_;          // the static map from ~map_file
+  Lattice baseLattice_;                         // its lattice, before any ~cloud_in obstacles
+  std::shared_ptr<const AnySourceMap> source_;  // the same map by type, for ~map_markers
   ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;
   // Own callback queues and spinners for the topics and the service: the service may plan for a
   // while without delaying goals, and nothing goes through the nodelet's queue, which (nodelet
@@ -180,7 +186,7 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::CallbackQueue topicQueue_, serviceQueue_;
   std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
-  ros::Publisher planPub_, markerPub_, statusPub_, boundsPub_;
+  ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_, boundsPub_;
   ros::ServiceServer planSrv_, loadMapSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tfListener_;
