@@ -211,6 +211,23 @@ TEST(OctomapDistanceField, DefaultLatticeIsTheResolutionUpToAMillionNodes) {
   const OctomapMap wider(tree, {}, Box3{Vec3(0, 0, -25), Vec3(100.5, 50, 0)});
   EXPECT_DOUBLE_EQ(wider.defaultGeometry().spacing.x(), 1.0);
 }
+
+// A map asked a few segments never pays for the field (the fuzzer's OctoMap harness timed out
+// building a 2^24-sample field for three queries); past kFieldAfterQueries it is built and the
+// answers are the same.
+TEST(OctomapDistanceField, AFewQueriesDoNotBuildTheFieldManyDo) {
+  const auto tree = randomTree(3, 0.5, 16, 0.03);
+  const OctomapMap m(tree, {0.5, UnknownSpace::kOccupied}, Box3{Vec3::Zero(), Vec3::Constant(8)});
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> u(0.1, 7.9);
+  std::vector<std::pair<Vec3, Vec3>> segs;
+  for (int n = 0; n < 2 * OctomapMap::kFieldAfterQueries; ++n)
+    segs.push_back({Vec3(u(gen), u(gen), u(gen)), Vec3(u(gen), u(gen), u(gen))});
+  for (int n = 0; n < 10; ++n) m.isSegmentFree(segs[n].first, segs[n].second);
+  EXPECT_FALSE(m.fieldBuilt());
+  for (const auto& [a, b] : segs) EXPECT_EQ(m.isSegmentFree(a, b), m.isSegmentFreeExactly(a, b));
+  EXPECT_TRUE(m.fieldBuilt());
+}
 #endif
 
 }  // namespace

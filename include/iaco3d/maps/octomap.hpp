@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -309,14 +310,21 @@ class OctomapMap {
     return !blocked;
   }
 
-  /// Exact. A segment whose every point the distance field (built on first use) proves far
-  /// enough from every obstacle is free at once; any other goes through the exact test.
+  /// Exact. Once the map has answered kFieldAfterQueries segment queries (so that building the
+  /// distance field pays off: a few queries never build it), a segment whose every point the
+  /// field proves far enough from every obstacle is free at once; any other goes through the
+  /// exact test. The answer is the same either way.
   bool isSegmentFree(const Vec3& a, const Vec3& b) const {
     if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
       return false;
-    if (provenFreeByField(a, b)) return true;
+    if (fieldPaysOff() && provenFreeByField(a, b)) return true;
     return isSegmentFreeExactly(a, b);
   }
+
+  /// Segment queries answered by the exact test alone before the distance field is built.
+  static constexpr long long kFieldAfterQueries = 4096;
+  /// Whether the distance field has been built (by isSegmentFree or provenFreeByField).
+  bool fieldBuilt() const { return lazy_->built.load(std::memory_order_acquire); }
 
   /// True when the distance field alone proves every point of the segment a–b (inside the
   /// bounds) free: sphere tracing on the field's exact sample distances keeps the clearance (and
@@ -615,8 +623,10 @@ class OctomapMap {
   /// voxel faces and centres (half the resolution) when that fits kMaxFieldSamples; built once,
   /// on first use, by whichever thread asks first.
   const detail::DistanceField& field() const {
-    std::call_once(lazy_->once,
-                   [&] { lazy_->field = std::make_unique<detail::DistanceField>(buildField()); });
+    std::call_once(lazy_->once, [&] {
+      lazy_->field = std::make_unique<detail::DistanceField>(buildField());
+      lazy_->built.store(true, std::memory_order_release);
+    });
     return *lazy_->field;
   }
   detail::DistanceField buildField() const {
@@ -648,7 +658,13 @@ class OctomapMap {
   struct LazyField {
     std::once_flag once;
     std::unique_ptr<detail::DistanceField> field;
+    std::atomic<long long> queries{0};  ///< segment queries so far (kFieldAfterQueries)
+    std::atomic<bool> built{false};
   };
+  bool fieldPaysOff() const {
+    return lazy_->queries.load(std::memory_order_relaxed) >= kFieldAfterQueries ||
+           lazy_->queries.fetch_add(1, std::memory_order_relaxed) >= kFieldAfterQueries;
+  }
 
   std::shared_ptr<const octomap::OcTree> tree_;
   OctomapOptions opts_;
