@@ -777,7 +777,8 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     ++generation_;  // the running plan's map is stale
     std::string why;
     const std::optional<Vec3> s = currentStart(why);
-    if (goal_ && s && !pending_) pending_ = Request{*s, *goal_, 0, "load_map"};
+    if (goal_ && s && !pending_)
+      pending_ = Request{*s, goal_->position, goal_->orientation, 0, "load_map"};
     wake_.notify_one();
   }
   res.success = true;
