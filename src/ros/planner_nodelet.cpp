@@ -772,13 +772,16 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     source_ = m.typed;
     w = buildWorld(std::move(points));
     res.bounds = currentBounds();
-    std::lock_guard<std::mutex> lk(mutex_);
+    std::unique_lock<std::mutex> lk(mutex_);
     world_ = w;
     ++generation_;  // the running plan's map is stale
+    const std::optional<GridPose> goal = goal_;
+    lk.unlock();  // currentStart takes mutex_ itself (and tf may wait)
     std::string why;
-    const std::optional<Vec3> s = currentStart(why);
-    if (goal_ && s && !pending_)
-      pending_ = Request{*s, goal_->position, goal_->orientation, 0, "load_map"};
+    const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;
+    lk.lock();
+    if (goal && s && !pending_)
+      pending_ = Request{*s, goal->position, goal->orientation, 0, "load_map"};
     wake_.notify_one();
   }
   res.success = true;

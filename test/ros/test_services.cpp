@@ -51,7 +51,7 @@ bool waitFor(const std::function<bool()>& pred, double seconds) {
 
 geometry_msgs::PoseStamped pose(const Vec3& p) {
   geometry_msgs::PoseStamped s;
-  s.header.frame_id = "map";
+  s.header.frame_id = "utm";  // services.test runs the node with one frame (frame_id = utm)
   s.pose.position.x = p.x(), s.pose.position.y = p.y(), s.pose.position.z = p.z();
   s.pose.orientation.w = 1;
   return s;
