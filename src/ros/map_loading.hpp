@@ -19,8 +19,8 @@ namespace iaco3d::ros1 {
 struct BaseMap {
   std::shared_ptr<const AnyMap> map;
   Lattice lattice;
-  std::string file;    ///< the file it came from
-  std::string source;  ///< kName of the map source that read it ("bathymetry", "octomap")
+  std::string file;            ///< the file it came from
+  std::string source;          ///< kName of the map source that read it ("bathymetry", "octomap")
   Vec3 corner = Vec3::Zero();  ///< its lower-left corner at z = 0: the default map_origin
   std::shared_ptr<const AnySourceMap> typed;  ///< the same map by its own type (~map_markers)
 };
