@@ -15,32 +15,16 @@
 #include <cstdlib>
 #include <ctime>
 
+#include "bench_clock.hpp"
 #include "harbour_tree.hpp"
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/maps/octomap.hpp"
 
 namespace {
 using namespace iaco3d;
-
-template <class F>
-double seconds(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// CPU seconds of every thread of the process so far.
-double cpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
+using bench::cpuSeconds;
+using bench::peakRssMiB;
+using bench::seconds;
 
 /// The part of the harbour (x 0..100, y 0..50, z -25..0) with about `nodes` voxels: x and y
 /// shrunk by the same factor about the centre (50, 25), on whole voxels.

@@ -14,17 +14,14 @@
 #include <cstdlib>
 #include <string>
 
+#include "bench_clock.hpp"
 #include "iaco3d/iaco3d.hpp"
 
 namespace {
 using namespace iaco3d;
-
-template <class F>
-double seconds(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using bench::cpuSeconds;
+using bench::peakRssMiB;
+using bench::seconds;
 
 /// The feasible node of column (i, j) nearest to level k (the crossing's end points).
 Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
@@ -42,13 +39,6 @@ struct RequestTiming {
 
 /// CPU seconds of the process so far (user + system, every thread): unlike wall time, it
 /// hardly changes when other processes share the cores.
-double cpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const Index3& start,
                           const Index3& goal, int threads) {
   RequestOptions ro;
@@ -76,11 +66,6 @@ RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const In
   return t;
 }
 
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
 }  // namespace
 
 int main(int argc, char** argv) {
