@@ -388,7 +388,7 @@ Json summaryJson(const iaco3d::PlanOutcome& o) {
 /// Shows the stage of a long request on stderr when it is a terminal (nothing when piped).
 iaco3d::ProgressCallback terminalProgress() {
   if (!::isatty(STDERR_FILENO)) return {};
-  return [shown = false](const iaco3d::Progress& p) mutable {
+  return [](const iaco3d::Progress& p) {
     if (p.elapsed_s < 1.0) return;  // short requests print nothing
     if (p.stage == iaco3d::Stage::kColony)
       std::fprintf(stderr, "\r  %5.1f s  colony iteration %d of %d, best %.1f m      ", p.elapsed_s,
@@ -396,7 +396,6 @@ iaco3d::ProgressCallback terminalProgress() {
     else
       std::fprintf(stderr, "\r  %5.1f s  %s ...                                   ", p.elapsed_s,
                    iaco3d::toString(p.stage));
-    shown = true;
   };
 }
 
