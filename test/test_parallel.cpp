@@ -6,7 +6,10 @@
 #include <atomic>
 #include <chrono>
 #include <limits>
+#include <mutex>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -202,6 +205,137 @@ TEST(Parallel, TerminationStopsTheColonyWithTheBestPathSoFar) {
       Aco(g, AcoOptions{}).run(Termination(), [&](const IterationRecord&) { return ++calls < 5; });
   EXPECT_EQ(c.status, Status::kCancelled);
   EXPECT_EQ(c.iterations, 5);
+}
+
+/// A pheromone policy that records which threads ask for transition weights and the path of
+/// every ant (from the local update, which the colony applies once the ants are built).
+template <class Policy>
+struct Spy : Policy {
+  using Options = typename Policy::Options;
+  Spy(const SearchGraph& g, const Options& o) : Policy(g, o) {}
+  void logWeights(int k, const int* targets, int n, double* out) const {
+    {
+      const std::lock_guard<std::mutex> lock(log->mutex);
+      log->threads.insert(std::this_thread::get_id());
+    }
+    Policy::logWeights(k, targets, n, out);
+  }
+  void onVisit(int k, int node) {
+    auto& p = log->paths;
+    if (p.size() <= std::size_t(k)) p.resize(std::size_t(k) + 1);
+    p[std::size_t(k)].push_back(node);
+    Policy::onVisit(k, node);
+  }
+  struct Log {
+    std::mutex mutex;
+    std::set<std::thread::id> threads;
+    std::vector<std::vector<int>> paths;  // every ant's nodes after the start, all iterations
+  };
+  static inline Log* log = nullptr;
+};
+
+/// 60 planes of the steep slope at 350 m: long enough paths that the ants of one iteration are
+/// worth several threads.
+struct LongCrossing {
+  const BathymetryMap& map = steepSlope();
+  Lattice lat = Lattice::fromMap(
+      map, map.geometryWithSpacing(Vec3(350, 350, map.defaultGeometry(30).spacing.z())));
+  Index3 start{0, 48, 12}, goal{59, 12, 24};
+};
+
+TEST(Parallel, TheAntsOfOneIterationAreBuiltOnSeveralThreadsWithTheSameResult) {
+  const LongCrossing f;
+  ASSERT_EQ(f.lat.shape()[0], 60);
+  const SearchGraph g(f.lat, f.map, f.start, f.goal, SearchOptions{});
+  ASSERT_TRUE(g.reachable());
+  IacoOptions io;
+  io.ants = 40;
+  io.iterations = 20;
+  AcoOptions ao;
+  static_cast<ColonyOptions&>(ao) = io;
+  std::vector<PlanResult> iaco, aco;
+  std::vector<std::size_t> threadsSeen;
+  for (int threads : {1, 2, 3}) {
+    Spy<ExclusionPheromone>::Log li;
+    Spy<SharedPheromone>::Log la;
+    Spy<ExclusionPheromone>::log = &li;
+    Spy<SharedPheromone>::log = &la;
+    iaco.push_back(Colony<Spy<ExclusionPheromone>>(g, io, threads).run());
+    aco.push_back(Colony<Spy<SharedPheromone>>(g, ao, threads).run());
+    EXPECT_EQ(li.threads.size(), std::size_t(threads)) << "IACO, " << threads << " threads";
+    EXPECT_EQ(la.threads.size(), std::size_t(threads)) << "ACO, " << threads << " threads";
+    ASSERT_TRUE(iaco.back() && aco.back());
+    expectSameResult(iaco.back(), iaco.front(), "IACO, " + std::to_string(threads) + " threads");
+    expectSameResult(aco.back(), aco.front(), "ACO, " + std::to_string(threads) + " threads");
+  }
+  Spy<ExclusionPheromone>::log = nullptr;
+  Spy<SharedPheromone>::log = nullptr;
+}
+
+TEST(Parallel, APaperSizedIterationStaysOnTheCallingThread) {
+  const Fixture f;  // 21 planes, 10 ants: 210 choices an iteration
+  const SearchGraph g(f.lat, f.map, f.start, f.goal, SearchOptions{});
+  Spy<ExclusionPheromone>::Log log;
+  Spy<ExclusionPheromone>::log = &log;
+  ASSERT_TRUE(Colony<Spy<ExclusionPheromone>>(g, IacoOptions{}, 2).run());
+  Spy<ExclusionPheromone>::log = nullptr;
+  ASSERT_EQ(log.threads.size(), 1u);
+  EXPECT_EQ(*log.threads.begin(), std::this_thread::get_id());
+}
+
+// The paper moves all ants one plane at a time (§3.5, Steps 2–4), so a local update (eq. 10,
+// eq. 11) lands only on planes every ant has passed: it shapes the next iteration, never the
+// paths of its own. Built ant after ant, the later ants of an iteration would avoid (ACO) or be
+// pushed off (IACO) the earlier ants' nodes.
+TEST(Parallel, TheLocalUpdateNeverChangesThePathsOfItsOwnIteration) {
+  const LongCrossing f;
+  const SearchGraph g(f.lat, f.map, f.start, f.goal, SearchOptions{});
+  ColonyOptions c;
+  c.iterations = 1;
+  c.local_search = 0;
+  c.q0 = 0;  // pure roulette: every choice draws
+  for (int threads : {1, 2}) {
+    std::vector<std::vector<std::vector<int>>> iacoPaths, acoPaths;
+    for (double strength : {0.0, 1.0}) {
+      IacoOptions io;
+      static_cast<ColonyOptions&>(io) = c;
+      io.local_factor = strength;
+      io.deposit = 1e3;
+      Spy<ExclusionPheromone>::Log li;
+      Spy<ExclusionPheromone>::log = &li;
+      Colony<Spy<ExclusionPheromone>>(g, io, threads).run();
+      AcoOptions ao;
+      static_cast<ColonyOptions&>(ao) = c;
+      ao.zeta = strength * 0.9;
+      Spy<SharedPheromone>::Log la;
+      Spy<SharedPheromone>::log = &la;
+      Colony<Spy<SharedPheromone>>(g, ao, threads).run();
+      iacoPaths.push_back(li.paths);
+      acoPaths.push_back(la.paths);
+    }
+    ASSERT_EQ(iacoPaths[0].size(), 10u);
+    ASSERT_EQ(acoPaths[0].size(), 10u);
+    EXPECT_EQ(iacoPaths[0], iacoPaths[1]) << threads << " threads";
+    EXPECT_EQ(acoPaths[0], acoPaths[1]) << threads << " threads";
+    // the ants did explore: their paths are not all one
+    EXPECT_NE(acoPaths[0].front(), acoPaths[0].back());
+  }
+  Spy<ExclusionPheromone>::log = nullptr;
+  Spy<SharedPheromone>::log = nullptr;
+}
+
+TEST(Parallel, EveryAntDrawsFromItsOwnStream) {
+  // Streams of one seed differ from each other and from the plain seed; the same (seed, stream)
+  // gives the same draws.
+  Rng a(7, 0), b(7, 1), c(7, 0), plain(7);
+  const double x = a.uniform(), y = b.uniform(), z = c.uniform(), w = plain.uniform();
+  EXPECT_EQ(x, z);
+  EXPECT_NE(x, y);
+  EXPECT_NE(x, w);
+  EXPECT_THROW(Iaco(SearchGraph(Fixture().lat, steepSlope(), Index3(0, 17, 4), Index3(20, 4, 8),
+                                SearchOptions{}),
+                    IacoOptions{}, -1),
+               InvalidInput);
 }
 
 }  // namespace

@@ -83,8 +83,10 @@ inline PlanResult plan(const SearchGraph& graph, PlannerOptions opts,
                        const FitnessFunction& fitness = {}) {
   opts.validate();
   switch (opts.algorithm) {
-    case Algorithm::kIaco: return Iaco(graph, opts.iacoOptions()).run(onIteration, fitness);
-    case Algorithm::kAco: return Aco(graph, opts.acoOptions()).run(onIteration, fitness);
+    case Algorithm::kIaco:
+      return Iaco(graph, opts.iacoOptions(), opts.search.threads).run(onIteration, fitness);
+    case Algorithm::kAco:
+      return Aco(graph, opts.acoOptions(), opts.search.threads).run(onIteration, fitness);
     case Algorithm::kOptimal: break;
   }
   return planOptimal(graph);

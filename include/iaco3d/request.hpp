@@ -315,6 +315,13 @@ inline void explainNoPath(const Lattice& lattice, const RefineOptions& refine, P
   if (!o.limits_message.empty()) o.message = "vehicle limits cannot be met: " + o.limits_message;
 }
 
+/// The threads each of `runs` concurrent runs may use inside its colony, so that the runs and
+/// their ants together use `threads` (0: every core) and never more.
+inline int threadsPerRun(int threads, int runs) {
+  const int t = resolveThreads(threads);
+  return std::max(1, t / std::max(1, std::min(runs, t)));
+}
+
 /// Stage 3: one colony run (seed colony.seed + r), or the optimum, then its refinement.
 template <class Map>
 void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& options,
@@ -328,6 +335,7 @@ void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& opti
     PlannerOptions one = po;
     one.colony.seed = po.colony.seed + std::uint64_t(r);
     one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
+    one.search.threads = threadsPerRun(po.search.threads, runs);
     run.raw = plan(
         graph, one,
         [&](const IterationRecord& it) {
@@ -382,6 +390,7 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
     RunOutcome& run = o.runs[r];
     PlannerOptions one = po;
     one.colony.seed = po.colony.seed + std::uint64_t(r);
+    one.search.threads = threadsPerRun(po.search.threads, runs);
     run.raw = po.algorithm == Algorithm::kOptimal ? o.optimum : asPlanResult(route.run(one, until));
     run.raw.seed = one.colony.seed;
     if (!run.raw) return;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "iaco3d/core/options.hpp"
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/result.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/search/graph.hpp"
@@ -56,6 +58,14 @@ using FitnessFunction = std::function<FitnessValue(const std::vector<int>&)>;
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : gen_(seed) {}
+  /// Stream `stream` of `seed`: the engine seeded through std::seed_seq (also specified by the
+  /// standard) from both; a colony gives each ant its own stream, so an ant's draws never depend
+  /// on the other ants, on their order or on the thread that builds it.
+  Rng(std::uint64_t seed, std::uint64_t stream) {
+    std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(stream),
+                      std::uint32_t(stream >> 32)};
+    gen_.seed(seq);
+  }
   double uniform() { return double(gen_() >> 11) * 0x1.0p-53; }
 
  private:
@@ -71,15 +81,19 @@ struct ColonyPaths {
   int reinforcedAnt = 0;                       ///< the ant that built it
 };
 
-/// IACO pheromone (eq. 5–9, 11, 12, 15): ant k keeps its own field τ^k over the live nodes
-/// (SearchGraph::liveIndex), so its memory follows the live part of the graph.
+/// IACO pheromone (eq. 5–9, 11, 12, 15): ant k keeps its own field τ^k over the nodes.
 ///
 /// All fields evaporate by the same factor at the same time (eq. 12), so they are stored as
 /// τ^k = s · t^k with one shared scale s: evaporation is O(1), and eq. 8–9 depend only on ratios
 /// t^k / Σ_{m≠k} t^m, in which s cancels. When s falls below 1e-100 the fields are rescaled and
 /// floored at 1e-250 so that thousands of iterations stay finite (see docs/algorithm.md).
-/// The ln of each ant's pheromone factor at each node is cached and refreshed only where a
-/// deposit changed a field, so a transition costs one exp per candidate.
+///
+/// Memory follows the nodes a deposit has reached: until then every field of a node holds the
+/// same t (untouchedT_), so the node needs no entry; its first deposit gives it a slot (slot_,
+/// by live node) with one t per ant. The ln of each ant's pheromone factor at each slot is cached
+/// and refreshed only where a deposit changed a field, so a transition costs one exp per
+/// candidate; the caches are held ant by ant, so that ants built on different threads never
+/// write the same cache line.
 class ExclusionPheromone {
  public:
   using Options = IacoOptions;
@@ -88,20 +102,17 @@ class ExclusionPheromone {
       : g_(&g),
         o_(o),
         ants_(o.ants),
-        entries_(checkedSize(g, o)),
-        t_(new double[entries_]),
-        logw_(new double[entries_]),
-        entryVersion_(new std::uint32_t[entries_]),
+        untouchedT_(o.tau0),
         initialLogw_(o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
-        nodeVersion_(std::size_t(g.liveNodeCount()), 0),
-        made_(std::size_t(g.liveNodeCount()), 0) {}
-  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere). The per-ant arrays are left
-  // uninitialised: a node's entries are written when an ant first deposits there (make()), so
-  // the memory and the time of a run follow the nodes the ants visit, not the live nodes.
+        slot_((checkSize(g, o), std::size_t(g.liveNodeCount())), -1),
+        logw_(std::size_t(o.ants)),
+        entryVersion_(std::size_t(o.ants)) {}
+  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere).
 
   /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
   /// η ∝ (Λ^k / Φ^k)^α (eq. 8) and Λ^k / Φ^k ∝ τ^k(b) / Π^k(b) (eq. 5–7), the normalising sums
-  /// of eq. 5, 6 and 8 being common to all candidates of one choice.
+  /// of eq. 5, 6 and 8 being common to all candidates of one choice. Safe to call for different
+  /// ants on different threads at once (only ant k's cache is written).
   void logWeights(int k, const int* targets, int n, double* out) const {
     for (int c = 0; c < n; ++c) out[c] = logFactor(k, targets[c]);
   }
@@ -109,10 +120,9 @@ class ExclusionPheromone {
   /// Eq. 11: τ^k(b) += Q^k when ant k passes node b.
   void onVisit(int k, int node) {
     if (o_.local_factor > 0) {
-      const std::size_t c = live(node);
-      make(c);
-      t_[c * ants_ + k] += o_.local_factor * o_.deposit / s_;
-      touch(c);
+      const std::size_t e = slotOf(node);
+      t_[e * ants_ + std::size_t(k)] += o_.local_factor * o_.deposit / s_;
+      touch(e);
     }
   }
 
@@ -122,40 +132,45 @@ class ExclusionPheromone {
     const double f = it.reinforcedLength / o_.cost_unit_m;    // f(x^k(t)), the best fitness
     const double add = o_.deposit / f / s_;                   // eq. 15: Q^k / f
     for (std::size_t n = 1; n < it.reinforced.size(); ++n) {  // the start node is never chosen
-      const std::size_t node = live(it.reinforced[n]);
-      make(node);
-      double* tb = &t_[node * ants_];
+      const std::size_t e = slotOf(it.reinforced[n]);
+      double* tb = &t_[e * ants_];
       if (o_.global_deposit == GlobalDeposit::kBestAnt) {
         tb[it.reinforcedAnt] += add;
       } else {
         for (int m = 0; m < ants_; ++m) tb[m] += add;
       }
-      touch(node);
+      touch(e);
     }
     if (s_ < 1e-100) rescale();
   }
 
   /// τ^k at a node (tests, pictures).
   double tau(int k, int node) const {
-    const std::size_t c = live(node);
-    return s_ * (made_[c] ? t_[c * ants_ + k] : o_.tau0);
+    const int e = slot_[live(node)];
+    return s_ * (e >= 0 ? t_[std::size_t(e) * ants_ + std::size_t(k)] : untouchedT_);
   }
   /// ln of ant k's pheromone factor (τ^k / Π^k)^α at a node (tests).
   double logFactor(int k, int node) const {
-    const std::size_t c = live(node), e = c * ants_ + k;
-    if (!made_[c]) return initialLogw_;         // no deposit here yet: every field still τ0
-    if (entryVersion_[e] != nodeVersion_[c]) {  // a deposit changed this node since
-      entryVersion_[e] = nodeVersion_[c];
-      logw_[e] = o_.alpha * std::log(t_[e] / exclusion(k, c));
+    const int e = slot_[live(node)];
+    if (e < 0) return initialLogw_;  // no deposit here yet: every field still equal
+    const auto se = std::size_t(e);
+    std::uint32_t& version = entryVersion_[std::size_t(k)][se];
+    double& logw = logw_[std::size_t(k)][se];
+    if (version != nodeVersion_[se]) {  // a deposit changed this node since
+      version = nodeVersion_[se];
+      logw = o_.alpha * std::log(t_[se * ants_ + std::size_t(k)] / exclusion(k, se));
     }
-    return logw_[e];
+    return logw;
   }
-  /// Bytes of per-ant state per live node (τ and the cached factor, 8 B each, its version 4 B).
+  /// Nodes a deposit has reached so far (those holding per-ant entries).
+  std::size_t touchedNodes() const { return nodeVersion_.size(); }
+  /// Bytes of per-ant state per node a deposit reached (τ and the cached factor, 8 B each, its
+  /// version 4 B).
   static constexpr double bytesPerNodeAndAnt() { return 20.0; }
 
  private:
   static constexpr double kFloor = 1e-250;
-  /// Largest per-ant pheromone store accepted (three 8-byte values per node and ant).
+  /// Largest per-ant pheromone store accepted, should the deposits reach every live node.
   static constexpr double kMaxBytes = 8.0 * (1ull << 30);
 
   /// The compact index of a live node (every node an ant can stand on is live).
@@ -164,67 +179,67 @@ class ExclusionPheromone {
     return std::size_t(g_->liveIndex(node));
   }
 
-  static std::size_t checkedSize(const SearchGraph& g, const Options& o) {
+  static void checkSize(const SearchGraph& g, const Options& o) {
     const double entries = double(g.liveNodeCount()) * o.ants;
     if (entries * bytesPerNodeAndAnt() > kMaxBytes)
       throw InvalidInput("iaco.ants = " + detail::str(o.ants) + " on a graph of " +
-                         detail::str(g.liveNodeCount()) + " live nodes needs " +
+                         detail::str(g.liveNodeCount()) + " live nodes needs up to " +
                          detail::str(entries * bytesPerNodeAndAnt() / (1 << 30)) +
                          " GiB of per-ant pheromone; at most 8 GiB are allowed (fewer ants or a "
                          "coarser lattice)");
-    return std::size_t(entries);
+  }
+
+  /// The slot of a node, made on its first deposit: every ant's t the untouched value, every
+  /// cached factor the initial one and valid.
+  std::size_t slotOf(int node) {
+    int& e = slot_[live(node)];
+    if (e >= 0) return std::size_t(e);
+    e = int(nodeVersion_.size());
+    nodeVersion_.push_back(0);
+    t_.insert(t_.end(), std::size_t(ants_), untouchedT_);
+    for (int k = 0; k < ants_; ++k) {
+      logw_[std::size_t(k)].push_back(initialLogw_);
+      entryVersion_[std::size_t(k)].push_back(0);
+    }
+    return std::size_t(e);
   }
 
   /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
   /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.
-  double exclusion(int k, std::size_t node) const {
-    const double* tb = &t_[node * ants_];
+  double exclusion(int k, std::size_t e) const {
+    const double* tb = &t_[e * ants_];
     double others = 0;
     for (int m = 0; m < k; ++m) others += tb[m];
     for (int m = k + 1; m < ants_; ++m) others += tb[m];
     return others > 0 ? others : kFloor;
   }
-  /// A deposit changed the fields at live node c: its cached factors are out of date. Versions
-  /// are 32-bit; before one wraps, every cache is invalidated at once (version 1 everywhere,
-  /// entries 0), so a stale entry can never match its node's version again.
-  void touch(std::size_t c) {
-    if (++nodeVersion_[c] != std::numeric_limits<std::uint32_t>::max()) return;
-    makeAll();
+  /// A deposit changed the fields at slot e: its cached factors are out of date. Versions are
+  /// 32-bit; before one wraps, every cache is invalidated at once (version 1 everywhere, entries
+  /// 0), so a stale entry can never match its node's version again.
+  void touch(std::size_t e) {
+    if (++nodeVersion_[e] != std::numeric_limits<std::uint32_t>::max()) return;
     std::fill(nodeVersion_.begin(), nodeVersion_.end(), 1u);
-    std::fill(entryVersion_.get(), entryVersion_.get() + entries_, 0u);
-  }
-  /// Writes live node c's entries as the constructor would have (τ0, the initial cached factor,
-  /// valid), the first time a deposit reaches c.
-  void make(std::size_t c) {
-    if (made_[c]) return;
-    made_[c] = 1;
-    const std::size_t e = c * ants_;
-    std::fill(t_.get() + e, t_.get() + e + ants_, o_.tau0);
-    std::fill(logw_.get() + e, logw_.get() + e + ants_, initialLogw_);
-    std::fill(entryVersion_.get() + e, entryVersion_.get() + e + ants_, nodeVersion_[c]);
-  }
-  void makeAll() {
-    for (std::size_t c = 0; c < made_.size(); ++c) make(c);
+    for (auto& v : entryVersion_) std::fill(v.begin(), v.end(), 0u);
   }
   void rescale() {
-    makeAll();
-    for (std::size_t e = 0; e < entries_; ++e) t_[e] = std::max(t_[e] * s_, kFloor);
+    for (double& t : t_) t = std::max(t * s_, kFloor);
+    untouchedT_ = std::max(untouchedT_ * s_, kFloor);
     s_ = 1.0;
-    for (std::size_t c = 0; c < nodeVersion_.size(); ++c) touch(c);  // every cache out of date
+    for (std::size_t e = 0; e < nodeVersion_.size(); ++e) touch(e);  // every cache out of date
   }
 
   const SearchGraph* g_;
   Options o_;
   int ants_;
-  std::size_t entries_;          // live nodes × ants
-  std::unique_ptr<double[]> t_;  // live-node-major: t_[liveIndex(node) * ants + k]
-  // Cache of α · ln(τ^k / Π^k), same layout; an entry is valid while its version equals its
-  // node's (a deposit at a node bumps the node's version). Not part of the observable state.
-  mutable std::unique_ptr<double[]> logw_;
-  mutable std::unique_ptr<std::uint32_t[]> entryVersion_;
-  double initialLogw_;                      // the cached factor of every entry at the start
-  std::vector<std::uint32_t> nodeVersion_;  // by live node
-  std::vector<std::uint8_t> made_;          // by live node: its entries are written (make())
+  double untouchedT_;  // t of every ant at a node no deposit has reached
+  double initialLogw_;  // the cached factor of every entry of a new slot
+  LargeVector<int> slot_;  // by live node: its slot, -1 before its first deposit
+  LargeVector<double> t_;  // slot-major: t_[slot * ants + k]
+  // Cache of α · ln(τ^k / Π^k), ant by ant: logw_[k][slot]; an entry is valid while its version
+  // equals its slot's (a deposit at a node bumps the node's version). Not observable state.
+  mutable std::vector<std::vector<double>> logw_;
+  mutable std::vector<std::vector<std::uint32_t>> entryVersion_;
+  std::vector<std::uint32_t> nodeVersion_;  // by slot
   double s_ = 1.0;
 };
 
@@ -269,7 +284,7 @@ class SharedPheromone {
 
   const SearchGraph* g_;
   Options o_;
-  std::vector<double> logTau_;
+  LargeVector<double> logTau_;
   double logDecay_;
 };
 
@@ -282,13 +297,12 @@ inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dist(std::size_t(P) * cells, inf);
   std::vector<int> prev(dist.size(), -1);
-  // Corridor cell of node `nid` in plane p, or -1 outside.
-  auto cell = [&](int p, int nid) {
-    const int du = (nid / g.nv()) % g.nu() - (path[p] / g.nv()) % g.nu();
-    const int dv = nid % g.nv() - path[p] % g.nv();
-    if (du < -radius || du > radius || dv < -radius || dv > radius) return -1;
-    return (du + radius) * w + (dv + radius);
-  };
+  std::vector<int> pu(static_cast<std::size_t>(P)), pv(pu.size());  // the path's (u, v) by plane
+  for (int p = 0; p < P; ++p) {
+    pu[std::size_t(p)] = (path[std::size_t(p)] / g.nv()) % g.nu();
+    pv[std::size_t(p)] = path[std::size_t(p)] % g.nv();
+  }
+  // Corridor cell c of plane p is the node (u, v) = path[p]'s + (c / w − radius, c % w − radius).
   auto node = [&](int p, int c) { return path[p] + (c / w - radius) * g.nv() + (c % w - radius); };
   const int center = radius * w + radius;
   dist[std::size_t(center)] = 0;
@@ -298,12 +312,16 @@ inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<
       const double da = dist[std::size_t(p) * cells + c];
       if (da == inf) continue;
       const int a = node(p, c);
+      // the target's offset from the next plane's path node, before adding the move
+      const int du0 = pu[std::size_t(p)] + c / w - radius - pu[std::size_t(p) + 1];
+      const int dv0 = pv[std::size_t(p)] + c % w - radius - pv[std::size_t(p) + 1];
       for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-        const int cb = cell(p + 1, g.target(a, moves[*e]));
-        if (cb < 0) continue;
-        const std::size_t ib = std::size_t(p + 1) * cells + cb;
-        if (da + moves[*e].length < dist[ib]) {
-          dist[ib] = da + moves[*e].length;
+        const Move& m = moves[*e];
+        const int du = du0 + m.du, dv = dv0 + m.dv;
+        if (du < -radius || du > radius || dv < -radius || dv > radius) continue;
+        const std::size_t ib = std::size_t(p + 1) * cells + std::size_t((du + radius) * w + dv + radius);
+        if (da + m.length < dist[ib]) {
+          dist[ib] = da + m.length;
           prev[ib] = c;
         }
       }
@@ -323,8 +341,16 @@ class Colony {
  public:
   using Options = typename Pheromone::Options;
 
-  /// Validates the options (throws InvalidInput naming the field).
-  Colony(const SearchGraph& graph, Options opts) : g_(graph), o_(std::move(opts)) { o_.validate(); }
+  /// Validates the options (throws InvalidInput naming the field). The ants of an iteration are
+  /// built on up to `threads` threads (0: every core; lattices too small to pay for a thread
+  /// stay on the calling one); the result is the same for any value.
+  Colony(const SearchGraph& graph, Options opts, int threads = 0)
+      : g_(graph), o_(std::move(opts)), threads_(threads) {
+    o_.validate();
+    if (threads < 0 || threads > 1024)
+      throw InvalidInput("threads = " + detail::str(threads) +
+                         " is out of range: allowed 0 (every core) .. 1024");
+  }
 
   /// Runs the colony until the iteration cap, the time budget or the callback stops it.
   /// `fitness` scores ant paths when options().fitness is kRefined (ignored for kLattice).
@@ -367,22 +393,33 @@ class Colony {
       r.message = "no lattice path joins start and goal under the move window";
       return r;
     }
-    // Step 1: all ants at the start, parameters initialised.
+    // Step 1: all ants at the start, parameters initialised; each ant draws from its own stream.
     Pheromone pher(g_, o_);
-    Rng rng(o_.seed);
     const int A = o_.ants;
+    std::vector<Rng> rngs;
+    rngs.reserve(std::size_t(A));
+    for (int k = 0; k < A; ++k) rngs.emplace_back(o_.seed, std::uint64_t(k));
     std::vector<std::vector<int>> paths(A);
     std::vector<double> lengths(A, 0);
+    std::vector<int> choices(A, 0);
+    std::vector<std::uint8_t> built(A, 0);
     std::vector<int> best;
     double bestLen = std::numeric_limits<double>::infinity();
     int bestAnt = 0;
     Status status = Status::kSuccess;
     RefinedScores scores{fitness, {}, {}, std::numeric_limits<double>::infinity()};
     for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
+      // Steps 2–4: every ant builds its path (see buildPaths).
+      const bool late = buildPaths(pher, rngs, paths, lengths, choices, built, [&] {
+        return elapsed() > o_.time_limit_s || stop.expired();
+      });
       int iterBest = -1;
-      for (int k = 0; k < A; ++k) {  // Steps 2–4: each ant builds its path
-        r.ant_steps += construct(pher, rng, k, paths[k]);
-        lengths[k] = g_.length(paths[k]);
+      for (int k = 0; k < A; ++k) {  // the built paths, in ant order
+        if (!built[k]) {
+          status = Status::kTimedOut;
+          break;
+        }
+        r.ant_steps += choices[k];
         if (iterBest < 0 || lengths[k] < lengths[iterBest]) iterBest = k;
         if (refined) {
           scores.keepLatticeShortest(paths[k], lengths[k]);
@@ -391,16 +428,15 @@ class Colony {
           best = paths[k];
           bestAnt = k;
         }
-        if (elapsed() > o_.time_limit_s || stop.expired()) {
-          status = Status::kTimedOut;
-          break;
-        }
-        if (stop.cancelled()) {
+        if (stop.cancelled()) {  // polled after every ant, on the calling thread
           status = Status::kCancelled;
           break;
         }
       }
+      if (late && status == Status::kSuccess) status = Status::kTimedOut;
       if (status != Status::kSuccess) break;
+      for (int k = 0; k < A; ++k)  // Step 3: the local update (eq. 11 or eq. 10), ant by ant
+        for (std::size_t n = 1; n < paths[k].size(); ++n) pher.onVisit(k, paths[k][n]);
       if (o_.local_search > 0) {  // local search on the iteration-best path (not in the paper)
         improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest,
                              !refined);
@@ -530,9 +566,49 @@ class Colony {
     }
   }
 
-  /// Steps 2–3 for one ant: from the start, choose the next node plane by plane with eq. 9 and
-  /// the roulette, applying the local update after each move. Returns the number of choices.
-  int construct(Pheromone& pher, Rng& rng, int k, std::vector<int>& path) const {
+  /// Steps 2–4 of §3.5 for every ant of one iteration; returns true when `late()` fired.
+  ///
+  /// The paper moves all ants one plane at a time: Step 2 (each ant chooses its next node) and
+  /// Step 3 (the local update where it arrived) repeat until Step 4 finds every path built. Every
+  /// move advances one plane, so each deposit of Step 3 lands on a plane all ants have already
+  /// passed: no choice of an iteration depends on another ant's path of that iteration. The ants
+  /// are therefore built independently from the pheromone at the start of the iteration, each
+  /// from its own random stream, on up to threads_ threads (static blocks of ants: a thread
+  /// only writes its ants' slots), and the caller applies Step 3 afterwards, which leaves the
+  /// pheromone exactly as the lockstep would. The ants' paths, their choices and the pheromone
+  /// are the same for any thread count. `late` (the deadline) is polled after every ant; once it
+  /// fires, ants not yet started are not built (built[k] = 0). Each ant's lattice length is
+  /// computed with its path.
+  template <class Late>
+  bool buildPaths(const Pheromone& pher, std::vector<Rng>& rngs,
+                  std::vector<std::vector<int>>& paths, std::vector<double>& lengths,
+                  std::vector<int>& choices, std::vector<std::uint8_t>& built,
+                  const Late& late) const {
+    std::atomic<bool> stopped{false};
+    // A block of ants is worth a thread of its own from about kChoicesPerThread node choices.
+    const std::size_t grain =
+        std::size_t(std::max(1, (kChoicesPerThread + g_.planes() - 1) / g_.planes()));
+    parallelFor(
+        paths.size(), threads_,
+        [&](std::size_t k) {
+          built[k] = 0;
+          if (stopped.load(std::memory_order_relaxed)) return;
+          choices[k] = construct(pher, rngs[k], int(k), paths[k]);
+          lengths[k] = g_.length(paths[k]);
+          built[k] = 1;
+          if (late()) stopped.store(true, std::memory_order_relaxed);
+        },
+        grain);
+    return stopped.load();
+  }
+
+  /// Node choices of one iteration below which its ants stay on one thread: a thread costs about
+  /// 20 µs to start on an idle machine, the ants about 0.1 µs a choice (docs/performance.md).
+  static constexpr int kChoicesPerThread = 512;
+
+  /// Step 2 for one ant: from the start, choose the next node plane by plane with eq. 9 and the
+  /// roulette, from the pheromone of the iteration's start. Returns the number of choices.
+  int construct(const Pheromone& pher, Rng& rng, int k, std::vector<int>& path) const {
     const auto& moves = g_.moves();
     path.clear();
     int node = g_.startId();
@@ -577,13 +653,13 @@ class Colony {
       }
       node = g_.target(node, moves[e0[pick]]);
       path.push_back(node);
-      pher.onVisit(k, node);  // eq. 11 (IACO) or eq. 10 (ACO)
     }
     return choices;
   }
 
   const SearchGraph& g_;
   Options o_;
+  int threads_;
 };
 
 /// The paper's improved ant colony with pheromone exclusion.

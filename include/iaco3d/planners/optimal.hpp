@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/result.hpp"
 #include "iaco3d/search/graph.hpp"
 
@@ -31,14 +32,13 @@ inline PlanResult planOptimal(const SearchGraph& g) {
     r.message = "no lattice path joins start and goal under the move window";
     return r;
   }
-  const int N = g.nodeCount();
   const double inf = std::numeric_limits<double>::infinity();
   const auto L = std::size_t(g.liveNodeCount());
-  std::vector<double> dist(L, inf);  // by live index
-  std::vector<int> prev(L, -1);      // node id of the predecessor
+  LargeVector<double> dist(L, inf);  // by live index
+  LargeVector<int> prev(L, -1);      // node id of the predecessor
   dist[std::size_t(g.liveIndex(g.startId()))] = 0;
   const auto& moves = g.moves();
-  for (int a = 0; a < N; ++a) {  // ids increase plane by plane: a topological order
+  for (int a = 0; a < g.nodeCount(); ++a) {  // ids increase plane by plane: a topological order
     if (g.liveIndex(a) < 0) continue;
     const double da = dist[std::size_t(g.liveIndex(a))];
     if (da == inf) continue;

@@ -24,6 +24,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
@@ -433,30 +434,42 @@ class SearchGraph {
     return !fired;
   }
 
+  /// Nodes of one plane worth a thread of their own in the reachability passes (~25 moves each).
+  static constexpr std::size_t kPassGrain = 2048;
+
   /// Backward reachability from the goal: toGoal[a] = 1 when some path leads from a to the goal.
-  std::vector<std::uint8_t> markGoalReachable(const std::vector<PlaneMoves>& planes) const {
+  /// Plane by plane from the goal's, the nodes of a plane in parallel (each writes its own flag
+  /// and reads only the next plane's, already final).
+  LargeVector<std::uint8_t> markGoalReachable(const std::vector<PlaneMoves>& planes) const {
     const int plane = nu_ * nv_;
-    std::vector<std::uint8_t> toGoal(std::size_t(nodeCount()), 0);
+    LargeVector<std::uint8_t> toGoal(std::size_t(nodeCount()), 0);
     toGoal[goalId()] = 1;
     for (int p = planes_ - 2; p >= 0; --p) {
       const PlaneMoves& pm = planes[p];
-      for (int l = 0; l < plane; ++l) {
-        const int a = p * plane + l;
-        for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
-          if (toGoal[target(a, moves_[pm.moves[e]])]) {
-            toGoal[a] = 1;
-            break;
-          }
-      }
+      parallelFor(
+          std::size_t(plane), opts_.threads,
+          [&](std::size_t l) {
+            const int a = p * plane + int(l);
+            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
+              if (toGoal[target(a, moves_[pm.moves[e]])]) {
+                toGoal[a] = 1;
+                break;
+              }
+          },
+          kPassGrain);
     }
     return toGoal;
   }
 
   /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
-  /// towards nodes that reach the goal) and numbers those nodes (live_).
-  void keepLiveEdges(std::vector<PlaneMoves>& planes, const std::vector<std::uint8_t>& toGoal) {
+  /// towards nodes that reach the goal) and numbers those nodes (live_). Plane by plane from the
+  /// start's; within a plane, blocks of nodes in parallel count their kept edges and mark the
+  /// next plane's nodes they reach (each block in its own marks, OR-ed afterwards), the
+  /// numbering and offsets are one prefix sum, and the blocks then copy their edges into place:
+  /// the same arrays as one sequential pass, for any thread count.
+  void keepLiveEdges(std::vector<PlaneMoves>& planes, const LargeVector<std::uint8_t>& toGoal) {
     const int N = nodeCount(), plane = nu_ * nv_;
-    std::vector<std::uint8_t> fromStart(std::size_t(N), 0);
+    LargeVector<std::uint8_t> fromStart(std::size_t(N), 0);
     offs_.assign(std::size_t(N) + 1, 0);
     live_.assign(std::size_t(N), -1);
     succ_.clear();
@@ -465,23 +478,62 @@ class SearchGraph {
     succ_.reserve(raw);
     if (reachable_) fromStart[startId()] = 1;
     liveNodes_ = 0;
+    const std::size_t blocks = std::max<std::size_t>(
+        1, std::min<std::size_t>(std::size_t(resolveThreads(opts_.threads)),
+                                 std::size_t(plane) / kPassGrain));
+    auto range = [&](std::size_t b, auto&& f) {  // the nodes l of block b
+      for (std::size_t l = std::size_t(plane) * b / blocks; l < std::size_t(plane) * (b + 1) / blocks;
+           ++l)
+        f(int(l));
+    };
+    std::vector<std::uint32_t> kept(std::size_t(plane), 0);  // kept edges of each node
+    std::vector<std::vector<std::uint8_t>> marks(blocks, std::vector<std::uint8_t>(plane, 0));
     for (int p = 0; p < planes_; ++p) {
-      for (int l = 0; l < plane; ++l) {
-        const int a = p * plane + l;
-        offs_[a] = std::uint32_t(succ_.size());
-        if (!fromStart[a] || !toGoal[a]) continue;
-        live_[a] = int(liveNodes_++);
-        if (p == planes_ - 1) continue;  // the goal plane has no moves
+      const int base = p * plane;
+      const bool last = p == planes_ - 1;  // the goal plane has no moves
+      auto isLive = [&](int a) { return fromStart[a] && toGoal[a]; };
+      if (!last) {
         const PlaneMoves& pm = planes[p];
-        for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e) {
-          const int b = target(a, moves_[pm.moves[e]]);
-          if (toGoal[b]) {
-            succ_.push_back(pm.moves[e]);
-            fromStart[b] = 1;
-          }
-        }
+        parallelFor(blocks, opts_.threads, [&](std::size_t b) {
+          std::vector<std::uint8_t>& mark = marks[b];
+          std::fill(mark.begin(), mark.end(), std::uint8_t(0));
+          range(b, [&](int l) {
+            const int a = base + l;
+            kept[std::size_t(l)] = 0;
+            if (!isLive(a)) return;
+            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e) {
+              const int t = target(a, moves_[pm.moves[e]]);
+              if (toGoal[t]) ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
+            }
+          });
+        });
       }
-      if (p < planes_ - 1) planes[p] = PlaneMoves{};  // this plane's raw moves are done with
+      std::uint32_t cursor = std::uint32_t(succ_.size());
+      for (int l = 0; l < plane; ++l) {
+        const int a = base + l;
+        offs_[a] = cursor;
+        if (!isLive(a)) continue;
+        live_[a] = int(liveNodes_++);
+        if (!last) cursor += kept[std::size_t(l)];
+      }
+      if (last) break;
+      succ_.resize(cursor);  // within the reserve
+      const PlaneMoves& pm = planes[p];
+      parallelFor(blocks, opts_.threads, [&](std::size_t b) {
+        range(b, [&](int l) {
+          const int a = base + l;
+          if (live_[a] < 0) return;
+          std::uint32_t at = offs_[a];
+          for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
+            if (toGoal[target(a, moves_[pm.moves[e]])]) succ_[at++] = pm.moves[e];
+        });
+        range(b, [&](int l) {  // the next plane's nodes reached from a live node
+          std::uint8_t reached = 0;
+          for (const auto& mark : marks) reached |= mark[std::size_t(l)];
+          if (reached) fromStart[std::size_t(base + plane + l)] = 1;
+        });
+      });
+      planes[p] = PlaneMoves{};  // this plane's raw moves are done with
     }
     offs_[N] = std::uint32_t(succ_.size());
     succ_.shrink_to_fit();
@@ -524,7 +576,7 @@ class SearchGraph {
       live_.assign(std::size_t(nodeCount()), -1);
       return;
     }
-    const std::vector<std::uint8_t> toGoal = markGoalReachable(planes);
+    const LargeVector<std::uint8_t> toGoal = markGoalReachable(planes);
     reachable_ = toGoal[startId()] != 0;
     keepLiveEdges(planes, toGoal);
     computeNodeHeuristic();
@@ -536,10 +588,10 @@ class SearchGraph {
   Axis axis_ = Axis::kX;
   int main_ = 0, lat_ = 1, sign_ = 1, planes_ = 0, nu_ = 0, nv_ = 0;
   std::vector<Move> moves_;
-  std::vector<std::uint32_t> offs_;
-  std::vector<MoveIndex> succ_;
-  std::vector<int> live_;            // liveIndex() of every node
-  std::vector<double> nodeLogHeur_;  // by live index
+  LargeVector<std::uint32_t> offs_;
+  LargeVector<MoveIndex> succ_;
+  LargeVector<int> live_;            // liveIndex() of every node
+  LargeVector<double> nodeLogHeur_;  // by live index
   FieldTensor safety_;
   Status status_ = Status::kSuccess;
   bool reachable_ = false;

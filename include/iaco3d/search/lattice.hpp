@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/CXX11/Tensor>
 #include <utility>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/types.hpp"
 
@@ -92,6 +93,7 @@ class Lattice {
                   "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
     g.validate();
     FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
+    adviseHugePages(f.data(), std::size_t(f.size()));
     parallelFor(std::size_t(g.shape[1]) * g.shape[2], threads, [&](std::size_t row) {
       const int j = int(row % std::size_t(g.shape[1])), k = int(row / std::size_t(g.shape[1]));
       for (int i = 0; i < g.shape[0]; ++i)

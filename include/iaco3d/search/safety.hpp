@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/search/lattice.hpp"
 
@@ -55,7 +56,7 @@ class SummedVolumeTable {
     return sum_[(std::size_t(k) * (ny_ + 1) + j) * (nx_ + 1) + i];
   }
   int nx_, ny_, nz_;
-  std::vector<std::uint32_t> sum_;
+  LargeVector<std::uint32_t> sum_;
 };
 
 /// The visual domain of Definition 1 for the safety grade: `lookahead` planes ahead of the node
@@ -78,6 +79,7 @@ inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d
   const SummedVolumeTable svt(f);
   const int nx = int(f.dimension(0)), ny = int(f.dimension(1)), nz = int(f.dimension(2));
   FieldTensor s(nx, ny, nz);
+  adviseHugePages(s.data(), std::size_t(s.size()) * sizeof(float));
   const int a = d.axis == Axis::kX ? 0 : 1;  // main axis
   const int l = 1 - a;                       // lateral axis
   const std::size_t grain = std::max<std::size_t>(1, 50000 / (std::size_t(nx) * ny));  // nodes
