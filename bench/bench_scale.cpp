@@ -3,7 +3,8 @@
 // to the east edge along the paper's crossing (0,17,4) -> (20,4,8) scaled to the lattice.
 // Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
 // edges, the colonies' gaps to the exact optimum, the whole request (planRequest: graph, optimum,
-// one default IACO run, refinement) with 1 and 2 threads and its stages, and the peak RSS.
+// one default IACO run, refinement) with 1 and 2 threads (alternating, the median of up to 5
+// repetitions) and its stages, and the peak RSS.
 // Reports only; the tests assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
 #include <sys/resource.h>
 
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "bench_clock.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -66,6 +68,13 @@ RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const In
   return t;
 }
 
+/// The repetition whose total time is the median (the lower middle one of an even count).
+RequestTiming medianByTotal(std::vector<RequestTiming> t) {
+  std::sort(t.begin(), t.end(),
+            [](const RequestTiming& a, const RequestTiming& b) { return a.total < b.total; });
+  return t[(t.size() - 1) / 2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,10 +124,20 @@ int main(int argc, char** argv) {
   const long long nodes = g.nodeCount(), live = g.liveNodeCount(), edges = g.edgeCount();
   const int planes = g.planes();
   delete gp;                 // the request below builds its own graph
-  RequestTiming req1, req2;  // the request runs the defaults: only in the default row
+  // The request runs the defaults: only in the default row. 1 and 2 threads alternate, each
+  // kRequests times, and the repetition of median time stands for each (one request's time
+  // varies by tens of percent on a shared machine, and whichever ran first would pay for the
+  // process's fresh memory).
+  RequestTiming req1, req2;
   if (ls < 0) {
-    req1 = timeRequest(map, lat, start, goal, 1);
-    req2 = timeRequest(map, lat, start, goal, 2);
+    const int reps = nodes <= 2e6 ? 5 : nodes <= 2e7 ? 3 : 1;
+    std::vector<RequestTiming> t1, t2;
+    for (int r = 0; r < reps; ++r) {
+      t1.push_back(timeRequest(map, lat, start, goal, 1));
+      t2.push_back(timeRequest(map, lat, start, goal, 2));
+    }
+    req1 = medianByTotal(t1);
+    req2 = medianByTotal(t2);
   }
   std::printf(
       "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "

@@ -56,8 +56,9 @@ print("### The whole request")
 print()
 print("One request through `planRequest` (request.hpp, the pipeline of the CLI and the ROS node):")
 print("graph, exact optimum, one default IACO run and its refinement, in a fresh graph, with")
-print("`threads 1` and then `threads 2` in the same process; the stages are those of the 2-thread")
-print("request. \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
+print("`threads 1` and `threads 2` alternating in the same process (5 times each up to 2e6 nodes, 3")
+print("times up to 2e7, once beyond; the repetition of median time stands for each); the stages are")
+print("those of the 2-thread request (the optimum runs beside the colony there). \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
 print("of the 1-thread request (user + system): on a busy machine it stays near the idle wall time of")
 print("one thread, which the wall times do not.")
 print()
@@ -109,8 +110,8 @@ if verdicts:
 if req:
     print(f"- Speed-up of the whole request with 2 threads: "
           f"{min(r['request_1t'] / r['request_2t'] for r in req):.2f}× to "
-          f"{max(r['request_1t'] / r['request_2t'] for r in req):.2f}× (the colony run is one "
-          f"thread: its ants draw from one random stream in turn).")
+          f"{max(r['request_1t'] / r['request_2t'] for r in req):.2f}× (medians of up to 5 "
+          f"alternating 1- and 2-thread requests in one process).")
 big = [r for r in req if r["nodes"] >= 5e4]
 f = fit(big, "e2e")
 for limit in (1.0, 10.0):

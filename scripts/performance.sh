@@ -55,14 +55,16 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo
   printf '%s' "$scale" | python3 bench/scale_report.py
   echo
-  echo "What runs on several threads (\`search.threads\`, std::thread through core/parallel.hpp: static"
-  echo "blocks, each item writes only its own slot, so every result is bit for bit the same for any"
-  echo "thread count — test/test_parallel.cpp): the lattice's feasibility (rows), the graph's edge checks"
-  echo "(planes), the safety grade S (levels) and the heuristic node terms. What does not: the ants of one"
-  echo "iteration draw from one random stream in turn (the number of draws of an ant depends on its path),"
-  echo "so parallel ants would need per-ant streams, which would change every default and paper-preset"
-  echo "result; they stay sequential, and independent runs (\`--runs\`) are the parallel unit of the"
-  echo "colonies. That sequential run bounds the speed-up of a one-run request."
+  echo "What runs on several threads (\`search.threads\`, std::thread through core/parallel.hpp: a pool of"
+  echo "workers that claim blocks of items in turn, each item writing only its own slot, so every result is"
+  echo "bit for bit the same for any thread count — test/test_parallel.cpp): the lattice's feasibility"
+  echo "(rows), the graph's edge checks (planes), its reachability passes and edge compaction (the nodes of"
+  echo "a plane), the safety grade S (levels), the heuristic node terms, the ants of one colony iteration"
+  echo "(each ant with its own random stream; the paper's lockstep Steps 2–4, docs/algorithm.md), and"
+  echo "independent runs (\`--runs\`). With more than one thread the exact optimum runs on a thread of its"
+  echo "own beside the colony. What does not run in parallel: the optimum's sweep itself, the local search"
+  echo "on each iteration's best path, the pheromone updates between iterations, and the refinement."
+  echo "These sequential parts bound the speed-up of a one-run request."
   echo
   echo "How the graph build stays exact and cheap (include/iaco3d/search/graph.hpp): a node farther from"
   echo "the start or the goal than the move window can travel in the planes between is never on a path,"

@@ -11,10 +11,12 @@
 // RequestStatus in the outcome (tier 3), because a vehicle sends them at run time.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "iaco3d/core/parallel.hpp"
@@ -459,15 +461,38 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
     return done();
   }
   report(Progress{Stage::kOptimum});
-  o.optimum = planOptimal(*graph);
+  const bool colonies = options.planner.algorithm != Algorithm::kOptimal;
+  // The exact optimum and the colony runs only read the graph: with threads to spare the optimum
+  // is computed on a thread of its own beside the runs (it writes only o.optimum, which no
+  // colony run reads), else before them.
+  std::thread optimum;
+  std::exception_ptr optimumError;
+  if (colonies && resolveThreads(o.search.threads) > 1) {
+    optimum = std::thread([&] {
+      try {
+        o.optimum = planOptimal(*graph);
+      } catch (...) {
+        optimumError = std::current_exception();
+      }
+    });
+  } else {
+    o.optimum = planOptimal(*graph);
+  }
 
   // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
   // gives the same outcome.
-  const int runs = options.planner.algorithm == Algorithm::kOptimal ? 1 : request.runs;
+  const int runs = colonies ? request.runs : 1;
   o.runs.resize(std::size_t(runs));
-  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    detail::runOne(map, *graph, options, until, r, runs, report, o);
-  });
+  try {
+    parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+      detail::runOne(map, *graph, options, until, r, runs, report, o);
+    });
+  } catch (...) {
+    if (optimum.joinable()) optimum.join();
+    throw;
+  }
+  if (optimum.joinable()) optimum.join();
+  if (optimumError) std::rethrow_exception(optimumError);
   detail::settleStatus(o);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message = "the time limit " + detail::str(options.planner.colony.time_limit_s) +

@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -42,13 +44,29 @@ inline void adviseHugePages(void* p, std::size_t bytes) {
 }
 
 /// std::allocator, except that a block of 2 MiB or more is 2 MiB-aligned and advised for huge
-/// pages (adviseHugePages).
+/// pages (adviseHugePages), and that an element made without a value is default-initialised:
+/// `resize(n)` leaves new ints and doubles unwritten, for arrays a parallel pass fills (their
+/// first touch then happens on every thread). `LargeVector<T>(n, value)` and `assign` still
+/// write the value.
 template <class T>
 struct LargeAllocator {
   using value_type = T;
   LargeAllocator() = default;
   template <class U>
   LargeAllocator(const LargeAllocator<U>&) noexcept {}
+  template <class U>
+  struct rebind {
+    using other = LargeAllocator<U>;
+  };
+
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);

@@ -41,17 +41,19 @@ class BlockPool {
     return pool;
   }
 
-  /// Runs block(b) for every b in [0, blocks), on the calling thread and the workers, and
-  /// returns true; or returns false at once when the pool is running another call.
-  bool tryRun(std::size_t blocks, const std::function<void(std::size_t)>& block) {
+  /// Runs block(b) for every b in [0, blocks) on the calling thread and up to threads − 1
+  /// workers, and returns true; or returns false at once when the pool is running another call.
+  bool tryRun(std::size_t blocks, std::size_t threads,
+              const std::function<void(std::size_t)>& block) {
     std::unique_lock<std::mutex> use(use_, std::try_to_lock);
     if (!use) return false;
-    while (workers_.size() + 1 < blocks) workers_.emplace_back([this] { work(); });
+    while (workers_.size() + 1 < threads) workers_.emplace_back([this] { work(); });
     std::uint32_t call;
     {
       std::lock_guard<std::mutex> lock(m_);  // the call's job, size and number change together
       job_ = &block;
       blocks_ = blocks;
+      seats_ = threads - 1;
       finished_.store(0, std::memory_order_relaxed);
       call = std::uint32_t(calls_.load(std::memory_order_relaxed) + 1);
       claim_.store(std::uint64_t(call) << 32, std::memory_order_release);
@@ -134,6 +136,8 @@ class BlockPool {
         seen = calls_.load(std::memory_order_relaxed);
         job = job_;
         blocks = blocks_;
+        if (seats_ == 0) continue;  // this call has the threads it asked for
+        --seats_;
       }
       runBlocks(seen, *job, blocks);
     }
@@ -145,6 +149,7 @@ class BlockPool {
   std::vector<std::thread> workers_;
   const std::function<void(std::size_t)>* job_ = nullptr;
   std::size_t blocks_ = 0;
+  std::size_t seats_ = 0;  // workers the latest call may still take (under m_)
   std::atomic<std::uint32_t> calls_{0};     // number of the latest call
   std::atomic<std::uint64_t> claim_{0};     // (call << 32) | next unclaimed block
   std::atomic<std::size_t> finished_{0};    // blocks of the latest call that have returned
@@ -160,22 +165,28 @@ inline int resolveThreads(int threads) {
   return hw > 0 ? int(hw) : 1;
 }
 
-/// Calls f(i) for every i in [0, n) on up to `threads` threads (0: all cores), in contiguous
-/// blocks of at least `grain` items (fewer threads when n is small); returns when all calls have
+/// Blocks of one parallelFor per thread, at most (see parallelFor).
+constexpr std::size_t kBlocksPerThread = 4;
+
+/// Calls f(i) for every i in [0, n) on up to `threads` threads (0: all cores), one thread for at
+/// least every `grain` items (fewer threads when n is small), in contiguous blocks; returns when all calls have
 /// returned. An exception thrown by any f(i) is rethrown here (the one of the lowest block),
 /// after every thread has finished. Which thread runs an item never changes what it computes.
 /// Safe to call from several threads at once and from inside f.
 template <class F>
 void parallelFor(std::size_t n, int threads, F&& f, std::size_t grain = 1) {
-  const std::size_t blocks = n / std::max<std::size_t>(grain, 1);
-  const std::size_t t = std::min<std::size_t>(std::size_t(resolveThreads(threads)), blocks);
+  const std::size_t t = std::min<std::size_t>(std::size_t(resolveThreads(threads)),
+                                              n / std::max<std::size_t>(grain, 1));
   if (t <= 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }
-  std::vector<std::exception_ptr> errors(t);
+  // Once there are threads, kBlocksPerThread blocks a thread (items allowing), claimed in turn:
+  // a thread held up (by the OS, or by costlier items) leaves its share to the others.
+  const std::size_t blocks = std::min(n, t * kBlocksPerThread);
+  std::vector<std::exception_ptr> errors(blocks);
   auto block = [&](std::size_t b) {
-    const std::size_t lo = n * b / t, hi = n * (b + 1) / t;
+    const std::size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
     try {
       for (std::size_t i = lo; i < hi; ++i) f(i);
     } catch (...) {
@@ -183,11 +194,15 @@ void parallelFor(std::size_t n, int threads, F&& f, std::size_t grain = 1) {
     }
   };
   const std::function<void(std::size_t)> job = block;
-  if (!detail::BlockPool::instance().tryRun(t, job)) {  // the pool is busy: threads of our own
+  if (!detail::BlockPool::instance().tryRun(blocks, t, job)) {  // busy: threads of our own
+    std::atomic<std::size_t> next{0};
+    auto claim = [&] {
+      for (std::size_t b; (b = next.fetch_add(1)) < blocks;) block(b);
+    };
     std::vector<std::thread> own;
     own.reserve(t - 1);
-    for (std::size_t b = 1; b < t; ++b) own.emplace_back(block, b);
-    block(0);
+    for (std::size_t w = 1; w < t; ++w) own.emplace_back(claim);
+    claim();
     for (auto& th : own) th.join();
   }
   for (const auto& e : errors)

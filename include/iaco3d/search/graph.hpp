@@ -442,19 +442,23 @@ class SearchGraph {
   /// and reads only the next plane's, already final).
   LargeVector<std::uint8_t> markGoalReachable(const std::vector<PlaneMoves>& planes) const {
     const int plane = nu_ * nv_;
-    LargeVector<std::uint8_t> toGoal(std::size_t(nodeCount()), 0);
-    toGoal[goalId()] = 1;
+    LargeVector<std::uint8_t> toGoal;
+    toGoal.resize(std::size_t(nodeCount()));  // every flag is written below
+    const int last = (planes_ - 1) * plane;
+    parallelFor(
+        std::size_t(plane), opts_.threads,
+        [&](std::size_t l) { toGoal[std::size_t(last) + l] = last + int(l) == goalId(); },
+        kPassGrain);
     for (int p = planes_ - 2; p >= 0; --p) {
       const PlaneMoves& pm = planes[p];
       parallelFor(
           std::size_t(plane), opts_.threads,
           [&](std::size_t l) {
             const int a = p * plane + int(l);
-            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
-              if (toGoal[target(a, moves_[pm.moves[e]])]) {
-                toGoal[a] = 1;
-                break;
-              }
+            std::uint8_t reaches = 0;
+            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1] && !reaches; ++e)
+              reaches = toGoal[target(a, moves_[pm.moves[e]])];
+            toGoal[std::size_t(a)] = reaches;
           },
           kPassGrain);
     }
@@ -462,81 +466,93 @@ class SearchGraph {
   }
 
   /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
-  /// towards nodes that reach the goal) and numbers those nodes (live_). Plane by plane from the
-  /// start's; within a plane, blocks of nodes in parallel count their kept edges and mark the
-  /// next plane's nodes they reach (each block in its own marks, OR-ed afterwards), the
-  /// numbering and offsets are one prefix sum, and the blocks then copy their edges into place:
-  /// the same arrays as one sequential pass, for any thread count.
+  /// towards nodes that reach the goal) and numbers those nodes (live_): the arrays of one
+  /// sequential pass over the nodes in id order, built plane by plane from the start's with the
+  /// nodes of a plane in blocks on several threads. Pass 1: each block counts its live nodes and
+  /// kept edges and marks, in marks of its own, the next plane's nodes they reach. A prefix sum
+  /// over the blocks gives each block its first live number and edge slot. Pass 2: each block
+  /// numbers its nodes, writes their offsets, copies their kept edges into place and ORs the
+  /// marks of its part of the next plane.
   void keepLiveEdges(std::vector<PlaneMoves>& planes, const LargeVector<std::uint8_t>& toGoal) {
     const int N = nodeCount(), plane = nu_ * nv_;
-    LargeVector<std::uint8_t> fromStart(std::size_t(N), 0);
-    offs_.assign(std::size_t(N) + 1, 0);
-    live_.assign(std::size_t(N), -1);
+    offs_.resize(std::size_t(N) + 1);  // every entry is written below
+    live_.resize(std::size_t(N));
     succ_.clear();
     std::size_t raw = 0;  // an upper bound on the kept edges: no regrowth while they are kept
     for (const PlaneMoves& pm : planes) raw += pm.moves.size();
     succ_.reserve(raw);
-    if (reachable_) fromStart[startId()] = 1;
     liveNodes_ = 0;
     const std::size_t blocks = std::max<std::size_t>(
         1, std::min<std::size_t>(std::size_t(resolveThreads(opts_.threads)),
                                  std::size_t(plane) / kPassGrain));
     auto range = [&](std::size_t b, auto&& f) {  // the nodes l of block b
-      for (std::size_t l = std::size_t(plane) * b / blocks; l < std::size_t(plane) * (b + 1) / blocks;
-           ++l)
-        f(int(l));
+      const std::size_t hi = std::size_t(plane) * (b + 1) / blocks;
+      for (std::size_t l = std::size_t(plane) * b / blocks; l < hi; ++l) f(int(l));
     };
     std::vector<std::uint32_t> kept(std::size_t(plane), 0);  // kept edges of each node
     std::vector<std::vector<std::uint8_t>> marks(blocks, std::vector<std::uint8_t>(plane, 0));
+    std::vector<std::uint8_t> reached(std::size_t(plane), 0), next(std::size_t(plane), 0);
+    if (reachable_) reached[std::size_t(startId() % plane)] = 1;  // plane 0 is reached at the start
+    std::vector<std::uint32_t> blockEdges(blocks), blockLive(blocks);
     for (int p = 0; p < planes_; ++p) {
       const int base = p * plane;
       const bool last = p == planes_ - 1;  // the goal plane has no moves
-      auto isLive = [&](int a) { return fromStart[a] && toGoal[a]; };
-      if (!last) {
-        const PlaneMoves& pm = planes[p];
-        parallelFor(blocks, opts_.threads, [&](std::size_t b) {
-          std::vector<std::uint8_t>& mark = marks[b];
-          std::fill(mark.begin(), mark.end(), std::uint8_t(0));
-          range(b, [&](int l) {
-            const int a = base + l;
-            kept[std::size_t(l)] = 0;
-            if (!isLive(a)) return;
-            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e) {
-              const int t = target(a, moves_[pm.moves[e]]);
-              if (toGoal[t]) ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
-            }
-          });
+      const PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
+      auto isLive = [&](int l) { return reached[std::size_t(l)] && toGoal[std::size_t(base + l)]; };
+      parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 1
+        std::vector<std::uint8_t>& mark = marks[b];
+        if (!last) std::fill(mark.begin(), mark.end(), std::uint8_t(0));
+        std::uint32_t edges = 0, live = 0;
+        range(b, [&](int l) {
+          kept[std::size_t(l)] = 0;
+          if (!isLive(l)) return;
+          ++live;
+          if (last) return;
+          const int a = base + l;
+          for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e) {
+            const int t = target(a, moves_[pm->moves[e]]);
+            if (toGoal[std::size_t(t)]) ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
+          }
+          edges += kept[std::size_t(l)];
         });
-      }
+        blockEdges[b] = edges;
+        blockLive[b] = live;
+      });
       std::uint32_t cursor = std::uint32_t(succ_.size());
-      for (int l = 0; l < plane; ++l) {
-        const int a = base + l;
-        offs_[a] = cursor;
-        if (!isLive(a)) continue;
-        live_[a] = int(liveNodes_++);
-        if (!last) cursor += kept[std::size_t(l)];
+      std::vector<std::uint32_t> firstEdge(blocks), firstLive(blocks);
+      for (std::size_t b = 0; b < blocks; ++b) {
+        firstEdge[b] = cursor;
+        firstLive[b] = std::uint32_t(liveNodes_);
+        cursor += blockEdges[b];
+        liveNodes_ += blockLive[b];
       }
-      if (last) break;
-      succ_.resize(cursor);  // within the reserve
-      const PlaneMoves& pm = planes[p];
-      parallelFor(blocks, opts_.threads, [&](std::size_t b) {
+      succ_.resize(cursor);  // within the reserve; filled by pass 2
+      parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 2
+        std::uint32_t at = firstEdge[b], number = firstLive[b];
         range(b, [&](int l) {
           const int a = base + l;
-          if (live_[a] < 0) return;
-          std::uint32_t at = offs_[a];
-          for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1]; ++e)
-            if (toGoal[target(a, moves_[pm.moves[e]])]) succ_[at++] = pm.moves[e];
+          offs_[std::size_t(a)] = at;
+          if (!isLive(l)) {
+            live_[std::size_t(a)] = -1;
+            return;
+          }
+          live_[std::size_t(a)] = int(number++);
+          if (last) return;
+          for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e)
+            if (toGoal[std::size_t(target(a, moves_[pm->moves[e]]))]) succ_[at++] = pm->moves[e];
         });
+        if (last) return;
         range(b, [&](int l) {  // the next plane's nodes reached from a live node
-          std::uint8_t reached = 0;
-          for (const auto& mark : marks) reached |= mark[std::size_t(l)];
-          if (reached) fromStart[std::size_t(base + plane + l)] = 1;
+          std::uint8_t r = 0;
+          for (const auto& mark : marks) r |= mark[std::size_t(l)];
+          next[std::size_t(l)] = r;
         });
       });
-      planes[p] = PlaneMoves{};  // this plane's raw moves are done with
+      if (!last) planes[std::size_t(p)] = PlaneMoves{};  // this plane's raw moves are done with
+      reached.swap(next);
     }
-    offs_[N] = std::uint32_t(succ_.size());
-    succ_.shrink_to_fit();
+    offs_[std::size_t(N)] = std::uint32_t(succ_.size());
+    // (no shrink_to_fit: the reserve's unused tail was never touched, so it holds no memory)
   }
 
   /// Heuristic node terms of the live nodes: S (eq. 3) through the summed-volume table, Q (eq. 4).
