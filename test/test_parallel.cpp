@@ -3,8 +3,10 @@
 // a Termination stops the graph build and the colony.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <limits>
 #include <mutex>
 #include <set>
@@ -207,18 +209,31 @@ TEST(Parallel, TerminationStopsTheColonyWithTheBestPathSoFar) {
   EXPECT_EQ(c.iterations, 5);
 }
 
-/// A pheromone policy that records which threads ask for transition weights and the path of
-/// every ant (from the local update, which the colony applies once the ants are built).
+/// A pheromone policy that records which threads ask for transition weights, how many at once,
+/// and the path of every ant (from the local update, which the colony applies once the ants are
+/// built). With `meet`, the first thread to ask waits (once, up to 10 s) for a second one: a
+/// colony that offers its ants to several threads passes at once, one that builds them all on
+/// one thread cannot.
 template <class Policy>
 struct Spy : Policy {
   using Options = typename Policy::Options;
   Spy(const SearchGraph& g, const Options& o) : Policy(g, o) {}
   void logWeights(int k, const int* targets, int n, double* out) const {
+    const int now = ++log->active;
     {
-      const std::lock_guard<std::mutex> lock(log->mutex);
+      std::unique_lock<std::mutex> lock(log->mutex);
+      log->most = std::max(log->most, now);
       log->threads.insert(std::this_thread::get_id());
+      if (log->threads.size() >= 2) {
+        log->met = true;
+        log->cv.notify_all();
+      } else if (log->meet && !log->waited) {
+        log->waited = true;
+        log->cv.wait_for(lock, std::chrono::seconds(10), [&] { return log->met; });
+      }
     }
     Policy::logWeights(k, targets, n, out);
+    --log->active;
   }
   void onVisit(int k, int node) {
     auto& p = log->paths;
@@ -227,7 +242,12 @@ struct Spy : Policy {
     Policy::onVisit(k, node);
   }
   struct Log {
+    bool meet = false;
     std::mutex mutex;
+    std::condition_variable cv;
+    bool met = false, waited = false;
+    std::atomic<int> active{0};
+    int most = 0;  // threads asking at the same time, at most
     std::set<std::thread::id> threads;
     std::vector<std::vector<int>> paths;  // every ant's nodes after the start, all iterations
   };
@@ -258,12 +278,21 @@ TEST(Parallel, TheAntsOfOneIterationAreBuiltOnSeveralThreadsWithTheSameResult) {
   for (int threads : {1, 2, 3}) {
     Spy<ExclusionPheromone>::Log li;
     Spy<SharedPheromone>::Log la;
+    li.meet = la.meet = threads > 1;
     Spy<ExclusionPheromone>::log = &li;
     Spy<SharedPheromone>::log = &la;
     iaco.push_back(Colony<Spy<ExclusionPheromone>>(g, io, threads).run());
     aco.push_back(Colony<Spy<SharedPheromone>>(g, ao, threads).run());
-    EXPECT_EQ(li.threads.size(), std::size_t(threads)) << "IACO, " << threads << " threads";
-    EXPECT_EQ(la.threads.size(), std::size_t(threads)) << "ACO, " << threads << " threads";
+    for (const auto* log : {&li.threads, &la.threads}) {  // the ants ran on several threads
+      if (threads == 1) {
+        ASSERT_EQ(log->size(), 1u);
+        EXPECT_EQ(*log->begin(), std::this_thread::get_id());
+      }
+    }
+    EXPECT_EQ(li.met, threads > 1) << "IACO, " << threads << " threads";
+    EXPECT_EQ(la.met, threads > 1) << "ACO, " << threads << " threads";
+    EXPECT_LE(li.most, threads) << "IACO: never more threads at once than asked";
+    EXPECT_LE(la.most, threads) << "ACO: never more threads at once than asked";
     ASSERT_TRUE(iaco.back() && aco.back());
     expectSameResult(iaco.back(), iaco.front(), "IACO, " + std::to_string(threads) + " threads");
     expectSameResult(aco.back(), aco.front(), "ACO, " + std::to_string(threads) + " threads");
