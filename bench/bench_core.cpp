@@ -37,6 +37,7 @@ void row(const char* what, const Stats& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  iaco3d::keepFreedMemoryForReuse();  // as iaco3d_plan and planner_node do
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 50;
   struct Case {
     const char* name;

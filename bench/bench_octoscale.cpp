@@ -45,6 +45,7 @@ Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  iaco3d::keepFreedMemoryForReuse();  // as iaco3d_plan and planner_node do
   const double target = argc > 1 ? std::atof(argv[1]) : 1e6;
   const double clearance = argc > 2 ? std::atof(argv[2]) : 1.0;
   const int seeds = argc > 3 ? std::max(1, std::atoi(argv[3])) : 3;

@@ -78,6 +78,7 @@ RequestTiming medianByTotal(std::vector<RequestTiming> t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keepFreedMemoryForReuse();  // as iaco3d_plan and planner_node do
   const double target = argc > 1 ? std::atof(argv[1]) : 1e5;
   const int seeds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const int ls = argc > 3 ? std::atoi(argv[3]) : -1;  // local_search (-1: the default)

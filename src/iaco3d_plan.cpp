@@ -499,6 +499,7 @@ int run(Args a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  iaco3d::keepFreedMemoryForReuse();  // runs reuse the pages of the runs before
   Args a;
   CLI::App app{
       "iaco3d_plan: 3D underwater path planning with IACO, classic ACO or the exact "

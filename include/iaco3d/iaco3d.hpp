@@ -2,6 +2,7 @@
 // iaco3d/maps/octomap.hpp, is included separately).
 #pragma once
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/result.hpp"

@@ -2,7 +2,10 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
+#include "iaco3d/core/memory.hpp"
+
 int main(int argc, char** argv) {
+  iaco3d::keepFreedMemoryForReuse();  // requests reuse the pages of the ones before
   ros::init(argc, argv, "iaco3d_planner");
   nodelet::Loader loader(false);  // no load/unload services: this process runs one nodelet
   const nodelet::M_string remappings(ros::names::getRemappings());

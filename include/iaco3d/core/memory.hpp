@@ -22,6 +22,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace iaco3d {
 
@@ -93,6 +96,21 @@ struct LargeAllocator {
     return false;
   }
 };
+
+/// For programs (not called by the library): makes the C library keep freed memory for the next
+/// allocation instead of returning it to the system (glibc: blocks up to 32 MiB come from the
+/// heap, and up to 256 MiB of free heap is kept). A process that plans again and again — the
+/// CLI's runs, the ROS node's requests, the benchmarks — then reuses pages it has already
+/// touched instead of faulting fresh ones in every run; the peak memory stays what one request
+/// needs. iaco3d_plan, planner_node and the benchmarks call it first thing. Returns false where
+/// it has no effect (not glibc).
+inline bool keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1;
+#else
+  return false;
+#endif
+}
 
 /// A std::vector whose large buffers come on huge pages (LargeAllocator).
 template <class T>

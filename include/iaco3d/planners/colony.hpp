@@ -104,10 +104,20 @@ class ExclusionPheromone {
         ants_(o.ants),
         untouchedT_(o.tau0),
         initialLogw_(o.alpha * std::log(1.0 / std::max(o.ants - 1, 1))),
-        slot_((checkSize(g, o), std::size_t(g.liveNodeCount())), -1),
-        logw_(std::size_t(o.ants)),
-        entryVersion_(std::size_t(o.ants)) {}
-  // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere).
+        slot_((checkSize(g, o), std::size_t(g.liveNodeCount())), -1) {
+    // (all fields start equal: τ^k / Π^k = 1 / (A − 1) everywhere). The arrays are sized for a
+    // slot at every live node but left unwritten (LargeAllocator): a slot's entries are written
+    // when it is made, so only the pages of made slots are ever touched. A small graph gets
+    // every slot at once, in live order; the values are those the slots would get on their
+    // first deposit, so results do not depend on it.
+    const std::size_t L = slot_.size(), A = std::size_t(o.ants);
+    t_.resize(L * A);
+    logw_.resize(L * A);
+    entryVersion_.resize(L * A);
+    nodeVersion_.reserve(L);
+    if (double(L) * double(A) <= kEagerEntries)
+      for (std::size_t c = 0; c < L; ++c) slot_[c] = int(makeSlot());
+  }
 
   /// ln of the pheromone factor of eq. 9 for each candidate b of ant k:
   /// η ∝ (Λ^k / Φ^k)^α (eq. 8) and Λ^k / Φ^k ∝ τ^k(b) / Π^k(b) (eq. 5–7), the normalising sums
@@ -153,9 +163,9 @@ class ExclusionPheromone {
   double logFactor(int k, int node) const {
     const int e = slot_[live(node)];
     if (e < 0) return initialLogw_;  // no deposit here yet: every field still equal
-    const auto se = std::size_t(e);
-    std::uint32_t& version = entryVersion_[std::size_t(k)][se];
-    double& logw = logw_[std::size_t(k)][se];
+    const auto se = std::size_t(e), ke = cacheIndex(k, se);
+    std::uint32_t& version = entryVersion_[ke];
+    double& logw = logw_[ke];
     if (version != nodeVersion_[se]) {  // a deposit changed this node since
       version = nodeVersion_[se];
       logw = o_.alpha * std::log(t_[se * ants_ + std::size_t(k)] / exclusion(k, se));
@@ -170,6 +180,8 @@ class ExclusionPheromone {
 
  private:
   static constexpr double kFloor = 1e-250;
+  /// Live nodes × ants up to which every slot is made at the start (20 B each: 1.3 MB).
+  static constexpr double kEagerEntries = 65536;
   /// Largest per-ant pheromone store accepted, should the deposits reach every live node.
   static constexpr double kMaxBytes = 8.0 * (1ull << 30);
 
@@ -189,20 +201,27 @@ class ExclusionPheromone {
                          "coarser lattice)");
   }
 
-  /// The slot of a node, made on its first deposit: every ant's t the untouched value, every
-  /// cached factor the initial one and valid.
+  /// The slot of a node, made on its first deposit.
   std::size_t slotOf(int node) {
     int& e = slot_[live(node)];
-    if (e >= 0) return std::size_t(e);
-    e = int(nodeVersion_.size());
-    nodeVersion_.push_back(0);
-    t_.insert(t_.end(), std::size_t(ants_), untouchedT_);
-    for (int k = 0; k < ants_; ++k) {
-      logw_[std::size_t(k)].push_back(initialLogw_);
-      entryVersion_[std::size_t(k)].push_back(0);
-    }
+    if (e < 0) e = int(makeSlot());
     return std::size_t(e);
   }
+  /// A new slot: every ant's t the untouched value, every cached factor the initial one, valid.
+  std::size_t makeSlot() {
+    const std::size_t e = nodeVersion_.size();
+    nodeVersion_.push_back(0);
+    std::fill(t_.begin() + std::ptrdiff_t(e * ants_), t_.begin() + std::ptrdiff_t((e + 1) * ants_),
+              untouchedT_);
+    for (int k = 0; k < ants_; ++k) {
+      logw_[cacheIndex(k, e)] = initialLogw_;
+      entryVersion_[cacheIndex(k, e)] = 0;
+    }
+    return e;
+  }
+  /// Where ant k's cached factor of slot e lives: ant by ant, so that ants built on different
+  /// threads never write the same cache line.
+  std::size_t cacheIndex(int k, std::size_t e) const { return std::size_t(k) * slot_.size() + e; }
 
   /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
   /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.
@@ -219,10 +238,12 @@ class ExclusionPheromone {
   void touch(std::size_t e) {
     if (++nodeVersion_[e] != std::numeric_limits<std::uint32_t>::max()) return;
     std::fill(nodeVersion_.begin(), nodeVersion_.end(), 1u);
-    for (auto& v : entryVersion_) std::fill(v.begin(), v.end(), 0u);
+    for (int k = 0; k < ants_; ++k)
+      std::fill_n(entryVersion_.begin() + std::ptrdiff_t(cacheIndex(k, 0)), nodeVersion_.size(), 0u);
   }
   void rescale() {
-    for (double& t : t_) t = std::max(t * s_, kFloor);
+    for (std::size_t e = 0; e < nodeVersion_.size() * std::size_t(ants_); ++e)
+      t_[e] = std::max(t_[e] * s_, kFloor);
     untouchedT_ = std::max(untouchedT_ * s_, kFloor);
     s_ = 1.0;
     for (std::size_t e = 0; e < nodeVersion_.size(); ++e) touch(e);  // every cache out of date
@@ -234,12 +255,13 @@ class ExclusionPheromone {
   double untouchedT_;  // t of every ant at a node no deposit has reached
   double initialLogw_;  // the cached factor of every entry of a new slot
   LargeVector<int> slot_;  // by live node: its slot, -1 before its first deposit
-  LargeVector<double> t_;  // slot-major: t_[slot * ants + k]
-  // Cache of α · ln(τ^k / Π^k), ant by ant: logw_[k][slot]; an entry is valid while its version
-  // equals its slot's (a deposit at a node bumps the node's version). Not observable state.
-  mutable std::vector<std::vector<double>> logw_;
-  mutable std::vector<std::vector<std::uint32_t>> entryVersion_;
-  std::vector<std::uint32_t> nodeVersion_;  // by slot
+  LargeVector<double> t_;  // slot-major: t_[slot * ants + k], written up to the made slots
+  // Cache of α · ln(τ^k / Π^k), ant by ant: logw_[cacheIndex(k, slot)]; an entry is valid while
+  // its version equals its slot's (a deposit at a node bumps the node's version). Not
+  // observable state.
+  mutable LargeVector<double> logw_;
+  mutable LargeVector<std::uint32_t> entryVersion_;
+  std::vector<std::uint32_t> nodeVersion_;  // by slot: as many as slots are made
   double s_ = 1.0;
 };
 
@@ -593,8 +615,7 @@ class Colony {
         [&](std::size_t k) {
           built[k] = 0;
           if (stopped.load(std::memory_order_relaxed)) return;
-          choices[k] = construct(pher, rngs[k], int(k), paths[k]);
-          lengths[k] = g_.length(paths[k]);
+          choices[k] = construct(pher, rngs[k], int(k), paths[k], lengths[k]);
           built[k] = 1;
           if (late()) stopped.store(true, std::memory_order_relaxed);
         },
@@ -607,12 +628,17 @@ class Colony {
   static constexpr int kChoicesPerThread = 512;
 
   /// Step 2 for one ant: from the start, choose the next node plane by plane with eq. 9 and the
-  /// roulette, from the pheromone of the iteration's start. Returns the number of choices.
-  int construct(const Pheromone& pher, Rng& rng, int k, std::vector<int>& path) const {
+  /// roulette, from the pheromone of the iteration's start. Returns the number of choices;
+  /// `length` receives the path's length, summed as SearchGraph::length does (the same bits).
+  int construct(const Pheromone& pher, Rng& rng, int k, std::vector<int>& path,
+                double& length) const {
     const auto& moves = g_.moves();
     path.clear();
     int node = g_.startId();
     path.push_back(node);
+    int p = 0, u = g_.start()[g_.axis() == Axis::kX ? 1 : 0], v = g_.start()[2];
+    Vec3 at = g_.position(node);
+    length = 0;
     // One slot per move of the largest window: SearchOptions bounds the window by kMaxWindow, so
     // a node never has more than kMaxMoves successors.
     int targets[kMaxMoves];
@@ -651,9 +677,14 @@ class Colony {
         }
         ++choices;
       }
-      node = g_.target(node, moves[e0[pick]]);
+      const Move& m = moves[e0[pick]];
+      node = g_.target(node, m);
       path.push_back(node);
+      const Vec3 next = g_.position(++p, u += m.du, v += m.dv);
+      length += (next - at).norm();
+      at = next;
     }
+    assert(length == g_.length(path) && "the same sum as SearchGraph::length");
     return choices;
   }
 

@@ -152,6 +152,14 @@ class SearchGraph {
     return n;
   }
   Vec3 position(int nid) const { return lattice_->position(index(nid)); }
+  /// The position of plane-frame node (p, u, v) — position(id(p, u, v)) without the divisions.
+  Vec3 position(int p, int u, int v) const {
+    Index3 n;
+    n[main_] = start_[main_] + sign_ * p;
+    n[lat_] = u;
+    n[2] = v;
+    return lattice_->position(n);
+  }
 
   // --- the graph ------------------------------------------------------------------------------
   /// True when at least one lattice path joins start and goal.
