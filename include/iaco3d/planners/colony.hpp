@@ -111,9 +111,10 @@ class ExclusionPheromone {
     // every slot at once, in live order; the values are those the slots would get on their
     // first deposit, so results do not depend on it.
     const std::size_t L = slot_.size(), A = std::size_t(o.ants);
+    const std::size_t cache = (L + kChunk - 1) / kChunk * kChunk * A;  // whole chunks
     t_.resize(L * A);
-    logw_.resize(L * A);
-    entryVersion_.resize(L * A);
+    logw_.resize(cache);
+    entryVersion_.resize(cache);
     nodeVersion_.reserve(L);
     if (double(L) * double(A) <= kEagerEntries)
       for (std::size_t c = 0; c < L; ++c) slot_[c] = int(makeSlot());
@@ -219,9 +220,17 @@ class ExclusionPheromone {
     }
     return e;
   }
-  /// Where ant k's cached factor of slot e lives: ant by ant, so that ants built on different
-  /// threads never write the same cache line.
-  std::size_t cacheIndex(int k, std::size_t e) const { return std::size_t(k) * slot_.size() + e; }
+  /// Where ant k's cached factor of slot e lives: in chunks of kChunk slots, each chunk ant by
+  /// ant (kChunk entries of ant 0, then of ant 1, ...). Ants built on different threads thus
+  /// never write the same cache line, and the slots made so far fill a dense prefix of the
+  /// array, so only its pages are touched.
+  static std::size_t cacheIndex(std::size_t ants, int k, std::size_t e) {
+    return ((e / kChunk) * ants + std::size_t(k)) * kChunk + e % kChunk;
+  }
+  std::size_t cacheIndex(int k, std::size_t e) const {
+    return cacheIndex(std::size_t(ants_), k, e);
+  }
+  static constexpr std::size_t kChunk = 4096;
 
   /// Π^k(b) of eq. 7: the pheromone of every other ant at the node, summed without τ^k so that
   /// it does not cancel where τ^k dominates; floored so that the ratio stays finite.
@@ -238,8 +247,8 @@ class ExclusionPheromone {
   void touch(std::size_t e) {
     if (++nodeVersion_[e] != std::numeric_limits<std::uint32_t>::max()) return;
     std::fill(nodeVersion_.begin(), nodeVersion_.end(), 1u);
-    for (int k = 0; k < ants_; ++k)
-      std::fill_n(entryVersion_.begin() + std::ptrdiff_t(cacheIndex(k, 0)), nodeVersion_.size(), 0u);
+    for (std::size_t e = 0; e < nodeVersion_.size(); ++e)
+      for (int k = 0; k < ants_; ++k) entryVersion_[cacheIndex(k, e)] = 0u;
   }
   void rescale() {
     for (std::size_t e = 0; e < nodeVersion_.size() * std::size_t(ants_); ++e)
