@@ -253,5 +253,43 @@ TEST(ScaleGraph, ALatticeLargeEnoughForThreadsGivesTheSameGraphAndPathsForAnyCou
   }
 }
 
+TEST(ScaleGraph, PlanesWideEnoughForSeveralBlocksGiveTheSameGraphForAnyThreadCount) {
+  // 96 × 96 × 64 nodes: 6144 nodes a plane, so the reachability passes and the edge compaction
+  // split every plane into 2 blocks with 2 threads and 3 with 3 (SearchGraph::kPassGrain).
+  const BathymetryMap map(readEsriAscii(sourcePath("data/b_steep_slope_21x21.asc")));
+  const LatticeGeometry base = map.defaultGeometry(64);
+  const LatticeGeometry geo = map.geometryWithSpacing(Vec3(21000.0 / 96, 21000.0 / 96, base.spacing.z()));
+  const Lattice lat = Lattice::fromMap(map, geo, 2);
+  ASSERT_EQ(lat.shape()[1] * lat.shape()[2], 6144);
+  const Index3 s = lat.shape() - 1;
+  Index3 start(0, int(s[1] * 0.85), int(s[2] * 0.4)), goal(s[0], int(s[1] * 0.2), int(s[2] * 0.8));
+  for (Index3* n : {&start, &goal})  // the feasible node of its column nearest to its level
+    for (int d = 0; !lat.feasible(*n) && d < s[2]; ++d)
+      for (int k : {(*n)[2] - d, (*n)[2] + d})
+        if (k >= 0 && k <= s[2] && lat.feasible(Index3((*n)[0], (*n)[1], k))) {
+          (*n)[2] = k;
+          break;
+        }
+  ASSERT_TRUE(lat.feasible(start) && lat.feasible(goal));
+  SearchOptions so;
+  so.threads = 1;
+  const SearchGraph one(lat, map, start, goal, so);
+  ASSERT_TRUE(one.reachable());
+  const std::vector<int> ref = graphOf(one);
+  const PlanResult optimum = planOptimal(one);
+  for (int threads : {2, 3}) {
+    so.threads = threads;
+    const SearchGraph g(lat, map, start, goal, so);
+    EXPECT_EQ(g.liveNodeCount(), one.liveNodeCount()) << threads << " threads";
+    EXPECT_EQ(g.edgeCount(), one.edgeCount()) << threads << " threads";
+    EXPECT_EQ(graphOf(g), ref) << threads << " threads";
+    bool sameNumbers = true;  // the live numbering too, node by node
+    for (int n = 0; n < g.nodeCount() && sameNumbers; ++n)
+      sameNumbers = g.liveIndex(n) == one.liveIndex(n);
+    EXPECT_TRUE(sameNumbers) << threads << " threads";
+    EXPECT_EQ(planOptimal(g).length_m, optimum.length_m) << threads << " threads";
+  }
+}
+
 }  // namespace
 }  // namespace iaco3d::test
