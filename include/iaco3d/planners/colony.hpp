@@ -173,8 +173,6 @@ class ExclusionPheromone {
     }
     return logw;
   }
-  /// Nodes a deposit has reached so far (those holding per-ant entries).
-  std::size_t touchedNodes() const { return nodeVersion_.size(); }
   /// Bytes of per-ant state per node a deposit reached (τ and the cached factor, 8 B each, its
   /// version 4 B).
   static constexpr double bytesPerNodeAndAnt() { return 20.0; }
@@ -224,11 +222,8 @@ class ExclusionPheromone {
   /// ant (kChunk entries of ant 0, then of ant 1, ...). Ants built on different threads thus
   /// never write the same cache line, and the slots made so far fill a dense prefix of the
   /// array, so only its pages are touched.
-  static std::size_t cacheIndex(std::size_t ants, int k, std::size_t e) {
-    return ((e / kChunk) * ants + std::size_t(k)) * kChunk + e % kChunk;
-  }
   std::size_t cacheIndex(int k, std::size_t e) const {
-    return cacheIndex(std::size_t(ants_), k, e);
+    return ((e / kChunk) * std::size_t(ants_) + std::size_t(k)) * kChunk + e % kChunk;
   }
   static constexpr std::size_t kChunk = 4096;
 
@@ -632,8 +627,8 @@ class Colony {
     return stopped.load();
   }
 
-  /// Node choices of one iteration below which its ants stay on one thread: a thread costs about
-  /// 20 µs to start on an idle machine, the ants about 0.1 µs a choice (docs/performance.md).
+  /// Node choices of one iteration below which its ants stay on one thread: waking a parked
+  /// pool worker costs tens of µs (core/parallel.hpp), the ants about 0.1 µs a choice.
   static constexpr int kChoicesPerThread = 512;
 
   /// Step 2 for one ant: from the start, choose the next node plane by plane with eq. 9 and the

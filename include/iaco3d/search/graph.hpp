@@ -501,7 +501,8 @@ class SearchGraph {
     std::vector<std::vector<std::uint8_t>> marks(blocks, std::vector<std::uint8_t>(plane, 0));
     std::vector<std::uint8_t> reached(std::size_t(plane), 0), next(std::size_t(plane), 0);
     if (reachable_) reached[std::size_t(startId() % plane)] = 1;  // plane 0 is reached at the start
-    std::vector<std::uint32_t> blockEdges(blocks), blockLive(blocks);
+    std::vector<std::uint32_t> blockEdges(blocks), blockLive(blocks), firstEdge(blocks),
+        firstLive(blocks);
     for (int p = 0; p < planes_; ++p) {
       const int base = p * plane;
       const bool last = p == planes_ - 1;  // the goal plane has no moves
@@ -527,7 +528,6 @@ class SearchGraph {
         blockLive[b] = live;
       });
       std::uint32_t cursor = std::uint32_t(succ_.size());
-      std::vector<std::uint32_t> firstEdge(blocks), firstLive(blocks);
       for (std::size_t b = 0; b < blocks; ++b) {
         firstEdge[b] = cursor;
         firstLive[b] = std::uint32_t(liveNodes_);
