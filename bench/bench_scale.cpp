@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   }
   const long long nodes = g.nodeCount(), live = g.liveNodeCount(), edges = g.edgeCount();
   const int planes = g.planes();
-  delete gp;                 // the request below builds its own graph
+  delete gp;  // the request below builds its own graph
   // The request runs the defaults: only in the default row. 1 and 2 threads alternate, each
   // kRequests times, and the repetition of median time stands for each (one request's time
   // varies by tens of percent on a shared machine, and whichever ran first would pay for the

@@ -258,7 +258,8 @@ TEST(ScaleGraph, PlanesWideEnoughForSeveralBlocksGiveTheSameGraphForAnyThreadCou
   // split every plane into 2 blocks with 2 threads and 3 with 3 (SearchGraph::kPassGrain).
   const BathymetryMap map(readEsriAscii(sourcePath("data/b_steep_slope_21x21.asc")));
   const LatticeGeometry base = map.defaultGeometry(64);
-  const LatticeGeometry geo = map.geometryWithSpacing(Vec3(21000.0 / 96, 21000.0 / 96, base.spacing.z()));
+  const LatticeGeometry geo =
+      map.geometryWithSpacing(Vec3(21000.0 / 96, 21000.0 / 96, base.spacing.z()));
   const Lattice lat = Lattice::fromMap(map, geo, 2);
   ASSERT_EQ(lat.shape()[1] * lat.shape()[2], 6144);
   const Index3 s = lat.shape() - 1;

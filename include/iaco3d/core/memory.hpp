@@ -36,8 +36,8 @@ constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB, the x86-64 / 
 /// first touch (call it before the memory is written). No effect elsewhere than on Linux.
 inline void adviseHugePages(void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  const auto lo = (reinterpret_cast<std::uintptr_t>(p) + detail::kHugePage - 1) &
-                  ~(detail::kHugePage - 1);
+  const auto lo =
+      (reinterpret_cast<std::uintptr_t>(p) + detail::kHugePage - 1) & ~(detail::kHugePage - 1);
   const auto hi = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(detail::kHugePage - 1);
   if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 #else

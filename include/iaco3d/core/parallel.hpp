@@ -4,10 +4,10 @@
 // only its own output slot, so results are bit-for-bit identical for any `threads` (the
 // determinism rule of the project). The blocks run on a process-wide pool of workers started on
 // first use (a colony calls parallelFor once an iteration: starting threads each time cost ~70 µs
-// a call on the project machine, handing blocks to waiting workers a few µs). A call made while the pool is
-// busy — from inside a block, or from a second thread planning at the same time — starts its own
-// threads instead, so calls never wait for each other. A call states its grain (the fewest items
-// worth a thread of their own) and small inputs run on the calling thread.
+// a call on the project machine, handing blocks to waiting workers a few µs). A call made while the
+// pool is busy — from inside a block, or from a second thread planning at the same time — starts
+// its own threads instead, so calls never wait for each other. A call states its grain (the fewest
+// items worth a thread of their own) and small inputs run on the calling thread.
 #pragma once
 
 #include <algorithm>
@@ -149,10 +149,10 @@ class BlockPool {
   std::vector<std::thread> workers_;
   const std::function<void(std::size_t)>* job_ = nullptr;
   std::size_t blocks_ = 0;
-  std::size_t seats_ = 0;  // workers the latest call may still take (under m_)
-  std::atomic<std::uint32_t> calls_{0};     // number of the latest call
-  std::atomic<std::uint64_t> claim_{0};     // (call << 32) | next unclaimed block
-  std::atomic<std::size_t> finished_{0};    // blocks of the latest call that have returned
+  std::size_t seats_ = 0;                 // workers the latest call may still take (under m_)
+  std::atomic<std::uint32_t> calls_{0};   // number of the latest call
+  std::atomic<std::uint64_t> claim_{0};   // (call << 32) | next unclaimed block
+  std::atomic<std::size_t> finished_{0};  // blocks of the latest call that have returned
   bool quit_ = false;
 };
 
@@ -169,10 +169,10 @@ inline int resolveThreads(int threads) {
 constexpr std::size_t kBlocksPerThread = 4;
 
 /// Calls f(i) for every i in [0, n) on up to `threads` threads (0: all cores), one thread for at
-/// least every `grain` items (fewer threads when n is small), in contiguous blocks; returns when all calls have
-/// returned. An exception thrown by any f(i) is rethrown here (the one of the lowest block),
-/// after every thread has finished. Which thread runs an item never changes what it computes.
-/// Safe to call from several threads at once and from inside f.
+/// least every `grain` items (fewer threads when n is small), in contiguous blocks; returns when
+/// all calls have returned. An exception thrown by any f(i) is rethrown here (the one of the lowest
+/// block), after every thread has finished. Which thread runs an item never changes what it
+/// computes. Safe to call from several threads at once and from inside f.
 template <class F>
 void parallelFor(std::size_t n, int threads, F&& f, std::size_t grain = 1) {
   const std::size_t t = std::min<std::size_t>(std::size_t(resolveThreads(threads)),

@@ -256,8 +256,8 @@ class ExclusionPheromone {
   const SearchGraph* g_;
   Options o_;
   int ants_;
-  double untouchedT_;  // t of every ant at a node no deposit has reached
-  double initialLogw_;  // the cached factor of every entry of a new slot
+  double untouchedT_;      // t of every ant at a node no deposit has reached
+  double initialLogw_;     // the cached factor of every entry of a new slot
   LargeVector<int> slot_;  // by live node: its slot, -1 before its first deposit
   LargeVector<double> t_;  // slot-major: t_[slot * ants + k], written up to the made slots
   // Cache of α · ln(τ^k / Π^k), ant by ant: logw_[cacheIndex(k, slot)]; an entry is valid while
@@ -345,7 +345,8 @@ inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<
         const Move& m = moves[*e];
         const int du = du0 + m.du, dv = dv0 + m.dv;
         if (du < -radius || du > radius || dv < -radius || dv > radius) continue;
-        const std::size_t ib = std::size_t(p + 1) * cells + std::size_t((du + radius) * w + dv + radius);
+        const std::size_t ib =
+            std::size_t(p + 1) * cells + std::size_t((du + radius) * w + dv + radius);
         if (da + m.length < dist[ib]) {
           dist[ib] = da + m.length;
           prev[ib] = c;
@@ -436,9 +437,8 @@ class Colony {
     RefinedScores scores{fitness, {}, {}, std::numeric_limits<double>::infinity()};
     for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
       // Steps 2–4: every ant builds its path (see buildPaths).
-      const bool late = buildPaths(pher, rngs, paths, lengths, choices, built, [&] {
-        return elapsed() > o_.time_limit_s || stop.expired();
-      });
+      const bool late = buildPaths(pher, rngs, paths, lengths, choices, built,
+                                   [&] { return elapsed() > o_.time_limit_s || stop.expired(); });
       int iterBest = -1;
       for (int k = 0; k < A; ++k) {  // the built paths, in ant order
         if (!built[k]) {

@@ -490,9 +490,9 @@ class SearchGraph {
     for (const PlaneMoves& pm : planes) raw += pm.moves.size();
     succ_.reserve(raw);
     liveNodes_ = 0;
-    const std::size_t blocks = std::max<std::size_t>(
-        1, std::min<std::size_t>(std::size_t(resolveThreads(opts_.threads)),
-                                 std::size_t(plane) / kPassGrain));
+    const std::size_t blocks =
+        std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(resolveThreads(opts_.threads)),
+                                                       std::size_t(plane) / kPassGrain));
     auto range = [&](std::size_t b, auto&& f) {  // the nodes l of block b
       const std::size_t hi = std::size_t(plane) * (b + 1) / blocks;
       for (std::size_t l = std::size_t(plane) * b / blocks; l < hi; ++l) f(int(l));
@@ -520,7 +520,8 @@ class SearchGraph {
           const int a = base + l;
           for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e) {
             const int t = target(a, moves_[pm->moves[e]]);
-            if (toGoal[std::size_t(t)]) ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
+            if (toGoal[std::size_t(t)])
+              ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
           }
           edges += kept[std::size_t(l)];
         });
