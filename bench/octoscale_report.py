@@ -6,6 +6,8 @@ Every sentence that states a result is computed from the numbers read here."""
 import math
 import sys
 
+from loglog import slope
+
 rows = [dict(kv.split("=", 1) for kv in line.split()) for line in sys.stdin if line.strip()]
 for r in rows:
     for k, v in r.items():
@@ -38,18 +40,9 @@ print()
 main = [r for r in rows if r["clearance"] == 1.0]
 
 
-def slope(key):
-    pts = [(math.log(r["nodes"]), math.log(r[key])) for r in main if r[key] > 0]
-    if len(pts) < 2:
-        return float("nan")
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
-
-
 if len(main) >= 2:
     print("Fitted growth at 1 m clearance (least-squares slope of log time against log nodes): "
-          + ", ".join(f"{name} ~ N^{slope(key):.2f}" for name, key in
+          + ", ".join(f"{name} ~ N^{slope(main, key):.2f}" for name, key in
                       [("field", "field"), ("graph (2 t)", "graph_2t"), ("whole request", "whole"),
                        ("peak RSS", "rss_mib")]) + ".")
 big = max(main or rows, key=lambda r: r["nodes"])

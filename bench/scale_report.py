@@ -5,6 +5,8 @@ Every sentence that states a result is computed from the numbers read here."""
 import math
 import sys
 
+from loglog import fit, slope
+
 rows = [dict(kv.split("=", 1) for kv in line.split()) for line in sys.stdin if line.strip()]
 for r in rows:
     for k, v in r.items():
@@ -33,17 +35,8 @@ for r in on:
 print()
 
 
-def slope(key):
-    pts = [(math.log(r["nodes"]), math.log(r[key])) for r in on if r[key] > 0]
-    if len(pts) < 2:
-        return float("nan")
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
-
-
 print("Fitted growth (least-squares slope of log time against log nodes over the series): "
-      + ", ".join(f"{name} ~ N^{slope(key):.2f}" for name, key in
+      + ", ".join(f"{name} ~ N^{slope(on, key):.2f}" for name, key in
                   [("graph (2 t)", "graph_2t"), ("optimum", "optimum"), ("IACO", "iaco"),
                    ("ACO", "aco"), ("peak RSS", "rss_mib")]) + ".")
 worst = max(on, key=lambda r: abs(r["iaco_gap"]))
@@ -72,16 +65,6 @@ for r in req:
           f"| {r['request_1t']:.3f} / {r['request_2t']:.3f} | {r['request_1t'] / r['request_2t']:.2f}× "
           f"| {r['request_cpu_1t']:.3f} / {r['request_cpu_2t']:.3f} | {r['e2e']:.3f} | {r['request_length']:.0f} m |")
 print()
-
-
-def fit(rows, key):
-    pts = [(math.log(r["nodes"]), math.log(r[key])) for r in rows if r[key] > 0]
-    if len(pts) < 2:
-        return None
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    b = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
-    return my - b * mx, b
 
 
 def near(target):
