@@ -3,7 +3,6 @@
 docs/performance.md (between its markers; scripts/performance_octomap.sh puts it there).
 
 Every sentence that states a result is computed from the numbers read here."""
-import math
 import sys
 
 from loglog import slope
