@@ -49,7 +49,7 @@ add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS} ${${PROJECT_NAME}_EXP
 
 add_executable(planner_node src/ros/planner_node.cpp)
 target_include_directories(planner_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(planner_node PRIVATE ${catkin_LIBRARIES})
+target_link_libraries(planner_node PRIVATE iaco3d_core ${catkin_LIBRARIES})  # core/memory.hpp
 target_compile_options(planner_node PRIVATE -Wall -Wextra)
 # planner_node finds the nodelet through pluginlib at run time; build both together.
 add_dependencies(planner_node iaco3d_nodelet)
