@@ -5,8 +5,8 @@
 // seabed, the stated length equal to the polyline's — or a clean status / tier-1 exception.
 // The colony never beats the exact optimum; a path exists for the colony only if the optimum
 // finds one. The refined path keeps the exact ends, is free, and is never longer than its input.
-#include <algorithm>
 #include <fuzzer/FuzzedDataProvider.h>
+#include <algorithm>
 
 #include "fuzz_common.hpp"
 #include "iaco3d/iaco3d.hpp"
