@@ -6,7 +6,6 @@
 // The colony never beats the exact optimum; a path exists for the colony only if the optimum
 // finds one. The refined path keeps the exact ends, is free, and is never longer than its input.
 #include <fuzzer/FuzzedDataProvider.h>
-#include <algorithm>
 
 #include "fuzz_common.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -166,15 +165,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check(graph.reachable(), "a path to a goal the graph calls unreachable");
     checkPath(r, graph, map, lattice);
     fuzz::check(bool(best), "the colony found a path, the exact optimum none");
-    // Lengths are summed from node positions, each step a difference of two coordinates of up
-    // to |x| metres, so two paths with the same moves in another order can differ by a few ulp
-    // of |x| a step (seen: 1.7e-11 m on a 2 m path at UTM coordinates); the DP compares move
-    // lengths, so a colony may "beat" it by that much and no more.
-    double far = 0;
-    for (const Vec3& p : r.positions) far = std::max(far, p.cwiseAbs().maxCoeff());
-    const double rounding = 4.0 * double(r.positions.size()) * far * 2.3e-16;
-    fuzz::check(best.length_m <= r.length_m * (1 + 1e-12) + rounding,
-                "a colony beat the exact optimum");
+    // Both lengths are sums of move lengths from the start, the sum the DP minimises, and a
+    // rounded sum is monotone in its terms: no path is shorter than the optimum, not by an ulp.
+    fuzz::check(best.length_m <= r.length_m, "a colony beat the exact optimum");
     checkRefined(refinePath(map, r.positions, ro), r.positions, map);
   });
   return 0;

@@ -174,5 +174,46 @@ TEST(Optimal, EveryLiveSuccessorLeadsToTheGoal) {
   EXPECT_GT(graphs, 10);
 }
 
+TEST(Optimal, NoPathIsShorterThanTheOptimumNotEvenByRounding) {
+  // At UTM coordinates a difference of node positions carries a few ulp of |x| a step, so the
+  // same moves in another order used to sum to another length, a few 1e-11 m below the
+  // optimum's (fuzz_plan found it). A path's length is the sum of its moves' D, the sum the DP
+  // minimises: every reordering of the optimum's moves is a path no shorter than the optimum,
+  // and the optimum's length is the sum of its moves.
+  const Index3 shape(41, 24, 12);
+  const LatticeGeometry geo =
+      geometry(shape, Vec3(37.3, 41.9, 13.7), Vec3(424137.7, 5346311.3, -613.1));
+  const TensorMap map(geo, allFeasible(shape));
+  const Lattice lat = map.lattice();
+  SearchOptions so;
+  so.window_lateral = 2;
+  so.window_vertical = 1;
+  const SearchGraph graph(lat, map, Index3(0, 2, 1), Index3(40, 21, 10), so);
+  const PlanResult r = planOptimal(graph);
+  ASSERT_EQ(r.status, Status::kSuccess);
+  std::vector<int> ids;
+  for (const Index3& n : r.indices) ids.push_back(graph.id(n[0], n[1], n[2]));
+  ASSERT_EQ(graph.length(ids), r.length_m);
+  double sum = 0;
+  std::vector<Move> steps;  // the optimum's moves, in order
+  for (std::size_t n = 1; n < ids.size(); ++n)
+    for (const Move& m : graph.moves())
+      if (graph.target(ids[n - 1], m) == ids[n]) steps.push_back(m), sum += m.length;
+  ASSERT_EQ(steps.size() + 1, ids.size());
+  EXPECT_EQ(r.length_m, sum);  // bit for bit
+  int differentOrders = 0;
+  for (std::uint64_t rep = 0; rep < 3000; ++rep) {
+    std::vector<Move> order = steps;
+    for (std::size_t n = order.size() - 1; n > 0; --n)  // Fisher-Yates from the fixture's hash
+      std::swap(order[n], order[std::size_t(unit(rep * 131 + n) * double(n + 1))]);
+    std::vector<int> path{graph.startId()};
+    for (const Move& m : order) path.push_back(graph.target(path.back(), m));
+    ASSERT_EQ(path.back(), graph.goalId());
+    differentOrders += path != ids;
+    EXPECT_GE(graph.length(path), r.length_m) << "reordering " << rep;
+  }
+  EXPECT_GT(differentOrders, 2900);
+}
+
 }  // namespace
 }  // namespace iaco3d::test

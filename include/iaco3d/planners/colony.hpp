@@ -633,15 +633,14 @@ class Colony {
 
   /// Step 2 for one ant: from the start, choose the next node plane by plane with eq. 9 and the
   /// roulette, from the pheromone of the iteration's start. Returns the number of choices;
-  /// `length` receives the path's length, summed as SearchGraph::length does (the same bits).
+  /// `length` receives the path's length, the sum of its moves' D as SearchGraph::length sums it
+  /// (the same bits).
   int construct(const Pheromone& pher, Rng& rng, int k, std::vector<int>& path,
                 double& length) const {
     const auto& moves = g_.moves();
     path.clear();
     int node = g_.startId();
     path.push_back(node);
-    int p = 0, u = g_.start()[g_.axis() == Axis::kX ? 1 : 0], v = g_.start()[2];
-    Vec3 at = g_.position(node);
     length = 0;
     // One slot per move of the largest window: SearchOptions bounds the window by kMaxWindow, so
     // a node never has more than kMaxMoves successors.
@@ -684,9 +683,7 @@ class Colony {
       const Move& m = moves[e0[pick]];
       node = g_.target(node, m);
       path.push_back(node);
-      const Vec3 next = g_.position(++p, u += m.du, v += m.dv);
-      length += (next - at).norm();
-      at = next;
+      length += m.length;
     }
     assert(length == g_.length(path) && "the same sum as SearchGraph::length");
     return choices;

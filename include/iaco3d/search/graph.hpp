@@ -152,14 +152,6 @@ class SearchGraph {
     return n;
   }
   Vec3 position(int nid) const { return lattice_->position(index(nid)); }
-  /// The position of plane-frame node (p, u, v) — position(id(p, u, v)) without the divisions.
-  Vec3 position(int p, int u, int v) const {
-    Index3 n;
-    n[main_] = start_[main_] + sign_ * p;
-    n[lat_] = u;
-    n[2] = v;
-    return lattice_->position(n);
-  }
 
   // --- the graph ------------------------------------------------------------------------------
   /// True when at least one lattice path joins start and goal.
@@ -188,12 +180,24 @@ class SearchGraph {
   /// Number of nodes that lie on some start–goal path.
   long long liveNodeCount() const { return liveNodes_; }
 
-  /// Length [m] of a path given as plane-frame ids.
+  /// Length [m] of a path given as plane-frame ids: the sum, from the start, of the lengths D of
+  /// its moves (eq. 2), the sum the exact optimum minimises, so no path is ever shorter than the
+  /// optimum by rounding. A step that is no move of the window counts as its straight distance.
   double length(const std::vector<int>& ids) const {
     double L = 0;
-    for (std::size_t n = 1; n < ids.size(); ++n)
-      L += (position(ids[n]) - position(ids[n - 1])).norm();
+    for (std::size_t n = 1; n < ids.size(); ++n) L += stepLength(ids[n - 1], ids[n]);
     return L;
+  }
+  /// D of the move from node a to node b (eq. 2), the distance between them when b is not one
+  /// move of the window from a.
+  double stepLength(int a, int b) const {
+    const int pa = a / (nu_ * nv_), pb = b / (nu_ * nv_);
+    const int ra = a % (nu_ * nv_), rb = b % (nu_ * nv_);
+    const int du = rb / nv_ - ra / nv_, dv = rb % nv_ - ra % nv_;
+    const int wl = opts_.window_lateral, wv = opts_.window_vertical;
+    if (pb == pa + 1 && std::abs(du) <= wl && std::abs(dv) <= wv)
+      return moves_[std::size_t((dv + wv) * (2 * wl + 1) + du + wl)].length;
+    return (position(b) - position(a)).norm();
   }
 
  private:
