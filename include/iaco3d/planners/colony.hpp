@@ -55,7 +55,7 @@ using FitnessFunction = std::function<FitnessValue(const std::vector<int>&)>;
 /// The random source: std::mt19937_64 (fully specified by the C++ standard) and a portable
 /// mapping to [0, 1), so the same seed gives the same path for any thread count; the test
 /// iaco3d_consumer checks that g++ and clang++ builds (x86-64 Linux) print the same paths.
-class Rng {
+class alignas(64) Rng {  // a cache line of its own: ants on other threads draw beside it
  public:
   explicit Rng(std::uint64_t seed) : gen_(seed) {}
   /// Stream `stream` of `seed`: the engine seeded through std::seed_seq (also specified by the
@@ -435,6 +435,7 @@ class Colony {
     int bestAnt = 0;
     Status status = Status::kSuccess;
     RefinedScores scores{fitness, {}, {}, std::numeric_limits<double>::infinity()};
+    LastLocalSearch lastLocalSearch;
     for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
       // Steps 2–4: every ant builds its path (see buildPaths).
       const bool late = buildPaths(pher, rngs, paths, lengths, choices, built,
@@ -465,7 +466,7 @@ class Colony {
         for (std::size_t n = 1; n < paths[k].size(); ++n) pher.onVisit(k, paths[k][n]);
       if (o_.local_search > 0) {  // local search on the iteration-best path (not in the paper)
         improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest,
-                             !refined);
+                             !refined, lastLocalSearch);
         if (refined) scores.keepLatticeShortest(paths[iterBest], lengths[iterBest]);
       }
       double iterFit = lengths[iterBest];  // f of the iteration-best path
@@ -574,16 +575,28 @@ class Colony {
     return iterBest;
   }
 
+  /// The last local search of a run, its input path and its result. The iteration-best path is
+  /// often the one of the iteration before (half the iterations at 1e6 nodes, always the one
+  /// just before), and the search is deterministic, so its result is taken again.
+  struct LastLocalSearch {
+    std::vector<int> in, out;
+  };
+
   /// Local search on the iteration-best path: the exact shortest path through its corridor
   /// (nodes within local_search across and up/down of the path in each plane), kept when it is
   /// shorter. Deterministic (no random draw), so the ants' random stream is untouched. With
   /// `updateBest` (lattice fitness) the best-so-far follows the lattice length.
   void improveIterationBest(std::vector<int>& path, double& len, std::vector<int>& best,
-                            double& bestLen, int& bestAnt, int ant, bool updateBest) const {
-    std::vector<int> better = corridorOptimum(g_, path, o_.local_search);
+                            double& bestLen, int& bestAnt, int ant, bool updateBest,
+                            LastLocalSearch& last) const {
+    if (path != last.in) {
+      last.in = path;
+      last.out = corridorOptimum(g_, path, o_.local_search);
+    }
+    const std::vector<int>& better = last.out;
     const double l = g_.length(better);
     if (!(l < len)) return;
-    path = std::move(better);
+    path = better;
     len = l;
     if (updateBest && len < bestLen) {
       bestLen = len;
@@ -638,10 +651,14 @@ class Colony {
   int construct(const Pheromone& pher, Rng& rng, int k, std::vector<int>& path,
                 double& length) const {
     const auto& moves = g_.moves();
-    path.clear();
+    // One node a plane: the path is sized once and written through a pointer, its length summed
+    // in a local. Ants built on other threads write the neighbouring paths and lengths, so
+    // nothing of theirs shares a cache line that this loop writes at every step.
+    path.resize(std::size_t(g_.planes()));
+    int* out = path.data();
     int node = g_.startId();
-    path.push_back(node);
-    length = 0;
+    *out++ = node;
+    double sum = 0;
     // One slot per move of the largest window: SearchOptions bounds the window by kMaxWindow, so
     // a node never has more than kMaxMoves successors.
     int targets[kMaxMoves];
@@ -682,9 +699,11 @@ class Colony {
       }
       const Move& m = moves[e0[pick]];
       node = g_.target(node, m);
-      path.push_back(node);
-      length += m.length;
+      *out++ = node;
+      sum += m.length;
     }
+    assert(out == path.data() + path.size() && "one node a plane, start to goal");
+    length = sum;
     assert(length == g_.length(path) && "the same sum as SearchGraph::length");
     return choices;
   }
