@@ -2,6 +2,8 @@
 // domain, on random feasibility tensors of several shapes, both axes, both signs, lookahead > 1.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "fixtures.hpp"
 
 namespace iaco3d::test {
@@ -77,26 +79,32 @@ TEST(SafetyGrade, IsAFractionAndZeroExactlyOnInfeasibleNodes) {
 }
 
 TEST(SummedVolumeTable, BoxCountsMatchBruteForceIncludingClippedBoxes) {
-  const Index3 shape(7, 5, 4);
-  const FeasibilityTensor f = randomFeasibility(shape, 0.5, 7);
-  const SummedVolumeTable svt(f);
-  for (int t = 0; t < 2000; ++t) {
-    Index3 lo, hi;
-    for (int c = 0; c < 3; ++c) {
-      lo[c] = int(unit(4 * t + c) * (shape[c] + 4)) - 2;  // may stick out on either side
-      hi[c] = lo[c] + int(unit(4 * t + c + 1000000) * (shape[c] + 2)) - 1;  // may be empty
-    }
-    long long count = 0, volume = 0;
-    for (int k = std::max(lo[2], 0); k <= std::min(hi[2], shape[2] - 1); ++k)
-      for (int j = std::max(lo[1], 0); j <= std::min(hi[1], shape[1] - 1); ++j)
-        for (int i = std::max(lo[0], 0); i <= std::min(hi[0], shape[0] - 1); ++i) {
-          ++volume;
-          count += f(i, j, k) != 0;
+  // The small shape is built on one thread; the large one has slices and rows enough for
+  // several blocks of each pass, so the parallel passes are checked too.
+  for (const Index3& shape : {Index3(7, 5, 4), Index3(300, 251, 6)})
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(detail::str(shape) + ", " + std::to_string(threads) + " threads");
+      const FeasibilityTensor f = randomFeasibility(shape, 0.5, 7);
+      const SummedVolumeTable svt(f, threads);
+      const int boxes = shape[0] < 100 ? 2000 : 300;  // brute force costs the box's volume
+      for (int t = 0; t < boxes; ++t) {
+        Index3 lo, hi;
+        for (int c = 0; c < 3; ++c) {
+          lo[c] = int(unit(4 * t + c) * (shape[c] + 4)) - 2;  // may stick out on either side
+          hi[c] = lo[c] + int(unit(4 * t + c + 1000000) * (shape[c] + 2)) - 1;  // may be empty
         }
-    long long v = -1;
-    EXPECT_EQ(svt.count(lo, hi, &v), count) << detail::str(lo) << " .. " << detail::str(hi);
-    EXPECT_EQ(v, volume) << detail::str(lo) << " .. " << detail::str(hi);
-  }
+        long long count = 0, volume = 0;
+        for (int k = std::max(lo[2], 0); k <= std::min(hi[2], shape[2] - 1); ++k)
+          for (int j = std::max(lo[1], 0); j <= std::min(hi[1], shape[1] - 1); ++j)
+            for (int i = std::max(lo[0], 0); i <= std::min(hi[0], shape[0] - 1); ++i) {
+              ++volume;
+              count += f(i, j, k) != 0;
+            }
+        long long v = -1;
+        ASSERT_EQ(svt.count(lo, hi, &v), count) << detail::str(lo) << " .. " << detail::str(hi);
+        ASSERT_EQ(v, volume) << detail::str(lo) << " .. " << detail::str(hi);
+      }
+    }
 }
 
 }  // namespace

@@ -15,19 +15,50 @@ namespace iaco3d {
 /// Inclusive prefix sums of a feasibility tensor: box counts in O(1) (8 look-ups). The sums are
 /// held modulo 2^32 (4 B a node): every box count is below 2^32 (the lattice bound), and
 /// unsigned arithmetic is exact modulo 2^32, so the differences of eq. 3's counts stay exact.
+///
+/// Built as three one-dimensional prefix sums (along i, then j, then k), each pass in parallel
+/// over the lines it sums; the sums are exact integers, so the table is the same for any
+/// thread count and any order.
 class SummedVolumeTable {
  public:
-  explicit SummedVolumeTable(const FeasibilityTensor& f)
-      : nx_(int(f.dimension(0))),
-        ny_(int(f.dimension(1))),
-        nz_(int(f.dimension(2))),
-        sum_(std::size_t(nx_ + 1) * (ny_ + 1) * (nz_ + 1), 0) {
-    for (int k = 0; k < nz_; ++k)
-      for (int j = 0; j < ny_; ++j)
-        for (int i = 0; i < nx_; ++i)
-          at(i + 1, j + 1, k + 1) = (f(i, j, k) ? 1 : 0) + at(i, j + 1, k + 1) +
-                                    at(i + 1, j, k + 1) + at(i + 1, j + 1, k) - at(i, j, k + 1) -
-                                    at(i, j + 1, k) - at(i + 1, j, k) + at(i, j, k);
+  explicit SummedVolumeTable(const FeasibilityTensor& f, int threads = 1)
+      : nx_(int(f.dimension(0))), ny_(int(f.dimension(1))), nz_(int(f.dimension(2))) {
+    const std::size_t rx = std::size_t(nx_) + 1, slice = rx * (std::size_t(ny_) + 1);
+    sum_.resize(slice * (std::size_t(nz_) + 1));  // every entry is written below
+    std::fill(sum_.begin(), sum_.begin() + std::ptrdiff_t(slice), 0u);  // the k = 0 face
+    // Along i then j, slice by slice (the slices are independent): row j + 1 of slice k + 1
+    // holds the sums over i' <= i of f(i', j, k), then adds the row before it.
+    const std::size_t grain = std::max<std::size_t>(1, 65536 / slice);  // slices worth a thread
+    parallelFor(
+        std::size_t(nz_), threads,
+        [&](std::size_t k) {
+          std::uint32_t* s = &sum_[(k + 1) * slice];
+          std::fill(s, s + rx, 0u);  // the j = 0 face
+          for (int j = 0; j < ny_; ++j) {
+            std::uint32_t* row = s + std::size_t(j + 1) * rx;
+            const std::uint32_t* before = row - rx;
+            std::uint32_t run = 0;
+            row[0] = 0;  // the i = 0 face
+            for (int i = 0; i < nx_; ++i) {
+              run += f(i, j, int(k)) ? 1u : 0u;
+              row[i + 1] = run + before[i + 1];
+            }
+          }
+        },
+        grain);
+    // Along k: each slice adds the one below it, the rows of a slice in parallel blocks.
+    const std::size_t rows = std::size_t(ny_) + 1;
+    const std::size_t rowGrain = std::max<std::size_t>(1, 65536 / (rx * std::size_t(nz_ + 1)));
+    parallelFor(
+        rows, threads,
+        [&](std::size_t j) {
+          for (int k = 1; k <= nz_; ++k) {
+            std::uint32_t* row = &sum_[std::size_t(k) * slice + j * rx];
+            const std::uint32_t* below = row - slice;
+            for (std::size_t i = 0; i < rx; ++i) row[i] += below[i];
+          }
+        },
+        rowGrain);
   }
 
   /// Number of feasible nodes in the box [lo, hi] (inclusive), clipped to the lattice.
@@ -76,7 +107,7 @@ struct VisualDomain {
 /// O(N) whatever the size of the domain; depth levels in parallel on `threads` threads (0: all
 /// cores), each writing only its own level, so S does not depend on the thread count.
 inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d, int threads = 1) {
-  const SummedVolumeTable svt(f);
+  const SummedVolumeTable svt(f, threads);
   const int nx = int(f.dimension(0)), ny = int(f.dimension(1)), nz = int(f.dimension(2));
   FieldTensor s(nx, ny, nz);
   adviseHugePages(s.data(), std::size_t(s.size()) * sizeof(float));
