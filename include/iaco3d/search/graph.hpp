@@ -480,11 +480,12 @@ class SearchGraph {
   /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
   /// towards nodes that reach the goal) and numbers those nodes (live_): the arrays of one
   /// sequential pass over the nodes in id order, built plane by plane from the start's with the
-  /// nodes of a plane in blocks on several threads. Pass 1: each block counts its live nodes and
-  /// kept edges and marks, in marks of its own, the next plane's nodes they reach. A prefix sum
-  /// over the blocks gives each block its first live number and edge slot. Pass 2: each block
-  /// numbers its nodes, writes their offsets, copies their kept edges into place and ORs the
-  /// marks of its part of the next plane.
+  /// nodes of a plane in blocks on several threads (several blocks a thread, claimed in turn, as
+  /// the live nodes crowd into part of a plane). Pass 1: each block counts its live nodes and
+  /// kept edges and marks, in marks of its own over the part of the next plane its moves reach,
+  /// the nodes they reach. A prefix sum over the blocks gives each block its first live number
+  /// and edge slot. Pass 2: each block numbers its nodes, writes their offsets, copies their kept
+  /// edges into place and ORs the marks that cover its part of the next plane.
   void keepLiveEdges(std::vector<PlaneMoves>& planes, const LargeVector<std::uint8_t>& toGoal) {
     const int N = nodeCount(), plane = nu_ * nv_;
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
@@ -494,16 +495,21 @@ class SearchGraph {
     for (const PlaneMoves& pm : planes) raw += pm.moves.size();
     succ_.reserve(raw);
     liveNodes_ = 0;
-    const std::size_t blocks =
-        std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(resolveThreads(opts_.threads)),
-                                                       std::size_t(plane) / kPassGrain));
-    auto range = [&](std::size_t b, auto&& f) {  // the nodes l of block b
-      const std::size_t hi = std::size_t(plane) * (b + 1) / blocks;
-      for (std::size_t l = std::size_t(plane) * b / blocks; l < hi; ++l) f(int(l));
-    };
-    std::vector<std::uint32_t> kept(std::size_t(plane), 0);  // kept edges of each node
-    std::vector<std::vector<std::uint8_t>> marks(blocks, std::vector<std::uint8_t>(plane, 0));
-    std::vector<std::uint8_t> reached(std::size_t(plane), 0), next(std::size_t(plane), 0);
+    const std::size_t threads = std::size_t(resolveThreads(opts_.threads));
+    const std::size_t blocks = std::max<std::size_t>(
+        1, std::min<std::size_t>(threads == 1 ? 1 : threads * kBlocksPerThread,
+                                 std::size_t(plane) / kPassGrain));
+    const std::size_t P = std::size_t(plane);
+    auto lo = [&](std::size_t b) { return P * b / blocks; };  // block b: nodes lo(b) .. lo(b+1)
+    // The part of the next plane that the moves of block b can reach: [markLo, markHi).
+    const std::size_t reach =
+        std::size_t(opts_.window_lateral) * std::size_t(nv_) + std::size_t(opts_.window_vertical);
+    auto markLo = [&](std::size_t b) { return lo(b) > reach ? lo(b) - reach : 0; };
+    auto markHi = [&](std::size_t b) { return std::min(P, lo(b + 1) + reach); };
+    std::vector<std::uint32_t> kept(P, 0);  // kept edges of each node
+    std::vector<std::vector<std::uint8_t>> marks(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) marks[b].assign(markHi(b) - markLo(b), 0);
+    std::vector<std::uint8_t> reached(P, 0), next(P, 0);
     if (reachable_) reached[std::size_t(startId() % plane)] = 1;  // plane 0 is reached at the start
     std::vector<std::uint32_t> blockEdges(blocks), blockLive(blocks), firstEdge(blocks),
         firstLive(blocks);
@@ -511,24 +517,24 @@ class SearchGraph {
       const int base = p * plane;
       const bool last = p == planes_ - 1;  // the goal plane has no moves
       const PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
-      auto isLive = [&](int l) { return reached[std::size_t(l)] && toGoal[std::size_t(base + l)]; };
+      auto isLive = [&](std::size_t l) { return reached[l] && toGoal[std::size_t(base) + l]; };
       parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 1
         std::vector<std::uint8_t>& mark = marks[b];
+        const std::size_t m0 = markLo(b);
         if (!last) std::fill(mark.begin(), mark.end(), std::uint8_t(0));
         std::uint32_t edges = 0, live = 0;
-        range(b, [&](int l) {
-          kept[std::size_t(l)] = 0;
-          if (!isLive(l)) return;
+        for (std::size_t l = lo(b); l < lo(b + 1); ++l) {
+          kept[l] = 0;
+          if (!isLive(l)) continue;
           ++live;
-          if (last) return;
-          const int a = base + l;
+          if (last) continue;
+          const int a = base + int(l);
           for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e) {
             const int t = target(a, moves_[pm->moves[e]]);
-            if (toGoal[std::size_t(t)])
-              ++kept[std::size_t(l)], mark[std::size_t(t - base - plane)] = 1;
+            if (toGoal[std::size_t(t)]) ++kept[l], mark[std::size_t(t - base - plane) - m0] = 1;
           }
-          edges += kept[std::size_t(l)];
-        });
+          edges += kept[l];
+        }
         blockEdges[b] = edges;
         blockLive[b] = live;
       });
@@ -542,24 +548,28 @@ class SearchGraph {
       succ_.resize(cursor);  // within the reserve; filled by pass 2
       parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 2
         std::uint32_t at = firstEdge[b], number = firstLive[b];
-        range(b, [&](int l) {
-          const int a = base + l;
-          offs_[std::size_t(a)] = at;
+        for (std::size_t l = lo(b); l < lo(b + 1); ++l) {
+          const std::size_t a = std::size_t(base) + l;
+          offs_[a] = at;
           if (!isLive(l)) {
-            live_[std::size_t(a)] = -1;
-            return;
+            live_[a] = -1;
+            continue;
           }
-          live_[std::size_t(a)] = int(number++);
-          if (last) return;
+          live_[a] = int(number++);
+          if (last) continue;
           for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e)
-            if (toGoal[std::size_t(target(a, moves_[pm->moves[e]]))]) succ_[at++] = pm->moves[e];
-        });
+            if (toGoal[std::size_t(target(int(a), moves_[pm->moves[e]]))])
+              succ_[at++] = pm->moves[e];
+        }
         if (last) return;
-        range(b, [&](int l) {  // the next plane's nodes reached from a live node
-          std::uint8_t r = 0;
-          for (const auto& mark : marks) r |= mark[std::size_t(l)];
-          next[std::size_t(l)] = r;
-        });
+        // The next plane's nodes of this block reached from a live node: the marks over them.
+        std::fill(next.begin() + std::ptrdiff_t(lo(b)), next.begin() + std::ptrdiff_t(lo(b + 1)),
+                  std::uint8_t(0));
+        for (std::size_t c = 0; c < blocks; ++c) {
+          const std::size_t from = std::max(lo(b), markLo(c)), to = std::min(lo(b + 1), markHi(c));
+          const std::uint8_t* mark = marks[c].data() + (from - markLo(c));
+          for (std::size_t l = from; l < to; ++l) next[l] |= *mark++;
+        }
       });
       if (!last) planes[std::size_t(p)] = PlaneMoves{};  // this plane's raw moves are done with
       reached.swap(next);
@@ -581,7 +591,7 @@ class SearchGraph {
     liveIds.reserve(std::size_t(liveNodes_));
     for (int a = 0; a < nodeCount(); ++a)
       if (live_[a] >= 0) liveIds.push_back(a);
-    nodeLogHeur_.assign(liveIds.size(), 0.0);
+    nodeLogHeur_.resize(liveIds.size());  // every entry is written below, on every thread
     const Vec3 g = lattice_->position(goal_);
     const double qFloor = 1e-6 * lattice_->geometry().spacing.minCoeff();
     constexpr double kSFloor = 1e-6;       // S = 0 only where nothing ahead is free; keep ln finite
