@@ -62,8 +62,9 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo "a plane), the safety grade S (levels), the heuristic node terms, the ants of one colony iteration"
   echo "(each ant with its own random stream; the paper's lockstep Steps 2–4, docs/algorithm.md), and"
   echo "independent runs (\`--runs\`). With more than one thread the exact optimum runs on a thread of its"
-  echo "own beside the colony. What does not run in parallel: the optimum's sweep itself, the local search"
-  echo "on each iteration's best path, the pheromone updates between iterations, and the refinement."
+  echo "own beside the refinement, after the colonies. What does not run in parallel: the optimum's sweep"
+  echo "itself, the local search on each iteration's best path (taken again, not recomputed, when the path"
+  echo "is the iteration's before), the pheromone updates between iterations, and the refinement."
   echo "These sequential parts bound the speed-up of a one-run request."
   echo
   echo "How the graph build stays exact and cheap (include/iaco3d/search/graph.hpp): a node farther from"

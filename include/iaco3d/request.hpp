@@ -5,6 +5,7 @@
 //   snap start and goal -> vehicle limits set the vertical window -> search graph (edge checks,
 //   pruning, S) -> exact optimum -> colony runs (in parallel, one seed each) -> refinement and
 //   vehicle limits per run -> status
+//   (with threads to spare, the exact optimum runs beside the refinements instead)
 //
 // Errors: bad options throw InvalidInput (tier 1: configuration, checked before any work); a bad
 // start or goal, no path, limits that cannot be met, a timeout or a cancellation are a
@@ -324,31 +325,38 @@ inline int threadsPerRun(int threads, int runs) {
   return std::max(1, t / std::max(1, std::min(runs, t)));
 }
 
-/// Stage 3: one colony run (seed colony.seed + r), or the optimum, then its refinement.
+/// Stage 3: one colony run (seed colony.seed + r), or the optimum.
 template <class Map>
-void runOne(const Map& map, const SearchGraph& graph, const RequestOptions& options,
-            const Termination& until, std::size_t r, int runs, ProgressReporter& report,
-            PlanOutcome& o) {
+void runColony(const Map& map, const SearchGraph& graph, const RequestOptions& options,
+               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
+               PlanOutcome& o) {
   const PlannerOptions& po = options.planner;
   RunOutcome& run = o.runs[r];
   if (po.algorithm == Algorithm::kOptimal) {
     run.raw = o.optimum;
-  } else {
-    PlannerOptions one = po;
-    one.colony.seed = po.colony.seed + std::uint64_t(r);
-    one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
-    one.search.threads = threadsPerRun(po.search.threads, runs);
-    run.raw = plan(
-        graph, one,
-        [&](const IterationRecord& it) {
-          if (r == 0)
-            report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
-                            it.best_length_m});
-          return !until();
-        },
-        colonyFitness(map, graph, po.colony, options.refine, until));
-    if (run.raw.status == Status::kCancelled && until.expired()) run.raw.status = Status::kTimedOut;
+    return;
   }
+  PlannerOptions one = po;
+  one.colony.seed = po.colony.seed + std::uint64_t(r);
+  one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
+  one.search.threads = threadsPerRun(po.search.threads, runs);
+  run.raw = plan(
+      graph, one,
+      [&](const IterationRecord& it) {
+        if (r == 0)
+          report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
+                          it.best_length_m});
+        return !until();
+      },
+      colonyFitness(map, graph, po.colony, options.refine, until));
+  if (run.raw.status == Status::kCancelled && until.expired()) run.raw.status = Status::kTimedOut;
+}
+
+/// Stage 4: the refinement of run r's path.
+template <class Map>
+void refineRun(const Map& map, const RequestOptions& options, const Termination& until,
+               std::size_t r, int runs, ProgressReporter& report, PlanOutcome& o) {
+  RunOutcome& run = o.runs[r];
   if (!run.raw) return;
   if (r == 0) report(Progress{Stage::kRefine, 0, runs});
   run.refined = refinePath(map, run.raw.positions, options.refine, until);
@@ -462,12 +470,22 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   }
   report(Progress{Stage::kOptimum});
   const bool colonies = options.planner.algorithm != Algorithm::kOptimal;
-  // The exact optimum and the colony runs only read the graph: with threads to spare the optimum
-  // is computed on a thread of its own beside the runs (it writes only o.optimum, which no
-  // colony run reads), else before them.
+  // The exact optimum only reads the graph and writes only o.optimum, which neither the colony
+  // runs nor the refinements read: with threads to spare it is computed on a thread of its own
+  // beside the refinements (the colonies then have every thread to themselves), else first.
+  const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
+  if (!optimumBeside) o.optimum = planOptimal(*graph);
+
+  // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
+  // gives the same outcome. Stage 4: their refinements, in parallel too.
+  const int runs = colonies ? request.runs : 1;
+  o.runs.resize(std::size_t(runs));
+  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+    detail::runColony(map, *graph, options, until, r, runs, report, o);
+  });
   std::thread optimum;
   std::exception_ptr optimumError;
-  if (colonies && resolveThreads(o.search.threads) > 1) {
+  if (optimumBeside)
     optimum = std::thread([&] {
       try {
         o.optimum = planOptimal(*graph);
@@ -475,18 +493,9 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
         optimumError = std::current_exception();
       }
     });
-  } else {
-    o.optimum = planOptimal(*graph);
-  }
-
-  // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
-  // gives the same outcome.
-  const int runs = colonies ? request.runs : 1;
-  o.runs.resize(std::size_t(runs));
   try {
-    parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-      detail::runOne(map, *graph, options, until, r, runs, report, o);
-    });
+    parallelFor(std::size_t(runs), o.search.threads,
+                [&](std::size_t r) { detail::refineRun(map, options, until, r, runs, report, o); });
   } catch (...) {
     if (optimum.joinable()) optimum.join();
     throw;
