@@ -448,6 +448,9 @@ class SearchGraph {
 
   /// Nodes of one plane worth a thread of their own in the reachability passes (~25 moves each).
   static constexpr std::size_t kPassGrain = 2048;
+  /// The edge compaction's blocks of a plane: kPassBlock nodes at least, kBlocksPerPass at most.
+  static constexpr std::size_t kPassBlock = 256;
+  static constexpr std::size_t kBlocksPerPass = 64;
 
   /// Backward reachability from the goal: toGoal[a] = 1 when some path leads from a to the goal.
   /// Plane by plane from the goal's, the nodes of a plane in parallel (each writes its own flag
@@ -480,8 +483,8 @@ class SearchGraph {
   /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
   /// towards nodes that reach the goal) and numbers those nodes (live_): the arrays of one
   /// sequential pass over the nodes in id order, built plane by plane from the start's with the
-  /// nodes of a plane in blocks on several threads (several blocks a thread, claimed in turn, as
-  /// the live nodes crowd into part of a plane). Pass 1: each block counts its live nodes and
+  /// nodes of a plane in blocks on several threads (many blocks, spread over the threads, as the
+  /// live nodes crowd into a small part of a plane). Pass 1: each block counts its live nodes and
   /// kept edges and marks, in marks of its own over the part of the next plane its moves reach,
   /// the nodes they reach. A prefix sum over the blocks gives each block its first live number
   /// and edge slot. Pass 2: each block numbers its nodes, writes their offsets, copies their kept
@@ -495,10 +498,21 @@ class SearchGraph {
     for (const PlaneMoves& pm : planes) raw += pm.moves.size();
     succ_.reserve(raw);
     liveNodes_ = 0;
-    const std::size_t threads = std::size_t(resolveThreads(opts_.threads));
-    const std::size_t blocks = std::max<std::size_t>(
-        1, std::min<std::size_t>(threads == 1 ? 1 : threads * kBlocksPerThread,
-                                 std::size_t(plane) / kPassGrain));
+    // Blocks: a power of two, at least kPassBlock nodes each, kBlocksPerPass at most (one on one
+    // thread). The pool hands out contiguous runs of items, so item i runs block
+    // spread(i), the bits of i reversed: every run of items then takes blocks from all over the
+    // plane, and the threads share the crowded part.
+    const bool oneThread = resolveThreads(opts_.threads) == 1;
+    int bits = 0;
+    while (!oneThread && (std::size_t(2) << bits) <= kBlocksPerPass &&
+           (std::size_t(plane) >> (bits + 1)) >= kPassBlock)
+      ++bits;
+    const std::size_t blocks = std::size_t(1) << bits;
+    auto spread = [bits](std::size_t i) {
+      std::size_t r = 0;
+      for (int k = 0; k < bits; ++k) r |= ((i >> k) & 1u) << (bits - 1 - k);
+      return r;
+    };
     const std::size_t P = std::size_t(plane);
     auto lo = [&](std::size_t b) { return P * b / blocks; };  // block b: nodes lo(b) .. lo(b+1)
     // The part of the next plane that the moves of block b can reach: [markLo, markHi).
@@ -518,7 +532,8 @@ class SearchGraph {
       const bool last = p == planes_ - 1;  // the goal plane has no moves
       const PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
       auto isLive = [&](std::size_t l) { return reached[l] && toGoal[std::size_t(base) + l]; };
-      parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 1
+      parallelFor(blocks, opts_.threads, [&](std::size_t i) {  // pass 1
+        const std::size_t b = spread(i);
         std::vector<std::uint8_t>& mark = marks[b];
         const std::size_t m0 = markLo(b);
         if (!last) std::fill(mark.begin(), mark.end(), std::uint8_t(0));
@@ -546,7 +561,8 @@ class SearchGraph {
         liveNodes_ += blockLive[b];
       }
       succ_.resize(cursor);  // within the reserve; filled by pass 2
-      parallelFor(blocks, opts_.threads, [&](std::size_t b) {  // pass 2
+      parallelFor(blocks, opts_.threads, [&](std::size_t i) {  // pass 2
+        const std::size_t b = spread(i);
         std::uint32_t at = firstEdge[b], number = firstLive[b];
         for (std::size_t l = lo(b); l < lo(b + 1); ++l) {
           const std::size_t a = std::size_t(base) + l;
@@ -567,6 +583,7 @@ class SearchGraph {
                   std::uint8_t(0));
         for (std::size_t c = 0; c < blocks; ++c) {
           const std::size_t from = std::max(lo(b), markLo(c)), to = std::min(lo(b + 1), markHi(c));
+          if (from >= to) continue;
           const std::uint8_t* mark = marks[c].data() + (from - markLo(c));
           for (std::size_t l = from; l < to; ++l) next[l] |= *mark++;
         }
