@@ -486,9 +486,10 @@ class SearchGraph {
   /// nodes of a plane in blocks on several threads (many blocks, spread over the threads, as the
   /// live nodes crowd into a small part of a plane). Pass 1: each block counts its live nodes and
   /// kept edges and marks, in marks of its own over the part of the next plane its moves reach,
-  /// the nodes they reach. A prefix sum over the blocks gives each block its first live number
-  /// and edge slot. Pass 2: each block numbers its nodes, writes their offsets, copies their kept
-  /// edges into place and ORs the marks that cover its part of the next plane.
+  /// the nodes they reach, and moves each node's kept edges to the front of its raw ones. A prefix
+  /// sum over the blocks gives each block its first live number and edge slot. Pass 2: each block
+  /// numbers its nodes, writes their offsets, copies their kept edges into place and ORs the
+  /// marks that cover its part of the next plane.
   void keepLiveEdges(std::vector<PlaneMoves>& planes, const LargeVector<std::uint8_t>& toGoal) {
     const int N = nodeCount(), plane = nu_ * nv_;
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
@@ -530,7 +531,7 @@ class SearchGraph {
     for (int p = 0; p < planes_; ++p) {
       const int base = p * plane;
       const bool last = p == planes_ - 1;  // the goal plane has no moves
-      const PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
+      PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
       auto isLive = [&](std::size_t l) { return reached[l] && toGoal[std::size_t(base) + l]; };
       parallelFor(blocks, opts_.threads, [&](std::size_t i) {  // pass 1
         const std::size_t b = spread(i);
@@ -543,12 +544,18 @@ class SearchGraph {
           if (!isLive(l)) continue;
           ++live;
           if (last) continue;
+          // The kept moves are moved to the front of the node's own raw moves, for pass 2.
           const int a = base + int(l);
-          for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e) {
-            const int t = target(a, moves_[pm->moves[e]]);
-            if (toGoal[std::size_t(t)]) ++kept[l], mark[std::size_t(t - base - plane) - m0] = 1;
+          MoveIndex* raw = pm->moves.data() + pm->offs[l];
+          const std::uint32_t count = pm->offs[l + 1] - pm->offs[l];
+          std::uint32_t n = 0;
+          for (std::uint32_t e = 0; e < count; ++e) {
+            const MoveIndex mi = raw[e];
+            const int t = target(a, moves_[mi]);
+            if (toGoal[std::size_t(t)]) raw[n++] = mi, mark[std::size_t(t - base - plane) - m0] = 1;
           }
-          edges += kept[l];
+          kept[l] = n;
+          edges += n;
         }
         blockEdges[b] = edges;
         blockLive[b] = live;
@@ -573,9 +580,8 @@ class SearchGraph {
           }
           live_[a] = int(number++);
           if (last) continue;
-          for (std::uint32_t e = pm->offs[l]; e < pm->offs[l + 1]; ++e)
-            if (toGoal[std::size_t(target(int(a), moves_[pm->moves[e]]))])
-              succ_[at++] = pm->moves[e];
+          std::copy_n(pm->moves.data() + pm->offs[l], kept[l], succ_.data() + at);
+          at += kept[l];
         }
         if (last) return;
         // The next plane's nodes of this block reached from a live node: the marks over them.
