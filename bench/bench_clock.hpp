@@ -1,10 +1,16 @@
-// Timing and memory probes shared by the scale benchmarks (bench_scale, bench_octoscale).
+// Timing, memory and core-speed probes shared by the benchmarks (bench_core, bench_scale,
+// bench_octoscale).
 #pragma once
 
+#include <sched.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
+#include <random>
+#include <vector>
 
 namespace iaco3d::bench {
 
@@ -28,6 +34,75 @@ inline double peakRssMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+/// Seconds a fixed compute loop (random draws and exp, no memory traffic) takes with the calling
+/// thread pinned to CPU `cpu`, or -1 when it cannot be pinned. On a shared VM one core can run
+/// tens of percent slower than the other for minutes, which bounds what a second thread can gain.
+inline double coreLoopSeconds(int cpu) {
+  cpu_set_t before, one;
+  if (sched_getaffinity(0, sizeof before, &before) != 0) return -1;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  if (sched_setaffinity(0, sizeof one, &one) != 0) return -1;
+  std::mt19937_64 gen(1);
+  volatile double sink = 0;
+  const double t = seconds([&] {
+    double s = 0;
+    for (int i = 0; i < 4000000; ++i) s += std::exp(-double(gen() >> 11) * 0x1.0p-53);
+    sink = s;
+  });
+  (void)sink;
+  sched_setaffinity(0, sizeof before, &before);
+  return t;
+}
+
+/// The loop's best time on each of the first two CPUs the process may use, three tries each in
+/// turn, and the faster CPU; times -1 without two usable CPUs.
+struct CoreTimes {
+  double fast = -1, slow = -1;
+  int fastCpu = -1;
+};
+inline CoreTimes coreLoopTimes() {
+  cpu_set_t mine;
+  if (sched_getaffinity(0, sizeof mine, &mine) != 0) return {};
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE && cpus.size() < 2; ++c)
+    if (CPU_ISSET(c, &mine)) cpus.push_back(c);
+  if (cpus.size() < 2) return {};
+  double best[2] = {1e300, 1e300};
+  for (int rep = 0; rep < 3; ++rep)
+    for (int k = 0; k < 2; ++k) {
+      const double t = coreLoopSeconds(cpus[std::size_t(k)]);
+      if (t < 0) return {};
+      best[k] = std::min(best[k], t);
+    }
+  const int f = best[0] <= best[1] ? 0 : 1;
+  return {best[f], best[1 - f], cpus[std::size_t(f)]};
+}
+
+/// Runs f() with the calling thread pinned to `cpu` (unpinned when cpu < 0 or pinning fails).
+template <class F>
+auto pinnedTo(int cpu, F&& f) {
+  cpu_set_t before, one;
+  const bool pin = cpu >= 0 && sched_getaffinity(0, sizeof before, &before) == 0;
+  if (pin) {
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof one, &one);
+  }
+  auto r = f();
+  if (pin) sched_setaffinity(0, sizeof before, &before);
+  return r;
+}
+
+/// Pins the calling thread to `cpu` for the rest of its life (no effect when cpu < 0).
+inline void pinTo(int cpu) {
+  if (cpu < 0) return;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  sched_setaffinity(0, sizeof one, &one);
 }
 
 }  // namespace iaco3d::bench

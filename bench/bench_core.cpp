@@ -1,6 +1,7 @@
 // bench_core — the paper-sized lattice (21x21x11, 10 ants, 100 iterations) timed on the bundled
 // grids with the library defaults and with the paper preset: median, min and max over many runs,
-// single-threaded.
+// single-threaded, pinned to the faster of the first two cores (on a shared VM one core can run
+// tens of percent slower than the other for minutes).
 // Reports only; the tests assert. Usage: bench_core [RUNS]
 #include <algorithm>
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "iaco3d/iaco3d.hpp"
 
 namespace {
@@ -48,7 +50,15 @@ int main(int argc, char** argv) {
       {"flat shelf", "data/a_flat_shelf_21x21.asc", {0, 10, 5}, {20, 4, 6}},
       {"steep slope", "data/b_steep_slope_21x21.asc", {0, 18, 5}, {20, 16, 8}},
   };
-  std::printf("runs per row: %d (times in ms)\n\n", runs);
+  const iaco3d::bench::CoreTimes cores = iaco3d::bench::coreLoopTimes();
+  iaco3d::bench::pinTo(cores.fastCpu);
+  std::printf("runs per row: %d (times in ms)", runs);
+  if (cores.fastCpu >= 0)
+    std::printf(
+        "; pinned to CPU %d, the faster core (a fixed compute loop: %.3f s there, %.3f s on "
+        "the other)",
+        cores.fastCpu, cores.fast, cores.slow);
+  std::printf("\n\n");
   for (const Case& c : cases) {
     const iaco3d::BathymetryMap map(
         iaco3d::readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/" + c.file));

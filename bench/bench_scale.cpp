@@ -4,7 +4,9 @@
 // Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
 // edges, the colonies' gaps to the exact optimum, the whole request (planRequest: graph, optimum,
 // one default IACO run, refinement) with 1 and 2 threads (alternating, the median of up to 5
-// repetitions) and its stages, and the peak RSS.
+// repetitions; the 1-thread ones pinned to the faster core) and its stages, the peak RSS, and the
+// speed of the two cores around the requests (a fixed compute loop pinned to each: on a shared VM
+// one core can run much slower than the other).
 // Reports only; the tests assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
 #include <sys/resource.h>
 
@@ -21,8 +23,11 @@
 
 namespace {
 using namespace iaco3d;
+using bench::coreLoopTimes;
+using bench::CoreTimes;
 using bench::cpuSeconds;
 using bench::peakRssMiB;
+using bench::pinnedTo;
 using bench::seconds;
 
 /// The feasible node of column (i, j) nearest to level k (the crossing's end points).
@@ -90,7 +95,11 @@ int main(int argc, char** argv) {
   const double width = 21 * 1000.0;  // the grid's extent [m]
   const LatticeGeometry geo = map.geometryWithSpacing(Vec3(width / q, width / q, base.spacing.z()));
   Lattice lat;
-  const double lat1 = seconds([&] { lat = Lattice::fromMap(map, geo, 1); });
+  // Every 1-thread figure is taken on the faster core (pinned): the speed-ups are against the best
+  // one thread can do, and a second thread can gain at most 1 + fast / slow (core_*_s below).
+  const CoreTimes start0 = coreLoopTimes();
+  const double lat1 = pinnedTo(
+      start0.fastCpu, [&] { return seconds([&] { lat = Lattice::fromMap(map, geo, 1); }); });
   const double lat2 = seconds([&] { lat = Lattice::fromMap(map, geo, 2); });
   const Index3 s = lat.shape() - 1;
   const Index3 start = feasibleNear(lat, 0, int(std::lround(s[1] * 0.85)), int(s[2] * 0.4));
@@ -100,7 +109,9 @@ int main(int argc, char** argv) {
   o.search.threads = 1;
   double graph1 = 0, graph2 = 0;
   {
-    graph1 = seconds([&] { SearchGraph g(lat, map, start, goal, o.search); });
+    graph1 = pinnedTo(start0.fastCpu, [&] {
+      return seconds([&] { SearchGraph g(lat, map, start, goal, o.search); });
+    });
   }
   o.search.threads = 2;
   const GraphFootprint fp = SearchGraph::footprint(lat, start, goal, o.search);
@@ -130,15 +141,21 @@ int main(int argc, char** argv) {
   // varies by tens of percent on a shared machine, and whichever ran first would pay for the
   // process's fresh memory).
   RequestTiming req1, req2;
+  CoreTimes cores;  // the core loop's times around the requests: the faster and the slower core
   if (ls < 0) {
+    const CoreTimes before = coreLoopTimes();  // the 1-thread requests on the faster core
     const int reps = nodes <= 2e6 ? 5 : nodes <= 2e7 ? 3 : 1;
     std::vector<RequestTiming> t1, t2;
     for (int r = 0; r < reps; ++r) {
-      t1.push_back(timeRequest(map, lat, start, goal, 1));
+      t1.push_back(pinnedTo(before.fastCpu, [&] { return timeRequest(map, lat, start, goal, 1); }));
       t2.push_back(timeRequest(map, lat, start, goal, 2));
     }
     req1 = medianByTotal(t1);
     req2 = medianByTotal(t2);
+    const CoreTimes after = coreLoopTimes();
+    cores = {std::min(before.fast, after.fast), std::max(before.slow, after.slow), before.fastCpu};
+  } else {
+    cores = start0;
   }
   std::printf(
       "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
@@ -146,11 +163,11 @@ int main(int argc, char** argv) {
       "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
       "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
-      "request_cpu_2t=%.4f rss_mib=%.1f\n",
+      "request_cpu_2t=%.4f core_fast_s=%.4f core_slow_s=%.4f rss_mib=%.1f\n",
       target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
       fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
       iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
       req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
-      req2.cpu, peakRssMiB());
+      req2.cpu, cores.fast, cores.slow, peakRssMiB());
   return 0;
 }

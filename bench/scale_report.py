@@ -18,7 +18,7 @@ off = {r["target"]: r for r in rows if r["local_search"] == 0}
 print("The steep-slope grid resampled to q × q nodes a level and q / 4 levels (bench/bench_scale.cpp),")
 print("crossed west edge to east edge along the paper's diagonal (0,17,4) → (20,4,8) scaled to the")
 print("lattice; library defaults (IACO: 10 ants × 100 iterations, local search 1). Seconds of wall")
-print("time; \"2 t\" with `threads 2`, \"1 t\" with `threads 1`, in the same process. Gaps: mean over")
+print("time; \"2 t\" with `threads 2`, \"1 t\" with `threads 1` pinned to the faster core, in the same process. Gaps: mean over")
 print("seeds 1 … S against the exact optimum of the same graph. RSS: the process's peak (lattice,")
 print("graph, optimum and both colonies).")
 print()
@@ -49,20 +49,39 @@ print("### The whole request")
 print()
 print("One request through `planRequest` (request.hpp, the pipeline of the CLI and the ROS node):")
 print("graph, exact optimum, one default IACO run and its refinement, in a fresh graph, with")
-print("`threads 1` and `threads 2` alternating in the same process (5 times each up to 2e6 nodes, 3")
+print("`threads 1` (pinned to the faster core) and `threads 2` alternating in the same process (5 times each up to 2e6 nodes, 3")
 print("times up to 2e7, once beyond; the repetition of median time stands for each); the stages are")
-print("those of the 2-thread request (the optimum runs beside the colony there). \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
+print("those of the 2-thread request (the optimum runs beside the refinement there, so \"refinement\" is the")
+print("longer of the two). \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
 print("of the 1-thread request (user + system): on a busy machine it stays near the idle wall time of")
-print("one thread, which the wall times do not.")
+print("one thread, which the wall times do not. \"attainable\" is what a second thread can gain at")
+print("most over the faster core alone at the time: 1 + (the faster core's time / the slower core's) on a fixed")
+print("compute loop pinned to each core before and after the requests (bench_scale's coreLoopTimes); on")
+print("this VM one core at times runs the loop tens of percent slower than the other.")
 print()
-print("| nodes | lattice | graph | optimum | IACO | refinement | request 1 t / 2 t | speed-up | CPU 1 t / 2 t | end to end | refined length |")
-print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| nodes | lattice | graph | optimum | IACO | refinement | request 1 t / 2 t | speed-up | attainable | CPU 1 t / 2 t | end to end | refined length |")
+print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+
+
+def attainable(r):
+    """1 + fast / slow core loop time, or None when the cores were not measured."""
+    if r.get("core_fast_s", -1) <= 0 or r.get("core_slow_s", -1) <= 0:
+        return None
+    return 1 + r["core_fast_s"] / r["core_slow_s"]
+
+
+def attainable_text(r):
+    a = attainable(r)
+    return f"{a:.2f}×" if a else "–"
+
+
 req = [r for r in on if r.get("request_2t", 0) > 0]
 for r in req:
     r["e2e"] = r["lattice_2t"] + r["request_2t"]
     print(f"| {r['nodes']:.3g} | {r['lattice_2t']:.3f} | {r['request_graph']:.3f} | {r['request_optimum']:.3f} "
           f"| {r['request_colony']:.3f} | {r['request_refine']:.3f} "
           f"| {r['request_1t']:.3f} / {r['request_2t']:.3f} | {r['request_1t'] / r['request_2t']:.2f}× "
+          f"| {attainable_text(r)} "
           f"| {r['request_cpu_1t']:.3f} / {r['request_cpu_2t']:.3f} | {r['e2e']:.3f} | {r['request_length']:.0f} m |")
 print()
 
@@ -85,6 +104,10 @@ for target, bound, rss in [(1e6, 0.5, None), (1e7, 5.0, 1024.0)]:
     else:
         text += (f"; IACO gap {r['iaco_gap']:+.2f} %, target ≤ 3 %; speed-up "
                  f"{r['request_1t'] / r['request_2t']:.2f}× against 1 thread, target ≥ 1.7×")
+        a = attainable(r)
+        if a:
+            text += (f"; the cores ran the fixed loop in {r['core_fast_s']:.3f} s and "
+                     f"{r['core_slow_s']:.3f} s, so a second thread could gain at most {a:.2f}×")
         met = met and r["iaco_gap"] <= 3 and r["request_1t"] / r["request_2t"] >= 1.7
     verdicts.append(text + ("): met" if met else "): not met"))
 if verdicts:
