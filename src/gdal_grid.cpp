@@ -1,6 +1,7 @@
 // iaco3d — GeoTIFF / NetCDF (GEBCO) bathymetry through GDAL, when it is available: the raster's
 // CRS is read, and a geographic (degrees) or otherwise non-metric raster is reprojected to a
 // metric CRS with GDAL's warper (bilinear) before it becomes a grid.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -109,6 +110,27 @@ Dataset warpTo(GDALDataset& src, int epsg, const std::string& path) {
   return out;
 }
 
+/// GDAL reads a raster block by block, and a pixel-interleaved block holds every band: a file
+/// may declare blocks far larger than its raster (seen: 16387 x 3 pixels, 49472 bands, 3.2 GB
+/// a block), which GDAL would allocate before finding the data missing. A block with all its
+/// bands may take no more than the grid's own buffer (8 B a cell) or 256 MiB, whichever is more.
+void checkBlockSize(GDALDataset& ds, GDALRasterBand& band, int nx, int ny,
+                    const std::string& path) {
+  int bx = 0, by = 0;
+  band.GetBlockSize(&bx, &by);
+  const double pixel = GDALGetDataTypeSizeBytes(band.GetRasterDataType());
+  const double bands = ds.GetRasterCount();
+  const double block = double(bx) * double(by) * pixel * bands;
+  const double allowed = std::max(256.0 * (1 << 20), 8.0 * double(nx) * double(ny));
+  if (bx < 1 || by < 1 || !(block <= allowed))
+    throw fileError(path, "declares blocks of " + detail::str(bx) + " x " + detail::str(by) +
+                              " pixels in " + detail::str(bands) + " band(s), " +
+                              detail::str(block / (1 << 20)) + " MiB a block; at most " +
+                              detail::str(allowed / (1 << 20)) + " MiB are allowed for a " +
+                              detail::str(nx) + " x " + detail::str(ny) +
+                              " grid (a bathymetry raster has one band)");
+}
+
 /// The first band of a north-up (or south-up) raster with square cells, as a grid.
 BathymetryGrid gridOf(GDALDataset& ds, const std::string& path) {
   double gt[6];
@@ -124,6 +146,7 @@ BathymetryGrid gridOf(GDALDataset& ds, const std::string& path) {
   const int nx = ds.GetRasterXSize(), ny = ds.GetRasterYSize();
   detail::checkGridCells(nx, ny, detail::FileError{path});
   GDALRasterBand* band = ds.GetRasterBand(1);
+  checkBlockSize(ds, *band, nx, ny, path);
   int hasNodata = 0;
   const double nodata = band->GetNoDataValue(&hasNodata);
   std::vector<double> buf(std::size_t(nx) * std::size_t(ny));

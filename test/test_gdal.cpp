@@ -102,6 +102,22 @@ TEST(Gdal, UnreadableFilesGiveAMapErrorNamingTheFile) {
   std::filesystem::remove(path);
 }
 
+TEST(Gdal, BlocksFarLargerThanTheRasterAreRefusedBeforeGdalAllocatesThem) {
+  // fuzz_gdal's input: a 328-byte TIFF declaring 16387 x 3 pixels in 49472 pixel-interleaved
+  // bands, so one strip of band 1 is 3.2 GB; GDAL allocated it (out of memory under the fuzzer)
+  // and only then found the data missing.
+  const std::string path =
+      IACO3D_SOURCE_DIR "/fuzz/corpus/gdal/regression-49472-interleaved-bands.tif";
+  try {
+    iaco3d::readBathymetry(path);
+    FAIL() << "expected MapError";
+  } catch (const iaco3d::MapError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("49472 band(s)"), std::string::npos) << what;
+    EXPECT_NE(what.find("MiB are allowed"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 
 namespace {
