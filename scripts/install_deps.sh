@@ -13,10 +13,11 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   catkin ros-cmake-modules libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev \
   libvisualization-msgs-dev libsensor-msgs-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev \
   librostest-dev python3-rostest python3-roslaunch rospack-tools rosbash catkin-lint \
-  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libdiagnostic-updater-dev \
+  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libdiagnostic-updater-dev tf2-tools \
   python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
   python3-rosservice python3-diagnostic-msgs \
   python3-sensor-msgs python3-tf2-msgs python3-visualization-msgs python3-nodelet
+# tf2-tools: tf2_ros/static_transform_publisher, the robot's pose in tf for the frames rostest.
 # The ROS node's own msg/srv (message_generation: gencpp, genpy; the std_msgs / geometry_msgs
 # definitions they include), /diagnostics (diagnostic_updater, above) and dynamic_reconfigure
 # (its messages, C++ headers and Python client dynparam); docs/ros.md.
