@@ -36,15 +36,32 @@ inline double peakRssMiB() {
   return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
+/// Pins the calling thread to `cpu`; `before` (when given) receives the affinity it had. False
+/// when cpu < 0 or the system refuses.
+inline bool pinTo(int cpu, cpu_set_t* before = nullptr) {
+  if (cpu < 0 || (before && sched_getaffinity(0, sizeof *before, before) != 0)) return false;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  return sched_setaffinity(0, sizeof one, &one) == 0;
+}
+
+/// Runs f() with the calling thread pinned to `cpu` (unpinned when cpu < 0 or pinning fails).
+template <class F>
+auto pinnedTo(int cpu, F&& f) {
+  cpu_set_t before;
+  const bool pinned = pinTo(cpu, &before);
+  auto r = f();
+  if (pinned) sched_setaffinity(0, sizeof before, &before);
+  return r;
+}
+
 /// Seconds a fixed compute loop (random draws and exp, no memory traffic) takes with the calling
 /// thread pinned to CPU `cpu`, or -1 when it cannot be pinned. On a shared VM one core can run
 /// tens of percent slower than the other for minutes, which bounds what a second thread can gain.
 inline double coreLoopSeconds(int cpu) {
-  cpu_set_t before, one;
-  if (sched_getaffinity(0, sizeof before, &before) != 0) return -1;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  if (sched_setaffinity(0, sizeof one, &one) != 0) return -1;
+  cpu_set_t before;
+  if (!pinTo(cpu, &before)) return -1;
   std::mt19937_64 gen(1);
   volatile double sink = 0;
   const double t = seconds([&] {
@@ -79,30 +96,6 @@ inline CoreTimes coreLoopTimes() {
     }
   const int f = best[0] <= best[1] ? 0 : 1;
   return {best[f], best[1 - f], cpus[std::size_t(f)]};
-}
-
-/// Runs f() with the calling thread pinned to `cpu` (unpinned when cpu < 0 or pinning fails).
-template <class F>
-auto pinnedTo(int cpu, F&& f) {
-  cpu_set_t before, one;
-  const bool pin = cpu >= 0 && sched_getaffinity(0, sizeof before, &before) == 0;
-  if (pin) {
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    sched_setaffinity(0, sizeof one, &one);
-  }
-  auto r = f();
-  if (pin) sched_setaffinity(0, sizeof before, &before);
-  return r;
-}
-
-/// Pins the calling thread to `cpu` for the rest of its life (no effect when cpu < 0).
-inline void pinTo(int cpu) {
-  if (cpu < 0) return;
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  sched_setaffinity(0, sizeof one, &one);
 }
 
 }  // namespace iaco3d::bench
