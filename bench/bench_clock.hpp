@@ -29,6 +29,13 @@ inline double cpuSeconds() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
+/// Page faults of the process so far that found the page in no file (fresh memory included).
+inline long minorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
 /// Peak resident set size of the process so far [MiB].
 inline double peakRssMiB() {
   rusage u{};

@@ -26,6 +26,7 @@ using namespace iaco3d;
 using bench::coreLoopTimes;
 using bench::CoreTimes;
 using bench::cpuSeconds;
+using bench::minorFaults;
 using bench::peakRssMiB;
 using bench::pinnedTo;
 using bench::seconds;
@@ -41,7 +42,8 @@ Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
 /// One whole request through the pipeline every front end uses (request.hpp), timed per stage.
 struct RequestTiming {
   double total = 0, graph = 0, optimum = 0, colony = 0, refine = 0, length = 0;
-  double cpu = 0;  ///< CPU seconds of the process during the request (every thread)
+  double cpu = 0;   ///< CPU seconds of the process during the request (every thread)
+  long faults = 0;  ///< page faults during the request (fresh pages faulted in: huge or small)
 };
 
 /// CPU seconds of the process so far (user + system, every thread): unlike wall time, it
@@ -58,9 +60,11 @@ RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const In
     if (p.stage == Stage::kRefine) refineAt = p.elapsed_s;
   };
   const double cpu0 = cpuSeconds();
+  const long faults0 = minorFaults();
   const PlanOutcome o = planRequest(map, lat, req, ro, Termination(), progress);
   RequestTiming t;
   t.cpu = cpuSeconds() - cpu0;
+  t.faults = minorFaults() - faults0;
   t.total = o.time_s;
   t.graph = o.graph.build_time_s;
   t.optimum = o.optimum.time_s;
@@ -163,11 +167,12 @@ int main(int argc, char** argv) {
       "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
       "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
-      "request_cpu_2t=%.4f core_fast_s=%.4f core_slow_s=%.4f rss_mib=%.1f\n",
+      "request_cpu_2t=%.4f request_faults_1t=%ld request_faults_2t=%ld core_fast_s=%.4f "
+      "core_slow_s=%.4f rss_mib=%.1f\n",
       target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
       fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
       iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
       req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
-      req2.cpu, cores.fast, cores.slow, peakRssMiB());
+      req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, peakRssMiB());
   return 0;
 }

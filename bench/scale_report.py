@@ -118,6 +118,12 @@ if req:
           f"{min(r['request_1t'] / r['request_2t'] for r in req):.2f}× to "
           f"{max(r['request_1t'] / r['request_2t'] for r in req):.2f}× (medians of up to 5 "
           f"alternating 1- and 2-thread requests in one process).")
+faulted = [r for r in req if "request_faults_1t" in r]
+if faulted:
+    print("- Page faults of the median request, 1 / 2 threads (fresh pages faulted in; the programs keep "
+          "freed memory for the next request, core/memory.hpp keepFreedMemoryForReuse): "
+          + ", ".join(f"{r['nodes']:.3g} nodes {r['request_faults_1t']:.0f} / {r['request_faults_2t']:.0f}"
+                      for r in faulted) + ".")
 big = [r for r in req if r["nodes"] >= 5e4]
 f = fit(big, "e2e")
 for limit in (1.0, 10.0):

@@ -79,7 +79,11 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo "over the live nodes only (SearchGraph::liveIndex), and IACO writes an ant's entries at a node only"
   echo "when a deposit first reaches it, so the pages its run touches follow the nodes the ants visit; the"
   echo "graph's peak memory is estimated from nodes × moves and refused above 4 GiB before any edge is"
-  echo "checked (SearchGraph::footprint)."
+  echo "checked (SearchGraph::footprint). Between requests, programs that plan again and again (iaco3d_plan,"
+  echo "planner_node, the benchmarks) keep up to 256 MiB of the large arrays' freed blocks whole, already"
+  echo "faulted in, for the next request (core/memory.hpp, keepFreedMemoryForReuse): on this VM faulting"
+  echo "in a fresh 2 MiB page costs milliseconds, and the C library's free lists had handed the freed"
+  echo "blocks out in pieces to small allocations, so repeated requests faulted fresh pages in again."
   echo
   echo "Other figures: OctoMap lattice building in [octomap.md](octomap.md); planner comparisons"
   echo "against OMPL in [peers.md](peers.md); quality against the optimum in [results.md](results.md)."

@@ -14,8 +14,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -30,6 +32,93 @@ namespace iaco3d {
 
 namespace detail {
 constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB, the x86-64 / arm64 huge page
+
+/// `bytes` rounded up to whole huge pages: the size of every block LargeAllocator allocates.
+constexpr std::size_t wholeHugePages(std::size_t bytes) {
+  return (bytes + kHugePage - 1) & ~(kHugePage - 1);
+}
+
+/// Freed blocks of LargeAllocator kept, already faulted in, for the next allocations of the
+/// process, once a program asks for it (keepFreedMemoryForReuse; capacity 0, keeping nothing, by
+/// default: a library keeps no memory its caller did not ask it to keep). On the project machine
+/// (a VM) a fresh 2 MiB page took 2–3 ms of system time to fault in (getrusage around repeated
+/// 1e6-node requests, 2026-12-21), and the C library's free lists, which hand freed blocks out
+/// again in pieces to smaller allocations, made repeated requests still fault in up to a dozen
+/// fresh huge pages each (docs/performance.md lists the faults of the benchmark's requests). A kept
+/// block goes to the next allocation it holds, the smallest such one (best fit); at most `capacity`
+/// bytes are kept, the oldest blocks going back to the C library first. Thread-safe (one lock; a
+/// request makes a few dozen large allocations).
+class LargeBlockCache {
+ public:
+  /// The process's cache, which LargeAllocator uses; never destroyed, so that arrays freed
+  /// during the exit of the process still find it.
+  static LargeBlockCache& instance() {
+    static LargeBlockCache* cache = new LargeBlockCache;
+    return *cache;
+  }
+  /// Keeps at most `bytes` of freed blocks from now on (0: none); frees the oldest beyond it.
+  void setCapacity(std::size_t bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    capacity_ = bytes;
+    shrinkTo(capacity_);
+  }
+  /// A kept block of at least `bytes` (the smallest one), taken out of the cache; or nullptr.
+  void* take(std::size_t bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::size_t best = kept_.size();
+    for (std::size_t b = 0; b < kept_.size(); ++b)
+      if (kept_[b].bytes >= bytes && (best == kept_.size() || kept_[b].bytes < kept_[best].bytes))
+        best = b;
+    if (best == kept_.size()) return nullptr;
+    const Block block = kept_[best];
+    kept_.erase(kept_.begin() + std::ptrdiff_t(best));
+    held_ -= block.bytes;
+    if (block.bytes != bytes) lent_[block.p] = block.bytes;  // its true size, for give()
+    return block.p;
+  }
+  /// Keeps a freed block of `bytes` from std::aligned_alloc (or from take(), then with the size it
+  /// was taken for); returns false when it is not kept: the caller then frees it.
+  bool give(void* p, std::size_t bytes) noexcept {
+    try {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      const auto lent = lent_.find(p);
+      if (lent != lent_.end()) bytes = lent->second, lent_.erase(lent);
+      if (bytes > capacity_) return false;
+      shrinkTo(capacity_ - bytes);
+      kept_.push_back(Block{p, bytes});
+      held_ += bytes;
+      return true;
+    } catch (...) {  // no memory for the list, or no lock: the block is simply not kept
+      return false;
+    }
+  }
+  /// Bytes of the blocks kept now.
+  std::size_t heldBytes() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return held_;
+  }
+  LargeBlockCache() = default;
+  LargeBlockCache(const LargeBlockCache&) = delete;
+  LargeBlockCache& operator=(const LargeBlockCache&) = delete;
+  ~LargeBlockCache() { shrinkTo(0); }
+
+ private:
+  struct Block {
+    void* p;
+    std::size_t bytes;
+  };
+  void shrinkTo(std::size_t bytes) {  // frees the oldest kept blocks until at most `bytes` are kept
+    while (held_ > bytes && !kept_.empty()) {
+      held_ -= kept_.front().bytes;
+      std::free(kept_.front().p);
+      kept_.erase(kept_.begin());
+    }
+  }
+  std::mutex mutex_;
+  std::vector<Block> kept_;                      // oldest first
+  std::unordered_map<void*, std::size_t> lent_;  // taken blocks larger than asked: true sizes
+  std::size_t capacity_ = 0, held_ = 0;
+};
 }  // namespace detail
 
 /// Advises the kernel to back the whole 2 MiB pages inside [p, p + bytes) with huge pages on
@@ -75,17 +164,18 @@ struct LargeAllocator {
     const std::size_t bytes = n * sizeof(T);
     if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
     if (bytes < detail::kHugePage) return std::allocator<T>().allocate(n);
-    const std::size_t rounded = (bytes + detail::kHugePage - 1) & ~(detail::kHugePage - 1);
+    const std::size_t rounded = detail::wholeHugePages(bytes);
+    if (void* kept = detail::LargeBlockCache::instance().take(rounded))
+      return static_cast<T*>(kept);
     void* p = std::aligned_alloc(detail::kHugePage, rounded);
     if (!p) throw std::bad_alloc();
     adviseHugePages(p, rounded);
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < detail::kHugePage)
-      std::allocator<T>().deallocate(p, n);
-    else
-      std::free(p);
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < detail::kHugePage) return std::allocator<T>().deallocate(p, n);
+    if (!detail::LargeBlockCache::instance().give(p, detail::wholeHugePages(bytes))) std::free(p);
   }
   template <class U>
   bool operator==(const LargeAllocator<U>&) const noexcept {
@@ -97,14 +187,18 @@ struct LargeAllocator {
   }
 };
 
-/// For programs (not called by the library): makes the C library keep freed memory for the next
-/// allocation instead of returning it to the system (glibc: blocks up to 32 MiB come from the
-/// heap, and up to 256 MiB of free heap is kept). A process that plans again and again — the
+/// For programs (not called by the library): keeps freed memory for the next allocation instead
+/// of returning it to the system: the C library's (glibc: blocks up to 32 MiB come from the heap,
+/// and up to 256 MiB of free heap is kept) and LargeAllocator's blocks (up to 256 MiB of them,
+/// whole, in detail::LargeBlockCache). A process that plans again and again — the
 /// CLI's runs, the ROS node's requests, the benchmarks — then reuses pages it has already
-/// touched instead of faulting fresh ones in every run; the peak memory stays what one request
-/// needs. iaco3d_plan, planner_node and the benchmarks call it first thing. Returns false where
-/// it has no effect (not glibc).
+/// touched instead of faulting fresh ones in every run; what is kept between runs is bounded
+/// (256 MiB each), so the peak memory is at most that much above what one run needs. iaco3d_plan,
+/// planner_node and the benchmarks call it first thing. Returns false where the C library part has
+/// no effect (not glibc).
 inline bool keepFreedMemoryForReuse() {
+  constexpr std::size_t kKeptLargeBlocks = std::size_t(256) << 20;
+  detail::LargeBlockCache::instance().setCapacity(kKeptLargeBlocks);
 #if defined(__GLIBC__)
   return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1;
 #else
