@@ -213,15 +213,22 @@ TEST(Request, LimitsThatNoRefinementMeetsAreLimitsUnmetNotARawPath) {
   EXPECT_EQ(out.deliveredPath(out.runs[0]), nullptr) << "never a path that breaks the limits";
 }
 
-TEST(Request, ProgressIsReportedStageByStage) {
+TEST(Request, ProgressIsReportedStageByStageInTheOrderTheStagesRun) {
   const auto& p = shelf();
-  std::vector<Stage> stages;
-  planRequest(p.map, p.lattice, crossing(), RequestOptions{}, Termination(),
-              [&stages](const Progress& pr) {
-                if (stages.empty() || stages.back() != pr.stage) stages.push_back(pr.stage);
-              });
-  const std::vector<Stage> want{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
-  EXPECT_EQ(stages, want);
+  auto stagesWith = [&](int threads) {
+    RequestOptions o;
+    o.planner.search.threads = threads;
+    std::vector<Stage> stages;
+    planRequest(p.map, p.lattice, crossing(), o, Termination(), [&stages](const Progress& pr) {
+      if (stages.empty() || stages.back() != pr.stage) stages.push_back(pr.stage);
+    });
+    return stages;
+  };
+  // One thread: the optimum first. Two: it runs beside the refinement, within that stage.
+  const std::vector<Stage> one{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
+  const std::vector<Stage> two{Stage::kGraph, Stage::kColony, Stage::kRefine};
+  EXPECT_EQ(stagesWith(1), one);
+  EXPECT_EQ(stagesWith(2), two);
 }
 
 }  // namespace

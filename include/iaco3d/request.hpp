@@ -87,7 +87,9 @@ inline const char* toString(RequestStatus s) {
   return "unknown";
 }
 
-/// Which stage a request is in, for progress reports on long requests.
+/// Which stage a request is in, for progress reports on long requests, in the order they run:
+/// with one thread the exact optimum runs before the colonies; with several (and colonies to
+/// run) it runs beside the refinements, inside the kRefine stage, and kOptimum is not reported.
 enum class Stage : std::uint8_t { kGraph, kOptimum, kColony, kRefine };
 
 inline const char* toString(Stage s) {
@@ -468,13 +470,15 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
       o.message = "the time limit ran out: this is the best path so far";
     return done();
   }
-  report(Progress{Stage::kOptimum});
   const bool colonies = options.planner.algorithm != Algorithm::kOptimal;
   // The exact optimum only reads the graph and writes only o.optimum, which neither the colony
   // runs nor the refinements read: with threads to spare it is computed on a thread of its own
   // beside the refinements (the colonies then have every thread to themselves), else first.
   const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
-  if (!optimumBeside) o.optimum = planOptimal(*graph);
+  if (!optimumBeside) {
+    report(Progress{Stage::kOptimum});
+    o.optimum = planOptimal(*graph);
+  }
 
   // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
   // gives the same outcome. Stage 4: their refinements, in parallel too.
