@@ -6,10 +6,12 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace iaco3d::bench {
@@ -103,6 +105,63 @@ inline CoreTimes coreLoopTimes() {
     }
   const int f = best[0] <= best[1] ? 0 : 1;
   return {best[f], best[1 - f], cpus[std::size_t(f)]};
+}
+
+/// What a second core adds to memory-bound work at the time: a loop that streams through a
+/// 128 MiB array and one that reads 8 B at random places of it (each read's address depends on
+/// the one before, as in a graph walk), each timed alone on the faster CPU and then twice at once,
+/// one copy pinned to each CPU; a gain is 2 × (time alone) / (time of the pair), 2 at best, and
+/// the compute loop above reaches it when the cores are equal. -1 without two usable CPUs.
+struct MemoryGains {
+  double stream = -1, random = -1;
+};
+inline MemoryGains memoryGains(const CoreTimes& cores) {
+  if (cores.fastCpu < 0) return {};
+  cpu_set_t mine;
+  if (sched_getaffinity(0, sizeof mine, &mine) != 0) return {};
+  int other = -1;
+  for (int c = 0; c < CPU_SETSIZE && other < 0; ++c)
+    if (CPU_ISSET(c, &mine) && c != cores.fastCpu) other = c;
+  if (other < 0) return {};
+  const std::size_t n = (std::size_t(128) << 20) / sizeof(std::uint64_t);
+  std::vector<std::uint64_t> data(n);
+  std::mt19937_64 gen(7);
+  for (auto& x : data) x = gen();
+  std::atomic<std::uint64_t> sink{0};
+  auto streamLoop = [&] {
+    std::uint64_t s = 0;
+    for (int rep = 0; rep < 8; ++rep)
+      for (std::size_t i = 0; i < n; ++i) s += data[i];
+    sink += s;
+  };
+  auto randomLoop = [&] {
+    std::uint64_t at = 0;
+    for (int i = 0; i < 1000000; ++i) at = data[(at + std::uint64_t(i)) % n];
+    sink += at;
+  };
+  auto alone = [&](auto& loop) { return pinnedTo(cores.fastCpu, [&] { return seconds(loop); }); };
+  auto pair = [&](auto& loop) {
+    return seconds([&] {
+      std::thread second([&] {
+        pinnedTo(other, [&] {
+          loop();
+          return 0;
+        });
+      });
+      pinnedTo(cores.fastCpu, [&] {
+        loop();
+        return 0;
+      });
+      second.join();
+    });
+  };
+  auto gain = [&](auto& loop) {
+    double one = 1e300, two = 1e300;
+    for (int rep = 0; rep < 3; ++rep)
+      one = std::min(one, alone(loop)), two = std::min(two, pair(loop));
+    return 2 * one / two;
+  };
+  return {gain(streamLoop), gain(randomLoop)};
 }
 
 }  // namespace iaco3d::bench

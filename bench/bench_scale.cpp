@@ -6,7 +6,8 @@
 // one default IACO run, refinement) with 1 and 2 threads (alternating, the median of up to 5
 // repetitions; the 1-thread ones pinned to the faster core) and its stages, the peak RSS, and the
 // speed of the two cores around the requests (a fixed compute loop pinned to each: on a shared VM
-// one core can run much slower than the other).
+// one core can run much slower than the other), what the second core adds to memory-bound loops
+// after them, and the page faults of each request.
 // Reports only; the tests assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
 #include <sys/resource.h>
 
@@ -26,6 +27,8 @@ using namespace iaco3d;
 using bench::coreLoopTimes;
 using bench::CoreTimes;
 using bench::cpuSeconds;
+using bench::MemoryGains;
+using bench::memoryGains;
 using bench::minorFaults;
 using bench::peakRssMiB;
 using bench::pinnedTo;
@@ -145,7 +148,8 @@ int main(int argc, char** argv) {
   // varies by tens of percent on a shared machine, and whichever ran first would pay for the
   // process's fresh memory).
   RequestTiming req1, req2;
-  CoreTimes cores;  // the core loop's times around the requests: the faster and the slower core
+  CoreTimes cores;     // the core loop's times around the requests: the faster and the slower core
+  MemoryGains memory;  // what the second core adds to memory-bound loops, after the requests
   if (ls < 0) {
     const CoreTimes before = coreLoopTimes();  // the 1-thread requests on the faster core
     const int reps = nodes <= 2e6 ? 5 : nodes <= 2e7 ? 3 : 1;
@@ -161,6 +165,8 @@ int main(int argc, char** argv) {
   } else {
     cores = start0;
   }
+  const double rss = peakRssMiB();  // the planner's: before the memory loops' 128 MiB array
+  if (ls < 0) memory = memoryGains(cores);
   std::printf(
       "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
@@ -168,11 +174,12 @@ int main(int argc, char** argv) {
       "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
       "request_cpu_2t=%.4f request_faults_1t=%ld request_faults_2t=%ld core_fast_s=%.4f "
-      "core_slow_s=%.4f rss_mib=%.1f\n",
+      "core_slow_s=%.4f memory_stream_gain=%.2f memory_random_gain=%.2f rss_mib=%.1f\n",
       target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
       fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
       iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
       req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
-      req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, peakRssMiB());
+      req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,
+      rss);
   return 0;
 }

@@ -108,6 +108,10 @@ for target, bound, rss in [(1e6, 0.5, None), (1e7, 5.0, 1024.0)]:
         if a:
             text += (f"; the cores ran the fixed loop in {r['core_fast_s']:.3f} s and "
                      f"{r['core_slow_s']:.3f} s, so a second thread could gain at most {a:.2f}×")
+        if r.get("memory_stream_gain", -1) > 0:
+            text += (f"; memory-bound loops gained {r['memory_stream_gain']:.2f}× (streaming) and "
+                     f"{r['memory_random_gain']:.2f}× (dependent random reads) from the second core "
+                     f"after the requests")
         met = met and r["iaco_gap"] <= 3 and r["request_1t"] / r["request_2t"] >= 1.7
     verdicts.append(text + ("): met" if met else "): not met"))
 if verdicts:
