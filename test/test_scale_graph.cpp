@@ -253,9 +253,10 @@ TEST(ScaleGraph, ALatticeLargeEnoughForThreadsGivesTheSameGraphAndPathsForAnyCou
   }
 }
 
-TEST(ScaleGraph, PlanesWideEnoughForSeveralBlocksGiveTheSameGraphForAnyThreadCount) {
-  // 96 × 96 × 64 nodes: 6144 nodes a plane, so the reachability passes and the edge compaction
-  // split every plane into 2 blocks with 2 threads and 3 with 3 (SearchGraph::kPassGrain).
+TEST(ScaleGraph, PlanesOfManyWordsGiveThePlainGraphForAnyThreadCount) {
+  // 96 × 96 × 64 nodes: 6144 nodes a plane, 96 words of the reachability passes' bit sets, so the
+  // moves shift bits across word boundaries both ways (by up to ±2 · 64 + 2 bits), and the planes
+  // are compacted on 2 and 3 threads.
   const BathymetryMap map(readEsriAscii(sourcePath("data/b_steep_slope_21x21.asc")));
   const LatticeGeometry base = map.defaultGeometry(64);
   const LatticeGeometry geo =
@@ -277,6 +278,7 @@ TEST(ScaleGraph, PlanesWideEnoughForSeveralBlocksGiveTheSameGraphForAnyThreadCou
   const SearchGraph one(lat, map, start, goal, so);
   ASSERT_TRUE(one.reachable());
   const std::vector<int> ref = graphOf(one);
+  ASSERT_EQ(ref, referenceGraph(one, map)) << "the plain definition, every segment checked";
   const PlanResult optimum = planOptimal(one);
   for (int threads : {2, 3}) {
     so.threads = threads;

@@ -5,8 +5,10 @@
 // domain, drops moves whose segment hits the map (edge check), prunes every node from which the
 // goal cannot be reached, and precomputes the heuristic terms of eq. 1–4.
 //
-// Scale: the edge checks run plane by plane on `SearchOptions::threads` threads (each plane
-// writes only its own slot, so the graph is identical for any thread count); every per-node
+// Scale: the edge checks and the edge compaction run plane by plane on `SearchOptions::threads`
+// threads (each plane writes only its own slots, so the graph is identical for any thread
+// count); the reachability passes between them go plane after plane, 64 nodes a machine word
+// (each move's nodes of a plane are a bit set, shifted onto the next plane); every per-node
 // array a planner reads is indexed by a compact live index (liveIndex()), so memory follows the
 // live nodes; the memory the build needs is estimated and bounded before any work is done; a
 // Termination is polled once per plane.
@@ -113,10 +115,11 @@ class SearchGraph {
           if (m >= lo && m <= hi) f.feasible_nodes += d[(k * s[1] + j) * s[0] + i] != 0;
         }
     f.edge_checks = double(f.feasible_nodes) * f.moves;
-    // Per node: offsets, per-plane offsets and live index (3 × 4 B), reachability flags (2 B);
-    // over the lattice: the safety grade and its summed-volume table (4 + 4 B); per possible
-    // edge its move index twice (the unpruned and the kept edges).
-    f.bytes = double(f.nodes) * 14 + double(lattice.geometry().size()) * 8 +
+    // Per node: offsets, per-plane offsets and live index (3 × 4 B), reachability bits (2 bits)
+    // and one bit per move (the moves' bit sets of the reachability passes); over the lattice:
+    // the safety grade and its summed-volume table (4 + 4 B); per possible edge its move index
+    // twice (the unpruned and the kept edges).
+    f.bytes = double(f.nodes) * (12 + (2.0 + f.moves) / 8) + double(lattice.geometry().size()) * 8 +
               2 * f.edge_checks * sizeof(MoveIndex);
     return f;
   }
@@ -278,7 +281,25 @@ class SearchGraph {
   struct PlaneMoves {
     std::vector<std::uint32_t> offs;  // nu · nv + 1
     std::vector<MoveIndex> moves;
+    /// Per move m, words() words: bit l set when node l has move m (for the reachability passes,
+    /// which then handle 64 nodes a word).
+    std::vector<std::uint64_t> has;
   };
+
+  /// 64-bit words of a bit set over the nodes of one plane.
+  std::size_t words() const { return (std::size_t(nu_) * std::size_t(nv_) + 63) / 64; }
+  /// The shift of move m's target within the next plane: l' = l + shift(m).
+  std::ptrdiff_t shift(std::size_t m) const {
+    return std::ptrdiff_t(moves_[m].du) * nv_ + std::ptrdiff_t(moves_[m].dv);
+  }
+  /// Bits `at` .. `at` + 63 of the plane bit set `b` (`n` words), 0 outside it.
+  static std::uint64_t bitsFrom(const std::uint64_t* b, std::size_t n, std::ptrdiff_t at) {
+    const std::ptrdiff_t q = at >= 0 ? at / 64 : -((-at + 63) / 64), r = at - 64 * q;
+    auto word = [&](std::ptrdiff_t i) { return i >= 0 && i < std::ptrdiff_t(n) ? b[i] : 0; };
+    const std::uint64_t lo = word(q) >> r;
+    return r == 0 ? lo : lo | word(q + 1) << (64 - r);
+  }
+  static bool bit(const std::uint64_t* b, std::size_t l) { return (b[l >> 6] >> (l & 63)) & 1u; }
 
   bool isFeasible(int nid) const {
     const Index3 n = index(nid);
@@ -380,6 +401,8 @@ class SearchGraph {
     std::vector<Fan> fans(std::size_t(2 * wl + 1));
     PlaneMoves pm;
     pm.offs.reserve(std::size_t(nu_) * nv_ + 1);
+    const std::size_t W = words();
+    pm.has.assign(moves_.size() * W, 0);
     pm.moves.reserve(std::size_t(std::count(from.begin(), from.end(), 1)) * moves_.size());
     for (int u = 0; u < nu_; ++u) {
       bool fansMade = false;
@@ -410,6 +433,7 @@ class SearchGraph {
               continue;
           }
           pm.moves.push_back(MoveIndex(m));
+          pm.has[m * W + (la >> 6)] |= std::uint64_t(1) << (la & 63);
         }
       }
     }
@@ -446,159 +470,131 @@ class SearchGraph {
     return !fired;
   }
 
-  /// Nodes of one plane worth a thread of their own in the reachability passes (~25 moves each).
-  static constexpr std::size_t kPassGrain = 2048;
-  /// The edge compaction's blocks of a plane: kPassBlock nodes at least, kBlocksPerPass at most.
-  static constexpr std::size_t kPassBlock = 256;
-  static constexpr std::size_t kBlocksPerPass = 64;
+  /// Bit sets over the nodes, plane by plane (words() words a plane).
+  using PlaneBits = std::vector<std::uint64_t>;
 
-  /// Backward reachability from the goal: toGoal[a] = 1 when some path leads from a to the goal.
-  /// Plane by plane from the goal's, the nodes of a plane in parallel (each writes its own flag
-  /// and reads only the next plane's, already final).
-  LargeVector<std::uint8_t> markGoalReachable(const std::vector<PlaneMoves>& planes) const {
-    const int plane = nu_ * nv_;
-    LargeVector<std::uint8_t> toGoal;
-    toGoal.resize(std::size_t(nodeCount()));  // every flag is written below
-    const int last = (planes_ - 1) * plane;
-    parallelFor(
-        std::size_t(plane), opts_.threads,
-        [&](std::size_t l) { toGoal[std::size_t(last) + l] = last + int(l) == goalId(); },
-        kPassGrain);
+  /// Backward reachability from the goal: bit a set when some path leads from node a to the
+  /// goal. Plane by plane from the goal's, 64 nodes a word: a node reaches the goal when one of its
+  /// moves m leads to a node that does, so plane p's set is the OR over the moves of has(m) AND the
+  /// next plane's set shifted by m. Exact booleans: the same for any thread count.
+  PlaneBits markGoalReachable(const std::vector<PlaneMoves>& planes) const {
+    const std::size_t W = words();
+    PlaneBits goal(std::size_t(planes_) * W, 0);
+    const std::size_t g = std::size_t(goalId() - (planes_ - 1) * nu_ * nv_);
+    goal[std::size_t(planes_ - 1) * W + (g >> 6)] = std::uint64_t(1) << (g & 63);
     for (int p = planes_ - 2; p >= 0; --p) {
-      const PlaneMoves& pm = planes[p];
-      parallelFor(
-          std::size_t(plane), opts_.threads,
-          [&](std::size_t l) {
-            const int a = p * plane + int(l);
-            std::uint8_t reaches = 0;
-            for (std::uint32_t e = pm.offs[l]; e < pm.offs[l + 1] && !reaches; ++e)
-              reaches = toGoal[target(a, moves_[pm.moves[e]])];
-            toGoal[std::size_t(a)] = reaches;
-          },
-          kPassGrain);
+      std::uint64_t* here = &goal[std::size_t(p) * W];
+      const std::uint64_t* next = here + W;
+      for (std::size_t m = 0; m < moves_.size(); ++m) {
+        const std::uint64_t* has = &planes[std::size_t(p)].has[m * W];
+        const std::ptrdiff_t s = shift(m);
+        for (std::size_t w = 0; w < W; ++w)
+          if (has[w]) here[w] |= has[w] & bitsFrom(next, W, std::ptrdiff_t(64 * w) + s);
+      }
     }
-    return toGoal;
+    return goal;
   }
 
-  /// Keeps the edges between nodes that lie on some start–goal path (forward from the start,
-  /// towards nodes that reach the goal) and numbers those nodes (live_): the arrays of one
-  /// sequential pass over the nodes in id order, built plane by plane from the start's with the
-  /// nodes of a plane in blocks on several threads (many blocks, spread over the threads, as the
-  /// live nodes crowd into a small part of a plane). Pass 1: each block counts its live nodes and
-  /// kept edges and marks, in marks of its own over the part of the next plane its moves reach,
-  /// the nodes they reach, and moves each node's kept edges to the front of its raw ones. A prefix
-  /// sum over the blocks gives each block its first live number and edge slot. Pass 2: each block
-  /// numbers its nodes, writes their offsets, copies their kept edges into place and ORs the
-  /// marks that cover its part of the next plane.
-  void keepLiveEdges(std::vector<PlaneMoves>& planes, const LargeVector<std::uint8_t>& toGoal) {
+  /// Forward reachability from the start among the nodes that reach the goal: bit a set when a
+  /// is on some start–goal path (live). A node of plane p + 1 is reached when a live node of
+  /// plane p has a move to it; live = reached AND reaches the goal. 64 nodes a word, as above.
+  PlaneBits markLive(const std::vector<PlaneMoves>& planes, const PlaneBits& goal) const {
+    const std::size_t W = words();
+    PlaneBits live(std::size_t(planes_) * W, 0);
+    if (!reachable_) return live;
+    const std::size_t s0 = std::size_t(startId());
+    live[s0 >> 6] = std::uint64_t(1) << (s0 & 63);
+    for (int p = 0; p + 1 < planes_; ++p) {
+      const std::uint64_t* here = &live[std::size_t(p) * W];
+      std::uint64_t* next = &live[std::size_t(p + 1) * W];
+      for (std::size_t m = 0; m < moves_.size(); ++m) {
+        const std::uint64_t* has = &planes[std::size_t(p)].has[m * W];
+        const std::ptrdiff_t s = shift(m);
+        for (std::size_t w = 0; w < W; ++w) {  // next[l'] |= (here AND has)[l' - s]
+          const std::ptrdiff_t at = std::ptrdiff_t(64 * w) - s;
+          next[w] |= bitsFrom(here, W, at) & bitsFrom(has, W, at);
+        }
+      }
+      const std::uint64_t* reaches = &goal[std::size_t(p + 1) * W];
+      for (std::size_t w = 0; w < W; ++w) next[w] &= reaches[w];
+    }
+    return live;
+  }
+
+  /// Keeps the edges between live nodes (`live`, from markLive) and numbers the live nodes
+  /// (live_): the arrays of one sequential pass over the nodes in id order, built with the planes
+  /// in parallel. Pass 1: each plane moves each live node's kept edges (those to nodes that reach
+  /// the goal, which a live node's moves make live) to the front of its raw ones and notes their
+  /// count in offs_, and counts its live nodes and kept edges. A prefix sum over the planes gives
+  /// each plane its first live number and edge slot. Pass 2: each plane numbers its live nodes,
+  /// turns the counts into offsets and copies the kept edges into place.
+  void keepLiveEdges(std::vector<PlaneMoves>& planes, const PlaneBits& goal,
+                     const PlaneBits& live) {
     const int N = nodeCount(), plane = nu_ * nv_;
+    const std::size_t W = words(), P = std::size_t(plane);
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
     live_.resize(std::size_t(N));
-    succ_.clear();
-    std::size_t raw = 0;  // an upper bound on the kept edges: no regrowth while they are kept
-    for (const PlaneMoves& pm : planes) raw += pm.moves.size();
-    succ_.reserve(raw);
+    // A thread of its own for at least ~2e5 raw moves (as collectMoves).
+    const std::size_t perPlane = P * moves_.size();
+    const std::size_t grain = std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
+    const std::size_t count = std::size_t(planes_);
+    std::vector<std::uint32_t> planeEdges(count), planeLive(count);
+    parallelFor(
+        std::size_t(planes_), opts_.threads,
+        [&](std::size_t p) {  // pass 1
+          const std::uint64_t* here = &live[p * W];
+          const std::uint64_t* next = p + 1 < std::size_t(planes_) ? here + W : nullptr;
+          const std::uint64_t* reaches = next ? &goal[(p + 1) * W] : nullptr;
+          PlaneMoves* pm = next ? &planes[p] : nullptr;
+          std::uint32_t edges = 0, liveHere = 0;
+          for (std::size_t l = 0; l < P; ++l) {
+            const std::size_t a = p * P + l;
+            offs_[a] = 0;  // the node's kept edges, until pass 2
+            live_[a] = bit(here, l) ? 0 : -1;
+            if (live_[a] < 0) continue;
+            ++liveHere;
+            if (!pm) continue;
+            MoveIndex* raw = pm->moves.data() + pm->offs[l];
+            const std::uint32_t n = pm->offs[l + 1] - pm->offs[l];
+            std::uint32_t kept = 0;
+            for (std::uint32_t e = 0; e < n; ++e)
+              if (bit(reaches, std::size_t(std::ptrdiff_t(l) + shift(raw[e]))))
+                raw[kept++] = raw[e];
+            offs_[a] = kept;
+            edges += kept;
+          }
+          planeEdges[p] = edges;
+          planeLive[p] = liveHere;
+        },
+        grain);
+    std::vector<std::uint32_t> firstEdge(count), firstLive(count);
+    std::size_t total = 0;
     liveNodes_ = 0;
-    // Blocks: a power of two, at least kPassBlock nodes each, kBlocksPerPass at most (one on one
-    // thread). The pool hands out contiguous runs of items, so item i runs block
-    // spread(i), the bits of i reversed: every run of items then takes blocks from all over the
-    // plane, and the threads share the crowded part.
-    const bool oneThread = resolveThreads(opts_.threads) == 1;
-    int bits = 0;
-    while (!oneThread && (std::size_t(2) << bits) <= kBlocksPerPass &&
-           (std::size_t(plane) >> (bits + 1)) >= kPassBlock)
-      ++bits;
-    const std::size_t blocks = std::size_t(1) << bits;
-    auto spread = [bits](std::size_t i) {
-      std::size_t r = 0;
-      for (int k = 0; k < bits; ++k) r |= ((i >> k) & 1u) << (bits - 1 - k);
-      return r;
-    };
-    const std::size_t P = std::size_t(plane);
-    auto lo = [&](std::size_t b) { return P * b / blocks; };  // block b: nodes lo(b) .. lo(b+1)
-    // The part of the next plane that the moves of block b can reach: [markLo, markHi).
-    const std::size_t reach =
-        std::size_t(opts_.window_lateral) * std::size_t(nv_) + std::size_t(opts_.window_vertical);
-    auto markLo = [&](std::size_t b) { return lo(b) > reach ? lo(b) - reach : 0; };
-    auto markHi = [&](std::size_t b) { return std::min(P, lo(b + 1) + reach); };
-    std::vector<std::uint32_t> kept(P, 0);  // kept edges of each node
-    std::vector<std::vector<std::uint8_t>> marks(blocks);
-    for (std::size_t b = 0; b < blocks; ++b) marks[b].assign(markHi(b) - markLo(b), 0);
-    std::vector<std::uint8_t> reached(P, 0), next(P, 0);
-    if (reachable_) reached[std::size_t(startId() % plane)] = 1;  // plane 0 is reached at the start
-    std::vector<std::uint32_t> blockEdges(blocks), blockLive(blocks), firstEdge(blocks),
-        firstLive(blocks);
-    for (int p = 0; p < planes_; ++p) {
-      const int base = p * plane;
-      const bool last = p == planes_ - 1;  // the goal plane has no moves
-      PlaneMoves* pm = last ? nullptr : &planes[std::size_t(p)];
-      auto isLive = [&](std::size_t l) { return reached[l] && toGoal[std::size_t(base) + l]; };
-      parallelFor(blocks, opts_.threads, [&](std::size_t i) {  // pass 1
-        const std::size_t b = spread(i);
-        std::vector<std::uint8_t>& mark = marks[b];
-        const std::size_t m0 = markLo(b);
-        if (!last) std::fill(mark.begin(), mark.end(), std::uint8_t(0));
-        std::uint32_t edges = 0, live = 0;
-        for (std::size_t l = lo(b); l < lo(b + 1); ++l) {
-          kept[l] = 0;
-          if (!isLive(l)) continue;
-          ++live;
-          if (last) continue;
-          // The kept moves are moved to the front of the node's own raw moves, for pass 2.
-          const int a = base + int(l);
-          MoveIndex* raw = pm->moves.data() + pm->offs[l];
-          const std::uint32_t count = pm->offs[l + 1] - pm->offs[l];
-          std::uint32_t n = 0;
-          for (std::uint32_t e = 0; e < count; ++e) {
-            const MoveIndex mi = raw[e];
-            const int t = target(a, moves_[mi]);
-            if (toGoal[std::size_t(t)]) raw[n++] = mi, mark[std::size_t(t - base - plane) - m0] = 1;
-          }
-          kept[l] = n;
-          edges += n;
-        }
-        blockEdges[b] = edges;
-        blockLive[b] = live;
-      });
-      std::uint32_t cursor = std::uint32_t(succ_.size());
-      for (std::size_t b = 0; b < blocks; ++b) {
-        firstEdge[b] = cursor;
-        firstLive[b] = std::uint32_t(liveNodes_);
-        cursor += blockEdges[b];
-        liveNodes_ += blockLive[b];
-      }
-      succ_.resize(cursor);  // within the reserve; filled by pass 2
-      parallelFor(blocks, opts_.threads, [&](std::size_t i) {  // pass 2
-        const std::size_t b = spread(i);
-        std::uint32_t at = firstEdge[b], number = firstLive[b];
-        for (std::size_t l = lo(b); l < lo(b + 1); ++l) {
-          const std::size_t a = std::size_t(base) + l;
-          offs_[a] = at;
-          if (!isLive(l)) {
-            live_[a] = -1;
-            continue;
-          }
-          live_[a] = int(number++);
-          if (last) continue;
-          std::copy_n(pm->moves.data() + pm->offs[l], kept[l], succ_.data() + at);
-          at += kept[l];
-        }
-        if (last) return;
-        // The next plane's nodes of this block reached from a live node: the marks over them.
-        std::fill(next.begin() + std::ptrdiff_t(lo(b)), next.begin() + std::ptrdiff_t(lo(b + 1)),
-                  std::uint8_t(0));
-        for (std::size_t c = 0; c < blocks; ++c) {
-          const std::size_t from = std::max(lo(b), markLo(c)), to = std::min(lo(b + 1), markHi(c));
-          if (from >= to) continue;
-          const std::uint8_t* mark = marks[c].data() + (from - markLo(c));
-          for (std::size_t l = from; l < to; ++l) next[l] |= *mark++;
-        }
-      });
-      if (!last) planes[std::size_t(p)] = PlaneMoves{};  // this plane's raw moves are done with
-      reached.swap(next);
+    for (std::size_t p = 0; p < std::size_t(planes_); ++p) {
+      firstEdge[p] = std::uint32_t(total);
+      firstLive[p] = std::uint32_t(liveNodes_);
+      total += planeEdges[p];
+      liveNodes_ += planeLive[p];
     }
+    succ_.resize(total);  // every entry is written by pass 2
+    parallelFor(
+        std::size_t(planes_), opts_.threads,
+        [&](std::size_t p) {  // pass 2
+          const PlaneMoves* pm = p + 1 < std::size_t(planes_) ? &planes[p] : nullptr;
+          std::uint32_t at = firstEdge[p], number = firstLive[p];
+          for (std::size_t l = 0; l < P; ++l) {
+            const std::size_t a = p * P + l;
+            const std::uint32_t kept = offs_[a];
+            offs_[a] = at;
+            if (live_[a] < 0) continue;
+            live_[a] = int(number++);
+            if (!pm) continue;
+            std::copy_n(pm->moves.data() + pm->offs[l], kept, succ_.data() + at);
+            at += kept;
+          }
+        },
+        grain);
     offs_[std::size_t(N)] = std::uint32_t(succ_.size());
-    // (no shrink_to_fit: the reserve's unused tail was never touched, so it holds no memory)
   }
 
   /// Heuristic node terms of the live nodes: S (eq. 3) through the summed-volume table, Q (eq. 4).
@@ -610,22 +606,20 @@ class SearchGraph {
     dom.lateral = opts_.safety_lateral;
     dom.vertical = opts_.safety_vertical;
     safety_ = safetyGrade(lattice_->feasibility(), dom, opts_.threads);
-    std::vector<int> liveIds;
-    liveIds.reserve(std::size_t(liveNodes_));
-    for (int a = 0; a < nodeCount(); ++a)
-      if (live_[a] >= 0) liveIds.push_back(a);
-    nodeLogHeur_.resize(liveIds.size());  // every entry is written below, on every thread
+    nodeLogHeur_.resize(std::size_t(liveNodes_));  // every entry is written below, on every thread
     const Vec3 g = lattice_->position(goal_);
     const double qFloor = 1e-6 * lattice_->geometry().spacing.minCoeff();
     constexpr double kSFloor = 1e-6;       // S = 0 only where nothing ahead is free; keep ln finite
-    constexpr std::size_t kGrain = 20000;  // nodes worth a thread (~0.5 ms of logs)
+    constexpr std::size_t kGrain = 50000;  // nodes worth a thread (~0.5 ms of logs at live ones)
     parallelFor(
-        liveIds.size(), opts_.threads,
-        [&](std::size_t c) {
-          const Index3 n = index(liveIds[c]);
+        std::size_t(nodeCount()), opts_.threads,
+        [&](std::size_t a) {
+          const int c = live_[a];
+          if (c < 0) return;
+          const Index3 n = index(int(a));
           const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
           const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
-          nodeLogHeur_[c] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
+          nodeLogHeur_[std::size_t(c)] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
         },
         kGrain);
   }
@@ -638,9 +632,10 @@ class SearchGraph {
       live_.assign(std::size_t(nodeCount()), -1);
       return;
     }
-    const LargeVector<std::uint8_t> toGoal = markGoalReachable(planes);
-    reachable_ = toGoal[startId()] != 0;
-    keepLiveEdges(planes, toGoal);
+    const PlaneBits goal = markGoalReachable(planes);
+    reachable_ = bit(goal.data(), std::size_t(startId()));
+    const PlaneBits live = markLive(planes, goal);
+    keepLiveEdges(planes, goal, live);
     computeNodeHeuristic();
   }
 
