@@ -165,7 +165,7 @@ inline int resolveThreads(int threads) {
   return hw > 0 ? int(hw) : 1;
 }
 
-/// Blocks of one parallelFor per thread, at most (see parallelFor).
+/// Blocks of one parallelFor per thread, at most, unless the items are few (see parallelFor).
 constexpr std::size_t kBlocksPerThread = 4;
 
 /// Calls f(i) for every i in [0, n) on up to `threads` threads (0: all cores), one thread for at
@@ -181,9 +181,11 @@ void parallelFor(std::size_t n, int threads, F&& f, std::size_t grain = 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }
-  // Once there are threads, kBlocksPerThread blocks a thread (items allowing), claimed in turn:
-  // a thread held up (by the OS, or by costlier items) leaves its share to the others.
-  const std::size_t blocks = std::min(n, t * kBlocksPerThread);
+  // Once there are threads, kBlocksPerThread blocks a thread, claimed in turn: a thread held up
+  // (by the OS, or by costlier items) leaves its share to the others. Up to twice that many items
+  // (the ants of a colony iteration, 10 by default) are claimed one by one: blocks of one and of
+  // two items left a thread idle for up to an item's time (about 2 ms of a 1e6-node colony run).
+  const std::size_t blocks = n <= 2 * t * kBlocksPerThread ? n : t * kBlocksPerThread;
   std::vector<std::exception_ptr> errors(blocks);
   auto block = [&](std::size_t b) {
     const std::size_t lo = n * b / blocks, hi = n * (b + 1) / blocks;
