@@ -7,7 +7,7 @@
 #                                            also the Debug/assert pass), in build-asan/
 #   scripts/sanitize.sh asan-ci              the same build, but only the test executables CI runs
 #                                            (CI_TESTS below: parsers, maps, colonies, refinement,
-#                                            bad input)
+#                                            bad input, the large-block cache)
 #   scripts/sanitize.sh tsan                 the ROS planner node under ThreadSanitizer: a catkin
 #                                            build with clang 14 and -fsanitize=thread in its own
 #                                            workspace (${IACO3D_TSAN_WS:-/tmp/iaco3d_ws_tsan}),
@@ -44,7 +44,8 @@ export ASAN_SYMBOLIZER_PATH="${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolize
 # only in `scripts/sanitize.sh asan`.
 CI_TESTS=(iaco3d_test_bathymetry iaco3d_gdal_tests iaco3d_test_octomap iaco3d_test_obstacle_map
           iaco3d_test_conformance iaco3d_test_map_properties iaco3d_test_planners
-          iaco3d_test_request iaco3d_refine_tests iaco3d_refine_stage_tests iaco3d_test_errors)
+          iaco3d_test_request iaco3d_refine_tests iaco3d_refine_stage_tests iaco3d_test_errors
+          iaco3d_test_memory)
 
 # The test names of scripts/sanitizer_suppressions/known_failures.txt, joined by ':' (a gtest
 # negative filter); each is announced, so a left-out test is never silent.
