@@ -441,6 +441,14 @@ class SearchGraph {
     return pm;
   }
 
+  /// Planes worth a thread of their own in the passes over whole planes: ~2e5 candidate moves
+  /// (~1 ms of edge checks), so a paper-sized lattice (21 × 11 nodes a plane) stays on the
+  /// calling thread.
+  std::size_t planeGrain() const {
+    const std::size_t perPlane = std::size_t(nu_) * std::size_t(nv_) * moves_.size();
+    return std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
+  }
+
   /// Every plane's moves, planes in parallel; false when `stop` fired (polled once per plane,
   /// under a lock, so the predicate needs no thread safety of its own).
   template <class Map>
@@ -448,10 +456,7 @@ class SearchGraph {
     planes.assign(std::size_t(planes_ - 1), PlaneMoves{});
     std::atomic<bool> fired{false};
     std::mutex pollLock;
-    // A thread of its own for at least ~2e5 candidate moves (~1 ms of checks): a paper-sized
-    // lattice (21 × 11 nodes a plane) is built on the calling thread.
-    const std::size_t perPlane = std::size_t(nu_) * nv_ * moves_.size();
-    const std::size_t grain = std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
+    const std::size_t grain = planeGrain();
     parallelFor(
         planes.size(), opts_.threads,
         [&](std::size_t p) {
@@ -534,16 +539,13 @@ class SearchGraph {
     const std::size_t W = words(), P = std::size_t(plane);
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
     live_.resize(std::size_t(N));
-    // A thread of its own for at least ~2e5 raw moves (as collectMoves).
-    const std::size_t perPlane = P * moves_.size();
-    const std::size_t grain = std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
-    const std::size_t count = std::size_t(planes_);
+    const std::size_t count = std::size_t(planes_), grain = planeGrain();
     std::vector<std::uint32_t> planeEdges(count), planeLive(count);
     parallelFor(
-        std::size_t(planes_), opts_.threads,
+        count, opts_.threads,
         [&](std::size_t p) {  // pass 1
           const std::uint64_t* here = &live[p * W];
-          const std::uint64_t* next = p + 1 < std::size_t(planes_) ? here + W : nullptr;
+          const std::uint64_t* next = p + 1 < count ? here + W : nullptr;
           const std::uint64_t* reaches = next ? &goal[(p + 1) * W] : nullptr;
           PlaneMoves* pm = next ? &planes[p] : nullptr;
           std::uint32_t edges = 0, liveHere = 0;
@@ -570,7 +572,7 @@ class SearchGraph {
     std::vector<std::uint32_t> firstEdge(count), firstLive(count);
     std::size_t total = 0;
     liveNodes_ = 0;
-    for (std::size_t p = 0; p < std::size_t(planes_); ++p) {
+    for (std::size_t p = 0; p < count; ++p) {
       firstEdge[p] = std::uint32_t(total);
       firstLive[p] = std::uint32_t(liveNodes_);
       total += planeEdges[p];
@@ -578,9 +580,9 @@ class SearchGraph {
     }
     succ_.resize(total);  // every entry is written by pass 2
     parallelFor(
-        std::size_t(planes_), opts_.threads,
+        count, opts_.threads,
         [&](std::size_t p) {  // pass 2
-          const PlaneMoves* pm = p + 1 < std::size_t(planes_) ? &planes[p] : nullptr;
+          const PlaneMoves* pm = p + 1 < count ? &planes[p] : nullptr;
           std::uint32_t at = firstEdge[p], number = firstLive[p];
           for (std::size_t l = 0; l < P; ++l) {
             const std::size_t a = p * P + l;
