@@ -28,6 +28,7 @@ unknown: occupied            # unknown space inside the bounds is (occupied, fre
 
 # --- planner (search graph, colony, IACO-only, ACO-only)
 algorithm: iaco              # planner (iaco, aco, optimal)
+time_limit: .inf             # wall-clock budget of the whole request (inf: none) [s] (0 .. .inf)
 window_lateral: 2            # lateral half-width of the move window (L_y,max/2) [nodes] (0 .. 7)
 window_vertical: 2           # vertical half-height of the move window (L_z,max/2) [nodes] (0 .. 7)
 edge_check: true             # check segments between consecutive nodes against the map (true/false)
@@ -48,7 +49,6 @@ q0: 0.7                      # probability of taking the best candidate (ACS rul
 cost_unit_m: 1000            # length unit of the fitness in K/length and Q/f [m] (1.0e-06 .. 1000000000000)
 best_path: iteration_best    # path reinforced by the global update (iteration_best, global_best)
 seed: 1                      # random seed (0 .. 1.844674407370955e+19)
-time_limit: .inf             # wall-clock budget (inf: none) [s] (0 .. .inf)
 local_search: 1              # corridor half-width of the local search on each iteration's best path (0: off, the paper) [nodes] (0 .. 7)
 fitness: lattice             # what an ant path's fitness measures: its lattice length (the paper) or the length of its refined path (lattice, refined)
 fitness_ants: 3              # fitness refined: the iteration's shortest distinct ant paths refined and compared (1 .. 100000)

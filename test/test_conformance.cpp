@@ -117,7 +117,7 @@ class Conformance : public ::testing::Test {
     o.colony.seed = seed;
     o.colony.ants = 10;
     o.colony.iterations = 60;
-    o.colony.time_limit_s = kInf;
+    o.time_limit_s = kInf;
     return o;
   }
 

@@ -248,7 +248,7 @@ TEST(Fitness, TheRequestTimeLimitBoundsTheRefinedFitness) {
   o.planner.colony.fitness = Fitness::kRefined;
   o.planner.colony.iterations = 100000000;
   o.planner.colony.fitness_ants = 10;
-  o.planner.colony.time_limit_s = 0.3;
+  o.planner.time_limit_s = 0.3;
   const auto t0 = std::chrono::steady_clock::now();
   const PlanOutcome out = planRequest(
       b.map, b.lattice, PlanRequest{Endpoint::node(kBanksStart), Endpoint::node(kBanksGoal), 1}, o);

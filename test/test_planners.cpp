@@ -22,7 +22,7 @@ PlannerOptions quick(Algorithm a, std::uint64_t seed = 1, int ants = 6, int iter
   po.colony.seed = seed;
   po.colony.ants = ants;
   po.colony.iterations = iterations;
-  po.colony.time_limit_s = kInf;
+  po.time_limit_s = kInf;
   return po;
 }
 
@@ -327,7 +327,7 @@ TEST(Planners, TinyTimeBudgetTimesOutWithTheBestPathSoFar) {
       // 20000 iterations take about 2 s here: a budget that is not honoured fails the test
       // instead of hanging it.
       PlannerOptions po = quick(a, 1, 10, 20000);
-      po.colony.time_limit_s = budget;
+      po.time_limit_s = budget;
       const auto t0 = std::chrono::steady_clock::now();
       const PlanResult r = plan(p.lattice, p.map, s, g, po);
       const double dt =

@@ -138,7 +138,7 @@ TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   const auto& p = shelf();
   RequestOptions o;
   o.planner.colony.iterations = 100000000;  // would run for hours
-  o.planner.colony.time_limit_s = 0.2;
+  o.planner.time_limit_s = 0.2;
   const auto t0 = std::chrono::steady_clock::now();
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -150,7 +150,7 @@ TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
 TEST(Request, TheTimeLimitAlsoBoundsTheGraphBuild) {
   const auto& p = shelf();
   RequestOptions o;
-  o.planner.colony.time_limit_s = 0;  // expired before the first plane's edge checks
+  o.planner.time_limit_s = 0;  // expired before the first plane's edge checks
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o);
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
   EXPECT_NE(out.message.find("graph build"), std::string::npos) << out.message;

@@ -3,6 +3,8 @@
 // path exists.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <sys/wait.h>
 
 #include <cmath>
@@ -265,6 +267,29 @@ TEST(RouteRequest, FjordIsPlannedAlongTheRoute) {
   }
   EXPECT_EQ(out.runs[0].raw.seed + 1, out.runs[1].raw.seed);
   EXPECT_TRUE(out.best());
+}
+
+TEST(RouteRequest, ARouteRequestIsStoppedInItsRefinement) {
+  // The stop predicate fires once the refinement stage begins: the route's refinement polls the
+  // request's one Termination (it used to be handed none, and ran to its end).
+  const rf::GridCase c = rf::fjord();
+  const GridProblem p(c);
+  PlanRequest req{Endpoint::node(c.start), Endpoint::node(c.goal), 1};
+  std::atomic<bool> refining{false};
+  const Termination stop([&refining] { return refining.load(); }, kInf);
+  const PlanOutcome out =
+      planRequest(p.map, p.lattice, req, defaultRequest(), stop, [&refining](const Progress& pr) {
+        if (pr.stage == Stage::kRefine) refining = true;
+      });
+  ASSERT_TRUE(out.route);
+  ASSERT_EQ(out.runs.size(), 1u);
+  EXPECT_EQ(out.runs[0].raw.status, Status::kSuccess) << "stopped after the legs were planned";
+  EXPECT_EQ(out.runs[0].refined.status, Status::kCancelled) << out.runs[0].refined.message;
+  EXPECT_EQ(out.status, RequestStatus::kCancelled) << out.message;
+  ASSERT_TRUE(out) << "a stopped refinement keeps the best valid path so far";
+  const std::vector<Vec3>& path = *out.deliveredPath(*out.best());
+  for (std::size_t n = 1; n < path.size(); ++n)
+    EXPECT_TRUE(p.map.isSegmentFree(path[n - 1], path[n])) << "segment " << n;
 }
 
 TEST(Route, TheRouteSearchHasAWorkBound) {

@@ -5,6 +5,7 @@
 
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/planners/colony.hpp"
 #include "iaco3d/planners/optimal.hpp"
 #include "iaco3d/search/graph.hpp"
@@ -32,10 +33,15 @@ inline Algorithm parseAlgorithm(const std::string& s) {
 }
 
 /// Everything a planning request needs besides the map, the lattice and the endpoints. The
-/// options both colonies share (ants, iterations, seed, time budget, ...) are held once, in
-/// `colony`; `iaco` and `aco` hold only what is particular to each.
+/// options both colonies share (ants, iterations, seed, ...) are held once, in `colony`; `iaco`
+/// and `aco` hold only what is particular to each.
 struct PlannerOptions {
   Algorithm algorithm = Algorithm::kIaco;
+  /// The request's wall-clock budget [s]: read once, by the entry point (planRequest, plan()
+  /// without a Termination, planAlongRoute), into the one Termination its stages then poll
+  /// (graph build, route, colony, optimum, refinement). When it runs out the best path so far is
+  /// returned with status timed_out. A stage handed a Termination never reads it again.
+  double time_limit_s = kInf;
   SearchOptions search;
   ColonyOptions colony;   ///< shared by IACO and the classic ACO
   ExclusionOptions iaco;  ///< IACO only (eq. 11, 15)
@@ -59,6 +65,7 @@ struct PlannerOptions {
   template <class V>
   void visit(V&& v) {
     v(algorithm, FieldInfo{"algorithm", "", 0, 2, "planner", {"iaco", "aco", "optimal"}});
+    v(time_limit_s, timeLimitField());
     search.visit(v);
     colony.visitColony(v);
     iaco.visit(v);
@@ -66,6 +73,7 @@ struct PlannerOptions {
   }
   /// Throws InvalidInput naming the first option out of range (those of the chosen algorithm).
   void validate() const {
+    detail::checkField("planner", time_limit_s, timeLimitField());
     SearchOptions s = search;
     s.validate();
     if (algorithm == Algorithm::kOptimal) return;  // the optimum has no colony options
@@ -74,22 +82,40 @@ struct PlannerOptions {
     if (algorithm == Algorithm::kIaco) iacoOptions().validate();
     if (algorithm == Algorithm::kAco) acoOptions().validate();
   }
+  /// The one Termination of a run from this option: `stop`, with a deadline no later than
+  /// time_limit_s from now.
+  Termination termination(const Termination& stop = {}) const { return stop.within(time_limit_s); }
+
+ private:
+  static FieldInfo timeLimitField() {
+    return {"time_limit_s", "s", 0, kInf, "wall-clock budget of the whole request (inf: none)"};
+  }
 };
 
-/// Runs the chosen planner on a prepared graph; `fitness` scores ant paths when
-/// colony.fitness is refined (planners/fitness.hpp: refinedFitness).
-inline PlanResult plan(const SearchGraph& graph, PlannerOptions opts,
-                       const IterationCallback& onIteration = {},
+/// Runs the chosen planner on a prepared graph until it finishes or `stop` fires (its deadline:
+/// kTimedOut, its predicate: kCancelled, each with the best path so far); opts.time_limit_s is
+/// not read (the caller folded it into `stop`). `fitness` scores ant paths when colony.fitness
+/// is refined (planners/fitness.hpp: refinedFitness); `onIteration` reports each colony
+/// iteration (returning false cancels the run).
+inline PlanResult plan(const SearchGraph& graph, const PlannerOptions& opts,
+                       const Termination& stop, const IterationCallback& onIteration = {},
                        const FitnessFunction& fitness = {}) {
   opts.validate();
   switch (opts.algorithm) {
     case Algorithm::kIaco:
-      return Iaco(graph, opts.iacoOptions(), opts.search.threads).run(onIteration, fitness);
+      return Iaco(graph, opts.iacoOptions(), opts.search.threads).run(stop, onIteration, fitness);
     case Algorithm::kAco:
-      return Aco(graph, opts.acoOptions(), opts.search.threads).run(onIteration, fitness);
+      return Aco(graph, opts.acoOptions(), opts.search.threads).run(stop, onIteration, fitness);
     case Algorithm::kOptimal: break;
   }
-  return planOptimal(graph);
+  return planOptimal(graph, stop);
+}
+
+/// The same, stopped by opts.time_limit_s alone.
+inline PlanResult plan(const SearchGraph& graph, const PlannerOptions& opts,
+                       const IterationCallback& onIteration = {},
+                       const FitnessFunction& fitness = {}) {
+  return plan(graph, opts, opts.termination(), onIteration, fitness);
 }
 
 /// Snaps a world position [m] to its nearest lattice node and checks it: throws InvalidInput
@@ -121,7 +147,8 @@ Index3 snapToLattice(const Lattice& lattice, const Map& map, const Vec3& p, cons
   return n;
 }
 
-/// Convenience: builds the graph and plans in one call (lattice indices).
+/// Convenience: builds the graph and plans in one call (lattice indices); opts.time_limit_s
+/// bounds the planner from the end of the graph build (planRequest bounds the build too).
 template <class Map>
 PlanResult plan(const Lattice& lattice, const Map& map, const Index3& start, const Index3& goal,
                 const PlannerOptions& opts, const IterationCallback& onIteration = {}) {

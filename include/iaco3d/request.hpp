@@ -64,7 +64,7 @@ struct RequestOptions {
 
 enum class RequestStatus : std::uint8_t {
   kSuccess = 0,        ///< a path (every run finished)
-  kTimedOut = 1,       ///< time_limit_s ran out: the best path so far, if any
+  kTimedOut = 1,       ///< time_limit_s (or the stop's deadline) ran out: the best path so far
   kCancelled = 2,      ///< the termination predicate fired (a newer request, a shutdown)
   kNoPath = 3,         ///< no lattice path joins start and goal
   kLimitsUnmet = 4,    ///< lattice paths exist, but none meets the vehicle limits
@@ -243,15 +243,17 @@ inline RequestStatus statusOf(Status s) {
   return RequestStatus::kNoPath;
 }
 
-/// The whole request's status from its runs: the worst stop of any run (cancelled before timed
-/// out before success), then whether any run delivers a path within the vehicle limits.
+/// The whole request's status from its runs: the worst stop of any run or its refinement
+/// (cancelled before timed out before success), then whether any run delivers a path within the
+/// vehicle limits.
 inline void settleStatus(PlanOutcome& o) {
   RequestStatus stop = RequestStatus::kSuccess;
-  for (const RunOutcome& r : o.runs) {
-    const RequestStatus s = statusOf(r.raw.status);
-    if (s == RequestStatus::kCancelled) stop = s;
-    if (s == RequestStatus::kTimedOut && stop == RequestStatus::kSuccess) stop = s;
-  }
+  for (const RunOutcome& r : o.runs)
+    for (Status st : {r.raw.status, r.refined.status}) {
+      const RequestStatus s = statusOf(st);
+      if (s == RequestStatus::kCancelled) stop = s;
+      if (s == RequestStatus::kTimedOut && stop == RequestStatus::kSuccess) stop = s;
+    }
   o.status = stop;
   if (stop == RequestStatus::kCancelled) o.message = "superseded by a newer request";
   if (o) return;
@@ -340,18 +342,16 @@ void runColony(const Map& map, const SearchGraph& graph, const RequestOptions& o
   }
   PlannerOptions one = po;
   one.colony.seed = po.colony.seed + std::uint64_t(r);
-  one.colony.time_limit_s = std::max(0.0, until.remainingSeconds());
   one.search.threads = threadsPerRun(po.search.threads, runs);
   run.raw = plan(
-      graph, one,
+      graph, one, until,
       [&](const IterationRecord& it) {
         if (r == 0)
           report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
                           it.best_length_m});
-        return !until();
+        return true;
       },
       colonyFitness(map, graph, po.colony, options.refine, until));
-  if (run.raw.status == Status::kCancelled && until.expired()) run.raw.status = Status::kTimedOut;
 }
 
 /// Stage 4: the refinement of run r's path.
@@ -407,7 +407,7 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
     run.raw.seed = one.colony.seed;
     if (!run.raw) return;
     if (r == 0) report(Progress{Stage::kRefine, 0, runs});
-    run.refined = refinePath(map, run.raw.positions, options.refine);
+    run.refined = refinePath(map, run.raw.positions, options.refine, until);
   });
   settleStatus(o);
 }
@@ -415,8 +415,9 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
 }  // namespace detail
 
 /// Runs every stage of one request on a map and its lattice (see the top of this file).
-/// `stop` ends the request early (a deadline or a predicate); options.planner.colony.time_limit_s
-/// bounds the whole request too. Thread-safe for concurrent calls on the same map.
+/// `stop` ends the request early (a deadline or a predicate); options.planner.time_limit_s,
+/// read once here, bounds the whole request too: every stage polls the one Termination. Thread-safe
+/// for concurrent calls on the same map.
 template <class Map>
 PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanRequest& request,
                         const RequestOptions& options, const Termination& stop = {},
@@ -426,7 +427,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
     throw InvalidInput("runs = " + detail::str(request.runs) +
                        " is out of range: allowed 1 .. 100000");
   const auto t0 = Termination::Clock::now();
-  const Termination until = stop.within(options.planner.colony.time_limit_s);
+  const Termination until = options.planner.termination(stop);
   detail::ProgressReporter report(progress, t0);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();
@@ -458,7 +459,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (graph->status() != Status::kSuccess) {  // stopped inside the graph build: no path yet
     o.status = detail::statusOf(graph->status());
     o.message = o.status == RequestStatus::kTimedOut
-                    ? "the time limit " + detail::str(options.planner.colony.time_limit_s) +
+                    ? "the time limit " + detail::str(options.planner.time_limit_s) +
                           " s ran out in the graph build, before any path"
                     : "superseded by a newer request";
     return done();
@@ -477,7 +478,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
   if (!optimumBeside) {
     report(Progress{Stage::kOptimum});
-    o.optimum = planOptimal(*graph);
+    o.optimum = planOptimal(*graph, until);
   }
 
   // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
@@ -492,7 +493,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (optimumBeside)
     optimum = std::thread([&] {
       try {
-        o.optimum = planOptimal(*graph);
+        o.optimum = planOptimal(*graph, until);
       } catch (...) {
         optimumError = std::current_exception();
       }
@@ -508,7 +509,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (optimumError) std::rethrow_exception(optimumError);
   detail::settleStatus(o);
   if (o.status == RequestStatus::kTimedOut && o)
-    o.message = "the time limit " + detail::str(options.planner.colony.time_limit_s) +
+    o.message = "the time limit " + detail::str(options.planner.time_limit_s) +
                 " s ran out: this is the best path so far";
   return done();
 }

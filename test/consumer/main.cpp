@@ -14,7 +14,7 @@ int main() {
   opts.colony.seed = 1;
   opts.colony.ants = 4;
   opts.colony.iterations = 20;
-  opts.colony.time_limit_s = iaco3d::kInf;
+  opts.time_limit_s = iaco3d::kInf;
   const iaco3d::Index3 start(0, 1, 2), goal(5, 2, 3);
   const iaco3d::PlanResult r = iaco3d::plan(lattice, map, start, goal, opts);
   opts.algorithm = iaco3d::Algorithm::kOptimal;

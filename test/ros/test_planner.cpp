@@ -334,13 +334,13 @@ TEST_F(Planner, StartAndGoalGiveACollisionFreePath) {
   const double gap = std::stod(value(*st, "gap"));
   EXPECT_GE(gap, -1e-9) << "a path shorter than the exact optimum on the same graph";
   if (cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal) EXPECT_NEAR(gap, 0, 1e-12);
-  if (std::isfinite(cfg_.planner.colony.time_limit_s)) {  // ~time_limit bounds the plan
-    EXPECT_LT(std::stod(value(*st, "plan_time_s")), cfg_.planner.colony.time_limit_s + 0.5);
+  if (std::isfinite(cfg_.planner.time_limit_s)) {  // ~time_limit bounds the plan
+    EXPECT_LT(std::stod(value(*st, "plan_time_s")), cfg_.planner.time_limit_s + 0.5);
   }
 }
 
 TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
-  if (!std::isfinite(cfg_.planner.colony.time_limit_s) ||
+  if (!std::isfinite(cfg_.planner.time_limit_s) ||
       cfg_.planner.algorithm == iaco3d::Algorithm::kOptimal)
     GTEST_SKIP() << "this launch sets no ~time_limit";
   const std::size_t n0 = statusCount();
@@ -352,9 +352,9 @@ TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
   expectValidPath(p, *map_);
   const auto st = waitStatus(n0, [](const auto& s) { return value(s, "status") == "timed_out"; });
   ASSERT_TRUE(st) << "with iterations " << cfg_.planner.colony.iterations << " and time_limit "
-                  << cfg_.planner.colony.time_limit_s << " s the plan should time out";
+                  << cfg_.planner.time_limit_s << " s the plan should time out";
   EXPECT_GT(std::stoi(value(*st, "iterations")), 0);
-  EXPECT_LT(waited, cfg_.planner.colony.time_limit_s + 5);
+  EXPECT_LT(waited, cfg_.planner.time_limit_s + 5);
 }
 
 TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
@@ -840,7 +840,7 @@ std::string csv(const Vec3& v) {
 // Issue 13: the CLI and the ROS node give the same path for the same request (map, start, goal
 // and options), bit for bit.
 TEST_F(Planner, MakePlanGivesThePathTheCliGives) {
-  if (std::isfinite(cfg_.planner.colony.time_limit_s))
+  if (std::isfinite(cfg_.planner.time_limit_s))
     GTEST_SKIP() << "with a ~time_limit two runs may differ";
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
@@ -872,7 +872,7 @@ TEST_F(Planner, MakePlanGivesThePathTheCliGives) {
 }
 
 TEST_F(Planner, MakePlanGivesThePathThePlanTopicGives) {
-  if (std::isfinite(cfg_.planner.colony.time_limit_s))
+  if (std::isfinite(cfg_.planner.time_limit_s))
     GTEST_SKIP() << "with a ~time_limit two runs may differ";
   const nav_msgs::Path topic = planByTopics(start_, goal_);
   ASSERT_TRUE(endsAt(topic, start_, goal_));
@@ -1015,8 +1015,7 @@ TEST(Parameters, TheYamlLoadsAsTheLibraryDefaults) {
       iaco3d::ros1::readParameters(ros::NodeHandle("/yaml_defaults"));
   iaco3d::ros1::Config defaults;
   EXPECT_EQ(flatten(fromYaml), flatten(defaults));
-  EXPECT_TRUE(
-      std::isinf(fromYaml.planner.colony.time_limit_s));  // .inf survives the parameter server
+  EXPECT_TRUE(std::isinf(fromYaml.planner.time_limit_s));  // .inf survives the parameter server
   EXPECT_TRUE(iaco3d::ros1::unknownParameters(ros::NodeHandle("/yaml_defaults")).empty());
 }
 

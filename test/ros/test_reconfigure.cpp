@@ -88,14 +88,14 @@ TEST(Reconfigure, AConfigRoundTrips) {
   o.planner.algorithm = iaco3d::Algorithm::kAco;
   o.planner.colony.iterations = 37;
   o.planner.colony.seed = (std::uint64_t(1) << 40) + 3;  // beyond 32 bits: a string
-  o.planner.colony.time_limit_s = 2.5;
+  o.planner.time_limit_s = 2.5;
   o.refine.shortcut = false;
   const dr::Config c = toConfig(o);
   const LiveOptions back = applyConfig(c, LiveOptions(), kNs);
   EXPECT_EQ(back.planner.algorithm, iaco3d::Algorithm::kAco);
   EXPECT_EQ(back.planner.colony.iterations, 37);
   EXPECT_EQ(back.planner.colony.seed, (std::uint64_t(1) << 40) + 3);
-  EXPECT_EQ(back.planner.colony.time_limit_s, 2.5);
+  EXPECT_EQ(back.planner.time_limit_s, 2.5);
   EXPECT_FALSE(back.refine.shortcut);
   EXPECT_EQ(toConfig(back).ints.size(), c.ints.size());
 }
@@ -107,7 +107,7 @@ TEST(Reconfigure, APartialChangeTouchesOnlyWhatItNames) {
   EXPECT_EQ(next.planner.colony.iterations, 9);
   EXPECT_EQ(next.planner.colony.ants, 12);
   const LiveOptions inf = applyConfig(oneDouble("time_limit", iaco3d::kInf), current, kNs);
-  EXPECT_EQ(inf.planner.colony.time_limit_s, iaco3d::kInf);
+  EXPECT_EQ(inf.planner.time_limit_s, iaco3d::kInf);
   EXPECT_EQ(applyConfig(one("max_pitch_deg", 10), current, kNs).refine.max_pitch_deg, 10.0)
       << "a whole number for a double option";
 }

@@ -158,8 +158,6 @@ struct ColonyOptions {
   double cost_unit_m = 1000.0;
   BestPath best_path = BestPath::kIterationBest;  ///< whose path the global update reinforces
   std::uint64_t seed = 1;  ///< random seed: the same seed gives the same path, bit for bit
-  double time_limit_s =
-      kInf;  ///< wall-clock budget; when it runs out the best path so far is returned
   /// Local search on each iteration's best path (not in the paper; `paperPreset()`: 0 = off):
   /// the exact shortest path through the corridor of nodes within this many nodes across and
   /// up/down of it, kept when shorter, before the global update. Default 1: with it the
@@ -194,7 +192,6 @@ struct ColonyOptions {
                            {"iteration_best", "global_best"}});
     // 2^64 - 2048: the largest double below 2^64, so that the check's bound is a uint64_t
     v(seed, FieldInfo{"seed", "", 0, 18446744073709549568.0, "random seed"});
-    v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
     v(local_search, FieldInfo{"local_search", "nodes", 0, kMaxWindow,
                               "corridor half-width of the local search on each iteration's best "
                               "path (0: off, the paper)"});

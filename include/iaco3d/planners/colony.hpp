@@ -379,7 +379,7 @@ class Colony {
                          " is out of range: allowed 0 (every core) .. 1024");
   }
 
-  /// Runs the colony until the iteration cap, the time budget or the callback stops it.
+  /// Runs the colony until the iteration cap or the callback stops it.
   /// `fitness` scores ant paths when options().fitness is kRefined (ignored for kLattice).
   PlanResult run(const IterationCallback& onIteration = {},
                  const FitnessFunction& fitness = {}) const {
@@ -438,8 +438,8 @@ class Colony {
     LastLocalSearch lastLocalSearch;
     for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
       // Steps 2–4: every ant builds its path (see buildPaths).
-      const bool late = buildPaths(pher, rngs, paths, lengths, choices, built,
-                                   [&] { return elapsed() > o_.time_limit_s || stop.expired(); });
+      const bool late =
+          buildPaths(pher, rngs, paths, lengths, choices, built, [&] { return stop.expired(); });
       int iterBest = -1;
       for (int k = 0; k < A; ++k) {  // the built paths, in ant order
         if (!built[k]) {
@@ -472,7 +472,7 @@ class Colony {
       double iterFit = lengths[iterBest];  // f of the iteration-best path
       if (refined) {
         iterBest = scoreIteration(paths, lengths, scores, iterFit, best, bestLen, bestAnt);
-        if (elapsed() > o_.time_limit_s || stop.expired() || scores.stopped)
+        if (stop.expired() || scores.stopped)
           status = Status::kTimedOut;
         else if (stop.cancelled())
           status = Status::kCancelled;

@@ -11,14 +11,20 @@
 
 #include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/search/graph.hpp"
 
 namespace iaco3d {
 
+/// Nodes the exact optimum sweeps between two polls of its Termination.
+constexpr int kOptimalPollEvery = 1 << 14;
+
 /// Shortest start–goal path [m] on the graph; status kNoPath when none exists (or the graph's
 /// status when its build was stopped). Ties are broken towards the lowest move index, so the
-/// result is deterministic. Memory: two values per live node.
-inline PlanResult planOptimal(const SearchGraph& g) {
+/// result is deterministic. Memory: two values per live node. `stop` is polled every
+/// kOptimalPollEvery nodes: when it fires the result is kTimedOut / kCancelled without a path
+/// (a sweep has no best-so-far path).
+inline PlanResult planOptimal(const SearchGraph& g, const Termination& stop = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   r.graph_time_s = g.buildTime();
@@ -39,6 +45,11 @@ inline PlanResult planOptimal(const SearchGraph& g) {
   dist[std::size_t(g.liveIndex(g.startId()))] = 0;
   const auto& moves = g.moves();
   for (int a = 0; a < g.nodeCount(); ++a) {  // ids increase plane by plane: a topological order
+    if (a % kOptimalPollEvery == 0 && stop()) {
+      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+      r.message = "the exact optimum was stopped before its sweep reached the goal";
+      return r;
+    }
     if (g.liveIndex(a) < 0) continue;
     const double da = dist[std::size_t(g.liveIndex(a))];
     if (da == inf) continue;

@@ -119,14 +119,12 @@ std::unique_ptr<LegPlan> tryLeg(const Map& map, const Lattice& world, const std:
 
 /// Runs the chosen planner on one leg graph, stopping when `stop` fires.
 inline PlanResult planLeg(const SearchGraph& graph, const PlannerOptions& opts,
-                          const Termination& stop, std::uint64_t seed) {
-  if (opts.algorithm == Algorithm::kOptimal) return planOptimal(graph);
+                          const Termination& stop, std::uint64_t seed,
+                          const IterationCallback& onIteration) {
   PlannerOptions o = opts;
   o.colony.seed = seed;
   o.colony.fitness = Fitness::kLattice;  // a leg alone has no refined length of the whole route
-  PlanResult r = plan(graph, o, [&stop](const IterationRecord&) { return !stop(); });
-  if (r.status == Status::kCancelled && stop.expired()) r.status = Status::kTimedOut;
-  return r;
+  return plan(graph, o, stop, onIteration);
 }
 
 /// Appends a leg's points to the chained path (its first point is the previous leg's last).
@@ -212,8 +210,11 @@ class RoutePlan {
     return out;
   }
 
-  /// Plans every leg with opts.algorithm (leg l with seed opts.colony.seed + l) and chains them.
-  RouteResult run(const PlannerOptions& opts, const Termination& stop = Termination()) const {
+  /// Plans every leg with opts.algorithm (leg l with seed opts.colony.seed + l) and chains them,
+  /// until `stop` fires (opts.time_limit_s is not read: planAlongRoute folds it into `stop`);
+  /// `onIteration` sees every colony iteration of every leg.
+  RouteResult run(const PlannerOptions& opts, const Termination& stop = Termination(),
+                  const IterationCallback& onIteration = {}) const {
     const auto t0 = std::chrono::steady_clock::now();
     RouteResult out;
     out.route = route_;
@@ -221,7 +222,8 @@ class RoutePlan {
     out.message = message_;
     if (route_) {
       out.optimum_length_m = optimum_;
-      for (std::size_t l = 0; l < legs_.size(); ++l) runLeg(legs_[l], opts, stop, l, out);
+      for (std::size_t l = 0; l < legs_.size(); ++l)
+        runLeg(legs_[l], opts, stop, onIteration, l, out);
       out.length_m = polylineLength(out.positions);
     }
     out.time_s =
@@ -270,18 +272,20 @@ class RoutePlan {
     }
   }
 
-  void runLeg(const Slot& s, const PlannerOptions& opts, const Termination& stop, std::size_t l,
-              RouteResult& out) const {
+  void runLeg(const Slot& s, const PlannerOptions& opts, const Termination& stop,
+              const IterationCallback& onIteration, std::size_t l, RouteResult& out) const {
     RouteLeg leg = s.leg;
     std::vector<Vec3> pts{leg.from, leg.to};
     if (s.plan) {
-      const PlanResult r = opts.algorithm == Algorithm::kOptimal
-                               ? s.optimal
-                               : detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l);
+      const PlanResult r =
+          opts.algorithm == Algorithm::kOptimal
+              ? s.optimal
+              : detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l, onIteration);
       std::vector<Vec3> p = r ? detail::legPath(*map_, *s.plan, r, leg.from, leg.to, edgeCheck_)
                               : std::vector<Vec3>{};
-      if (p.empty() && r)  // the colony's path failed the world re-check: keep the DP's
-        p = detail::legPath(*map_, *s.plan, s.optimal, leg.from, leg.to, edgeCheck_);
+      // The colony's path failed the world re-check, or it was stopped before its first path:
+      // keep the DP's (the straight chord of a lattice leg may cross the obstacles it avoids).
+      if (p.empty()) p = detail::legPath(*map_, *s.plan, s.optimal, leg.from, leg.to, edgeCheck_);
       if (!p.empty()) pts = std::move(p);
       leg.status = r.status;
       leg.iterations = r.iterations;
@@ -317,13 +321,15 @@ inline PlanResult asPlanResult(const RouteResult& r) {
 
 /// Plans from `start` to `goal` (lattice indices) in any topology: the global route, its legs,
 /// the chosen planner on each leg (RoutePlan, then run()). Status kNoPath with the component
-/// diagnostic when no collision-free lattice path exists; kTimedOut when `stop` fires.
+/// diagnostic when no collision-free lattice path exists; kTimedOut when `stop` or
+/// opts.time_limit_s (read once, here) fires.
 /// @throw InvalidInput for infeasible or out-of-lattice endpoints, or invalid options.
 template <class Map>
 RouteResult planAlongRoute(const Map& map, const Lattice& lattice, const Index3& start,
                            const Index3& goal, const PlannerOptions& opts,
                            const Termination& stop = Termination()) {
-  return RoutePlan<Map>(map, lattice, start, goal, opts, stop).run(opts, stop);
+  const Termination until = opts.termination(stop);
+  return RoutePlan<Map>(map, lattice, start, goal, opts, until).run(opts, until);
 }
 
 }  // namespace iaco3d
