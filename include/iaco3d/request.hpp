@@ -329,30 +329,47 @@ inline int threadsPerRun(int threads, int runs) {
   return std::max(1, t / std::max(1, std::min(runs, t)));
 }
 
-/// Stage 3: one colony run (seed colony.seed + r), or the optimum.
+/// Stages 3–4 on the single plane lattice: the search graph's exact optimum, and per run a colony
+/// on the graph (a "per-run planner": runStages runs it or RouteRuns the same way).
 template <class Map>
-void runColony(const Map& map, const SearchGraph& graph, const RequestOptions& options,
-               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
-               PlanOutcome& o) {
-  const PlannerOptions& po = options.planner;
-  RunOutcome& run = o.runs[r];
-  if (po.algorithm == Algorithm::kOptimal) {
-    run.raw = o.optimum;
-    return;
+class LatticeRuns {
+ public:
+  LatticeRuns(const Map& map, const SearchGraph& graph, const RefineOptions& refine)
+      : map_(map), graph_(graph), refine_(refine) {}
+  PlanResult optimum(const Termination& until) const { return planOptimal(graph_, until); }
+  PlanResult run(const PlannerOptions& one, const Termination& until,
+                 const IterationCallback& onIteration) const {
+    return plan(graph_, one, until, onIteration,
+                colonyFitness(map_, graph_, one.colony, refine_, until));
   }
-  PlannerOptions one = po;
-  one.colony.seed = po.colony.seed + std::uint64_t(r);
-  one.search.threads = threadsPerRun(po.search.threads, runs);
-  run.raw = plan(
-      graph, one, until,
-      [&](const IterationRecord& it) {
-        if (r == 0)
-          report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
-                          it.best_length_m});
-        return true;
-      },
-      colonyFitness(map, graph, po.colony, options.refine, until));
-}
+
+ private:
+  const Map& map_;
+  const SearchGraph& graph_;
+  const RefineOptions& refine_;
+};
+
+/// Stages 3–4 along the global route (issue 9), laid out once (RoutePlan): the exact optimum
+/// over the chained legs, and per run the legs planned with the run's seed.
+template <class Map>
+class RouteRuns {
+ public:
+  explicit RouteRuns(const RoutePlan<Map>& route) : route_(route) {}
+  PlanResult optimum(const Termination& until) const {
+    PlannerOptions dp;
+    dp.algorithm = Algorithm::kOptimal;
+    return asPlanResult(route_.run(dp, until));
+  }
+  PlanResult run(const PlannerOptions& one, const Termination& until,
+                 const IterationCallback& onIteration) const {
+    PlanResult r = asPlanResult(route_.run(one, until, onIteration));
+    r.seed = one.colony.seed;
+    return r;
+  }
+
+ private:
+  const RoutePlan<Map>& route_;
+};
 
 /// Stage 4: the refinement of run r's path.
 template <class Map>
@@ -364,15 +381,73 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
   run.refined = refinePath(map, run.raw.positions, options.refine, until);
 }
 
-// --- planning along the global route (issue 9): when the single plane lattice cannot join the
-// ends, the route and its legs are laid out once (RoutePlan), then every run plans the legs ---
+/// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
+/// parallel, run r with seed colony.seed + r (the optimum once, for the optimal algorithm), then
+/// their refinements in parallel; run r writes only o.runs[r], so any thread count gives the
+/// same outcome. The exact optimum reads only the planner and writes only o.optimum, which
+/// neither the runs nor the refinements read: with threads to spare (and colonies to run) it is
+/// computed on a thread of its own beside the refinements, else first. Then the status.
+template <class Map, class Runs>
+void runStages(const Map& map, const Runs& planner, const RequestOptions& options,
+               const Termination& until, int requestRuns, ProgressReporter& report,
+               PlanOutcome& o) {
+  const PlannerOptions& po = options.planner;
+  const bool colonies = po.algorithm != Algorithm::kOptimal;
+  const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
+  if (!optimumBeside) {
+    report(Progress{Stage::kOptimum});
+    o.optimum = planner.optimum(until);
+  }
+  const int runs = colonies ? requestRuns : 1;
+  o.runs.resize(std::size_t(runs));
+  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+    RunOutcome& run = o.runs[r];
+    if (!colonies) {
+      run.raw = o.optimum;
+      return;
+    }
+    PlannerOptions one = po;
+    one.search = o.search;  // the pitch window applied
+    one.colony.seed = po.colony.seed + std::uint64_t(r);
+    one.search.threads = threadsPerRun(po.search.threads, runs);
+    run.raw = planner.run(one, until, [&](const IterationRecord& it) {
+      if (r == 0)
+        report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
+                        it.best_length_m});
+      return true;
+    });
+  });
+  std::thread optimum;
+  std::exception_ptr optimumError;
+  if (optimumBeside)
+    optimum = std::thread([&] {
+      try {
+        o.optimum = planner.optimum(until);
+      } catch (...) {
+        optimumError = std::current_exception();
+      }
+    });
+  try {
+    parallelFor(std::size_t(runs), o.search.threads,
+                [&](std::size_t r) { refineRun(map, options, until, r, runs, report, o); });
+  } catch (...) {
+    if (optimum.joinable()) optimum.join();
+    throw;
+  }
+  if (optimum.joinable()) optimum.join();
+  if (optimumError) std::rethrow_exception(optimumError);
+  settleStatus(o);
+  if (o.status == RequestStatus::kTimedOut && o)
+    o.message =
+        "the time limit " + str(po.time_limit_s) + " s ran out: this is the best path so far";
+}
 
-/// Plans the request along the global route: o.route, o.optimum (the exact DP over the chained
-/// legs), one run per seed on the legs and its refinement; or kNoPath with the route's diagnostic.
+/// Plans the request along the global route (issue 9): lays out the route and its legs
+/// (o.route), then stages 3–4 on them; or kNoPath with the route's diagnostic.
 template <class Map>
-void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                        const Termination& until, int requestRuns, ProgressReporter& report,
-                        PlanOutcome& o) {
+void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions& options,
+                    const Termination& until, int requestRuns, ProgressReporter& report,
+                    PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
   std::optional<RoutePlan<Map>> built;
@@ -382,34 +457,16 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return;
   }
-  const RoutePlan<Map>& route = *built;
-  o.route = route.summary();
-  if (!route.reachable()) {
-    o.status = statusOf(route.status());
-    o.message = route.message();
+  o.route = built->summary();
+  if (!built->reachable()) {
+    o.status = statusOf(built->status());
+    o.message = built->message();
     if (!o.limits_message.empty())
       o.message +=
           "; the plane lattice is also ruled out by the vehicle limits: " + o.limits_message;
     return;
   }
-  PlannerOptions dp = po;
-  dp.algorithm = Algorithm::kOptimal;
-  report(Progress{Stage::kOptimum});
-  o.optimum = asPlanResult(route.run(dp, until));
-  const int runs = po.algorithm == Algorithm::kOptimal ? 1 : requestRuns;
-  o.runs.resize(std::size_t(runs));
-  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    RunOutcome& run = o.runs[r];
-    PlannerOptions one = po;
-    one.colony.seed = po.colony.seed + std::uint64_t(r);
-    one.search.threads = threadsPerRun(po.search.threads, runs);
-    run.raw = po.algorithm == Algorithm::kOptimal ? o.optimum : asPlanResult(route.run(one, until));
-    run.raw.seed = one.colony.seed;
-    if (!run.raw) return;
-    if (r == 0) report(Progress{Stage::kRefine, 0, runs});
-    run.refined = refinePath(map, run.raw.positions, options.refine, until);
-  });
-  settleStatus(o);
+  runStages(map, RouteRuns<Map>(*built), options, until, requestRuns, report, o);
 }
 
 }  // namespace detail
@@ -443,7 +500,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
     // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
     // route does (issue 9: a path whenever one exists).
-    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);
+    detail::planAlongRoute(map, lattice, options, until, request.runs, report, o);
     return done();
   }
   report(Progress{Stage::kGraph});
@@ -466,51 +523,12 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   }
   if (!graph->reachable()) {
     detail::explainNoPath(lattice, options.refine, o);
-    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);  // issue 9
-    if (o.status == RequestStatus::kTimedOut && o)
-      o.message = "the time limit ran out: this is the best path so far";
+    detail::planAlongRoute(map, lattice, options, until, request.runs, report, o);  // issue 9
     return done();
   }
-  const bool colonies = options.planner.algorithm != Algorithm::kOptimal;
-  // The exact optimum only reads the graph and writes only o.optimum, which neither the colony
-  // runs nor the refinements read: with threads to spare it is computed on a thread of its own
-  // beside the refinements (the colonies then have every thread to themselves), else first.
-  const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
-  if (!optimumBeside) {
-    report(Progress{Stage::kOptimum});
-    o.optimum = planOptimal(*graph, until);
-  }
-
-  // Stage 3: independent runs in parallel; run r writes only o.runs[r], so any thread count
-  // gives the same outcome. Stage 4: their refinements, in parallel too.
-  const int runs = colonies ? request.runs : 1;
-  o.runs.resize(std::size_t(runs));
-  parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    detail::runColony(map, *graph, options, until, r, runs, report, o);
-  });
-  std::thread optimum;
-  std::exception_ptr optimumError;
-  if (optimumBeside)
-    optimum = std::thread([&] {
-      try {
-        o.optimum = planOptimal(*graph, until);
-      } catch (...) {
-        optimumError = std::current_exception();
-      }
-    });
-  try {
-    parallelFor(std::size_t(runs), o.search.threads,
-                [&](std::size_t r) { detail::refineRun(map, options, until, r, runs, report, o); });
-  } catch (...) {
-    if (optimum.joinable()) optimum.join();
-    throw;
-  }
-  if (optimum.joinable()) optimum.join();
-  if (optimumError) std::rethrow_exception(optimumError);
-  detail::settleStatus(o);
-  if (o.status == RequestStatus::kTimedOut && o)
-    o.message = "the time limit " + detail::str(options.planner.time_limit_s) +
-                " s ran out: this is the best path so far";
+  // Stages 3-4 (see runStages).
+  detail::runStages(map, detail::LatticeRuns<Map>(map, *graph, options.refine), options, until,
+                    request.runs, report, o);
   return done();
 }
 
