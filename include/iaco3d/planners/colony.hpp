@@ -399,99 +399,29 @@ class Colony {
   /// @throw InvalidInput when the fitness is kRefined and `fitness` is empty.
   PlanResult run(const Termination& stop, const IterationCallback& onIteration = {},
                  const FitnessFunction& fitness = {}) const {
-    const bool refined = o_.fitness == Fitness::kRefined;
-    if (refined && !fitness)
+    if (o_.fitness == Fitness::kRefined && !fitness)
       throw InvalidInput(
           "colony.fitness = refined needs the map to refine ant paths: plan through planRequest "
           "(or pass refinedFitness(map, graph, refineOptions) to the colony)");
-    using Clock = std::chrono::steady_clock;
-    const auto t0 = Clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    Run s(o_, stop, fitness);
     PlanResult r;
     r.seed = o_.seed;
     r.graph_time_s = g_.buildTime();
-    if (g_.status() != Status::kSuccess) {
-      r.status = g_.status();
-      r.message = "the search graph was not finished: the request was stopped while building it";
-      return r;
+    if (!graphReady(r)) return r;
+    Pheromone pher(g_, o_);  // Step 1: all ants at the start, the pheromone initialised
+    while (s.status == Status::kSuccess && r.iterations < o_.iterations) {
+      buildPaths(pher, s);                 // Steps 2–4: every ant builds its path
+      if (!collectPaths(s, r)) break;      // their lengths and the best so far, in ant order
+      localUpdate(pher, s);                // Step 3: eq. 11 (IACO) or eq. 10 (ACO)
+      localSearch(s);                      // on the iteration-best path (not in the paper)
+      if (s.refined) scoreRefined(s);      // Fitness::kRefined: the refined lengths
+      globalUpdate(pher, s);               // Step 5: eq. 15 (IACO) or eq. 13–14 (ACO)
+      recordIteration(s, r, onIteration);  // history, observer
     }
-    if (!g_.reachable()) {
-      r.status = Status::kNoPath;
-      r.message = "no lattice path joins start and goal under the move window";
-      return r;
-    }
-    // Step 1: all ants at the start, parameters initialised; each ant draws from its own stream.
-    Pheromone pher(g_, o_);
-    const int A = o_.ants;
-    std::vector<Rng> rngs;
-    rngs.reserve(std::size_t(A));
-    for (int k = 0; k < A; ++k) rngs.emplace_back(o_.seed, std::uint64_t(k));
-    std::vector<std::vector<int>> paths(A);
-    std::vector<double> lengths(A, 0);
-    std::vector<int> choices(A, 0);
-    std::vector<std::uint8_t> built(A, 0);
-    std::vector<int> best;
-    double bestLen = std::numeric_limits<double>::infinity();
-    int bestAnt = 0;
-    Status status = Status::kSuccess;
-    RefinedScores scores{fitness, {}, {}, std::numeric_limits<double>::infinity()};
-    LastLocalSearch lastLocalSearch;
-    for (int it = 0; it < o_.iterations && status == Status::kSuccess; ++it) {
-      // Steps 2–4: every ant builds its path (see buildPaths).
-      const bool late = buildPaths(pher, rngs, paths, lengths, choices, built,
-                                   [&] { return elapsed() > o_.time_limit_s || stop.expired(); });
-      int iterBest = -1;
-      for (int k = 0; k < A; ++k) {  // the built paths, in ant order
-        if (!built[k]) {
-          status = Status::kTimedOut;
-          break;
-        }
-        r.ant_steps += choices[k];
-        if (iterBest < 0 || lengths[k] < lengths[iterBest]) iterBest = k;
-        if (refined) {
-          scores.keepLatticeShortest(paths[k], lengths[k]);
-        } else if (lengths[k] < bestLen) {
-          bestLen = lengths[k];
-          best = paths[k];
-          bestAnt = k;
-        }
-        if (stop.cancelled()) {  // polled after every ant, on the calling thread
-          status = Status::kCancelled;
-          break;
-        }
-      }
-      if (late && status == Status::kSuccess) status = Status::kTimedOut;
-      if (status != Status::kSuccess) break;
-      for (int k = 0; k < A; ++k)  // Step 3: the local update (eq. 11 or eq. 10), ant by ant
-        for (std::size_t n = 1; n < paths[k].size(); ++n) pher.onVisit(k, paths[k][n]);
-      if (o_.local_search > 0) {  // local search on the iteration-best path (not in the paper)
-        improveIterationBest(paths[iterBest], lengths[iterBest], best, bestLen, bestAnt, iterBest,
-                             !refined, lastLocalSearch);
-        if (refined) scores.keepLatticeShortest(paths[iterBest], lengths[iterBest]);
-      }
-      double iterFit = lengths[iterBest];  // f of the iteration-best path
-      if (refined) {
-        iterBest = scoreIteration(paths, lengths, scores, iterFit, best, bestLen, bestAnt);
-        if (elapsed() > o_.time_limit_s || stop.expired() || scores.stopped)
-          status = Status::kTimedOut;
-        else if (stop.cancelled())
-          status = Status::kCancelled;
-      }
-      // Step 5: global update with the iteration-best or the global-best path.
-      const bool useGlobal = o_.best_path == BestPath::kGlobalBest;
-      pher.onIterationEnd(ColonyPaths{paths, lengths, useGlobal ? best : paths[iterBest],
-                                      useGlobal ? bestLen : iterFit,
-                                      useGlobal ? bestAnt : iterBest});
-      ++r.iterations;
-      r.history.push_back(bestLen);
-      if (onIteration && !onIteration(IterationRecord{r.iterations, bestLen, iterFit, elapsed()}) &&
-          status == Status::kSuccess)
-        status = Status::kCancelled;
-    }
-    if (refined && best.empty()) best = scores.latticeShortest;  // no finite refined score
-    detail::setPath(r, g_, best);
-    r.status = status;
-    r.time_s = elapsed();
+    if (s.refined && s.best.path.empty()) s.best.path = s.scores.latticeShortest;  // none finite
+    detail::setPath(r, g_, s.best.path);
+    r.status = s.status;
+    r.time_s = s.elapsed();
     return r;
   }
 
@@ -522,7 +452,7 @@ class Colony {
     const FitnessFunction& score;
     std::map<std::vector<int>, double> cache;
     std::vector<int> latticeShortest;
-    double latticeShortestLen;
+    double latticeShortestLen = std::numeric_limits<double>::infinity();
     bool stopped = false;  ///< a refinement was stopped by the termination
 
     void keepLatticeShortest(const std::vector<int>& path, double len) {
@@ -543,37 +473,19 @@ class Colony {
     }
   };
 
-  /// Fitness::kRefined at the end of an iteration: scores the fitness_ants shortest distinct
-  /// paths by lattice length (ties: lower ant first), updates the best-so-far with the scores and
-  /// returns the ant of the lowest score (the first candidate on ties; the lattice-shortest ant
-  /// when none is finite), its score in `iterFit`. Stops scoring when a refinement was stopped.
-  int scoreIteration(const std::vector<std::vector<int>>& paths, const std::vector<double>& lengths,
-                     RefinedScores& scores, double& iterFit, std::vector<int>& best,
-                     double& bestLen, int& bestAnt) const {
-    std::vector<int> order(paths.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = int(k);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return lengths[a] < lengths[b]; });
-    int iterBest = order.front();
-    iterFit = std::numeric_limits<double>::infinity();
-    std::vector<int> scored;  // the candidates scored so far, distinct paths
-    for (std::size_t n = 0; n < order.size() && int(scored.size()) < o_.fitness_ants; ++n) {
-      const int k = order[n];
-      if (scores.stopped) break;
-      bool seen = false;  // the same path as a candidate already scored
-      for (int m : scored) seen = seen || paths[m] == paths[k];
-      if (seen) continue;
-      scored.push_back(k);
-      const double f = scores.of(paths[k]);
-      if (f < iterFit) iterFit = f, iterBest = k;
+  /// The best path so far, its fitness and the ant that built it.
+  struct BestSoFar {
+    std::vector<int> path;
+    double length = std::numeric_limits<double>::infinity();
+    int ant = 0;
+    /// Takes the path when strictly shorter (the first of equal paths stays).
+    void offer(const std::vector<int>& p, double len, int k) {
+      if (!(len < length)) return;
+      length = len;
+      path = p;
+      ant = k;
     }
-    if (iterFit < bestLen) {
-      bestLen = iterFit;
-      best = paths[iterBest];
-      bestAnt = iterBest;
-    }
-    return iterBest;
-  }
+  };
 
   /// The last local search of a run, its input path and its result. The iteration-best path is
   /// often the one of the iteration before (half the iterations at 1e6 nodes, always the one
@@ -582,30 +494,171 @@ class Colony {
     std::vector<int> in, out;
   };
 
-  /// Local search on the iteration-best path: the exact shortest path through its corridor
-  /// (nodes within local_search across and up/down of the path in each plane), kept when it is
-  /// shorter. Deterministic (no random draw), so the ants' random stream is untouched. With
-  /// `updateBest` (lattice fitness) the best-so-far follows the lattice length.
-  void improveIterationBest(std::vector<int>& path, double& len, std::vector<int>& best,
-                            double& bestLen, int& bestAnt, int ant, bool updateBest,
-                            LastLocalSearch& last) const {
-    if (path != last.in) {
-      last.in = path;
-      last.out = corridorOptimum(g_, path, o_.local_search);
+  /// Everything one run carries from iteration to iteration (Step 1 of §3.5 sets it up): each
+  /// ant's random stream, path, length and choices, the best so far, the iteration's best, the
+  /// stop signal and the status.
+  struct Run {
+    Run(const Options& o, const Termination& until, const FitnessFunction& fitness)
+        : stop(until),
+          refined(o.fitness == Fitness::kRefined),
+          paths(std::size_t(o.ants)),
+          lengths(std::size_t(o.ants), 0),
+          choices(std::size_t(o.ants), 0),
+          built(std::size_t(o.ants), 0),
+          scores{fitness, {}, {}} {
+      rngs.reserve(std::size_t(o.ants));  // each ant draws from its own stream
+      for (int k = 0; k < o.ants; ++k) rngs.emplace_back(o.seed, std::uint64_t(k));
     }
-    const std::vector<int>& better = last.out;
-    const double l = g_.length(better);
-    if (!(l < len)) return;
-    path = better;
-    len = l;
-    if (updateBest && len < bestLen) {
-      bestLen = len;
-      best = path;
-      bestAnt = ant;
+    double elapsed() const {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
+
+    const Termination& stop;
+    const std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+    const bool refined;
+    std::vector<Rng> rngs;
+    std::vector<std::vector<int>> paths;  // this iteration's path of each ant
+    std::vector<double> lengths;          // their lattice lengths [m]
+    std::vector<int> choices;             // their node choices
+    std::vector<std::uint8_t> built;      // 0: the ant was not built (the run was stopped)
+    bool late = false;                    // the deadline fired while the ants were built
+    int iterBest = -1;                    // the ant of the iteration's best path
+    double iterFit = 0;                   // its fitness [m]
+    BestSoFar best;
+    RefinedScores scores;
+    LastLocalSearch lastLocalSearch;
+    Status status = Status::kSuccess;
+  };
+
+  /// The run's deadline, polled after every ant and after the refined scoring of an iteration:
+  /// the colony's time budget or the termination's deadline has passed (kTimedOut).
+  bool pastDeadline(const Run& s) const {
+    return s.elapsed() > o_.time_limit_s || s.stop.expired();
   }
 
-  /// Steps 2–4 of §3.5 for every ant of one iteration; returns true when `late()` fired.
+  /// A graph the colony can run on; otherwise `r` gets the status and the reason.
+  bool graphReady(PlanResult& r) const {
+    if (g_.status() != Status::kSuccess) {
+      r.status = g_.status();
+      r.message = "the search graph was not finished: the request was stopped while building it";
+      return false;
+    }
+    if (!g_.reachable()) {
+      r.status = Status::kNoPath;
+      r.message = "no lattice path joins start and goal under the move window";
+      return false;
+    }
+    return true;
+  }
+
+  /// The ants' paths of the iteration, in ant order: their choices counted, the iteration-best
+  /// ant (lowest lattice length, the first on ties), the best so far (lattice fitness) or the
+  /// lattice-shortest path (refined fitness). Returns false, the status set, when the run was
+  /// stopped: an ant not built or a late deadline (kTimedOut), the predicate (kCancelled, polled
+  /// after every ant on the calling thread).
+  bool collectPaths(Run& s, PlanResult& r) const {
+    s.iterBest = -1;
+    for (int k = 0; k < o_.ants; ++k) {
+      if (!s.built[k]) {
+        s.status = Status::kTimedOut;
+        break;
+      }
+      r.ant_steps += s.choices[k];
+      if (s.iterBest < 0 || s.lengths[k] < s.lengths[s.iterBest]) s.iterBest = k;
+      if (s.refined)
+        s.scores.keepLatticeShortest(s.paths[k], s.lengths[k]);
+      else
+        s.best.offer(s.paths[k], s.lengths[k], k);
+      if (s.stop.cancelled()) {
+        s.status = Status::kCancelled;
+        break;
+      }
+    }
+    if (s.late && s.status == Status::kSuccess) s.status = Status::kTimedOut;
+    s.iterFit = s.status == Status::kSuccess ? s.lengths[s.iterBest] : 0;
+    return s.status == Status::kSuccess;
+  }
+
+  /// Step 3, the local update (eq. 11 or eq. 10), ant by ant on the nodes each passed.
+  void localUpdate(Pheromone& pher, const Run& s) const {
+    for (int k = 0; k < o_.ants; ++k)
+      for (std::size_t n = 1; n < s.paths[k].size(); ++n) pher.onVisit(k, s.paths[k][n]);
+  }
+
+  /// Local search on the iteration-best path (not in the paper; off when local_search = 0): the
+  /// exact shortest path through its corridor (nodes within local_search across and up/down of
+  /// the path in each plane), kept when it is shorter. Deterministic (no random draw), so the
+  /// ants' random streams are untouched. With the lattice fitness the best so far follows it.
+  void localSearch(Run& s) const {
+    if (o_.local_search <= 0) return;
+    std::vector<int>& path = s.paths[s.iterBest];
+    double& len = s.lengths[s.iterBest];
+    if (path != s.lastLocalSearch.in) {
+      s.lastLocalSearch.in = path;
+      s.lastLocalSearch.out = corridorOptimum(g_, path, o_.local_search);
+    }
+    const std::vector<int>& better = s.lastLocalSearch.out;
+    const double l = g_.length(better);
+    if (l < len) {
+      path = better;
+      len = l;
+      if (!s.refined) s.best.offer(path, len, s.iterBest);
+    }
+    s.iterFit = len;
+    if (s.refined) s.scores.keepLatticeShortest(path, len);
+  }
+
+  /// Fitness::kRefined at the end of an iteration: scores the fitness_ants shortest distinct
+  /// paths by lattice length (ties: lower ant first), updates the best so far with the scores
+  /// and makes the ant of the lowest score the iteration-best (the first candidate on ties; the
+  /// lattice-shortest ant when none is finite), its score the iteration's fitness. Stops scoring
+  /// when a refinement was stopped; then polls the deadline and the predicate.
+  void scoreRefined(Run& s) const {
+    std::vector<int> order(s.paths.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = int(k);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return s.lengths[a] < s.lengths[b]; });
+    s.iterBest = order.front();
+    s.iterFit = std::numeric_limits<double>::infinity();
+    std::vector<int> scored;  // the candidates scored so far, distinct paths
+    for (std::size_t n = 0; n < order.size() && int(scored.size()) < o_.fitness_ants; ++n) {
+      const int k = order[n];
+      if (s.scores.stopped) break;
+      bool seen = false;  // the same path as a candidate already scored
+      for (int m : scored) seen = seen || s.paths[m] == s.paths[k];
+      if (seen) continue;
+      scored.push_back(k);
+      const double f = s.scores.of(s.paths[k]);
+      if (f < s.iterFit) s.iterFit = f, s.iterBest = k;
+    }
+    s.best.offer(s.paths[s.iterBest], s.iterFit, s.iterBest);
+    if (pastDeadline(s) || s.scores.stopped)
+      s.status = Status::kTimedOut;
+    else if (s.stop.cancelled())
+      s.status = Status::kCancelled;
+  }
+
+  /// Step 5: the global update with the iteration-best or the global-best path.
+  void globalUpdate(Pheromone& pher, const Run& s) const {
+    if (o_.best_path == BestPath::kGlobalBest)
+      pher.onIterationEnd(ColonyPaths{s.paths, s.lengths, s.best.path, s.best.length, s.best.ant});
+    else
+      pher.onIterationEnd(
+          ColonyPaths{s.paths, s.lengths, s.paths[s.iterBest], s.iterFit, s.iterBest});
+  }
+
+  /// The iteration counted, the best length so far in the history, the observer called (its
+  /// false stops the run: kCancelled).
+  void recordIteration(Run& s, PlanResult& r, const IterationCallback& onIteration) const {
+    ++r.iterations;
+    r.history.push_back(s.best.length);
+    if (onIteration &&
+        !onIteration(IterationRecord{r.iterations, s.best.length, s.iterFit, s.elapsed()}) &&
+        s.status == Status::kSuccess)
+      s.status = Status::kCancelled;
+  }
+
+  /// Steps 2–4 of §3.5 for every ant of one iteration; s.late is set when the deadline fired.
   ///
   /// The paper moves all ants one plane at a time: Step 2 (each ant chooses its next node) and
   /// Step 3 (the local update where it arrived) repeat until Step 4 finds every path built. Every
@@ -618,26 +671,22 @@ class Colony {
   /// are the same for any thread count. `late` (the deadline) is polled after every ant; once it
   /// fires, ants not yet started are not built (built[k] = 0). Each ant's lattice length is
   /// computed with its path.
-  template <class Late>
-  bool buildPaths(const Pheromone& pher, std::vector<Rng>& rngs,
-                  std::vector<std::vector<int>>& paths, std::vector<double>& lengths,
-                  std::vector<int>& choices, std::vector<std::uint8_t>& built,
-                  const Late& late) const {
+  void buildPaths(const Pheromone& pher, Run& s) const {
     std::atomic<bool> stopped{false};
     // A block of ants is worth a thread of its own from about kChoicesPerThread node choices.
     const std::size_t grain =
         std::size_t(std::max(1, (kChoicesPerThread + g_.planes() - 1) / g_.planes()));
     parallelFor(
-        paths.size(), threads_,
+        s.paths.size(), threads_,
         [&](std::size_t k) {
-          built[k] = 0;
+          s.built[k] = 0;
           if (stopped.load(std::memory_order_relaxed)) return;
-          choices[k] = construct(pher, rngs[k], int(k), paths[k], lengths[k]);
-          built[k] = 1;
-          if (late()) stopped.store(true, std::memory_order_relaxed);
+          s.choices[k] = construct(pher, s.rngs[k], int(k), s.paths[k], s.lengths[k]);
+          s.built[k] = 1;
+          if (pastDeadline(s)) stopped.store(true, std::memory_order_relaxed);
         },
         grain);
-    return stopped.load();
+    s.late = stopped.load();
   }
 
   /// Node choices of one iteration below which its ants stay on one thread: waking a parked
@@ -658,7 +707,7 @@ class Colony {
     int* out = path.data();
     int node = g_.startId();
     *out++ = node;
-    double sum = 0;
+    double len = 0;
     // One slot per move of the largest window: SearchOptions bounds the window by kMaxWindow, so
     // a node never has more than kMaxMoves successors.
     int targets[kMaxMoves];
@@ -671,41 +720,42 @@ class Colony {
       int pick = 0;
       if (n > 1) {
         logTransitionWeights(pher, k, node, targets, logw);
-        int best = 0;  // the first candidate of highest weight
-        for (int c = 1; c < n; ++c)
-          if (logw[c] > logw[best]) best = c;
-        const double mx = logw[best];
-        if (o_.q0 > 0 && rng.uniform() < o_.q0) {
-          pick = best;
-        } else {  // roulette over P of eq. 9
-          double sum = 0;
-          // Weights below e^-40 ≈ 4e-18 of the largest are below the roulette's 2^-53
-          // resolution: they are taken as 0 rather than spending an exp on them.
-          for (int c = 0; c < n; ++c) {
-            const double d = logw[c] - mx;
-            sum += (logw[c] = d > -40.0 ? std::exp(d) : 0.0);
-          }
-          double x = rng.uniform() * sum;
-          pick = n - 1;
-          for (int c = 0; c < n; ++c) {
-            x -= logw[c];
-            if (x < 0) {
-              pick = c;
-              break;
-            }
-          }
-        }
+        pick = choose(logw, n, rng);
         ++choices;
       }
       const Move& m = moves[e0[pick]];
       node = g_.target(node, m);
       *out++ = node;
-      sum += m.length;
+      len += m.length;
     }
     assert(out == path.data() + path.size() && "one node a plane, start to goal");
-    length = sum;
+    length = len;
     assert(length == g_.length(path) && "the same sum as SearchGraph::length");
     return choices;
+  }
+
+  /// The candidate an ant takes among the n of one choice, from their ln(η · H) in `logw`
+  /// (overwritten): with probability q0 the first of highest weight (the ACS rule), otherwise
+  /// the roulette of §3.3.2 (4) over P of eq. 9, the weights normalised by the largest.
+  int choose(double* logw, int n, Rng& rng) const {
+    int best = 0;  // the first candidate of highest weight
+    for (int c = 1; c < n; ++c)
+      if (logw[c] > logw[best]) best = c;
+    if (o_.q0 > 0 && rng.uniform() < o_.q0) return best;
+    const double mx = logw[best];
+    double sum = 0;
+    // Weights below e^-40 ≈ 4e-18 of the largest are below the roulette's 2^-53 resolution:
+    // they are taken as 0 rather than spending an exp on them.
+    for (int c = 0; c < n; ++c) {
+      const double d = logw[c] - mx;
+      sum += (logw[c] = d > -40.0 ? std::exp(d) : 0.0);
+    }
+    double x = rng.uniform() * sum;
+    for (int c = 0; c < n; ++c) {
+      x -= logw[c];
+      if (x < 0) return c;
+    }
+    return n - 1;
   }
 
   const SearchGraph& g_;
