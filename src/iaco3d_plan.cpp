@@ -38,6 +38,7 @@ struct IoError : std::runtime_error {
 /// (map_sources.hpp).
 struct Args {
   std::string start, goal, startIndex, goalIndex, spacing, json;
+  double toleranceM = 0;  ///< --tolerance-m: how far an end may be from its lattice node
   int runs = 1;
   bool optionsTable = false;
   iaco3d::MapSourceOptions map;      ///< the file and every map source's options
@@ -305,6 +306,15 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
                     {"spacing", vecJson(geo.spacing)}};
   doc["start_index"] = {o.start[0], o.start[1], o.start[2]};
   doc["goal_index"] = {o.goal[0], o.goal[1], o.goal[2]};
+  const auto joinJson = [](const iaco3d::EndJoin& e) {  // issue 23: how the path reaches an end
+    return Json{{"requested", vecJson(e.requested)},
+                {"node", vecJson(e.node)},
+                {"joined", e.joined},
+                {"gap_m", e.gap_m},
+                {"why", e.why}};
+  };
+  doc["start_join"] = joinJson(o.start_join);
+  doc["goal_join"] = joinJson(o.goal_join);
   const bool oneColumn = o.start[0] == o.goal[0] && o.start[1] == o.goal[1];
   doc["main_axis"] =  // one vertical column has none: it is planned along the route only
       oneColumn ? std::string(o.goal[2] > o.start[2] ? "+z" : "-z")
@@ -403,9 +413,9 @@ iaco3d::PlanRequest buildRequest(const Args& a) {
   iaco3d::PlanRequest req;
   req.runs = a.runs;
   req.start = a.startIndex.empty()
-                  ? iaco3d::Endpoint::at(parseVec(a.start, "--start"))
+                  ? iaco3d::Endpoint::at(parseVec(a.start, "--start"), a.toleranceM)
                   : iaco3d::Endpoint::node(parseIndex(a.startIndex, "--start-index"));
-  req.goal = a.goalIndex.empty() ? iaco3d::Endpoint::at(parseVec(a.goal, "--goal"))
+  req.goal = a.goalIndex.empty() ? iaco3d::Endpoint::at(parseVec(a.goal, "--goal"), a.toleranceM)
                                  : iaco3d::Endpoint::node(parseIndex(a.goalIndex, "--goal-index"));
   return req;
 }
@@ -510,6 +520,11 @@ int main(int argc, char** argv) {
   app.add_option("--start", a.start, "start X,Y,Z in the map's CRS [m], z = elevation (up)");
   app.add_option("--goal", a.goal, "goal X,Y,Z [m]");
   app.add_option("--start-index", a.startIndex, "start as lattice index I,J,K");
+  app.add_option("--tolerance-m", a.toleranceM,
+                 "a --start/--goal in free water is joined to a lattice node within this "
+                 "distance [m] (0: one lattice cell diagonal); one that is not free snaps to "
+                 "the nearest feasible node within it (0: not at all)")
+      ->capture_default_str();
   app.add_option("--goal-index", a.goalIndex, "goal as lattice index I,J,K");
   app.add_option("--spacing", a.spacing,
                  "lattice spacing DX,DY,DZ [m] (default: the map's cells, --levels)");

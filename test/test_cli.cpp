@@ -119,6 +119,39 @@ TEST(Cli, PlansAndWritesTheDocumentedJson) {
   EXPECT_EQ(one["runs"][0]["length_m"].get<double>(), doc["runs"][1]["length_m"].get<double>());
 }
 
+TEST(Cli, TheRefinedPathBeginsAndEndsAtTheRequestedPointsEvenAboveAnInfeasibleNode) {
+  // Issue 23: a flat seabed at -100 m, clearance 3 m, levels every 10 m from -100: the start
+  // 4 m above the seabed is in open water, its nearest node (level 0) is not. It used to be
+  // refused ("snaps to node ... which is infeasible"); the refined path now begins at it.
+  const TempDir dir("cli_ends");
+  std::string asc = "ncols 21\nnrows 21\nxllcorner 280000\nyllcorner 5300000\ncellsize 100\n";
+  for (int n = 0; n < 21 * 21; ++n) asc += "-100 ";
+  std::ofstream(dir.path("flat.asc")) << asc << "\n";
+  const std::string json = dir.path("out.json");
+  const double start[3] = {280280, 5301070, -96}, goal[3] = {281760, 5300860, -55};
+  const std::string ends = " --start 280280,5301070,-96 --goal 281760,5300860,-55";
+  for (const std::string limits : {"", " --max-pitch-deg 20 --min-turn-radius-m 50"}) {
+    const CliRun r = cli(dir, "--map '" + dir.path("flat.asc") + "' --clearance 3" + ends + limits +
+                                  " --iterations 20 --json '" + json + "'");
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    const Json doc = Json::parse(slurp(json));
+    EXPECT_EQ(doc["start_join"]["joined"], true);
+    EXPECT_EQ(doc["goal_join"]["joined"], true);
+    const Json& rp = doc["runs"][0]["refined_path"];
+    ASSERT_GE(rp.size(), 2u);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(rp.front()["position"][c].get<double>(), start[c]) << limits;
+      EXPECT_EQ(rp.back()["position"][c].get<double>(), goal[c]) << limits;
+    }
+  }
+  // With a tolerance below the 6 m to the lowest feasible node, it is refused naming it.
+  const CliRun refused =
+      cli(dir, "--map '" + dir.path("flat.asc") + "' --clearance 3" + ends + " --tolerance-m 5");
+  EXPECT_EQ(refused.code, 2) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("no feasible lattice node within 5 m"), std::string::npos)
+      << refused.err;
+}
+
 TEST(Cli, OptimalHasZeroGap) {
   const TempDir dir("cli");
   const std::string json = dir.path("opt.json");

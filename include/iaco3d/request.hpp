@@ -25,12 +25,15 @@
 #include "iaco3d/planner.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/route_planner.hpp"
+#include "iaco3d/refine/ends.hpp"
 #include "iaco3d/refine/refine.hpp"
 
 namespace iaco3d {
 
-/// One end of a request: a world position [m] (snapped to the nearest feasible lattice node,
-/// within `tolerance_m` when the nearest node is infeasible) or a lattice index.
+/// One end of a request: a world position [m] or a lattice index. A position in free water is the
+/// delivered path's exact end, joined to the nearest lattice node that a free segment within the
+/// pitch limit reaches, within `tolerance_m` (0: one lattice cell diagonal); a position that is
+/// not free snaps to the nearest feasible node within `tolerance_m` (0: none). See refine/ends.hpp.
 struct Endpoint {
   std::optional<Vec3> position;
   std::optional<Index3> index;
@@ -132,7 +135,8 @@ struct PlanOutcome {
   RequestStatus status = RequestStatus::kNoPath;
   std::string message;                                   ///< why, for every status but success
   Index3 start = Index3::Zero(), goal = Index3::Zero();  ///< the lattice nodes used
-  SearchOptions search;  ///< the search options used (the pitch window applied)
+  EndJoin start_join, goal_join;  ///< issue 23: how the delivered path reaches the requested ends
+  SearchOptions search;           ///< the search options used (the pitch window applied)
   GraphSummary graph;
   PlanResult optimum;            ///< the exact optimum on the same graph
   std::vector<RunOutcome> runs;  ///< one per run, seeds in order
@@ -170,35 +174,10 @@ struct PlanOutcome {
 
 namespace detail {
 
-/// The feasible node nearest to p within `tolerance` [m], searched in the box p ± tolerance
-/// clipped to the lattice; nullopt when there is none.
-inline std::optional<Index3> nearestFeasibleNode(const Lattice& lattice, const Vec3& p,
-                                                 double tolerance) {
-  const LatticeGeometry& g = lattice.geometry();
-  Index3 lo, hi;
-  for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
-    const double f0 = (p[a] - tolerance - g.origin[a]) / g.spacing[a];
-    const double f1 = (p[a] + tolerance - g.origin[a]) / g.spacing[a];
-    if (f1 < 0 || f0 > g.shape[a] - 1) return std::nullopt;  // the box misses the lattice
-    lo[a] = int(std::clamp(std::floor(f0), 0.0, double(g.shape[a] - 1)));
-    hi[a] = int(std::clamp(std::ceil(f1), 0.0, double(g.shape[a] - 1)));
-  }
-  double best = tolerance;
-  std::optional<Index3> found;
-  for (int k = lo[2]; k <= hi[2]; ++k)
-    for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i) {
-        const Index3 n(i, j, k);
-        const double d = (lattice.position(n) - p).norm();
-        if (d <= best && lattice.feasible(n)) best = d, found = n;
-      }
-  return found;
-}
-
 /// The lattice node of one endpoint; throws InvalidInput naming `what`, the value and the reason.
 template <class Map>
 Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e,
-                       const char* what) {
+                       double maxPitchDeg, const char* what, EndJoin& join) {
   if (e.index) {
     const Index3 n = *e.index;
     if (!lattice.contains(n))
@@ -208,23 +187,15 @@ Index3 resolveEndpoint(const Lattice& lattice, const Map& map, const Endpoint& e
       throw InvalidInput(std::string(what) + " index " + str(n) + " at " +
                          str(lattice.position(n)) +
                          " is infeasible: " + map.whyNotFree(lattice.position(n)));
+    join = EndJoin{false, lattice.position(n), lattice.position(n), true, 0, ""};
     return n;
   }
   if (!e.position) throw InvalidInput(std::string(what) + " is missing: give a position or index");
   if (!(e.tolerance_m >= 0) || !std::isfinite(e.tolerance_m))
     throw InvalidInput(std::string(what) + " tolerance = " + str(e.tolerance_m) +
                        " m: allowed a finite distance >= 0");
-  try {
-    return snapToLattice(lattice, map, *e.position, what);
-  } catch (const InvalidInput& first) {
-    if (!(e.tolerance_m > 0) || !e.position->allFinite()) throw;
-    const std::optional<Index3> n = nearestFeasibleNode(lattice, *e.position, e.tolerance_m);
-    if (!n)
-      throw InvalidInput(std::string(first.what()) +
-                         "; no feasible node lies within the tolerance " + str(e.tolerance_m) +
-                         " m");
-    return *n;
-  }
+  // issue 23: the exact end and its join (refine/ends.hpp).
+  return resolvePositionEnd(lattice, map, *e.position, e.tolerance_m, maxPitchDeg, what, join);
 }
 
 /// Elapsed seconds since t0.
@@ -292,15 +263,16 @@ class ProgressReporter {
 /// Stage 1: the lattice nodes of start and goal; false (status and message set) when one is bad.
 template <class Map>
 bool resolveEnds(const Map& map, const Lattice& lattice, const PlanRequest& request,
-                 PlanOutcome& o) {
+                 const RefineOptions& refine, PlanOutcome& o) {
   try {
-    o.start = resolveEndpoint(lattice, map, request.start, "start");
+    o.start =
+        resolveEndpoint(lattice, map, request.start, refine.max_pitch_deg, "start", o.start_join);
   } catch (const InvalidInput& e) {
     o.status = RequestStatus::kInvalidStart, o.message = e.what();
     return false;
   }
   try {
-    o.goal = resolveEndpoint(lattice, map, request.goal, "goal");
+    o.goal = resolveEndpoint(lattice, map, request.goal, refine.max_pitch_deg, "goal", o.goal_join);
   } catch (const InvalidInput& e) {
     o.status = RequestStatus::kInvalidGoal, o.message = e.what();
     return false;
@@ -361,7 +333,9 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
   RunOutcome& run = o.runs[r];
   if (!run.raw) return;
   if (r == 0) report(Progress{Stage::kRefine, 0, runs});
-  run.refined = refinePath(map, run.raw.positions, options.refine, until);
+  // issue 23: the requested ends are the refinement's fixed first and last points.
+  run.refined = refinePath(map, joinEnds(run.raw.positions, o.start_join, o.goal_join),
+                           options.refine, until);
 }
 
 // --- planning along the global route (issue 9): when the single plane lattice cannot join the
@@ -407,7 +381,9 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
     run.raw.seed = one.colony.seed;
     if (!run.raw) return;
     if (r == 0) report(Progress{Stage::kRefine, 0, runs});
-    run.refined = refinePath(map, run.raw.positions, options.refine);
+    // issue 23: the requested ends are the refinement's fixed first and last points.
+    run.refined =
+        refinePath(map, joinEnds(run.raw.positions, o.start_join, o.goal_join), options.refine);
   });
   settleStatus(o);
 }
@@ -432,9 +408,11 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   o.vehicle_limits = options.refine.limitsVehicle();
   auto done = [&] {
     o.time_s = detail::secondsSince(t0);
+    if (const std::string ends = endsNote(o.start_join, o.goal_join); o && !ends.empty())
+      o.message = o.message.empty() ? ends : o.message + "; " + ends;  // issue 23
     return o;
   };
-  if (!detail::resolveEnds(map, lattice, request, o)) return done();
+  if (!detail::resolveEnds(map, lattice, request, options.refine, o)) return done();
 
   // Stage 2: the pitch limit sets the vertical move window, then the search graph.
   o.search = options.planner.search;

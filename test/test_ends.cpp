@@ -1,0 +1,195 @@
+// The exact ends of a request (issue 23, refine/ends.hpp): the delivered path begins at the
+// requested start and ends at the requested goal; an end in open water whose nearest node is in
+// the seabed joins the nearest node a free segment within the pitch limit reaches; where none can
+// be joined within the limits the outcome says how far the path ends from it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+
+namespace iaco3d {
+namespace {
+
+/// A flat seabed at −100 m on 21 × 21 cells of 100 m with a clearance of 3 m, on the CLI's
+/// default lattice: node (i, j, k) at (50 + 100 i, 50 + 100 j, −100 + 10 k); level 0 lies on
+/// the seabed (inside the clearance: infeasible), so a point 4 m above the seabed is in open
+/// water while its nearest node is not.
+struct FlatSeabed {
+  BathymetryMap map;
+  Lattice lattice;
+  FlatSeabed()
+      : map(test::flatGrid(21, 21, -100, 100), options()),
+        lattice(Lattice::fromMap(map, map.defaultGeometry(11))) {}
+  static BathymetryOptions options() {
+    BathymetryOptions o;
+    o.clearance = 3;
+    return o;
+  }
+  Vec3 node(int i, int j, int k) const { return lattice.position(Index3(i, j, k)); }
+};
+
+const FlatSeabed& flat() {
+  static const FlatSeabed f;
+  return f;
+}
+
+/// Every segment within the pitch limit [deg].
+::testing::AssertionResult withinPitch(const std::vector<Vec3>& p, double maxPitchDeg) {
+  for (std::size_t n = 0; n + 1 < p.size(); ++n)
+    if (std::abs(pitchDeg(p[n], p[n + 1])) > maxPitchDeg + 1e-6)
+      return ::testing::AssertionFailure()
+             << "segment " << n << " " << detail::str(p[n]) << " -> " << detail::str(p[n + 1])
+             << " has a pitch of " << pitchDeg(p[n], p[n + 1]) << " deg";
+  return ::testing::AssertionSuccess();
+}
+
+/// The delivered path of the best run (empty when none).
+std::vector<Vec3> delivered(const PlanOutcome& o) {
+  const RunOutcome* r = o.best();
+  return r ? *o.deliveredPath(*r) : std::vector<Vec3>{};
+}
+
+TEST(Ends, AnOpenWaterStartWhoseNearestNodeIsInTheSeabedIsThePathsFirstPoint) {
+  const FlatSeabed& f = flat();
+  const Vec3 start = f.node(2, 10, 0) + Vec3(30, 20, 4);  // 4 m above the seabed
+  const Vec3 goal = f.node(18, 8, 4) + Vec3(-40, 10, 5);
+  ASSERT_TRUE(f.map.isFree(start));
+  ASSERT_FALSE(f.lattice.feasible(Index3(2, 10, 0))) << "the fixture's nearest node is infeasible";
+  for (const double pitch : {90.0, 20.0}) {
+    RequestOptions o;
+    o.refine.max_pitch_deg = pitch;
+    o.refine.min_turn_radius_m = pitch < 90 ? 50 : 0;
+    const PlanOutcome out =
+        planRequest(f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o);
+    ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+    EXPECT_TRUE(out.start_join.joined && out.goal_join.joined) << out.message;
+    EXPECT_EQ(out.message, "");
+    EXPECT_TRUE(f.lattice.feasible(out.start));
+    const std::vector<Vec3> p = delivered(out);
+    ASSERT_GE(p.size(), 2u);
+    EXPECT_EQ(p.front(), start);
+    EXPECT_EQ(p.back(), goal);
+    EXPECT_TRUE(withinPitch(p, pitch));
+    for (std::size_t n = 0; n + 1 < p.size(); ++n)
+      EXPECT_TRUE(f.map.isSegmentFree(p[n], p[n + 1])) << n;
+  }
+}
+
+TEST(Ends, TheJoinsAreRefinedWithThePathNoStubBackwardsOrDownToTheNode) {
+  // The start lies 45 m ahead of its node towards the goal and 4 m above it: joining after the
+  // refinement (the ROS node's old way) ran back to the node and up to it; the refinement with
+  // the requested ends as fixed points heads for the goal from the first segment on.
+  const FlatSeabed& f = flat();
+  const Vec3 start = f.node(3, 10, 3) + Vec3(45, 0, 4), goal = f.node(17, 6, 2) + Vec3(-45, 0, -3);
+  for (const double R : {0.0, 200.0}) {
+    RequestOptions o;
+    o.refine.max_pitch_deg = 30;
+    o.refine.min_turn_radius_m = R;
+    o.refine.densify_spacing_m = 25;
+    const PlanOutcome out =
+        planRequest(f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o);
+    ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+    const std::vector<Vec3> p = delivered(out);
+    ASSERT_GE(p.size(), 2u);
+    EXPECT_EQ(p.front(), start);
+    EXPECT_EQ(p.back(), goal);
+    EXPECT_TRUE(withinPitch(p, 30));
+    const Eigen::Vector2d toGoal = (goal - start).head<2>();
+    for (std::size_t n = 0; n + 1 < p.size(); ++n)
+      EXPECT_GT((p[n + 1] - p[n]).head<2>().dot(toGoal), 0)
+          << "segment " << n << " does not head towards the goal";
+    EXPECT_LE(polylineLength(p), (goal - start).norm() * (1 + 1e-9)) << "the line is free";
+  }
+}
+
+TEST(Ends, AJoinBeyondThePitchLimitTakesAnotherNodeNotAVerticalStub) {
+  const FlatSeabed& f = flat();
+  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);  // straight above its node
+  RequestOptions o;
+  o.refine.max_pitch_deg = 30;
+  const PlanOutcome out = planRequest(
+      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  EXPECT_TRUE(out.start_join.joined);
+  EXPECT_GT((out.start_join.node - start).head<2>().norm(), 1)
+      << "the nodes straight below and above (vertical joins) are not taken";
+  EXPECT_LE(std::abs(pitchDeg(start, out.start_join.node)), 30);
+  EXPECT_EQ(delivered(out).front(), start);
+}
+
+TEST(Ends, WhereNoNodeCanBeJoinedWithinThePitchThePathSaysHowFarItBeginsFromTheStart) {
+  // A 1 deg pitch limit: every node within a cell diagonal of a point 4 m above a level is
+  // more than 1 deg away from it, so the path begins at the node below, 4 m from the start.
+  const FlatSeabed& f = flat();
+  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);
+  RequestOptions o;
+  o.refine.max_pitch_deg = 1;
+  const PlanOutcome out = planRequest(
+      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  EXPECT_FALSE(out.start_join.joined);
+  EXPECT_TRUE(out.goal_join.joined);
+  EXPECT_NEAR(out.start_join.gap_m, 4, 1e-9);
+  EXPECT_EQ(delivered(out).front(), f.node(5, 10, 3));
+  EXPECT_NE(out.message.find("the path begins at the lattice node"), std::string::npos)
+      << out.message;
+  EXPECT_NE(out.message.find("4 m from the requested start"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("max_pitch_deg = 1"), std::string::npos) << out.message;
+}
+
+TEST(Ends, AnOpenWaterEndWithNoJoinableNodeWithinTheToleranceIsRefusedNamingTheDistance) {
+  const FlatSeabed& f = flat();
+  const Vec3 start = f.node(2, 10, 0) + Vec3(0, 0, 4);  // 6 m below the lowest feasible node
+  PlanRequest r{Endpoint::at(start, 5), Endpoint::at(f.node(15, 9, 3))};
+  PlanOutcome out = planRequest(f.map, f.lattice, r, RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidStart);
+  EXPECT_NE(out.message.find("no feasible lattice node within 5 m"), std::string::npos)
+      << out.message;
+  r.start.tolerance_m = 6.5;  // now the node above is within reach
+  out = planRequest(f.map, f.lattice, r, RequestOptions{});
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  EXPECT_EQ(delivered(out).front(), start);
+}
+
+TEST(Ends, RandomOpenWaterEndsOnTheBundledGridsAreThePathsEnds) {
+  // Seeded positions anywhere in the water column of the bundled grids, with and without
+  // vehicle limits: every delivered path begins and ends exactly at them, within the limits.
+  for (const char* file : {"a_flat_shelf_21x21.asc", "b_steep_slope_21x21.asc"}) {
+    const test::BundledProblem p(file);
+    const LatticeGeometry& g = p.lattice.geometry();
+    int planned = 0;
+    for (std::uint64_t s = 0; s < 24; ++s) {
+      const auto at = [&](std::uint64_t salt) {
+        const Vec3 lo = g.origin,
+                   span = (g.shape - 1).cast<double>().matrix().cwiseProduct(g.spacing);
+        return Vec3(lo.x() + test::unit(s * 7 + salt) * span.x(),
+                    lo.y() + test::unit(s * 7 + salt + 1) * span.y(),
+                    lo.z() + test::unit(s * 7 + salt + 2) * span.z());
+      };
+      const Vec3 a = at(0), b = at(3);
+      if (!p.map.isFree(a) || !p.map.isFree(b) || (b - a).head<2>().norm() < 3 * g.spacing.x())
+        continue;
+      RequestOptions o;
+      o.planner.colony.iterations = 20;
+      o.refine.max_pitch_deg = s % 2 ? 30 : 90;
+      o.refine.min_turn_radius_m = s % 3 == 0 ? 300 : 0;
+      const PlanOutcome out =
+          planRequest(p.map, p.lattice, PlanRequest{Endpoint::at(a), Endpoint::at(b)}, o);
+      if (!out) continue;
+      ++planned;
+      const std::vector<Vec3> path = delivered(out);
+      EXPECT_TRUE(out.start_join.joined && out.goal_join.joined) << out.message;
+      EXPECT_EQ(path.front(), a) << file << " seed " << s;
+      EXPECT_EQ(path.back(), b) << file << " seed " << s;
+      EXPECT_TRUE(withinPitch(path, o.refine.max_pitch_deg)) << file << " seed " << s;
+      for (std::size_t n = 0; n + 1 < path.size(); ++n)
+        ASSERT_TRUE(p.map.isSegmentFree(path[n], path[n + 1])) << file << " seed " << s;
+    }
+    EXPECT_GE(planned, 5) << file;
+  }
+}
+
+}  // namespace
+}  // namespace iaco3d
