@@ -191,5 +191,103 @@ TEST(Ends, RandomOpenWaterEndsOnTheBundledGridsAreThePathsEnds) {
   }
 }
 
+// --- a path within the limits whenever one exists (issue 23, item 4) ------------------------
+
+/// A channel 60 m wide (0 <= y <= 60) with a roof-shaped baffle rising from its floor to an apex
+/// at (50, 50): blocked where y < 50 − |x − 50|. The lattice's diagonal moves run exactly along
+/// the roof, so the lattice path over the apex is already taut, and arcs of any radius must pass
+/// outside the apex: every path within the turning limit is longer than the lattice path.
+struct RoofChannel {
+  static double roof(double x) { return 50 - std::abs(x - 50); }
+  bool isFree(const Vec3& p) const {
+    return p.allFinite() && p.y() >= 0 && p.y() <= 60 && !(p.y() < roof(p.x()));
+  }
+  bool isSegmentFree(const Vec3& a, const Vec3& b) const {
+    if (!isFree(a) || !isFree(b)) return false;  // the channel is convex: its walls are clear
+    // roof(x) − y is concave along the segment: its maximum is at an end or where x = 50.
+    const double dx = b.x() - a.x();
+    if (dx == 0) return true;
+    const double t = (50 - a.x()) / dx;
+    if (t <= 0 || t >= 1) return true;
+    return !(a.y() + t * (b.y() - a.y()) < 50);
+  }
+  std::string whyNotFree(const Vec3& p) const { return isFree(p) ? "" : "in the baffle or a wall"; }
+};
+
+TEST(Limits, AOneMetreTurnOverABaffleInASixtyMetreChannelIsDelivered) {
+  // Issue 23: "the turns of radius 1 m make the path longer than the input path" dropped the
+  // only kind of path within the limit, and the request answered limits_unmet.
+  const RoofChannel map;
+  const Lattice lattice = Lattice::fromMap(map, test::geometry(Index3(21, 13, 3), Vec3(5, 5, 5)));
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.refine.min_turn_radius_m = 1;
+  const PlanOutcome out = planRequest(
+      map, lattice, PlanRequest{Endpoint::node(Index3(0, 0, 1)), Endpoint::node(Index3(20, 0, 1))},
+      o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  const std::vector<Vec3> p = delivered(out);
+  const double lattice_m = out.runs[0].raw.length_m;
+  EXPECT_NEAR(lattice_m, 100 * std::sqrt(2.0), 1e-9) << "the lattice path is the roof itself";
+  EXPECT_GT(polylineLength(p), lattice_m);
+  EXPECT_LT(polylineLength(p), lattice_m * 1.01) << "only the arcs' detour longer";
+  for (std::size_t n = 0; n + 1 < p.size(); ++n)
+    EXPECT_TRUE(map.isSegmentFree(p[n], p[n + 1])) << "segment " << n;
+  for (std::size_t n = 1; n + 1 < p.size(); ++n)
+    EXPECT_GE(turnRadius(p[n - 1], p[n], p[n + 1]), 1 - 1e-6) << "point " << n;
+}
+
+TEST(Limits, RandomRequestsAreNeverLimitsUnmetWhereTheLatticePathsArcsFit) {
+  // Hundreds of seeded requests on small random grids with a turning radius and a pitch limit:
+  // wherever arcs of the radius fit on a lattice path of the request as it is (a path within
+  // the limits, found independently of the refinement's choice), the request delivers a path.
+  int requests = 0, unmetWithArcs = 0, delivered = 0;
+  for (std::uint64_t seed = 0; seed < 400; ++seed) {
+    const Index3 shape(10 + int(seed % 5), 6 + int(seed % 3), 4);
+    const test::TensorMap map(test::geometry(shape, Vec3(10, 10, 4)),
+                              test::randomFeasibility(shape, 0.75, seed), 0.05, seed);
+    const Lattice lattice = map.lattice();
+    const auto feasibleIn = [&](int i) -> std::optional<Index3> {
+      for (int n = 0; n < shape[1] * shape[2]; ++n) {
+        const int m = int((test::mix(seed * 31 + std::uint64_t(i)) + std::uint64_t(n)) %
+                          std::uint64_t(shape[1] * shape[2]));
+        const Index3 node(i, m % shape[1], m / shape[1]);
+        if (lattice.feasible(node)) return node;
+      }
+      return std::nullopt;
+    };
+    const std::optional<Index3> a = feasibleIn(0), b = feasibleIn(shape[0] - 1);
+    if (!a || !b) continue;
+    RequestOptions o;
+    o.planner.algorithm = seed % 4 == 0 ? Algorithm::kIaco : Algorithm::kOptimal;
+    o.planner.colony.iterations = 10;
+    o.planner.colony.seed = seed;
+    o.refine.min_turn_radius_m = std::vector<double>{1, 3, 8, 20}[seed % 4];
+    o.refine.max_pitch_deg = seed % 3 == 0 ? 90 : 40;
+    const PlanOutcome out =
+        planRequest(map, lattice, PlanRequest{Endpoint::node(*a), Endpoint::node(*b)}, o);
+    ++requests;
+    if (out) ++delivered;
+    if (out.status != RequestStatus::kLimitsUnmet) continue;
+    const Termination never;
+    for (const RunOutcome& run : out.runs) {
+      if (!run.raw) continue;
+      detail::SegmentTest<test::TensorMap> test(map, o.refine.max_pitch_deg, never);
+      std::vector<Vec3> arcs = run.raw.positions;
+      std::string why;
+      if (detail::fitArcs(arcs, o.refine.min_turn_radius_m, o.refine.arc_step_deg, test, why)) {
+        ++unmetWithArcs;
+        ADD_FAILURE() << "seed " << seed << ": limits_unmet (" << out.message
+                      << ") although the lattice path's arcs of radius "
+                      << o.refine.min_turn_radius_m << " m fit";
+        break;
+      }
+    }
+  }
+  EXPECT_GE(requests, 300);
+  EXPECT_GE(delivered, requests / 2);
+  EXPECT_EQ(unmetWithArcs, 0);
+}
+
 }  // namespace
 }  // namespace iaco3d

@@ -248,6 +248,29 @@ TEST(RefineFillet, ASegmentTooShortForBothArcsIsNamed) {
   EXPECT_NE(back.why.find("reverses its heading"), std::string::npos) << back.why;
 }
 
+TEST(RefineFillet, ArcsThatFitAreKeptWhenTheyMakeATautInputLonger) {
+  // Issue 23: the input is already taut, wrapping the slab's two top corners; arcs of 1 m
+  // cannot cut those corners, so any path within the turning limit is longer than the input.
+  // It used to be dropped ("the turns of radius 1 m make the path longer than the input
+  // path") and the request answered limits_unmet although a valid arc path was found.
+  const SlabMap slab;
+  const std::vector<Vec3> taut{Vec3(0, 0, 0), Vec3(4.9, 3, 0), Vec3(5.1, 3, 0), Vec3(10, 0, 0)};
+  RefineOptions ro;
+  ro.min_turn_radius_m = 1;
+  const RefinedPath r = refinePath(slab, taut, ro);
+  ASSERT_TRUE(bool(r)) << r.message;
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_EQ(r.positions.front(), taut.front());
+  EXPECT_EQ(r.positions.back(), taut.back());
+  EXPECT_GT(r.length_m, polylineLength(taut)) << "no path within the limit is shorter";
+  EXPECT_LT(r.length_m, polylineLength(taut) + 1) << "but only the arcs' detour longer";
+  for (std::size_t n = 0; n + 1 < r.positions.size(); ++n)
+    EXPECT_TRUE(slab.isSegmentFree(r.positions[n], r.positions[n + 1])) << "segment " << n;
+  for (std::size_t n = 1; n + 1 < r.positions.size(); ++n)
+    EXPECT_GE(turnRadius(r.positions[n - 1], r.positions[n], r.positions[n + 1]), 1 - 1e-6)
+        << "point " << n;
+}
+
 TEST(RefineFillet, TwoCloseCornersTurningTheSameWayMergeWhereTheirOuterEdgesMeet) {
   const OpenWater water;
   const Termination never;

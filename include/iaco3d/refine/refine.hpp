@@ -82,10 +82,12 @@ inline std::string stoppedMessage(Status s, bool turnsSkipped, double R, int not
 /// radius, densification.
 ///
 /// Guarantees: the result starts and ends exactly at path.front() and path.back(); every
-/// segment is map.isSegmentFree and within the pitch limit; the path through its corners is
-/// never longer than the input (polylineLength, compared exactly; without turning arcs the
-/// input itself is the fallback); densified points lie on those segments, so they change the
-/// measured length only by rounding; the same input gives the same path, bit for bit.
+/// segment is map.isSegmentFree and within the pitch limit; without turning arcs the path is
+/// never longer than the input (polylineLength, compared exactly; the input itself is the
+/// fallback); with them, the tautest arc path not longer than the input, else the shortest arc
+/// path that fits (the turning limit may make a taut input longer); densified points lie on those
+/// segments, so they change the measured length only by rounding; the same input gives the same
+/// path, bit for bit.
 ///
 /// `stop` is polled during the stages; when it fires the result is the best valid path so far
 /// (at worst the input) with status kTimedOut or kCancelled, and a message saying so.

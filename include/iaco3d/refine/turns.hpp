@@ -1,6 +1,6 @@
 // iaco3d — the turning-limit stage: fits arcs on a candidate path (merging corners that are too
 // close, pushing corners outwards until the arcs are free), and picks the tautest candidate whose
-// arcs fit and that is not longer than the input.
+// arcs fit and that is not longer than the input, else the shortest whose arcs fit.
 //
 // Core header: standard library and Eigen only.
 #pragma once
@@ -80,23 +80,26 @@ bool fitArcs(std::vector<Vec3>& cur, double R, double arcStepDeg, SegmentTest<Ma
 }
 
 /// The tautest candidate whose arcs fit and whose arc path is not longer than maxLength [m];
-/// the candidates get less taut (fewer shortcuts) down to the input path itself. nullopt with
-/// the first reason in err when none does.
+/// when the arcs of none fit within that length, the shortest arc path that fits at all (issue
+/// 23: the turning limit makes paths longer, and a path within the limits is never dropped for
+/// being longer than the path it came from). The candidates get less taut (fewer shortcuts)
+/// down to the input path itself. nullopt with the first reason in err when no arcs fit.
 template <class Map>
 std::optional<std::vector<Vec3>> fitTurns(std::vector<std::vector<Vec3>> candidates, double R,
                                           double arcStepDeg, double maxLength,
                                           SegmentTest<Map>& test, std::string& err) {
+  std::optional<std::vector<Vec3>> shortest;
   for (std::vector<Vec3>& c : candidates) {
     std::string why;
     if (!fitArcs(c, R, arcStepDeg, test, why)) {
       if (err.empty()) err = why;
     } else if (polylineLength(c) <= maxLength) {
       return std::move(c);
-    } else if (err.empty()) {
-      err = "the turns of radius " + str(R) + " m make the path longer than the input path";
+    } else if (!shortest || polylineLength(c) < polylineLength(*shortest)) {
+      shortest = std::move(c);
     }
   }
-  return std::nullopt;
+  return shortest;
 }
 
 }  // namespace detail
