@@ -1,0 +1,365 @@
+// iaco3d — ocean current fields (issue 21): the water's velocity [m/s] at a world point [m] and a
+// time [s], analytic fields for tests and examples, and a gridded field (trilinear in space,
+// linear in time) that the NetCDF reader (src/currents_netcdf.cpp) fills.
+//
+// A type `F` models a current field (IsCurrentField) when it has
+//   Vec3 velocity(const Vec3& p, double t) const;  // [m/s] in the map's frame (x east, y north,
+//                                                   // z up); NaN components: no information
+//   bool steady() const;                           // velocity does not depend on t
+//   CurrentBounds bounds() const;                  // where (and when) it holds information
+//   double maxSpeed() const;                       // an upper bound of |velocity| everywhere
+//   double cellSize() const;                       // the length over which it varies [m]
+//                                                   // (grid spacing; inf for a uniform field)
+// The const members are called from several threads at once.
+//
+// "No information" (a NetCDF fill value: land, missing data) is NaN, never zero by accident:
+// the travel-cost model (planners/travel_cost.hpp) treats a segment that meets it as not
+// holdable (infeasible) unless the user asks for unknown = zero, and counts those segments.
+// Core header: standard library and Eigen only.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "iaco3d/core/types.hpp"
+
+namespace iaco3d {
+
+namespace detail {
+inline constexpr double kCurrentPi = 3.14159265358979323846;
+}  // namespace detail
+
+/// What happens where a lattice (or a vehicle's time) reaches beyond a field's information.
+enum class CurrentsOutside : std::uint8_t {
+  kError = 0,  ///< refused with an error naming the extents (the default)
+  kZero = 1,   ///< still water outside the field
+};
+
+/// The box (and time window) a current field holds information for; infinite when unbounded.
+struct CurrentBounds {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  Vec3 lo = Vec3::Constant(-kInf);  ///< [m]
+  Vec3 hi = Vec3::Constant(kInf);   ///< [m]
+  double t_lo = -kInf;              ///< [s] from the field's time origin
+  double t_hi = kInf;               ///< [s]
+
+  bool containsPoint(const Vec3& p) const {
+    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  }
+  bool containsTime(double t) const { return t >= t_lo && t <= t_hi; }
+};
+
+template <class F, class = void>
+struct IsCurrentField : std::false_type {};
+template <class F>
+struct IsCurrentField<F, std::void_t<decltype(Vec3(std::declval<const F&>().velocity(Vec3(), 0.0))),
+                                     decltype(bool(std::declval<const F&>().steady())),
+                                     decltype(CurrentBounds(std::declval<const F&>().bounds())),
+                                     decltype(double(std::declval<const F&>().maxSpeed())),
+                                     decltype(double(std::declval<const F&>().cellSize()))>>
+    : std::true_type {};
+
+/// True when v carries information (no NaN component).
+inline bool knownCurrent(const Vec3& v) { return v.allFinite(); }
+
+/// The "no information" velocity.
+inline Vec3 unknownCurrent() { return Vec3::Constant(std::numeric_limits<double>::quiet_NaN()); }
+
+/// Refuses a planning box [lo, hi] (a lattice's extent) or a time window that reaches beyond the
+/// field's information, unless `outside` is kZero. `what` names the field in the message.
+template <class F>
+void requireCurrentCoverage(const F& field, const Vec3& lo, const Vec3& hi, double t0, double t1,
+                            CurrentsOutside outside, const std::string& what = "current field") {
+  static_assert(IsCurrentField<F>::value, "requireCurrentCoverage needs a current field");
+  if (outside == CurrentsOutside::kZero) return;
+  const CurrentBounds b = field.bounds();
+  static const char* const kAxes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    if (lo[a] < b.lo[a] || hi[a] > b.hi[a])
+      throw InvalidInput("the lattice spans " + std::string(kAxes[a]) + " " + detail::str(lo[a]) +
+                         " .. " + detail::str(hi[a]) + " m but the " + what + " covers " +
+                         kAxes[a] + " " + detail::str(b.lo[a]) + " .. " + detail::str(b.hi[a]) +
+                         " m: allowed a lattice inside the field, or currents_outside = zero "
+                         "(still water outside it)");
+  if (t0 < b.t_lo || t1 > b.t_hi)
+    throw InvalidInput("the mission's time " + detail::str(t0) + " .. " + detail::str(t1) +
+                       " s lies outside the " + what + "'s time axis " + detail::str(b.t_lo) +
+                       " .. " + detail::str(b.t_hi) +
+                       " s: allowed a departure inside it, or currents_outside = zero");
+}
+
+// --- analytic fields --------------------------------------------------------------------------
+
+/// The same current everywhere, always.
+struct UniformCurrent {
+  Vec3 c = Vec3::Zero();  ///< [m/s]
+
+  Vec3 velocity(const Vec3&, double) const { return c; }
+  bool steady() const { return true; }
+  CurrentBounds bounds() const { return {}; }
+  double maxSpeed() const { return c.norm(); }
+  double cellSize() const { return std::numeric_limits<double>::infinity(); }
+};
+
+/// A Rankine vortex about the vertical line through `centre`: solid-body rotation inside the
+/// core radius R, irrotational (speed ∝ 1/r) outside; the tangential speed peaks at r = R with
+/// `peak_mps` (> 0 counter-clockwise seen from above, < 0 clockwise). Horizontal, steady.
+struct RankineVortex {
+  Vec3 centre = Vec3::Zero();  ///< [m] (its z is not used)
+  double core_radius_m = 100;  ///< R [m], > 0
+  double peak_mps = 1;         ///< tangential speed at r = R [m/s]
+
+  Vec3 velocity(const Vec3& p, double) const {
+    const double dx = p.x() - centre.x(), dy = p.y() - centre.y();
+    const double r = std::hypot(dx, dy);
+    if (r == 0) return Vec3::Zero();
+    const double R = core_radius_m;
+    const double vt = r <= R ? peak_mps * r / R : peak_mps * R / r;
+    return Vec3(-dy / r * vt, dx / r * vt, 0);
+  }
+  bool steady() const { return true; }
+  CurrentBounds bounds() const { return {}; }
+  double maxSpeed() const { return std::abs(peak_mps); }
+  double cellSize() const { return core_radius_m; }
+};
+
+/// The double gyre of Shadden, Lekien & Marsden (2005, Physica D 212:271), in metres: on the
+/// domain [0, 2L] × [0, L] from `origin`, with x̂ = (x − x0)/L, ŷ = (y − y0)/L,
+///   ψ = (U L / π) sin(π f(x̂, t)) sin(π ŷ),  f = a(t) x̂² + b(t) x̂,
+///   a = ε sin(ωt), b = 1 − 2ε sin(ωt),
+///   u = −∂ψ/∂y = −U sin(π f) cos(π ŷ),  v = ∂ψ/∂x = U cos(π f) sin(π ŷ) ∂f/∂x̂.
+/// U is the paper's peak speed πA in physical units; ε = 0 gives the steady double gyre (their
+/// values A = 0.1, ε = 0.25, ω = 2π/10 in units of length L: shadden2005() converts them).
+/// Horizontal, divergence free; defined everywhere (the formula continues outside the domain).
+struct DoubleGyre {
+  Vec3 origin = Vec3::Zero();  ///< corner (x0, y0) of the domain [m]
+  double length_m = 1000;      ///< L [m]: the domain is 2L × L
+  double speed_mps = 0.5;      ///< U [m/s]: the peak speed of the steady gyres
+  double epsilon = 0;          ///< ε: amplitude of the gyres' oscillation (0: steady)
+  double omega_rad_s = 0;      ///< ω [rad/s]
+
+  /// Shadden et al. (2005)'s unsteady gyre (A = 0.1, ε = 0.25, ω = 2π/10 in the paper's units)
+  /// scaled to a domain of 2L × L metres with peak speed U: the paper's time unit is πA·L/U
+  /// seconds, so its period of 10 units is 10 π A L / U seconds.
+  static DoubleGyre shadden2005(double L, double U, bool unsteady = true) {
+    DoubleGyre g;
+    g.length_m = L;
+    g.speed_mps = U;
+    if (unsteady) {
+      const double A = 0.1, unit_s = detail::kCurrentPi * A * L / U;
+      g.epsilon = 0.25;
+      g.omega_rad_s = 2 * detail::kCurrentPi / (10 * unit_s);
+    }
+    return g;
+  }
+
+  Vec3 velocity(const Vec3& p, double t) const {
+    const double x = (p.x() - origin.x()) / length_m, y = (p.y() - origin.y()) / length_m;
+    const double s = epsilon * std::sin(omega_rad_s * t);
+    const double a = s, b = 1 - 2 * s;
+    const double f = a * x * x + b * x, df = 2 * a * x + b;
+    return Vec3(
+        -speed_mps * std::sin(detail::kCurrentPi * f) * std::cos(detail::kCurrentPi * y),
+        speed_mps * std::cos(detail::kCurrentPi * f) * std::sin(detail::kCurrentPi * y) * df, 0);
+  }
+  bool steady() const { return epsilon == 0 || omega_rad_s == 0; }
+  CurrentBounds bounds() const { return {}; }
+  /// |u| ≤ U and, on the domain, |v| ≤ U (1 + 2|ε|) (|∂f/∂x̂| ≤ 1 + 2|ε| for x̂ in [0, 2]): a
+  /// bound on the domain, the region the field is meant for.
+  double maxSpeed() const {
+    const double k = 1 + 2 * std::abs(epsilon);
+    return std::abs(speed_mps) * std::sqrt(1 + k * k);
+  }
+  double cellSize() const { return length_m; }
+};
+
+/// A tidal current: uniform in space, along the horizontal unit `axis`, sinusoidal in time:
+///   c(t) = axis · (mean + amplitude · sin(2π (t − phase) / period)).
+/// The M2 tide has a period of 44,712 s (12.42 h).
+struct TidalCurrent {
+  Vec3 axis = Vec3::UnitX();  ///< direction of the flood current (normalised on use)
+  double mean_mps = 0;        ///< residual current along the axis [m/s]
+  double amplitude_mps = 1;   ///< [m/s]
+  double period_s = 44712;    ///< [s], > 0
+  double phase_s = 0;         ///< time of the first zero crossing towards flood [s]
+
+  Vec3 velocity(const Vec3&, double t) const {
+    return axis.normalized() *
+           (mean_mps + amplitude_mps * std::sin(2 * detail::kCurrentPi * (t - phase_s) / period_s));
+  }
+  bool steady() const { return amplitude_mps == 0; }
+  CurrentBounds bounds() const { return {}; }
+  double maxSpeed() const { return std::abs(mean_mps) + std::abs(amplitude_mps); }
+  double cellSize() const { return std::numeric_limits<double>::infinity(); }
+};
+
+// --- the gridded field ------------------------------------------------------------------------
+
+/// One axis of a gridded field: strictly increasing coordinates (regular or not); a single
+/// coordinate means the field does not vary along it (a depth-averaged or a steady field).
+struct GridAxis {
+  std::vector<double> values;
+
+  /// Throws MapError unless the coordinates are finite and strictly increasing.
+  void validate(const char* name) const {
+    if (values.empty()) throw MapError(std::string("current grid: the ") + name + " axis is empty");
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i]))
+        throw MapError(std::string("current grid: the ") + name + " axis has a non-finite value " +
+                       detail::str(values[i]) + " at index " + detail::str(i));
+      if (i > 0 && !(values[i] > values[i - 1]))
+        throw MapError(std::string("current grid: the ") + name + " axis is not strictly " +
+                       "increasing at index " + detail::str(i) + " (" + detail::str(values[i - 1]) +
+                       ", " + detail::str(values[i]) + ")");
+    }
+  }
+  std::size_t size() const { return values.size(); }
+  /// The cell holding x: index i and weight f of values[i + 1] (x = values[i] + f · step). A
+  /// single-value axis gives (0, 0) everywhere. x outside the axis is clamped (callers check
+  /// the bounds first).
+  std::pair<std::size_t, double> locate(double x) const {
+    const std::size_t n = values.size();
+    if (n == 1 || x <= values.front()) return {0, 0.0};
+    if (x >= values.back()) return {n - 2, 1.0};
+    const auto it = std::upper_bound(values.begin(), values.end(), x);
+    const std::size_t i = std::size_t(it - values.begin()) - 1;
+    return {i, (x - values[i]) / (values[i + 1] - values[i])};
+  }
+  double lo() const { return size() == 1 ? -std::numeric_limits<double>::infinity() : values[0]; }
+  double hi() const {
+    return size() == 1 ? std::numeric_limits<double>::infinity() : values.back();
+  }
+  /// The smallest spacing (inf for a single value).
+  double minStep() const {
+    double h = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < values.size(); ++i) h = std::min(h, values[i] - values[i - 1]);
+    return h;
+  }
+};
+
+/// A current field sampled on a grid: x, y, z (elevation, up: depths are negative) and time
+/// axes, trilinear in space and linear in time. Samples u, v, w [m/s] are stored at
+/// index ((t · nz + k) · ny + j) · nx + i; NaN marks a fill value (no information). An
+/// interpolated velocity is unknown (NaN) when any sample with a non-zero weight is; outside the
+/// grid (in space or time) it is unknown, or still water with CurrentsOutside::kZero.
+class GridCurrents {
+ public:
+  GridCurrents() = default;
+  /// Takes the axes and samples; throws MapError naming what is inconsistent. `w` may be empty
+  /// (no vertical current). An infinite sample is refused (NaN is a fill value).
+  GridCurrents(GridAxis x, GridAxis y, GridAxis z, GridAxis t, std::vector<float> u,
+               std::vector<float> v, std::vector<float> w,
+               CurrentsOutside outside = CurrentsOutside::kError)
+      : x_(std::move(x)),
+        y_(std::move(y)),
+        z_(std::move(z)),
+        t_(std::move(t)),
+        u_(std::move(u)),
+        v_(std::move(v)),
+        w_(std::move(w)),
+        outside_(outside) {
+    x_.validate("x");
+    y_.validate("y");
+    z_.validate("z");
+    t_.validate("time");
+    const std::size_t n = x_.size() * y_.size() * z_.size() * t_.size();
+    if (u_.size() != n || v_.size() != n || (!w_.empty() && w_.size() != n))
+      throw MapError("current grid: " + detail::str(u_.size()) + " u, " + detail::str(v_.size()) +
+                     " v and " + detail::str(w_.size()) + " w samples for " + detail::str(n) +
+                     " grid points (x " + detail::str(x_.size()) + " × y " +
+                     detail::str(y_.size()) + " × z " + detail::str(z_.size()) + " × time " +
+                     detail::str(t_.size()) + "): mismatched dimensions");
+    double peak2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = u_[i], b = v_[i], c = w_.empty() ? 0.0 : double(w_[i]);
+      if (std::isinf(a) || std::isinf(b) || std::isinf(c))
+        throw MapError("current grid: an infinite velocity at sample " + detail::str(i) +
+                       ": allowed finite values or fill values");
+      if (std::isnan(a) || std::isnan(b) || std::isnan(c)) {
+        ++fill_;
+        continue;
+      }
+      peak2 = std::max(peak2, a * a + b * b + c * c);
+    }
+    maxSpeed_ = std::sqrt(peak2);
+  }
+
+  Vec3 velocity(const Vec3& p, double t) const {
+    const CurrentBounds b = bounds();
+    if (!b.containsPoint(p) || !b.containsTime(t))
+      return outside_ == CurrentsOutside::kZero ? Vec3::Zero() : unknownCurrent();
+    const auto [it, ft] = t_.locate(t);
+    const Vec3 a = spatial(it, p);
+    if (ft == 0) return a;
+    const Vec3 c = spatial(it + 1, p);
+    if (ft == 1) return c;
+    return (1 - ft) * a + ft * c;
+  }
+  bool steady() const { return t_.size() == 1; }
+  CurrentBounds bounds() const {
+    CurrentBounds b;
+    b.lo = Vec3(x_.lo(), y_.lo(), z_.lo());
+    b.hi = Vec3(x_.hi(), y_.hi(), z_.hi());
+    b.t_lo = t_.lo();
+    b.t_hi = t_.hi();
+    return b;
+  }
+  /// The largest sample speed: interpolation (a convex combination) never exceeds it.
+  double maxSpeed() const { return maxSpeed_; }
+  double cellSize() const { return std::min({x_.minStep(), y_.minStep(), z_.minStep()}); }
+
+  CurrentsOutside outside() const { return outside_; }
+  void setOutside(CurrentsOutside o) { outside_ = o; }
+  /// Samples with a fill value (no information) in any component.
+  std::size_t fillCount() const { return fill_; }
+  std::size_t sampleCount() const { return u_.size(); }
+  const GridAxis& xAxis() const { return x_; }
+  const GridAxis& yAxis() const { return y_; }
+  const GridAxis& zAxis() const { return z_; }
+  const GridAxis& tAxis() const { return t_; }
+  /// The sample (i, j, k, time n), NaN components for a fill value.
+  Vec3 sample(std::size_t i, std::size_t j, std::size_t k, std::size_t n) const {
+    const std::size_t at = index(i, j, k, n);
+    return Vec3(u_[at], v_[at], w_.empty() ? 0.0f : w_[at]);
+  }
+
+ private:
+  std::size_t index(std::size_t i, std::size_t j, std::size_t k, std::size_t n) const {
+    return ((n * z_.size() + k) * y_.size() + j) * x_.size() + i;
+  }
+  /// Trilinear in space at time index n; unknown when a sample with non-zero weight is.
+  Vec3 spatial(std::size_t n, const Vec3& p) const {
+    const auto [i, fx] = x_.locate(p.x());
+    const auto [j, fy] = y_.locate(p.y());
+    const auto [k, fz] = z_.locate(p.z());
+    Vec3 sum = Vec3::Zero();
+    for (int c = 0; c < 8; ++c) {
+      const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+      const double wgt = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy) * (dk ? fz : 1 - fz);
+      if (wgt == 0) continue;
+      const Vec3 s = sample(i + std::size_t(di), j + std::size_t(dj), k + std::size_t(dk), n);
+      if (!knownCurrent(s)) return unknownCurrent();
+      sum += wgt * s;
+    }
+    return sum;
+  }
+
+  GridAxis x_, y_, z_, t_;
+  std::vector<float> u_, v_, w_;
+  CurrentsOutside outside_ = CurrentsOutside::kError;
+  std::size_t fill_ = 0;
+  double maxSpeed_ = 0;
+};
+
+static_assert(IsCurrentField<UniformCurrent>::value && IsCurrentField<RankineVortex>::value &&
+                  IsCurrentField<DoubleGyre>::value && IsCurrentField<TidalCurrent>::value &&
+                  IsCurrentField<GridCurrents>::value,
+              "every bundled field models the current-field concept");
+
+}  // namespace iaco3d
