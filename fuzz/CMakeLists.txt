@@ -8,6 +8,7 @@
 #   esri_ascii  readEsriAscii (include/iaco3d/maps/bathymetry.hpp)
 #   octomap     readOcTree + checkOctreeFile (include/iaco3d/maps/octomap.hpp), when OctoMap is found
 #   gdal        readGdalGrid through /vsimem/ (src/gdal_grid.cpp), when GDAL is found
+#   currents    readCurrentsNetcdfMemory (src/currents_netcdf.cpp), when libnetcdf is found
 #   plan        plan + refine on a fuzzed small grid, with the path invariants checked
 #   cloud       iaco3d::ros1::cloudToPoints (src/ros/cloud_conversion.hpp), when that file exists
 #               and the ROS message headers are installed
@@ -62,6 +63,20 @@ if(GDAL_FOUND)
                     DEFS IACO3D_HAVE_GDAL)
 else()
   message(STATUS "iaco3d fuzz: GDAL not found: no gdal harness")
+endif()
+
+find_package(netCDF QUIET CONFIG)
+if(netCDF_FOUND AND TARGET netCDF::netcdf)
+  set(IACO3D_CURRENTS_LIBS netCDF::netcdf)
+  set(IACO3D_CURRENTS_DEFS IACO3D_HAVE_NETCDF)
+  if(GDAL_FOUND)
+    list(APPEND IACO3D_CURRENTS_LIBS GDAL::GDAL)
+    list(APPEND IACO3D_CURRENTS_DEFS IACO3D_HAVE_GDAL)
+  endif()
+  iaco3d_add_fuzzer(currents SOURCES fuzz_currents.cpp ${IACO3D_ROOT}/src/currents_netcdf.cpp
+                    LIBS ${IACO3D_CURRENTS_LIBS} DEFS ${IACO3D_CURRENTS_DEFS})
+else()
+  message(STATUS "iaco3d fuzz: netCDF not found: no currents harness")
 endif()
 
 # The PointCloud2 conversion of the ROS planner: only its message headers are needed (no ROS

@@ -17,6 +17,9 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
   python3-rostopic python3-rosnode python3-geometry-msgs python3-nav-msgs \
   python3-rosservice python3-diagnostic-msgs \
   python3-sensor-msgs python3-tf2-msgs python3-visualization-msgs python3-nodelet
+# Ocean currents (issue 21, src/currents_netcdf.cpp): libnetcdf-dev reads CF NetCDF files;
+# netcdf-bin's ncgen writes the test fixtures (test/data/currents/make_currents_fixtures.py).
+$APT libnetcdf-dev netcdf-bin
 # tf2-tools: tf2_ros/static_transform_publisher, the robot's pose in tf for the frames rostest.
 # The ROS node's own msg/srv (message_generation: gencpp, genpy; the std_msgs / geometry_msgs
 # definitions they include), /diagnostics (diagnostic_updater, above) and dynamic_reconfigure

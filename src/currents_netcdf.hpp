@@ -1,0 +1,65 @@
+// iaco3d — ocean-current files (NetCDF, CF conventions) for the front ends (issue 21 item 1).
+// Not part of the header-only core: the file is read through libnetcdf (IACO3D_HAVE_NETCDF), and
+// lon/lat grids are put into a metric CRS through GDAL's coordinate transformations (PROJ), the
+// way src/gdal_grid.cpp puts rasters into one.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "iaco3d/core/options.hpp"
+#include "iaco3d/maps/currents.hpp"
+
+namespace iaco3d {
+
+/// How a currents file becomes a GridCurrents. One table (visit) for the CLI, ROS and the docs.
+struct CurrentsFileOptions {
+  /// What a lattice (or the vehicle's time) reaching beyond the file's grid gets.
+  CurrentsOutside outside = CurrentsOutside::kError;
+  /// EPSG code of the metric CRS a lon/lat file is put into (the map's CRS, as for rasters:
+  /// RasterOptions::target_epsg); 0 = the UTM zone of the grid's centre. A file in projected
+  /// metres is taken in its own CRS.
+  int target_epsg = 0;
+
+  template <class V>
+  void visit(V&& v) {
+    v(outside, FieldInfo{"currents_outside",
+                         "",
+                         0,
+                         1,
+                         "a lattice or time beyond the current field: refused, or still water",
+                         {"error", "zero"}});
+    v(target_epsg, FieldInfo{"currents_target_epsg", "", 0, 999999,
+                             "EPSG code of the metric CRS a lon/lat currents file is put into "
+                             "(0: the UTM zone of its centre)"});
+  }
+  void validate() { detail::validateFields("currents", *this); }
+};
+
+/// A current field read from a file, with what the report says about it.
+struct CurrentsFile {
+  GridCurrents field;
+  std::string u_name, v_name, w_name;  ///< the variables used (w_name empty: no vertical current)
+  std::string crs;              ///< the CRS of the field's x/y ("" when the file states none)
+  std::string crs_source;       ///< the file's own CRS when it was transformed (lon/lat), else ""
+  std::string time_origin;      ///< the time of t = 0 (the first record), ISO 8601 or the CF text
+  double time_offset_s = 0;     ///< t = 0 in seconds after the CF epoch of the time units
+  std::size_t fill_values = 0;  ///< samples without information (fill values: land, no data)
+};
+
+/// True when this build reads NetCDF currents.
+bool haveNetcdf();
+
+/// Reads a CF NetCDF currents file: velocities by standard_name (eastward/northward/upward_sea_
+/// water_velocity), else u/v/w, uo/vo/wo, water_u/water_v/water_w; m/s or cm/s (packed values
+/// unpacked); dimensions (time?, depth?, y|lat, x|lon) in any order; depth positive down or up
+/// (its `positive`); x/y in projected metres or lon/lat degrees; a CF time axis. Throws MapError
+/// naming what is wrong (no velocity variable, mismatched dimensions, NaN/inf velocities, unknown
+/// units, unusable time axis, ...); always when NetCDF is not compiled in.
+CurrentsFile readCurrentsNetcdf(const std::string& path, const CurrentsFileOptions& options = {});
+
+/// The same from a file's bytes in memory (the fuzz harness); `name` appears in messages.
+CurrentsFile readCurrentsNetcdfMemory(const void* data, std::size_t size, const std::string& name,
+                                      const CurrentsFileOptions& options = {});
+
+}  // namespace iaco3d

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Writes the small NetCDF currents fixtures of test/test_currents_netcdf.cpp (issue 21) with ncgen
+(Debian netcdf-bin) from CDL text generated here; the values are the formulas the tests check.
+
+    python3 test/data/currents/make_currents_fixtures.py   # rewrites test/data/currents/*.nc
+"""
+import os
+import subprocess
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def values(xs):
+    return ", ".join(repr(float(x)) if not isinstance(x, str) else x for x in xs)
+
+
+def write(name, cdl):
+    with tempfile.NamedTemporaryFile("w", suffix=".cdl", delete=False) as f:
+        f.write(cdl)
+        src = f.name
+    try:
+        subprocess.run(["ncgen", "-k", "classic", "-o", os.path.join(HERE, name), src], check=True)
+    finally:
+        os.unlink(src)
+
+
+# --- projected metres: (time, depth, y, x), y decreasing, depth positive down, v packed in cm/s ---
+X = [0.0, 100.0, 200.0, 300.0]
+Y = [200.0, 100.0, 0.0]  # decreasing: the reader reverses it
+D = [0.0, 50.0]
+T = [0.0, 2.0]  # hours since 2024-03-01 06:00:00
+
+
+def u_proj(x, y, d, t):  # m/s
+    return 0.1 + 1e-3 * x - 2e-3 * d + 0.05 * t
+
+
+def v_proj(x, y, d, t):  # m/s (stored in cm/s, packed: value = raw * 0.5)
+    return -0.2 + 1e-3 * y
+
+
+u = []
+v = []
+for t in T:
+    for d in D:
+        for y in Y:
+            for x in X:
+                u.append(u_proj(x, y, d, t))
+                v.append(round(v_proj(x, y, d, t) * 100 / 0.5))
+u[5] = "_"  # one fill value: (t 0, depth 0, y 100, x 100)
+write("projected_xy.nc", f"""netcdf projected_xy {{
+dimensions: time = {len(T)}; depth = {len(D)}; y = {len(Y)}; x = {len(X)};
+variables:
+  double time(time); time:units = "hours since 2024-03-01 06:00:00"; time:calendar = "standard";
+  double depth(depth); depth:units = "m"; depth:positive = "down"; depth:standard_name = "depth";
+  double y(y); y:units = "m"; y:standard_name = "projection_y_coordinate";
+  double x(x); x:units = "m"; x:standard_name = "projection_x_coordinate";
+  int crs; crs:grid_mapping_name = "transverse_mercator"; crs:epsg_code = "EPSG:32610";
+  float east(time, depth, y, x); east:standard_name = "eastward_sea_water_velocity";
+    east:units = "m s-1"; east:_FillValue = -999.f; east:grid_mapping = "crs";
+  short north(time, depth, y, x); north:standard_name = "northward_sea_water_velocity";
+    north:units = "cm/s"; north:scale_factor = 0.5; north:_FillValue = -32767s;
+data:
+  time = {values(T)}; depth = {values(D)}; y = {values(Y)}; x = {values(X)}; crs = 0;
+  east = {values(u)};
+  north = {", ".join(str(int(a)) for a in v)};
+}}
+""")
+
+# --- lon/lat (CMEMS names uo/vo), dimensions declared (longitude, latitude): a uniform 0.5 m/s
+# eastward current near the Strait of Juan de Fuca ---
+LON = [-124.2 + 0.02 * i for i in range(6)]
+LAT = [48.2 + 0.02 * j for j in range(5)]
+n = len(LON) * len(LAT)
+write("lonlat_cmems.nc", f"""netcdf lonlat_cmems {{
+dimensions: longitude = {len(LON)}; latitude = {len(LAT)};
+variables:
+  float longitude(longitude); longitude:units = "degrees_east"; longitude:standard_name = "longitude";
+  float latitude(latitude); latitude:units = "degrees_north"; latitude:standard_name = "latitude";
+  float uo(longitude, latitude); uo:units = "m s-1";
+  float vo(longitude, latitude); vo:units = "m s-1";
+data:
+  longitude = {values(LON)}; latitude = {values(LAT)};
+  uo = {values([0.5] * n)};
+  vo = {values([0.0] * n)};
+}}
+""")
+
+# --- HYCOM names, dimensions in reverse order (x, y, depth, time), an elevation axis positive up,
+# time in days; w present ---
+HX = [1000.0, 1500.0, 2000.0]
+HY = [0.0, 500.0]
+HZ = [-40.0, -10.0]  # positive up
+HT = [0.0, 0.25]  # days
+hu, hv, hw = [], [], []
+for x in HX:
+    for y in HY:
+        for z in HZ:
+            for t in HT:
+                hu.append(0.3 + 0.01 * z)
+                hv.append(0.001 * (x - 1000) + t)
+                hw.append(0.001)
+write("hycom_reversed.nc", f"""netcdf hycom_reversed {{
+dimensions: X = {len(HX)}; Y = {len(HY)}; Depth = {len(HZ)}; MT = {len(HT)};
+variables:
+  double X(X); X:units = "m"; X:axis = "X";
+  double Y(Y); Y:units = "m"; Y:axis = "Y";
+  double Depth(Depth); Depth:units = "m"; Depth:positive = "up"; Depth:axis = "Z";
+  double MT(MT); MT:units = "days since 2000-01-01"; MT:axis = "T";
+  double water_u(X, Y, Depth, MT); water_u:units = "m/s";
+  double water_v(X, Y, Depth, MT); water_v:units = "m/s";
+  double water_w(X, Y, Depth, MT); water_w:units = "m/s";
+data:
+  X = {values(HX)}; Y = {values(HY)}; Depth = {values(HZ)}; MT = {values(HT)};
+  water_u = {values(hu)}; water_v = {values(hv)}; water_w = {values(hw)};
+}}
+""")
+
+
+# --- the named errors: each a minimal 2 x 2 file with one fault ---
+def bad(name, header, data):
+    write(name, f"""netcdf {name[:-3]} {{
+dimensions: y = 2; x = 2; time = 2;
+variables:
+  double x(x); x:units = "m"; double y(y); y:units = "m";
+  double time(time); time:units = "seconds since 2020-01-01";
+{header}
+data:
+  x = 0, 10; y = 0, 10; time = 0, 60;
+{data}
+}}
+""")
+
+
+good_u = 'float u(time, y, x); u:units = "m/s";'
+good_v = 'float v(time, y, x); v:units = "m/s";'
+eight = ", ".join(["0.1"] * 8)
+bad("bad_no_velocity.nc", 'float temperature(time, y, x); temperature:units = "K";',
+    f"temperature = {eight};")
+bad("bad_mismatched.nc", good_u + ' float v(time, x, y); v:units = "m/s";',
+    f"u = {eight}; v = {eight};")
+bad("bad_nan.nc", 'float u(time, y, x); u:units = "m/s"; u:_FillValue = 1e20f;' + good_v,
+    f"u = 0.1, NaN, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1; v = {eight};")
+bad("bad_units.nc", 'float u(time, y, x); u:units = "knots";' + good_v,
+    f"u = {eight}; v = {eight};")
+write("bad_time.nc", f"""netcdf bad_time {{
+dimensions: y = 2; x = 2; time = 2;
+variables:
+  double x(x); x:units = "m"; double y(y); y:units = "m";
+  double time(time); time:units = "months since 2020-01-01";
+  {good_u} {good_v}
+data:
+  x = 0, 10; y = 0, 10; time = 0, 1; u = {eight}; v = {eight};
+}}
+""")
+write("bad_time_order.nc", f"""netcdf bad_time_order {{
+dimensions: y = 2; x = 2; time = 2;
+variables:
+  double x(x); x:units = "m"; double y(y); y:units = "m";
+  double time(time); time:units = "hours since 2020-01-01";
+  {good_u} {good_v}
+data:
+  x = 0, 10; y = 0, 10; time = 5, 5; u = {eight}; v = {eight};
+}}
+""")
