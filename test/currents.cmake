@@ -1,5 +1,5 @@
 # Ocean currents (issue 21): the fields, the vehicle's travel cost, the time-optimal lattice path.
-iaco3d_add_test(iaco3d_test_currents SOURCES test_currents.cpp)
+iaco3d_add_test(iaco3d_test_currents SOURCES test_currents.cpp test_travel_cost.cpp)
 # The NetCDF reader, when libnetcdf was found (cmake/optional/currents.cmake).
 if(IACO3D_HAVE_NETCDF)
   iaco3d_add_test(iaco3d_test_currents_netcdf SOURCES test_currents_netcdf.cpp LIBS iaco3d_currents)

@@ -1,0 +1,324 @@
+// iaco3d — the vehicle in a current (issue 21 item 2): ground speed along a track, the time of a
+// straight segment integrated through a steady or time-varying field, and the energy of a
+// segment at the water speed that minimises it. Core header: standard library and Eigen only.
+//
+// The vehicle holds each segment's track: with water speed v and current c, its velocity over
+// ground c + v·h (h its heading through the water, |h| = 1) must point along the track's unit
+// direction d, so the current's component across the track is cancelled and the ground speed is
+//   s = c·d + sqrt(v² − |c|² + (c·d)²)                                       (Zermelo)
+// A point where v² − |c|² + (c·d)² < 0 (the cross current beats the vehicle) or s <= 10⁻³ v
+// (pushed back, or a stall) cannot be held; a segment with such a point among its integration nodes
+// is infeasible.
+//
+// Time: dt/dℓ = 1 / s(p(ℓ), t) along the segment p(ℓ) = a + ℓ d, ℓ in [0, L], from the time the
+// vehicle is at a (time-varying fields are evaluated when the vehicle is there). Integrated by
+// classical RK4 with step doubling: each step h is taken once whole and once as two halves; the
+// difference / 15 estimates the halves' local error, the step is kept when that is at most
+// time_tolerance · T_lo · h / L (T_lo = L / (v + |c|max), a lower bound of the segment's time)
+// and the result is Richardson-extrapolated. The sum of the estimates is reported (error_s); it
+// bounds the error where the integrand is smooth on the scale of a step (steps start at a quarter
+// of the field's cell size), and the tests check it against fine references on the vortex. In a
+// steady field RK4 is Simpson's rule; in a uniform steady field it is exact.
+//
+// Energy: hotel power H [W] for the whole time plus propulsion k·v³ [W] at water speed v:
+//   E(v) = (H + k v³) · T(v),
+// v chosen per segment in [speed_min_mps, speed_mps] by golden-section search (exact when E(v)
+// is unimodal there, as in a uniform current; the endpoints are always compared too).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "iaco3d/core/options.hpp"
+#include "iaco3d/maps/currents.hpp"
+
+namespace iaco3d {
+
+/// What a path is optimised for.
+enum class Objective : std::uint8_t {
+  kAuto = 0,    ///< length without a current field, time with one
+  kLength = 1,  ///< metres (the paper; every result as without currents)
+  kTime = 2,    ///< seconds through the current at speed_mps
+  kEnergy = 3,  ///< joules: hotel + propulsion, water speed chosen per segment
+};
+
+/// What a segment that meets "no information" (a fill value, or outside the field's time) gets.
+enum class UnknownCurrent : std::uint8_t {
+  kInfeasible = 0,  ///< the vehicle does not enter water it knows nothing about (default)
+  kZero = 1,        ///< taken as still water (counted in the report)
+};
+
+/// The vehicle and the objective: one Options table (visit) for CLI, ROS and YAML.
+struct VehicleOptions {
+  double speed_mps = 1.5;      ///< V, cruise speed through the water [m/s]
+  double speed_min_mps = 0.5;  ///< slowest water speed the energy objective may choose [m/s]
+  Objective objective = Objective::kAuto;
+  double hotel_power_w = 20;  ///< H, sensors and computers, whatever the speed [W]
+  /// k of the propulsion power k·v³ [W s³/m³]: 10 gives 34 W at 1.5 m/s, the order of a small
+  /// survey AUV's propulsion.
+  double drag_coefficient = 10;
+  double depart_s = 0;  ///< departure, seconds after the current field's time origin
+  UnknownCurrent unknown_current = UnknownCurrent::kInfeasible;
+  /// Relative error allowed in a segment's time (see the header comment).
+  double time_tolerance = 1e-7;
+
+  template <class V>
+  void visit(V&& v) {
+    v(speed_mps, FieldInfo{"speed_mps", "m/s", 1e-3, 100, "speed through the water"});
+    v(speed_min_mps, FieldInfo{"speed_min_mps", "m/s", 1e-3, 100,
+                               "slowest water speed the energy objective may choose "
+                               "(<= speed_mps)"});
+    v(objective, FieldInfo{"objective",
+                           "",
+                           0,
+                           3,
+                           "what the path minimises (auto: length without currents, time with)",
+                           {"auto", "length", "time", "energy"}});
+    v(hotel_power_w, FieldInfo{"hotel_power_w", "W", 0, 1e7, "hotel power (sensors, computers)"});
+    v(drag_coefficient,
+      FieldInfo{"drag_coefficient", "W s^3/m^3", 0, 1e9, "k of the propulsion power k v^3"});
+    v(depart_s, FieldInfo{"depart_s", "s", -1e12, 1e12,
+                          "departure, seconds after the current field's time origin"});
+    v(unknown_current, FieldInfo{"unknown_current",
+                                 "",
+                                 0,
+                                 1,
+                                 "segments meeting a fill value (no information): infeasible, "
+                                 "or still water",
+                                 {"infeasible", "zero"}});
+    v(time_tolerance, FieldInfo{"time_tolerance", "", 1e-12, 1e-2,
+                                "relative error allowed in a segment's travel time"});
+  }
+  void validate() {
+    detail::validateFields("vehicle", *this);
+    if (speed_min_mps > speed_mps)
+      throw InvalidInput("vehicle.speed_min_mps = " + detail::str(speed_min_mps) +
+                         " is above vehicle.speed_mps = " + detail::str(speed_mps) +
+                         ": allowed speed_min_mps <= speed_mps");
+    if (objective == Objective::kEnergy && hotel_power_w == 0 && drag_coefficient == 0)
+      throw InvalidInput(
+          "vehicle.objective = energy with hotel_power_w = 0 and "
+          "drag_coefficient = 0: every path costs nothing; allowed a positive one");
+  }
+  /// The objective in effect: kAuto resolved by whether a current field is given.
+  Objective effective(bool haveCurrents) const {
+    if (objective != Objective::kAuto) return objective;
+    return haveCurrents ? Objective::kTime : Objective::kLength;
+  }
+};
+
+/// A ground speed below this fraction of the water speed is a stall: not holdable (the time
+/// ∫ dℓ / s diverges where s falls to 0 along a track, so a track that reaches a point of s <= 0
+/// would otherwise be integrated towards an infinite time).
+constexpr double kStallFraction = 1e-3;
+
+/// Ground speed along the unit direction d with water speed v in current c; NaN when the track
+/// cannot be held (the cross current beats v, or the vehicle is pushed back or stalls:
+/// s <= kStallFraction · v).
+inline double groundSpeed(const Vec3& c, const Vec3& d, double v) {
+  const double along = c.dot(d);
+  const double disc = v * v - c.squaredNorm() + along * along;
+  if (!(disc >= 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double s = along + std::sqrt(disc);
+  return s > kStallFraction * v ? s : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The heading through the water (unit) that holds direction d at ground speed s in current c.
+inline Vec3 waterHeading(const Vec3& c, const Vec3& d, double s, double v) {
+  return (s * d - c) / v;
+}
+
+/// Why a segment is infeasible.
+enum class SegmentFault : std::uint8_t {
+  kNone = 0,
+  kUnholdable,    ///< somewhere the current beats the vehicle across or against the track
+  kUnknown,       ///< it meets a fill value or leaves the field's time (unknown_current)
+  kNotConverged,  ///< the integration would need more steps than allowed (a near stall)
+};
+
+/// The cost of one straight segment.
+struct SegmentCost {
+  SegmentFault fault = SegmentFault::kNone;
+  double length_m = 0;
+  double time_s = std::numeric_limits<double>::infinity();
+  double energy_j = std::numeric_limits<double>::infinity();
+  double water_speed_mps = 0;   ///< the water speed used
+  double error_s = 0;           ///< the integration's error estimate [s]
+  int steps = 0;                ///< integration steps kept
+  bool zeroed_unknown = false;  ///< unknown current was taken as still water on the way
+  bool feasible() const { return fault == SegmentFault::kNone; }
+};
+
+/// The vehicle's costs in one current field. Thread safe (const), holds a reference to the field.
+template <class Field>
+class TravelCost {
+  static_assert(IsCurrentField<Field>::value, "TravelCost needs a current field (currents.hpp)");
+
+ public:
+  /// The most RK4 steps one segment may take (a near stall: s -> 0).
+  static constexpr int kMaxSteps = 100000;
+
+  TravelCost(const Field& field, VehicleOptions options) : field_(&field), o_(options) {
+    o_.validate();
+    objective_ = o_.effective(true);
+  }
+
+  const VehicleOptions& options() const { return o_; }
+  Objective objective() const { return objective_; }
+  const Field& field() const { return *field_; }
+
+  /// The segment a -> b at water speed v, leaving a at time t0.
+  SegmentCost atSpeed(const Vec3& a, const Vec3& b, double t0, double v) const {
+    SegmentCost r;
+    r.water_speed_mps = v;
+    const Vec3 delta = b - a;
+    const double L = delta.norm();
+    r.length_m = L;
+    if (L == 0) {
+      r.time_s = 0;
+      r.energy_j = 0;
+      return r;
+    }
+    const Vec3 d = delta / L;
+    const double tLo = L / (v + field_->maxSpeed());
+    const double tolPerM = o_.time_tolerance * tLo / L;  // allowed error per metre
+    const double cell = field_->cellSize();
+    double h = std::min(L, std::isfinite(cell) ? 0.25 * cell : L);
+    if (!(h > 0)) h = L;
+    double l = 0, t = t0;
+    // the integrand: dt/dl = 1 / s; NaN means a fault, recorded in r.fault
+    auto rate = [&](double at, double time) {
+      Vec3 c = field_->velocity(a + at * d, time);
+      if (!knownCurrent(c)) {
+        if (o_.unknown_current == UnknownCurrent::kZero) {
+          r.zeroed_unknown = true;
+          c = Vec3::Zero();
+        } else {
+          if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnknown;
+          return std::numeric_limits<double>::quiet_NaN();
+        }
+      }
+      const double s = groundSpeed(c, d, v);
+      if (std::isnan(s)) {
+        if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnholdable;
+        return std::numeric_limits<double>::quiet_NaN();
+      }
+      return 1 / s;
+    };
+    double k0 = rate(0, t);
+    int tries = 0;
+    while (l < L && r.feasible()) {
+      if (++tries > kMaxSteps) {
+        r.fault = SegmentFault::kNotConverged;
+        break;
+      }
+      h = std::min(h, L - l);
+      const double whole = rk4(rate, l, t, h, k0);
+      const double half = rk4(rate, l, t, 0.5 * h, k0);
+      const double k1 = rate(l + 0.5 * h, t + half);
+      const double both = half + rk4(rate, l + 0.5 * h, t + half, 0.5 * h, k1);
+      if (!r.feasible()) break;
+      const double err = std::abs(both - whole) / 15;
+      const double allowed = tolPerM * h;
+      if (err <= allowed || h <= 1e-9 * L) {
+        t += both + (both - whole) / 15;
+        l = l + h >= L ? L : l + h;
+        r.error_s += err;
+        ++r.steps;
+        k0 = rate(l, t);
+      }
+      const double grow = err > 0 ? 0.9 * std::pow(allowed / err, 0.2) : 4.0;
+      h *= std::clamp(grow, 0.2, 4.0);
+    }
+    if (!r.feasible()) return r;
+    r.time_s = t - t0;
+    r.energy_j = (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;
+    return r;
+  }
+
+  /// The segment at cruise speed (the time objective's cost).
+  SegmentCost fastest(const Vec3& a, const Vec3& b, double t0) const {
+    return atSpeed(a, b, t0, o_.speed_mps);
+  }
+
+  /// The segment at the water speed in [speed_min_mps, speed_mps] of least energy
+  /// (golden-section search; both ends compared).
+  SegmentCost leastEnergy(const Vec3& a, const Vec3& b, double t0) const {
+    double lo = o_.speed_min_mps, hi = o_.speed_mps;
+    SegmentCost best = atSpeed(a, b, t0, hi);
+    if (lo == hi) return best;
+    auto keep = [&](const SegmentCost& c) {
+      if (c.feasible() && (!best.feasible() || c.energy_j < best.energy_j)) best = c;
+    };
+    keep(atSpeed(a, b, t0, lo));
+    constexpr double g = 0.6180339887498949;
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    SegmentCost c1 = atSpeed(a, b, t0, x1), c2 = atSpeed(a, b, t0, x2);
+    for (int i = 0; i < 60 && hi - lo > 1e-6 * o_.speed_mps; ++i) {
+      if (c1.energy_j <= c2.energy_j) {  // an infeasible (inf) speed loses
+        hi = x2;
+        x2 = x1;
+        c2 = c1;
+        x1 = hi - g * (hi - lo);
+        c1 = atSpeed(a, b, t0, x1);
+      } else {
+        lo = x1;
+        x1 = x2;
+        c1 = c2;
+        x2 = lo + g * (hi - lo);
+        c2 = atSpeed(a, b, t0, x2);
+      }
+    }
+    keep(c1);
+    keep(c2);
+    return best;
+  }
+
+  /// The segment as the objective prices it (length and time: at cruise speed).
+  SegmentCost segment(const Vec3& a, const Vec3& b, double t0) const {
+    return objective_ == Objective::kEnergy ? leastEnergy(a, b, t0) : fastest(a, b, t0);
+  }
+  /// The objective's value of a segment (m, s or J); inf when infeasible.
+  double value(const SegmentCost& c) const {
+    if (!c.feasible()) return std::numeric_limits<double>::infinity();
+    switch (objective_) {
+      case Objective::kEnergy: return c.energy_j;
+      case Objective::kTime: return c.time_s;
+      default: return c.length_m;
+    }
+  }
+  /// The objective's value of the straight segment a -> b leaving at t0.
+  double operator()(const Vec3& a, const Vec3& b, double t0) const {
+    return value(segment(a, b, t0));
+  }
+
+ private:
+  /// One classical RK4 step of dt/dl = f(l, t) from (l, t) over h, f(l, t) = k0 given; returns Δt.
+  template <class F>
+  static double rk4(F& f, double l, double t, double h, double k0) {
+    const double k1 = k0;
+    const double k2 = f(l + 0.5 * h, t + 0.5 * h * k1);
+    const double k3 = f(l + 0.5 * h, t + 0.5 * h * k2);
+    const double k4 = f(l + h, t + h * k3);
+    return h * (k1 + 2 * k2 + 2 * k3 + k4) / 6;
+  }
+
+  const Field* field_;
+  VehicleOptions o_;
+  Objective objective_ = Objective::kTime;
+};
+
+/// Zermelo's closed form: the time [s] to cross displacement dvec at water speed V in the uniform
+/// current w, T = [−d·w + sqrt((d·w)² + (V² − |w|²)|d|²)] / (V² − |w|²), |w| < V; inf when
+/// the track cannot be held (the formula for |w| >= V is not used).
+inline double zermeloTime(const Vec3& dvec, const Vec3& w, double V) {
+  const double a = V * V - w.squaredNorm();
+  const double dw = dvec.dot(w);
+  if (!(a > 0)) return std::numeric_limits<double>::infinity();
+  return (-dw + std::sqrt(dw * dw + a * dvec.squaredNorm())) / a;
+}
+
+}  // namespace iaco3d
