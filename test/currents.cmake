@@ -4,3 +4,5 @@ iaco3d_add_test(iaco3d_test_currents SOURCES test_currents.cpp test_travel_cost.
 if(IACO3D_HAVE_NETCDF)
   iaco3d_add_test(iaco3d_test_currents_netcdf SOURCES test_currents_netcdf.cpp LIBS iaco3d_currents)
 endif()
+# The exact optimum on edge costs (planners/optimal_cost.hpp).
+iaco3d_add_test(iaco3d_test_optimal_cost SOURCES test_optimal_cost.cpp)

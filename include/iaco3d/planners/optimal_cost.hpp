@@ -1,0 +1,187 @@
+// iaco3d — the exact optimum on the search graph for any edge cost (issue 21 item 3): the same
+// sweep over planes as planOptimal (optimal.hpp, which stays the length planner, bit for bit),
+// with labels propagated by a functor instead of lengths added.
+//
+// A label is what the objective accumulates at a node: the time of arrival, the energy spent, or
+// the length. relax(a, b, label_a) returns the label at b when the edge a -> b is taken from a
+// with label_a (inf: the edge is infeasible). The plane graph is a DAG, so one sweep in id order
+// visits every node after all its predecessors, and the result is exact whenever relax is
+// non-decreasing in its label (a better label at a never gives a worse one at b):
+//   - steady fields: relax = label + edge cost, trivially so (time, energy or length);
+//   - time-varying fields, label = arrival time: relax is non-decreasing when edges are FIFO
+//     (leaving later never arrives earlier). A vehicle holding a track obeys dt/dℓ = 1/s(ℓ, t);
+//     two departures' solutions t(ℓ) of that ODE cannot cross where 1/s is Lipschitz in t
+//     (s above the stall), so the exact edges are FIFO and the integrated ones are FIFO up to
+//     the integration error (tested on the unsteady double gyre). Under FIFO, waiting at a node
+//     never arrives earlier, so no waiting is modelled.
+//
+// Edges of one plane are relaxed on SearchOptions::threads threads into a buffer, then reduced in
+// id order with a strict "<" (the lowest predecessor id wins a tie): the same path for any thread
+// count.
+#pragma once
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <limits>
+#include <vector>
+
+#include "iaco3d/core/memory.hpp"
+#include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/result.hpp"
+#include "iaco3d/planners/travel_cost.hpp"
+#include "iaco3d/search/graph.hpp"
+
+namespace iaco3d {
+
+/// The optimum for an edge cost: the plan (path, geometric length) and the labels along it.
+struct LabelPlanResult {
+  PlanResult plan;
+  double label = std::numeric_limits<double>::infinity();  ///< the goal's label
+  std::vector<double> labels;      ///< the label at each node of the path (start first)
+  long long infeasible_edges = 0;  ///< relaxations that returned inf (unholdable, unknown, ...)
+};
+
+/// The best start–goal path on g for the labels `relax` propagates from `start_label`; status
+/// kNoPath when no path has a finite label (or the graph's status when its build was stopped).
+template <class Relax>
+LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double start_label = 0) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LabelPlanResult out;
+  PlanResult& r = out.plan;
+  r.graph_time_s = g.buildTime();
+  if (g.status() != Status::kSuccess) {
+    r.status = g.status();
+    r.message = "the search graph was not finished: the request was stopped while building it";
+    return out;
+  }
+  if (!g.reachable()) {
+    r.status = Status::kNoPath;
+    r.message = "no lattice path joins start and goal under the move window";
+    return out;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto L = std::size_t(g.liveNodeCount());
+  LargeVector<double> label(L, inf);  // by live index
+  LargeVector<int> prev(L, -1);
+  label[std::size_t(g.liveIndex(g.startId()))] = start_label;
+  const auto& moves = g.moves();
+  const int plane = g.nu() * g.nv();
+  std::vector<double> buf;
+  long long infeasible = 0;
+  for (int p = 0; p + 1 < g.planes(); ++p) {
+    const int first = p * plane;
+    const MoveIndex* base = g.successorsBegin(first);
+    const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
+    buf.assign(edges, inf);
+    parallelFor(
+        std::size_t(plane), g.options().threads,
+        [&](std::size_t l) {
+          const int a = first + int(l);
+          if (g.liveIndex(a) < 0) return;
+          const double la = label[std::size_t(g.liveIndex(a))];
+          if (la == inf) return;
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
+            buf[std::size_t(e - base)] = relax(a, g.target(a, moves[*e]), la);
+        },
+        64);
+    for (int a = first; a < first + plane; ++a) {
+      if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
+      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+        const double nb = buf[std::size_t(e - base)];
+        if (!(nb < inf)) {
+          ++infeasible;
+          continue;
+        }
+        const auto b = std::size_t(g.liveIndex(g.target(a, moves[*e])));
+        if (nb < label[b]) {
+          label[b] = nb;
+          prev[b] = a;
+        }
+      }
+    }
+  }
+  out.infeasible_edges = infeasible;
+  const double goal = label[std::size_t(g.liveIndex(g.goalId()))];
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (goal == inf) {
+    r.status = Status::kNoPath;
+    r.message =
+        "no lattice path can be held: every path meets a segment the vehicle cannot hold "
+        "against the current (or a current of no information)";
+    return out;
+  }
+  std::vector<int> ids;
+  for (int n = g.goalId(); n != -1; n = prev[std::size_t(g.liveIndex(n))]) ids.push_back(n);
+  std::reverse(ids.begin(), ids.end());
+  assert(ids.front() == g.startId());
+  for (int id : ids) out.labels.push_back(label[std::size_t(g.liveIndex(id))]);
+  detail::setPath(r, g, ids);
+  r.status = Status::kSuccess;
+  r.history = {r.length_m};
+  out.label = goal;
+  return out;
+}
+
+/// The travel time, energy and ETA of a path (world positions) leaving at `depart_s`, each
+/// segment at the objective's water speed; inf time when a segment cannot be held.
+struct PathTravel {
+  double time_s = 0;
+  double energy_j = 0;
+  std::vector<double> eta_s;            ///< seconds after departure at each point (start: 0)
+  std::vector<double> water_speed_mps;  ///< per segment
+  bool feasible = true;
+};
+
+template <class Field>
+PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path,
+                       double depart_s) {
+  PathTravel out;
+  double t = depart_s;
+  if (!path.empty()) out.eta_s.push_back(0);
+  for (std::size_t n = 1; n < path.size(); ++n) {
+    const SegmentCost c = cost.segment(path[n - 1], path[n], t);
+    if (!c.feasible()) {
+      out.feasible = false;
+      out.time_s = out.energy_j = std::numeric_limits<double>::infinity();
+      return out;
+    }
+    t += c.time_s;
+    out.energy_j += c.energy_j;
+    out.eta_s.push_back(t - depart_s);
+    out.water_speed_mps.push_back(c.water_speed_mps);
+  }
+  out.time_s = t - depart_s;
+  return out;
+}
+
+/// The exact optimum of the vehicle's objective on g (time, energy; length gives planOptimal's
+/// length): labels are arrival times for the time objective (exact for steady fields, and for
+/// time-varying ones where edges are FIFO), energies for the energy objective (steady fields
+/// only: in a time-varying field the energy label alone does not say when the vehicle arrives;
+/// refused with InvalidInput). Leaves at cost.options().depart_s.
+template <class Field>
+LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>& cost) {
+  const double depart = cost.options().depart_s;
+  if (cost.objective() == Objective::kEnergy) {
+    if (!cost.field().steady())
+      throw InvalidInput(
+          "vehicle.objective = energy needs a steady current field on the "
+          "lattice's exact optimum (a time-varying one is not supported yet): "
+          "allowed objective = time");
+    return planOptimalLabels(g, [&](int a, int b, double e) {
+      return e + cost.value(cost.segment(g.position(a), g.position(b), depart));
+    });
+  }
+  if (cost.objective() == Objective::kLength)
+    return planOptimalLabels(g, [&](int a, int b, double l) { return l + g.stepLength(a, b); });
+  return planOptimalLabels(
+      g,
+      [&](int a, int b, double t) {
+        const SegmentCost c = cost.fastest(g.position(a), g.position(b), t);
+        return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
+      },
+      depart);
+}
+
+}  // namespace iaco3d

@@ -1,0 +1,242 @@
+// The exact optimum for edge costs (issue 21 item 3): the label DP equals planOptimal on lengths
+// bit for bit, equals brute force over every lattice path for travel times in steady and
+// time-varying (unsteady double gyre) fields and for energy, the FIFO assumption holds on the
+// gyre's edges, and the fastest path beats the shortest one's time through a vortex.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "iaco3d/planners/optimal.hpp"
+#include "iaco3d/planners/optimal_cost.hpp"
+
+namespace {
+using namespace iaco3d;
+using iaco3d::test::TensorMap;
+
+struct Problem {
+  LatticeGeometry geo;
+  TensorMap map;
+  Lattice lattice;
+  SearchGraph graph;
+  Problem(const Index3& shape, const Vec3& spacing, const Index3& s, const Index3& t, int wl,
+          double blocked = 0, std::uint64_t salt = 0, int threads = 1)
+      : geo(test::geometry(shape, spacing, Vec3(0, 0, -5))),
+        map(geo, feasibility(shape, blocked > 0 ? 0.9 : 1.01, salt + 1, s, t), blocked, salt),
+        lattice(map.lattice()),
+        graph(lattice, map, s, t, options(wl, shape[2] > 1 ? 2 : 0, threads)) {}
+  static FeasibilityTensor feasibility(const Index3& shape, double density, std::uint64_t seed,
+                                       const Index3& s, const Index3& t) {
+    FeasibilityTensor f = test::randomFeasibility(shape, density, seed);
+    f(s[0], s[1], s[2]) = f(t[0], t[1], t[2]) = 1;
+    return f;
+  }
+  static SearchOptions options(int wl, int wv, int threads) {
+    SearchOptions o;
+    o.window_lateral = wl;
+    o.window_vertical = wv;
+    o.threads = threads;
+    return o;
+  }
+};
+
+/// The least goal label over every start-goal path of g (depth first), with relax as the DP's.
+template <class Relax>
+double bruteForce(const SearchGraph& g, Relax&& relax, double start, long long& paths) {
+  double best = std::numeric_limits<double>::infinity();
+  std::function<void(int, double)> walk = [&](int a, double la) {
+    if (!(la < std::numeric_limits<double>::infinity())) return;
+    if (a == g.goalId()) {
+      ++paths;
+      best = std::min(best, la);
+      return;
+    }
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const int b = g.target(a, g.moves()[*e]);
+      walk(b, relax(a, b, la));
+    }
+  };
+  walk(g.startId(), start);
+  return best;
+}
+
+TEST(OptimalCost, LengthLabelsReproducePlanOptimalBitForBit) {
+  for (std::uint64_t salt : {1u, 2u, 3u}) {
+    Problem p(Index3(30, 17, 6), Vec3(10, 8, 3), Index3(0, 3, 1), Index3(29, 12, 4), 2, 0.1, salt);
+    ASSERT_TRUE(p.graph.reachable());
+    const PlanResult ref = planOptimal(p.graph);
+    const LabelPlanResult lab = planOptimalLabels(
+        p.graph, [&](int a, int b, double l) { return l + p.graph.stepLength(a, b); });
+    ASSERT_EQ(lab.plan.status, Status::kSuccess);
+    EXPECT_EQ(lab.plan.length_m, ref.length_m);  // bit for bit
+    EXPECT_EQ(lab.label, ref.length_m);
+    EXPECT_EQ(lab.plan.positions.size(), ref.positions.size());
+  }
+}
+
+TEST(OptimalCost, SteadyTravelTimesEqualBruteForceAndBeatTheShortestPathsTime) {
+  // a vortex centred on the straight line: the fastest path rides its favourable side
+  const RankineVortex vortex{Vec3(700, 300, 0), 150, 0.7};
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  o.objective = Objective::kTime;
+  const TravelCost<RankineVortex> cost(vortex, o);
+  Problem p(Index3(8, 7, 1), Vec3(200, 100, 10), Index3(0, 3, 0), Index3(7, 3, 0), 1);
+  const LabelPlanResult fast = planOptimalTravel(p.graph, cost);
+  ASSERT_EQ(fast.plan.status, Status::kSuccess);
+  long long paths = 0;
+  const double brute = bruteForce(
+      p.graph,
+      [&](int a, int b, double t) {
+        const SegmentCost c = cost.fastest(p.graph.position(a), p.graph.position(b), t);
+        return c.feasible() ? t + c.time_s : INFINITY;
+      },
+      0.0, paths);
+  EXPECT_GT(paths, 300);
+  EXPECT_EQ(fast.label, brute);
+  // its labels are the ETAs of travelAlong
+  const PathTravel along = travelAlong(cost, fast.plan.positions, 0);
+  EXPECT_EQ(along.time_s, fast.label);
+  ASSERT_EQ(along.eta_s.size(), fast.labels.size());
+  for (std::size_t n = 0; n < along.eta_s.size(); ++n) EXPECT_EQ(along.eta_s[n], fast.labels[n]);
+  // the shortest path (straight through the vortex's centre) takes longer
+  const PlanResult shortest = planOptimal(p.graph);
+  const double shortestTime = travelAlong(cost, shortest.positions, 0).time_s;
+  EXPECT_LT(fast.label, shortestTime * 0.97) << fast.label << " vs " << shortestTime;
+  EXPECT_GT(fast.plan.length_m, shortest.length_m);
+  std::printf("vortex: fastest %.1f s (%.0f m), shortest path %.1f s (%.0f m), %lld paths\n",
+              fast.label, fast.plan.length_m, shortestTime, shortest.length_m, paths);
+}
+
+/// A time-varying field frozen at one instant (steady).
+struct Frozen {
+  const DoubleGyre* g;
+  double at;
+  Vec3 velocity(const Vec3& p, double) const { return g->velocity(p, at); }
+  bool steady() const { return true; }
+  CurrentBounds bounds() const { return g->bounds(); }
+  double maxSpeed() const { return g->maxSpeed(); }
+  double cellSize() const { return g->cellSize(); }
+};
+
+TEST(OptimalCost, ArrivalTimesInTheUnsteadyDoubleGyreEqualBruteForce) {
+  const DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.5, true);
+  ASSERT_FALSE(gyre.steady());
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  const double period = 2 * M_PI / gyre.omega_rad_s;
+  int cases = 0, worse = 0;
+  for (double depart : {0.0, 0.3 * period, 0.71 * period})
+    for (int sy : {0, 2, 3})
+      for (int gy : {1, 3}) {
+        o.depart_s = depart;
+        const TravelCost<DoubleGyre> cost(gyre, o);
+        Problem p(Index3(7, 4, 1), Vec3(200, 200, 10), Index3(0, sy, 0), Index3(6, gy, 0), 1);
+        const LabelPlanResult dp = planOptimalTravel(p.graph, cost);
+        long long paths = 0;
+        const double brute = bruteForce(
+            p.graph,
+            [&](int a, int b, double t) {
+              const SegmentCost c = cost.fastest(p.graph.position(a), p.graph.position(b), t);
+              return c.feasible() ? t + c.time_s : INFINITY;
+            },
+            depart, paths);
+        ASSERT_GT(paths, 20);
+        ASSERT_EQ(dp.plan.status, Status::kSuccess);
+        EXPECT_EQ(dp.label, brute) << depart << " " << sy << " " << gy;
+        // the control: planning on the field frozen at departure is worse somewhere, so the
+        // test tells time-aware labels from a steady plan
+        const Frozen frozen{&gyre, depart};
+        const TravelCost<Frozen> fc(frozen, o);
+        const LabelPlanResult stale = planOptimalTravel(p.graph, fc);
+        if (stale.plan.status == Status::kSuccess) {
+          const double real = travelAlong(cost, stale.plan.positions, depart).time_s + depart;
+          EXPECT_GE(real, brute);
+          worse += real > brute * (1 + 1e-9);
+        }
+        ++cases;
+      }
+  EXPECT_EQ(cases, 18);
+  EXPECT_GE(worse, 3);
+}
+
+TEST(OptimalCost, TheGyresEdgesAreFifo) {
+  // FIFO: leaving later never arrives earlier (up to the integration tolerance)
+  const DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.5, true);
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  const TravelCost<DoubleGyre> cost(gyre, o);
+  const double period = 2 * M_PI / gyre.omega_rad_s;
+  long long checked = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int dj = -1; dj <= 1; ++dj) {
+        if (j + dj < 0 || j + dj > 3) continue;
+        const Vec3 a(200 * i, 200 * j, 0), b(200 * (i + 1), 200 * (j + dj), 0);
+        double last = -INFINITY;
+        for (int n = 0; n <= 200; ++n) {
+          const double t = period * n / 200;
+          const SegmentCost c = cost.fastest(a, b, t);
+          if (!c.feasible()) {
+            last = -INFINITY;
+            continue;
+          }
+          EXPECT_GE(t + c.time_s, last - 1e-9 * c.time_s) << i << " " << j << " " << n;
+          last = t + c.time_s;
+          ++checked;
+        }
+      }
+  EXPECT_GT(checked, 3000);
+}
+
+TEST(OptimalCost, EnergyLabelsEqualBruteForceAndTheSamePathForAnyThreadCount) {
+  const UniformCurrent f{Vec3(0.2, -0.5, 0)};
+  VehicleOptions o;
+  o.objective = Objective::kEnergy;
+  const TravelCost<UniformCurrent> cost(f, o);
+  Problem p(Index3(7, 5, 1), Vec3(150, 100, 10), Index3(0, 1, 0), Index3(6, 3, 0), 1);
+  const LabelPlanResult e = planOptimalTravel(p.graph, cost);
+  long long paths = 0;
+  const double brute = bruteForce(
+      p.graph,
+      [&](int a, int b, double x) {
+        return x + cost.value(cost.segment(p.graph.position(a), p.graph.position(b), 0));
+      },
+      0.0, paths);
+  EXPECT_EQ(e.label, brute);
+  // threads
+  Problem big1(Index3(40, 30, 5), Vec3(50, 40, 5), Index3(0, 4, 1), Index3(39, 25, 3), 2, 0.1, 7,
+               1);
+  Problem big2(Index3(40, 30, 5), Vec3(50, 40, 5), Index3(0, 4, 1), Index3(39, 25, 3), 2, 0.1, 7,
+               2);
+  const RankineVortex vortex{Vec3(1000, 600, 0), 300, 0.6};
+  VehicleOptions t;
+  const TravelCost<RankineVortex> cv(vortex, t);
+  const LabelPlanResult r1 = planOptimalTravel(big1.graph, cv),
+                        r2 = planOptimalTravel(big2.graph, cv);
+  ASSERT_EQ(r1.plan.status, Status::kSuccess);
+  EXPECT_EQ(r1.label, r2.label);
+  EXPECT_EQ(r1.plan.positions, r2.plan.positions);
+}
+
+TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
+  const UniformCurrent f{Vec3(0, 2.0, 0)};  // a cross current twice the vehicle's speed
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  const TravelCost<UniformCurrent> cost(f, o);
+  Problem p(Index3(6, 5, 1), Vec3(100, 100, 10), Index3(0, 1, 0), Index3(5, 3, 0), 1);
+  const LabelPlanResult r = planOptimalTravel(p.graph, cost);
+  EXPECT_EQ(r.plan.status, Status::kNoPath);
+  EXPECT_NE(r.plan.message.find("current"), std::string::npos) << r.plan.message;
+  EXPECT_GT(r.infeasible_edges, 0);
+  // energy in a time-varying field is refused, not approximated silently
+  VehicleOptions e;
+  e.objective = Objective::kEnergy;
+  const TidalCurrent tide;
+  EXPECT_THROW(planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, e)), InvalidInput);
+}
+
+}  // namespace
