@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "currents_cli.hpp"  // issue 21
 #include "iaco3d/iaco3d.hpp"
 #include "map_sources.hpp"
 
@@ -43,6 +44,7 @@ struct Args {
   iaco3d::MapSourceOptions map;      ///< the file and every map source's options
   iaco3d::RequestOptions request;    ///< planner options, refinement and vehicle limits
   std::string boundsMin, boundsMax;  ///< OctoMap planning region (default: the tree's known box)
+  iaco3d::CurrentsCli currents;      ///< --currents and the vehicle (issue 21, currents_cli.hpp)
 };
 
 /// Parses "a,b,c" into three numbers; throws InvalidInput naming the option.
@@ -450,6 +452,7 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
     printRun(r, o.runs[r], o.optimum.length_m);
   }
   doc["summary"] = summaryJson(o);
+  if (a.currents.enabled()) iaco3d::reportCurrents(a.currents, m, o, doc);  // issue 21
   const Json& s = doc["summary"];
   if (!s["mean_length_m"].is_null())
     std::printf(
@@ -488,6 +491,7 @@ int run(Args a) {
   const iaco3d::PlanRequest req = buildRequest(a);
   if (!a.json.empty()) checkWritable(a.json);
   const iaco3d::LoadedMap m = iaco3d::loadMap(a.map);
+  iaco3d::loadCurrents(a.currents, m);  // issue 21: refused before any planning
   const iaco3d::ProgressCallback progress = terminalProgress();
   const iaco3d::PlanOutcome o = iaco3d::visitMap(m, [&](const auto& map, const auto& lattice) {
     return iaco3d::planRequest(map, lattice, req, a.request, iaco3d::Termination(), progress);
@@ -527,6 +531,9 @@ int main(int argc, char** argv) {
       ->default_str("default");
   visitOptions(a.request.planner, a.map, a.request.refine,
                [&app](auto& value, const iaco3d::FieldInfo& f) { addTableOption(app, value, f); });
+  iaco3d::addCurrentsFlags(app, a.currents, [&app](auto& value, const iaco3d::FieldInfo& f) {
+    addTableOption(app, value, f);
+  });
   app.add_option("--bounds-min", a.boundsMin,
                  "OctoMap maps: planning region corner XMIN,YMIN,ZMIN [m] (default: the tree's "
                  "known box)");

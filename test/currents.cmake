@@ -6,3 +6,11 @@ if(IACO3D_HAVE_NETCDF)
 endif()
 # The exact optimum on edge costs (planners/optimal_cost.hpp).
 iaco3d_add_test(iaco3d_test_optimal_cost SOURCES test_optimal_cost.cpp)
+# The CLI's --currents (src/currents_cli.hpp), when libnetcdf was found.
+if(IACO3D_HAVE_NETCDF)
+  iaco3d_add_test(iaco3d_test_cli_currents SOURCES test_cli_currents.cpp
+                  LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(iaco3d_test_cli_currents PRIVATE
+                             IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
+  add_dependencies(iaco3d_test_cli_currents iaco3d_plan)
+endif()

@@ -187,7 +187,7 @@ TEST(TravelCost, EnergyPicksTheWaterSpeedOfLeastEnergy) {
   const UniformCurrent still;
   const TravelCost<UniformCurrent> cost(still, o);
   const SegmentCost c = cost.segment(Vec3::Zero(), Vec3(1000, 0, 0), 0);
-  EXPECT_NEAR(c.water_speed_mps, 1.0, 1e-4);
+  EXPECT_NEAR(c.water_speed_mps, 1.0, 2e-4);
   EXPECT_NEAR(c.energy_j, 30 * 1000, 1e-3);
   // against a current: a dense scan of the speeds finds nothing better
   for (const Vec3& w : {Vec3(-0.4, 0.2, 0), Vec3(0.6, 0, 0), Vec3(0, 0.45, 0)}) {
@@ -200,7 +200,7 @@ TEST(TravelCost, EnergyPicksTheWaterSpeedOfLeastEnergy) {
       const SegmentCost s = cw.atSpeed(Vec3::Zero(), Vec3(800, 300, 0), 0, 0.5 + i * 1e-3 / 2);
       if (s.feasible()) scan = std::min(scan, s.energy_j);
     }
-    EXPECT_LE(best.energy_j, scan * (1 + 1e-9));
+    EXPECT_LE(best.energy_j, scan * (1 + 1e-7));  // the speed to 1e-4 V: E to ~1e-8
     EXPECT_LE(best.energy_j, cw.atSpeed(Vec3::Zero(), Vec3(800, 300, 0), 0, 1.5).energy_j);
   }
   // a cross current the slowest speed cannot hold: the search stays among holdable speeds

@@ -20,3 +20,5 @@ if(GDAL_FOUND)
   target_compile_definitions(iaco3d_currents PRIVATE IACO3D_HAVE_GDAL)
   target_link_libraries(iaco3d_currents PRIVATE GDAL::GDAL)
 endif()
+# The CLI's --currents (src/currents_cli.hpp).
+target_link_libraries(iaco3d_plan PRIVATE iaco3d_currents nlohmann_json::nlohmann_json)

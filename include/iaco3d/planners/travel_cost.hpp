@@ -45,6 +45,17 @@ enum class Objective : std::uint8_t {
   kEnergy = 3,  ///< joules: hotel + propulsion, water speed chosen per segment
 };
 
+/// The objective's name (the options table's choice).
+inline const char* toString(Objective o) {
+  switch (o) {
+    case Objective::kAuto: return "auto";
+    case Objective::kLength: return "length";
+    case Objective::kTime: return "time";
+    case Objective::kEnergy: return "energy";
+  }
+  return "unknown";
+}
+
 /// What a segment that meets "no information" (a fill value, or outside the field's time) gets.
 enum class UnknownCurrent : std::uint8_t {
   kInfeasible = 0,  ///< the vehicle does not enter water it knows nothing about (default)
@@ -244,8 +255,13 @@ class TravelCost {
     return atSpeed(a, b, t0, o_.speed_mps);
   }
 
+  /// The golden-section search stops when the speed is known to this fraction of speed_mps:
+  /// E is flat at its minimum, so E is then within ~1e-8 of the least (about 20 integrations of
+  /// the segment, against 1 for the time objective).
+  static constexpr double kSpeedResolution = 1e-4;
+
   /// The segment at the water speed in [speed_min_mps, speed_mps] of least energy
-  /// (golden-section search; both ends compared).
+  /// (golden-section search to kSpeedResolution; both ends compared).
   SegmentCost leastEnergy(const Vec3& a, const Vec3& b, double t0) const {
     double lo = o_.speed_min_mps, hi = o_.speed_mps;
     SegmentCost best = atSpeed(a, b, t0, hi);
@@ -257,7 +273,7 @@ class TravelCost {
     constexpr double g = 0.6180339887498949;
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
     SegmentCost c1 = atSpeed(a, b, t0, x1), c2 = atSpeed(a, b, t0, x2);
-    for (int i = 0; i < 60 && hi - lo > 1e-6 * o_.speed_mps; ++i) {
+    for (int i = 0; i < 60 && hi - lo > kSpeedResolution * o_.speed_mps; ++i) {
       if (c1.energy_j <= c2.energy_j) {  // an infeasible (inf) speed loses
         hi = x2;
         x2 = x1;

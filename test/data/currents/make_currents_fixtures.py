@@ -164,3 +164,24 @@ data:
   x = 0, 10; y = 0, 10; time = 5, 5; u = {eight}; v = {eight};
 }}
 """)
+
+# --- an eastward jet over the bundled shelf grid (data/a_flat_shelf_21x21.asc, metres, no CRS):
+# u = 0.8 exp(-((y - 5418000) / 4000)^2) m/s, steady and depth-averaged, for the CLI test ---
+import math  # noqa: E402
+
+SX = [270000.0 + 2500.0 * i for i in range(21)]
+SY = [5390000.0 + 2500.0 * j for j in range(21)]
+su = [0.8 * math.exp(-(((y - 5418000.0) / 4000.0) ** 2)) for y in SY for x in SX]
+write("shelf_jet.nc", f"""netcdf shelf_jet {{
+dimensions: y = {len(SY)}; x = {len(SX)};
+variables:
+  double y(y); y:units = "m"; y:standard_name = "projection_y_coordinate";
+  double x(x); x:units = "m"; x:standard_name = "projection_x_coordinate";
+  float u(y, x); u:units = "m/s"; u:standard_name = "eastward_sea_water_velocity";
+  float v(y, x); v:units = "m/s"; v:standard_name = "northward_sea_water_velocity";
+data:
+  y = {values(SY)}; x = {values(SX)};
+  u = {values(su)};
+  v = {values([0.0] * len(su))};
+}}
+""")
