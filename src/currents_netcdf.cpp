@@ -25,6 +25,8 @@
 #ifdef IACO3D_HAVE_GDAL
 #include <cpl_error.h>
 #include <ogr_spatialref.h>
+
+#include "gdal_crs.hpp"
 #endif
 
 namespace iaco3d {
@@ -479,20 +481,6 @@ double horizontalFactor(const Reader& r, const Dim& d) {
                 "': allowed metres (m, km) of a projected CRS or degrees of longitude/latitude");
 }
 
-#ifdef IACO3D_HAVE_GDAL
-std::string crsLabelOf(const OGRSpatialReference& srs) {
-  OGRSpatialReference s(srs);
-  const char* name = s.GetAuthorityName(nullptr);
-  if (!name) {
-    s.AutoIdentifyEPSG();
-    name = s.GetAuthorityName(nullptr);
-  }
-  const char* code = s.GetAuthorityCode(nullptr);
-  if (name && code) return std::string(name) + ":" + code;
-  return detail::printable(s.GetName() ? s.GetName() : "unnamed CRS", 120);
-}
-#endif
-
 /// The CRS a projected file states through grid_mapping ("" when none).
 std::string projectedCrs(const Reader& r, int uvar) {
   const auto gm = r.text(uvar, "grid_mapping");
@@ -503,7 +491,7 @@ std::string projectedCrs(const Reader& r, int uvar) {
   for (const char* att : {"crs_wkt", "spatial_ref"})
     if (const auto wkt = r.text(v, att)) {
       OGRSpatialReference s;
-      if (s.importFromWkt(wkt->c_str()) == OGRERR_NONE) return crsLabelOf(s);
+      if (s.importFromWkt(wkt->c_str()) == OGRERR_NONE) return detail::crsLabel(s);
     }
 #endif
   return detail::printable(r.text(v, "grid_mapping_name").value_or(*gm), 80);

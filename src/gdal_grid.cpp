@@ -14,6 +14,8 @@
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <ogr_spatialref.h>
+
+#include "gdal_crs.hpp"
 #endif
 
 namespace iaco3d {
@@ -46,18 +48,7 @@ Dataset openRaster(const std::string& path) {
   return ds;
 }
 
-/// "EPSG:32610" when the CRS has (or can be matched to) an EPSG code, else its name.
-std::string crsLabel(const OGRSpatialReference& srs) {
-  OGRSpatialReference s(srs);
-  const char* name = s.GetAuthorityName(nullptr);
-  if (!name) {
-    s.AutoIdentifyEPSG();
-    name = s.GetAuthorityName(nullptr);
-  }
-  const char* code = s.GetAuthorityCode(nullptr);
-  if (name && code) return std::string(name) + ":" + code;
-  return detail::printable(s.GetName() ? s.GetName() : "unnamed CRS", 120);
-}
+using detail::crsLabel;  // gdal_crs.hpp
 
 /// A projected or local CRS in metres.
 bool isMetric(const OGRSpatialReference& srs) {

@@ -63,6 +63,15 @@ double bruteForce(const SearchGraph& g, Relax&& relax, double start, long long& 
   return best;
 }
 
+/// The arrival-time relaxation of planOptimalTravel, written here for the brute force.
+template <class Field>
+auto arrival(const SearchGraph& g, const TravelCost<Field>& cost) {
+  return [&g, &cost](int a, int b, double t) {
+    const SegmentCost c = cost.fastest(g.position(a), g.position(b), t);
+    return c.feasible() ? t + c.time_s : INFINITY;
+  };
+}
+
 TEST(OptimalCost, LengthLabelsReproducePlanOptimalBitForBit) {
   for (std::uint64_t salt : {1u, 2u, 3u}) {
     Problem p(Index3(30, 17, 6), Vec3(10, 8, 3), Index3(0, 3, 1), Index3(29, 12, 4), 2, 0.1, salt);
@@ -88,13 +97,7 @@ TEST(OptimalCost, SteadyTravelTimesEqualBruteForceAndBeatTheShortestPathsTime) {
   const LabelPlanResult fast = planOptimalTravel(p.graph, cost);
   ASSERT_EQ(fast.plan.status, Status::kSuccess);
   long long paths = 0;
-  const double brute = bruteForce(
-      p.graph,
-      [&](int a, int b, double t) {
-        const SegmentCost c = cost.fastest(p.graph.position(a), p.graph.position(b), t);
-        return c.feasible() ? t + c.time_s : INFINITY;
-      },
-      0.0, paths);
+  const double brute = bruteForce(p.graph, arrival(p.graph, cost), 0.0, paths);
   EXPECT_GT(paths, 300);
   EXPECT_EQ(fast.label, brute);
   // its labels are the ETAs of travelAlong
@@ -137,13 +140,7 @@ TEST(OptimalCost, ArrivalTimesInTheUnsteadyDoubleGyreEqualBruteForce) {
         Problem p(Index3(7, 4, 1), Vec3(200, 200, 10), Index3(0, sy, 0), Index3(6, gy, 0), 1);
         const LabelPlanResult dp = planOptimalTravel(p.graph, cost);
         long long paths = 0;
-        const double brute = bruteForce(
-            p.graph,
-            [&](int a, int b, double t) {
-              const SegmentCost c = cost.fastest(p.graph.position(a), p.graph.position(b), t);
-              return c.feasible() ? t + c.time_s : INFINITY;
-            },
-            depart, paths);
+        const double brute = bruteForce(p.graph, arrival(p.graph, cost), depart, paths);
         ASSERT_GT(paths, 20);
         ASSERT_EQ(dp.plan.status, Status::kSuccess);
         EXPECT_EQ(dp.label, brute) << depart << " " << sy << " " << gy;

@@ -119,15 +119,15 @@ data:
 
 
 # --- the named errors: each a minimal 2 x 2 file with one fault ---
-def bad(name, header, data):
+def bad(name, header, data, time_units="seconds since 2020-01-01", times="0, 60"):
     write(name, f"""netcdf {name[:-3]} {{
 dimensions: y = 2; x = 2; time = 2;
 variables:
   double x(x); x:units = "m"; double y(y); y:units = "m";
-  double time(time); time:units = "seconds since 2020-01-01";
+  double time(time); time:units = "{time_units}";
 {header}
 data:
-  x = 0, 10; y = 0, 10; time = 0, 60;
+  x = 0, 10; y = 0, 10; time = {times};
 {data}
 }}
 """)
@@ -144,26 +144,10 @@ bad("bad_nan.nc", 'float u(time, y, x); u:units = "m/s"; u:_FillValue = 1e20f;' 
     f"u = 0.1, NaN, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1; v = {eight};")
 bad("bad_units.nc", 'float u(time, y, x); u:units = "knots";' + good_v,
     f"u = {eight}; v = {eight};")
-write("bad_time.nc", f"""netcdf bad_time {{
-dimensions: y = 2; x = 2; time = 2;
-variables:
-  double x(x); x:units = "m"; double y(y); y:units = "m";
-  double time(time); time:units = "months since 2020-01-01";
-  {good_u} {good_v}
-data:
-  x = 0, 10; y = 0, 10; time = 0, 1; u = {eight}; v = {eight};
-}}
-""")
-write("bad_time_order.nc", f"""netcdf bad_time_order {{
-dimensions: y = 2; x = 2; time = 2;
-variables:
-  double x(x); x:units = "m"; double y(y); y:units = "m";
-  double time(time); time:units = "hours since 2020-01-01";
-  {good_u} {good_v}
-data:
-  x = 0, 10; y = 0, 10; time = 5, 5; u = {eight}; v = {eight};
-}}
-""")
+bad("bad_time.nc", good_u + " " + good_v, f"u = {eight}; v = {eight};",
+    time_units="months since 2020-01-01")
+bad("bad_time_order.nc", good_u + " " + good_v, f"u = {eight}; v = {eight};",
+    time_units="hours since 2020-01-01", times="5, 5")
 
 # --- an eastward jet over the bundled shelf grid (data/a_flat_shelf_21x21.asc, metres, no CRS):
 # u = 0.8 exp(-((y - 5418000) / 4000)^2) m/s, steady and depth-averaged, for the CLI test ---
