@@ -4,10 +4,13 @@
 Sends at least 1,000 hostile messages and service calls to a running planner -- NaN, infinite
 and huge poses, bad quaternions, unknown, empty and absurd frames, far-future and far-past stamps
 in a frame with a live transform, every kind of malformed PointCloud2, make_plan with bad
-tolerances, and bursts of goals -- then checks that
+tolerances, bursts of goals, and (from a thread of its own, all through the stress) ~load_map of
+files that are not regular files: a FIFO, /dev/zero behind .asc and .bt symlinks, /dev/urandom,
+a directory, a missing file (issue 25) -- then checks that
 
   * the planner (and, for a nodelet, its manager process) is still alive,
   * it answers a valid make_plan request and a valid goal with a path from the start to the goal,
+  * every ~load_map of a special file was refused naming it, and the map in use is the first one,
   * the process's resident memory grew by at most ~max_rss_growth_mb (default 64 MB) over the
     stress, measured from /proc/PID/status after a warm-up plan.
 
@@ -22,8 +25,10 @@ Prints the counts of what was sent and the RSS before and after.
 import math
 import os
 import random
+import shutil
 import struct
 import sys
+import tempfile
 import threading
 import time
 import unittest
@@ -38,6 +43,8 @@ from nav_msgs.msg import Odometry, Path
 from nav_msgs.srv import GetPlan, GetPlanRequest
 from sensor_msgs.msg import PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
+
+from iaco3d.srv import LoadMap, LoadMapRequest
 
 FAR_FUTURE = 4294967295
 NAN, INF = float("nan"), float("inf")
@@ -138,6 +145,36 @@ class LiveTransform(threading.Thread):
             time.sleep(0.05)
 
 
+class SpecialMapFiles(threading.Thread):
+    """Calls ~load_map with files that are not regular files, one after another, until stopped;
+    keeps every (file, reply) and the slowest reply's seconds."""
+
+    def __init__(self, ns):
+        super().__init__(daemon=True)
+        self.dir = tempfile.mkdtemp(prefix="iaco3d_stress_")
+        fifo = os.path.join(self.dir, "fifo.asc")
+        os.mkfifo(fifo)
+        self.files = [fifo, self.dir, os.path.join(self.dir, "missing.asc")]
+        for target, name in (("/dev/zero", "zero.asc"), ("/dev/zero", "zero.bt"),
+                             ("/dev/urandom", "urandom.asc"), ("/dev/null", "null.tif")):
+            os.symlink(target, os.path.join(self.dir, name))
+            self.files.append(os.path.join(self.dir, name))
+        rospy.wait_for_service(ns + "/load_map", timeout=30)
+        self.load_map = rospy.ServiceProxy(ns + "/load_map", LoadMap)
+        self.replies, self.slowest, self.stop = [], 0.0, False
+
+    def run(self):
+        while not self.stop and not rospy.is_shutdown():
+            for f in self.files:
+                t = time.time()
+                r = self.load_map(LoadMapRequest(map_file=f))
+                self.slowest = max(self.slowest, time.time() - t)
+                self.replies.append((f, r))
+
+    def cleanup(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
 class Stress(unittest.TestCase):
     def setUp(self):
         self.ns = rospy.get_param("~planner", "/iaco3d_planner")
@@ -164,10 +201,13 @@ class Stress(unittest.TestCase):
             time.sleep(0.05)
         self.live = LiveTransform()
         self.live.start()
+        self.special = SpecialMapFiles(self.ns)
         self.sent = {}
 
     def tearDown(self):
         self.live.stop = True
+        self.special.stop = True
+        self.special.cleanup()
 
     def _on(self, store):
         def cb(m):
@@ -235,6 +275,7 @@ class Stress(unittest.TestCase):
         clouds = malformed_clouds(self.goal)
         good = pose(self.goal)
         rounds = 0
+        self.special.start()
         while time.time() < end and (rounds < 3 or sum(self.sent.values()) < 1000):
             rounds += 1
             for p in hostile:  # topics: goal, start, odom
@@ -261,6 +302,10 @@ class Stress(unittest.TestCase):
                 self.pubs["goal"].publish(pose(p))
                 self._count("goal burst")
             time.sleep(0.05)
+        self.special.stop = True
+        self.special.join(timeout=10)
+        self.assertFalse(self.special.is_alive(), "a ~load_map call never returned")
+        self.sent["load_map special file"] = len(self.special.replies)
         elapsed = time.time() - t0
         self.pubs["cloud_in"].publish(xyz_cloud([]))  # clear any obstacles
         self.pubs["start"].publish(pose(self.start))
@@ -277,6 +322,17 @@ class Stress(unittest.TestCase):
         self.assertTrue(self._ends_at(plan, self.start, self.goal),
                         "make_plan does not answer a valid request after the stress")
         self.assertTrue(self._valid_plan_by_topics(), "no valid plan on ~plan after the stress")
+        # Every special file was refused at once, naming the file; the first map stays.
+        self.assertGreater(len(self.special.replies), 0)
+        first = self.special.replies[0][1].bounds.map_file
+        self.assertNotIn(first, self.special.files)
+        for f, r in self.special.replies:
+            self.assertFalse(r.success, "~load_map accepted %s" % f)
+            self.assertIn(f, r.message)
+            self.assertEqual(r.bounds.map_file, first, r.message)
+        print("ros_stress: %d ~load_map calls of special files, all refused, the slowest reply "
+              "in %.3f s" % (len(self.special.replies), self.special.slowest))
+        self.assertLess(self.special.slowest, 5.0)
         after = rss_kb(pid)
         print("ros_stress: RSS of %s (pid %d) %.1f MB before, %.1f MB after (bound +%.0f MB)" %
               (self.process_node, pid, before / 1024, after / 1024, self.max_growth_kb / 1024))

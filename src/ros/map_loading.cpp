@@ -3,6 +3,8 @@
 
 #include <cstdio>
 
+#include "iaco3d/core/files.hpp"
+
 namespace iaco3d::ros1 {
 
 MapSourceOptions mapSourceOptions(const Config& c, const std::string& file,
@@ -26,6 +28,9 @@ BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOption
     throw InvalidInput(
         "no map file given: a bathymetry grid (.asc, or a raster GDAL reads) or an OctoMap "
         "(.bt/.ot)");
+  // A FIFO would block open() for ever and /dev/zero feed an endless header token (issue 25):
+  // only a regular file (symlinks followed) reaches a reader.
+  requireRegularFile(file, "map file");
   LoadedMap m = loadMap(mapSourceOptions(c, file, raster));
   BaseMap b;
   b.lattice = std::move(m.lattice);

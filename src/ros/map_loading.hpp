@@ -30,7 +30,9 @@ struct BaseMap {
 MapSourceOptions mapSourceOptions(const Config& c, const std::string& file,
                                   const RasterOptions& raster = {});
 
-/// Loads `file` through the map-source registry with the node's map parameters.
+/// Loads `file` through the map-source registry with the node's map parameters. Anything but a
+/// regular file (after symlinks: a FIFO, a device such as /dev/zero, a directory, a socket) is
+/// refused at once, before it is opened (core/files.hpp requireRegularFile).
 /// @throw InvalidInput / MapError naming the file and the problem (the caller's map is untouched).
 BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOptions& raster = {});
 

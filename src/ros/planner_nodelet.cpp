@@ -162,6 +162,7 @@ PlannerNodelet::~PlannerNodelet() {
   wake_.notify_all();
   if (topicSpinner_) topicSpinner_->stop();
   if (serviceSpinner_) serviceSpinner_->stop();
+  if (loadMapSpinner_) loadMapSpinner_->stop();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -217,14 +218,20 @@ void PlannerNodelet::onInit() {
         guarded("~make_plan", [&] { onMakePlan(req, res); });
         return true;
       });
-  loadMapSrv_ = servicePnh_.advertiseService<iaco3d::LoadMap::Request, iaco3d::LoadMap::Response>(
+  serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
+  serviceSpinner_->start();
+
+  // ~load_map on a queue and thread of its own: make_plan answers while a map loads.
+  loadMapPnh_ = pnh_;
+  loadMapPnh_.setCallbackQueue(&loadMapQueue_);
+  loadMapSrv_ = loadMapPnh_.advertiseService<iaco3d::LoadMap::Request, iaco3d::LoadMap::Response>(
       "load_map", [this](iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {
         res.success = false;
         guarded("~load_map", [&] { onLoadMap(req, res); });
         return true;
       });
-  serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
-  serviceSpinner_->start();
+  loadMapSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &loadMapQueue_);
+  loadMapSpinner_->start();
 
   topicPnh_ = pnh_;
   topicPnh_.setCallbackQueue(&topicQueue_);

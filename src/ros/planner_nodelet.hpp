@@ -22,9 +22,10 @@
 //
 // Threads: topic callbacks only store inputs and hand a request to the worker through a
 // one-slot mailbox (a newer request replaces an unstarted one and cancels the running one), so
-// they never wait for a plan. The worker also rebuilds the lattice when a cloud arrives. Topics
-// and the service each have their own callback queue and spinner thread; the service plans
-// synchronously in its thread.
+// they never wait for a plan. The worker also rebuilds the lattice when a cloud arrives. The
+// topics, make_plan and load_map each have their own callback queue and spinner thread: make_plan
+// plans synchronously in its thread, and load_map reads and builds the new map in its own, beside
+// planning, swapping it in only when it is complete (a refused file leaves the map in place).
 #pragma once
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
@@ -178,13 +179,14 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::shared_ptr<const AnyMap> base_;          // the static map from ~map_file
   Lattice baseLattice_;                         // its lattice, before any ~cloud_in obstacles
   std::shared_ptr<const AnySourceMap> source_;  // the same map by type, for ~map_markers
-  ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_;
-  // Own callback queues and spinners for the topics and the service: the service may plan for a
-  // while without delaying goals, and nothing goes through the nodelet's queue, which (nodelet
-  // 1.10, ros/nodelet_core#106/#108) can lose a subscriber for good when a message arrives
-  // before onInit() has returned.
-  ros::CallbackQueue topicQueue_, serviceQueue_;
-  std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_;
+  ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_, loadMapPnh_;
+  // Own callback queues and spinners for the topics, make_plan and load_map: make_plan may plan
+  // for a while without delaying goals, a map that takes long to load never delays make_plan or
+  // the topics (issue 25), and nothing goes through the nodelet's queue, which (nodelet 1.10,
+  // ros/nodelet_core#106/#108) can lose a subscriber for good when a message arrives before
+  // onInit() has returned.
+  ros::CallbackQueue topicQueue_, serviceQueue_, loadMapQueue_;
+  std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_, loadMapSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
   ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_, boundsPub_;
   ros::ServiceServer planSrv_, loadMapSrv_;

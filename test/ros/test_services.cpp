@@ -14,11 +14,14 @@
 #include <nav_msgs/GetPlan.h>
 #include <ros/ros.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -391,6 +394,83 @@ TEST_F(Services, LoadMapRefusesABadFileAndKeepsTheMap) {
   const auto st = makePlan(kShelfStart, kShelfGoal);
   ASSERT_TRUE(st);
   EXPECT_EQ(value(*st, "status"), "success") << st->message;
+}
+
+/// Calls make_plan on the shelf pair in a thread; the seconds it took to answer, or nullopt when
+/// no answer came within `bound` seconds (the call is then left to finish in the background).
+std::optional<double> timedMakePlan(const std::string& ns, double bound) {
+  auto done = std::make_shared<std::atomic<bool>>(false);
+  auto ok = std::make_shared<std::atomic<bool>>(false);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::thread([ns, done, ok] {
+    nav_msgs::GetPlan srv;
+    srv.request.start = pose(kShelfStart), srv.request.goal = pose(kShelfGoal);
+    *ok = ros::service::call(ns + "/make_plan", srv) && srv.response.plan.poses.size() >= 2;
+    *done = true;
+  }).detach();
+  if (!waitFor([&] { return done->load(); }, bound)) return std::nullopt;
+  if (!*ok) return std::nullopt;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Issue 25: a FIFO blocked ~load_map in open() for ever, and with it make_plan (one service
+// queue); /dev/zero fed the ESRI header reader an endless token (2.9 GB in 12 s). Each is
+// refused at once, and a make_plan issued at the same time is answered within its normal time.
+TEST_F(Services, LoadMapRefusesSpecialFilesWhileMakePlanAnswers) {
+  double normal = 0;  // the slowest of three make_plan calls with nothing else going on
+  for (int n = 0; n < 3; ++n) {
+    const std::optional<double> t = timedMakePlan(ns_, 10);
+    ASSERT_TRUE(t) << "make_plan does not answer on the shelf";
+    normal = std::max(normal, *t);
+  }
+  const double bound = std::max(0.5, 3 * normal);
+  const iaco3d::MapBounds before = lastBounds();
+  const std::string dir = "/tmp/iaco3d_services_special_" + std::to_string(getpid());
+  ASSERT_EQ(mkdir(dir.c_str(), 0700), 0) << dir;
+  const std::string fifo = dir + "/fifo.asc", zeroAsc = dir + "/zero.asc",
+                    zeroBt = dir + "/zero.bt";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  ASSERT_EQ(symlink("/dev/zero", zeroAsc.c_str()), 0);
+  ASSERT_EQ(symlink("/dev/zero", zeroBt.c_str()), 0);
+  struct Special {
+    std::string file, named;  // what the refusal must name
+  };
+  for (const Special& f : {Special{fifo, "FIFO"}, Special{zeroAsc, "character device"},
+                           Special{zeroBt, "character device"}, Special{dir, "directory"}}) {
+    auto answered = std::make_shared<std::atomic<bool>>(false);
+    auto reply = std::make_shared<iaco3d::LoadMap::Response>();
+    std::thread load([this, f, answered, reply] {
+      iaco3d::LoadMap srv;
+      srv.request.map_file = f.file;
+      if (ros::service::call(ns_ + "/load_map", srv)) *reply = srv.response;
+      *answered = true;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the load is under way
+    const std::optional<double> t = timedMakePlan(ns_, bound);
+    EXPECT_TRUE(t) << "make_plan unanswered for " << bound << " s (normal " << normal
+                   << " s) while ~load_map reads " << f.file;
+    const bool refused = waitFor([&] { return answered->load(); }, 5);
+    if (!refused && f.named == "FIFO") {  // a reader blocked in open(): let it go
+      const int fd = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) close(fd);
+    }
+    if (refused || waitFor([&] { return answered->load(); }, 5))
+      load.join();
+    else
+      load.detach();  // still reading (/dev/zero without the check): the node's memory grows
+    ASSERT_TRUE(refused) << "~load_map of " << f.file << " not answered within 5 s";
+    EXPECT_FALSE(reply->success) << f.file;
+    EXPECT_NE(reply->message.find(f.file), std::string::npos) << reply->message;
+    EXPECT_NE(reply->message.find(f.named), std::string::npos) << reply->message;
+    EXPECT_EQ(reply->bounds.map_file, before.map_file) << "the current map must stay";
+  }
+  std::remove(fifo.c_str()), std::remove(zeroAsc.c_str()), std::remove(zeroBt.c_str());
+  rmdir(dir.c_str());
+  // The map in place is the one before: the shelf still plans.
+  const auto st = makePlan(kShelfStart, kShelfGoal);
+  ASSERT_TRUE(st);
+  EXPECT_EQ(value(*st, "status"), "success") << st->message;
+  EXPECT_EQ(lastBounds().map_file, before.map_file);
 }
 
 TEST_F(Services, LoadMapReplacesTheMapAndPlansOnIt) {
