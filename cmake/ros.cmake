@@ -12,15 +12,17 @@ set(CMAKE_INSTALL_INCLUDEDIR include)
 
 set(IACO3D_ROS_COMPONENTS
   roscpp nodelet pluginlib geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs
-  tf2 tf2_ros tf2_eigen std_msgs diagnostic_updater dynamic_reconfigure)
+  tf2 tf2_ros tf2_eigen std_msgs diagnostic_updater dynamic_reconfigure actionlib actionlib_msgs)
 find_package(catkin REQUIRED COMPONENTS ${IACO3D_ROS_COMPONENTS} message_generation)
 
-# The package's own interfaces: ~map_bounds (msg/MapBounds.msg) and ~load_map (srv/LoadMap.srv);
-# gencpp and genpy generate them (C++ headers iaco3d/MapBounds.h, iaco3d/LoadMap.h; the Python
-# modules rostopic and rosservice need).
+# The package's own interfaces: ~map_bounds (msg/MapBounds.msg), ~load_map (srv/LoadMap.srv) and
+# ~plan_path (action/PlanPath.action); gencpp and genpy generate them (C++ headers
+# iaco3d/MapBounds.h, iaco3d/LoadMap.h, iaco3d/PlanPathAction.h; the Python modules rostopic,
+# rosservice and actionlib's clients need).
 add_message_files(FILES MapBounds.msg)
 add_service_files(FILES LoadMap.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+add_action_files(FILES PlanPath.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
 
 # The core is header-only: other catkin packages get its include path and no library
 # (scripts/ros_test.sh tells catkin_lint that missing_export_lib is intended).
@@ -113,6 +115,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(iaco3d_map_markers_tests iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(iaco3d_map_markers_tests SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   add_dependencies(iaco3d_map_markers_tests planner_node iaco3d_nodelet)
+  # ~plan_path: every outcome code, cancel within 0.1 s in each stage of a 1e6-node request.
+  add_rostest(test/ros/plan_path.test DEPENDENCIES planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.

@@ -24,6 +24,10 @@ $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-
 $APT ros-message-generation ros-message-runtime python3-gencpp python3-genmsg python3-genpy \
   ros-std-msgs ros-geometry-msgs libstd-msgs-dev \
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+# ~plan_path (actionlib): the C++ server, the Python client of the rostests, and the definitions
+# of actionlib_msgs and nav_msgs the action's generated messages include.
+$APT libactionlib-dev python3-actionlib libactionlib-msgs-dev python3-actionlib-msgs \
+  ros-actionlib-msgs ros-nav-msgs
 # RViz and its screenshot (scripts/rviz_snapshot.sh): rviz under Xvfb (xvfb-run needs xauth), the
 # screen grab (python3-pil's ImageGrab over XCB), rospy and tf2 for the script's client.
 $APT rviz xvfb xauth python3-pil python3-rospy python3-tf2-ros python3-yaml

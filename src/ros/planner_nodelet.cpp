@@ -95,14 +95,13 @@ double latticeDiagonal(const LatticeGeometry& g) {
   return (g.spacing.array() * (g.shape - 1).cast<double>().array()).matrix().norm();
 }
 
-/// make_plan's tolerance [m], checked: finite, >= 0 and at most the lattice's diagonal.
-/// @throw InvalidInput naming the value and the allowed range.
-double checkTolerance(float tolerance, const LatticeGeometry& g) {
+/// make_plan's or plan_path's tolerance [m], checked: finite, >= 0 and at most the lattice's
+/// diagonal. @throw InvalidInput naming the value and the allowed range.
+double checkTolerance(double tolerance, const LatticeGeometry& g) {
   const double diag = latticeDiagonal(g);
   if (!(tolerance >= 0) || !(tolerance <= diag))
-    throw InvalidInput("make_plan tolerance " + detail::str(tolerance) +
-                       " m is not allowed: allowed 0 .. " + detail::str(diag) +
-                       " m (the diagonal of the lattice)");
+    throw InvalidInput("tolerance " + detail::str(tolerance) + " m is not allowed: allowed 0 .. " +
+                       detail::str(diag) + " m (the diagonal of the lattice)");
   return tolerance;
 }
 
@@ -141,6 +140,40 @@ geometry_msgs::Quaternion alongDirection(const Vec3& d) {
   return q;
 }
 
+/// plan_path's per-request overrides, checked: "" when allowed (the time limit, > 0, goes into
+/// timeLimit), else why not, naming the field, its value and what is allowed.
+std::string checkOverrides(const iaco3d::PlanPathGoal& g, double& timeLimit) {
+  if (!(g.time_limit_s >= 0))
+    return "time_limit_s = " + detail::str(g.time_limit_s) +
+           " is not allowed: allowed 0 (the node's time_limit) or seconds > 0 (inf: no limit)";
+  timeLimit = g.time_limit_s;
+  const std::string noCurrents =
+      " (travel time and energy need ocean currents, which this planner does not model yet)";
+  if (!g.objective.empty() && g.objective != "length")
+    return "objective '" + g.objective +
+           "' is not available: allowed '' or 'length' (the shortest path)" + noCurrents;
+  if (g.speed_mps != 0)
+    return "speed_mps = " + detail::str(g.speed_mps) + " is not allowed: allowed 0" + noCurrents;
+  return "";
+}
+
+/// The PlanPath result's outcome code of a status name (Outcome::status).
+std::uint32_t outcomeCode(const std::string& status) {
+  using R = iaco3d::PlanPathResult;
+  static const std::pair<RequestStatus, std::uint32_t> kCodes[] = {
+      {RequestStatus::kSuccess, R::SUCCESS},
+      {RequestStatus::kTimedOut, R::TIMED_OUT},
+      {RequestStatus::kCancelled, R::CANCELLED},
+      {RequestStatus::kNoPath, R::NO_PATH},
+      {RequestStatus::kLimitsUnmet, R::LIMITS_UNMET},
+      {RequestStatus::kInvalidStart, R::INVALID_START},
+      {RequestStatus::kInvalidGoal, R::INVALID_GOAL},
+      {RequestStatus::kInvalidRequest, R::INVALID_REQUEST}};
+  for (const auto& [s, code] : kCodes)
+    if (status == toString(s)) return code;
+  return R::INTERNAL_ERROR;  // "error": an exception inside the planner (e.g. out of memory)
+}
+
 diagnostic_msgs::KeyValue kv(const std::string& k, const std::string& v) {
   diagnostic_msgs::KeyValue x;
   x.key = k;
@@ -157,12 +190,14 @@ geometry_msgs::Point point(const Vec3& v) {
 }  // namespace
 
 PlannerNodelet::~PlannerNodelet() {
-  stop_ = true;  // first: a running plan (worker or service) stops at its next iteration
+  stop_ = true;  // first: a running plan (worker, service, action) stops at its next iteration
   ++generation_;
   wake_.notify_all();
+  if (planPath_) planPath_->shutdown();  // joins the action's execute thread
   if (topicSpinner_) topicSpinner_->stop();
   if (serviceSpinner_) serviceSpinner_->stop();
   if (loadMapSpinner_) loadMapSpinner_->stop();
+  if (actionSpinner_) actionSpinner_->stop();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -232,6 +267,28 @@ void PlannerNodelet::onInit() {
       });
   loadMapSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &loadMapQueue_);
   loadMapSpinner_->start();
+
+  // ~plan_path: the action server plans in its own execute thread; its goal and cancel topics
+  // go through a queue of their own, so a cancel reaches the running plan at once.
+  actionPnh_ = pnh_;
+  actionPnh_.setCallbackQueue(&actionQueue_);
+  planPath_ = std::make_unique<actionlib::SimpleActionServer<iaco3d::PlanPathAction>>(
+      actionPnh_, "plan_path",
+      [this](const iaco3d::PlanPathGoalConstPtr& g) {
+        guarded("~plan_path", [&] { onPlanPath(g); });
+        if (planPath_->isActive()) {  // onPlanPath threw before it could answer
+          iaco3d::PlanPathResult res;
+          res.outcome = iaco3d::PlanPathResult::INTERNAL_ERROR;
+          res.status = "error";
+          res.message = "~plan_path failed: see ~status";
+          planPath_->setAborted(res, res.message);
+        }
+      },
+      false);
+  planPath_->registerPreemptCallback([this] { planPathCancel_ = true; });
+  planPath_->start();
+  actionSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &actionQueue_);
+  actionSpinner_->start();
 
   topicPnh_ = pnh_;
   topicPnh_.setCallbackQueue(&topicQueue_);
@@ -538,7 +595,8 @@ void PlannerNodelet::workerLoop() {
 }
 
 Outcome PlannerNodelet::solve(const World& w, const Request& r,
-                              const std::function<bool()>& keepGoing) const {
+                              const std::function<bool()>& keepGoing,
+                              const ProgressCallback& progress) const {
   // make_plan's tolerance applies to both ends (checkTolerance bounds it by the lattice).
   const PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance),
                             1};
@@ -548,10 +606,14 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     std::lock_guard<std::mutex> lk(mutex_);  // dynamic_reconfigure may change them
     options = RequestOptions{cfg_.planner, cfg_.refine};
   }
+  if (r.time_limit_s > 0) options.planner.colony.time_limit_s = r.time_limit_s;  // plan_path
   const PlannerDiagnostics::Scope running(diagnostics_.get(), r.origin);
   o.plan = planRequest(*w.map, w.lattice, request, options,
                        Termination([keepGoing] { return !keepGoing(); }, kInf),
-                       [this](const Progress& p) { diagnostics_->progress(p); });
+                       [this, &progress](const Progress& p) {
+                         diagnostics_->progress(p);
+                         if (progress) progress(p);
+                       });
   o.status = toString(o.plan.status);
   o.message = o.plan.message;
   // The core's messages give positions in grid_frame, the coordinates it plans in: say so.
@@ -608,9 +670,10 @@ void PlannerNodelet::choosePath(Outcome& o) const {
 }
 
 Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
-                                    const std::function<bool()>& keepGoing) const {
+                                    const std::function<bool()>& keepGoing,
+                                    const ProgressCallback& progress) const {
   try {
-    return solve(w, r, keepGoing);
+    return solve(w, r, keepGoing, progress);
   } catch (const std::exception& e) {  // e.g. out of memory on a huge lattice: report, go on
     Outcome o;
     o.status = "error";
@@ -637,7 +700,8 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
   return path;
 }
 
-void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
+diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, const Request& r,
+                                                          bool planTopic) {
   if (planTopic) {
     lastPath_ = toPath(o.path, ros::Time::now(), r.goal_orientation);
     lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
@@ -697,6 +761,7 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
     NODELET_INFO("%s (%s)", st.message.c_str(), r.origin.c_str());
   else
     NODELET_WARN("%s (%s)", st.message.c_str(), r.origin.c_str());
+  return st;
 }
 
 void PlannerNodelet::publishRejection(const std::string& status, const std::string& message,
@@ -711,6 +776,35 @@ void PlannerNodelet::publishRejection(const std::string& status, const std::stri
   publish(o, r, replaces);
 }
 
+bool PlannerNodelet::readEnds(const geometry_msgs::PoseStamped* start,
+                              const geometry_msgs::PoseStamped& goal, double tolerance,
+                              const char* toleranceStatus, const World& w, Request& r,
+                              Outcome& o) const {
+  try {
+    r.tolerance = checkTolerance(tolerance, w.lattice.geometry());
+  } catch (const InvalidInput& e) {
+    o.status = toleranceStatus, o.message = r.origin + " " + e.what();
+    return false;
+  }
+  try {
+    r.start =
+        start ? toPlanningFrame(start->header.frame_id, start->header.stamp, start->pose, "start")
+                    .position
+              : robotPose((r.origin + "'s start").c_str()).position;
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_start", o.message = e.what();
+    return false;
+  }
+  try {
+    const GridPose g = toPlanningFrame(goal.header.frame_id, goal.header.stamp, goal.pose, "goal");
+    r.goal = g.position, r.goal_orientation = g.orientation;
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_goal", o.message = e.what();
+    return false;
+  }
+  return true;
+}
+
 bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
   Request r;
   r.origin = "make_plan";
@@ -720,35 +814,81 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
     std::lock_guard<std::mutex> lk(mutex_);
     w = world_;
   }
-  try {
-    r.tolerance = checkTolerance(req.tolerance, w->lattice.geometry());
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_goal", o.message = e.what();
-  }
   // move_base's convention: a start with an empty frame is no start; the robot's pose from tf.
-  if (o.status.empty()) try {
-      r.start = req.start.header.frame_id.empty()
-                    ? robotPose("make_plan's start (its frame is empty)").position
-                    : toPlanningFrame(req.start.header.frame_id, req.start.header.stamp,
-                                      req.start.pose, "start")
-                          .position;
-    } catch (const InvalidInput& e) {
-      o.status = "invalid_start", o.message = e.what();
-    }
-  if (o.status.empty()) {
-    try {
-      const GridPose g =
-          toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp, req.goal.pose, "goal");
-      r.goal = g.position, r.goal_orientation = g.orientation;
-    } catch (const InvalidInput& e) {
-      o.status = "invalid_goal", o.message = e.what();
-    }
-  }
-  if (o.status.empty()) o = solveSafely(*w, r, [this] { return !stop_; });
+  const bool robot = req.start.header.frame_id.empty();
+  if (readEnds(robot ? nullptr : &req.start, req.goal, req.tolerance, "invalid_goal", *w, r, o))
+    o = solveSafely(*w, r, [this] { return !stop_; });
   res.plan = toPath(o.path, ros::Time::now(), r.goal_orientation);  // what ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
+}
+
+void PlannerNodelet::onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal) {
+  planPathCancel_ = false;  // then a preempt that came before this call still counts:
+  if (planPath_->isPreemptRequested()) planPathCancel_ = true;
+  Request r;
+  r.origin = "plan_path";
+  Outcome o;
+  std::shared_ptr<const World> w;
+  double nodeTimeLimit;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    w = world_;
+    nodeTimeLimit = cfg_.planner.colony.time_limit_s;
+  }
+  const std::string bad = checkOverrides(*goal, r.time_limit_s);
+  if (!bad.empty())
+    o.status = toString(RequestStatus::kInvalidRequest), o.message = bad;
+  else if (readEnds(goal->use_start_pose ? &goal->start_pose : nullptr, goal->target_pose,
+                    goal->tolerance, toString(RequestStatus::kInvalidRequest), *w, r, o)) {
+    // Feedback at every stage change and at most every 50 ms within a stage.
+    const double limit = r.time_limit_s > 0 ? r.time_limit_s : nodeTimeLimit;
+    std::optional<Stage> lastStage;
+    double lastSent = -1;
+    const auto feedback = [&](const Progress& p) {
+      if (lastStage == p.stage && p.elapsed_s - lastSent < 0.05) return;
+      lastStage = p.stage, lastSent = p.elapsed_s;
+      iaco3d::PlanPathFeedback f;
+      f.stage = toString(p.stage);
+      f.iteration = p.iteration, f.iterations = p.iterations;
+      f.best_length_m = p.best_m, f.elapsed_s = p.elapsed_s;
+      double colony = p.iterations > 0 ? double(p.iteration) / p.iterations : 0;
+      if (std::isfinite(limit) && limit > 0) colony = std::max(colony, p.elapsed_s / limit);
+      f.progress = float(p.stage == Stage::kGraph     ? 0.0
+                         : p.stage == Stage::kOptimum ? 0.05
+                         : p.stage == Stage::kColony  ? 0.1 + 0.8 * std::min(1.0, colony)
+                                                      : 0.9);
+      planPath_->publishFeedback(f);
+    };
+    o = solveSafely(
+        *w, r, [this] { return !stop_ && !planPathCancel_; }, feedback);
+    // A refinement that is stopped keeps its best valid path so far, and the request may then
+    // count as a success: a preempted goal is CANCELLED all the same (with that path).
+    const bool stopped = o.status == toString(RequestStatus::kCancelled) ||
+                         (planPathCancel_ && (o.status == toString(RequestStatus::kSuccess) ||
+                                              o.status == toString(RequestStatus::kTimedOut)));
+    if (stopped) {
+      o.status = toString(RequestStatus::kCancelled);
+      o.message = "the goal was preempted (a cancel, or a newer goal)" +
+                  std::string(o.path.empty() ? "" : ": the result has the path so far");
+    }
+  }
+  iaco3d::PlanPathResult res;
+  res.path = toPath(o.path, ros::Time::now(), r.goal_orientation);
+  res.cost = o.path.empty() ? 0 : polylineLength(o.path);
+  res.outcome = outcomeCode(o.status);
+  res.status = o.status;
+  {
+    std::lock_guard<std::mutex> pl(publishMutex_);
+    res.message = publish(o, r, false).message;  // ~status and /diagnostics tell it too
+  }
+  if (res.outcome == iaco3d::PlanPathResult::SUCCESS)
+    planPath_->setSucceeded(res, res.message);
+  else if (res.outcome == iaco3d::PlanPathResult::CANCELLED)
+    planPath_->setPreempted(res, res.message);
+  else
+    planPath_->setAborted(res, res.message);
 }
 
 bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {

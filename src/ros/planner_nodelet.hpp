@@ -9,6 +9,7 @@
 //             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got),
 //             /diagnostics (diagnostics.hpp), ~map_bounds (iaco3d/MapBounds, latched),
 //             all in frame_id; the static transform grid_frame -> frame_id on /tf_static
+// Action      ~plan_path (iaco3d/PlanPath: outcome codes, feedback, cancel; action/PlanPath.action)
 // Service     ~make_plan (nav_msgs/GetPlan; an empty start frame: the robot's pose from tf),
 //             ~load_map (iaco3d/LoadMap: map_loading.hpp),
 //             ~set_parameters (dynamic_reconfigure: reconfigure.hpp)
@@ -28,6 +29,7 @@
 // planning, swapping it in only when it is complete (a refused file leaves the map in place).
 #pragma once
 
+#include <actionlib/server/simple_action_server.h>
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetPlan.h>
@@ -56,6 +58,7 @@
 #include "diagnostics.hpp"
 #include "frames.hpp"
 #include "iaco3d/LoadMap.h"
+#include "iaco3d/PlanPathAction.h"
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/request.hpp"
@@ -81,8 +84,9 @@ struct GridPose {
 struct Request {
   Vec3 start = Vec3::Zero(), goal = Vec3::Zero();
   Eigen::Quaterniond goal_orientation = Eigen::Quaterniond::Identity();  ///< the last pose's
-  double tolerance = 0;  ///< [m] snap to the nearest feasible node within it (make_plan)
-  std::string origin;    ///< "goal", "start", "cloud" or "make_plan"
+  double tolerance = 0;     ///< [m] snap to the nearest feasible node within it (make_plan)
+  std::string origin;       ///< "goal", "start", "cloud", "load_map", "make_plan" or "plan_path"
+  double time_limit_s = 0;  ///< > 0: this request's time limit, not the node's (plan_path)
 };
 
 /// What a request got: published on ~status, and the path on ~plan.
@@ -115,6 +119,15 @@ class PlannerNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+  /// ~plan_path's execute callback (the action server's own thread): plans synchronously,
+  /// sending feedback, until done or preempted.
+  void onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal);
+  /// The ends of make_plan or plan_path into r (grid_frame): `start` nullptr means the robot's
+  /// pose from tf. false when one is refused: o.status (invalid_start, invalid_goal, or
+  /// `toleranceStatus` for a bad tolerance) and o.message say why.
+  bool readEnds(const geometry_msgs::PoseStamped* start, const geometry_msgs::PoseStamped& goal,
+                double tolerance, const char* toleranceStatus, const World& w, Request& r,
+                Outcome& o) const;
   /// ~load_map: loads the file, then plans on it (the current goal is replanned); a refused file
   /// leaves the current map in place and the reply names the problem.
   bool onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res);
@@ -148,8 +161,10 @@ class PlannerNodelet : public nodelet::Nodelet {
   void submit(const Request& r);
   void workerLoop();
   /// planRequest (request.hpp) on the world's map and lattice: snap, pitch window, graph,
-  /// optimum, colony, refinement. keepGoing false cancels it.
-  Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing) const;
+  /// optimum, colony, refinement. keepGoing false cancels it; `progress` hears every report
+  /// (besides /diagnostics).
+  Outcome solve(const World& world, const Request& r, const std::function<bool()>& keepGoing,
+                const ProgressCallback& progress = {}) const;
   /// What o.path is: the refined path by default, the raw one with ~publish_raw_path or when the
   /// refinement fails without vehicle limits (PlanOutcome::deliveredPath), else nothing.
   void choosePath(Outcome& o) const;
@@ -157,10 +172,12 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// vehicle limits allow (see joinBack); notes in o.message where they do not.
   void joinEnds(const World& world, const Request& r, Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
-  Outcome solveSafely(const World& world, const Request& r,
-                      const std::function<bool()>& keepGoing) const;
-  /// Publishes ~status (and the path on ~plan when planTopic). Call with publishMutex_ held.
-  void publish(const Outcome& o, const Request& r, bool planTopic = true);
+  Outcome solveSafely(const World& world, const Request& r, const std::function<bool()>& keepGoing,
+                      const ProgressCallback& progress = {}) const;
+  /// Publishes ~status (and the path on ~plan when planTopic) and returns it. Call with
+  /// publishMutex_ held.
+  diagnostic_msgs::DiagnosticStatus publish(const Outcome& o, const Request& r,
+                                            bool planTopic = true);
   /// Publishes a refused input's status. With `replaces` (a goal or a start) it also cancels the
   /// current request and clears ~plan; a refused cloud leaves both alone.
   void publishRejection(const std::string& status, const std::string& message,
@@ -179,14 +196,15 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::shared_ptr<const AnyMap> base_;          // the static map from ~map_file
   Lattice baseLattice_;                         // its lattice, before any ~cloud_in obstacles
   std::shared_ptr<const AnySourceMap> source_;  // the same map by type, for ~map_markers
-  ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_, loadMapPnh_;
+  ros::NodeHandle nh_, pnh_, topicPnh_, servicePnh_, loadMapPnh_, actionPnh_;
   // Own callback queues and spinners for the topics, make_plan and load_map: make_plan may plan
   // for a while without delaying goals, a map that takes long to load never delays make_plan or
   // the topics (issue 25), and nothing goes through the nodelet's queue, which (nodelet 1.10,
   // ros/nodelet_core#106/#108) can lose a subscriber for good when a message arrives before
   // onInit() has returned.
-  ros::CallbackQueue topicQueue_, serviceQueue_, loadMapQueue_;
-  std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_, loadMapSpinner_;
+  ros::CallbackQueue topicQueue_, serviceQueue_, loadMapQueue_, actionQueue_;
+  std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_, loadMapSpinner_,
+      actionSpinner_;
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
   ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_, boundsPub_;
   ros::ServiceServer planSrv_, loadMapSrv_;
@@ -212,9 +230,11 @@ class PlannerNodelet : public nodelet::Nodelet {
   // mutex_ and publishMutex_, never while holding them.
   mutable std::mutex mapMutex_;
   std::string mapFile_, mapSource_;
+  std::atomic<bool> planPathCancel_{false};  // ~plan_path's goal was preempted (cancel, newer goal)
   // Last, so that they go first: their threads call into the members above.
   std::unique_ptr<PlannerDiagnostics> diagnostics_;
   std::unique_ptr<ReconfigureServer> reconfigure_;
+  std::unique_ptr<actionlib::SimpleActionServer<iaco3d::PlanPathAction>> planPath_;
 };
 
 }  // namespace iaco3d::ros1
