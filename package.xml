@@ -12,12 +12,12 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
-  <!-- the core library and the CLI -->
+  <!-- the core library and the CLI; every name is a rosdep key (docs/ros.md, "rosdep keys") -->
   <depend>eigen</depend>
-  <build_depend>libcli11-dev</build_depend>
-  <build_depend>nlohmann-json3-dev</build_depend>
-  <depend>gdal</depend>
-  <depend>octomap</depend>
+  <build_depend>cli11</build_depend>
+  <build_depend>nlohmann-json-dev</build_depend>
+  <depend>libgdal-dev</depend>
+  <depend>liboctomap-dev</depend>
 
   <!-- the ROS planner -->
   <depend>roscpp</depend>

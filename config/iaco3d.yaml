@@ -6,7 +6,7 @@
 
 # --- node
 frame_id: map                # output frame (REP 105 map): local, its origin map_origin in grid_frame
-grid_frame: utm              # the map's own coordinates (the planner runs in them); tf: grid_frame -> frame_id
+grid_frame: auto             # the map's own coordinates (the planner runs in them); auto = utm for a grid, octomap for a tree; tf: grid_frame -> frame_id
 map_origin: []               # frame_id's origin [x, y, z] in grid_frame [m]; [] = the map's lower-left corner, z 0
 robot_frame: base_link       # the vehicle's frame: the start from tf
 spacing: []                  # lattice spacing [dx, dy, dz] [m]; [] = the map's cells and `levels`

@@ -2,8 +2,8 @@
      roslaunch iaco3d planner.launch [map_file:=...] [config:=...] [preset:=paper] [goal_topic:=...] [rviz:=true]
      Goals: RViz's "2D Nav Goal" tool publishes /move_base_simple/goal, remapped to ~goal below
      (RViz's tool sets z = 0, the sea surface, which is free water when min_depth is 0).
-     Frames (REP 105, docs/ros.md): the grid's coordinates are the frame utm (~grid_frame), every
-     output is in the local frame map (~frame_id, origin ~map_origin: by default the grid's
+     Frames (REP 105, docs/ros.md): the grid's coordinates are the frame utm (~grid_frame auto:
+     utm for a grid, octomap for a tree), every output is in the local frame map (~frame_id, origin ~map_origin: by default the grid's
      lower-left corner at z = 0), and the node publishes the static transform utm -> map. With no
      ~start or ~odom, a goal plans from the robot's pose in tf (~robot_frame base_link). -->
 <launch>

@@ -38,7 +38,9 @@ enum class StartSource {
 struct NodeOptions {
   /// Output frame (REP 105 `map`): local, its origin `map_origin` in grid_frame (frames.hpp).
   std::string frame_id = "map";
-  std::string grid_frame = "utm";  ///< the map source's own coordinates; the planner runs in them
+  /// The map source's own coordinates; the planner runs in them. "auto": named for what they
+  /// are (gridFrameOf, planner_nodelet.cpp): utm for a bathymetry grid, octomap for a tree.
+  std::string grid_frame = "auto";
   /// frame_id's origin [x, y, z] in grid_frame [m]; empty: the map's lower-left corner at z = 0.
   std::vector<double> map_origin = {};
   std::string robot_frame = "base_link";  ///< the vehicle's frame: the start from tf
@@ -166,7 +168,8 @@ inline std::string defaultsYaml() {
   named("frame_id: " + node.frame_id,
         "output frame (REP 105 map): local, its origin map_origin in grid_frame");
   named("grid_frame: " + node.grid_frame,
-        "the map's own coordinates (the planner runs in them); tf: grid_frame -> frame_id");
+        "the map's own coordinates (the planner runs in them); auto = utm for a grid, octomap "
+        "for a tree; tf: grid_frame -> frame_id");
   named("map_origin: []",
         "frame_id's origin [x, y, z] in grid_frame [m]; [] = the map's lower-left corner, z 0");
   named("robot_frame: " + node.robot_frame, "the vehicle's frame: the start from tf");

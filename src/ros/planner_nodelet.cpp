@@ -31,10 +31,25 @@ BaseMap loadStaticMap(const Config& c) {
   return loadBaseMap(c, c.map_file);
 }
 
+/// ~grid_frame "auto": the frame named for what the map's coordinates are: "octomap" for a tree
+/// (its own frame), "utm" for a bathymetry grid (UTM metres: GDAL reprojects a non-metric
+/// raster to UTM; see docs/ros.md for a grid in another projected CRS).
+std::string gridFrameOf(const std::string& param, const std::string& source) {
+  if (param != "auto") return param;
+  return source == "octomap" ? "octomap" : "utm";
+}
+
 /// The frames of REP 105 from the parameters: map_origin as given, else the map's corner.
-Frames framesOf(const NodeOptions& n, const Vec3& corner) {
+/// @throw InvalidInput for a non-zero ~map_origin when frame_id is the grid frame ~grid_frame
+///        "auto" chose (parameters.cpp refuses it when both are given).
+Frames framesOf(const NodeOptions& n, const std::string& source, const Vec3& corner) {
   Frames f;
-  f.grid_frame = n.grid_frame;
+  f.grid_frame = gridFrameOf(n.grid_frame, source);
+  if (f.grid_frame == n.frame_id && !n.map_origin.empty() &&
+      Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]) != Vec3::Zero())
+    throw InvalidInput("parameter ~map_origin must be [] or [0, 0, 0] when frame_id is '" +
+                       n.frame_id + "', the grid frame ~grid_frame 'auto' chose for this " +
+                       source + " map (the two frames are then one)");
   f.frame_id = n.frame_id;
   f.map_origin =
       n.map_origin.empty() ? corner : Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]);
@@ -211,7 +226,7 @@ void PlannerNodelet::onInit() {
     source_ = m.typed;
     // The frames are fixed at start-up: a map loaded later (~load_map) keeps this map_origin,
     // so the local frame never jumps under a running vehicle.
-    frames_ = framesOf(cfg_.node, m.corner);
+    frames_ = framesOf(cfg_.node, m.source, m.corner);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -311,7 +326,7 @@ void PlannerNodelet::onInit() {
   topicSpinner_->start();
 
   const auto& g = baseLattice_.geometry();
-  const std::string tfStart = "tf " + cfg_.node.robot_frame + " -> " + frames_.grid_frame;
+  const std::string tfStart = "tf " + cfg_.node.robot_frame + " -> " + frames().grid_frame;
   const std::string from =
       source == StartSource::kTopic  ? startSub_.getTopic()
       : source == StartSource::kOdom ? odomSub_.getTopic()
@@ -322,21 +337,22 @@ void PlannerNodelet::onInit() {
       "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "
       "grid frame '%s', outputs in frame '%s' (origin %s in '%s'), goals on %s, start from %s",
       toString(cfg_.planner.algorithm), cfg_.map_file.c_str(), g.shape[0], g.shape[1], g.shape[2],
-      g.spacing.x(), g.spacing.y(), g.spacing.z(), frames_.grid_frame.c_str(),
-      frames_.frame_id.c_str(), detail::str(frames_.map_origin).c_str(), frames_.grid_frame.c_str(),
-      goalSub_.getTopic().c_str(), from.c_str());
+      g.spacing.x(), g.spacing.y(), g.spacing.z(), frames().grid_frame.c_str(),
+      frames().frame_id.c_str(), detail::str(frames().map_origin).c_str(),
+      frames().grid_frame.c_str(), goalSub_.getTopic().c_str(), from.c_str());
 }
 
 void PlannerNodelet::publishFrames() {
-  if (frames_.grid_frame == frames_.frame_id) return;  // one frame: nothing to publish
-  staticTf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  const Frames f = frames();
+  if (f.grid_frame == f.frame_id) return;  // one frame: nothing to publish
+  if (!staticTf_) staticTf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   geometry_msgs::TransformStamped t;
   t.header.stamp = ros::Time::now();
-  t.header.frame_id = frames_.grid_frame;
-  t.child_frame_id = frames_.frame_id;
-  t.transform.translation.x = frames_.map_origin.x();
-  t.transform.translation.y = frames_.map_origin.y();
-  t.transform.translation.z = frames_.map_origin.z();
+  t.header.frame_id = f.grid_frame;
+  t.child_frame_id = f.frame_id;
+  t.transform.translation.x = f.map_origin.x();
+  t.transform.translation.y = f.map_origin.y();
+  t.transform.translation.z = f.map_origin.z();
   t.transform.rotation.w = 1;  // frame_id's axes are grid_frame's
   staticTf_->sendTransform(t);
 }
@@ -393,11 +409,11 @@ Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frameIn, const ros::
                                          const char* what) const {
   std::string frame = frameIn;
   if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
-  if (frame == frames_.grid_frame) return Eigen::Isometry3d::Identity();
-  if (frame.empty() || frame == frames_.frame_id)  // exact, without a round trip through tf2
-    return Eigen::Isometry3d(Eigen::Translation3d(frames_.map_origin));
+  if (frame == frames().grid_frame) return Eigen::Isometry3d::Identity();
+  if (frame.empty() || frame == frames().frame_id)  // exact, without a round trip through tf2
+    return Eigen::Isometry3d(Eigen::Translation3d(frames().map_origin));
   try {
-    const auto t = tf_->lookupTransform(frames_.grid_frame, frame, stamp,
+    const auto t = tf_->lookupTransform(frames().grid_frame, frame, stamp,
                                         ros::Duration(cfg_.node.transform_timeout));
     return tf2::transformToEigen(t);
   } catch (const std::exception& e) {
@@ -405,8 +421,8 @@ Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frameIn, const ros::
     // stamp far from now (e.g. "Duration is out of dual 32-bit range" for secs = 4294967295).
     throw InvalidInput(std::string(what) + " is in frame '" + frame + "' at stamp " +
                        std::to_string(stamp.sec) + "." + std::to_string(stamp.nsec) +
-                       ", which cannot be transformed into the grid frame '" + frames_.grid_frame +
-                       "' (the planner's; the output frame is '" + frames_.frame_id +
+                       ", which cannot be transformed into the grid frame '" + frames().grid_frame +
+                       "' (the planner's; the output frame is '" + frames().frame_id +
                        "'): " + e.what());
   }
 }
@@ -424,13 +440,13 @@ GridPose PlannerNodelet::toPlanningFrame(const std::string& frame, const ros::Ti
 GridPose PlannerNodelet::robotPose(const char* what) const {
   const std::string& robot = cfg_.node.robot_frame;
   try {
-    const auto t = tf_->lookupTransform(frames_.grid_frame, robot, ros::Time(0),
+    const auto t = tf_->lookupTransform(frames().grid_frame, robot, ros::Time(0),
                                         ros::Duration(cfg_.node.transform_timeout));
     const Eigen::Isometry3d T = tf2::transformToEigen(t);
     return GridPose{T.translation(), Eigen::Quaterniond(T.linear()).normalized()};
   } catch (const std::exception& e) {
     throw InvalidInput(std::string(what) + " from tf: the robot's pose, robot_frame '" + robot +
-                       "' -> grid_frame '" + frames_.grid_frame + "' at the latest time (waited " +
+                       "' -> grid_frame '" + frames().grid_frame + "' at the latest time (waited " +
                        detail::str(cfg_.node.transform_timeout) +
                        " s), is not available: " + e.what());
   }
@@ -618,9 +634,9 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
   o.message = o.plan.message;
   // The core's messages give positions in grid_frame, the coordinates it plans in: say so.
   static const std::regex kPosition(R"(\(-?[0-9][^,()]*, -?[0-9][^,()]*, -?[0-9][^,()]*\))");
-  if (std::regex_search(o.message, kPosition) && frames_.grid_frame != frames_.frame_id)
-    o.message += " [positions in grid frame '" + frames_.grid_frame + "' = frame '" +
-                 frames_.frame_id + "' + " + detail::str(frames_.map_origin) + "]";
+  if (std::regex_search(o.message, kPosition) && frames().grid_frame != frames().frame_id)
+    o.message += " [positions in grid frame '" + frames().grid_frame + "' = frame '" +
+                 frames().frame_id + "' + " + detail::str(frames().map_origin) + "]";
   choosePath(o);
   joinEnds(w, r, o);
   return o;
@@ -628,22 +644,23 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
 
 void PlannerNodelet::joinEnds(const World& w, const Request& r, Outcome& o) const {
   if (o.path.empty()) return;
+  const Frames f = frames();
   const auto note = [&o](const std::string& m) {
     o.message = o.message.empty() ? m : o.message + "; " + m;
   };
-  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, frames_);
+  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, f);
   // The start: the same rule on the reversed path (the map's check and pitch are symmetric).
   std::reverse(o.path.begin(), o.path.end());
-  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, frames_);
+  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, f);
   std::reverse(o.path.begin(), o.path.end());
   if (!goalWhy.empty())
-    note("the path ends at the lattice node " + detail::str(frames_.toOutput(o.path.back())) +
-         ", not at the goal " + detail::str(frames_.toOutput(r.goal)) + " (frame '" +
-         frames_.frame_id + "'): " + goalWhy);
+    note("the path ends at the lattice node " + detail::str(f.toOutput(o.path.back())) +
+         ", not at the goal " + detail::str(f.toOutput(r.goal)) + " (frame '" + f.frame_id +
+         "'): " + goalWhy);
   if (!startWhy.empty())
-    note("the path begins at the lattice node " + detail::str(frames_.toOutput(o.path.front())) +
-         ", not at the start " + detail::str(frames_.toOutput(r.start)) + " (frame '" +
-         frames_.frame_id + "'): " + startWhy);
+    note("the path begins at the lattice node " + detail::str(f.toOutput(o.path.front())) +
+         ", not at the start " + detail::str(f.toOutput(r.start)) + " (frame '" + f.frame_id +
+         "'): " + startWhy);
 }
 
 void PlannerNodelet::choosePath(Outcome& o) const {
@@ -686,13 +703,14 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp,
                                       const Eigen::Quaterniond& goal) const {
+  const Frames f = frames();
   nav_msgs::Path path;
-  path.header.frame_id = frames_.frame_id;
+  path.header.frame_id = f.frame_id;
   path.header.stamp = stamp;
   for (std::size_t n = 0; n < p.size(); ++n) {
     geometry_msgs::PoseStamped ps;
     ps.header = path.header;
-    ps.pose.position = point(frames_.toOutput(p[n]));
+    ps.pose.position = point(f.toOutput(p[n]));
     // Along the segment ahead (the direction of travel); the last pose is the goal's.
     ps.pose.orientation = n + 1 < p.size() ? alongDirection(p[n + 1] - p[n]) : toMessage(goal);
     path.poses.push_back(ps);
@@ -710,13 +728,16 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
   diagnostic_msgs::DiagnosticStatus st;
   st.name = getName();
   st.hardware_id = "iaco3d";
-  // The raw path in place of a failed refinement is a warning; asked for (publish_raw_path), not.
+  // OK for a success; WARN for everything a request or an input brings on itself (refused,
+  // no path, limits unmet, timed out, cancelled, and the raw path in place of a failed
+  // refinement unless asked for with publish_raw_path); ERROR only for a fault of the planner
+  // itself: status "error", an exception inside it (issue 24: a bad goal had put /diagnostics
+  // at ERROR).
   const bool fallback = o.path_kind == "raw" && !cfg_.node.publish_raw_path;
   const bool ok = o.status == toString(RequestStatus::kSuccess);
-  st.level = ok && !fallback ? diagnostic_msgs::DiagnosticStatus::OK
-             : ok || o.status == toString(RequestStatus::kTimedOut)
-                 ? diagnostic_msgs::DiagnosticStatus::WARN
-                 : diagnostic_msgs::DiagnosticStatus::ERROR;
+  st.level = ok && !fallback       ? diagnostic_msgs::DiagnosticStatus::OK
+             : o.status == "error" ? diagnostic_msgs::DiagnosticStatus::ERROR
+                                   : diagnostic_msgs::DiagnosticStatus::WARN;
   static const PlanResult kNoRaw;
   static const RefinedPath kNoRefined;
   const RunOutcome* run = o.run();
@@ -917,6 +938,12 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     }
     base_ = m.map, baseLattice_ = std::move(m.lattice), mapFile_ = m.file, mapSource_ = m.source;
     source_ = m.typed;
+    if (req.reorigin && frames().grid_frame != frames().frame_id) {
+      // frame_id's origin moves to the new map's lower-left corner at z 0 (the default rule of
+      // ~map_origin); requests in flight convert their outputs with the new origin.
+      std::lock_guard<std::mutex> fl(framesMutex_);
+      frames_.map_origin = m.corner;
+    }
     w = buildWorld(std::move(points));
     res.bounds = currentBounds();
     std::unique_lock<std::mutex> lk(mutex_);
@@ -932,7 +959,13 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     wake_.notify_one();
   }
   res.success = true;
+  const Frames f = frames();
   res.message = "loaded " + describe(w->lattice, m.file, m.source);
+  if (f.grid_frame != f.frame_id)
+    res.message += std::string("; frame '") + f.frame_id + "' " +
+                   (req.reorigin ? "re-origined at " : "keeps its origin ") +
+                   detail::str(f.map_origin) + " in '" + f.grid_frame + "'";
+  if (req.reorigin) publishFrames();  // the new grid_frame -> frame_id on /tf_static
   NODELET_INFO("~load_map: %s", res.message.c_str());
   std::lock_guard<std::mutex> pl(publishMutex_);
   boundsPub_.publish(res.bounds);
@@ -942,7 +975,7 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
 }
 
 iaco3d::MapBounds PlannerNodelet::currentBounds() const {
-  return boundsMessage(baseLattice_, mapFile_, mapSource_, frames_, ros::Time::now());
+  return boundsMessage(baseLattice_, mapFile_, mapSource_, frames(), ros::Time::now());
 }
 
 void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
@@ -956,13 +989,13 @@ void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
-  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
   markerPub_.publish(pathMarkers(path, lastRaw_, w.map->points(), w.map->halfExtent(),
                                  w.lattice.geometry(), view));
 }
 
 void PlannerNodelet::publishMapMarkers() {
-  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
   mapMarkerPub_.publish(mapMarkers(*source_, baseLattice_.geometry(), view));
 }
 

@@ -191,7 +191,14 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// ~map_markers, latched, once per map (map_markers.hpp mapMarkers): seabed or voxels, box.
   void publishMapMarkers();
 
+  /// A copy of the frames (map_origin may move on a ~load_map with reorigin).
+  Frames frames() const {
+    std::lock_guard<std::mutex> lk(framesMutex_);
+    return frames_;
+  }
+
   Config cfg_;
+  mutable std::mutex framesMutex_;              // guards frames_ (a leaf: taken alone)
   Frames frames_;                               // grid_frame, frame_id, map_origin (frames.hpp)
   std::shared_ptr<const AnyMap> base_;          // the static map from ~map_file
   Lattice baseLattice_;                         // its lattice, before any ~cloud_in obstacles

@@ -203,7 +203,8 @@ void checkNamesKnown(const dr::Config& c, const std::string& ns) {
   for (const auto& p : c.bools) check(p.name);
   for (const auto& p : c.ints) check(p.name);
   for (const auto& p : c.doubles) check(p.name);
-  for (const auto& p : c.strs) check(p.name);
+  for (const auto& p : c.strs)
+    if (p.name != kRefusedKey) check(p.name);  // a reply sent back as it came
 }
 
 }  // namespace
@@ -283,7 +284,15 @@ bool ReconfigureServer::onSet(dr::Reconfigure::Request& req, dr::Reconfigure::Re
     const std::string m = std::string(e.what()) + "; the old values stay";
     ROS_ERROR("%s: %s", service_.getService().c_str(), m.c_str());
     if (onRefusal_) onRefusal_(m);
-    throw InvalidInput(m);  // roscpp answers the call with this message as its error
+    // The protocol's reply has no error field, and dynamic_reconfigure's Python client (dynparam,
+    // rqt_reconfigure) turns a failed call into "service call failed", dropping its message: so
+    // the reply carries the values in force (the old ones) and the reason as the string
+    // `refused`, as other servers answer a value they do not take with the value they kept.
+    res.config = toConfig(current_);
+    dr::StrParameter why;
+    why.name = kRefusedKey, why.value = m;
+    res.config.strs.push_back(why);
+    return true;
   }
   current_ = next;
   if (onChange_) onChange_(current_);

@@ -44,6 +44,10 @@ struct LiveOptions {
   }
 };
 
+/// The string in a ~set_parameters reply that names why a change was refused (absent when the
+/// change was applied); a Config sent back with it is accepted.
+inline constexpr const char* kRefusedKey = "refused";
+
 /// The ConfigDescription of the tables; `dflt` gives the defaults shown (the start-up values).
 dynamic_reconfigure::ConfigDescription describeOptions(const LiveOptions& dflt);
 
@@ -72,8 +76,8 @@ class ReconfigureServer {
   ~ReconfigureServer();
 
  private:
-  /// Applies req.config; a refused change throws, so the caller gets the message as the service
-  /// error (roscpp returns an exception's message to the client).
+  /// Applies req.config; a refused change keeps the old values and answers them with the reason
+  /// as the string kRefusedKey (onRefusal_ hears it too).
   bool onSet(dynamic_reconfigure::Reconfigure::Request& req,
              dynamic_reconfigure::Reconfigure::Response& res);
 

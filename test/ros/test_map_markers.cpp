@@ -73,12 +73,16 @@ std::optional<Received> receive(const std::string& topic, double seconds) {
 }
 
 /// grid_frame -> frame_id as the node publishes it (a pure translation), or zero when it does not
-/// publish one: then the two frames coincide.
-Vec3 gridToOutput(const iaco3d::ros1::Config& cfg) {
+/// publish one: then the two frames coincide. ~grid_frame "auto" is "octomap" for a tree, "utm"
+/// for a grid (the frame named for what the map's coordinates are).
+Vec3 gridToOutput(const iaco3d::ros1::Config& cfg, const std::string& source) {
+  const std::string grid = cfg.node.grid_frame != "auto" ? cfg.node.grid_frame
+                           : source == "octomap"         ? "octomap"
+                                                         : "utm";
   tf2_ros::Buffer buf;
   tf2_ros::TransformListener listener(buf);
   try {
-    const auto t = buf.lookupTransform(cfg.node.frame_id, "utm", ros::Time(0), ros::Duration(2));
+    const auto t = buf.lookupTransform(cfg.node.frame_id, grid, ros::Time(0), ros::Duration(2));
     return Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
   } catch (const std::exception&) {
     return Vec3::Zero();
@@ -106,7 +110,7 @@ struct Fixture {
     o.unknown = f.cfg.octomap.unknown;
 #endif
     f.map = std::make_shared<iaco3d::LoadedMap>(iaco3d::loadMap(o));
-    f.shift = gridToOutput(f.cfg);
+    f.shift = gridToOutput(f.cfg, f.map->source);
     const auto got = receive(kNs + "/map_markers", 20);
     EXPECT_TRUE(got) << "no message on " << kNs << "/map_markers";
     if (got) {

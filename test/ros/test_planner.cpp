@@ -37,6 +37,7 @@
 
 #include "../../src/map_io.hpp"
 #include "../../src/ros/parameters.hpp"
+#include "iaco3d/LoadMap.h"
 #include "iaco3d/maps/obstacle_map.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "../route_fixtures.hpp"
@@ -357,7 +358,7 @@ TEST_F(Planner, TimeLimitReturnsTheBestPathSoFar) {
   EXPECT_LT(waited, cfg_.planner.colony.time_limit_s + 5);
 }
 
-TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
+TEST_F(Planner, BadGoalsGiveAWarningAndAnEmptyPlanThenTheNextGoalWorks) {
   publishStart(start_);
   const Vec3 nan(std::nan(""), goal_.y(), goal_.z());
   const Vec3 outside = goal_ + Vec3(100 * lattice_.geometry().spacing.x(), 0, 0);
@@ -381,7 +382,8 @@ TEST_F(Planner, BadGoalsGiveAnErrorAndAnEmptyPlanThenTheNextGoalWorks) {
     const auto st =
         waitStatus(n0, [](const auto& s) { return value(s, "status") == "invalid_goal"; });
     ASSERT_TRUE(st) << "no invalid_goal status for a goal " << c.what;
-    EXPECT_EQ(st->level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    // A rejected request is a WARN: ERROR is for a fault of the planner itself (issue 24).
+    EXPECT_EQ(st->level, diagnostic_msgs::DiagnosticStatus::WARN);
     for (const std::string& m : c.mention)
       EXPECT_NE(st->message.find(m), std::string::npos) << st->message;
     EXPECT_TRUE(waitFor([this] { return lastPath().poses.empty(); }, 5)) << "the plan is not empty";
@@ -807,6 +809,50 @@ TEST_F(Frames, AnInputInUtmAndTheSameInMapGiveTheSamePathInMap) {
   expectValidPath(inUtm.response.plan, *map_);
 }
 
+// Issue 24: ~load_map keeps frame map's origin unless the request sets reorigin; with it, the
+// origin moves to the new map's lower-left corner at z 0, and tf and the outputs follow. Leaves
+// the node on the shelf, re-origined where it started.
+TEST_F(Frames, LoadMapKeepsTheLocalOriginUnlessReoriginIsSet) {
+  ros::ServiceClient load = nh_.serviceClient<iaco3d::LoadMap>(ns_ + "/load_map");
+  const std::string dir = cfg_.map_file.substr(0, cfg_.map_file.rfind('/'));
+  const auto origin = [] {
+    const auto t = tfBuffer().lookupTransform("utm", "map", ros::Time(0), ros::Duration(5));
+    return Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+  };
+  const Vec3 slopeCorner(279800, 5326300, 0);  // xllcorner, yllcorner of the steep slope
+  iaco3d::LoadMap srv;
+  srv.request.map_file = dir + "/b_steep_slope_21x21.asc";
+  ASSERT_TRUE(load.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  EXPECT_NE(srv.response.message.find("keeps its origin"), std::string::npos)
+      << srv.response.message;
+  EXPECT_EQ(origin(), corner_);
+  EXPECT_DOUBLE_EQ(srv.response.bounds.min.x, slopeCorner.x() - corner_.x());
+  srv.request.reorigin = true;
+  ASSERT_TRUE(load.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  EXPECT_NE(srv.response.message.find("re-origined at"), std::string::npos) << srv.response.message;
+  EXPECT_TRUE(waitFor([&] { return origin() == slopeCorner; }, 5))
+      << "tf utm -> map is at " << iaco3d::detail::str(origin());
+  EXPECT_DOUBLE_EQ(srv.response.bounds.min.x, 0);  // the new map's corner is map's origin
+  EXPECT_DOUBLE_EQ(srv.response.bounds.min.y, 0);
+  // make_plan answers in the new local frame: the slope's corner cell centre is (500, 500, z).
+  ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
+  nav_msgs::GetPlan plan;
+  plan.request.start = pose(Vec3(280300, 5344800, -600), "utm");
+  plan.request.goal = pose(Vec3(300300, 5342800, -250), "utm");
+  ASSERT_TRUE(client.call(plan));
+  ASSERT_GE(plan.response.plan.poses.size(), 2u);
+  EXPECT_LT((vec(plan.response.plan.poses.front().pose.position) -
+             (Vec3(280300, 5344800, -600) - slopeCorner))
+                .norm(),
+            1e-6);
+  srv.request.map_file = cfg_.map_file;  // back to the shelf, its origin as at start-up
+  ASSERT_TRUE(load.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  EXPECT_TRUE(waitFor([&] { return origin() == corner_; }, 5));
+}
+
 /// The command-line flags of iaco3d_plan that give the planner options of `c` (the same tables).
 std::string cliFlags(const iaco3d::ros1::Config& c) {
   std::string out = " --preset " + c.preset + " --levels " + std::to_string(c.node.levels);
@@ -913,6 +959,15 @@ TEST(Octomap, MakePlanThroughTheTreeIsCollisionFreeAndAnObstacleGoalIsRefused) {
   srv.request.goal = local(g);
   ASSERT_TRUE(client.call(srv));
   const auto& poses = srv.response.plan.poses;
+  {  // Issue 24: a tree's coordinates are the frame "octomap" (~grid_frame auto), not "utm".
+    tf2_ros::Buffer buf;
+    tf2_ros::TransformListener listener(buf);
+    geometry_msgs::TransformStamped t;
+    ASSERT_NO_THROW(t = buf.lookupTransform("octomap", "map", ros::Time(0), ros::Duration(5)));
+    EXPECT_EQ(Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z),
+              origin);
+    EXPECT_FALSE(buf._frameExists("utm")) << "the tree's frame is still called utm";
+  }
   // planner_octomap.test starts the node with ~preset paper through planner.launch.
   EXPECT_EQ(cfg.preset, "paper");
   EXPECT_EQ(cfg.planner.colony.q0, iaco3d::paperPreset().colony.q0);

@@ -140,7 +140,8 @@ class Services : public ::testing::Test {
     return found;
   }
 
-  /// ~set_parameters with the given changes; false when the node refused them.
+  /// ~set_parameters with the given changes; false when the call failed (a refused change
+  /// answers true, with the reason as the string "refused" in *applied).
   bool reconfigure(const dr::Config& changes, dr::Config* applied = nullptr) {
     dr::Reconfigure srv;
     srv.request.config = changes;
@@ -169,6 +170,11 @@ class Services : public ::testing::Test {
     p.name = name, p.value = v;
     c.strs.push_back(p);
     return c;
+  }
+  static std::optional<std::string> strIn(const dr::Config& c, const std::string& name) {
+    for (const auto& p : c.strs)
+      if (p.name == name) return p.value;
+    return std::nullopt;
   }
   static std::optional<int> intIn(const dr::Config& c, const std::string& name) {
     for (const auto& p : c.ints)
@@ -314,7 +320,14 @@ TEST_F(Services, ReconfigureRefusesABadValueAndKeepsTheOldOne) {
   };
   for (const Bad& b : bad) {
     const std::size_t n = count(statuses_);
-    EXPECT_FALSE(reconfigure(b.change)) << b.named[0] << ": accepted";
+    // The reply: the values in force (the old ones) and the reason as the string "refused".
+    dr::Config reply;
+    ASSERT_TRUE(reconfigure(b.change, &reply)) << b.named[0] << ": the call failed";
+    const std::optional<std::string> why = strIn(reply, "refused");
+    ASSERT_TRUE(why) << b.named[0] << ": accepted (no 'refused' in the reply)";
+    for (const std::string& s : b.named)
+      EXPECT_NE(why->find(s), std::string::npos) << "'" << s << "' not in the reply: " << *why;
+    EXPECT_EQ(intIn(reply, "iterations"), 9);
     const auto st = newStatus(n, "set_parameters");
     ASSERT_TRUE(st) << b.named[0] << ": no ~status for the refusal";
     EXPECT_EQ(value(*st, "status"), "invalid_parameter");
