@@ -31,10 +31,25 @@ BaseMap loadStaticMap(const Config& c) {
   return loadBaseMap(c, c.map_file);
 }
 
+/// ~grid_frame "auto": the frame named for what the map's coordinates are: "octomap" for a tree
+/// (its own frame), "utm" for a bathymetry grid (UTM metres: GDAL reprojects a non-metric
+/// raster to UTM; see docs/ros.md for a grid in another projected CRS).
+std::string gridFrameOf(const std::string& param, const std::string& source) {
+  if (param != "auto") return param;
+  return source == "octomap" ? "octomap" : "utm";
+}
+
 /// The frames of REP 105 from the parameters: map_origin as given, else the map's corner.
-Frames framesOf(const NodeOptions& n, const Vec3& corner) {
+/// @throw InvalidInput for a non-zero ~map_origin when frame_id is the grid frame ~grid_frame
+///        "auto" chose (parameters.cpp refuses it when both are given).
+Frames framesOf(const NodeOptions& n, const std::string& source, const Vec3& corner) {
   Frames f;
-  f.grid_frame = n.grid_frame;
+  f.grid_frame = gridFrameOf(n.grid_frame, source);
+  if (f.grid_frame == n.frame_id && !n.map_origin.empty() &&
+      Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]) != Vec3::Zero())
+    throw InvalidInput("parameter ~map_origin must be [] or [0, 0, 0] when frame_id is '" +
+                       n.frame_id + "', the grid frame ~grid_frame 'auto' chose for this " +
+                       source + " map (the two frames are then one)");
   f.frame_id = n.frame_id;
   f.map_origin =
       n.map_origin.empty() ? corner : Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]);
@@ -95,14 +110,13 @@ double latticeDiagonal(const LatticeGeometry& g) {
   return (g.spacing.array() * (g.shape - 1).cast<double>().array()).matrix().norm();
 }
 
-/// make_plan's tolerance [m], checked: finite, >= 0 and at most the lattice's diagonal.
-/// @throw InvalidInput naming the value and the allowed range.
-double checkTolerance(float tolerance, const LatticeGeometry& g) {
+/// make_plan's or plan_path's tolerance [m], checked: finite, >= 0 and at most the lattice's
+/// diagonal. @throw InvalidInput naming the value and the allowed range.
+double checkTolerance(double tolerance, const LatticeGeometry& g) {
   const double diag = latticeDiagonal(g);
   if (!(tolerance >= 0) || !(tolerance <= diag))
-    throw InvalidInput("make_plan tolerance " + detail::str(tolerance) +
-                       " m is not allowed: allowed 0 .. " + detail::str(diag) +
-                       " m (the diagonal of the lattice)");
+    throw InvalidInput("tolerance " + detail::str(tolerance) + " m is not allowed: allowed 0 .. " +
+                       detail::str(diag) + " m (the diagonal of the lattice)");
   return tolerance;
 }
 
@@ -141,6 +155,40 @@ geometry_msgs::Quaternion alongDirection(const Vec3& d) {
   return q;
 }
 
+/// plan_path's per-request overrides, checked: "" when allowed (the time limit, > 0, goes into
+/// timeLimit), else why not, naming the field, its value and what is allowed.
+std::string checkOverrides(const iaco3d::PlanPathGoal& g, double& timeLimit) {
+  if (!(g.time_limit_s >= 0))
+    return "time_limit_s = " + detail::str(g.time_limit_s) +
+           " is not allowed: allowed 0 (the node's time_limit) or seconds > 0 (inf: no limit)";
+  timeLimit = g.time_limit_s;
+  const std::string noCurrents =
+      " (travel time and energy need ocean currents, which this planner does not model yet)";
+  if (!g.objective.empty() && g.objective != "length")
+    return "objective '" + g.objective +
+           "' is not available: allowed '' or 'length' (the shortest path)" + noCurrents;
+  if (g.speed_mps != 0)
+    return "speed_mps = " + detail::str(g.speed_mps) + " is not allowed: allowed 0" + noCurrents;
+  return "";
+}
+
+/// The PlanPath result's outcome code of a status name (Outcome::status).
+std::uint32_t outcomeCode(const std::string& status) {
+  using R = iaco3d::PlanPathResult;
+  static const std::pair<RequestStatus, std::uint32_t> kCodes[] = {
+      {RequestStatus::kSuccess, R::SUCCESS},
+      {RequestStatus::kTimedOut, R::TIMED_OUT},
+      {RequestStatus::kCancelled, R::CANCELLED},
+      {RequestStatus::kNoPath, R::NO_PATH},
+      {RequestStatus::kLimitsUnmet, R::LIMITS_UNMET},
+      {RequestStatus::kInvalidStart, R::INVALID_START},
+      {RequestStatus::kInvalidGoal, R::INVALID_GOAL},
+      {RequestStatus::kInvalidRequest, R::INVALID_REQUEST}};
+  for (const auto& [s, code] : kCodes)
+    if (status == toString(s)) return code;
+  return R::INTERNAL_ERROR;  // "error": an exception inside the planner (e.g. out of memory)
+}
+
 diagnostic_msgs::KeyValue kv(const std::string& k, const std::string& v) {
   diagnostic_msgs::KeyValue x;
   x.key = k;
@@ -157,11 +205,14 @@ geometry_msgs::Point point(const Vec3& v) {
 }  // namespace
 
 PlannerNodelet::~PlannerNodelet() {
-  stop_ = true;  // first: a running plan (worker or service) stops at its next iteration
+  stop_ = true;  // first: a running plan (worker, service, action) stops at its next iteration
   ++generation_;
   wake_.notify_all();
+  if (planPath_) planPath_->shutdown();  // joins the action's execute thread
   if (topicSpinner_) topicSpinner_->stop();
   if (serviceSpinner_) serviceSpinner_->stop();
+  if (loadMapSpinner_) loadMapSpinner_->stop();
+  if (actionSpinner_) actionSpinner_->stop();
   if (worker_.joinable()) worker_.join();
 }
 
@@ -175,7 +226,7 @@ void PlannerNodelet::onInit() {
     source_ = m.typed;
     // The frames are fixed at start-up: a map loaded later (~load_map) keeps this map_origin,
     // so the local frame never jumps under a running vehicle.
-    frames_ = framesOf(cfg_.node, m.corner);
+    frames_ = framesOf(cfg_.node, m.source, m.corner);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -217,14 +268,42 @@ void PlannerNodelet::onInit() {
         guarded("~make_plan", [&] { onMakePlan(req, res); });
         return true;
       });
-  loadMapSrv_ = servicePnh_.advertiseService<iaco3d::LoadMap::Request, iaco3d::LoadMap::Response>(
+  serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
+  serviceSpinner_->start();
+
+  // ~load_map on a queue and thread of its own: make_plan answers while a map loads.
+  loadMapPnh_ = pnh_;
+  loadMapPnh_.setCallbackQueue(&loadMapQueue_);
+  loadMapSrv_ = loadMapPnh_.advertiseService<iaco3d::LoadMap::Request, iaco3d::LoadMap::Response>(
       "load_map", [this](iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {
         res.success = false;
         guarded("~load_map", [&] { onLoadMap(req, res); });
         return true;
       });
-  serviceSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &serviceQueue_);
-  serviceSpinner_->start();
+  loadMapSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &loadMapQueue_);
+  loadMapSpinner_->start();
+
+  // ~plan_path: the action server plans in its own execute thread; its goal and cancel topics
+  // go through a queue of their own, so a cancel reaches the running plan at once.
+  actionPnh_ = pnh_;
+  actionPnh_.setCallbackQueue(&actionQueue_);
+  planPath_ = std::make_unique<actionlib::SimpleActionServer<iaco3d::PlanPathAction>>(
+      actionPnh_, "plan_path",
+      [this](const iaco3d::PlanPathGoalConstPtr& g) {
+        guarded("~plan_path", [&] { onPlanPath(g); });
+        if (planPath_->isActive()) {  // onPlanPath threw before it could answer
+          iaco3d::PlanPathResult res;
+          res.outcome = iaco3d::PlanPathResult::INTERNAL_ERROR;
+          res.status = "error";
+          res.message = "~plan_path failed: see ~status";
+          planPath_->setAborted(res, res.message);
+        }
+      },
+      false);
+  planPath_->registerPreemptCallback([this] { planPathCancel_ = true; });
+  planPath_->start();
+  actionSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &actionQueue_);
+  actionSpinner_->start();
 
   topicPnh_ = pnh_;
   topicPnh_.setCallbackQueue(&topicQueue_);
@@ -247,7 +326,7 @@ void PlannerNodelet::onInit() {
   topicSpinner_->start();
 
   const auto& g = baseLattice_.geometry();
-  const std::string tfStart = "tf " + cfg_.node.robot_frame + " -> " + frames_.grid_frame;
+  const std::string tfStart = "tf " + cfg_.node.robot_frame + " -> " + frames().grid_frame;
   const std::string from =
       source == StartSource::kTopic  ? startSub_.getTopic()
       : source == StartSource::kOdom ? odomSub_.getTopic()
@@ -258,21 +337,22 @@ void PlannerNodelet::onInit() {
       "iaco3d planner ready: %s, %s lattice %dx%dx%d (spacing %.6g x %.6g x %.6g m) in "
       "grid frame '%s', outputs in frame '%s' (origin %s in '%s'), goals on %s, start from %s",
       toString(cfg_.planner.algorithm), cfg_.map_file.c_str(), g.shape[0], g.shape[1], g.shape[2],
-      g.spacing.x(), g.spacing.y(), g.spacing.z(), frames_.grid_frame.c_str(),
-      frames_.frame_id.c_str(), detail::str(frames_.map_origin).c_str(), frames_.grid_frame.c_str(),
-      goalSub_.getTopic().c_str(), from.c_str());
+      g.spacing.x(), g.spacing.y(), g.spacing.z(), frames().grid_frame.c_str(),
+      frames().frame_id.c_str(), detail::str(frames().map_origin).c_str(),
+      frames().grid_frame.c_str(), goalSub_.getTopic().c_str(), from.c_str());
 }
 
 void PlannerNodelet::publishFrames() {
-  if (frames_.grid_frame == frames_.frame_id) return;  // one frame: nothing to publish
-  staticTf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  const Frames f = frames();
+  if (f.grid_frame == f.frame_id) return;  // one frame: nothing to publish
+  if (!staticTf_) staticTf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   geometry_msgs::TransformStamped t;
   t.header.stamp = ros::Time::now();
-  t.header.frame_id = frames_.grid_frame;
-  t.child_frame_id = frames_.frame_id;
-  t.transform.translation.x = frames_.map_origin.x();
-  t.transform.translation.y = frames_.map_origin.y();
-  t.transform.translation.z = frames_.map_origin.z();
+  t.header.frame_id = f.grid_frame;
+  t.child_frame_id = f.frame_id;
+  t.transform.translation.x = f.map_origin.x();
+  t.transform.translation.y = f.map_origin.y();
+  t.transform.translation.z = f.map_origin.z();
   t.transform.rotation.w = 1;  // frame_id's axes are grid_frame's
   staticTf_->sendTransform(t);
 }
@@ -329,11 +409,11 @@ Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frameIn, const ros::
                                          const char* what) const {
   std::string frame = frameIn;
   if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
-  if (frame == frames_.grid_frame) return Eigen::Isometry3d::Identity();
-  if (frame.empty() || frame == frames_.frame_id)  // exact, without a round trip through tf2
-    return Eigen::Isometry3d(Eigen::Translation3d(frames_.map_origin));
+  if (frame == frames().grid_frame) return Eigen::Isometry3d::Identity();
+  if (frame.empty() || frame == frames().frame_id)  // exact, without a round trip through tf2
+    return Eigen::Isometry3d(Eigen::Translation3d(frames().map_origin));
   try {
-    const auto t = tf_->lookupTransform(frames_.grid_frame, frame, stamp,
+    const auto t = tf_->lookupTransform(frames().grid_frame, frame, stamp,
                                         ros::Duration(cfg_.node.transform_timeout));
     return tf2::transformToEigen(t);
   } catch (const std::exception& e) {
@@ -341,8 +421,8 @@ Eigen::Isometry3d PlannerNodelet::lookup(const std::string& frameIn, const ros::
     // stamp far from now (e.g. "Duration is out of dual 32-bit range" for secs = 4294967295).
     throw InvalidInput(std::string(what) + " is in frame '" + frame + "' at stamp " +
                        std::to_string(stamp.sec) + "." + std::to_string(stamp.nsec) +
-                       ", which cannot be transformed into the grid frame '" + frames_.grid_frame +
-                       "' (the planner's; the output frame is '" + frames_.frame_id +
+                       ", which cannot be transformed into the grid frame '" + frames().grid_frame +
+                       "' (the planner's; the output frame is '" + frames().frame_id +
                        "'): " + e.what());
   }
 }
@@ -360,13 +440,13 @@ GridPose PlannerNodelet::toPlanningFrame(const std::string& frame, const ros::Ti
 GridPose PlannerNodelet::robotPose(const char* what) const {
   const std::string& robot = cfg_.node.robot_frame;
   try {
-    const auto t = tf_->lookupTransform(frames_.grid_frame, robot, ros::Time(0),
+    const auto t = tf_->lookupTransform(frames().grid_frame, robot, ros::Time(0),
                                         ros::Duration(cfg_.node.transform_timeout));
     const Eigen::Isometry3d T = tf2::transformToEigen(t);
     return GridPose{T.translation(), Eigen::Quaterniond(T.linear()).normalized()};
   } catch (const std::exception& e) {
     throw InvalidInput(std::string(what) + " from tf: the robot's pose, robot_frame '" + robot +
-                       "' -> grid_frame '" + frames_.grid_frame + "' at the latest time (waited " +
+                       "' -> grid_frame '" + frames().grid_frame + "' at the latest time (waited " +
                        detail::str(cfg_.node.transform_timeout) +
                        " s), is not available: " + e.what());
   }
@@ -531,7 +611,8 @@ void PlannerNodelet::workerLoop() {
 }
 
 Outcome PlannerNodelet::solve(const World& w, const Request& r,
-                              const std::function<bool()>& keepGoing) const {
+                              const std::function<bool()>& keepGoing,
+                              const ProgressCallback& progress) const {
   // make_plan's tolerance applies to both ends (checkTolerance bounds it by the lattice).
   const PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance),
                             1};
@@ -541,17 +622,21 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     std::lock_guard<std::mutex> lk(mutex_);  // dynamic_reconfigure may change them
     options = RequestOptions{cfg_.planner, cfg_.refine};
   }
+  if (r.time_limit_s > 0) options.planner.colony.time_limit_s = r.time_limit_s;  // plan_path
   const PlannerDiagnostics::Scope running(diagnostics_.get(), r.origin);
   o.plan = planRequest(*w.map, w.lattice, request, options,
                        Termination([keepGoing] { return !keepGoing(); }, kInf),
-                       [this](const Progress& p) { diagnostics_->progress(p); });
+                       [this, &progress](const Progress& p) {
+                         diagnostics_->progress(p);
+                         if (progress) progress(p);
+                       });
   o.status = toString(o.plan.status);
   o.message = o.plan.message;
   // The core's messages give positions in grid_frame, the coordinates it plans in: say so.
   static const std::regex kPosition(R"(\(-?[0-9][^,()]*, -?[0-9][^,()]*, -?[0-9][^,()]*\))");
-  if (std::regex_search(o.message, kPosition) && frames_.grid_frame != frames_.frame_id)
-    o.message += " [positions in grid frame '" + frames_.grid_frame + "' = frame '" +
-                 frames_.frame_id + "' + " + detail::str(frames_.map_origin) + "]";
+  if (std::regex_search(o.message, kPosition) && frames().grid_frame != frames().frame_id)
+    o.message += " [positions in grid frame '" + frames().grid_frame + "' = frame '" +
+                 frames().frame_id + "' + " + detail::str(frames().map_origin) + "]";
   choosePath(o);
   joinEnds(w, r, o);
   return o;
@@ -559,22 +644,23 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
 
 void PlannerNodelet::joinEnds(const World& w, const Request& r, Outcome& o) const {
   if (o.path.empty()) return;
+  const Frames f = frames();
   const auto note = [&o](const std::string& m) {
     o.message = o.message.empty() ? m : o.message + "; " + m;
   };
-  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, frames_);
+  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, f);
   // The start: the same rule on the reversed path (the map's check and pitch are symmetric).
   std::reverse(o.path.begin(), o.path.end());
-  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, frames_);
+  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, f);
   std::reverse(o.path.begin(), o.path.end());
   if (!goalWhy.empty())
-    note("the path ends at the lattice node " + detail::str(frames_.toOutput(o.path.back())) +
-         ", not at the goal " + detail::str(frames_.toOutput(r.goal)) + " (frame '" +
-         frames_.frame_id + "'): " + goalWhy);
+    note("the path ends at the lattice node " + detail::str(f.toOutput(o.path.back())) +
+         ", not at the goal " + detail::str(f.toOutput(r.goal)) + " (frame '" + f.frame_id +
+         "'): " + goalWhy);
   if (!startWhy.empty())
-    note("the path begins at the lattice node " + detail::str(frames_.toOutput(o.path.front())) +
-         ", not at the start " + detail::str(frames_.toOutput(r.start)) + " (frame '" +
-         frames_.frame_id + "'): " + startWhy);
+    note("the path begins at the lattice node " + detail::str(f.toOutput(o.path.front())) +
+         ", not at the start " + detail::str(f.toOutput(r.start)) + " (frame '" + f.frame_id +
+         "'): " + startWhy);
 }
 
 void PlannerNodelet::choosePath(Outcome& o) const {
@@ -601,9 +687,10 @@ void PlannerNodelet::choosePath(Outcome& o) const {
 }
 
 Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
-                                    const std::function<bool()>& keepGoing) const {
+                                    const std::function<bool()>& keepGoing,
+                                    const ProgressCallback& progress) const {
   try {
-    return solve(w, r, keepGoing);
+    return solve(w, r, keepGoing, progress);
   } catch (const std::exception& e) {  // e.g. out of memory on a huge lattice: report, go on
     Outcome o;
     o.status = "error";
@@ -616,13 +703,14 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp,
                                       const Eigen::Quaterniond& goal) const {
+  const Frames f = frames();
   nav_msgs::Path path;
-  path.header.frame_id = frames_.frame_id;
+  path.header.frame_id = f.frame_id;
   path.header.stamp = stamp;
   for (std::size_t n = 0; n < p.size(); ++n) {
     geometry_msgs::PoseStamped ps;
     ps.header = path.header;
-    ps.pose.position = point(frames_.toOutput(p[n]));
+    ps.pose.position = point(f.toOutput(p[n]));
     // Along the segment ahead (the direction of travel); the last pose is the goal's.
     ps.pose.orientation = n + 1 < p.size() ? alongDirection(p[n + 1] - p[n]) : toMessage(goal);
     path.poses.push_back(ps);
@@ -630,7 +718,8 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
   return path;
 }
 
-void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic) {
+diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, const Request& r,
+                                                          bool planTopic) {
   if (planTopic) {
     lastPath_ = toPath(o.path, ros::Time::now(), r.goal_orientation);
     lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
@@ -639,13 +728,16 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
   diagnostic_msgs::DiagnosticStatus st;
   st.name = getName();
   st.hardware_id = "iaco3d";
-  // The raw path in place of a failed refinement is a warning; asked for (publish_raw_path), not.
+  // OK for a success; WARN for everything a request or an input brings on itself (refused,
+  // no path, limits unmet, timed out, cancelled, and the raw path in place of a failed
+  // refinement unless asked for with publish_raw_path); ERROR only for a fault of the planner
+  // itself: status "error", an exception inside it (issue 24: a bad goal had put /diagnostics
+  // at ERROR).
   const bool fallback = o.path_kind == "raw" && !cfg_.node.publish_raw_path;
   const bool ok = o.status == toString(RequestStatus::kSuccess);
-  st.level = ok && !fallback ? diagnostic_msgs::DiagnosticStatus::OK
-             : ok || o.status == toString(RequestStatus::kTimedOut)
-                 ? diagnostic_msgs::DiagnosticStatus::WARN
-                 : diagnostic_msgs::DiagnosticStatus::ERROR;
+  st.level = ok && !fallback       ? diagnostic_msgs::DiagnosticStatus::OK
+             : o.status == "error" ? diagnostic_msgs::DiagnosticStatus::ERROR
+                                   : diagnostic_msgs::DiagnosticStatus::WARN;
   static const PlanResult kNoRaw;
   static const RefinedPath kNoRefined;
   const RunOutcome* run = o.run();
@@ -690,6 +782,7 @@ void PlannerNodelet::publish(const Outcome& o, const Request& r, bool planTopic)
     NODELET_INFO("%s (%s)", st.message.c_str(), r.origin.c_str());
   else
     NODELET_WARN("%s (%s)", st.message.c_str(), r.origin.c_str());
+  return st;
 }
 
 void PlannerNodelet::publishRejection(const std::string& status, const std::string& message,
@@ -704,6 +797,35 @@ void PlannerNodelet::publishRejection(const std::string& status, const std::stri
   publish(o, r, replaces);
 }
 
+bool PlannerNodelet::readEnds(const geometry_msgs::PoseStamped* start,
+                              const geometry_msgs::PoseStamped& goal, double tolerance,
+                              const char* toleranceStatus, const World& w, Request& r,
+                              Outcome& o) const {
+  try {
+    r.tolerance = checkTolerance(tolerance, w.lattice.geometry());
+  } catch (const InvalidInput& e) {
+    o.status = toleranceStatus, o.message = r.origin + " " + e.what();
+    return false;
+  }
+  try {
+    r.start =
+        start ? toPlanningFrame(start->header.frame_id, start->header.stamp, start->pose, "start")
+                    .position
+              : robotPose((r.origin + "'s start").c_str()).position;
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_start", o.message = e.what();
+    return false;
+  }
+  try {
+    const GridPose g = toPlanningFrame(goal.header.frame_id, goal.header.stamp, goal.pose, "goal");
+    r.goal = g.position, r.goal_orientation = g.orientation;
+  } catch (const InvalidInput& e) {
+    o.status = "invalid_goal", o.message = e.what();
+    return false;
+  }
+  return true;
+}
+
 bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
   Request r;
   r.origin = "make_plan";
@@ -713,35 +835,81 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
     std::lock_guard<std::mutex> lk(mutex_);
     w = world_;
   }
-  try {
-    r.tolerance = checkTolerance(req.tolerance, w->lattice.geometry());
-  } catch (const InvalidInput& e) {
-    o.status = "invalid_goal", o.message = e.what();
-  }
   // move_base's convention: a start with an empty frame is no start; the robot's pose from tf.
-  if (o.status.empty()) try {
-      r.start = req.start.header.frame_id.empty()
-                    ? robotPose("make_plan's start (its frame is empty)").position
-                    : toPlanningFrame(req.start.header.frame_id, req.start.header.stamp,
-                                      req.start.pose, "start")
-                          .position;
-    } catch (const InvalidInput& e) {
-      o.status = "invalid_start", o.message = e.what();
-    }
-  if (o.status.empty()) {
-    try {
-      const GridPose g =
-          toPlanningFrame(req.goal.header.frame_id, req.goal.header.stamp, req.goal.pose, "goal");
-      r.goal = g.position, r.goal_orientation = g.orientation;
-    } catch (const InvalidInput& e) {
-      o.status = "invalid_goal", o.message = e.what();
-    }
-  }
-  if (o.status.empty()) o = solveSafely(*w, r, [this] { return !stop_; });
+  const bool robot = req.start.header.frame_id.empty();
+  if (readEnds(robot ? nullptr : &req.start, req.goal, req.tolerance, "invalid_goal", *w, r, o))
+    o = solveSafely(*w, r, [this] { return !stop_; });
   res.plan = toPath(o.path, ros::Time::now(), r.goal_orientation);  // what ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
+}
+
+void PlannerNodelet::onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal) {
+  planPathCancel_ = false;  // then a preempt that came before this call still counts:
+  if (planPath_->isPreemptRequested()) planPathCancel_ = true;
+  Request r;
+  r.origin = "plan_path";
+  Outcome o;
+  std::shared_ptr<const World> w;
+  double nodeTimeLimit;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    w = world_;
+    nodeTimeLimit = cfg_.planner.colony.time_limit_s;
+  }
+  const std::string bad = checkOverrides(*goal, r.time_limit_s);
+  if (!bad.empty())
+    o.status = toString(RequestStatus::kInvalidRequest), o.message = bad;
+  else if (readEnds(goal->use_start_pose ? &goal->start_pose : nullptr, goal->target_pose,
+                    goal->tolerance, toString(RequestStatus::kInvalidRequest), *w, r, o)) {
+    // Feedback at every stage change and at most every 50 ms within a stage.
+    const double limit = r.time_limit_s > 0 ? r.time_limit_s : nodeTimeLimit;
+    std::optional<Stage> lastStage;
+    double lastSent = -1;
+    const auto feedback = [&](const Progress& p) {
+      if (lastStage == p.stage && p.elapsed_s - lastSent < 0.05) return;
+      lastStage = p.stage, lastSent = p.elapsed_s;
+      iaco3d::PlanPathFeedback f;
+      f.stage = toString(p.stage);
+      f.iteration = p.iteration, f.iterations = p.iterations;
+      f.best_length_m = p.best_m, f.elapsed_s = p.elapsed_s;
+      double colony = p.iterations > 0 ? double(p.iteration) / p.iterations : 0;
+      if (std::isfinite(limit) && limit > 0) colony = std::max(colony, p.elapsed_s / limit);
+      f.progress = float(p.stage == Stage::kGraph     ? 0.0
+                         : p.stage == Stage::kOptimum ? 0.05
+                         : p.stage == Stage::kColony  ? 0.1 + 0.8 * std::min(1.0, colony)
+                                                      : 0.9);
+      planPath_->publishFeedback(f);
+    };
+    o = solveSafely(
+        *w, r, [this] { return !stop_ && !planPathCancel_; }, feedback);
+    // A refinement that is stopped keeps its best valid path so far, and the request may then
+    // count as a success: a preempted goal is CANCELLED all the same (with that path).
+    const bool stopped = o.status == toString(RequestStatus::kCancelled) ||
+                         (planPathCancel_ && (o.status == toString(RequestStatus::kSuccess) ||
+                                              o.status == toString(RequestStatus::kTimedOut)));
+    if (stopped) {
+      o.status = toString(RequestStatus::kCancelled);
+      o.message = "the goal was preempted (a cancel, or a newer goal)" +
+                  std::string(o.path.empty() ? "" : ": the result has the path so far");
+    }
+  }
+  iaco3d::PlanPathResult res;
+  res.path = toPath(o.path, ros::Time::now(), r.goal_orientation);
+  res.cost = o.path.empty() ? 0 : polylineLength(o.path);
+  res.outcome = outcomeCode(o.status);
+  res.status = o.status;
+  {
+    std::lock_guard<std::mutex> pl(publishMutex_);
+    res.message = publish(o, r, false).message;  // ~status and /diagnostics tell it too
+  }
+  if (res.outcome == iaco3d::PlanPathResult::SUCCESS)
+    planPath_->setSucceeded(res, res.message);
+  else if (res.outcome == iaco3d::PlanPathResult::CANCELLED)
+    planPath_->setPreempted(res, res.message);
+  else
+    planPath_->setAborted(res, res.message);
 }
 
 bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res) {
@@ -770,6 +938,12 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     }
     base_ = m.map, baseLattice_ = std::move(m.lattice), mapFile_ = m.file, mapSource_ = m.source;
     source_ = m.typed;
+    if (req.reorigin && frames().grid_frame != frames().frame_id) {
+      // frame_id's origin moves to the new map's lower-left corner at z 0 (the default rule of
+      // ~map_origin); requests in flight convert their outputs with the new origin.
+      std::lock_guard<std::mutex> fl(framesMutex_);
+      frames_.map_origin = m.corner;
+    }
     w = buildWorld(std::move(points));
     res.bounds = currentBounds();
     std::unique_lock<std::mutex> lk(mutex_);
@@ -785,7 +959,13 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     wake_.notify_one();
   }
   res.success = true;
+  const Frames f = frames();
   res.message = "loaded " + describe(w->lattice, m.file, m.source);
+  if (f.grid_frame != f.frame_id)
+    res.message += std::string("; frame '") + f.frame_id + "' " +
+                   (req.reorigin ? "re-origined at " : "keeps its origin ") +
+                   detail::str(f.map_origin) + " in '" + f.grid_frame + "'";
+  if (req.reorigin) publishFrames();  // the new grid_frame -> frame_id on /tf_static
   NODELET_INFO("~load_map: %s", res.message.c_str());
   std::lock_guard<std::mutex> pl(publishMutex_);
   boundsPub_.publish(res.bounds);
@@ -795,7 +975,7 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
 }
 
 iaco3d::MapBounds PlannerNodelet::currentBounds() const {
-  return boundsMessage(baseLattice_, mapFile_, mapSource_, frames_, ros::Time::now());
+  return boundsMessage(baseLattice_, mapFile_, mapSource_, frames(), ros::Time::now());
 }
 
 void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
@@ -809,13 +989,13 @@ void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
-  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
   markerPub_.publish(pathMarkers(path, lastRaw_, w.map->points(), w.map->halfExtent(),
                                  w.lattice.geometry(), view));
 }
 
 void PlannerNodelet::publishMapMarkers() {
-  const MarkerView view{frames_, cfg_.node.marker_exaggeration, ros::Time::now()};
+  const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
   mapMarkerPub_.publish(mapMarkers(*source_, baseLattice_.geometry(), view));
 }
 
