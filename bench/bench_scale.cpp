@@ -1,14 +1,27 @@
-// bench_scale — one lattice size of the scale series (issue 12): the steep-slope grid resampled
-// to about NODES lattice nodes (q × q nodes a level, q / 4 levels), crossed from the west edge
-// to the east edge along the paper's crossing (0,17,4) -> (20,4,8) scaled to the lattice.
+// bench_scale — one lattice size of the scale series (issues 12, 22) on one of four crossings:
+//   steep     the steep-slope grid resampled to about NODES lattice nodes (q × q nodes a level,
+//             q / 4 levels), crossed from the west edge to the east edge along the paper's
+//             crossing (0,17,4) -> (20,4,8) scaled to the lattice (the grid the defaults were
+//             first tuned on);
+//   coast     the Juan de Fuca coast grid (20 m clearance) resampled by the same factor in x, y
+//             and z from 179 × 106 × 31 nodes, from README's start in the strait
+//             (424200, 5346300, -100) out to its mouth (330000, 5370000, -100), round the cape
+//             that blocks the straight line;
+//   canyon_a, canyon_b   the held-out Juan de Fuca canyon grid (100 m cells, 312 × 291 columns,
+//             NODES / (312 · 291) levels), crossed diagonally (0,240) -> (311,20) and
+//             (0,20) -> (311,270), each end at the lowest feasible level of its column.
 // Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
-// edges, the colonies' gaps to the exact optimum, the whole request (planRequest: graph, optimum,
-// one default IACO run, refinement) with 1 and 2 threads (alternating, the median of up to 5
-// repetitions; the 1-thread ones pinned to the faster core) and its stages, the peak RSS, and the
-// speed of the two cores around the requests (a fixed compute loop pinned to each: on a shared VM
-// one core can run much slower than the other), what the second core adds to memory-bound loops
-// after them, and the page faults of each request.
-// Reports only; the tests assert. Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH]]
+// edges, the colonies' mean and worst gaps to the exact optimum over SEEDS seeds, the whole
+// request (planRequest: graph, optimum, one default IACO run, refinement) with its refined
+// length beside the straight line (and whether that is free), with 1 and 2 threads (on steep:
+// alternating, the median of up to 5 repetitions; the 1-thread ones pinned to the faster core;
+// elsewhere one request each) and its stages, the peak RSS, and the speed of the two cores
+// around the requests (a fixed compute loop pinned to each: on a shared VM one core can run much
+// slower than the other), what the second core adds to memory-bound loops after them, and the
+// page faults of each request.
+// Reports only; the tests assert.
+// Usage: bench_scale NODES [SEEDS [LOCAL_SEARCH [GRID [LOCAL_SEARCH_ROUNDS]]]]
+//        (LOCAL_SEARCH and LOCAL_SEARCH_ROUNDS -1: the defaults; GRID default steep)
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -52,8 +65,10 @@ struct RequestTiming {
 /// CPU seconds of the process so far (user + system, every thread): unlike wall time, it
 /// hardly changes when other processes share the cores.
 RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const Index3& start,
-                          const Index3& goal, int threads) {
+                          const Index3& goal, int threads, const PlannerOptions& planner) {
   RequestOptions ro;
+  ro.planner = planner;
+  ro.planner.colony.seed = 1;
   ro.planner.search.threads = threads;
   PlanRequest req;
   req.start = Endpoint::node(start);
@@ -94,13 +109,40 @@ int main(int argc, char** argv) {
   const double target = argc > 1 ? std::atof(argv[1]) : 1e5;
   const int seeds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const int ls = argc > 3 ? std::atoi(argv[3]) : -1;  // local_search (-1: the default)
-  const BathymetryMap map(
-      readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/b_steep_slope_21x21.asc"));
-  const int q = std::max(8, int(std::lround(std::cbrt(4 * target))));
-  const int nz = std::max(3, q / 4);
-  const LatticeGeometry base = map.defaultGeometry(nz);
-  const double width = 21 * 1000.0;  // the grid's extent [m]
-  const LatticeGeometry geo = map.geometryWithSpacing(Vec3(width / q, width / q, base.spacing.z()));
+  const std::string grid = argc > 4 ? argv[4] : "steep";
+  const int rounds = argc > 5 ? std::atoi(argv[5]) : -1;  // local_search_rounds (-1: default)
+  const std::string data = std::string(IACO3D_SOURCE_DIR) + "/data/";
+  BathymetryOptions mapOptions;
+  std::string file;
+  if (grid == "steep") {
+    file = "b_steep_slope_21x21.asc";
+  } else if (grid == "coast") {
+    file = "e_juan_de_fuca_coast_179x106.asc";
+    mapOptions.clearance = 20;  // README's coast crossing
+  } else if (grid == "canyon_a" || grid == "canyon_b") {
+    file = "f_juan_de_fuca_canyon_312x291.asc";
+  } else {
+    std::fprintf(stderr,
+                 "bench_scale: grid '%s' is unknown: allowed steep, coast, canyon_a, canyon_b\n",
+                 grid.c_str());
+    return 2;
+  }
+  const BathymetryMap map(readEsriAscii(data + file), mapOptions);
+  LatticeGeometry geo;
+  if (grid == "steep") {
+    const int q = std::max(8, int(std::lround(std::cbrt(4 * target))));
+    const int nz = std::max(3, q / 4);
+    const LatticeGeometry base = map.defaultGeometry(nz);
+    const double width = 21 * 1000.0;  // the grid's extent [m]
+    geo = map.geometryWithSpacing(Vec3(width / q, width / q, base.spacing.z()));
+  } else if (grid == "coast") {  // 179 × 106 × 31 nodes (README's lattice) scaled by f each way
+    const LatticeGeometry base = map.defaultGeometry(31);
+    const double f = std::cbrt(target / double(base.size()));
+    geo = map.geometryWithSpacing(base.spacing / f);
+  } else {  // the canyon's own columns, NODES / columns levels
+    const double columns = 312.0 * 291.0;
+    geo = map.defaultGeometry(std::max(3, int(std::lround(target / columns))));
+  }
   Lattice lat;
   // Every 1-thread figure is taken on the faster core (pinned): the speed-ups are against the best
   // one thread can do, and a second thread can gain at most 1 + fast / slow (core_*_s below).
@@ -109,10 +151,28 @@ int main(int argc, char** argv) {
       start0.fastCpu, [&] { return seconds([&] { lat = Lattice::fromMap(map, geo, 1); }); });
   const double lat2 = seconds([&] { lat = Lattice::fromMap(map, geo, 2); });
   const Index3 s = lat.shape() - 1;
-  const Index3 start = feasibleNear(lat, 0, int(std::lround(s[1] * 0.85)), int(s[2] * 0.4));
-  const Index3 goal = feasibleNear(lat, s[0], int(std::lround(s[1] * 0.2)), int(s[2] * 0.8));
+  Index3 start, goal;
+  if (grid == "steep") {
+    start = feasibleNear(lat, 0, int(std::lround(s[1] * 0.85)), int(s[2] * 0.4));
+    goal = feasibleNear(lat, s[0], int(std::lround(s[1] * 0.2)), int(s[2] * 0.8));
+  } else if (grid == "coast") {  // README's start in the strait, out to its mouth past the cape
+    const auto near = [&](const Vec3& p) {
+      const Index3 n = geo.nearest(p).cwiseMax(0).cwiseMin(s);
+      return feasibleNear(lat, n[0], n[1], n[2]);
+    };
+    start = near(Vec3(424200, 5346300, -100));
+    goal = near(Vec3(330000, 5370000, -100));
+  } else {  // the lowest feasible level of each end's column
+    const bool a = grid == "canyon_a";
+    start = feasibleNear(lat, 0, a ? 240 : 20, 0);
+    goal = feasibleNear(lat, s[0], a ? 20 : 270, 0);
+  }
+  const Vec3 startAt = lat.position(start), goalAt = lat.position(goal);
+  const double straight = (goalAt - startAt).norm();
+  const bool straightFree = map.isSegmentFree(startAt, goalAt);
   PlannerOptions o;
   if (ls >= 0) o.colony.local_search = ls;
+  if (rounds >= 1) o.colony.local_search_rounds = rounds;
   o.search.threads = 1;
   double graph1 = 0, graph2 = 0;
   {
@@ -127,7 +187,7 @@ int main(int argc, char** argv) {
   const SearchGraph& g = *gp;
   PlanResult opt;
   const double optT = seconds([&] { opt = planOptimal(g); });
-  double iacoT = 0, acoT = 0, iacoGap = 0, acoGap = 0, iacoWorst = 0;
+  double iacoT = 0, acoT = 0, iacoGap = 0, acoGap = 0, iacoWorst = -kInf, acoWorst = -kInf;
   for (int seed = 1; seed <= seeds; ++seed) {
     o.colony.seed = std::uint64_t(seed);
     PlanResult r;
@@ -138,7 +198,9 @@ int main(int argc, char** argv) {
     iacoWorst = std::max(iacoWorst, gi);
     o.algorithm = Algorithm::kAco;
     acoT += seconds([&] { r = plan(g, o); });
-    acoGap += 100 * (r.length_m / opt.length_m - 1);
+    const double ga = 100 * (r.length_m / opt.length_m - 1);
+    acoGap += ga;
+    acoWorst = std::max(acoWorst, ga);
   }
   const long long nodes = g.nodeCount(), live = g.liveNodeCount(), edges = g.edgeCount();
   const int planes = g.planes();
@@ -152,11 +214,12 @@ int main(int argc, char** argv) {
   MemoryGains memory;  // what the second core adds to memory-bound loops, after the requests
   if (ls < 0) {
     const CoreTimes before = coreLoopTimes();  // the 1-thread requests on the faster core
-    const int reps = nodes <= 2e6 ? 5 : nodes <= 2e7 ? 3 : 1;
+    const int reps = grid != "steep" ? 1 : nodes <= 2e6 ? 5 : nodes <= 2e7 ? 3 : 1;
     std::vector<RequestTiming> t1, t2;
     for (int r = 0; r < reps; ++r) {
-      t1.push_back(pinnedTo(before.fastCpu, [&] { return timeRequest(map, lat, start, goal, 1); }));
-      t2.push_back(timeRequest(map, lat, start, goal, 2));
+      t1.push_back(
+          pinnedTo(before.fastCpu, [&] { return timeRequest(map, lat, start, goal, 1, o); }));
+      t2.push_back(timeRequest(map, lat, start, goal, 2, o));
     }
     req1 = medianByTotal(t1);
     req2 = medianByTotal(t2);
@@ -168,16 +231,19 @@ int main(int argc, char** argv) {
   const double rss = peakRssMiB();  // the planner's: before the memory loops' 128 MiB array
   if (ls < 0) memory = memoryGains(cores);
   std::printf(
-      "target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
+      "grid=%s target=%.0f nodes=%lld shape=%dx%dx%d planes=%d live=%lld edges=%lld "
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
-      "optimum=%.4f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f aco_gap=%.2f seeds=%d "
-      "local_search=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f request_optimum=%.4f "
+      "optimum=%.4f optimum_length=%.1f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f "
+      "aco_gap=%.2f aco_worst=%.2f seeds=%d local_search=%d local_search_rounds=%d "
+      "straight_length=%.1f straight_free=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f "
+      "request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
       "request_cpu_2t=%.4f request_faults_1t=%ld request_faults_2t=%ld core_fast_s=%.4f "
       "core_slow_s=%.4f memory_stream_gain=%.2f memory_random_gain=%.2f rss_mib=%.1f\n",
-      target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live, edges,
-      fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, iacoT / seeds, acoT / seeds,
-      iacoGap / seeds, iacoWorst, acoGap / seeds, seeds, o.colony.local_search, req1.total,
+      grid.c_str(), target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live,
+      edges, fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, opt.length_m, iacoT / seeds,
+      acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, acoWorst, seeds,
+      o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree), req1.total,
       req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
       req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,
       rss);

@@ -10,14 +10,22 @@ from loglog import fit, slope
 rows = [dict(kv.split("=", 1) for kv in line.split()) for line in sys.stdin if line.strip()]
 for r in rows:
     for k, v in r.items():
-        if k != "shape":
+        if k not in ("shape", "grid"):
             r[k] = float(v)
-on = [r for r in rows if r["local_search"] > 0]
-off = {r["target"]: r for r in rows if r["local_search"] == 0}
+    r.setdefault("grid", "steep")
+    r.setdefault("local_search_rounds", 1)
+    # the variant of the colonies' local search: off, one pass (the default before issue 22), or
+    # the defaults (the row that also runs the whole request)
+    r["variant"] = ("off" if r["local_search"] == 0 else
+                    "one" if r["local_search_rounds"] == 1 and r.get("request_2t", 0) <= 0 else "default")
+all_rows = rows
+rows = [r for r in all_rows if r["grid"] == "steep"]
+on = [r for r in rows if r["variant"] == "default"]
+off = {r["target"]: r for r in rows if r["variant"] == "off"}
 
 print("The steep-slope grid resampled to q × q nodes a level and q / 4 levels (bench/bench_scale.cpp),")
 print("crossed west edge to east edge along the paper's diagonal (0,17,4) → (20,4,8) scaled to the")
-print("lattice; library defaults (IACO: 10 ants × 100 iterations, local search 1). Seconds of wall")
+print("lattice; library defaults (IACO: 10 ants × 100 iterations, local search 1, up to 10 passes). Seconds of wall")
 print("time; \"2 t\" with `threads 2`, \"1 t\" with `threads 1` pinned to the faster core, in the same process. Gaps: mean over")
 print("seeds 1 … S against the exact optimum of the same graph. RSS: the process's peak (lattice,")
 print("graph, optimum and both colonies).")
@@ -43,6 +51,57 @@ worst = max(on, key=lambda r: abs(r["iaco_gap"]))
 print(f"Largest IACO mean gap with the local search: {worst['iaco_gap']:+.2f} % at {worst['nodes']:.3g} nodes; "
       f"speed-up of the graph build with 2 threads: {min(r['graph_1t'] / r['graph_2t'] for r in on):.2f}× "
       f"to {max(r['graph_1t'] / r['graph_2t'] for r in on):.2f}× (a shared machine: see the load above).")
+
+print()
+print("### The colonies on three grids")
+print()
+print("The colonies' gaps to the exact optimum of the same graph on three grids (bench/bench_scale.cpp):")
+print("`steep`, the series above; `coast`, the Juan de Fuca coast grid (20 m clearance) resampled by one")
+print("factor in x, y and z from its 179 × 106 × 31 lattice, from README's start in the strait out to its")
+print("mouth round the cape that blocks the straight line; `canyon_a` and `canyon_b`, the held-out canyon grid")
+print("(data/f_juan_de_fuca_canyon_312x291.asc, 100 m cells, never used to choose a default) with")
+print("nodes / (312 · 291) levels, crossed diagonally. Mean and worst gap over seeds 1 … S; \"one pass\" is")
+print("the default IACO with `local_search_rounds 1` (the default before issue 22), \"no local search\" both")
+print("colonies with `local_search 0`. \"refined\" is the delivered path of one default request (seed 1),")
+print("beside the straight line between its ends, which the refinement can reach only where it is free.")
+print()
+print("| grid | nodes | shape | optimum | IACO gap mean (worst) | one pass mean (worst) | ACO gap mean (worst) | no local search IACO / ACO | refined | straight line |")
+print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+order = ["steep", "coast", "canyon_a", "canyon_b"]
+by = {}
+for r in all_rows:
+    by.setdefault((r["grid"], r["target"], r["variant"]), r)
+defaults = sorted((r for r in all_rows if r["variant"] == "default"),
+                  key=lambda r: (order.index(r["grid"]) if r["grid"] in order else 99, r["target"]))
+
+
+def pair(r, key):
+    """Mean gap (worst gap) of one colony, as a table cell."""
+    if key + "_worst" not in r:
+        return f"{r[key + '_gap']:+.2f} %"
+    return f"{r[key + '_gap']:+.2f} % ({r[key + '_worst']:+.2f} %)"
+
+
+for r in defaults:
+    one = by.get((r["grid"], r["target"], "one"))
+    o = by.get((r["grid"], r["target"], "off"))
+    refined = f"{r['request_length']:.0f} m" if r.get("request_length", 0) > 0 else "–"
+    straight = (f"{r['straight_length']:.0f} m ({'free' if r['straight_free'] else 'blocked'})"
+                if "straight_length" in r else "–")
+    nols = f"{o['iaco_gap']:+.2f} % / {o['aco_gap']:+.2f} %" if o else "–"
+    print(f"| {r['grid']} | {r['nodes']:.3g} | {r['shape']} | {r.get('optimum_length', 0):.0f} m "
+          f"| {pair(r, 'iaco')} | {pair(one, 'iaco') if one else '–'} | {pair(r, 'aco')} | {nols} "
+          f"| {refined} | {straight} |")
+print()
+for target in (1e6, 1e7):
+    at = [r for r in defaults if abs(math.log(r["target"] / target)) < 0.2]
+    if not at:
+        continue
+    met = all(r["iaco_gap"] <= 1 and r.get("iaco_worst", r["iaco_gap"]) <= 2 for r in at)
+    print(f"- Target of issue 22 at {target:.0e} nodes (default IACO mean gap ≤ 1 % and worst ≤ 2 % over "
+          f"{int(at[0]['seeds'])} seeds on every grid): " + ", ".join(
+              f"{r['grid']} {r['iaco_gap']:+.2f} % ({r.get('iaco_worst', r['iaco_gap']):+.2f} %)" for r in at)
+          + (": met." if met else ": not met."))
 
 print()
 print("### The whole request")

@@ -50,6 +50,7 @@ best_path: iteration_best    # path reinforced by the global update (iteration_b
 seed: 1                      # random seed (0 .. 1.844674407370955e+19)
 time_limit: .inf             # wall-clock budget (inf: none) [s] (0 .. .inf)
 local_search: 1              # corridor half-width of the local search on each iteration's best path (0: off, the paper) [nodes] (0 .. 7)
+local_search_rounds: 10      # passes of the local search, each around the last one's result, while it shortens (1 .. 100000)
 fitness: lattice             # what an ant path's fitness measures: its lattice length (the paper) or the length of its refined path (lattice, refined)
 fitness_ants: 3              # fitness refined: the iteration's shortest distinct ant paths refined and compared (1 .. 100000)
 deposit: 100                 # Q^k, pheromone deposit of eq. 11 and 15 (0 .. 1.0e+100)

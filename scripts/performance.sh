@@ -2,9 +2,14 @@
 # Regenerates docs/performance.md: builds the benchmarks (Release) and runs
 #   bench_core   the paper-sized lattice (21x21x11, 10 ants, 100 iterations) on the bundled grids,
 #   bench_scale  the scale series 1e4 ... 3e7 nodes, each with the whole request (planRequest) on 1
-#                and 2 threads (bench/scale_report.py formats the tables and derives the sentences).
+#                and 2 threads, on the steep slope; and the colonies' gaps on three grids (steep,
+#                coast, the held-out canyon's crossings A and B: issue 22), with the default local
+#                search, one pass of it and none (bench/scale_report.py formats the tables and
+#                derives the sentences).
 # usage: scripts/performance.sh [RUNS] [SIZES]   (default 50 runs per row; sizes
-#        "1e4 1e5 1e6 3e6 1e7 3e7"; from 1e7 nodes one seed and no run without the local search)
+#        "1e4 1e5 1e6 3e6 1e7 3e7"; 5 seeds a row up to 1e7 nodes, one beyond; the canyon from 1e6
+#        nodes (312 x 291 columns, at least 11 levels); the runs with one pass and without the
+#        local search below 1e7 nodes)
 #        IACO3D_BUILD_DIR (default build-bench), IACO3D_NO_BUILD=1 to skip the build
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,15 +23,19 @@ fi
 load0=$(cut -d" " -f1-3 /proc/loadavg)
 out=$("$BUILD"/bench/bench_core "$RUNS")
 scale=""
-for n in $SIZES; do
-  seeds=3
-  large=$(awk -v n="$n" 'BEGIN { print (n >= 1e7) ? 1 : 0 }')
-  [ "$large" = 1 ] && seeds=1
-  echo "bench_scale $n $seeds" >&2
-  scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds")$'\n'
-  if [ "$large" = 0 ]; then  # the same lattice without the local search: the colonies' gap then
-    scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" 0)$'\n'
-  fi
+for grid in steep coast canyon_a canyon_b; do
+  for n in $SIZES; do
+    seeds=5
+    large=$(awk -v n="$n" 'BEGIN { print (n >= 1e7) ? 1 : 0 }')
+    [ "$(awk -v n="$n" 'BEGIN { print (n > 1.5e7) ? 1 : 0 }')" = 1 ] && seeds=1
+    case $grid in canyon_*) [ "$(awk -v n="$n" 'BEGIN { print (n < 1e6) ? 1 : 0 }')" = 1 ] && continue ;; esac
+    echo "bench_scale $n $seeds -1 $grid" >&2
+    scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" -1 "$grid")$'\n'
+    if [ "$large" = 0 ]; then  # the same lattice with one pass of the local search, and without it
+      scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" 1 "$grid" 1)$'\n'
+      scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" 0 "$grid")$'\n'
+    fi
+  done
 done
 load1=$(cut -d" " -f1-3 /proc/loadavg)
 cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)

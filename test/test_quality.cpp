@@ -214,3 +214,46 @@ TEST(Presets, UnknownNameIsRefusedWithTheAllowedNames) {
 }
 
 }  // namespace
+
+namespace {
+
+// --- held out: the canyon grid the defaults were never tuned on (issue 22) -------------------
+
+/// The lowest feasible node of column (i, j), as bench_scale picks the canyon's ends.
+Index3 lowestFeasible(const Lattice& lattice, int i, int j) {
+  for (int k = 0; k < lattice.shape()[2]; ++k)
+    if (lattice.feasible(Index3(i, j, k))) return Index3(i, j, k);
+  return Index3(i, j, lattice.shape()[2] - 1);
+}
+
+// The Juan de Fuca canyon grid (data/f_juan_de_fuca_canyon_312x291.asc) at its 100 m cells and
+// three levels (312 × 291 × 3 nodes), crossed diagonally as bench_scale's canyon_b: the lattice
+// optimum mixes straight and one-node-sideways moves, and the ants' paths lie tens of nodes to the
+// side of it, further than one local-search pass (radius 1) can move them. Measured (seeds 1..5):
+// one pass (local_search_rounds 1, the earlier default) +6.02 % mean, +6.43 % worst; the default
+// rounds (the pass repeated while it shortens) +0.00 % on every seed. Bounds: the default within
+// 1 % on every seed (issue 22) and its mean at least 3 points below one pass's.
+TEST(Quality, RepeatedLocalSearchClosesTheGapOnAHeldOutDiagonal) {
+  const BathymetryMap map(
+      readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/f_juan_de_fuca_canyon_312x291.asc"));
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(3));
+  ASSERT_TRUE((lattice.shape() == Index3(312, 291, 3)).all());
+  const Index3 start = lowestFeasible(lattice, 0, 20), goal = lowestFeasible(lattice, 311, 270);
+  const SearchGraph g(lattice, map, start, goal, SearchOptions{});
+  const double opt = planOptimal(g).length_m;
+  double meanOne = 0, meanDefault = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    PlannerOptions o;
+    o.colony.seed = seed;
+    const double def = plan(g, o).length_m / opt - 1;
+    o.colony.local_search_rounds = 1;
+    const double one = plan(g, o).length_m / opt - 1;
+    EXPECT_LE(def, 0.01) << "seed " << seed;
+    meanOne += one / 5;
+    meanDefault += def / 5;
+  }
+  EXPECT_LE(meanDefault + 0.03, meanOne)
+      << "mean gap: default " << 100 * meanDefault << " %, one pass " << 100 * meanOne << " %";
+}
+
+}  // namespace

@@ -166,6 +166,14 @@ struct ColonyOptions {
   /// colonies reach the lattice optimum on the bundled crossings and at 1e5–1e7 nodes
   /// (docs/performance.md, "colonies at scale").
   int local_search = 1;
+  /// Passes of the local search on one path (not in the paper; off with local_search = 0): the
+  /// corridor search is repeated around its own result while that is shorter, at most this many
+  /// times (1: one pass, the default before issue 22), so that an ant path lying tens of nodes
+  /// beside a shorter one walks to it, as ACO local searches run to a local optimum. Default 10:
+  /// on the held-out Juan de Fuca canyon at 1e6 and 1e7 nodes the default IACO's mean gap falls
+  /// from +2.6 % / +6.2 % (one pass, crossings A / B, seeds 1–5) to +0.00 % / +0.02 %; 5 passes
+  /// were already enough there (docs/performance.md, bench_scale).
+  int local_search_rounds = 10;
   /// The fitness of an ant path (not in the paper; `paperPreset()`: lattice). kRefined scores a
   /// path by the length of refinePath(map, path, the request's RefineOptions) — what the vehicle
   /// flies — so a path whose corridor refines shorter wins even when its lattice length does not
@@ -198,6 +206,9 @@ struct ColonyOptions {
     v(local_search, FieldInfo{"local_search", "nodes", 0, kMaxWindow,
                               "corridor half-width of the local search on each iteration's best "
                               "path (0: off, the paper)"});
+    v(local_search_rounds,
+      FieldInfo{"local_search_rounds", "", 1, 100000,
+                "passes of the local search, each around the last one's result, while it shortens"});
     v(fitness, FieldInfo{"fitness",
                          "",
                          0,

@@ -362,6 +362,23 @@ inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<
   return ids;
 }
 
+/// corridorOptimum repeated around its own result while that is shorter, at most `rounds` times:
+/// each pass may move the path by `radius` nodes, so a path far from a shorter one walks to it.
+/// Never longer than `path`.
+inline std::vector<int> corridorDescent(const SearchGraph& g, const std::vector<int>& path,
+                                        int radius, int rounds) {
+  std::vector<int> cur = corridorOptimum(g, path, radius);
+  double len = g.length(cur);
+  for (int r = 1; r < rounds; ++r) {
+    std::vector<int> next = corridorOptimum(g, cur, radius);
+    const double l = g.length(next);
+    if (!(l < len)) break;
+    cur = std::move(next);
+    len = l;
+  }
+  return cur;
+}
+
 /// The colony: the paper's main loop with a pheromone policy.
 template <class Pheromone>
 class Colony {
@@ -595,7 +612,7 @@ class Colony {
     double& len = s.lengths[s.iterBest];
     if (path != s.lastLocalSearch.in) {
       s.lastLocalSearch.in = path;
-      s.lastLocalSearch.out = corridorOptimum(g_, path, o_.local_search);
+      s.lastLocalSearch.out = corridorDescent(g_, path, o_.local_search, o_.local_search_rounds);
     }
     const std::vector<int>& better = s.lastLocalSearch.out;
     const double l = g_.length(better);
