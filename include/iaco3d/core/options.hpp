@@ -207,8 +207,9 @@ struct ColonyOptions {
                               "corridor half-width of the local search on each iteration's best "
                               "path (0: off, the paper)"});
     v(local_search_rounds,
-      FieldInfo{"local_search_rounds", "", 1, 100000,
-                "passes of the local search, each around the last one's result, while it shortens"});
+      FieldInfo{
+          "local_search_rounds", "", 1, 100000,
+          "passes of the local search, each around the last one's result, while it shortens"});
     v(fitness, FieldInfo{"fitness",
                          "",
                          0,
