@@ -198,8 +198,9 @@ def main():
             pct(v["aco"]["gap_mean_pct"])))
     L.append("")
     L.append("Library defaults (both colonies with `local_factor = 0`, `q0 = 0.7`, `w_goal = 10`, "
-             "`local_search = 1`: the exact optimum of the corridor round each iteration's best path, "
-             "which the paper does not have):\n")
+             "`local_search = 1`, `local_search_rounds = 10`: the exact optimum of the corridor round "
+             "each iteration's best path, repeated round its result while shorter, which the paper "
+             "does not have):\n")
     L.append("| scenario | IACO/ACO | IACO shorter? | IACO smaller spread? (std dev) | IACO gap to optimum | ACO gap to optimum |")
     L.append("|---|---|---|---|---|---|")
     for v in V:
@@ -464,7 +465,8 @@ def main():
                             "candidates, and 10 ants × 100 iterations explore a far smaller share of the "
                             "paths. The default IACO has a local search the paper does not have "
                             "(`local_search 1`: the exact optimum of the corridor one node wide "
-                            "around each iteration's best path, `corridorOptimum` in "
+                            "around each iteration's best path, repeated round its result while "
+                            "shorter up to `local_search_rounds` = 10 times, `corridorDescent` in "
                             "planners/colony.hpp); the paper preset has it off. The scale series up "
                             "to 1e7 nodes is in [performance.md](performance.md).") + "\n")
     L.append("## Notes\n")

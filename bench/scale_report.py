@@ -64,6 +64,8 @@ print("nodes / (312 · 291) levels, crossed diagonally. Mean and worst gap over 
 print("the default IACO with `local_search_rounds 1` (the default before issue 22), \"no local search\" both")
 print("colonies with `local_search 0`. \"refined\" is the delivered path of one default request (seed 1),")
 print("beside the straight line between its ends, which the refinement can reach only where it is free.")
+print("\"nodes\" counts the graph's: the lattice's planes from the start's to the goal's (on `coast` a part of")
+print("the lattice's x extent).")
 print()
 print("| grid | nodes | shape | optimum | IACO gap mean (worst) | one pass mean (worst) | ACO gap mean (worst) | no local search IACO / ACO | refined | straight line |")
 print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")

@@ -7,9 +7,9 @@
 #                search, one pass of it and none (bench/scale_report.py formats the tables and
 #                derives the sentences).
 # usage: scripts/performance.sh [RUNS] [SIZES]   (default 50 runs per row; sizes
-#        "1e4 1e5 1e6 3e6 1e7 3e7"; 5 seeds a row up to 1e7 nodes, one beyond; the canyon from 1e6
-#        nodes (312 x 291 columns, at least 11 levels); the runs with one pass and without the
-#        local search below 1e7 nodes)
+#        "1e4 1e5 1e6 3e6 1e7 3e7"; 5 seeds a row up to 1e7 nodes, one beyond; coast and canyon up
+#        to 1e7 nodes, the canyon from 1e6 (312 x 291 columns, at least 11 levels); the runs with
+#        one pass and without the local search below 1e7 nodes)
 #        IACO3D_BUILD_DIR (default build-bench), IACO3D_NO_BUILD=1 to skip the build
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +28,10 @@ for grid in steep coast canyon_a canyon_b; do
     seeds=5
     large=$(awk -v n="$n" 'BEGIN { print (n >= 1e7) ? 1 : 0 }')
     [ "$(awk -v n="$n" 'BEGIN { print (n > 1.5e7) ? 1 : 0 }')" = 1 ] && seeds=1
-    case $grid in canyon_*) [ "$(awk -v n="$n" 'BEGIN { print (n < 1e6) ? 1 : 0 }')" = 1 ] && continue ;; esac
+    case $grid in  # the canyon from 1e6 nodes (11 levels); coast and canyon up to 1e7 (issue 22)
+      canyon_*) [ "$(awk -v n="$n" 'BEGIN { print (n < 1e6 || n > 1.5e7) ? 1 : 0 }')" = 1 ] && continue ;;
+      coast) [ "$(awk -v n="$n" 'BEGIN { print (n > 1.5e7) ? 1 : 0 }')" = 1 ] && continue ;;
+    esac
     echo "bench_scale $n $seeds -1 $grid" >&2
     scale+=$("$BUILD"/bench/bench_scale "$n" "$seeds" -1 "$grid")$'\n'
     if [ "$large" = 0 ]; then  # the same lattice with one pass of the local search, and without it
