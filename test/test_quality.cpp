@@ -113,7 +113,8 @@ TEST(Quality, DefaultColoniesAreWithinOnePercentOnEveryCrossingAndSeed) {
 }
 
 // The local search is the exact optimum of a corridor that holds its input, so it never returns
-// a longer path, returns its input at radius 0, and only uses edges of the graph.
+// a longer path, returns its input at radius 0, and only uses edges of the graph; repeated
+// (corridorDescent) it runs until a pass no longer shortens the path.
 TEST(Quality, CorridorOptimumNeverLengthensAPath) {
   const BathymetryMap map(readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/" + kDiagonal.map));
   const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
@@ -145,6 +146,13 @@ TEST(Quality, CorridorOptimumNeverLengthensAPath) {
       previous = g.length(better);
     }
     EXPECT_LT(previous, r.length_m) << "the paper's path is improvable (17.9 % mean gap)";
+    // corridorDescent: one round is corridorOptimum; more rounds never lengthen, and the result
+    // of many rounds is a fixed point of one more pass (it stops only when a pass gains nothing).
+    EXPECT_EQ(corridorDescent(g, ids, 1, 1), corridorOptimum(g, ids, 1));
+    const std::vector<int> descended = corridorDescent(g, ids, 1, 100000);
+    EXPECT_LE(g.length(descended), g.length(corridorOptimum(g, ids, 1)) * (1 + 1e-12));
+    EXPECT_GE(g.length(corridorOptimum(g, descended, 1)), g.length(descended))
+        << "seed " << seed << ": the descent stopped before a pass gained nothing";
   }
 }
 
