@@ -2,15 +2,20 @@
 // CRS is read, and a geographic (degrees) or otherwise non-metric raster is reprojected to a
 // metric CRS with GDAL's warper (bilinear) before it becomes a grid.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <istream>
 #include <limits>
 #include <memory>
+#include <streambuf>
 #include <vector>
 
+#include "iaco3d/core/files.hpp"
 #include "map_io.hpp"
 
 #ifdef IACO3D_HAVE_GDAL
 #include <cpl_string.h>
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 #include <ogr_spatialref.h>
@@ -30,19 +35,93 @@ MapError fileError(const std::string& path, const std::string& what) {
   return MapError("bathymetry file '" + path + "': " + what);
 }
 
+/// Only a regular file reaches GDAL (a device, FIFO, directory or socket is refused by name,
+/// before GDAL opens it and blocks or reads without end), and so does a .prj beside it; GDAL's
+/// in-memory files (/vsimem/, the fuzzer's) have no such kinds and pass.
+void requireRasterFile(const std::string& path) {
+  if (path.rfind("/vsimem/", 0) == 0) return;
+  requireRegularFile(path, "bathymetry file");
+  const std::string prj = detail::prjPathOf(path);
+  if (!prj.empty()) detail::requirePrjFile(prj);
+}
+
+/// A GDAL file (a real one or /vsimem/) as a std::streambuf, so that the ESRI ASCII tokenizer of
+/// the native reader (detail::esriToken) reads it.
+class VsiBuf : public std::streambuf {
+ public:
+  explicit VsiBuf(const std::string& path) : f_(VSIFOpenL(path.c_str(), "rb")) {}
+  ~VsiBuf() override {
+    if (f_) VSIFCloseL(f_);
+  }
+  VsiBuf(const VsiBuf&) = delete;
+  VsiBuf& operator=(const VsiBuf&) = delete;
+  bool isOpen() const { return f_ != nullptr; }
+
+ protected:
+  int_type underflow() override {
+    if (!f_) return traits_type::eof();
+    const std::size_t n = VSIFReadL(buf_, 1, sizeof buf_, f_);
+    if (n == 0) return traits_type::eof();
+    setg(buf_, buf_, buf_ + n);
+    return traits_type::to_int_type(buf_[0]);
+  }
+
+ private:
+  VSILFILE* f_;
+  char buf_[1 << 16];
+};
+
+/// An Esri ASCII grid that GDAL read (a name other than .asc, or a .prj beside it): its cells
+/// mean what they mean to the native reader (detail::esriCell). GDAL itself reads `inf` as
+/// infinity and `abc` as 0 m (or, with integer-looking data, `nan` too), so every cell's text is
+/// checked: a non-number or an infinite value is refused naming its row and column; `nan` and
+/// the NODATA value are NODATA. The header lines (keyword, value) are GDAL's to judge.
+void checkEsriCellsAsNativeReader(const std::string& path, GDALRasterBand& band, int ncols) {
+  VsiBuf buf(path);
+  if (!buf.isOpen()) throw fileError(path, "cannot be read again to check its cells");
+  std::istream in(&buf);
+  const detail::FileError fail{path};
+  int hasNodata = 0;
+  const double nodata = band.GetNoDataValue(&hasNodata);
+  std::string tok;
+  bool header = true;
+  long long n = 0;
+  while (detail::esriToken(in, tok, fail)) {
+    if (header && std::isalpha(static_cast<unsigned char>(tok[0]))) {
+      if (!detail::esriToken(in, tok, fail)) break;  // the keyword's value: GDAL checked it
+      continue;
+    }
+    header = false;
+    detail::esriCell(tok, hasNodata != 0, nodata, n / ncols, n % ncols, fail);
+    ++n;
+  }
+}
+
 Dataset openRaster(const std::string& path) {
+  requireRasterFile(path);
   GDALAllRegister();
-  // Esri ASCII values as doubles (GDAL's default is float32), as the built-in reader keeps them.
+  // Esri ASCII values as doubles (GDAL's default is float32, or int32 for integer-looking data,
+  // which turns `nan` into 0), as the built-in reader keeps them: for .asc at once, for an Esri
+  // grid under another name once GDAL has said what it is.
   const char* const openOptions[] = {"DATATYPE=Float64", nullptr};
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  Dataset ds(static_cast<GDALDataset*>(
-      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr,
-                 lowerExtension(path) == "asc" ? openOptions : nullptr, nullptr)));
-  CPLPopErrorHandler();
+  const auto open = [&](bool asEsri) {
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    Dataset d(
+        static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY,
+                                             nullptr, asEsri ? openOptions : nullptr, nullptr)));
+    CPLPopErrorHandler();
+    return d;
+  };
+  const bool asc = lowerExtension(path) == "asc";
+  Dataset ds = open(asc);
+  const bool esri = ds && ds->GetDriver() &&
+                    std::string(ds->GetDriver()->GetDescription()) == std::string("AAIGrid");
+  if (esri && !asc) ds = open(true);
   if (!ds)
     throw MapError("cannot read bathymetry file '" + path + "': not a raster GDAL can open (" +
                    detail::printable(CPLGetLastErrorMsg(), 200) + ")");
   if (ds->GetRasterCount() < 1) throw fileError(path, "has no band");
+  if (esri) checkEsriCellsAsNativeReader(path, *ds->GetRasterBand(1), ds->GetRasterXSize());
   return ds;
 }
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <variant>
 
+#include "iaco3d/core/files.hpp"
 #include "iaco3d/maps/bathymetry.hpp"
 #include "iaco3d/maps/map_concept.hpp"
 #include "iaco3d/maps/octomap_options.hpp"
@@ -139,6 +140,9 @@ inline LoadedMap loadMap(MapSourceOptions o) {
         "no map file given: a bathymetry grid (.asc, or a raster GDAL reads) or an OctoMap "
         "(.bt/.ot)");
   o.validate();
+  // Every source opens only a regular file: a device, FIFO, directory or socket is refused here
+  // by name, at once, whatever the extension (the readers check again for library callers).
+  requireRegularFile(o.file, "map file");
   const std::string ext = lowerExtension(o.file);
   if (OctomapSource::handles(ext)) {
 #ifdef IACO3D_HAVE_OCTOMAP

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fixtures.hpp"
+#include "special_files.hpp"
 
 namespace iaco3d::test {
 namespace {
@@ -157,6 +158,45 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
   // CLI11's own parse errors (unknown flag, wrong type) are bad input too.
   EXPECT_EQ(cli(dir, kMap + kEnds + " --no-such-flag").code, 2);
   EXPECT_EQ(cli(dir, kMap + kEnds + " --ants many").code, 2);
+}
+
+/// The "Maximum resident set size (kbytes)" of a `/usr/bin/time -v` report, or -1.
+long maxRssKb(const std::string& report) {
+  const std::string key = "Maximum resident set size (kbytes): ";
+  const auto at = report.find(key);
+  return at == std::string::npos ? -1 : std::stol(report.substr(at + key.size()));
+}
+
+TEST(Cli, MapsThatAreNotRegularFilesAreRefusedAtOnceInLittleMemory) {
+  // Issue 25: --map /dev/zero behind a .asc or .bt link read an endless header token (3.25 GB
+  // at 20 s, still running at 60 s); a FIFO blocked in open(). Each kind, under every reader's
+  // extension, and /dev/urandom itself, exits 2 naming it in under 1 s and 100 MB.
+  if (!std::filesystem::exists("/usr/bin/time")) GTEST_SKIP() << "no /usr/bin/time";
+  const TempDir dir("cli_special");
+  std::vector<SpecialFile> files{{"/dev/urandom", "is a character device"},
+                                 {"/dev/zero", "is a character device"}};
+  for (const char* ext : {".asc", ".bt", ".tif"})
+    for (const SpecialFile& f : makeSpecialFiles(dir.path(std::string("s") + ext), ext))
+      files.push_back(f);
+  ASSERT_GE(files.size(), 14u);
+  for (const SpecialFile& f : files) {
+    SCOPED_TRACE(f.path);
+    const std::string time = dir.path("time.txt"), err = dir.path("stderr.txt");
+    const std::string cmd = "/usr/bin/time -v -o '" + time + "' '" + IACO3D_PLAN_EXE + "' --map '" +
+                            f.path + "'" + kEnds + " > /dev/null 2> '" + err + "'";
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = std::system(cmd.c_str());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string message = slurp(err);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << message;
+    EXPECT_NE(message.find(f.kind), std::string::npos) << message;
+    EXPECT_NE(message.find("allowed a regular file"), std::string::npos) << message;
+    EXPECT_LT(seconds, 1.0);
+    const long rss = maxRssKb(slurp(time));
+    EXPECT_GT(rss, 0);
+    EXPECT_LT(rss, 100 * 1024) << "kB";
+  }
 }
 
 TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {

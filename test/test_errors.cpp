@@ -7,6 +7,7 @@
 #include <set>
 
 #include "fixtures.hpp"
+#include "special_files.hpp"
 
 namespace iaco3d::test {
 namespace {
@@ -324,6 +325,44 @@ TEST(BadAscFiles, EachDefectIsAMapErrorNamingFileAndProblem) {
     EXPECT_CONTAINS(m, c.expected);
   }
   EXPECT_CONTAINS(thrown<MapError>([&] { readEsriAscii(dir.path("missing.asc")); }), "cannot open");
+}
+
+TEST(BadAscFiles, SpecialFilesAreRefusedByNameAtOnce) {
+  // Issue 25: /dev/zero behind a .asc link was read as one endless header token (3.25 GB in
+  // 20 s); a FIFO blocked in open(). Each is refused by kind before a byte is read.
+  const TempDir dir("asc_special");
+  for (const SpecialFile& f : makeSpecialFiles(dir.path("s"), ".asc")) {
+    SCOPED_TRACE(f.path);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string m = thrown<MapError>([&] { readEsriAscii(f.path); });
+    EXPECT_CONTAINS(m, f.path);
+    EXPECT_CONTAINS(m, f.kind);
+    EXPECT_CONTAINS(m, "allowed a regular file");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  }
+}
+
+TEST(BadAscFiles, TokensAreBoundedAndThePrjMustBeARegularFile) {
+  const TempDir dir("asc_tokens");
+  // A header key or value, or a cell, of 100,000 characters: refused at 256, never slurped.
+  const std::string longText(100000, '7');
+  for (const std::string& content :
+       {std::string(100000, 'n'), "ncols " + longText + "\n",
+        std::string(kHeader3x2) + "-1 -2 " + longText + "\n-4 -5 -6\n"}) {
+    const std::string path = dir.file("long.asc", content);
+    EXPECT_CONTAINS(thrown<MapError>([&] { readEsriAscii(path); }),
+                    "a token longer than 256 characters");
+  }
+  // A .prj beside the grid that is a device, a directory or too large is refused by name, not
+  // skipped (the grid would be planned without the CRS it states).
+  const std::string grid = dir.file("g.asc", std::string(kHeader3x2) + "-1 -2 -3\n-4 -5 -6\n");
+  std::filesystem::create_symlink("/dev/zero", dir.path("g.prj"));
+  std::string m = thrown<MapError>([&] { readEsriAscii(grid); });
+  EXPECT_CONTAINS(m, ".prj file '" + dir.path("g.prj") + "' is a character device");
+  std::filesystem::remove(dir.path("g.prj"));
+  dir.file("g.prj", std::string((1 << 20) + 1, ' '));
+  m = thrown<MapError>([&] { readEsriAscii(grid); });
+  EXPECT_CONTAINS(m, "bytes: allowed at most 1048576");
 }
 
 TEST(AscFiles, ValuesLandWhereTheHeaderSaysAndCentresWork) {

@@ -2,6 +2,7 @@
 // a south-up raster written here with GDAL from a bundled grid must read back cell for cell.
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -100,6 +101,78 @@ TEST(Gdal, UnreadableFilesGiveAMapErrorNamingTheFile) {
   }
   EXPECT_THROW(iaco3d::readBathymetry(tempPath("does_not_exist.nc")), iaco3d::MapError);
   std::filesystem::remove(path);
+}
+
+/// The MapError of readBathymetry(path), or "" when it reads the file.
+std::string readError(const std::string& path) {
+  try {
+    iaco3d::readBathymetry(path);
+  } catch (const iaco3d::MapError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Gdal, SpecialFilesAreRefusedByNameBeforeGdalOpensThem) {
+  // Issue 25: a FIFO blocked GDALOpenEx in open(); a device or directory is refused by kind.
+  const std::string dir = tempPath("special");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/dir.tif");
+  std::filesystem::create_symlink("/dev/zero", dir + "/zero.tif");
+  ASSERT_EQ(::mkfifo((dir + "/fifo.tif").c_str(), 0600), 0);
+  EXPECT_NE(readError(dir + "/zero.tif").find("is a character device"), std::string::npos);
+  EXPECT_NE(readError(dir + "/fifo.tif").find("is a FIFO"), std::string::npos);
+  EXPECT_NE(readError(dir + "/dir.tif").find("is a directory"), std::string::npos);
+  EXPECT_NE(readError("/dev/urandom").find("is a character device"), std::string::npos);
+  // A .prj beside a raster that is not a regular file is refused too (GDAL would read it).
+  {
+    std::ofstream(dir + "/grid.txt") << "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\n"
+                                        "cellsize 10\n-5 -6\n";
+  }
+  std::filesystem::create_symlink("/dev/zero", dir + "/grid.prj");
+  const std::string prj = readError(dir + "/grid.txt");
+  EXPECT_NE(prj.find(".prj file"), std::string::npos) << prj;
+  EXPECT_NE(prj.find("is a character device"), std::string::npos) << prj;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Gdal, EsriGridsUnderAnyNameReadNonFiniteCellsAsTheNativeReader) {
+  // Issue 25: through GDAL (any name but .asc) `nan`, `inf` and `abc` cells were read as 0 m;
+  // the native reader takes nan as NODATA and refuses inf and abc by name.
+  const std::string header = "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\n";
+  const std::string path = tempPath("cells.txt"), asc = tempPath("cells.asc");
+  const auto write = [&](const std::string& cells) {
+    std::ofstream(path) << header << cells;
+    std::ofstream(asc) << header << cells;
+  };
+  write("-5 nan -7\n-8 -9 -10\n");
+  const iaco3d::BathymetryGrid viaGdal = iaco3d::readBathymetry(path);
+  const iaco3d::BathymetryGrid native = iaco3d::readEsriAscii(asc);
+  ASSERT_EQ(viaGdal.ncols(), 3);
+  EXPECT_TRUE(std::isnan(viaGdal.elevation(1, 1)));  // row 1 (north), column 2: NODATA
+  EXPECT_TRUE(std::isnan(native.elevation(1, 1)));
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 3; ++i) {
+      if (i != 1 || j != 1) {
+        EXPECT_EQ(viaGdal.elevation(i, j), native.elevation(i, j));
+      }
+    }
+  for (const char* bad : {"inf", "-inf", "abc", "1e999"}) {
+    write(std::string("-5 -6 -7\n-8 ") + bad + " -10\n");
+    const std::string err = readError(path);
+    EXPECT_NE(err.find(std::string("value '") + bad + "' at row 2, column 2 is not"),
+              std::string::npos)
+        << bad << ": " << err;
+    std::string nativeErr;
+    try {
+      iaco3d::readEsriAscii(asc);
+    } catch (const iaco3d::MapError& e) {
+      nativeErr = e.what();
+    }
+    EXPECT_EQ(err.substr(err.find(": ")), nativeErr.substr(nativeErr.find(": "))) << bad;
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(asc);
 }
 
 TEST(Gdal, BlocksFarLargerThanTheRasterAreRefusedBeforeGdalAllocatesThem) {

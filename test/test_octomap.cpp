@@ -15,6 +15,7 @@
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/maps/octomap.hpp"
 #include "octomap_fixtures.hpp"
+#include "special_files.hpp"
 
 namespace {
 
@@ -451,6 +452,39 @@ TEST_F(OctomapFiles, RoundTripBinaryAndFull) {
     const OctomapMap m(readOcTree(dir_ + f), {}, s.bounds());
     expectSameFeasibility(m.lattice(s.geometry()), ref, f);
   }
+}
+
+TEST_F(OctomapFiles, SpecialFilesAreRefusedByNameAtOnce) {
+  // Issue 25: /dev/zero behind a .bt link was read as one endless magic line (GBs of RSS); a
+  // FIFO blocked in open(). Each is refused by kind before a byte is read, .bt and .ot alike.
+  const std::string dir = dir_ + "/special";
+  std::filesystem::remove_all(dir);
+  for (const char* ext : {".bt", ".ot"})
+    for (const iaco3d::test::SpecialFile& f : iaco3d::test::makeSpecialFiles(dir, ext)) {
+      const std::string m = errorOf(f.path);
+      EXPECT_NE(m.find(f.kind), std::string::npos) << f.path << ": " << m;
+      EXPECT_NE(m.find("allowed a regular file"), std::string::npos) << m;
+    }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(OctomapFiles, HeaderLinesAndTokensAreBounded) {
+  // No newline after the magic text, a keyword or a value of 100,000 characters: refused, not
+  // read into one string.
+  const std::string magic = "# Octomap OcTree binary file";
+  const std::string big(100000, 'x');
+  EXPECT_NE(errorOf(write("long_line.bt", magic + big)).find("header line is longer than 4096"),
+            std::string::npos);
+  EXPECT_NE(errorOf(write("long_key.bt", magic + "\n" + big + " 1\n"))
+                .find("header token is longer than 64"),
+            std::string::npos);
+  EXPECT_NE(errorOf(write("long_value.bt",
+                          magic + "\nid OcTree\nsize " + std::string(100000, '9') + "\n"))
+                .find("header token is longer than 64"),
+            std::string::npos);
+  EXPECT_NE(errorOf(write("bad_size.bt", magic + "\nid OcTree\nsize 12abc\nres 0.1\ndata\n"))
+                .find("header keyword 'size' has no valid value"),
+            std::string::npos);
 }
 
 TEST_F(OctomapFiles, BadFilesGiveClearErrors) {

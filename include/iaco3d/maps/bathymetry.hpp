@@ -14,6 +14,7 @@
 #include <system_error>
 #include <vector>
 
+#include "iaco3d/core/files.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/maps/printable.hpp"
 #include "iaco3d/search/lattice.hpp"
@@ -106,6 +107,20 @@ inline void checkGridCells(double ncols, double nrows, const FileError& fail) {
                " cells are allowed (8 bytes each; resample the grid coarser)");
 }
 
+/// The longest token (header key, header value, cell value) an ESRI ASCII grid may hold: far
+/// above any number's text (a double needs at most 24 characters), so a file with no whitespace
+/// (e.g. /dev/zero behind a symbolic link) is refused instead of read into one endless string.
+constexpr std::size_t kMaxEsriToken = 256;
+
+/// The next token of an ESRI ASCII grid, at most kMaxEsriToken characters; false at the end.
+inline bool esriToken(std::istream& in, std::string& tok, const FileError& fail) {
+  const BoundedRead r = readToken(in, tok, kMaxEsriToken);
+  if (r == BoundedRead::kTooLong)
+    throw fail("a token longer than " + str(kMaxEsriToken) + " characters ('" + printable(tok, 40) +
+               "...'): not an ESRI ASCII grid");
+  return r == BoundedRead::kOk;
+}
+
 /// True when a grid's corner and cell size look like geographic degrees rather than metres.
 inline bool looksLikeDegrees(double xll, double yll, double cell) {
   return std::abs(xll) <= 180 && std::abs(yll) <= 90 && cell < 1;
@@ -143,12 +158,13 @@ inline EsriHeader readEsriHeader(std::istream& in, const FileError& fail) {
   EsriHeader h;
   h.dataStart = in.tellg();
   std::string key;
-  while (in >> key) {
+  while (esriToken(in, key, fail)) {
     std::string lower = key;
     std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
     if (!std::isalpha(static_cast<unsigned char>(lower[0]))) break;
     std::string valueText;
-    if (!(in >> valueText)) throw fail("header key '" + printable(key) + "' has no value");
+    if (!esriToken(in, valueText, fail))
+      throw fail("header key '" + printable(key) + "' has no value");
     char* end = nullptr;
     const double value = std::strtod(valueText.c_str(), &end);
     if (end == valueText.c_str() || *end != '\0')
@@ -176,10 +192,8 @@ inline void checkEsriHeader(const EsriHeader& h, const FileError& fail) {
 
 /// Each value takes at least one character and one separator: refuses a header that promises
 /// more values than the file can hold, before the grid is allocated.
-inline void checkEsriDataSize(const EsriHeader& h, const std::string& path, const FileError& fail) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec || h.dataStart < 0) return;  // not a regular file: the reader counts the values
+inline void checkEsriDataSize(const EsriHeader& h, std::uintmax_t bytes, const FileError& fail) {
+  if (h.dataStart < 0) return;  // no position: the reader counts the values
   const long long cells = static_cast<long long>(h.ncols) * static_cast<long long>(h.nrows);
   const long long left = static_cast<long long>(bytes) - static_cast<long long>(h.dataStart);
   if (left < 2 * cells - 1)
@@ -187,15 +201,27 @@ inline void checkEsriDataSize(const EsriHeader& h, const std::string& path, cons
                " bytes follow the header");
 }
 
-/// The .prj file beside a grid (same name, extension .prj), or "" when there is none.
+/// The .prj file beside a grid (same name, extension .prj), or "" when there is none. Anything
+/// of that name counts (a directory, a device, a dangling link): the readers then refuse it by
+/// name (requirePrjFile) rather than plan without the CRS it was meant to state.
 inline std::string prjPathOf(const std::string& path) {
   for (const char* ext : {".prj", ".PRJ"}) {
     std::filesystem::path p(path);
     p.replace_extension(ext);
     std::error_code ec;
-    if (std::filesystem::is_regular_file(p, ec)) return p.string();
+    if (std::filesystem::symlink_status(p, ec).type() != std::filesystem::file_type::not_found &&
+        !ec)
+      return p.string();
   }
   return "";
+}
+
+/// The largest .prj file read [bytes]: a WKT CRS takes a few kilobytes.
+constexpr std::uintmax_t kMaxPrjBytes = 1 << 20;
+
+/// Throws MapError unless the .prj `prj` is a regular file of at most kMaxPrjBytes; its size.
+inline std::uintmax_t requirePrjFile(const std::string& prj) {
+  return requireRegularFile(prj, ".prj file", kMaxPrjBytes);
 }
 
 /// The first quoted name of a WKT CRS (PROJCS["NAD83 / UTM zone 10N", ...] gives that name).
@@ -223,8 +249,10 @@ inline std::string esriCrs(const std::string& path, double xll, double yll, doub
                  "CRS), or reproject it yourself (gdalwarp -t_srs EPSG:<metric code>)");
     return "";
   }
-  std::ifstream in(prj);
-  std::string wkt((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string wkt(std::size_t(requirePrjFile(prj)), '\0');
+  std::ifstream in(prj, std::ios::binary);
+  in.read(wkt.data(), std::streamsize(wkt.size()));
+  wkt.resize(std::size_t(in.gcount()));
   std::string upper = wkt.substr(0, 16);
   std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
   if (upper.rfind("GEOGCS", 0) == 0 || upper.rfind("GEOGCRS", 0) == 0)
@@ -232,6 +260,23 @@ inline std::string esriCrs(const std::string& path, double xll, double yll, doub
                "' states geographic coordinates (degrees); readEsriAscii reads metres only: "
                "read the grid with readBathymetry (GDAL), which reprojects it to UTM");
   return printable(wktName(wkt), 120);
+}
+
+/// One cell of an ESRI ASCII grid, the same in every reader (the native one, and GDAL's for a
+/// grid under another name): the NODATA value and `nan` are NODATA (NaN); a token that is not
+/// wholly a number, or an infinite value, is refused naming it and its row and column (1-based
+/// in the message, r and c 0-based here).
+inline double esriCell(const std::string& tok, bool hasNodata, double nodata, long long r,
+                       long long c, const FileError& fail) {
+  char* end = nullptr;
+  const double v = std::strtod(tok.c_str(), &end);
+  const auto where = [&] { return " at row " + str(r + 1) + ", column " + str(c + 1); };
+  if (end == tok.c_str() || *end != '\0')
+    throw fail("value '" + printable(tok) + "'" + where() + " is not a number");
+  const bool missing = (hasNodata && v == nodata) || std::isnan(v);
+  if (!missing && !std::isfinite(v))
+    throw fail("value '" + printable(tok) + "'" + where() + " is not finite");
+  return missing ? std::numeric_limits<double>::quiet_NaN() : v;
 }
 
 /// Reads the nrows × ncols values (rows north → south) into g.elevation.
@@ -243,21 +288,13 @@ inline void readEsriValues(std::istream& in, const EsriHeader& h, BathymetryGrid
   std::string tok;
   for (int r = 0; r < ny; ++r) {
     for (int c = 0; c < nx; ++c) {
-      if (!(in >> tok))
+      if (!esriToken(in, tok, fail))
         throw fail("expected " + str(cells) + " values, found " +
                    str(static_cast<long long>(r) * nx + c));
-      const std::string where = " at row " + str(r + 1) + ", column " + str(c + 1);
-      char* end = nullptr;
-      const double v = std::strtod(tok.c_str(), &end);
-      if (end == tok.c_str() || *end != '\0')
-        throw fail("value '" + printable(tok) + "'" + where + " is not a number");
-      const bool missing = (h.hasNodata && v == h.nodata) || std::isnan(v);
-      if (!missing && !std::isfinite(v))
-        throw fail("value '" + printable(tok) + "'" + where + " is not finite");
-      g.elevation(c, ny - 1 - r) = missing ? std::numeric_limits<double>::quiet_NaN() : v;
+      g.elevation(c, ny - 1 - r) = esriCell(tok, h.hasNodata, h.nodata, r, c, fail);
     }
   }
-  if (in >> tok) throw fail("more values than ncols × nrows = " + str(cells));
+  if (esriToken(in, tok, fail)) throw fail("more values than ncols × nrows = " + str(cells));
 }
 
 }  // namespace detail
@@ -267,8 +304,11 @@ inline void readEsriValues(std::istream& in, const EsriHeader& h, BathymetryGrid
 /// The grid must be metric: a header that looks like degrees (|xll| <= 180, |yll| <= 90,
 /// cellsize < 1) needs a .prj beside it, and a geographic .prj needs readBathymetry (GDAL).
 /// Throws MapError naming the file, the line and what is wrong; quoted file content is escaped.
+/// Only a regular file is opened (a device, FIFO, directory or socket is refused by name before
+/// any byte is read), and every token is bounded (kMaxEsriToken).
 inline BathymetryGrid readEsriAscii(const std::string& path) {
-  std::ifstream in(path);
+  const std::uintmax_t bytes = requireRegularFile(path, "bathymetry file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw MapError("cannot open bathymetry file '" + path + "'");
   const detail::FileError fail{path};
   const detail::EsriHeader h = detail::readEsriHeader(in, fail);
@@ -278,7 +318,7 @@ inline BathymetryGrid readEsriAscii(const std::string& path) {
   g.xll = h.xCenter ? h.x - h.cell / 2 : h.x;
   g.yll = h.yCenter ? h.y - h.cell / 2 : h.y;
   g.crs = detail::esriCrs(path, g.xll, g.yll, g.cell, fail);
-  detail::checkEsriDataSize(h, path, fail);
+  detail::checkEsriDataSize(h, bytes, fail);
   in.clear();
   in.seekg(h.dataStart);
   detail::readEsriValues(in, h, g, fail);

@@ -21,17 +21,21 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "iaco3d/core/files.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/maps/distance_field.hpp"
@@ -131,33 +135,63 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
 /// node structure (no node below depth 16, no truncation, node count as declared, finite
 /// occupancies). OctoMap's own readers trust the data and recurse without a depth limit, so a
 /// damaged file could otherwise crash the process. Throws MapError naming the file and the fault.
+/// Only a regular file is opened (a device, FIFO, directory or socket is refused by name first),
+/// and every header line and token is bounded (kMaxOctreeHeaderLine, kMaxOctreeToken).
 inline void checkOctreeFile(const std::string& path, bool binary) {
+  requireRegularFile(path, "octree file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MapError("cannot open octree file '" + path + "'");
   auto fail = [&](const std::string& what) {
     return MapError("octree file '" + path + "': " + what);
   };
+  // Header lines (the magic line, comments) and tokens (keywords, values) are bounded, so a
+  // file with no newline or whitespace (e.g. /dev/zero behind a link) is refused, never slurped.
+  constexpr std::size_t kMaxOctreeHeaderLine = 4096, kMaxOctreeToken = 64;
+  auto line = [&](std::string& out) {
+    if (readLine(in, out, kMaxOctreeHeaderLine) == BoundedRead::kTooLong)
+      throw fail("a header line is longer than " + detail::str(kMaxOctreeHeaderLine) +
+                 " characters (damaged or not an OctoMap file)");
+  };
+  auto next = [&](std::string& out) {
+    const BoundedRead r = readToken(in, out, kMaxOctreeToken);
+    if (r == BoundedRead::kTooLong)
+      throw fail("a header token is longer than " + detail::str(kMaxOctreeToken) +
+                 " characters ('" + detail::printable(out, 40) + "...')");
+    return r == BoundedRead::kOk;
+  };
   const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
-  std::string line;
-  std::getline(in, line);
-  if (line.compare(0, magic.size(), magic) != 0)
+  std::string text;
+  line(text);
+  if (text.compare(0, magic.size(), magic) != 0)
     throw fail(std::string("not an OctoMap ") + (binary ? ".bt" : ".ot") +
                " file: the first line must start with \"" + magic + "\"");
   std::string id, token;
   double res = NAN;
   long long size = -1;
   bool data = false;
-  while (!data && in >> token) {
+  // A value: one bounded token, all of it a number (strtoll / strtod), else failbit.
+  auto number = [&](auto& value) {
+    std::string v;
+    if (!next(v)) return;
+    char* end = nullptr;
+    errno = 0;
+    if constexpr (std::is_integral_v<std::decay_t<decltype(value)>>)
+      value = std::strtoll(v.c_str(), &end, 10);
+    else
+      value = std::strtod(v.c_str(), &end);
+    if (end == v.c_str() || *end != '\0' || errno == ERANGE) in.setstate(std::ios::failbit);
+  };
+  while (!data && next(token)) {
     if (token[0] == '#') {
-      std::getline(in, line);
+      line(text);
     } else if (token == "id") {
-      in >> id;
+      if (!next(id)) in.setstate(std::ios::failbit);
     } else if (token == "size") {
-      in >> size;
+      number(size);
     } else if (token == "res") {
-      in >> res;
+      number(res);
     } else if (token == "data") {
-      std::getline(in, line);
+      line(text);
       data = true;
     } else {
       throw fail("unknown header keyword '" + detail::printable(token) + "'");
