@@ -1,6 +1,8 @@
 // iaco3d_plan — plan on a map file from the command line; print a summary, write JSON.
 //
-// Exit codes: 0 a path was found, 2 bad input, 3 no path.
+// Exit codes: 0 a path was found (status success, or timed_out with the best path so far),
+// 1 internal error, 2 bad input, 3 no path, 4 output not written, 5 the time limit ended
+// before any path (docs/reliability.md).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -25,8 +27,11 @@ using iaco3d::Vec3;
 using Json = nlohmann::ordered_json;
 
 /// Exit codes: 0 a path, 1 an internal error (a bug: please report it), 2 bad input (options,
-/// endpoints, map files), 3 no path, 4 the output could not be written.
-constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitNoPath = 3, kExitIo = 4;
+/// endpoints, map files), 3 no path, 4 the output could not be written, 5 the time limit ran
+/// out before any path (status timed_out with no path: not "no path exists", which is 3; a
+/// timed_out request with a path exits 0).
+constexpr int kExitOk = 0, kExitInternal = 1, kExitBadInput = 2, kExitNoPath = 3, kExitIo = 4,
+              kExitTimedOut = 5;
 
 /// Output that cannot be written (tier 1, but not the user's input: exit 4).
 struct IoError : std::runtime_error {
@@ -319,6 +324,10 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
   doc["message"] = o.message;
   doc["limits_message"] = o.limits_message;
   doc["time_s"] = o.time_s;
+  // Issue 25: the runs begun, and those the time limit ended before they began (not listed).
+  doc["runs_requested"] = o.runs.size() + std::size_t(o.runs_skipped);
+  doc["runs_begun"] = o.runs.size();
+  doc["runs_skipped"] = o.runs_skipped;
   if (o.route) doc["route"] = routeJson(*o.route);
   return doc;
 }
@@ -421,12 +430,17 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
   doc["runs"] = Json::array();
   doc["optimum_length_m"] = o.optimum ? Json(o.optimum.length_m) : Json(nullptr);
   doc["optimum_time_s"] = o.optimum.time_s;
+  // No path because the budget ended first is not "no path exists" (exit 3): exit 5.
+  const bool stopped =
+      o.status == RequestStatus::kTimedOut || o.status == RequestStatus::kCancelled;
+  const int noPath = stopped ? kExitTimedOut : kExitNoPath;
   if (!o.optimum) {
-    std::cout << "no path: " << o.message << "\n";
+    std::cout << (stopped ? std::string(toString(o.status)) : std::string("no path")) << ": "
+              << o.message << "\n";
     if (!o.limits_message.empty())
       std::cout << "the vehicle's pitch limit rules it out: " << o.limits_message << "\n";
     if (!a.json.empty()) writeFileAtomically(a.json, doc.dump(1) + "\n");
-    return kExitNoPath;
+    return noPath;
   }
   const auto& geo = m.lattice.geometry();
   std::cout << "iaco3d_plan: " << doc["algorithm"].get<std::string>() << " on " << a.map.file
@@ -458,6 +472,9 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
         doc["algorithm"].get<std::string>().c_str(), s["mean_length_m"].get<double>() / 1000,
         o.runs.size(), o.optimum.length_m / 1000, 100 * s["mean_gap"].get<double>(),
         1000 * s["mean_time_s"].get<double>());
+  if (o.runs_skipped > 0)
+    std::printf("%zu of %zu run(s) begun: the time limit ended before the other %d began\n",
+                o.runs.size(), o.runs.size() + std::size_t(o.runs_skipped), o.runs_skipped);
   if (o.status != RequestStatus::kSuccess)
     std::cout << toString(o.status) << ": " << o.message << "\n";
   if (!o && !o.limits_message.empty())  // the plane lattice, then the route's refinement
@@ -466,7 +483,7 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
     writeFileAtomically(a.json, doc.dump(1) + "\n");
     std::cout << "wrote " << a.json << "\n";
   }
-  return o ? kExitOk : kExitNoPath;
+  return o ? kExitOk : noPath;
 }
 
 int run(Args a) {
@@ -504,7 +521,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "iaco3d_plan: 3D underwater path planning with IACO, classic ACO or the exact "
       "lattice optimum.\nExit codes: 0 path found, 1 internal error, 2 bad input, 3 no path, "
-      "4 output not written."};
+      "4 output not written, 5 the time limit ended before any path."};
   app.add_option("--map", a.map.file,
                  "bathymetry grid (.asc; .tif/.nc through GDAL) or OctoMap tree (.bt, .ot)");
   app.add_option("--start", a.start, "start X,Y,Z in the map's CRS [m], z = elevation (up)");

@@ -199,6 +199,40 @@ TEST(Cli, MapsThatAreNotRegularFilesAreRefusedAtOnceInLittleMemory) {
   }
 }
 
+TEST(Cli, TheTimeLimitBoundsManyRunsAndTheJsonListsOnlyTheRunsBegun) {
+  // Issue 25: --runs 100000 --time-limit 3 ran 58 s (2.6 GB); --runs 20000 --time-limit 1
+  // wrote a 114 MB JSON of 19,407 timed_out runs.
+  const TempDir dir("cli");
+  const std::string json = dir.path("many.json");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = cli(dir, kMap + kEnds + " --runs 100000 --time-limit 3 --json '" + json + "'");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 4.0);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;  // timed out with the best path so far
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["status"], "timed_out");
+  EXPECT_EQ(doc["runs_requested"], 100000);
+  EXPECT_GT(doc["runs_skipped"].get<int>(), 0);
+  EXPECT_EQ(doc["runs"].size(), doc["runs_begun"].get<std::size_t>());
+  EXPECT_EQ(doc["runs_begun"].get<int>() + doc["runs_skipped"].get<int>(), 100000);
+  EXPECT_LT(std::filesystem::file_size(json), 20u << 20) << "only the runs begun are written";
+  EXPECT_NE(r.out.find("the time limit ended before the other"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ATimeLimitEndedBeforeAnyPathExitsWithFive) {
+  // Issue 25: it exited 3 ("no path"), which says no path exists; docs/reliability.md decides
+  // 5 for "timed out before any path", 0 for "timed out with the best path so far".
+  const TempDir dir("cli");
+  const std::string json = dir.path("t.json");
+  const CliRun r = cli(dir, kMap + kEnds + " --time-limit 0 --json '" + json + "'");
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.out.find("timed_out: "), std::string::npos) << r.out;
+  EXPECT_EQ(Json::parse(slurp(json))["status"], "timed_out");
+  const CliRun best = cli(dir, kMap + kEnds + " --iterations 100000000 --time-limit 0.3");
+  EXPECT_EQ(best.code, 0) << best.out << best.err;
+  EXPECT_NE(best.out.find("timed_out: "), std::string::npos) << best.out;
+}
+
 TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {
   // Issue 10 item 5: --levels 100000 (4.4e7 nodes, 6e8 segment checks) ran for minutes; now
   // refused from the footprint, before the graph is built, naming the count and the bound.

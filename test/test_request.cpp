@@ -147,6 +147,54 @@ TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   EXPECT_LT(took, 0.2 + 2.0) << "the deadline bounds the request";
 }
 
+TEST(Request, TheTimeLimitBoundsTheRequestWhateverRunsIs) {
+  // Issue 25: --runs 100000 --time-limit 3 ran 58 s and took 2.6 GB: every run past the
+  // deadline still set up its colony. Runs not begun when the budget ends are never begun, and
+  // the outcome says how many were skipped; the begun ones keep their seeds.
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.time_limit_s = 0.5;
+  o.planner.colony.seed = 40;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(p.map, p.lattice, crossing(100000), o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 0.5 + 1.0) << "the deadline bounds the request";
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  EXPECT_TRUE(out) << "the runs that finished in time give the best path so far";
+  EXPECT_GT(out.runs_skipped, 0);
+  EXPECT_GE(out.runs.size(), 1u);
+  EXPECT_EQ(out.runs.size() + std::size_t(out.runs_skipped), 100000u);
+  std::uint64_t last = 0;
+  for (const RunOutcome& r : out.runs) {  // seeds of the begun runs, in order, all distinct
+    EXPECT_GE(r.raw.seed, 40u);
+    EXPECT_GT(r.raw.seed + 1, last);
+    last = r.raw.seed + 1;
+  }
+  // Without a limit every run is begun and none is skipped.
+  o.planner.colony.time_limit_s = kInf;
+  o.planner.colony.iterations = 3;
+  const PlanOutcome all = planRequest(p.map, p.lattice, crossing(5), o);
+  EXPECT_EQ(all.runs.size(), 5u);
+  EXPECT_EQ(all.runs_skipped, 0);
+  EXPECT_EQ(all.status, RequestStatus::kSuccess) << all.message;
+}
+
+TEST(Request, ABudgetEndedBeforeAnyRunIsTimedOutNotLimitsUnmet) {
+  // Every run skipped (the stop fires after the graph build): the status says why, never
+  // "no path meets the vehicle limits".
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.search.threads = 1;  // the optimum is reported between the graph and the runs
+  std::atomic<bool> graphDone{false};
+  const Termination stop([&graphDone] { return graphDone.load(); }, kInf);
+  const PlanOutcome out =
+      planRequest(p.map, p.lattice, crossing(3), o, stop, [&graphDone](const Progress& pr) {
+        if (pr.stage != Stage::kGraph) graphDone = true;
+      });
+  EXPECT_EQ(out.status, RequestStatus::kCancelled) << out.message;
+  EXPECT_FALSE(out);
+}
+
 TEST(Request, TheTimeLimitAlsoBoundsTheGraphBuild) {
   const auto& p = shelf();
   RequestOptions o;

@@ -135,10 +135,13 @@ struct PlanOutcome {
   SearchOptions search;  ///< the search options used (the pitch window applied)
   GraphSummary graph;
   PlanResult optimum;            ///< the exact optimum on the same graph
-  std::vector<RunOutcome> runs;  ///< one per run, seeds in order
-  std::string limits_message;    ///< why the vehicle limits rule a path out ("" when they do not)
-  bool vehicle_limits = false;   ///< pitch or turning-radius limits were active
-  double time_s = 0;             ///< the whole request [s]
+  std::vector<RunOutcome> runs;  ///< one per run begun, seeds in order
+  /// Runs never begun because the time limit (or the stop predicate) ended first: a request runs
+  /// at most its budget whatever `runs` is (issue 25); runs.size() + runs_skipped = the runs asked.
+  int runs_skipped = 0;
+  std::string limits_message;   ///< why the vehicle limits rule a path out ("" when they do not)
+  bool vehicle_limits = false;  ///< pitch or turning-radius limits were active
+  double time_s = 0;            ///< the whole request [s]
   /// Set when the single axis-aligned plane lattice could not join start and goal and the request
   /// was planned along the global route (issue 9): the A* route, the legs, the chained optimum.
   /// `optimum` and `runs` then hold the chained paths (positions only, no lattice indices).
@@ -244,9 +247,10 @@ inline RequestStatus statusOf(Status s) {
 }
 
 /// The whole request's status from its runs: the worst stop of any run (cancelled before timed
-/// out before success), then whether any run delivers a path within the vehicle limits.
-inline void settleStatus(PlanOutcome& o) {
-  RequestStatus stop = RequestStatus::kSuccess;
+/// out before success; `skipped`: why runs were never begun, see skipUnbegunRuns), then whether
+/// any run delivers a path within the vehicle limits.
+inline void settleStatus(PlanOutcome& o, RequestStatus skipped = RequestStatus::kSuccess) {
+  RequestStatus stop = skipped;
   for (const RunOutcome& r : o.runs) {
     const RequestStatus s = statusOf(r.raw.status);
     if (s == RequestStatus::kCancelled) stop = s;
@@ -327,6 +331,35 @@ inline int threadsPerRun(int threads, int runs) {
   return std::max(1, t / std::max(1, std::min(runs, t)));
 }
 
+/// Issue 25: `time_limit_s` bounds the whole request whatever `runs` is. Each run asks first: a
+/// run not begun when the budget (or the stop predicate) has ended is never begun (`begun[r]`
+/// stays 0), so 100,000 runs under a 3 s limit take 3 s, not one colony set-up per run. The
+/// optimum (algorithm optimal) is always begun: it is computed before the runs anyway.
+inline bool beginRun(const Termination& until, std::vector<unsigned char>& begun, std::size_t r,
+                     bool always = false) {
+  if (!always && until()) return false;
+  begun[r] = 1;
+  return true;
+}
+
+/// Drops the runs never begun from o.runs (their storage is the RunOutcome itself, 256 bytes,
+/// reserved for at most the 100,000 runs a request may ask), counts them in o.runs_skipped and
+/// returns why they were skipped, for settleStatus: timed out, cancelled, or success (none).
+inline RequestStatus skipUnbegunRuns(PlanOutcome& o, const std::vector<unsigned char>& begun,
+                                     const Termination& until) {
+  std::size_t kept = 0;
+  for (std::size_t r = 0; r < o.runs.size(); ++r)
+    if (begun[r]) {
+      if (kept != r) o.runs[kept] = std::move(o.runs[r]);
+      ++kept;
+    }
+  o.runs_skipped = int(o.runs.size() - kept);
+  o.runs.resize(kept);
+  o.runs.shrink_to_fit();
+  if (o.runs_skipped == 0) return RequestStatus::kSuccess;
+  return until.expired() ? RequestStatus::kTimedOut : RequestStatus::kCancelled;
+}
+
 /// Stage 3: one colony run (seed colony.seed + r), or the optimum.
 template <class Map>
 void runColony(const Map& map, const SearchGraph& graph, const RequestOptions& options,
@@ -398,7 +431,9 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
   o.optimum = asPlanResult(route.run(dp, until));
   const int runs = po.algorithm == Algorithm::kOptimal ? 1 : requestRuns;
   o.runs.resize(std::size_t(runs));
+  std::vector<unsigned char> begun(std::size_t(runs), 0);
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
+    if (!beginRun(until, begun, r, po.algorithm == Algorithm::kOptimal)) return;
     RunOutcome& run = o.runs[r];
     PlannerOptions one = po;
     one.colony.seed = po.colony.seed + std::uint64_t(r);
@@ -409,7 +444,7 @@ void planAlongRouteInto(const Map& map, const Lattice& lattice, const RequestOpt
     if (r == 0) report(Progress{Stage::kRefine, 0, runs});
     run.refined = refinePath(map, run.raw.positions, options.refine);
   });
-  settleStatus(o);
+  settleStatus(o, skipUnbegunRuns(o, begun, until));
 }
 
 }  // namespace detail
@@ -484,9 +519,12 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   // gives the same outcome. Stage 4: their refinements, in parallel too.
   const int runs = colonies ? request.runs : 1;
   o.runs.resize(std::size_t(runs));
+  std::vector<unsigned char> begun(std::size_t(runs), 0);
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    detail::runColony(map, *graph, options, until, r, runs, report, o);
+    if (detail::beginRun(until, begun, r, !colonies))
+      detail::runColony(map, *graph, options, until, r, runs, report, o);
   });
+  const RequestStatus skipped = detail::skipUnbegunRuns(o, begun, until);
   std::thread optimum;
   std::exception_ptr optimumError;
   if (optimumBeside)
@@ -498,7 +536,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
       }
     });
   try {
-    parallelFor(std::size_t(runs), o.search.threads,
+    parallelFor(o.runs.size(), o.search.threads,
                 [&](std::size_t r) { detail::refineRun(map, options, until, r, runs, report, o); });
   } catch (...) {
     if (optimum.joinable()) optimum.join();
@@ -506,7 +544,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   }
   if (optimum.joinable()) optimum.join();
   if (optimumError) std::rethrow_exception(optimumError);
-  detail::settleStatus(o);
+  detail::settleStatus(o, skipped);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message = "the time limit " + detail::str(options.planner.colony.time_limit_s) +
                 " s ran out: this is the best path so far";
