@@ -139,16 +139,16 @@ void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f) {
            help + " (" + choiceList(f) + ")")
         ->default_str(f.choices[std::size_t(value)]);
   } else if constexpr (std::is_unsigned_v<T>) {
-    // CLI11 would wrap "-1" round to 2^64 - 1: refuse a sign before converting.
-    app.add_option(flagName(f.name), value, help)
-        ->capture_default_str()
-        ->check(CLI::Validator(
-            [](std::string& text) {
-              return text.find('-') == std::string::npos
-                         ? std::string()
-                         : "'" + text + "' is negative: allowed 0 .. 18446744073709549568";
-            },
-            "UINT", "unsigned"));
+    // Read exactly from the digits (CLI11 would wrap "-1" round to 2^64 - 1 and clamp
+    // 2^64 to 2^64 - 1): the full range 0 .. 2^64 - 1, a refused value quoted as written.
+    const iaco3d::FieldInfo info = f;
+    app.add_option_function<std::string>(
+           flagName(f.name),
+           [&value, info](const std::string& text) {
+             value = iaco3d::detail::parseUnsigned<T>(text, flagName(info.name), info);
+           },
+           help)
+        ->default_str(std::to_string(value));
   } else {
     app.add_option(flagName(f.name), value, help)->capture_default_str();
   }
@@ -180,8 +180,8 @@ void printOptionsTable() {
       def = f.choices[std::size_t(value)];
       allowed = choiceList(f);
     } else {
-      def = iaco3d::detail::str(value);
-      allowed = iaco3d::detail::str(f.min) + " .. " + iaco3d::detail::str(f.max);
+      def = std::is_integral_v<T> ? std::to_string(value) : iaco3d::detail::str(value);
+      allowed = iaco3d::detail::rangeText<T>(f);
     }
     std::cout << "| `" << flag << "` (`" << f.name << "`) | " << def << " | " << f.unit << " | "
               << allowed << " | " << f.help << " |\n";

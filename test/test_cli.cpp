@@ -233,6 +233,26 @@ TEST(Cli, ATimeLimitEndedBeforeAnyPathExitsWithFive) {
   EXPECT_NE(best.out.find("timed_out: "), std::string::npos) << best.out;
 }
 
+TEST(Cli, SeedsTakeTheFullSixtyFourBitRangeAndARefusedOneIsQuotedAsWritten) {
+  // Issue 25: 18446744073709551615 was refused (the largest accepted 2^64 - 2048) and
+  // 18446744073709551616 was reported as ...551615.
+  const TempDir dir("cli");
+  const std::string json = dir.path("s.json");
+  const CliRun r =
+      cli(dir, kMap + kEnds + " --seed 18446744073709551615 --runs 2 --iterations 3 --json '" +
+                   json + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["runs"][0]["seed"].get<std::uint64_t>(), 18446744073709551615ull);
+  EXPECT_EQ(doc["runs"][1]["seed"].get<std::uint64_t>(), 0u);  // S + 1 modulo 2^64
+  for (const char* bad : {"18446744073709551616", "1e3", "-1", "18446744073709551615000"}) {
+    const CliRun b = cli(dir, kMap + kEnds + " --seed " + bad);
+    EXPECT_EQ(b.code, 2) << bad;
+    EXPECT_NE(b.err.find(std::string("--seed '") + bad + "'"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("0 .. 18446744073709551615"), std::string::npos) << b.err;
+  }
+}
+
 TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {
   // Issue 10 item 5: --levels 100000 (4.4e7 nodes, 6e8 segment checks) ran for minutes; now
   // refused from the footprint, before the graph is built, naming the count and the bound.

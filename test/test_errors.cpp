@@ -99,6 +99,34 @@ int expectEveryFieldIsChecked(const char* owner, Validate validate) {
   return checks;
 }
 
+TEST(BadOptions, SeedsTakeTheFullSixtyFourBitRangeParsedExactly) {
+  // Issue 25: 18446744073709551615 was refused ("allowed 0 .. 1.844674407e+19"; the largest
+  // accepted was 2^64 - 2048) and 18446744073709551616 was quoted back rounded.
+  const std::uint64_t top = std::numeric_limits<std::uint64_t>::max();
+  FieldInfo seedInfo{"", "", 0, 0, ""};
+  ColonyOptions().visitColony([&](auto&, const FieldInfo& f) {
+    if (std::string(f.name) == "seed") seedInfo = f;
+  });
+  ASSERT_STREQ(seedInfo.name, "seed");
+  EXPECT_EQ(detail::rangeText<std::uint64_t>(seedInfo), "0 .. 18446744073709551615");
+  for (std::uint64_t s : {std::uint64_t(0), top - 2047, top - 1, top}) {
+    PlannerOptions po;
+    po.colony.seed = s;
+    EXPECT_NO_THROW(po.validate()) << s;
+  }
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("18446744073709551615", "--seed", seedInfo), top);
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("18446744073709549569", "--seed", seedInfo),
+            top - 2046);
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("007", "--seed", seedInfo), 7u);
+  for (const char* bad : {"18446744073709551616", "99999999999999999999999", "-1", "1e3", "1.0", "",
+                          " 7", "0x10", "+5"}) {
+    const std::string m = thrown<InvalidInput>(
+        [&] { detail::parseUnsigned<std::uint64_t>(bad, "--seed", seedInfo); });
+    EXPECT_CONTAINS(m, std::string("--seed '") + bad + "'");  // quoted exactly as written
+    EXPECT_CONTAINS(m, "0 .. 18446744073709551615");
+  }
+}
+
 /// Defaults and both ends of every numeric range are accepted; names are unique.
 template <class Opts, class Validate>
 void expectDefaultsAndBoundsAccepted(Validate validate) {
@@ -126,7 +154,10 @@ void expectDefaultsAndBoundsAccepted(Validate validate) {
         name = f.name;
         if constexpr (!std::is_same_v<T, bool> && !std::is_enum_v<T>) {
           const double x = end ? f.max : f.min;
-          if (std::isfinite(x) && x <= double(std::numeric_limits<T>::max())) v = T(x);
+          if constexpr (std::is_integral_v<T>)
+            v = detail::integerBound<T>(x);  // the seed's 2^64 - 1, which no double holds
+          else if (std::isfinite(x))
+            v = T(x);
         }
       });
       // An end of one range may be refused by a rule that spans fields (IACO: ants >= 2).

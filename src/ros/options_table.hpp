@@ -136,7 +136,7 @@ struct YamlLine {
         allowed += std::string(i ? ", " : "") + f.choices[i];
     } else if constexpr (std::is_integral_v<T>) {
       text = std::to_string(value);
-      allowed = yamlNumber(f.min) + " .. " + yamlNumber(f.max);
+      allowed = iaco3d::detail::rangeText<T>(f);  // exact: a seed's 0 .. 18446744073709551615
     } else {
       text = yamlNumber(value);
       allowed = yamlNumber(f.min) + " .. " + yamlNumber(f.max);

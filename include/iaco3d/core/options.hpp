@@ -27,6 +27,52 @@ struct FieldInfo {
 };
 
 namespace detail {
+
+/// A bound of an integer option as a T: a double bound at or beyond T's largest value (the
+/// seed's 18446744073709551615, which a double rounds up to 2^64) is T's largest value, so every
+/// uint64_t seed is allowed and the bound prints exactly.
+template <class T>
+T integerBound(double b) {
+  using L = std::numeric_limits<T>;
+  if (static_cast<long double>(b) >= static_cast<long double>(L::max())) return L::max();
+  if (static_cast<long double>(b) <= static_cast<long double>(L::lowest())) return L::lowest();
+  return static_cast<T>(b);
+}
+
+/// "min .. max" of a numeric option, exact for integers (0 .. 18446744073709551615 for a seed).
+template <class T>
+std::string rangeText(const FieldInfo& f) {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>)
+    return std::to_string(integerBound<T>(f.min)) + " .. " + std::to_string(integerBound<T>(f.max));
+  else
+    return str(f.min) + " .. " + str(f.max);
+}
+
+/// Parses an unsigned whole number exactly as written in decimal digits (no sign, no exponent,
+/// never through a double): a seed takes 0 .. 2^64 − 1. Throws InvalidInput quoting `text` as
+/// the user wrote it, naming `name` and the allowed range.
+template <class T>
+T parseUnsigned(const std::string& text, const std::string& name, const FieldInfo& f) {
+  static_assert(std::is_unsigned_v<T>, "parseUnsigned reads unsigned options");
+  const std::string allowed = "allowed a whole number in " + rangeText<T>(f);
+  if (!text.empty() && text[0] == '-')
+    throw InvalidInput(name + " '" + text + "' is negative: " + allowed);
+  if (text.empty() || text.size() > 64 || text.find_first_not_of("0123456789") != std::string::npos)
+    throw InvalidInput(name + " '" + text +
+                       "' is not a whole number of decimal digits: " + allowed);
+  T v = 0;
+  const T top = std::numeric_limits<T>::max();
+  for (char c : text) {
+    const T d = T(c - '0');
+    if (v > (top - d) / 10)
+      throw InvalidInput(name + " '" + text + "' is out of range: " + allowed);
+    v = T(v * 10 + d);
+  }
+  if (v < integerBound<T>(f.min) || v > integerBound<T>(f.max))
+    throw InvalidInput(name + " '" + text + "' is out of range: " + allowed);
+  return v;
+}
+
 /// Checks a numeric field against its FieldInfo and throws InvalidInput naming it.
 template <class T>
 void checkField(const char* owner, const T& value, const FieldInfo& f) {
@@ -37,12 +83,14 @@ void checkField(const char* owner, const T& value, const FieldInfo& f) {
     if (i >= f.choices.size())
       throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(i) +
                          " is not one of the allowed choices");
+  } else if constexpr (std::is_integral_v<T>) {
+    // Integers compare as T against the bounds as T (exact: a seed may be any uint64_t).
+    if (value < integerBound<T>(f.min) || value > integerBound<T>(f.max))
+      throw InvalidInput(std::string(owner) + "." + f.name + " = " + std::to_string(value) +
+                         " is out of range: allowed " + rangeText<T>(f) +
+                         (f.unit[0] ? std::string(" ") + f.unit : std::string()));
   } else {
-    // Integers compare in long double (exact for 64-bit integers on x86-64: a seed of
-    // 2^64 - 2047 must not round down onto the bound 2^64 - 2048).
-    using Wide = std::conditional_t<std::is_integral_v<T>, long double, double>;
-    const Wide v = static_cast<Wide>(value);
-    if (std::isnan(v) || v < Wide(f.min) || v > Wide(f.max)) {
+    if (std::isnan(value) || value < f.min || value > f.max) {
       throw InvalidInput(std::string(owner) + "." + f.name + " = " + str(value) +
                          " is out of range: allowed " + str(f.min) + " .. " + str(f.max) +
                          (f.unit[0] ? std::string(" ") + f.unit : std::string()));
@@ -192,8 +240,8 @@ struct ColonyOptions {
                            1,
                            "path reinforced by the global update",
                            {"iteration_best", "global_best"}});
-    // 2^64 - 2048: the largest double below 2^64, so that the check's bound is a uint64_t
-    v(seed, FieldInfo{"seed", "", 0, 18446744073709549568.0, "random seed"});
+    // 2^64 - 1 (the double rounds it to 2^64; integerBound reads it as the uint64_t maximum)
+    v(seed, FieldInfo{"seed", "", 0, 18446744073709551615.0, "random seed"});
     v(time_limit_s, FieldInfo{"time_limit_s", "s", 0, kInf, "wall-clock budget (inf: none)"});
     v(local_search, FieldInfo{"local_search", "nodes", 0, kMaxWindow,
                               "corridor half-width of the local search on each iteration's best "
