@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fixtures.hpp"
+#include "special_files.hpp"
 
 namespace iaco3d::test {
 namespace {
@@ -190,6 +191,99 @@ TEST(Cli, BadInputExitsWithTwoAndSaysWhyOnStderr) {
   // CLI11's own parse errors (unknown flag, wrong type) are bad input too.
   EXPECT_EQ(cli(dir, kMap + kEnds + " --no-such-flag").code, 2);
   EXPECT_EQ(cli(dir, kMap + kEnds + " --ants many").code, 2);
+}
+
+/// The "Maximum resident set size (kbytes)" of a `/usr/bin/time -v` report, or -1.
+long maxRssKb(const std::string& report) {
+  const std::string key = "Maximum resident set size (kbytes): ";
+  const auto at = report.find(key);
+  return at == std::string::npos ? -1 : std::stol(report.substr(at + key.size()));
+}
+
+TEST(Cli, MapsThatAreNotRegularFilesAreRefusedAtOnceInLittleMemory) {
+  // Issue 25: --map /dev/zero behind a .asc or .bt link read an endless header token (3.25 GB
+  // at 20 s, still running at 60 s); a FIFO blocked in open(). Each kind, under every reader's
+  // extension, and /dev/urandom itself, exits 2 naming it in under 1 s and 100 MB.
+  if (!std::filesystem::exists("/usr/bin/time")) GTEST_SKIP() << "no /usr/bin/time";
+  const TempDir dir("cli_special");
+  std::vector<SpecialFile> files{{"/dev/urandom", "is a character device"},
+                                 {"/dev/zero", "is a character device"}};
+  for (const char* ext : {".asc", ".bt", ".tif"})
+    for (const SpecialFile& f : makeSpecialFiles(dir.path(std::string("s") + ext), ext))
+      files.push_back(f);
+  ASSERT_GE(files.size(), 14u);
+  for (const SpecialFile& f : files) {
+    SCOPED_TRACE(f.path);
+    const std::string time = dir.path("time.txt"), err = dir.path("stderr.txt");
+    const std::string cmd = "/usr/bin/time -v -o '" + time + "' '" + IACO3D_PLAN_EXE + "' --map '" +
+                            f.path + "'" + kEnds + " > /dev/null 2> '" + err + "'";
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = std::system(cmd.c_str());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string message = slurp(err);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << message;
+    EXPECT_NE(message.find(f.kind), std::string::npos) << message;
+    EXPECT_NE(message.find("allowed a regular file"), std::string::npos) << message;
+    EXPECT_LT(seconds, 1.0);
+    const long rss = maxRssKb(slurp(time));
+    EXPECT_GT(rss, 0);
+    EXPECT_LT(rss, 100 * 1024) << "kB";
+  }
+}
+
+TEST(Cli, TheTimeLimitBoundsManyRunsAndTheJsonListsOnlyTheRunsBegun) {
+  // Issue 25: --runs 100000 --time-limit 3 ran 58 s (2.6 GB); --runs 20000 --time-limit 1
+  // wrote a 114 MB JSON of 19,407 timed_out runs.
+  const TempDir dir("cli");
+  const std::string json = dir.path("many.json");
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = cli(dir, kMap + kEnds + " --runs 100000 --time-limit 3 --json '" + json + "'");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(took, 4.0);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;  // timed out with the best path so far
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["status"], "timed_out");
+  EXPECT_EQ(doc["runs_requested"], 100000);
+  EXPECT_GT(doc["runs_skipped"].get<int>(), 0);
+  EXPECT_EQ(doc["runs"].size(), doc["runs_begun"].get<std::size_t>());
+  EXPECT_EQ(doc["runs_begun"].get<int>() + doc["runs_skipped"].get<int>(), 100000);
+  EXPECT_LT(std::filesystem::file_size(json), 20u << 20) << "only the runs begun are written";
+  EXPECT_NE(r.out.find("the time limit ended before the other"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ATimeLimitEndedBeforeAnyPathExitsWithFive) {
+  // Issue 25: it exited 3 ("no path"), which says no path exists; docs/reliability.md decides
+  // 5 for "timed out before any path", 0 for "timed out with the best path so far".
+  const TempDir dir("cli");
+  const std::string json = dir.path("t.json");
+  const CliRun r = cli(dir, kMap + kEnds + " --time-limit 0 --json '" + json + "'");
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.out.find("timed_out: "), std::string::npos) << r.out;
+  EXPECT_EQ(Json::parse(slurp(json))["status"], "timed_out");
+  const CliRun best = cli(dir, kMap + kEnds + " --iterations 100000000 --time-limit 0.3");
+  EXPECT_EQ(best.code, 0) << best.out << best.err;
+  EXPECT_NE(best.out.find("timed_out: "), std::string::npos) << best.out;
+}
+
+TEST(Cli, SeedsTakeTheFullSixtyFourBitRangeAndARefusedOneIsQuotedAsWritten) {
+  // Issue 25: 18446744073709551615 was refused (the largest accepted 2^64 - 2048) and
+  // 18446744073709551616 was reported as ...551615.
+  const TempDir dir("cli");
+  const std::string json = dir.path("s.json");
+  const CliRun r =
+      cli(dir, kMap + kEnds + " --seed 18446744073709551615 --runs 2 --iterations 3 --json '" +
+                   json + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["runs"][0]["seed"].get<std::uint64_t>(), 18446744073709551615ull);
+  EXPECT_EQ(doc["runs"][1]["seed"].get<std::uint64_t>(), 0u);  // S + 1 modulo 2^64
+  for (const char* bad : {"18446744073709551616", "1e3", "-1", "18446744073709551615000"}) {
+    const CliRun b = cli(dir, kMap + kEnds + " --seed " + bad);
+    EXPECT_EQ(b.code, 2) << bad;
+    EXPECT_NE(b.err.find(std::string("--seed '") + bad + "'"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("0 .. 18446744073709551615"), std::string::npos) << b.err;
+  }
 }
 
 TEST(Cli, ALatticeBeyondTheWorkBoundIsRefusedBeforeAnyEdgeCheck) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "fixtures.hpp"
+#include "special_files.hpp"
 
 namespace iaco3d::test {
 namespace {
@@ -98,6 +99,34 @@ int expectEveryFieldIsChecked(const char* owner, Validate validate) {
   return checks;
 }
 
+TEST(BadOptions, SeedsTakeTheFullSixtyFourBitRangeParsedExactly) {
+  // Issue 25: 18446744073709551615 was refused ("allowed 0 .. 1.844674407e+19"; the largest
+  // accepted was 2^64 - 2048) and 18446744073709551616 was quoted back rounded.
+  const std::uint64_t top = std::numeric_limits<std::uint64_t>::max();
+  FieldInfo seedInfo{"", "", 0, 0, ""};
+  ColonyOptions().visitColony([&](auto&, const FieldInfo& f) {
+    if (std::string(f.name) == "seed") seedInfo = f;
+  });
+  ASSERT_STREQ(seedInfo.name, "seed");
+  EXPECT_EQ(detail::rangeText<std::uint64_t>(seedInfo), "0 .. 18446744073709551615");
+  for (std::uint64_t s : {std::uint64_t(0), top - 2047, top - 1, top}) {
+    PlannerOptions po;
+    po.colony.seed = s;
+    EXPECT_NO_THROW(po.validate()) << s;
+  }
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("18446744073709551615", "--seed", seedInfo), top);
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("18446744073709549569", "--seed", seedInfo),
+            top - 2046);
+  EXPECT_EQ(detail::parseUnsigned<std::uint64_t>("007", "--seed", seedInfo), 7u);
+  for (const char* bad : {"18446744073709551616", "99999999999999999999999", "-1", "1e3", "1.0", "",
+                          " 7", "0x10", "+5"}) {
+    const std::string m = thrown<InvalidInput>(
+        [&] { detail::parseUnsigned<std::uint64_t>(bad, "--seed", seedInfo); });
+    EXPECT_CONTAINS(m, std::string("--seed '") + bad + "'");  // quoted exactly as written
+    EXPECT_CONTAINS(m, "0 .. 18446744073709551615");
+  }
+}
+
 /// Defaults and both ends of every numeric range are accepted; names are unique.
 template <class Opts, class Validate>
 void expectDefaultsAndBoundsAccepted(Validate validate) {
@@ -125,7 +154,10 @@ void expectDefaultsAndBoundsAccepted(Validate validate) {
         name = f.name;
         if constexpr (!std::is_same_v<T, bool> && !std::is_enum_v<T>) {
           const double x = end ? f.max : f.min;
-          if (std::isfinite(x) && x <= double(std::numeric_limits<T>::max())) v = T(x);
+          if constexpr (std::is_integral_v<T>)
+            v = detail::integerBound<T>(x);  // the seed's 2^64 - 1, which no double holds
+          else if (std::isfinite(x))
+            v = T(x);
         }
       });
       // An end of one range may be refused by a rule that spans fields (IACO: ants >= 2).
@@ -324,6 +356,44 @@ TEST(BadAscFiles, EachDefectIsAMapErrorNamingFileAndProblem) {
     EXPECT_CONTAINS(m, c.expected);
   }
   EXPECT_CONTAINS(thrown<MapError>([&] { readEsriAscii(dir.path("missing.asc")); }), "cannot open");
+}
+
+TEST(BadAscFiles, SpecialFilesAreRefusedByNameAtOnce) {
+  // Issue 25: /dev/zero behind a .asc link was read as one endless header token (3.25 GB in
+  // 20 s); a FIFO blocked in open(). Each is refused by kind before a byte is read.
+  const TempDir dir("asc_special");
+  for (const SpecialFile& f : makeSpecialFiles(dir.path("s"), ".asc")) {
+    SCOPED_TRACE(f.path);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string m = thrown<MapError>([&] { readEsriAscii(f.path); });
+    EXPECT_CONTAINS(m, f.path);
+    EXPECT_CONTAINS(m, f.kind);
+    EXPECT_CONTAINS(m, "allowed a regular file");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  }
+}
+
+TEST(BadAscFiles, TokensAreBoundedAndThePrjMustBeARegularFile) {
+  const TempDir dir("asc_tokens");
+  // A header key or value, or a cell, of 100,000 characters: refused at 256, never slurped.
+  const std::string longText(100000, '7');
+  for (const std::string& content :
+       {std::string(100000, 'n'), "ncols " + longText + "\n",
+        std::string(kHeader3x2) + "-1 -2 " + longText + "\n-4 -5 -6\n"}) {
+    const std::string path = dir.file("long.asc", content);
+    EXPECT_CONTAINS(thrown<MapError>([&] { readEsriAscii(path); }),
+                    "a token longer than 256 characters");
+  }
+  // A .prj beside the grid that is a device, a directory or too large is refused by name, not
+  // skipped (the grid would be planned without the CRS it states).
+  const std::string grid = dir.file("g.asc", std::string(kHeader3x2) + "-1 -2 -3\n-4 -5 -6\n");
+  std::filesystem::create_symlink("/dev/zero", dir.path("g.prj"));
+  std::string m = thrown<MapError>([&] { readEsriAscii(grid); });
+  EXPECT_CONTAINS(m, ".prj file '" + dir.path("g.prj") + "' is a character device");
+  std::filesystem::remove(dir.path("g.prj"));
+  dir.file("g.prj", std::string((1 << 20) + 1, ' '));
+  m = thrown<MapError>([&] { readEsriAscii(grid); });
+  EXPECT_CONTAINS(m, "bytes: allowed at most 1048576");
 }
 
 TEST(AscFiles, ValuesLandWhereTheHeaderSaysAndCentresWork) {

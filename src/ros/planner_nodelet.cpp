@@ -622,7 +622,7 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     std::lock_guard<std::mutex> lk(mutex_);  // dynamic_reconfigure may change them
     options = RequestOptions{cfg_.planner, cfg_.refine};
   }
-  if (r.time_limit_s > 0) options.planner.colony.time_limit_s = r.time_limit_s;  // plan_path
+  if (r.time_limit_s > 0) options.planner.time_limit_s = r.time_limit_s;  // plan_path
   const PlannerDiagnostics::Scope running(diagnostics_.get(), r.origin);
   o.plan = planRequest(*w.map, w.lattice, request, options,
                        Termination([keepGoing] { return !keepGoing(); }, kInf),
@@ -856,7 +856,7 @@ void PlannerNodelet::onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal) {
   {
     std::lock_guard<std::mutex> lk(mutex_);
     w = world_;
-    nodeTimeLimit = cfg_.planner.colony.time_limit_s;
+    nodeTimeLimit = cfg_.planner.time_limit_s;
   }
   const std::string bad = checkOverrides(*goal, r.time_limit_s);
   if (!bad.empty())
