@@ -117,6 +117,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(iaco3d_map_markers_tests planner_node iaco3d_nodelet)
   # ~plan_path: every outcome code, cancel within 0.1 s in each stage of a 1e6-node request.
   add_rostest(test/ros/plan_path.test DEPENDENCIES planner_node iaco3d_nodelet)
+  # ~replan_period_s: the periodic replan follows the robot, an unchanged path is not republished.
+  add_rostest(test/ros/replan.test DEPENDENCIES planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.

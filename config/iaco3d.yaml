@@ -18,6 +18,8 @@ start_from_odom: false       # same as start_source odom (kept for old configura
 transform_timeout: 0.1       # how long to wait for a tf2 transform into grid_frame [s] (0 .. 10)
 publish_raw_path: false      # publish the raw lattice path instead of the refined one (refine.hpp) (true/false)
 marker_exaggeration: 1       # vertical exaggeration of the RViz markers (z times it; ~plan stays true) (0.01 .. 1000)
+replan_period_s: 0           # replan the current goal from the current start this often (0: never) [s] (0 .. 86400)
+replan_on_every_cloud: false # replan on every ~cloud_in, not only when it blocks the rest of the path (true/false)
 
 # --- map (bathymetry feasibility)
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)

@@ -57,6 +57,11 @@ struct NodeOptions {
   bool publish_raw_path = false;
   /// Vertical exaggeration of the RViz markers (z multiplied by it; ~plan stays true).
   double marker_exaggeration = 1.0;
+  /// Replan the current goal from the robot's current start this often [s] (0: never).
+  double replan_period_s = 0;
+  /// Replan the current goal on every ~cloud_in (else only when the cloud blocks the rest of the
+  /// published path, or there is none).
+  bool replan_on_every_cloud = false;
 
   /// The numeric, boolean and enum node options (the frames, map_origin and spacing are handled
   /// by name).
@@ -83,6 +88,12 @@ struct NodeOptions {
     v(marker_exaggeration,
       FieldInfo{"marker_exaggeration", "", 0.01, 1000,
                 "vertical exaggeration of the RViz markers (z times it; ~plan stays true)"});
+    v(replan_period_s,
+      FieldInfo{"replan_period_s", "s", 0, 86400,
+                "replan the current goal from the current start this often (0: never)"});
+    v(replan_on_every_cloud,
+      FieldInfo{"replan_on_every_cloud", "", 0, 1,
+                "replan on every ~cloud_in, not only when it blocks the rest of the path"});
   }
 };
 

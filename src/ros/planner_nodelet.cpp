@@ -322,6 +322,10 @@ void PlannerNodelet::onInit() {
     odomSub_ = topicPnh_.subscribe<nav_msgs::Odometry>(
         "odom", 1,
         [this](const nav_msgs::Odometry::ConstPtr& m) { guarded("~odom", [&] { onOdom(m); }); });
+  if (cfg_.node.replan_period_s > 0)
+    replanTimer_ = topicPnh_.createTimer(
+        ros::Duration(cfg_.node.replan_period_s),
+        [this](const ros::TimerEvent&) { guarded("~replan_period_s", [&] { onReplanTimer(); }); });
   topicSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &topicQueue_);
   topicSpinner_->start();
 
@@ -547,7 +551,9 @@ void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   NODELET_INFO("~cloud_in: %zu obstacle points; rebuilding the lattice", pts.size());
   std::lock_guard<std::mutex> lk(mutex_);
   pendingCloud_ = std::move(pts);
-  ++generation_;  // the running plan's map is stale
+  // The running plan's map is stale. With replan_on_every_cloud it is cancelled at once; else it
+  // finishes, and the worker then checks its path against the new obstacles.
+  if (cfg_.node.replan_on_every_cloud) ++generation_;
   wake_.notify_one();
 }
 
@@ -557,6 +563,48 @@ void PlannerNodelet::submit(const Request& r) {
   std::lock_guard<std::mutex> lk(mutex_);
   pending_ = r;   // replaces an unstarted request: the mailbox holds one
   ++generation_;  // and cancels the running plan at its next iteration
+  wake_.notify_one();
+}
+
+std::string PlannerNodelet::whyPathBlocked(const World& w, const std::vector<Vec3>& p,
+                                           const Vec3& from) const {
+  if (p.size() < 2) return p.empty() || w.map->isFree(p[0]) ? "" : w.map->whyNotFree(p[0]);
+  // The segment nearest `from`: the vehicle is on it (or near it); check from there on.
+  std::size_t first = 0;
+  double best = kInf;
+  for (std::size_t n = 0; n + 1 < p.size(); ++n) {
+    const Vec3 d = p[n + 1] - p[n];
+    const double t =
+        d.squaredNorm() > 0 ? std::clamp((from - p[n]).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0;
+    const double dist = (p[n] + t * d - from).norm();
+    if (dist < best) best = dist, first = n;
+  }
+  RefineOptions ro;  // the map's check only: the pitch and the turns of the path did not change
+  const Frames f = frames();
+  for (std::size_t n = first; n + 1 < p.size(); ++n) {
+    const std::string why = whySegmentRefused(*w.map, ro, f, nullptr, p[n], p[n + 1]);
+    if (!why.empty()) return why;
+  }
+  return "";
+}
+
+void PlannerNodelet::onReplanTimer() {
+  std::optional<GridPose> goal;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    if (pending_ || busy_) return;  // a plan is on its way: this period is skipped
+    goal = goal_;
+  }
+  if (!goal) return;
+  std::string why;
+  const std::optional<Vec3> s = currentStart(why);  // tf may wait
+  if (!s) return;
+  Request r{*s, goal->position, goal->orientation, 0, "replan"};
+  r.reason = "replanned: replan_period_s " + detail::str(cfg_.node.replan_period_s) +
+             " s from the current start " + detail::str(frames().toOutput(*s));
+  std::lock_guard<std::mutex> lk(mutex_);
+  if (pending_ || busy_) return;
+  pending_ = r;  // no generation bump: nothing runs to cancel
   wake_.notify_one();
 }
 
@@ -589,10 +637,30 @@ void PlannerNodelet::workerLoop() {
       lk.unlock();
       std::string why;
       const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;  // tf may wait
+      std::vector<Vec3> path;
+      {
+        std::lock_guard<std::mutex> pl(publishMutex_);
+        path = lastGridPath_;
+      }
+      // Replan when asked to on every cloud, when there is no path to keep, or when the cloud
+      // blocks the rest of it (from the start's nearest point on); else the path stays.
+      std::string reason;
+      if (goal && s) {
+        if (cfg_.node.replan_on_every_cloud)
+          reason = "replanned: a new ~cloud_in (replan_on_every_cloud)";
+        else if (path.empty())
+          reason = "replanned: a new ~cloud_in, and no path was published";
+        else if (const std::string blocked = whyPathBlocked(*w, path, *s); !blocked.empty())
+          reason = "replanned: the new ~cloud_in blocks the path: " + blocked;
+      }
       lk.lock();
-      if (goal && s && !pending_)
+      if (!reason.empty() && !pending_) {
         pending_ = Request{*s, goal->position, goal->orientation, 0, "cloud"};
+        pending_->reason = reason;
+        ++generation_;  // a plan on the old obstacles is stale
+      }
       lk.unlock();
+      if (reason.empty() && goal) NODELET_DEBUG("~cloud_in leaves the path valid: no replan");
       std::lock_guard<std::mutex> pl(publishMutex_);
       publishMarkers(*w, &lastPath_);
       continue;
@@ -602,11 +670,18 @@ void PlannerNodelet::workerLoop() {
     const std::uint64_t gen = generation_;
     const std::shared_ptr<const World> w = world_;
     lk.unlock();
-    const Outcome o = solveSafely(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
+    busy_ = true;
+    Outcome o = solveSafely(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
+    busy_ = false;
+    if (!r.reason.empty()) o.message = o.message.empty() ? r.reason : r.reason + "; " + o.message;
     std::lock_guard<std::mutex> pl(publishMutex_);
     if (stop_ || generation_ != gen) continue;  // superseded: the newer request will publish
-    publish(o, r);
-    publishMarkers(*w, &lastPath_);
+    // A replan that gives the path already published leaves ~plan alone (no republication).
+    const bool same =
+        (r.origin == "replan" || r.origin == "cloud") && !o.path.empty() && o.path == lastGridPath_;
+    if (same) o.message += o.message.empty() ? "path unchanged" : "; path unchanged";
+    publish(o, r, !same);
+    if (!same) publishMarkers(*w, &lastPath_);
   }
 }
 
@@ -722,6 +797,7 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
                                                           bool planTopic) {
   if (planTopic) {
     lastPath_ = toPath(o.path, ros::Time::now(), r.goal_orientation);
+    lastGridPath_ = o.path;
     lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
     planPub_.publish(lastPath_);
   }

@@ -84,8 +84,9 @@ struct GridPose {
 struct Request {
   Vec3 start = Vec3::Zero(), goal = Vec3::Zero();
   Eigen::Quaterniond goal_orientation = Eigen::Quaterniond::Identity();  ///< the last pose's
-  double tolerance = 0;     ///< [m] snap to the nearest feasible node within it (make_plan)
-  std::string origin;       ///< "goal", "start", "cloud", "load_map", "make_plan" or "plan_path"
+  double tolerance = 0;  ///< [m] snap to the nearest feasible node within it (make_plan)
+  std::string origin;  ///< "goal", "start", "cloud", "replan", "load_map", "make_plan", "plan_path"
+  std::string reason;  ///< why a replan was made (added to the status message), or ""
   double time_limit_s = 0;  ///< > 0: this request's time limit, not the node's (plan_path)
 };
 
@@ -159,6 +160,12 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// Drops the unstarted request and cancels the running one.
   void cancelAll();
   void submit(const Request& r);
+  /// Why `path` (grid_frame) is no longer valid on `world` from the point nearest `from` on (the
+  /// segment checks of the path's ends, whySegmentRefused), or "" when it still is.
+  std::string whyPathBlocked(const World& world, const std::vector<Vec3>& path,
+                             const Vec3& from) const;
+  /// ~replan_period_s: replans the current goal from the current start, unless a plan runs.
+  void onReplanTimer();
   void workerLoop();
   /// planRequest (request.hpp) on the world's map and lattice: snap, pitch window, graph,
   /// optimum, colony, refinement. keepGoing false cancels it; `progress` hears every report
@@ -231,8 +238,11 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::uint64_t statusSeq_ = 0;
   std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_ and lastRaw_
   nav_msgs::Path lastPath_;
-  std::vector<Vec3> lastRaw_;  // the raw lattice path behind lastPath_, for the markers
+  std::vector<Vec3> lastGridPath_;  // lastPath_'s positions in grid_frame
+  std::vector<Vec3> lastRaw_;       // the raw lattice path behind lastPath_, for the markers
   std::thread worker_;
+  std::atomic<bool> busy_{false};  // the worker is planning
+  ros::Timer replanTimer_;
   // ~load_map: guards base_, baseLattice_, mapFile_, mapSource_ and buildWorld(); taken before
   // mutex_ and publishMutex_, never while holding them.
   mutable std::mutex mapMutex_;

@@ -441,6 +441,8 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
   ASSERT_TRUE(st) << "a cloud update did not trigger a replan of the current goal";
   EXPECT_TRUE(value(*st, "status") == "success" || value(*st, "status") == "timed_out")
       << st->message;
+  // It says why (issue 24 item 3: a cloud replans only when it blocks the path).
+  EXPECT_NE(st->message.find("blocks the path"), std::string::npos) << st->message;
   nav_msgs::Path after;
   ASSERT_TRUE(waitFor(
       [&] {
@@ -452,11 +454,44 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
   const iaco3d::ObstacleMap<iaco3d::BathymetryMap> withObstacle(map_, {o}, half);
   EXPECT_FALSE(withObstacle.isFree(o));
   expectValidPath(after, withObstacle);
-  // Clearing the cloud restores the map for the other tests.
+  // Clearing the cloud restores the map for the other tests; the path stays valid, so it is not
+  // replanned.
   const std::size_t n1 = statusCount();
   publishCloud({});
-  EXPECT_TRUE(waitStatus(
-      n1, [](const auto& s) { return value(s, "request") == "cloud"; }, 15));
+  EXPECT_FALSE(waitStatus(
+      n1, [](const auto& s) { return value(s, "request") == "cloud"; }, 2))
+      << "a cloud that leaves the path valid replanned it";
+}
+
+// Issue 24 item 3: obstacle clouds that leave the rest of the path free cost no replan: 100
+// clouds at 10 Hz on a lattice corner far from the path give no status and no new ~plan.
+TEST_F(Planner, CloudsAwayFromThePathTriggerNoReplan) {
+  publishCloud({});
+  const nav_msgs::Path before = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(before, start_, goal_));
+  // The lattice corner farthest from the path's poses (at least 3 spacings away).
+  const auto& g = lattice_.geometry();
+  Vec3 far = start_;
+  double farthest = 0;
+  for (int i : {0, g.shape[0] - 1})
+    for (int j : {0, g.shape[1] - 1})
+      for (int k : {0, g.shape[2] - 1}) {
+        const Vec3 c = lattice_.position(Index3(i, j, k));
+        double d = iaco3d::kInf;
+        for (const auto& p : before.poses) d = std::min(d, (gridOf(p.pose.position) - c).norm());
+        if (d > farthest) farthest = d, far = c;
+      }
+  ASSERT_GT(farthest, 3 * g.spacing.maxCoeff());
+  const std::size_t n0 = statusCount();
+  for (int n = 0; n < 100; ++n) {
+    publishCloud({far + Vec3(0, 0, 0.001 * n)});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_FALSE(waitStatus(
+      n0, [](const auto& s) { return value(s, "request") == "cloud"; }, 1))
+      << "a cloud away from the path replanned it";
+  EXPECT_EQ(lastPath().header.stamp, before.header.stamp) << "~plan was republished";
+  publishCloud({});
 }
 
 TEST_F(Planner, MakePlanServiceHonoursTolerance) {
