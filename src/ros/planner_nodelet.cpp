@@ -105,6 +105,14 @@ std::string joinBack(std::vector<Vec3>& p, const Vec3& end, const Map& map, cons
   return "";
 }
 
+/// A request of the topics' worker: from `start` to `goal`, no tolerance, no overrides.
+Request topicRequest(const Vec3& start, const GridPose& goal, const char* origin) {
+  Request r;
+  r.start = start, r.goal = goal.position, r.goal_orientation = goal.orientation;
+  r.origin = origin;
+  return r;
+}
+
 /// The length of the box the lattice's nodes span [m]: the largest useful snap tolerance.
 double latticeDiagonal(const LatticeGeometry& g) {
   return (g.spacing.array() * (g.shape - 1).cast<double>().array()).matrix().norm();
@@ -501,7 +509,7 @@ void PlannerNodelet::onStart(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   // A new start replans the current goal (a start published after its goal is not lost).
   const StartSource source = cfg_.node.start_source;
   if (goal && (source == StartSource::kAuto || source == StartSource::kTopic))
-    submit(Request{s, goal->position, goal->orientation, 0, "start"});
+    submit(topicRequest(s, *goal, "start"));
 }
 
 void PlannerNodelet::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -537,7 +545,7 @@ void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     publishRejection("invalid_start", why, "goal");
     return;
   }
-  submit(Request{*s, g.position, g.orientation, 0, "goal"});
+  submit(topicRequest(*s, g, "goal"));
 }
 
 void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -599,7 +607,7 @@ void PlannerNodelet::onReplanTimer() {
   std::string why;
   const std::optional<Vec3> s = currentStart(why);  // tf may wait
   if (!s) return;
-  Request r{*s, goal->position, goal->orientation, 0, "replan"};
+  Request r = topicRequest(*s, *goal, "replan");
   r.reason = "replanned: replan_period_s " + detail::str(cfg_.node.replan_period_s) +
              " s from the current start " + detail::str(frames().toOutput(*s));
   std::lock_guard<std::mutex> lk(mutex_);
@@ -655,7 +663,7 @@ void PlannerNodelet::workerLoop() {
       }
       lk.lock();
       if (!reason.empty() && !pending_) {
-        pending_ = Request{*s, goal->position, goal->orientation, 0, "cloud"};
+        pending_ = topicRequest(*s, *goal, "cloud");
         pending_->reason = reason;
         ++generation_;  // a plan on the old obstacles is stale
       }
@@ -1030,8 +1038,7 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     std::string why;
     const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;
     lk.lock();
-    if (goal && s && !pending_)
-      pending_ = Request{*s, goal->position, goal->orientation, 0, "load_map"};
+    if (goal && s && !pending_) pending_ = topicRequest(*s, *goal, "load_map");
     wake_.notify_one();
   }
   res.success = true;

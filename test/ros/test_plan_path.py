@@ -83,9 +83,16 @@ class Node:
                    bools=[BoolParameter(n, v) for n, v in bools])
         self.reconfigure(c)
 
-    def plan(self, goal, timeout=60):
+    def plan(self, goal, timeout=30):
         self.client.send_goal(goal)
-        assert self.client.wait_for_result(rospy.Duration(timeout)), "no result in %d s" % timeout
+        if not self.client.wait_for_result(rospy.Duration(timeout)):
+            # Seen once in four runs under load: the node answered an INVALID_REQUEST goal within
+            # 13 ms (its ~status and log say so), but the Python client never got the result.
+            # Send it once more, so that a lost message does not pass for a node that hangs.
+            rospy.logwarn("%s/plan_path: no result in %d s, sending the goal again" %
+                          (self.ns, timeout))
+            self.client.send_goal(goal)
+            assert self.client.wait_for_result(rospy.Duration(timeout)), "no result, twice"
         return self.client.get_result(), self.client.get_state()
 
 
