@@ -4,12 +4,14 @@
 Sends at least 1,000 hostile messages and service calls to a running planner -- NaN, infinite
 and huge poses, bad quaternions, unknown, empty and absurd frames, far-future and far-past stamps
 in a frame with a live transform, every kind of malformed PointCloud2, make_plan with bad
-tolerances, bursts of goals, and (from a thread of its own, all through the stress) ~load_map of
+tolerances, bursts of goals, ~plan_path action goals with hostile poses, tolerances and
+overrides (and cancels of some of them), and (from a thread of its own, all through the stress) ~load_map of
 files that are not regular files: a FIFO, /dev/zero behind .asc and .bt symlinks, /dev/urandom,
 a directory, a missing file (issue 25) -- then checks that
 
   * the planner (and, for a nodelet, its manager process) is still alive,
-  * it answers a valid make_plan request and a valid goal with a path from the start to the goal,
+  * it answers a valid make_plan request, a valid goal and a valid ~plan_path goal with a path
+    from the start to the goal,
   * every ~load_map of a special file was refused naming it, and the map in use is the first one,
   * the process's resident memory grew by at most ~max_rss_growth_mb (default 64 MB) over the
     stress, measured from /proc/PID/status after a warm-up plan.
@@ -34,8 +36,10 @@ import time
 import unittest
 import xmlrpc.client
 
+import actionlib
 import rosgraph
 import rospy
+from actionlib_msgs.msg import GoalID
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TransformStamped
@@ -44,6 +48,7 @@ from nav_msgs.srv import GetPlan, GetPlanRequest
 from sensor_msgs.msg import PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
 
+from iaco3d.msg import PlanPathAction, PlanPathActionGoal, PlanPathGoal, PlanPathResult
 from iaco3d.srv import LoadMap, LoadMapRequest
 
 FAR_FUTURE = 4294967295
@@ -190,7 +195,10 @@ class Stress(unittest.TestCase):
             "start": rospy.Publisher(self.ns + "/start", PoseStamped, queue_size=100),
             "odom": rospy.Publisher(self.ns + "/odom", Odometry, queue_size=100),
             "cloud_in": rospy.Publisher(self.ns + "/cloud_in", PointCloud2, queue_size=100),
+            "plan_path": rospy.Publisher(self.ns + "/plan_path/goal", PlanPathActionGoal,
+                                         queue_size=100),
         }
+        self.cancel = rospy.Publisher(self.ns + "/plan_path/cancel", GoalID, queue_size=100)
         self.lock = threading.Lock()
         self.paths, self.statuses = [], []
         rospy.Subscriber(self.ns + "/plan", Path, self._on(self.paths))
@@ -296,6 +304,21 @@ class Stress(unittest.TestCase):
             for tol in (NAN, INF, -1.0, 3.4e38, 1e30):
                 self._call(pose(self.start), pose((1e9, 1e9, 1e9)), tol)
                 self._call(pose(self.start), good, tol)
+            r = random.Random(1000 + rounds)
+            for n, p in enumerate(hostile[::2]):  # the action: hostile goals and overrides
+                g = PlanPathActionGoal()
+                g.goal_id = GoalID(id="stress-%d-%d" % (rounds, n), stamp=rospy.Time.now())
+                g.goal = PlanPathGoal(
+                    start_pose=pose(self.start) if n % 3 else p, use_start_pose=bool(n % 2),
+                    target_pose=p, tolerance=r.choice([0.0, NAN, INF, -1.0, 1e30, 3.4e38]),
+                    time_limit_s=r.choice([0.0, NAN, -1.0, 1e-9, INF, 0.05]),
+                    objective=r.choice(["", "length", "time", "x" * 10000]),
+                    speed_mps=r.choice([0.0, 0.0, NAN, 1.5]))
+                self.pubs["plan_path"].publish(g)
+                self._count("plan_path goal")
+                if n % 4 == 0:
+                    self.cancel.publish(g.goal_id)
+                    self._count("plan_path cancel")
             for _ in range(50):  # a burst of goals at random points (most replace the last)
                 r = random.Random(rounds)
                 p = tuple(c + r.uniform(-20000, 20000) for c in self.goal)
@@ -322,6 +345,15 @@ class Stress(unittest.TestCase):
         self.assertTrue(self._ends_at(plan, self.start, self.goal),
                         "make_plan does not answer a valid request after the stress")
         self.assertTrue(self._valid_plan_by_topics(), "no valid plan on ~plan after the stress")
+        client = actionlib.SimpleActionClient(self.ns + "/plan_path", PlanPathAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(10)), "no ~plan_path server")
+        client.send_goal(PlanPathGoal(start_pose=pose(self.start), use_start_pose=True,
+                                      target_pose=good))
+        self.assertTrue(client.wait_for_result(rospy.Duration(30)), "~plan_path: no result")
+        res = client.get_result()
+        self.assertEqual(res.outcome, PlanPathResult.SUCCESS, res.message)
+        self.assertTrue(self._ends_at(res.path, self.start, self.goal),
+                        "~plan_path does not answer a valid goal after the stress")
         # Every special file was refused at once, naming the file; the first map stays.
         self.assertGreater(len(self.special.replies), 0)
         first = self.special.replies[0][1].bounds.map_file
