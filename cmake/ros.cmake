@@ -119,6 +119,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/plan_path.test DEPENDENCIES planner_node iaco3d_nodelet)
   # ~replan_period_s: the periodic replan follows the robot, an unchanged path is not republished.
   add_rostest(test/ros/replan.test DEPENDENCIES planner_node iaco3d_nodelet)
+  # launch/demo.launch (without RViz) starts and its scenario plans, replans, returns.
+  add_rostest(test/ros/demo.test DEPENDENCIES planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
   # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.
