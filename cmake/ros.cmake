@@ -67,6 +67,8 @@ install(TARGETS planner_node iaco3d_defaults_yaml RUNTIME DESTINATION ${CATKIN_P
 install(DIRECTORY include/iaco3d/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# demo.launch's scenario node.
+catkin_install_python(PROGRAMS scripts/ros_demo.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # --- tests ----------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
