@@ -236,4 +236,41 @@ TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
   EXPECT_THROW(planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, e)), InvalidInput);
 }
 
+TEST(OptimalCost, DepartureSweepFollowsTheTide) {
+  // a tidal current along the track (1.2 m/s amplitude, period 7200 s) at 1.5 m/s through the
+  // water: the best departure rides the flood, the curve repeats with the tide
+  TidalCurrent tide;
+  tide.amplitude_mps = 1.2;
+  tide.period_s = 7200;
+  VehicleOptions o;
+  Problem p(Index3(9, 5, 1), Vec3(500, 200, 10), Index3(0, 2, 0), Index3(8, 2, 0), 1);
+  const DepartureSweep s = sweepDepartures(p.graph, tide, o, 0, 14400, 49);
+  ASSERT_EQ(s.depart_s.size(), 49u);
+  double worst = 0;
+  for (std::size_t n = 0; n < 49; ++n) {
+    ASSERT_TRUE(std::isfinite(s.travel_time_s[n]));
+    EXPECT_LE(s.best_travel_time_s, s.travel_time_s[n]);
+    worst = std::max(worst, s.travel_time_s[n]);
+    if (n + 24 < 49) {  // one period later: the same time
+      EXPECT_NEAR(s.travel_time_s[n], s.travel_time_s[n + 24], 1e-6 * s.travel_time_s[n]);
+    }
+    // each point is the exact optimum of its departure
+    o.depart_s = s.depart_s[n];
+    EXPECT_EQ(planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, o)).label - o.depart_s,
+              s.travel_time_s[n]);
+  }
+  EXPECT_LT(s.best_travel_time_s, 0.8 * worst);
+  std::printf("tide: best departure %.0f s takes %.1f s; the worst departure takes %.1f s\n",
+              s.best_depart_s, s.best_travel_time_s, worst);
+  EXPECT_EQ(s.best.label - s.best_depart_s, s.best_travel_time_s);
+  // the best departure leaves before the peak of the flood (t = 1800 s), so that the trip's
+  // middle rides it: the 4 km take ~1700 s at a mean ~2.3 m/s
+  EXPECT_GT(s.best_depart_s, 0);
+  EXPECT_LT(s.best_depart_s, 1800);
+  EXPECT_THROW(sweepDepartures(p.graph, tide, o, 10, 0, 5), InvalidInput);
+  VehicleOptions e;
+  e.objective = Objective::kEnergy;
+  EXPECT_THROW(sweepDepartures(p.graph, tide, e, 0, 10, 2), InvalidInput);
+}
+
 }  // namespace

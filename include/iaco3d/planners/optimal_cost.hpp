@@ -23,7 +23,9 @@
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "iaco3d/core/memory.hpp"
@@ -182,6 +184,48 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
         return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
       },
       depart);
+}
+
+/// Travel time against departure time: the time-optimal lattice path for each of `count`
+/// departures evenly spaced over [from_s, to_s] (one when count = 1), and the best of them.
+struct DepartureSweep {
+  std::vector<double> depart_s;       ///< the departures tried
+  std::vector<double> travel_time_s;  ///< the optimum's travel time for each (inf: no path)
+  double best_depart_s = 0;
+  double best_travel_time_s = std::numeric_limits<double>::infinity();
+  LabelPlanResult best;  ///< the optimum of the best departure
+};
+
+/// The departure sweep of the time objective (the energy objective is refused: InvalidInput).
+/// Each departure is an exact optimum (planOptimalTravel), so the best is the best of those
+/// departures, not between them.
+template <class Field>
+DepartureSweep sweepDepartures(const SearchGraph& g, const Field& field, VehicleOptions o,
+                               double from_s, double to_s, int count) {
+  if (!(std::isfinite(from_s) && std::isfinite(to_s) && from_s <= to_s) || count < 1 ||
+      count > 100000 || (count > 1 && from_s == to_s))
+    throw InvalidInput("departure sweep " + detail::str(from_s) + " .. " + detail::str(to_s) +
+                       " s in " + detail::str(count) +
+                       " departures: allowed a finite window from <= to and 1 .. 100000 "
+                       "departures (one for an empty window)");
+  if (o.effective(true) == Objective::kEnergy)
+    throw InvalidInput("a departure sweep needs objective = time: allowed auto or time");
+  o.objective = Objective::kTime;
+  DepartureSweep out;
+  for (int n = 0; n < count; ++n) {
+    o.depart_s = count == 1 ? from_s : from_s + (to_s - from_s) * n / (count - 1);
+    const TravelCost<Field> cost(field, o);
+    LabelPlanResult r = planOptimalTravel(g, cost);
+    const double T = r.plan ? r.label - o.depart_s : std::numeric_limits<double>::infinity();
+    out.depart_s.push_back(o.depart_s);
+    out.travel_time_s.push_back(T);
+    if (T < out.best_travel_time_s) {
+      out.best_travel_time_s = T;
+      out.best_depart_s = o.depart_s;
+      out.best = std::move(r);
+    }
+  }
+  return out;
 }
 
 }  // namespace iaco3d
