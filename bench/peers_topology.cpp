@@ -125,11 +125,12 @@ struct Delivered {
   bool valid = false;
 };
 
-/// Every point free, every segment free under the map's check and dense sampling.
+/// Valid under the library's path validator (every point and segment free under the map's
+/// checks), and every segment free under dense sampling too.
 template <class Map>
 bool validPath(const Map& map, const std::vector<Vec3>& p, double step) {
+  if (!whyPathIsInvalid(map, p).empty()) return false;
   for (std::size_t n = 1; n < p.size(); ++n) {
-    if (!map.isSegmentFree(p[n - 1], p[n])) return false;
     const int k = int(std::ceil((p[n] - p[n - 1]).norm() / step));
     for (int t = 0; t <= k; ++t)
       if (!map.isFree(p[n - 1] + (p[n] - p[n - 1]) * (double(t) / std::max(k, 1)))) return false;

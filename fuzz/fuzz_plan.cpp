@@ -8,29 +8,13 @@
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include "fuzz_common.hpp"
+#include "fuzz_grid.hpp"
 #include "iaco3d/iaco3d.hpp"
 
 namespace {
 using namespace iaco3d;
-
-/// A grid of nx × ny cells from the input: elevations in metres below sea level (some land
-/// above it and NODATA when the input says so).
-BathymetryGrid fuzzedGrid(FuzzedDataProvider& in) {
-  BathymetryGrid g;
-  const int nx = in.ConsumeIntegralInRange(2, 9), ny = in.ConsumeIntegralInRange(2, 9);
-  g.cell = in.PickValueInArray({1.0, 10.0, 250.0, 1000.0, 0.37});
-  g.xll = in.PickValueInArray({0.0, -5000.0, 280000.5, 1e6});
-  g.yll = in.PickValueInArray({0.0, 5340000.25, -77.0});
-  const double depth = in.PickValueInArray({10.0, 100.0, 1000.0});
-  g.elevation.resize(nx, ny);
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const std::uint8_t b = in.ConsumeIntegral<std::uint8_t>();
-      g.elevation(i, j) = b == 255 ? std::numeric_limits<double>::quiet_NaN()
-                                   : -depth + depth * 1.2 * (b / 254.0);  // up to 20 % above 0
-    }
-  return g;
-}
+using fuzz::fuzzedGrid;
+using fuzz::sampledFree;
 
 PlannerOptions fuzzedOptions(FuzzedDataProvider& in) {
   PlannerOptions o;
@@ -49,33 +33,6 @@ Index3 fuzzedIndex(FuzzedDataProvider& in, const Index3& shape) {
   return Index3(in.ConsumeIntegralInRange(0, shape[0] - 1),
                 in.ConsumeIntegralInRange(0, shape[1] - 1),
                 in.ConsumeIntegralInRange(0, shape[2] - 1));
-}
-
-/// Seabed elevation at p, or where p touches a region with data: a point within 1e-9 cell of
-/// the edge of a NODATA cell's bilinear support (say a cell centre next to it, reached with
-/// rounding) reads NaN although a neighbour 1e-9 cell away has data. Such a point is on the
-/// edge, not inside the unknown region, and counts as free when it clears the neighbour's seabed.
-double seabedNear(const BathymetryMap& map, const Vec3& p) {
-  const BathymetryGrid& g = map.grid();
-  double s = g.seabed(p.x(), p.y());
-  const double e = 1e-9 * g.cell;
-  for (double dx : {-e, e})
-    for (double dy : {-e, e})
-      if (std::isnan(s)) s = g.seabed(p.x() + dx, p.y() + dy);
-  return s;
-}
-
-/// Dense sampling: no point of the segment lies in or under the seabed, over NODATA or outside
-/// the grid (beyond the tolerances of seabedNear and 1e-9 relative in z).
-bool sampledFree(const BathymetryMap& map, const Vec3& a, const Vec3& b) {
-  constexpr int kSamples = 200;
-  for (int s = 0; s <= kSamples; ++s) {
-    const Vec3 p = a + (double(s) / kSamples) * (b - a);
-    const double seabed = seabedNear(map, p);
-    const double tol = 1e-9 * (1 + std::abs(seabed));
-    if (!(p.z() > seabed - tol)) return false;
-  }
-  return true;
 }
 
 double polyline(const std::vector<Vec3>& p) {
@@ -104,25 +61,26 @@ void checkPath(const PlanResult& r, const SearchGraph& graph, const BathymetryMa
     fuzz::check(d[main] == graph.sign(), "a step does not advance one plane");
     fuzz::check(std::abs(d[lat]) <= so.window_lateral && std::abs(d[2]) <= so.window_vertical,
                 "a step leaves the move window");
-    fuzz::check(map.isSegmentFree(r.positions[n - 1], r.positions[n]),
-                "segment " + detail::str(n - 1) + " is not free under the map's check");
     fuzz::check(sampledFree(map, r.positions[n - 1], r.positions[n]),
                 "segment " + detail::str(r.positions[n - 1]) + " -> " +
                     detail::str(r.positions[n]) + " passes through the seabed (dense sampling)");
   }
+  const std::string why = whyPathIsInvalid(map, r.positions);
+  fuzz::check(why.empty(), "the path is invalid: " + why);
   const double L = polyline(r.positions);
   fuzz::check(std::abs(r.length_m - L) <= 1e-9 * (1 + L),
               "stated length differs from the polyline");
 }
 
-void checkRefined(const RefinedPath& rp, const std::vector<Vec3>& input, const BathymetryMap& map) {
+void checkRefined(const RefinedPath& rp, const std::vector<Vec3>& input, const BathymetryMap& map,
+                  const RefineOptions& ro) {
   if (!rp) return;  // a clean "no path" under the limits
   const auto& p = rp.positions;
   fuzz::check(p.size() >= 2, "refined path with fewer than 2 points");
   fuzz::check(p.front() == input.front() && p.back() == input.back(), "refined ends moved");
+  const std::string why = whyPathIsInvalid(map, p, PathLimits::of(ro));
+  fuzz::check(why.empty(), "the refined path is invalid: " + why);
   for (std::size_t n = 0; n + 1 < p.size(); ++n) {
-    fuzz::check(map.isSegmentFree(p[n], p[n + 1]),
-                "refined segment not free under the map's check");
     fuzz::check(sampledFree(map, p[n], p[n + 1]),
                 "refined segment " + detail::str(p[n]) + " -> " + detail::str(p[n + 1]) +
                     " passes through the seabed (dense sampling)");
@@ -168,7 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // Both lengths are sums of move lengths from the start, the sum the DP minimises, and a
     // rounded sum is monotone in its terms: no path is shorter than the optimum, not by an ulp.
     fuzz::check(best.length_m <= r.length_m, "a colony beat the exact optimum");
-    checkRefined(refinePath(map, r.positions, ro), r.positions, map);
+    checkRefined(refinePath(map, r.positions, ro), r.positions, map, ro);
   });
   return 0;
 }

@@ -139,8 +139,8 @@ inline const std::vector<Direction>& directions() {
 
 /// Checks everything a returned path must satisfy, independently of the search graph: exact
 /// start and goal, one plane per step along the main axis (the larger of |Δi|, |Δj|), moves
-/// inside the window, feasible nodes, positions matching the lattice, collision-free segments
-/// under the map's own isSegmentFree when the edge check is on, and the reported length.
+/// inside the window, feasible nodes, positions matching the lattice, the reported length, and
+/// when the edge check is on the library's path validator (whyPathIsInvalid: free segments).
 template <class Map>
 ::testing::AssertionResult validPath(const PlanResult& r, const Lattice& l, const Map& map,
                                      const SearchOptions& so, const Index3& start,
@@ -180,14 +180,24 @@ template <class Map>
     if (std::abs(step[lat]) > so.window_lateral || std::abs(step[2]) > so.window_vertical)
       return AssertionFailure() << "step " << n << " " << detail::str(step)
                                 << " leaves the move window";
-    if (so.edge_check && !map.isSegmentFree(r.positions[n - 1], r.positions[n]))
-      return AssertionFailure() << "segment " << n << " " << detail::str(r.indices[n - 1]) << " -> "
-                                << detail::str(p) << " is not collision-free";
     length += (r.positions[n] - r.positions[n - 1]).norm();
   }
+  if (so.edge_check)  // the segments: the library's one path validator
+    if (const std::string why = whyPathIsInvalid(map, r.positions); !why.empty())
+      return AssertionFailure() << why;
   if (!(std::abs(length - r.length_m) <= 1e-9 * std::max(1.0, length)))
     return AssertionFailure() << "reported length " << r.length_m << " m, the path measures "
                               << length << " m";
+  return ::testing::AssertionSuccess();
+}
+
+/// A delivered path (refined, or along a route) within the map and the vehicle limits, by the
+/// library's one path validator.
+template <class Map>
+::testing::AssertionResult validDelivered(const Map& map, const std::vector<Vec3>& path,
+                                          const PathLimits& limits = {}) {
+  if (const std::string why = whyPathIsInvalid(map, path, limits); !why.empty())
+    return ::testing::AssertionFailure() << why;
   return ::testing::AssertionSuccess();
 }
 

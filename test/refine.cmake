@@ -4,3 +4,5 @@ target_compile_definitions(iaco3d_refine_tests PRIVATE IACO3D_PLAN_EXE="$<TARGET
 add_dependencies(iaco3d_refine_tests iaco3d_plan)
 # The refinement's stages one by one, on analytic maps (test_refine_stages.cpp).
 iaco3d_add_test(iaco3d_refine_stage_tests SOURCES test_refine_stages.cpp)
+# The one path validator (include/iaco3d/refine/validate.hpp).
+iaco3d_add_test(iaco3d_test_validate SOURCES test_validate.cpp)

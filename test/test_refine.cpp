@@ -69,25 +69,11 @@ void expectValid(const BathymetryMap& map, const std::vector<Vec3>& lattice, con
   EXPECT_LE(r.length_m, polylineLength(lattice) + rounding) << what;
   EXPECT_GE(r.length_m, (lattice.back() - lattice.front()).norm() - 1e-9) << what;
   EXPECT_NEAR(r.length_m, polylineLength(r.positions), 1e-9 * r.length_m) << what;
-  for (std::size_t n = 0; n + 1 < r.positions.size(); ++n) {
-    EXPECT_TRUE(map.isSegmentFree(r.positions[n], r.positions[n + 1]))
-        << what << ": segment " << n << " " << detail::str(r.positions[n]) << " -> "
-        << detail::str(r.positions[n + 1]);
-    if (ro.limitsPitch()) {
-      EXPECT_LE(std::abs(pitchDeg(r.positions[n], r.positions[n + 1])), ro.max_pitch_deg + 1e-7)
-          << what << ": segment " << n;
-    }
-    if (ro.densify_spacing_m > 0) {
-      EXPECT_LE((r.positions[n + 1] - r.positions[n]).norm(), ro.densify_spacing_m * (1 + 1e-9))
-          << what << ": segment " << n;
-    }
-  }
-  if (ro.smoothing && ro.min_turn_radius_m > 0) {
-    for (std::size_t n = 1; n + 1 < r.positions.size(); ++n)
-      EXPECT_GE(turnRadius(r.positions[n - 1], r.positions[n], r.positions[n + 1]),
-                ro.min_turn_radius_m * (1 - 1e-6))
-          << what << ": point " << n << " " << detail::str(r.positions[n]);
-  }
+  // Free, within the pitch limit and the turning radius: the library's one path validator.
+  EXPECT_TRUE(test::validDelivered(map, r.positions, PathLimits::of(ro))) << what;
+  for (std::size_t n = 0; ro.densify_spacing_m > 0 && n + 1 < r.positions.size(); ++n)
+    EXPECT_LE((r.positions[n + 1] - r.positions[n]).norm(), ro.densify_spacing_m * (1 + 1e-9))
+        << what << ": segment " << n;
 }
 
 TEST(Refine, RandomRequestsOnBothGridsGiveValidShorterPaths) {
@@ -193,8 +179,7 @@ TEST(Refine, TautPathAroundAWallIsNearTheAnalyticOptimum) {
   const double best = 2 * std::sqrt(26.0);
   EXPECT_GE(r.length_m, best - 1e-9);
   EXPECT_LE(r.length_m, best * 1.001) << "refined " << r.length_m << " vs optimum " << best;
-  for (std::size_t n = 0; n + 1 < r.positions.size(); ++n)
-    EXPECT_TRUE(wall.isSegmentFree(r.positions[n], r.positions[n + 1]));
+  EXPECT_TRUE(test::validDelivered(wall, r.positions));
 }
 
 TEST(Refine, SameInputGivesTheSamePathBitForBit) {

@@ -42,12 +42,10 @@ void expectValidPath(const Map& map, const Lattice& l, const RouteResult& r, con
   ASSERT_GE(r.positions.size(), 2u);
   EXPECT_EQ(r.positions.front(), l.position(s));
   EXPECT_EQ(r.positions.back(), l.position(g));
+  EXPECT_TRUE(test::validDelivered(map, r.positions));  // the library's one path validator
   const double step = l.geometry().spacing.minCoeff() / 20;
-  for (std::size_t n = 0; n < r.positions.size(); ++n) {
-    EXPECT_TRUE(map.isFree(r.positions[n])) << "point " << n << " " << detail::str(r.positions[n]);
-    if (n == 0) continue;
+  for (std::size_t n = 1; n < r.positions.size(); ++n) {  // and dense sampling
     const Vec3 a = r.positions[n - 1], b = r.positions[n];
-    EXPECT_TRUE(map.isSegmentFree(a, b)) << "segment " << n;
     const int samples = int(std::ceil((b - a).norm() / step));
     for (int t = 1; t < samples; ++t)
       ASSERT_TRUE(map.isFree(a + (b - a) * (double(t) / samples)))
@@ -260,8 +258,7 @@ TEST(RouteRequest, FjordIsPlannedAlongTheRoute) {
     ASSERT_TRUE(run.raw);
     EXPECT_EQ(run.raw.positions.front(), p.lattice.position(c.start));
     EXPECT_EQ(run.raw.positions.back(), p.lattice.position(c.goal));
-    for (std::size_t n = 1; n < run.raw.positions.size(); ++n)
-      EXPECT_TRUE(p.map.isSegmentFree(run.raw.positions[n - 1], run.raw.positions[n]));
+    EXPECT_TRUE(test::validDelivered(p.map, run.raw.positions));
     ASSERT_TRUE(run.refined) << run.refined.message;
     EXPECT_LE(run.refined.length_m, kDeliveredFactor * out.route->route.length_m);
   }
@@ -287,9 +284,7 @@ TEST(RouteRequest, ARouteRequestIsStoppedInItsRefinement) {
   EXPECT_EQ(out.runs[0].refined.status, Status::kCancelled) << out.runs[0].refined.message;
   EXPECT_EQ(out.status, RequestStatus::kCancelled) << out.message;
   ASSERT_TRUE(out) << "a stopped refinement keeps the best valid path so far";
-  const std::vector<Vec3>& path = *out.deliveredPath(*out.best());
-  for (std::size_t n = 1; n < path.size(); ++n)
-    EXPECT_TRUE(p.map.isSegmentFree(path[n - 1], path[n])) << "segment " << n;
+  EXPECT_TRUE(test::validDelivered(p.map, *out.deliveredPath(*out.best())));
 }
 
 TEST(Route, TheRouteSearchHasAWorkBound) {

@@ -16,6 +16,7 @@
 #include "iaco3d/planners/presets.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
+#include "iaco3d/refine/validate.hpp"
 #include "iaco3d/request.hpp"
 #include "iaco3d/search/graph.hpp"
 #include "iaco3d/search/lattice.hpp"

@@ -1,6 +1,6 @@
 // iaco3d — what every refinement stage asks of a segment (SegmentTest: the pitch limit and the
 // map's own isSegmentFree, with a stop that turns every later answer into "blocked"), and the
-// checks of the input before any stage runs.
+// checks of the input before any stage runs (the one path validator, validate.hpp).
 //
 // Core header: standard library and Eigen only.
 #pragma once
@@ -15,6 +15,7 @@
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/refine/geometry.hpp"
 #include "iaco3d/refine/options.hpp"
+#include "iaco3d/refine/validate.hpp"
 
 namespace iaco3d {
 
@@ -32,33 +33,24 @@ template <class Map>
 class SegmentTest {
  public:
   SegmentTest(const Map& map, double maxPitchDeg, const Termination& stop)
-      : map_(&map),
-        stop_(&stop),
-        limitsPitch_(maxPitchDeg < 90),
-        tanPitch_(std::tan(maxPitchDeg * kPi / 180.0)),
-        maxPitchDeg_(maxPitchDeg) {}
+      : map_(&map), stop_(&stop), validator_(map, PathLimits{maxPitchDeg, 0}) {}
 
-  /// |climb| <= tan(max_pitch)·horizontal run (with a relative tolerance of 1e-9).
-  bool pitchOk(const Vec3& a, const Vec3& b) const {
-    if (!limitsPitch_) return true;
-    const Vec3 d = b - a;
-    return std::abs(d.z()) <= tanPitch_ * std::hypot(d.x(), d.y()) + 1e-9 * d.norm();
-  }
+  /// |climb| <= tan(max_pitch)·horizontal run (PathValidator::pitchOk).
+  bool pitchOk(const Vec3& a, const Vec3& b) const { return validator_.pitchOk(a, b); }
   /// The pitch limit and the map's segment check; false for every segment once stopped.
   bool operator()(const Vec3& a, const Vec3& b) {
     if (!pitchOk(a, b) || stopped()) return false;
     ++checks_;
     return map_->isSegmentFree(a, b);
   }
-  /// The map's segment check whatever the termination says (for the input's own segments).
-  bool freeUnstoppable(const Vec3& a, const Vec3& b) {
-    ++checks_;
-    return map_->isSegmentFree(a, b);
-  }
+  /// The path validator of the map and the pitch limit (no termination: for the input itself).
+  const PathValidator<Map>& validator() const { return validator_; }
+  /// Counts segment checks made outside operator() (the validator's).
+  void addChecks(long long n) { checks_ += n; }
   /// The map's check of a point (no termination: points are cheap).
   bool isFree(const Vec3& p) const { return map_->isFree(p); }
   const Map& map() const { return *map_; }
-  double maxPitchDeg() const { return maxPitchDeg_; }
+  double maxPitchDeg() const { return validator_.limits().max_pitch_deg; }
   long long checks() const { return checks_; }
 
   /// True once the termination has fired (polled every kPollEvery calls, then latched).
@@ -77,27 +69,28 @@ class SegmentTest {
 
   const Map* map_;
   const Termination* stop_;
-  bool limitsPitch_;
-  double tanPitch_, maxPitchDeg_;
+  PathValidator<Map> validator_;
   long long checks_ = 0, polls_ = -1;  // the first poll happens on the first call
   std::optional<Status> stoppedAs_;
 };
 
-/// Why the input path is not a valid path itself (a segment beyond the pitch limit, or one the
-/// map's check rejects), or "". The refinement only ever keeps valid segments, so it needs one.
+/// Why the input path is not a valid path itself (PathValidator: a point or segment the map
+/// rejects, a segment beyond the pitch limit), or "". The refinement only ever keeps valid
+/// segments, so it needs one.
 template <class Map>
 std::string whyInputIsInvalid(const std::vector<Vec3>& path, SegmentTest<Map>& test) {
-  for (std::size_t n = 0; n + 1 < path.size(); ++n) {
-    const std::string seg = "segment " + str(n) + " of the input path, " + str(path[n]) + " -> " +
-                            str(path[n + 1]) + ", ";
-    if (!test.pitchOk(path[n], path[n + 1]))
-      return seg + "has a pitch of " + str(pitchDeg(path[n], path[n + 1])) +
-             " deg, beyond max_pitch_deg = " + str(test.maxPitchDeg()) +
-             " (plan with window_vertical = windowVerticalForPitch(...))";
-    if (!test.freeUnstoppable(path[n], path[n + 1]))
-      return seg + "is not free under the map's check (planned with edge_check off?)";
-  }
-  return "";
+  const PathValidator<Map>& v = test.validator();
+  const long long before = v.checks();
+  const PathViolation why = v.whyPath(path);
+  test.addChecks(v.checks() - before);
+  if (!why) return "";
+  const std::size_t n = why.segment;
+  std::string m = "segment " + str(n) + " of the input path, " + str(path[n]) + " -> " +
+                  str(path[n + 1]) + ", " + why.reason;
+  if (why.kind == PathViolation::Kind::kPitch)
+    m += " (plan with window_vertical = windowVerticalForPitch(...))";
+  if (why.kind == PathViolation::Kind::kSegmentNotFree) m += " (planned with edge_check off?)";
+  return m;
 }
 
 /// Throws InvalidInput when the path has fewer than two points or a non-finite one, or when
