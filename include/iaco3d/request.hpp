@@ -22,7 +22,7 @@
 
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
-#include "iaco3d/planner.hpp"
+#include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
@@ -473,8 +473,8 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
 
 /// Runs every stage of one request on a map and its lattice (see the top of this file).
 /// `stop` ends the request early (a deadline or a predicate); options.planner.time_limit_s,
-/// read once here, bounds the whole request too: every stage polls the one Termination. Thread-safe
-/// for concurrent calls on the same map.
+/// read once here, bounds the whole request too: every stage polls the one Termination.
+/// Thread-safe for concurrent calls on the same map.
 template <class Map>
 PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanRequest& request,
                         const RequestOptions& options, const Termination& stop = {},

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "iaco3d/core/types.hpp"
-#include "iaco3d/search/graph.hpp"
 
 namespace iaco3d {
 
@@ -29,18 +28,5 @@ struct PlanResult {
   /// nodes are no nodes of the map's lattice, so `indices` stays empty.
   explicit operator bool() const { return !positions.empty(); }
 };
-
-namespace detail {
-/// Fills the path part of a result from plane-frame ids.
-inline void setPath(PlanResult& r, const SearchGraph& g, const std::vector<int>& ids) {
-  r.indices.clear();
-  r.positions.clear();
-  for (int id : ids) {
-    r.indices.push_back(g.index(id));
-    r.positions.push_back(g.position(id));
-  }
-  r.length_m = g.length(ids);
-}
-}  // namespace detail
 
 }  // namespace iaco3d

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "iaco3d/planner.hpp"
+#include "iaco3d/planners/plan.hpp"
 
 namespace iaco3d {
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "iaco3d/core/termination.hpp"
-#include "iaco3d/planner.hpp"
+#include "iaco3d/planners/plan.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/search/leg_lattice.hpp"
 #include "iaco3d/search/route.hpp"

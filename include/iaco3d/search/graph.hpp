@@ -29,6 +29,7 @@
 #include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/result.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/search/lattice.hpp"
 #include "iaco3d/search/safety.hpp"
@@ -657,5 +658,18 @@ class SearchGraph {
   long long liveNodes_ = 0;
   double buildTime_ = 0;
 };
+
+namespace detail {
+/// Fills the path part of a result from plane-frame ids.
+inline void setPath(PlanResult& r, const SearchGraph& g, const std::vector<int>& ids) {
+  r.indices.clear();
+  r.positions.clear();
+  for (int id : ids) {
+    r.indices.push_back(g.index(id));
+    r.positions.push_back(g.position(id));
+  }
+  r.length_m = g.length(ids);
+}
+}  // namespace detail
 
 }  // namespace iaco3d
