@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The layers of include/iaco3d hold: no header includes one of a higher layer.
+"""The layers of include/iaco3d hold: no header includes one of a higher layer (nor ROS).
 
     core (0) < search (1) < maps (2) < planners, refine (3) < request.hpp, planner.hpp (4)
     < iaco3d.hpp (5, the umbrella)
@@ -19,6 +19,8 @@ import sys
 LAYERS = {"core": 0, "search": 1, "maps": 2, "planners": 3, "refine": 3}
 TOP = {"request.hpp": 4, "planner.hpp": 4, "iaco3d.hpp": 5}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"iaco3d/([^"]+)"', re.M)
+# The core is ROS-free: no header includes ROS (roscpp, messages, tf2).
+ROS = re.compile(r'^\s*#\s*include\s+[<"]((?:ros|tf2\w*|\w+_msgs)/[^>"]+)[>"]', re.M)
 
 
 def unit(rel):
@@ -54,12 +56,16 @@ def main(argv):
             print(f"  {a.replace('.hpp', '_hpp')}[{a}] --> {b.replace('.hpp', '_hpp')}[{b}]")
         return 0
     bad = [(a, b) for a, b in includes(root) if layer(b) > layer(a)]
+    ros = [(h.relative_to(root).as_posix(), r) for h in sorted(root.rglob("*.hpp"))
+           for r in ROS.findall(h.read_text())]
+    for a, r in ros:
+        print(f"ROS in the core: iaco3d/{a} includes {r}")
     for a, b in bad:
         print(f"layer violation: iaco3d/{a} (layer {layer(a)}, {unit(a)}) includes "
               f"iaco3d/{b} (layer {layer(b)}, {unit(b)}), a higher layer")
-    if not bad:
+    if not bad and not ros:
         print(f"layers hold: {sum(1 for _ in includes(root))} includes checked")
-    return 1 if bad else 0
+    return 1 if bad or ros else 0
 
 
 if __name__ == "__main__":
