@@ -9,6 +9,8 @@
 #   octomap     readOcTree + checkOctreeFile (include/iaco3d/maps/octomap.hpp), when OctoMap is found
 #   gdal        readGdalGrid through /vsimem/ (src/gdal_grid.cpp), when GDAL is found
 #   plan        plan + refine on a fuzzed small grid, with the path invariants checked
+#   request     planRequest itself (options, ends, limits, stops, route) on a fuzzed small grid,
+#               every delivered path checked by the library's PathValidator
 #   cloud       iaco3d::ros1::cloudToPoints (src/ros/cloud_conversion.hpp), when that file exists
 #               and the ROS message headers are installed
 cmake_minimum_required(VERSION 3.16)
@@ -48,6 +50,7 @@ endfunction()
 
 iaco3d_add_fuzzer(esri_ascii SOURCES fuzz_esri_ascii.cpp)
 iaco3d_add_fuzzer(plan SOURCES fuzz_plan.cpp)
+iaco3d_add_fuzzer(request SOURCES fuzz_request.cpp)
 
 find_package(octomap QUIET)
 if(octomap_FOUND AND TARGET octomap)

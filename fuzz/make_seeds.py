@@ -74,3 +74,8 @@ open("corpus/gdal/tiny.xyz", "w").write(
 for n, b in enumerate([bytes(range(64)), bytes([7] * 96), bytes([200, 3] * 60),
                        bytes((i * 37) % 256 for i in range(128))]):
     open(f"corpus/plan/seed{n}", "wb").write(b)
+# request: the same kind of fixed byte strings, longer (the options and ends take more bytes).
+for n, b in enumerate([bytes(range(160)), bytes([7] * 200), bytes([200, 3] * 120),
+                       bytes((i * 37) % 256 for i in range(256)),
+                       bytes((i * 101 + 13) % 256 for i in range(220))]):
+    open(f"corpus/request/seed{n}", "wb").write(b)

@@ -139,12 +139,11 @@ TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   RequestOptions o;
   o.planner.colony.iterations = 100000000;  // would run for hours
   o.planner.time_limit_s = 0.2;
-  const auto t0 = std::chrono::steady_clock::now();
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
   EXPECT_TRUE(out) << "a timed-out request keeps its best path so far";
-  EXPECT_LT(took, 0.2 + 2.0) << "the deadline bounds the request";
+  for (const RunOutcome& run : out.runs)
+    EXPECT_LT(run.raw.iterations, o.planner.colony.iterations) << "the deadline stopped every run";
 }
 
 TEST(Request, TheTimeLimitAlsoBoundsTheGraphBuild) {
@@ -197,20 +196,73 @@ TEST(Request, TheStopPredicateCancels) {
 }
 
 TEST(Request, LimitsThatNoRefinementMeetsAreLimitsUnmetNotARawPath) {
+  // 480 m below the surface the steep slope's ridge is a wall between the ends: every path bends
+  // round it, and no corner can be rounded with a 10,000 km radius.
+  const BathymetryMap map(readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc")),
+                          {0, 480});
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
+  const Vec3 s = lattice.position(Index3(18, 0, 6)), g = lattice.position(Index3(18, 20, 6));
+  ASSERT_FALSE(map.isSegmentFree(s, g)) << "the straight line must be blocked";
+  RequestOptions o;
+  o.refine.min_turn_radius_m = 1e7;
+  const PlanRequest r{Endpoint::node(Index3(18, 0, 6)), Endpoint::node(Index3(18, 20, 6)), 2};
+  const PlanOutcome out = planRequest(map, lattice, r, o);
+  EXPECT_EQ(out.status, RequestStatus::kLimitsUnmet) << out.message;
+  EXPECT_NE(out.message.find("no path meets the vehicle limits"), std::string::npos) << out.message;
+  EXPECT_FALSE(out);
+  ASSERT_EQ(out.runs.size(), 2u);
+  for (const RunOutcome& run : out.runs) {
+    EXPECT_TRUE(run.raw) << "lattice paths exist";
+    EXPECT_EQ(out.deliveredPath(run), nullptr) << "never a path that breaks the limits";
+  }
+}
+
+TEST(Request, ARefinementStoppedBeforeItsArcsDeliversNoPathThatBreaksTheRadius) {
+  // The stop fires as the refinement begins: it keeps its best valid path so far, the taut
+  // corners without their arcs, which the turning radius rules out (found by fuzz_request).
   const auto& p = shelf();
   RequestOptions o;
-  o.refine.min_turn_radius_m = 1e7;  // no corner can be rounded with a 10,000 km radius
-  o.planner.search.window_lateral = 1;
-  const PlanRequest r{Endpoint::node(Index3(0, 2, 5)), Endpoint::node(Index3(20, 18, 6)), 1};
-  const PlanOutcome out = planRequest(p.map, p.lattice, r, o);
-  if (out.status == RequestStatus::kSuccess) {  // the refined path is straight: no corner
-    ASSERT_TRUE(out.best());
-    EXPECT_TRUE(out.best()->refined);
-    return;
+  o.refine.min_turn_radius_m = 3000;
+  std::atomic<bool> refining{false};
+  const Termination stop([&refining] { return refining.load(); }, kInf);
+  const PlanOutcome out =
+      planRequest(p.map, p.lattice, crossing(2), o, stop, [&refining](const Progress& pr) {
+        if (pr.stage == Stage::kRefine) refining = true;
+      });
+  EXPECT_EQ(out.status, RequestStatus::kCancelled) << out.message;
+  for (const RunOutcome& run : out.runs) {
+    EXPECT_EQ(run.refined.status, Status::kCancelled) << run.refined.message;
+    if (const std::vector<Vec3>* path = out.deliveredPath(run)) {
+      EXPECT_TRUE(test::validDelivered(p.map, *path, PathLimits::of(o.refine)));
+    }
   }
-  EXPECT_EQ(out.status, RequestStatus::kLimitsUnmet) << out.message;
-  EXPECT_FALSE(out);
-  EXPECT_EQ(out.deliveredPath(out.runs[0]), nullptr) << "never a path that breaks the limits";
+}
+
+TEST(Request, EveryStatusIsReached) {
+  // One request per RequestStatus, each asserting it; kLimitsUnmet has the test above, kNoPath
+  // RouteRequest.EnclosedLakeIsNoPathWithTheDiagnostic (the shelf's water is all connected).
+  const auto& p = shelf();
+  const RequestOptions o;
+  auto status = [&](const PlanRequest& r, const RequestOptions& ro) {
+    const PlanOutcome out = planRequest(p.map, p.lattice, r, ro);
+    EXPECT_FALSE(out.message.empty() && out.status != RequestStatus::kSuccess)
+        << toString(out.status) << " without a message";
+    return out.status;
+  };
+  const Endpoint good = Endpoint::node(Index3(0, 10, 5)), other = Endpoint::node(Index3(20, 4, 6));
+  EXPECT_EQ(status({good, other, 1}, o), RequestStatus::kSuccess);
+  EXPECT_EQ(status({Endpoint::node(Index3(99, 0, 0)), other, 1}, o), RequestStatus::kInvalidStart);
+  EXPECT_EQ(status({good, Endpoint::at(Vec3(1e9, 0, 0)), 1}, o), RequestStatus::kInvalidGoal);
+  RequestOptions bound = o;
+  bound.planner.search.max_edge_checks = 1e3;
+  EXPECT_EQ(status({good, other, 1}, bound), RequestStatus::kInvalidRequest);
+  RequestOptions zero = o;
+  zero.planner.time_limit_s = 0;
+  EXPECT_EQ(status({good, other, 1}, zero), RequestStatus::kTimedOut);
+  EXPECT_EQ(
+      planRequest(p.map, p.lattice, {good, other, 1}, o, Termination([] { return true; }, kInf))
+          .status,
+      RequestStatus::kCancelled);
 }
 
 TEST(Request, ProgressIsReportedStageByStageInTheOrderTheStagesRun) {

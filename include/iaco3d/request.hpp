@@ -26,6 +26,7 @@
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
+#include "iaco3d/refine/validate.hpp"
 
 namespace iaco3d {
 
@@ -379,6 +380,16 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
   if (!run.raw) return;
   if (r == 0) report(Progress{Stage::kRefine, 0, runs});
   run.refined = refinePath(map, run.raw.positions, options.refine, until);
+  // A stopped refinement keeps its best valid path so far, which may lack its arcs: under
+  // vehicle limits a path the validator refuses is not delivered (found by fuzz_request).
+  if (run.refined && run.refined.status != Status::kSuccess && options.refine.limitsVehicle())
+    if (const std::string why =
+            whyPathIsInvalid(map, run.refined.positions, PathLimits::of(options.refine));
+        !why.empty()) {
+      run.refined.positions.clear();
+      run.refined.length_m = kInf;
+      run.refined.message += "; not delivered: " + why;
+    }
 }
 
 /// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
