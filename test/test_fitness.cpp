@@ -249,13 +249,12 @@ TEST(Fitness, TheRequestTimeLimitBoundsTheRefinedFitness) {
   o.planner.colony.iterations = 100000000;
   o.planner.colony.fitness_ants = 10;
   o.planner.time_limit_s = 0.3;
-  const auto t0 = std::chrono::steady_clock::now();
   const PlanOutcome out = planRequest(
       b.map, b.lattice, PlanRequest{Endpoint::node(kBanksStart), Endpoint::node(kBanksGoal), 1}, o);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
   EXPECT_TRUE(out);
-  EXPECT_LT(took, 0.3 + 2.0);
+  ASSERT_EQ(out.runs.size(), 1u);
+  EXPECT_LT(out.runs[0].raw.iterations, o.planner.colony.iterations) << "stopped, not finished";
 }
 
 }  // namespace

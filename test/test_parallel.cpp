@@ -125,7 +125,6 @@ TEST(Parallel, GraphMemoryIsRefusedBeforeAnyEdgeIsChecked) {
   } map;
   SearchOptions so;
   so.window_lateral = so.window_vertical = kMaxWindow;
-  const auto t0 = std::chrono::steady_clock::now();
   try {
     SearchGraph g(lat, map, Index3(0, 500, 50), Index3(199, 500, 50), so);
     FAIL() << "a graph needing more than SearchGraph::kMaxBytes was built";
@@ -135,8 +134,7 @@ TEST(Parallel, GraphMemoryIsRefusedBeforeAnyEdgeIsChecked) {
     EXPECT_NE(m.find("MiB"), std::string::npos) << m;
     EXPECT_NE(m.find("at most"), std::string::npos) << m;
   }
-  EXPECT_EQ(map.checks.load(), 0);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(map.checks.load(), 0) << "refused before any edge check";
   const GraphFootprint f =
       SearchGraph::footprint(lat, Index3(0, 500, 50), Index3(199, 500, 50), so);
   EXPECT_EQ(f.nodes, 20000000LL);

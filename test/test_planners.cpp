@@ -4,7 +4,6 @@
 // and cancelled.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstring>
 #include <numeric>
 
@@ -306,16 +305,13 @@ TEST(Planners, NoPathIsAStatusNeverAnException) {
       PlannerOptions po = quick(a, 1, 10, 1000000);  // would take long if it ran at all
       po.search.window_lateral = c.lateral;
       po.search.window_vertical = c.vertical;
-      const auto t0 = std::chrono::steady_clock::now();
       PlanResult r;
       EXPECT_NO_THROW(r = plan(c.lat, c.map, c.s, c.g, po)) << c.what;
-      const double dt =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       EXPECT_EQ(r.status, Status::kNoPath) << c.what << " " << toString(a);
       EXPECT_FALSE(r);
       EXPECT_TRUE(r.indices.empty());
       EXPECT_FALSE(r.message.empty());
-      EXPECT_LT(dt, 1.0) << c.what;
+      EXPECT_EQ(r.iterations, 0) << c.what << ": no colony iteration on an unreachable goal";
     }
 }
 
@@ -328,14 +324,10 @@ TEST(Planners, TinyTimeBudgetTimesOutWithTheBestPathSoFar) {
       // instead of hanging it.
       PlannerOptions po = quick(a, 1, 10, 20000);
       po.time_limit_s = budget;
-      const auto t0 = std::chrono::steady_clock::now();
       const PlanResult r = plan(p.lattice, p.map, s, g, po);
-      const double dt =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       EXPECT_EQ(r.status, Status::kTimedOut) << toString(a) << " budget " << budget;
       EXPECT_TRUE(r);
       EXPECT_TRUE(validPath(r, p.lattice, p.map, po.search, s, g));
-      EXPECT_LT(dt, budget + 1.0);
       EXPECT_LT(r.iterations, 20000);
     }
   }

@@ -22,8 +22,8 @@
 
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
-#include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/fitness.hpp"
+#include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/refine/validate.hpp"
