@@ -5,10 +5,11 @@ export DEBIAN_FRONTEND=noninteractive
 APT="apt-get install -y -q -o DPkg::Lock::Timeout=600 --no-install-recommends"
 # clang-14, libclang-rt-14-dev, libfuzzer-14-dev, llvm-14: the sanitizer and fuzzing passes
 # (scripts/sanitize.sh, scripts/fuzz.sh): clang, its ASan/UBSan/TSan runtimes, libFuzzer, llvm-symbolizer.
+# universal-ctags: the function-length table of docs/architecture.md (scripts/update_architecture.sh).
 if [ "${IACO3D_SKIP_APT_UPDATE:-0}" != 1 ]; then apt-get update -q; fi
 $APT build-essential cmake git libeigen3-dev libgtest-dev libgmock-dev libcli11-dev \
   nlohmann-json3-dev libgdal-dev liboctomap-dev octomap-tools libbenchmark-dev libompl-dev \
-  python3-numpy python3-matplotlib clang-format \
+  python3-numpy python3-matplotlib clang-format universal-ctags \
   clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14 \
   catkin ros-cmake-modules libroscpp-dev libgeometry-msgs-dev libnav-msgs-dev \
   libvisualization-msgs-dev libsensor-msgs-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev \
