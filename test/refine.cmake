@@ -6,3 +6,5 @@ add_dependencies(iaco3d_refine_tests iaco3d_plan)
 iaco3d_add_test(iaco3d_refine_stage_tests SOURCES test_refine_stages.cpp)
 # The exact ends of a request: joins, snapping, what the outcome says (issue 23).
 iaco3d_add_test(iaco3d_test_ends SOURCES test_ends.cpp)
+# The one path validator (include/iaco3d/refine/validate.hpp).
+iaco3d_add_test(iaco3d_test_validate SOURCES test_validate.cpp)

@@ -22,11 +22,12 @@
 
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
-#include "iaco3d/planner.hpp"
 #include "iaco3d/planners/fitness.hpp"
+#include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/ends.hpp"
 #include "iaco3d/refine/refine.hpp"
+#include "iaco3d/refine/validate.hpp"
 
 namespace iaco3d {
 
@@ -385,6 +386,16 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
   // issue 23: the requested ends are the refinement's fixed first and last points.
   run.refined = refinePath(map, joinEnds(run.raw.positions, o.start_join, o.goal_join),
                            options.refine, until);
+  // A stopped refinement keeps its best valid path so far, which may lack its arcs: under
+  // vehicle limits a path the validator refuses is not delivered (found by fuzz_request).
+  if (run.refined && run.refined.status != Status::kSuccess && options.refine.limitsVehicle())
+    if (const std::string why =
+            whyPathIsInvalid(map, run.refined.positions, PathLimits::of(options.refine));
+        !why.empty()) {
+      run.refined.positions.clear();
+      run.refined.length_m = kInf;
+      run.refined.message += "; not delivered: " + why;
+    }
 }
 
 /// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
@@ -482,8 +493,8 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
 
 /// Runs every stage of one request on a map and its lattice (see the top of this file).
 /// `stop` ends the request early (a deadline or a predicate); options.planner.time_limit_s,
-/// read once here, bounds the whole request too: every stage polls the one Termination. Thread-safe
-/// for concurrent calls on the same map.
+/// read once here, bounds the whole request too: every stage polls the one Termination.
+/// Thread-safe for concurrent calls on the same map.
 template <class Map>
 PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanRequest& request,
                         const RequestOptions& options, const Termination& stop = {},
