@@ -31,9 +31,11 @@ namespace iaco3d {
 /// The map options of every source, in one table (the CLI flags, the ROS parameters). An option
 /// that a source cannot honour is refused by that source, never silently ignored.
 struct MapSourceOptions {
-  std::string file;        ///< the map file; its extension picks the source
-  double clearance = 0.0;  ///< every source: minimum distance to the seabed / obstacles
-  double min_depth = 0.0;  ///< bathymetry only: minimum depth below the sea surface
+  std::string file;             ///< the map file; its extension picks the source
+  double clearance = 0.0;       ///< every source: minimum distance to the seabed / obstacles
+  double min_depth = 0.0;       ///< bathymetry only: minimum depth below the sea surface
+  double max_depth_m = 0.0;     ///< bathymetry only: the vehicle's rated depth (0: none)
+  double max_altitude_m = 0.0;  ///< bathymetry only: highest above the seabed (0: none)
   UnknownSpace unknown = UnknownSpace::kOccupied;  ///< OctoMap only
   int levels = 11;                                 ///< bathymetry's default lattice: depth levels
   std::optional<Vec3> spacing;  ///< lattice spacing [m] (default: the source's own)
@@ -46,6 +48,12 @@ struct MapSourceOptions {
                            "minimum height above the seabed / distance to any obstacle voxel"});
     v(min_depth,
       FieldInfo{"min_depth", "m", 0, 1e5, "minimum depth below the sea surface (bathymetry maps)"});
+    v(max_depth_m, FieldInfo{"max_depth_m", "m", 0, 1e5,
+                             "rated depth: never deeper, 0 = none (bathymetry maps)"});
+    v(max_altitude_m,
+      FieldInfo{"max_altitude_m", "m", 0, 1e5,
+                "never higher above the seabed, 0 = none; clearance is the band's lower bound "
+                "(bathymetry maps)"});
     v(unknown, FieldInfo{"unknown",
                          "",
                          0,
@@ -57,10 +65,13 @@ struct MapSourceOptions {
   }
   void validate() {
     detail::validateFields("map", *this);
+    detail::checkEnvelope(clearance, min_depth, max_depth_m, max_altitude_m);
     raster.validate();
   }
 
-  BathymetryOptions bathymetry() const { return {clearance, min_depth}; }
+  BathymetryOptions bathymetry() const {
+    return {clearance, min_depth, max_depth_m, max_altitude_m};
+  }
   OctomapOptions octomap() const { return {clearance, unknown}; }
 };
 
@@ -91,6 +102,11 @@ struct OctomapSource {
       throw InvalidInput("min_depth = " + detail::str(o.min_depth) +
                          " applies to bathymetry maps only, not to the octree '" + o.file +
                          "' (a tree has no sea surface): allowed 0");
+    if (o.max_depth_m != 0 || o.max_altitude_m != 0)
+      throw InvalidInput(
+          "max_depth_m and max_altitude_m apply to bathymetry maps only, not to "
+          "the octree '" +
+          o.file + "' (a tree has no seabed or surface): allowed 0");
     if (o.raster.depth_positive_down || o.raster.target_epsg != 0)
       throw InvalidInput(
           "depth_positive_down and target_epsg apply to rasters only, not to the "

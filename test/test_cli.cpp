@@ -152,6 +152,20 @@ TEST(Cli, TheRefinedPathBeginsAndEndsAtTheRequestedPointsEvenAboveAnInfeasibleNo
       << refused.err;
 }
 
+TEST(Cli, TheEnvelopeFlagsBoundTheEndsAndAnEmptyBandIsRefused) {
+  const TempDir dir("cli_envelope");
+  const CliRun deep = cli(dir, kMap + kWorldEnds + " --max-depth-m 30");  // the ends are at 40 m
+  EXPECT_EQ(deep.code, 2) << deep.out << deep.err;
+  EXPECT_NE(deep.err.find("deeper than max_depth_m = 30 m"), std::string::npos) << deep.err;
+  const CliRun band = cli(dir, kMap + kWorldEnds + " --clearance 3 --max-altitude-m 2");
+  EXPECT_EQ(band.code, 2) << band.out << band.err;
+  EXPECT_NE(band.err.find("max_altitude_m = 2 m leaves no water"), std::string::npos) << band.err;
+  const std::string json = dir.path("out.json");
+  ASSERT_EQ(cli(dir, kMap + kWorldEnds + " --max-depth-m 60 --json '" + json + "'").code, 0);
+  for (const Json& p : Json::parse(slurp(json))["runs"][0]["refined_path"])
+    EXPECT_GE(p["position"][2].get<double>(), -60 - 1e-9);
+}
+
 TEST(Cli, OptimalHasZeroGap) {
   const TempDir dir("cli");
   const std::string json = dir.path("opt.json");

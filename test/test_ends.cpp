@@ -289,5 +289,110 @@ TEST(Limits, RandomRequestsAreNeverLimitsUnmetWhereTheLatticePathsArcsFit) {
   EXPECT_EQ(unmetWithArcs, 0);
 }
 
+// --- the vehicle's envelope: max_depth_m, max_altitude_m (issue 23, item 2) ----------------
+
+/// Every point of the path and 200 points along each of its segments within the band:
+/// z >= −max_depth_m, clearance <= z − seabed <= max_altitude_m (rounding allowed).
+::testing::AssertionResult insideBand(const BathymetryMap& map, const std::vector<Vec3>& p) {
+  const BathymetryOptions& o = map.options();
+  for (std::size_t n = 0; n + 1 < p.size(); ++n)
+    for (int k = 0; k <= 200; ++k) {
+      const Vec3 q = p[n] + (p[n + 1] - p[n]) * (k / 200.0);
+      const double above = q.z() - map.grid().seabed(q.x(), q.y());
+      if ((o.max_depth_m > 0 && q.z() < -o.max_depth_m - 1e-6) || above < o.clearance - 1e-6 ||
+          (o.max_altitude_m > 0 && above > o.max_altitude_m + 1e-6))
+        return ::testing::AssertionFailure()
+               << detail::str(q) << " (segment " << n << ") is " << above << " m above the seabed";
+    }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Envelope, NoDeliveredPointLeavesTheBandAboveTheSeabed) {
+  const BathymetryGrid grid = readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc"));
+  BathymetryOptions bo;
+  bo.clearance = 5;
+  bo.max_altitude_m = 60;
+  bo.max_depth_m = 900;
+  const BathymetryMap map(grid, bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(41));
+  const LatticeGeometry& g = lattice.geometry();
+  int planned = 0;
+  for (std::uint64_t s = 0; s < 16; ++s) {
+    const auto at = [&](int i, std::uint64_t salt) {  // a point in the band over column i
+      const double x = g.origin.x() + i * g.spacing.x() + 0.3 * g.spacing.x() * test::unit(salt);
+      const double y = g.origin.y() + g.spacing.y() * (1 + 18 * test::unit(salt + 1));
+      const double sea = grid.seabed(x, y);
+      return Vec3(x, y, std::max(sea + 6 + 45 * test::unit(salt + 2), -890.0));
+    };
+    const Vec3 a = at(1, s * 11), b = at(19, s * 11 + 5);
+    if (!map.isFree(a) || !map.isFree(b)) continue;
+    RequestOptions o;
+    o.planner.colony.iterations = 20;
+    o.refine.max_pitch_deg = s % 2 ? 25 : 90;
+    o.refine.min_turn_radius_m = s % 3 == 0 ? 400 : 0;
+    o.refine.densify_spacing_m = 100;
+    const PlanOutcome out =
+        planRequest(map, lattice, PlanRequest{Endpoint::at(a), Endpoint::at(b)}, o);
+    if (!out) continue;
+    ++planned;
+    const std::vector<Vec3> p = delivered(out);
+    EXPECT_EQ(p.front(), a);
+    EXPECT_EQ(p.back(), b);
+    EXPECT_TRUE(insideBand(map, p)) << "seed " << s;
+  }
+  EXPECT_GE(planned, 8);
+}
+
+TEST(Envelope, ABandTooNarrowToJoinTheEndsIsNoPathNamingIt) {
+  // A 300 m wide trench 100 m deep between two shelves at −40 m: with a rated depth of 60 m and
+  // at most 15 m above the seabed there is no water over the trench the vehicle may use.
+  BathymetryGrid grid = test::flatGrid(21, 21, -40, 100);
+  for (int i = 9; i <= 11; ++i) grid.elevation.row(i).setConstant(-100);
+  const Vec3 start(250, 1050, -30), goal(1850, 950, -30);
+  BathymetryOptions bo;
+  bo.clearance = 3;
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  {
+    const BathymetryMap open(grid, bo);
+    const Lattice lattice = Lattice::fromMap(open, open.defaultGeometry(21));
+    EXPECT_EQ(
+        planRequest(open, lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o).status,
+        RequestStatus::kSuccess);
+  }
+  bo.max_depth_m = 60;
+  bo.max_altitude_m = 15;
+  const BathymetryMap map(grid, bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(21));
+  const PlanOutcome out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o);
+  EXPECT_EQ(out.status, RequestStatus::kNoPath) << out.message;
+  EXPECT_NE(out.message.find("max_depth_m = 60 m"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("3 .. 15 m above the seabed"), std::string::npos) << out.message;
+}
+
+TEST(Envelope, AnEndOutsideTheEnvelopeIsANamedError) {
+  BathymetryOptions bo;
+  bo.clearance = 3;
+  bo.max_depth_m = 95;
+  bo.max_altitude_m = 30;
+  const BathymetryMap map(test::flatGrid(21, 21, -100, 100), bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(21));
+  const Vec3 goal(1850, 950, -80);
+  PlanOutcome out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(Vec3(250, 1050, -96)), Endpoint::at(goal)},
+                  RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidStart);
+  EXPECT_NE(out.message.find("deeper than max_depth_m = 95 m"), std::string::npos) << out.message;
+  out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(goal), Endpoint::at(Vec3(250, 1050, -50))},
+                  RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidGoal);
+  EXPECT_NE(out.message.find("higher than max_altitude_m = 30 m"), std::string::npos)
+      << out.message;
+  EXPECT_THROW(BathymetryMap(test::flatGrid(4, 4, -100), BathymetryOptions{3, 0, 0, 3}),
+               InvalidInput);  // max_altitude_m at the clearance: an empty band
+}
+
 }  // namespace
 }  // namespace iaco3d

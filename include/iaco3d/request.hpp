@@ -410,6 +410,9 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
     o.time_s = detail::secondsSince(t0);
     if (const std::string ends = endsNote(o.start_join, o.goal_join); o && !ends.empty())
       o.message = o.message.empty() ? ends : o.message + "; " + ends;  // issue 23
+    if (const std::string band = envelopeNote(map);
+        o.status == RequestStatus::kNoPath && !band.empty())
+      o.message += "; " + band;  // issue 23: a band too narrow to join the ends is named
     return o;
   };
   if (!detail::resolveEnds(map, lattice, request, options.refine, o)) return done();

@@ -290,17 +290,47 @@ inline BathymetryGrid readEsriAscii(const std::string& path) {
   return g;
 }
 
+namespace detail {
+/// Throws InvalidInput when the envelope's band is empty: max_altitude_m at or below the
+/// clearance, or max_depth_m at or below min_depth.
+inline void checkEnvelope(double clearance, double minDepth, double maxDepth, double maxAltitude) {
+  if (maxAltitude > 0 && !(maxAltitude > clearance))
+    throw InvalidInput("map.max_altitude_m = " + str(maxAltitude) +
+                       " m leaves no water above the seabed: allowed 0 (none) or more than "
+                       "map.clearance = " +
+                       str(clearance) + " m");
+  if (maxDepth > 0 && !(maxDepth > minDepth))
+    throw InvalidInput("map.max_depth_m = " + str(maxDepth) +
+                       " m leaves no water below the surface: allowed 0 (none) or more than "
+                       "map.min_depth = " +
+                       str(minDepth) + " m");
+}
+}  // namespace detail
+
 /// Feasibility rules of the bathymetry source.
 struct BathymetryOptions {
   double clearance = 0.0;  ///< minimum height above the seabed [m]
   double min_depth = 0.0;  ///< minimum depth below the surface z = 0 [m]
+  /// The vehicle's envelope (issue 23): its rated depth, never deeper (z >= −max_depth_m; 0:
+  /// none), and the highest it may be above the seabed (terrain following; 0: none), with
+  /// `clearance` as the band's lower bound.
+  double max_depth_m = 0.0;
+  double max_altitude_m = 0.0;
 
   template <class V>
   void visit(V&& v) {
     v(clearance, FieldInfo{"clearance", "m", 0, 1e5, "minimum height above the seabed"});
     v(min_depth, FieldInfo{"min_depth", "m", 0, 1e5, "minimum depth below the sea surface"});
+    v(max_depth_m, FieldInfo{"max_depth_m", "m", 0, 1e5, "rated depth: never deeper (0: none)"});
+    v(max_altitude_m, FieldInfo{"max_altitude_m", "m", 0, 1e5,
+                                "never higher above the seabed than this (0: none)"});
   }
-  void validate() { detail::validateFields("map", *this); }
+  void validate() {
+    detail::validateFields("map", *this);
+    detail::checkEnvelope(clearance, min_depth, max_depth_m, max_altitude_m);
+  }
+  /// True when max_depth_m or max_altitude_m bounds the water the vehicle may use.
+  bool hasEnvelope() const { return max_depth_m > 0 || max_altitude_m > 0; }
 };
 
 /// The seabed under one horizontal footprint, shared by every segment over it: the moves of one
@@ -371,6 +401,18 @@ class BathymetryMap {
     if (p.z() - s < opts_.clearance)
       return "it is " + detail::str(p.z() - s) + " m above the seabed, less than the clearance " +
              detail::str(opts_.clearance) + " m";
+    return whyOutsideEnvelope(p);
+  }
+
+  /// Why p lies outside the vehicle's envelope (max_depth_m, max_altitude_m), or "".
+  std::string whyOutsideEnvelope(const Vec3& p) const {
+    if (opts_.max_depth_m > 0 && p.z() < -opts_.max_depth_m)
+      return "it is " + detail::str(-p.z()) +
+             " m deep, deeper than max_depth_m = " + detail::str(opts_.max_depth_m) + " m";
+    const double s = grid_.seabed(p.x(), p.y());
+    if (opts_.max_altitude_m > 0 && p.z() - s > opts_.max_altitude_m)
+      return "it is " + detail::str(p.z() - s) + " m above the seabed, higher than " +
+             "max_altitude_m = " + detail::str(opts_.max_altitude_m) + " m";
     return "";
   }
 
@@ -380,9 +422,14 @@ class BathymetryMap {
   bool isSegmentFree(const Vec3& a, const Vec3& b) const {
     if (!isFree(a) || !isFree(b)) return false;  // the depth limit is linear: ends suffice
     const double need = std::max(opts_.clearance, 0.0);
+    // The envelope's altitude bound (the depth bound is linear: the ends suffice).
+    const double top = opts_.max_altitude_m > 0 ? opts_.max_altitude_m : kInf;
     // Quick accept: the lower end clears the highest grid value under the segment's footprint
-    // (a bilinear patch never exceeds its corners). NaN (NODATA) fails and falls through.
-    if (std::min(a.z(), b.z()) - maxUnder(a, b) >= need && std::min(a.z(), b.z()) > maxUnder(a, b))
+    // (a bilinear patch never exceeds its corners), and the upper end is within the altitude
+    // bound over the lowest. NaN (NODATA) fails and falls through.
+    if (std::min(a.z(), b.z()) - maxUnder(a, b) >= need &&
+        std::min(a.z(), b.z()) > maxUnder(a, b) &&
+        (top == kInf || std::max(a.z(), b.z()) - minUnder(a, b) <= top))
       return true;
     // Exact test: break the segment where it crosses lines of cell centres; on each piece the
     // seabed is one bilinear patch, so the height above it is a quadratic in t.
@@ -411,14 +458,14 @@ class BathymetryMap {
       if (t1 - t0 < 1e-12) continue;
       const double gm = gap(0.5 * (t0 + t1)), g1 = gap(t1);
       if (!(g0 >= need && g1 >= need && gm >= need) || !(g0 > 0 && g1 > 0 && gm > 0)) return false;
+      if (!(g0 <= top && g1 <= top && gm <= top)) return false;
       // Quadratic through the three samples, in s = (t − t0)/(t1 − t0) ∈ [0, 1].
       const double c2 = 2 * (g0 - 2 * gm + g1), c1 = -3 * g0 + 4 * gm - g1;
-      if (c2 > 0) {
-        const double sv = -c1 / (2 * c2);
-        if (sv > 0 && sv < 1) {
-          const double gmin = g0 + c1 * sv + c2 * sv * sv;
-          if (gmin < need || gmin <= 0) return false;
-        }
+      const double sv = c2 != 0 ? -c1 / (2 * c2) : -1;
+      if (sv > 0 && sv < 1) {
+        const double gv = g0 + c1 * sv + c2 * sv * sv;  // lowest when c2 > 0, highest when < 0
+        if (c2 > 0 && (gv < need || gv <= 0)) return false;
+        if (c2 < 0 && gv > top) return false;
       }
       g0 = g1;
     }
@@ -430,6 +477,7 @@ class BathymetryMap {
   /// where it crosses lines of cell centres exactly as isSegmentFree cuts it.
   SegmentFan segmentFan(const Vec3& a, const Vec3& b, const std::vector<double>& climbs) const {
     SegmentFan f;
+    if (opts_.max_altitude_m > 0) return f;  // judges the lowest clearance only: exact test
     f.need_ = std::max(opts_.clearance, 0.0);
     std::vector<double> ts{0.0, 1.0};
     ts.resize(std::size_t(2 + crossingCount(a.x(), b.x(), grid_.ncols()) +
@@ -533,7 +581,10 @@ class BathymetryMap {
     if (std::isnan(s)) return -1;
     const double above = p.z() - s;
     if (!(above > 0)) return -1;
-    return std::min(above - opts_.clearance, -opts_.min_depth - p.z());
+    double m = std::min(above - opts_.clearance, -opts_.min_depth - p.z());
+    if (opts_.max_depth_m > 0) m = std::min(m, p.z() + opts_.max_depth_m);
+    if (opts_.max_altitude_m > 0) m = std::min(m, opts_.max_altitude_m - above);
+    return m;
   }
 
   /// Upper bound on the number of centre lines crossed along one axis.

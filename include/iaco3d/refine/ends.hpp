@@ -25,6 +25,7 @@
 
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
+#include "iaco3d/maps/envelope.hpp"
 #include "iaco3d/planner.hpp"
 #include "iaco3d/refine/checks.hpp"
 #include "iaco3d/search/lattice.hpp"
@@ -78,9 +79,10 @@ inline std::vector<Index3> feasibleNodesNear(const Lattice& lattice, const Vec3&
 /// The lattice node for a requested position p and how the path reaches p (see the top of this
 /// file). `tolerance` [m]: for p in free water the search radius for a joinable node (0: one
 /// cell diagonal); for p not free, how far it may snap (0: not at all, as snapToLattice).
-/// @throw InvalidInput naming `what`, the value and the reason (p not finite or outside the
-/// lattice, p not free and no feasible node within the tolerance, p free but no node within the
-/// radius searched can be joined to it by a free segment).
+/// @throw InvalidInput naming `what`, the value and the reason (p not finite, outside the
+/// vehicle's envelope (maps/envelope.hpp) or outside the lattice, p not free and no feasible node
+/// within the tolerance, p free but no node within the radius searched can be joined to it by a
+/// free segment).
 template <class Map>
 Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
                           double maxPitchDeg, const char* what, EndJoin& join) {
@@ -94,6 +96,9 @@ Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p,
     join.why = std::move(why);
     return n;
   };
+  if (const std::string out = p.allFinite() ? whyOutsideEnvelope(map, p) : ""; !out.empty())
+    throw InvalidInput(std::string(what) + " " + detail::str(p) +
+                       " is outside the vehicle's envelope: " + out);
   if (p.allFinite() && map.isFree(p)) {
     const double radius = tolerance > 0 ? tolerance : detail::cellDiagonal(lattice.geometry());
     const Termination never;
