@@ -364,7 +364,11 @@ void printRun(std::size_t r, const iaco3d::RunOutcome& run, double optimum) {
   std::printf("  run %zu seed %llu: %s, length %.4f km, gap to optimum %+.3f %%, %.3f ms\n", r + 1,
               (unsigned long long)res.seed, iaco3d::toString(res.status), res.length_m / 1000,
               100 * (res.length_m / optimum - 1), 1000 * res.time_s);
-  if (ref)
+  if (ref && ref.status != iaco3d::Status::kSuccess)  // stopped: say so, never just "refined"
+    std::printf("    refinement %s: %.4f km (%+.3f %% vs lattice path), %zu points: %s\n",
+                iaco3d::toString(ref.status), ref.length_m / 1000,
+                100 * (ref.length_m / res.length_m - 1), ref.positions.size(), ref.message.c_str());
+  else if (ref)
     std::printf("    refined: %.4f km (%+.3f %% vs lattice path), %zu points, %.3f ms\n",
                 ref.length_m / 1000, 100 * (ref.length_m / res.length_m - 1), ref.positions.size(),
                 1000 * ref.time_s);

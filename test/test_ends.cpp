@@ -4,6 +4,7 @@
 // be joined within the limits the outcome says how far the path ends from it.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "fixtures.hpp"
@@ -392,6 +393,30 @@ TEST(Envelope, AnEndOutsideTheEnvelopeIsANamedError) {
       << out.message;
   EXPECT_THROW(BathymetryMap(test::flatGrid(4, 4, -100), BathymetryOptions{3, 0, 0, 3}),
                InvalidInput);  // max_altitude_m at the clearance: an empty band
+}
+
+// --- a time limit that still delivers a refined path (issue 23, item 5) --------------------
+
+TEST(Budget, ARequestThatRunsOutOfTimeStillDeliversARefinedPath) {
+  // The colony would run for hours; time_limit_s = 0.3 s. It used to take all of it and the
+  // refinement, stopped at once, returned the lattice path (timed_out) under the refined label.
+  const test::BundledProblem p("a_flat_shelf_21x21.asc");
+  RequestOptions o;
+  o.planner.colony.iterations = 100000000;
+  o.planner.colony.time_limit_s = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(
+      p.map, p.lattice,
+      PlanRequest{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 4, 6)), 2}, o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  ASSERT_TRUE(out);
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.raw);
+    EXPECT_EQ(run.refined.status, Status::kSuccess) << run.refined.message;
+    EXPECT_LT(run.refined.length_m, run.raw.length_m) << "refined, not the lattice path";
+  }
+  EXPECT_LT(took, 0.3 + 2.0) << "the deadline bounds the request (shared machine: 2 s margin)";
 }
 
 }  // namespace

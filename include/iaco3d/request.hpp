@@ -25,6 +25,7 @@
 #include "iaco3d/planner.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/route_planner.hpp"
+#include "iaco3d/refine/budget.hpp"
 #include "iaco3d/refine/ends.hpp"
 #include "iaco3d/refine/refine.hpp"
 
@@ -403,6 +404,8 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
                        " is out of range: allowed 1 .. 100000");
   const auto t0 = Termination::Clock::now();
   const Termination until = stop.within(options.planner.colony.time_limit_s);
+  // issue 23: the search stages leave kRefineShare of the time limit to the refinement.
+  const Termination searchUntil = searchTermination(until, options.planner.colony.time_limit_s);
   detail::ProgressReporter report(progress, t0);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();
@@ -423,13 +426,13 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
     // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
     // route does (issue 9: a path whenever one exists).
-    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);
+    detail::planAlongRouteInto(map, lattice, options, searchUntil, request.runs, report, o);
     return done();
   }
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {
-    graph.emplace(lattice, map, o.start, o.goal, o.search, until);
+    graph.emplace(lattice, map, o.start, o.goal, o.search, searchUntil);
   } catch (const InvalidInput& e) {
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return done();
@@ -446,7 +449,8 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   }
   if (!graph->reachable()) {
     detail::explainNoPath(lattice, options.refine, o);
-    detail::planAlongRouteInto(map, lattice, options, until, request.runs, report, o);  // issue 9
+    detail::planAlongRouteInto(map, lattice, options, searchUntil, request.runs, report,
+                               o);  // issue 9
     if (o.status == RequestStatus::kTimedOut && o)
       o.message = "the time limit ran out: this is the best path so far";
     return done();
@@ -466,7 +470,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   const int runs = colonies ? request.runs : 1;
   o.runs.resize(std::size_t(runs));
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    detail::runColony(map, *graph, options, until, r, runs, report, o);
+    detail::runColony(map, *graph, options, searchUntil, r, runs, report, o);
   });
   std::thread optimum;
   std::exception_ptr optimumError;
