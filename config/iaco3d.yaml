@@ -22,6 +22,8 @@ marker_exaggeration: 1       # vertical exaggeration of the RViz markers (z time
 # --- map (bathymetry feasibility)
 clearance: 0                 # minimum height above the seabed [m] (0 .. 100000)
 min_depth: 0                 # minimum depth below the sea surface [m] (0 .. 100000)
+max_depth_m: 0               # rated depth: never deeper (0: none) [m] (0 .. 100000)
+max_altitude_m: 0            # never higher above the seabed than this (0: none) [m] (0 .. 100000)
 
 # --- map (OctoMap trees .bt/.ot; clearance above applies to them too)
 unknown: occupied            # unknown space inside the bounds is (occupied, free)

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -105,13 +106,21 @@ TEST(Ends, TheJoinsAreRefinedWithThePathNoStubBackwardsOrDownToTheNode) {
   }
 }
 
-TEST(Ends, AJoinBeyondThePitchLimitTakesAnotherNodeNotAVerticalStub) {
+/// The start 4 m straight above node (5, 10, 3) of the flat seabed, the goal on node (15, 9, 3),
+/// under a pitch limit [deg].
+PlanOutcome aboveANode(double maxPitchDeg) {
   const FlatSeabed& f = flat();
-  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);  // straight above its node
   RequestOptions o;
-  o.refine.max_pitch_deg = 30;
-  const PlanOutcome out = planRequest(
-      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  o.refine.max_pitch_deg = maxPitchDeg;
+  return planRequest(
+      f.map, f.lattice,
+      PlanRequest{Endpoint::at(f.node(5, 10, 3) + Vec3(0, 0, 4)), Endpoint::at(f.node(15, 9, 3))},
+      o);
+}
+
+TEST(Ends, AJoinBeyondThePitchLimitTakesAnotherNodeNotAVerticalStub) {
+  const Vec3 start = flat().node(5, 10, 3) + Vec3(0, 0, 4);  // straight above its node
+  const PlanOutcome out = aboveANode(30);
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_TRUE(out.start_join.joined);
   EXPECT_GT((out.start_join.node - start).head<2>().norm(), 1)
@@ -124,11 +133,7 @@ TEST(Ends, WhereNoNodeCanBeJoinedWithinThePitchThePathSaysHowFarItBeginsFromTheS
   // A 1 deg pitch limit: every node within a cell diagonal of a point 4 m above a level is
   // more than 1 deg away from it, so the path begins at the node below, 4 m from the start.
   const FlatSeabed& f = flat();
-  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);
-  RequestOptions o;
-  o.refine.max_pitch_deg = 1;
-  const PlanOutcome out = planRequest(
-      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  const PlanOutcome out = aboveANode(1);
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_FALSE(out.start_join.joined);
   EXPECT_TRUE(out.goal_join.joined);
@@ -152,6 +157,36 @@ TEST(Ends, AnOpenWaterEndWithNoJoinableNodeWithinTheToleranceIsRefusedNamingTheD
   out = planRequest(f.map, f.lattice, r, RequestOptions{});
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_EQ(delivered(out).front(), start);
+}
+
+TEST(Ends, TheCandidateNodesComeNearestFirstInShellsOfBoundedSize) {
+  // 100 × 100 × 20 nodes, nine in ten feasible, searched from near the middle over the whole
+  // lattice: the shells (at most 2^16 nodes each, so the last ones are split) visit exactly the
+  // feasible nodes within the radius, in the order of a full sort by distance, ties by index.
+  const Index3 shape(100, 100, 20);
+  const test::TensorMap map(test::geometry(shape, Vec3(10, 10, 3)),
+                            test::randomFeasibility(shape, 0.9, 5));
+  const Lattice lattice = map.lattice();
+  const Vec3 p(501.3, 488.2, 17.9);
+  const double radius = 900;
+  std::vector<std::tuple<double, int, int, int>> all;
+  for (int k = 0; k < shape[2]; ++k)
+    for (int j = 0; j < shape[1]; ++j)
+      for (int i = 0; i < shape[0]; ++i) {
+        const double d = (lattice.position(Index3(i, j, k)) - p).norm();
+        if (d <= radius && lattice.feasible(Index3(i, j, k))) all.emplace_back(d, k, j, i);
+      }
+  std::sort(all.begin(), all.end());
+  std::vector<Index3> seen;
+  EXPECT_FALSE(detail::visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
+    seen.push_back(n);
+    return false;
+  }));
+  ASSERT_EQ(seen.size(), all.size());
+  for (std::size_t n = 0; n < all.size(); ++n)
+    ASSERT_TRUE(
+        (seen[n] == Index3(std::get<3>(all[n]), std::get<2>(all[n]), std::get<1>(all[n]))).all())
+        << "candidate " << n;
 }
 
 TEST(Ends, RandomOpenWaterEndsOnTheBundledGridsAreThePathsEnds) {

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -47,15 +48,18 @@ namespace detail {
 /// One lattice cell's diagonal [m]: the default search radius for a joinable node.
 inline double cellDiagonal(const LatticeGeometry& g) { return g.spacing.norm(); }
 
-/// The feasible nodes within `radius` [m] of p (box p ± radius clipped to the lattice), nearest
-/// first (ties in index order, so the choice is deterministic).
-inline std::vector<Index3> feasibleNodesNear(const Lattice& lattice, const Vec3& p, double radius) {
+/// The feasible nodes n with inner < |n − p| <= outer [m] (in the box p ± outer clipped to the
+/// lattice), nearest first (ties in index order, so the choice is deterministic); false, with
+/// `out` cleared, when there are more than `cap` of them.
+inline bool feasibleNodesInShell(const Lattice& lattice, const Vec3& p, double inner, double outer,
+                                 std::size_t cap, std::vector<Index3>& out) {
+  out.clear();
   const LatticeGeometry& g = lattice.geometry();
   Index3 lo, hi;
   for (int a = 0; a < 3; ++a) {  // clamp in double first: p may be far outside
-    const double f0 = (p[a] - radius - g.origin[a]) / g.spacing[a];
-    const double f1 = (p[a] + radius - g.origin[a]) / g.spacing[a];
-    if (f1 < 0 || f0 > g.shape[a] - 1) return {};  // the box misses the lattice
+    const double f0 = (p[a] - outer - g.origin[a]) / g.spacing[a];
+    const double f1 = (p[a] + outer - g.origin[a]) / g.spacing[a];
+    if (f1 < 0 || f0 > g.shape[a] - 1) return true;  // the box misses the lattice
     lo[a] = int(std::clamp(std::floor(f0), 0.0, double(g.shape[a] - 1)));
     hi[a] = int(std::clamp(std::ceil(f1), 0.0, double(g.shape[a] - 1)));
   }
@@ -65,13 +69,40 @@ inline std::vector<Index3> feasibleNodesNear(const Lattice& lattice, const Vec3&
       for (int i = lo[0]; i <= hi[0]; ++i) {
         const Index3 n(i, j, k);
         const double d = (lattice.position(n) - p).norm();
-        if (d <= radius && lattice.feasible(n)) found.emplace_back(d, k, j, i);
+        if (d > inner && d <= outer && lattice.feasible(n)) found.emplace_back(d, k, j, i);
+        if (found.size() > cap) return false;
       }
   std::sort(found.begin(), found.end());
-  std::vector<Index3> out;
   out.reserve(found.size());
   for (const auto& [d, k, j, i] : found) out.emplace_back(i, j, k);
-  return out;
+  return true;
+}
+
+/// Calls visit(node) for the feasible nodes within `radius` [m] of p, nearest first, until it
+/// returns true (then true). The nodes are gathered in shells, each at most twice as far out as
+/// the one before and holding at most 2^16 nodes (thinner where they are dense), so a large
+/// radius never holds the whole lattice in memory.
+template <class Visit>
+bool visitFeasibleNodesNear(const Lattice& lattice, const Vec3& p, double radius, Visit&& visit) {
+  constexpr std::size_t kShellNodes = std::size_t(1) << 16;
+  std::vector<Index3> shell;
+  double inner = -1;
+  double step = std::min(radius, cellDiagonal(lattice.geometry()));
+  while (inner < radius) {
+    const double outer = std::min(radius, std::max(inner, 0.0) + step);
+    const bool thinnest = step <= 1e-9 * radius;  // then take the shell whatever its size
+    if (!feasibleNodesInShell(lattice, p, inner, outer,
+                              thinnest ? std::numeric_limits<std::size_t>::max() : kShellNodes,
+                              shell)) {
+      step /= 2;  // too many nodes in this shell: a thinner one
+      continue;
+    }
+    for (const Index3& n : shell)
+      if (visit(n)) return true;
+    inner = outer;
+    step = std::min(2 * step, std::max(outer, step));  // the next shell reaches 2·outer at most
+  }
+  return false;
 }
 
 }  // namespace detail
@@ -104,13 +135,16 @@ Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p,
     const Termination never;
     detail::SegmentTest<Map> test(map, maxPitchDeg, never);
     std::optional<Index3> freeOnly;  // the nearest node joined by a free segment beyond the pitch
-    for (const Index3& n : detail::feasibleNodesNear(lattice, p, radius)) {
+    std::optional<Index3> joined;
+    detail::visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
       const Vec3 q = lattice.position(n);
-      if (q == p) return use(n, true, "");
-      if (!test.freeUnstoppable(p, q)) continue;
-      if (test.pitchOk(p, q)) return use(n, true, "");
+      if (q == p) return bool(joined = n);
+      if (!test.freeUnstoppable(p, q)) return false;
+      if (test.pitchOk(p, q)) return bool(joined = n);
       if (!freeOnly) freeOnly = n;
-    }
+      return false;
+    });
+    if (joined) return use(*joined, true, "");
     if (freeOnly) {
       const Vec3 q = lattice.position(*freeOnly);
       return use(*freeOnly, false,
@@ -137,13 +171,15 @@ Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p,
     return use(n, false, "it is not free: " + map.whyNotFree(p));
   } catch (const InvalidInput& first) {
     if (!(tolerance > 0) || !p.allFinite()) throw;
-    const std::vector<Index3> near = detail::feasibleNodesNear(lattice, p, tolerance);
-    if (near.empty())
+    std::optional<Index3> nearest;
+    detail::visitFeasibleNodesNear(lattice, p, tolerance,
+                                   [&](const Index3& n) { return bool(nearest = n); });
+    if (!nearest)
       throw InvalidInput(std::string(first.what()) +
                          "; no feasible node lies within the tolerance " + detail::str(tolerance) +
                          " m");
     std::string why = map.whyNotFree(p);
-    return use(near.front(), false,
+    return use(*nearest, false,
                why.empty() ? "its nearest node is infeasible" : "it is not free: " + why);
   }
 }
