@@ -4,7 +4,9 @@
 // be joined within the limits the outcome says how far the path ends from it.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -104,13 +106,21 @@ TEST(Ends, TheJoinsAreRefinedWithThePathNoStubBackwardsOrDownToTheNode) {
   }
 }
 
-TEST(Ends, AJoinBeyondThePitchLimitTakesAnotherNodeNotAVerticalStub) {
+/// The start 4 m straight above node (5, 10, 3) of the flat seabed, the goal on node (15, 9, 3),
+/// under a pitch limit [deg].
+PlanOutcome aboveANode(double maxPitchDeg) {
   const FlatSeabed& f = flat();
-  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);  // straight above its node
   RequestOptions o;
-  o.refine.max_pitch_deg = 30;
-  const PlanOutcome out = planRequest(
-      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  o.refine.max_pitch_deg = maxPitchDeg;
+  return planRequest(
+      f.map, f.lattice,
+      PlanRequest{Endpoint::at(f.node(5, 10, 3) + Vec3(0, 0, 4)), Endpoint::at(f.node(15, 9, 3))},
+      o);
+}
+
+TEST(Ends, AJoinBeyondThePitchLimitTakesAnotherNodeNotAVerticalStub) {
+  const Vec3 start = flat().node(5, 10, 3) + Vec3(0, 0, 4);  // straight above its node
+  const PlanOutcome out = aboveANode(30);
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_TRUE(out.start_join.joined);
   EXPECT_GT((out.start_join.node - start).head<2>().norm(), 1)
@@ -123,11 +133,7 @@ TEST(Ends, WhereNoNodeCanBeJoinedWithinThePitchThePathSaysHowFarItBeginsFromTheS
   // A 1 deg pitch limit: every node within a cell diagonal of a point 4 m above a level is
   // more than 1 deg away from it, so the path begins at the node below, 4 m from the start.
   const FlatSeabed& f = flat();
-  const Vec3 start = f.node(5, 10, 3) + Vec3(0, 0, 4);
-  RequestOptions o;
-  o.refine.max_pitch_deg = 1;
-  const PlanOutcome out = planRequest(
-      f.map, f.lattice, PlanRequest{Endpoint::at(start), Endpoint::at(f.node(15, 9, 3))}, o);
+  const PlanOutcome out = aboveANode(1);
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_FALSE(out.start_join.joined);
   EXPECT_TRUE(out.goal_join.joined);
@@ -151,6 +157,36 @@ TEST(Ends, AnOpenWaterEndWithNoJoinableNodeWithinTheToleranceIsRefusedNamingTheD
   out = planRequest(f.map, f.lattice, r, RequestOptions{});
   ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
   EXPECT_EQ(delivered(out).front(), start);
+}
+
+TEST(Ends, TheCandidateNodesComeNearestFirstInShellsOfBoundedSize) {
+  // 100 × 100 × 20 nodes, nine in ten feasible, searched from near the middle over the whole
+  // lattice: the shells (at most 2^16 nodes each, so the last ones are split) visit exactly the
+  // feasible nodes within the radius, in the order of a full sort by distance, ties by index.
+  const Index3 shape(100, 100, 20);
+  const test::TensorMap map(test::geometry(shape, Vec3(10, 10, 3)),
+                            test::randomFeasibility(shape, 0.9, 5));
+  const Lattice lattice = map.lattice();
+  const Vec3 p(501.3, 488.2, 17.9);
+  const double radius = 900;
+  std::vector<std::tuple<double, int, int, int>> all;
+  for (int k = 0; k < shape[2]; ++k)
+    for (int j = 0; j < shape[1]; ++j)
+      for (int i = 0; i < shape[0]; ++i) {
+        const double d = (lattice.position(Index3(i, j, k)) - p).norm();
+        if (d <= radius && lattice.feasible(Index3(i, j, k))) all.emplace_back(d, k, j, i);
+      }
+  std::sort(all.begin(), all.end());
+  std::vector<Index3> seen;
+  EXPECT_FALSE(detail::visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
+    seen.push_back(n);
+    return false;
+  }));
+  ASSERT_EQ(seen.size(), all.size());
+  for (std::size_t n = 0; n < all.size(); ++n)
+    ASSERT_TRUE(
+        (seen[n] == Index3(std::get<3>(all[n]), std::get<2>(all[n]), std::get<1>(all[n]))).all())
+        << "candidate " << n;
 }
 
 TEST(Ends, RandomOpenWaterEndsOnTheBundledGridsAreThePathsEnds) {
@@ -287,6 +323,135 @@ TEST(Limits, RandomRequestsAreNeverLimitsUnmetWhereTheLatticePathsArcsFit) {
   EXPECT_GE(requests, 300);
   EXPECT_GE(delivered, requests / 2);
   EXPECT_EQ(unmetWithArcs, 0);
+}
+
+// --- the vehicle's envelope: max_depth_m, max_altitude_m (issue 23, item 2) ----------------
+
+/// Every point of the path and 200 points along each of its segments within the band:
+/// z >= −max_depth_m, clearance <= z − seabed <= max_altitude_m (rounding allowed).
+::testing::AssertionResult insideBand(const BathymetryMap& map, const std::vector<Vec3>& p) {
+  const BathymetryOptions& o = map.options();
+  for (std::size_t n = 0; n + 1 < p.size(); ++n)
+    for (int k = 0; k <= 200; ++k) {
+      const Vec3 q = p[n] + (p[n + 1] - p[n]) * (k / 200.0);
+      const double above = q.z() - map.grid().seabed(q.x(), q.y());
+      if ((o.max_depth_m > 0 && q.z() < -o.max_depth_m - 1e-6) || above < o.clearance - 1e-6 ||
+          (o.max_altitude_m > 0 && above > o.max_altitude_m + 1e-6))
+        return ::testing::AssertionFailure()
+               << detail::str(q) << " (segment " << n << ") is " << above << " m above the seabed";
+    }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Envelope, NoDeliveredPointLeavesTheBandAboveTheSeabed) {
+  const BathymetryGrid grid = readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc"));
+  BathymetryOptions bo;
+  bo.clearance = 5;
+  bo.max_altitude_m = 60;
+  bo.max_depth_m = 900;
+  const BathymetryMap map(grid, bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(41));
+  const LatticeGeometry& g = lattice.geometry();
+  int planned = 0;
+  for (std::uint64_t s = 0; s < 16; ++s) {
+    const auto at = [&](int i, std::uint64_t salt) {  // a point in the band over column i
+      const double x = g.origin.x() + i * g.spacing.x() + 0.3 * g.spacing.x() * test::unit(salt);
+      const double y = g.origin.y() + g.spacing.y() * (1 + 18 * test::unit(salt + 1));
+      const double sea = grid.seabed(x, y);
+      return Vec3(x, y, std::max(sea + 6 + 45 * test::unit(salt + 2), -890.0));
+    };
+    const Vec3 a = at(1, s * 11), b = at(19, s * 11 + 5);
+    if (!map.isFree(a) || !map.isFree(b)) continue;
+    RequestOptions o;
+    o.planner.colony.iterations = 20;
+    o.refine.max_pitch_deg = s % 2 ? 25 : 90;
+    o.refine.min_turn_radius_m = s % 3 == 0 ? 400 : 0;
+    o.refine.densify_spacing_m = 100;
+    const PlanOutcome out =
+        planRequest(map, lattice, PlanRequest{Endpoint::at(a), Endpoint::at(b)}, o);
+    if (!out) continue;
+    ++planned;
+    const std::vector<Vec3> p = delivered(out);
+    EXPECT_EQ(p.front(), a);
+    EXPECT_EQ(p.back(), b);
+    EXPECT_TRUE(insideBand(map, p)) << "seed " << s;
+  }
+  EXPECT_GE(planned, 8);
+}
+
+TEST(Envelope, ABandTooNarrowToJoinTheEndsIsNoPathNamingIt) {
+  // A 300 m wide trench 100 m deep between two shelves at −40 m: with a rated depth of 60 m and
+  // at most 15 m above the seabed there is no water over the trench the vehicle may use.
+  BathymetryGrid grid = test::flatGrid(21, 21, -40, 100);
+  for (int i = 9; i <= 11; ++i) grid.elevation.row(i).setConstant(-100);
+  const Vec3 start(250, 1050, -30), goal(1850, 950, -30);
+  BathymetryOptions bo;
+  bo.clearance = 3;
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  {
+    const BathymetryMap open(grid, bo);
+    const Lattice lattice = Lattice::fromMap(open, open.defaultGeometry(21));
+    EXPECT_EQ(
+        planRequest(open, lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o).status,
+        RequestStatus::kSuccess);
+  }
+  bo.max_depth_m = 60;
+  bo.max_altitude_m = 15;
+  const BathymetryMap map(grid, bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(21));
+  const PlanOutcome out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(start), Endpoint::at(goal)}, o);
+  EXPECT_EQ(out.status, RequestStatus::kNoPath) << out.message;
+  EXPECT_NE(out.message.find("max_depth_m = 60 m"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("3 .. 15 m above the seabed"), std::string::npos) << out.message;
+}
+
+TEST(Envelope, AnEndOutsideTheEnvelopeIsANamedError) {
+  BathymetryOptions bo;
+  bo.clearance = 3;
+  bo.max_depth_m = 95;
+  bo.max_altitude_m = 30;
+  const BathymetryMap map(test::flatGrid(21, 21, -100, 100), bo);
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(21));
+  const Vec3 goal(1850, 950, -80);
+  PlanOutcome out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(Vec3(250, 1050, -96)), Endpoint::at(goal)},
+                  RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidStart);
+  EXPECT_NE(out.message.find("deeper than max_depth_m = 95 m"), std::string::npos) << out.message;
+  out =
+      planRequest(map, lattice, PlanRequest{Endpoint::at(goal), Endpoint::at(Vec3(250, 1050, -50))},
+                  RequestOptions{});
+  EXPECT_EQ(out.status, RequestStatus::kInvalidGoal);
+  EXPECT_NE(out.message.find("higher than max_altitude_m = 30 m"), std::string::npos)
+      << out.message;
+  EXPECT_THROW(BathymetryMap(test::flatGrid(4, 4, -100), BathymetryOptions{3, 0, 0, 3}),
+               InvalidInput);  // max_altitude_m at the clearance: an empty band
+}
+
+// --- a time limit that still delivers a refined path (issue 23, item 5) --------------------
+
+TEST(Budget, ARequestThatRunsOutOfTimeStillDeliversARefinedPath) {
+  // The colony would run for hours; time_limit_s = 0.3 s. It used to take all of it and the
+  // refinement, stopped at once, returned the lattice path (timed_out) under the refined label.
+  const test::BundledProblem p("a_flat_shelf_21x21.asc");
+  RequestOptions o;
+  o.planner.colony.iterations = 100000000;
+  o.planner.time_limit_s = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(
+      p.map, p.lattice,
+      PlanRequest{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 4, 6)), 2}, o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  ASSERT_TRUE(out);
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.raw);
+    EXPECT_EQ(run.refined.status, Status::kSuccess) << run.refined.message;
+    EXPECT_LT(run.refined.length_m, run.raw.length_m) << "refined, not the lattice path";
+  }
+  EXPECT_LT(took, 0.3 + 2.0) << "the deadline bounds the request (shared machine: 2 s margin)";
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
+#include "iaco3d/refine/budget.hpp"
 #include "iaco3d/refine/ends.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/refine/validate.hpp"
@@ -403,23 +404,24 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
 /// their refinements in parallel; run r writes only o.runs[r], so any thread count gives the
 /// same outcome. The exact optimum reads only the planner and writes only o.optimum, which
 /// neither the runs nor the refinements read: with threads to spare (and colonies to run) it is
-/// computed on a thread of its own beside the refinements, else first. Then the status.
+/// computed on a thread of its own beside the refinements, else first. Then the status. `search`
+/// stops the optimum and the runs, `until` the refinements (issue 23: budget.hpp's share).
 template <class Map, class Runs>
 void runStages(const Map& map, const Runs& planner, const RequestOptions& options,
-               const Termination& until, int requestRuns, ProgressReporter& report,
-               PlanOutcome& o) {
+               const Termination& search, const Termination& until, int requestRuns,
+               ProgressReporter& report, PlanOutcome& o) {
   const PlannerOptions& po = options.planner;
   const bool colonies = po.algorithm != Algorithm::kOptimal;
   const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
   if (!optimumBeside) {
     report(Progress{Stage::kOptimum});
-    o.optimum = planner.optimum(until);
+    o.optimum = planner.optimum(search);
   }
   const int runs = colonies ? requestRuns : 1;
   o.runs.resize(std::size_t(runs));
   std::vector<unsigned char> begun(std::size_t(runs), 0);
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    if (!beginRun(until, begun, r, !colonies)) return;  // issue 25: the budget bounds the runs
+    if (!beginRun(search, begun, r, !colonies)) return;  // issue 25: the budget bounds the runs
     RunOutcome& run = o.runs[r];
     if (!colonies) {
       run.raw = o.optimum;
@@ -429,14 +431,14 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
     one.search = o.search;  // the pitch window applied
     one.colony.seed = po.colony.seed + std::uint64_t(r);
     one.search.threads = threadsPerRun(po.search.threads, runs);
-    run.raw = planner.run(one, until, [&](const IterationRecord& it) {
+    run.raw = planner.run(one, search, [&](const IterationRecord& it) {
       if (r == 0)
         report(Progress{Stage::kColony, 0, runs, it.iteration, po.colony.iterations,
                         it.best_length_m});
       return true;
     });
   });
-  const RequestStatus skipped = skipUnbegunRuns(o, begun, until);
+  const RequestStatus skipped = skipUnbegunRuns(o, begun, search);
   std::thread optimum;
   std::exception_ptr optimumError;
   if (optimumBeside)
@@ -466,13 +468,13 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
 /// (o.route), then stages 3–4 on them; or kNoPath with the route's diagnostic.
 template <class Map>
 void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                    const Termination& until, int requestRuns, ProgressReporter& report,
-                    PlanOutcome& o) {
+                    const Termination& search, const Termination& until, int requestRuns,
+                    ProgressReporter& report, PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
   std::optional<RoutePlan<Map>> built;
   try {
-    built.emplace(map, lattice, o.start, o.goal, po, until);
+    built.emplace(map, lattice, o.start, o.goal, po, search);
   } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return;
@@ -486,7 +488,7 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
           "; the plane lattice is also ruled out by the vehicle limits: " + o.limits_message;
     return;
   }
-  runStages(map, RouteRuns<Map>(*built), options, until, requestRuns, report, o);
+  runStages(map, RouteRuns<Map>(*built), options, search, until, requestRuns, report, o);
 }
 
 }  // namespace detail
@@ -505,6 +507,8 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
                        " is out of range: allowed 1 .. 100000");
   const auto t0 = Termination::Clock::now();
   const Termination until = options.planner.termination(stop);
+  // issue 23: the search stages leave kRefineShare of the time limit to the refinement.
+  const Termination searchUntil = searchTermination(until, options.planner.time_limit_s);
   detail::ProgressReporter report(progress, t0);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();
@@ -512,6 +516,9 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
     o.time_s = detail::secondsSince(t0);
     if (const std::string ends = endsNote(o.start_join, o.goal_join); o && !ends.empty())
       o.message = o.message.empty() ? ends : o.message + "; " + ends;  // issue 23
+    if (const std::string band = envelopeNote(map);
+        o.status == RequestStatus::kNoPath && !band.empty())
+      o.message += "; " + band;  // issue 23: a band too narrow to join the ends is named
     return o;
   };
   if (!detail::resolveEnds(map, lattice, request, options.refine, o)) return done();
@@ -522,13 +529,13 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
     // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
     // route does (issue 9: a path whenever one exists).
-    detail::planAlongRoute(map, lattice, options, until, request.runs, report, o);
+    detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report, o);
     return done();
   }
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {
-    graph.emplace(lattice, map, o.start, o.goal, o.search, until);
+    graph.emplace(lattice, map, o.start, o.goal, o.search, searchUntil);
   } catch (const InvalidInput& e) {
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return done();
@@ -545,12 +552,13 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   }
   if (!graph->reachable()) {
     detail::explainNoPath(lattice, options.refine, o);
-    detail::planAlongRoute(map, lattice, options, until, request.runs, report, o);  // issue 9
+    detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report,
+                           o);  // issue 9
     return done();
   }
   // Stages 3-4 (see runStages).
-  detail::runStages(map, detail::LatticeRuns<Map>(map, *graph, options.refine), options, until,
-                    request.runs, report, o);
+  detail::runStages(map, detail::LatticeRuns<Map>(map, *graph, options.refine), options,
+                    searchUntil, until, request.runs, report, o);
   return done();
 }
 
