@@ -27,8 +27,8 @@
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/maps/envelope.hpp"
-#include "iaco3d/planner.hpp"
-#include "iaco3d/refine/checks.hpp"
+#include "iaco3d/planners/plan.hpp"
+#include "iaco3d/refine/validate.hpp"
 #include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
@@ -132,15 +132,14 @@ Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p,
                        " is outside the vehicle's envelope: " + out);
   if (p.allFinite() && map.isFree(p)) {
     const double radius = tolerance > 0 ? tolerance : detail::cellDiagonal(lattice.geometry());
-    const Termination never;
-    detail::SegmentTest<Map> test(map, maxPitchDeg, never);
+    const PathValidator<Map> pitch(map, PathLimits{maxPitchDeg, 0});
     std::optional<Index3> freeOnly;  // the nearest node joined by a free segment beyond the pitch
     std::optional<Index3> joined;
     detail::visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
       const Vec3 q = lattice.position(n);
       if (q == p) return bool(joined = n);
       if (!map.isSegmentFree(p, q)) return false;
-      if (test.pitchOk(p, q)) return bool(joined = n);
+      if (pitch.pitchOk(p, q)) return bool(joined = n);
       if (!freeOnly) freeOnly = n;
       return false;
     });
