@@ -57,52 +57,17 @@ Frames framesOf(const NodeOptions& n, const std::string& source, const Vec3& cor
   return f;
 }
 
-/// Distance below which an exact end pose replaces its lattice node instead of adding a
-/// segment [m] (a node a rounding error away from the pose).
-constexpr double kSamePointM = 1e-6;
-
-/// Why the segment a -> b may not end a delivered path, or "" when it may: free under the map's
-/// check, within ~max_pitch_deg, and under a turning radius limit not turning tighter at a than
-/// min_turn_radius_m after `before` (the point ahead of a on the path, if any). Positions in the
-/// message are in frame_id.
+/// Why the segment a -> b may not be part of a delivered path, or "" when it may: the library's
+/// one path validator (refine/validate.hpp: free under the map's check, within ~max_pitch_deg,
+/// not turning tighter at a than min_turn_radius_m after `before`, the point ahead of a on the
+/// path, if any). Positions in the message are in frame_id.
 template <class Map>
 std::string whySegmentRefused(const Map& map, const RefineOptions& ro, const Frames& f,
                               const Vec3* before, const Vec3& a, const Vec3& b) {
-  const std::string seg = "the segment " + detail::str(f.toOutput(a)) + " -> " +
-                          detail::str(f.toOutput(b)) + " (frame '" + f.frame_id + "') ";
-  if (!map.isFree(b)) return seg + "ends where the map is not free: " + map.whyNotFree(b);
-  if (!map.isSegmentFree(a, b)) return seg + "is not free under the map's check";
-  if (ro.limitsPitch() && std::abs(pitchDeg(a, b)) > ro.max_pitch_deg + 1e-9)
-    return seg + "has a pitch of " + detail::str(pitchDeg(a, b)) +
-           " deg, beyond max_pitch_deg = " + detail::str(ro.max_pitch_deg);
-  const double R = ro.turnRadiusLimit();
-  if (R > 0 && before) {
-    const Eigen::Vector2d u = (a - *before).head<2>(), w = (b - a).head<2>();
-    const double r = turnRadius(*before, a, b);
-    if (u.dot(w) < 0 || r < R * (1 - 1e-9))
-      return seg + "turns at its start with a radius of " + detail::str(u.dot(w) < 0 ? 0.0 : r) +
-             " m, below min_turn_radius_m = " + detail::str(R);
-  }
-  return "";
-}
-
-/// Ends `p` exactly at `end`: a segment after the last point, or `end` in the last point's place
-/// when it is less than kSamePointM away. Returns why not ("" when joined; p is then changed).
-template <class Map>
-std::string joinBack(std::vector<Vec3>& p, const Vec3& end, const Map& map, const RefineOptions& ro,
-                     const Frames& f) {
-  assert(!p.empty());
-  if (p.back() == end) return "";
-  const bool replace = (end - p.back()).norm() < kSamePointM && p.size() >= 2;
-  const std::size_t from = replace ? p.size() - 2 : p.size() - 1;  // the segment p[from] -> end
-  const Vec3* before = from >= 1 ? &p[from - 1] : nullptr;
-  const std::string why = whySegmentRefused(map, ro, f, before, p[from], end);
-  if (!why.empty()) return why;
-  if (replace)
-    p.back() = end;
-  else
-    p.push_back(end);
-  return "";
+  const PathViolation v = PathValidator<Map>(map, PathLimits::of(ro)).whySegment(before, a, b);
+  if (!v) return "";
+  return "the segment " + detail::str(f.toOutput(a)) + " -> " + detail::str(f.toOutput(b)) +
+         " (frame '" + f.frame_id + "') " + v.reason;
 }
 
 /// A request of the topics' worker: from `start` to `goal`, no tolerance, no overrides.
@@ -720,30 +685,8 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
   if (std::regex_search(o.message, kPosition) && frames().grid_frame != frames().frame_id)
     o.message += " [positions in grid frame '" + frames().grid_frame + "' = frame '" +
                  frames().frame_id + "' + " + detail::str(frames().map_origin) + "]";
-  choosePath(o);
-  joinEnds(w, r, o);
+  choosePath(o);  // the core joined the exact ends (refine/ends.hpp) or says why not
   return o;
-}
-
-void PlannerNodelet::joinEnds(const World& w, const Request& r, Outcome& o) const {
-  if (o.path.empty()) return;
-  const Frames f = frames();
-  const auto note = [&o](const std::string& m) {
-    o.message = o.message.empty() ? m : o.message + "; " + m;
-  };
-  const std::string goalWhy = joinBack(o.path, r.goal, *w.map, cfg_.refine, f);
-  // The start: the same rule on the reversed path (the map's check and pitch are symmetric).
-  std::reverse(o.path.begin(), o.path.end());
-  const std::string startWhy = joinBack(o.path, r.start, *w.map, cfg_.refine, f);
-  std::reverse(o.path.begin(), o.path.end());
-  if (!goalWhy.empty())
-    note("the path ends at the lattice node " + detail::str(f.toOutput(o.path.back())) +
-         ", not at the goal " + detail::str(f.toOutput(r.goal)) + " (frame '" + f.frame_id +
-         "'): " + goalWhy);
-  if (!startWhy.empty())
-    note("the path begins at the lattice node " + detail::str(f.toOutput(o.path.front())) +
-         ", not at the start " + detail::str(f.toOutput(r.start)) + " (frame '" + f.frame_id +
-         "'): " + startWhy);
 }
 
 void PlannerNodelet::choosePath(Outcome& o) const {

@@ -175,9 +175,6 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// What o.path is: the refined path by default, the raw one with ~publish_raw_path or when the
   /// refinement fails without vehicle limits (PlanOutcome::deliveredPath), else nothing.
   void choosePath(Outcome& o) const;
-  /// Ends o.path at the request's goal and begins it at its start, where the map and the
-  /// vehicle limits allow (see joinBack); notes in o.message where they do not.
-  void joinEnds(const World& world, const Request& r, Outcome& o) const;
   /// solve(), with any unexpected exception turned into status "error" (never a crash).
   Outcome solveSafely(const World& world, const Request& r, const std::function<bool()>& keepGoing,
                       const ProgressCallback& progress = {}) const;

@@ -39,6 +39,7 @@
 #include "../../src/ros/parameters.hpp"
 #include "iaco3d/LoadMap.h"
 #include "iaco3d/maps/obstacle_map.hpp"
+#include "iaco3d/refine/geometry.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "../route_fixtures.hpp"
 #include "iaco3d/maps/octomap.hpp"
@@ -715,10 +716,11 @@ Eigen::Quaterniond yaw(double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitZ()));
 }
 
-// The ends: a goal 3 m above its lattice node. Without a pitch limit the path ends at the goal
-// itself, with its orientation; under ~max_pitch_deg 1 (planner_node.test) the vertical last
-// segment is refused, so the path ends at the node and the status says why.
-TEST_F(Planner, ThePathEndsAtTheGoalPoseWhenTheLastSegmentIsAllowed) {
+// The ends: a goal 3 m above its lattice node. The core joins the exact ends (refine/ends.hpp):
+// the path ends at the goal itself, with its orientation, with or without a pitch limit; under
+// ~max_pitch_deg 1 (planner_node.test) the vertical join to that node is refused, so the goal
+// is joined from a node one cell away, within the pitch limit (no vertical stub).
+TEST_F(Planner, ThePathEndsAtTheGoalPoseWithinThePitchLimit) {
   ros::ServiceClient client = nh_.serviceClient<nav_msgs::GetPlan>(ns_ + "/make_plan");
   nav_msgs::GetPlan srv;
   const Vec3 goal = goal_ + Vec3(0, 0, 3);
@@ -734,16 +736,17 @@ TEST_F(Planner, ThePathEndsAtTheGoalPoseWhenTheLastSegmentIsAllowed) {
   ASSERT_GE(p.poses.size(), 2u);
   const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
   ASSERT_TRUE(st);
+  EXPECT_LT((vec(p.poses.back().pose.position) - (goal - origin_)).norm(), 1e-6)
+      << "not the goal pose itself";
+  EXPECT_LT((vec(p.poses.front().pose.position) - (start_ - origin_)).norm(), 1e-6)
+      << "not the start pose itself";
+  EXPECT_EQ(st->message.find("from the requested goal"), std::string::npos) << st->message;
   if (cfg_.refine.limitsPitch()) {
-    EXPECT_LT((gridOf(p.poses.back().pose.position) - goal_).norm(), 1e-6) << "not the node";
-    EXPECT_NE(st->message.find("not at the goal"), std::string::npos) << st->message;
-    EXPECT_NE(st->message.find("max_pitch_deg"), std::string::npos) << st->message;
-  } else {
-    EXPECT_LT((vec(p.poses.back().pose.position) - (goal - origin_)).norm(), 1e-9)
-        << "not the goal pose itself";
-    EXPECT_EQ(st->message.find("not at the goal"), std::string::npos) << st->message;
+    const Vec3 a = vec(p.poses[p.poses.size() - 2].pose.position);
+    const Vec3 b = vec(p.poses.back().pose.position);
+    EXPECT_LE(std::abs(iaco3d::pitchDeg(a, b)), cfg_.refine.max_pitch_deg + 1e-6) << "a steep last join";
   }
-  expectValidPath(p, *map_, q);  // the last pose faces as the goal in both cases
+  expectValidPath(p, *map_, q);  // the last pose faces as the goal
 }
 
 TEST_F(Planner, MakePlanWithAnEmptyStartFrameAndNoRobotInTfNamesTheFrames) {
