@@ -13,6 +13,8 @@ MapSourceOptions mapSourceOptions(const Config& c, const std::string& file,
   o.file = file;
   o.clearance = c.map.clearance;
   o.min_depth = c.map.min_depth;
+  o.max_depth_m = c.map.max_depth_m;  // the vehicle's envelope (issue 23)
+  o.max_altitude_m = c.map.max_altitude_m;
 #ifdef IACO3D_HAVE_OCTOMAP
   o.unknown = c.octomap.unknown;
 #endif
