@@ -151,8 +151,10 @@ Json resolutionTable(const Field& f, const Case& c, double V) {
       j["dy_m"] = dy;
       j["window_lateral"] = 2 * m;
       j["nodes"] = nx * ny;
-      if (dx > 12) j.erase("shortest_path");
-      if (dx > 12 && !(dx == 25 && m == 3)) j.erase("fastest_path");
+      if (!(dx == 25 && m == 3)) {  // the paths of the pictures' lattice only
+        j.erase("shortest_path");
+        j.erase("fastest_path");
+      }
       rows.push_back(j);
     }
   return rows;

@@ -219,6 +219,32 @@ TEST(OptimalCost, EnergyLabelsEqualBruteForceAndTheSamePathForAnyThreadCount) {
   EXPECT_EQ(r1.plan.positions, r2.plan.positions);
 }
 
+TEST(OptimalCost, UniformCurrentLatticeOptimumIsZermelosStraightTrack) {
+  // issue 21's uniform-current check on the lattice: current at 10 directions to the track,
+  // 0.2 .. 0.9 V; the straight track is on the lattice, and in a uniform current no other path
+  // is faster, so the optimum is it and takes Zermelo's closed-form time
+  Problem p(Index3(21, 11, 1), Vec3(100, 100, 10), Index3(0, 5, 0), Index3(20, 5, 0), 2);
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  o.objective = Objective::kTime;
+  const Vec3 d(2000, 0, 0);
+  int cases = 0;
+  for (int k = 0; k < 10; ++k)
+    for (int r = 2; r <= 9; ++r) {
+      const double ang = 2 * M_PI * k / 10, c = 0.1 * r;
+      const UniformCurrent f{Vec3(c * std::cos(ang), c * std::sin(ang), 0)};
+      const LabelPlanResult fast = planOptimalTravel(p.graph, TravelCost<UniformCurrent>(f, o));
+      ASSERT_EQ(fast.plan.status, Status::kSuccess);
+      const double dw = d.dot(f.c), q = 1 - f.c.squaredNorm();
+      const double zermelo = (-dw + std::sqrt(dw * dw + q * d.squaredNorm())) / q;
+      EXPECT_NEAR(fast.label, zermelo, 1e-3 * zermelo) << k << " " << r;  // the issue's 0.1 %
+      EXPECT_NEAR(fast.label, zermelo, 1e-9 * zermelo) << k << " " << r;
+      EXPECT_NEAR(fast.plan.length_m, 2000, 1e-9);  // the straight track
+      ++cases;
+    }
+  EXPECT_EQ(cases, 80);
+}
+
 TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
   const UniformCurrent f{Vec3(0, 2.0, 0)};  // a cross current twice the vehicle's speed
   VehicleOptions o;

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Regenerates the benchmarks of planning with ocean currents (issue 21) into docs/currents.md
+# (between the currents-bench markers) and docs/img/currents_*.png:
+#   bench/currents_reference.py  the independent continuous optimum (NumPy shooting on Zermelo's
+#                                heading ODE), with its step-halving convergence;
+#   build/bench/bench_currents   the exact lattice optimum (uniform vs Zermelo, resolutions on
+#                                the vortex and the steady gyre, the Juan de Fuca departure sweep,
+#                                fastest vs shortest on every fixture);
+#   bench/currents_report.py     the tables and pictures.
+# Reports travel times and gaps only (they do not depend on the machine's load), no timings.
+# Usage: scripts/currents.sh [BUILD_DIR]   (default build; configured with -DIACO3D_BUILD_BENCH=ON)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+py=/usr/bin/python3  # Debian's python3-numpy and python3-matplotlib
+[ -x "$py" ] || py=python3
+cmake --build "$build" -j2 --target bench_currents >/dev/null
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$py" bench/currents_reference.py "$tmp/ref.json" 2>/dev/null
+"$build/bench/bench_currents" "$tmp/bench.json"
+"$py" bench/currents_report.py "$tmp/ref.json" "$tmp/bench.json" docs/img >"$tmp/section.md"
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//' || echo unknown)
+machine="$(. /etc/os-release && echo "$PRETTY_NAME"), $(uname -m), $cpu, $(nproc) cores"
+{
+  echo "<!-- currents-bench:begin (scripts/currents.sh; do not edit by hand) -->"
+  echo
+  echo "Command: \`scripts/currents.sh\` (runs \`bench/currents_reference.py\`,"
+  echo "\`build/bench/bench_currents\` and \`bench/currents_report.py\`). Machine: $machine,"
+  echo "$(c++ --version | head -1), Release; the machine was shared with other jobs when these"
+  echo "numbers were taken, which does not change travel times or gaps (no timing is reported)."
+  echo
+  cat "$tmp/section.md"
+  echo "<!-- currents-bench:end -->"
+} >"$tmp/block.md"
+"$py" - "$tmp/block.md" docs/currents.md <<'PY'
+import re, sys
+block = open(sys.argv[1]).read().rstrip("\n")
+doc = open(sys.argv[2]).read()
+pat = re.compile(r"<!-- currents-bench:begin.*?<!-- currents-bench:end -->", re.S)
+if not pat.search(doc):
+    sys.exit("docs/currents.md has no currents-bench markers")
+open(sys.argv[2], "w").write(pat.sub(lambda m: block, doc))
+PY
+echo "docs/currents.md and docs/img/currents_*.png regenerated"
