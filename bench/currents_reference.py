@@ -7,12 +7,12 @@ on Zermelo's navigation formula: with the vehicle's heading theta through the wa
     x' = u + V cos(theta),   y' = v + V sin(theta),
     theta' = sin^2(theta) v_x + sin(theta) cos(theta) (u_x - v_y) - cos^2(theta) u_y,
 
-integrated by classical RK4 at a fixed step dt. Every initial heading of a scan is integrated
-until the trajectory's closest approach to the goal; each local minimum of the miss distance is
-refined by golden section on theta0 and accepted as an extremal when it misses the goal by less
-than 1e-6 of the straight distance; the reference is the fastest accepted extremal. The last step
-ends exactly at the closest approach (Newton on the step length), so the time is RK4-accurate.
-Its convergence is shown by halving dt.
+integrated by classical RK4 at a fixed step dt. Every initial heading of a 721-heading scan is
+integrated until the trajectory's first closest approach to the goal; the last step ends exactly
+there (Newton on the step length), so the time is RK4-accurate. Where the signed miss (the goal's
+side of the track) changes sign between neighbouring headings, the Illinois method closes the
+bracket; an extremal is accepted when it misses the goal by less than 1e-6 of the straight
+distance, and the reference is the fastest accepted one. Its convergence is shown by halving dt.
 
 Fields (docs/currents.md): Rankine vortex centre (700, 300) m, R = 150 m, peak 0.7 m/s, counter-
 clockwise, start (0, 300), goal (1400, 300); steady double gyre (Shadden et al. 2005) L = 600 m,

@@ -7,7 +7,6 @@ IMG_DIR/currents_*.png and prints the markdown section scripts/currents.sh puts 
 docs/currents.md.
 """
 import json
-import math
 import os
 import sys
 
