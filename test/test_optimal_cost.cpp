@@ -245,6 +245,24 @@ TEST(OptimalCost, UniformCurrentLatticeOptimumIsZermelosStraightTrack) {
   EXPECT_EQ(cases, 80);
 }
 
+TEST(OptimalCost, MoreHeadingsNeverArriveLaterInTheSteadyGyre) {
+  // a lattice with half the lateral spacing and twice the window holds every path of the coarser
+  // one (the same segments), so its exact optimum is never slower; in the gyre it is faster (the
+  // gap to the continuous optimum is the heading set's, docs/currents.md)
+  const DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.5, false);
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  const TravelCost<DoubleGyre> cost(gyre, o);
+  Problem coarse(Index3(13, 7, 1), Vec3(100, 100, 10), Index3(1, 3, 0), Index3(11, 3, 0), 2);
+  Problem fine(Index3(13, 13, 1), Vec3(100, 50, 10), Index3(1, 6, 0), Index3(11, 6, 0), 4);
+  const LabelPlanResult c = planOptimalTravel(coarse.graph, cost),
+                        f = planOptimalTravel(fine.graph, cost);
+  ASSERT_EQ(c.plan.status, Status::kSuccess);
+  ASSERT_EQ(f.plan.status, Status::kSuccess);
+  EXPECT_LE(f.label, c.label * (1 + 1e-12));
+  EXPECT_LT(f.label, c.label * 0.99) << f.label << " vs " << c.label;
+}
+
 TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
   const UniformCurrent f{Vec3(0, 2.0, 0)};  // a cross current twice the vehicle's speed
   VehicleOptions o;
