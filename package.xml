@@ -33,6 +33,9 @@
   <depend>std_msgs</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <!-- optional (~octomap, cmake/ros.cmake); not in Debian 12: scripts/ros_test.sh builds the
+       message from test/ros/octomap_msgs_stub -->
+  <depend>octomap_msgs</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <depend>tf2</depend>

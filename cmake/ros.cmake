@@ -42,12 +42,30 @@ target_compile_options(iaco3d_cloud_conversion PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_cloud_conversion ${catkin_EXPORTED_TARGETS})
 
 add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters.cpp
-  src/ros/diagnostics.cpp src/ros/map_loading.cpp src/ros/reconfigure.cpp src/ros/map_markers.cpp)
+  src/ros/diagnostics.cpp src/ros/map_loading.cpp src/ros/reconfigure.cpp src/ros/map_markers.cpp
+  src/ros/elevation_message.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
 target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS} ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+# ~octomap (octomap_msgs/Octomap) when octomap_msgs is found and OctoMap is (cmake/optional/
+# octomap.cmake, included later, defines iaco3d_octomap; here OctoMap is looked for directly).
+# Debian 12 has no octomap_msgs: scripts/ros_test.sh builds test/ros/octomap_msgs_stub (the
+# message alone) in the test workspace so that CI builds and tests the topic.
+find_package(octomap_msgs QUIET)
+find_package(octomap QUIET)
+if(octomap_msgs_FOUND AND octomap_FOUND)
+  target_sources(iaco3d_nodelet PRIVATE src/ros/octomap_message.cpp)
+  target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${octomap_msgs_INCLUDE_DIRS})
+  target_compile_definitions(iaco3d_nodelet PUBLIC IACO3D_HAVE_OCTOMAP_MSGS)
+  add_dependencies(iaco3d_nodelet ${octomap_msgs_EXPORTED_TARGETS})
+  set(IACO3D_OCTOMAP_MSGS ON)
+  message(STATUS "iaco3d: ~octomap topic enabled (octomap_msgs found)")
+else()
+  message(STATUS "iaco3d: no ~octomap topic (octomap_msgs or OctoMap not found)")
+endif()
 
 add_executable(planner_node src/ros/planner_node.cpp)
 target_include_directories(planner_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -108,6 +126,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_parameter.test DEPENDENCIES iaco3d_ros_tests)
   # REP 105 frames, the start from tf (a static transform in the launch), the goal pose itself.
   add_rostest(test/ros/planner_frames.test DEPENDENCIES iaco3d_ros_tests)
+  # ~elevation + ~elevation_info: images and georeferences checked and converted (no master).
+  catkin_add_gtest(iaco3d_elevation_message_test test/ros/test_elevation_message.cpp)
+  target_link_libraries(iaco3d_elevation_message_test iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest_main)
+  target_include_directories(iaco3d_elevation_message_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_definitions(iaco3d_elevation_message_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The RViz markers: built without a master (seabed bound, colours, voxel coarsening), then
   # received from the node (latched, types, bounded, local frame) on a grid and on a tree.
   catkin_add_gtest(iaco3d_map_markers_unit_test test/ros/test_map_markers_unit.cpp)
@@ -130,5 +153,16 @@ if(CATKIN_ENABLE_TESTING)
   if(octomap_FOUND)
     add_rostest(test/ros/planner_octomap.test DEPENDENCIES iaco3d_ros_tests)
     add_rostest(test/ros/map_markers_octomap.test DEPENDENCIES iaco3d_map_markers_tests)
+  endif()
+  if(IACO3D_OCTOMAP_MSGS)
+    # octomap_msgs/Octomap messages checked and converted (no ROS master needed).
+    catkin_add_gtest(iaco3d_octomap_message_test test/ros/test_octomap_message.cpp)
+    target_link_libraries(iaco3d_octomap_message_test iaco3d_nodelet ${catkin_LIBRARIES} GTest::gtest_main)
+    target_include_directories(iaco3d_octomap_message_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+                               ${octomap_msgs_INCLUDE_DIRS})
+    target_compile_definitions(iaco3d_octomap_message_test PRIVATE IACO3D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # ~octomap: a message planned like the same tree from a file, replacing a file map; a
+    # malformed one refused with the map kept.
+    add_rostest(test/ros/map_topics.test DEPENDENCIES planner_node iaco3d_nodelet)
   endif()
 endif()

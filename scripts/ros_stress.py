@@ -13,6 +13,8 @@ a directory, a missing file (issue 25) -- then checks that
   * it answers a valid make_plan request, a valid goal and a valid ~plan_path goal with a path
     from the start to the goal,
   * every ~load_map of a special file was refused naming it, and the map in use is the first one,
+  * hostile map messages on ~elevation/~elevation_info and ~octomap (when built) were all
+    refused, the map kept;
   * the process's resident memory grew by at most ~max_rss_growth_mb (default 64 MB) over the
     stress, measured from /proc/PID/status after a warm-up plan.
 
@@ -43,13 +45,18 @@ from actionlib_msgs.msg import GoalID
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TransformStamped
-from nav_msgs.msg import Odometry, Path
+from nav_msgs.msg import MapMetaData, Odometry, Path
 from nav_msgs.srv import GetPlan, GetPlanRequest
-from sensor_msgs.msg import PointCloud2, PointField
+from sensor_msgs.msg import Image, PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
 
 from iaco3d.msg import PlanPathAction, PlanPathActionGoal, PlanPathGoal, PlanPathResult
 from iaco3d.srv import LoadMap, LoadMapRequest
+
+try:  # built only with octomap_msgs (test/ros/octomap_msgs_stub in the test workspace)
+    from octomap_msgs.msg import Octomap
+except ImportError:
+    Octomap = None
 
 FAR_FUTURE = 4294967295
 NAN, INF = float("nan"), float("inf")
@@ -114,6 +121,68 @@ def malformed_clouds(good_point):
     edit(lambda c: (setattr(c.header, "frame_id", "live"), setattr(c.header, "stamp", rospy.Time(1, 0))))
     out.append(xyz_cloud([(NAN, NAN, NAN), (INF, 0, 0)]))                # only non-finite points
     return out
+
+
+def hostile_elevations(frame="utm"):
+    """(info, image) pairs the node must refuse: wrong encodings, sizes that differ from the
+    info's or from the data, a size beyond the cell bound, an infinite cell, every cell NODATA,
+    a rotated or non-finite georeference."""
+    def info(w, h, res=1000.0, x=282700.0, y=5406300.0, qz=0.0):
+        m = MapMetaData(resolution=res, width=w, height=h)
+        m.origin.position.x, m.origin.position.y = x, y
+        m.origin.orientation.z, m.origin.orientation.w = qz, math.sqrt(1 - qz * qz)
+        return m
+
+    def image(w, h, values=None, encoding="32FC1", step=None, data=None):
+        img = Image(width=w, height=h, encoding=encoding)
+        img.header.frame_id = frame
+        img.step = 4 * w if step is None else step
+        if data is None:
+            vals = values if values is not None else [-50.0] * (w * h)
+            data = struct.pack("<%df" % len(vals), *vals)
+        img.data = data
+        return img
+
+    ok = info(4, 4)
+    return [
+        (ok, image(4, 4, encoding="16UC1", step=8, data=b"\0" * 32)),
+        (ok, image(4, 4, encoding="x" * 10000)),
+        (ok, image(5, 4, values=[-50.0] * 20)),
+        (info(100000, 100000), image(100000, 100000, data=b"\0" * 64)),
+        (info(4294967295, 4294967295), image(4294967295, 4294967295, data=b"")),
+        (ok, image(4, 4, step=4294967295)),
+        (ok, image(4, 4, data=b"\0" * 63)),
+        (ok, image(4, 4, values=[-50.0] * 15 + [INF])),
+        (ok, image(4, 4, values=[NAN] * 16)),
+        (info(4, 4, qz=0.5), image(4, 4)),
+        (info(4, 4, res=NAN), image(4, 4)),
+        (info(4, 4, res=-1.0), image(4, 4)),
+        (info(4, 4, x=INF), image(4, 4)),
+        (ok, image(0, 0, data=b"")),
+    ]
+
+
+def hostile_octomaps(frame="utm"):
+    """Octomap messages the node must refuse: truncated, trailing bytes, deeper than 16 levels,
+    NaN occupancies, another tree type, a bad resolution, no data, another frame."""
+    if Octomap is None:
+        return []
+
+    def tree(data, binary=True, res=1000.0, tree_id="OcTree", f=frame):
+        m = Octomap(binary=binary, id=tree_id, resolution=res)
+        m.header.frame_id = f
+        m.data = list(struct.unpack("%db" % len(data), data))
+        return m
+
+    leafy = bytes([0x55, 0x55])  # a root with 8 free leaves
+    deep_binary = bytes([3, 0]) * 1000  # child 0 inner, 1000 levels down
+    deep_full = (struct.pack("<f", 0.5) + b"\x01") * 1000
+    return [
+        tree(leafy[:1]), tree(leafy + b"\0"), tree(deep_binary), tree(deep_full, binary=False),
+        tree(struct.pack("<f", NAN) + b"\0", binary=False), tree(leafy, tree_id="ColorOcTree"),
+        tree(leafy, tree_id="x" * 10000), tree(leafy, res=NAN), tree(leafy, res=-1.0),
+        tree(leafy, res=0.0), tree(b""), tree(leafy, f="elsewhere"),
+    ]
 
 
 def rss_kb(pid):
@@ -199,6 +268,12 @@ class Stress(unittest.TestCase):
                                          queue_size=100),
         }
         self.cancel = rospy.Publisher(self.ns + "/plan_path/cancel", GoalID, queue_size=100)
+        # Maps from topics: hostile only (each is refused and the shelf stays).
+        self.pubs["elevation"] = rospy.Publisher(self.ns + "/elevation", Image, queue_size=100)
+        self.pubs["elevation_info"] = rospy.Publisher(self.ns + "/elevation_info", MapMetaData,
+                                                      queue_size=100)
+        if Octomap is not None:
+            self.pubs["octomap"] = rospy.Publisher(self.ns + "/octomap", Octomap, queue_size=100)
         self.lock = threading.Lock()
         self.paths, self.statuses = [], []
         rospy.Subscriber(self.ns + "/plan", Path, self._on(self.paths))
@@ -281,6 +356,7 @@ class Stress(unittest.TestCase):
         end = t0 + self.seconds
         hostile = self._hostile_poses()
         clouds = malformed_clouds(self.goal)
+        elevations, octomaps = hostile_elevations(), hostile_octomaps()
         good = pose(self.goal)
         rounds = 0
         self.special.start()
@@ -298,6 +374,13 @@ class Stress(unittest.TestCase):
                 c.header.seq += 1
                 self.pubs["cloud_in"].publish(c)
                 self._count("cloud_in")
+            for info, img in elevations:  # maps from topics (load_map's queue: some dropped)
+                self.pubs["elevation_info"].publish(info)
+                self.pubs["elevation"].publish(img)
+                self._count("elevation")
+            for m in octomaps:
+                self.pubs["octomap"].publish(m)
+                self._count("octomap")
             for p in hostile[::3]:  # the service: hostile goals and starts
                 self._call(pose(self.start), p)
                 self._call(p, good)
@@ -380,6 +463,15 @@ class Stress(unittest.TestCase):
         far = pose(self.goal, "live", stamp=rospy.Time(FAR_FUTURE, 0))
         self.assertTrue(self._refused(lambda: self.pubs["goal"].publish(far), "invalid_goal",
                                       "4294967295"))
+        info, img = elevations[7]
+        self.pubs["elevation_info"].publish(info)
+        time.sleep(0.2)
+        self.assertTrue(self._refused(lambda: self.pubs["elevation"].publish(img), "invalid_map",
+                                      "is infinite"))
+        if Octomap is not None:
+            self.assertTrue(self._refused(lambda: self.pubs["octomap"].publish(octomaps[2]),
+                                          "invalid_map", "depth 16"))
+        # The map is still the shelf: the path above was planned on it after every map message.
 
     @staticmethod
     def _status(s):

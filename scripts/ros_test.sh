@@ -17,13 +17,20 @@ if [ -L "$WS/src/iaco3d" ] && [ "$(readlink -f "$WS/src/iaco3d")" != "$REPO" ]; 
   # A workspace this script made for another checkout: its CMake cache names the other source
   # tree, so start it afresh (only the script's own build products are removed).
   echo "ros_test.sh: $WS was built from $(readlink -f "$WS/src/iaco3d"); rebuilding it for $REPO"
-  rm -rf "$WS/build" "$WS/devel" "$WS/ros_home" "$WS/ros_log" "$WS/src/iaco3d" "$WS/src/CMakeLists.txt"
+  rm -rf "$WS/build" "$WS/devel" "$WS/ros_home" "$WS/ros_log" "$WS/src/iaco3d" "$WS/src/CMakeLists.txt" \
+    "$WS/src/octomap_msgs"
 elif [ -e "$WS/src/iaco3d" ] && [ ! -L "$WS/src/iaco3d" ]; then
   echo "ros_test.sh: $WS/src/iaco3d exists and is not a link made by this script; set IACO3D_WS" >&2
   exit 2
 fi
 mkdir -p "$WS/ros_home" "$WS/ros_log"
 ln -sfn "$REPO" "$WS/src/iaco3d"
+# octomap_msgs is not packaged in Debian 12: its message alone (test/ros/octomap_msgs_stub, the
+# public Octomap.msg) is built in the workspace so that ~octomap is compiled and tested. A real
+# octomap_msgs importable by Python (ROS from elsewhere) is used instead.
+if ! /usr/bin/python3 -c 'import octomap_msgs' 2>/dev/null; then
+  rm -rf "$WS/src/octomap_msgs" && cp -a "$REPO/test/ros/octomap_msgs_stub" "$WS/src/octomap_msgs"
+fi
 
 export PATH="/usr/bin:$PATH"  # Debian's python3 (catkin_pkg, rospkg), not a pyenv one
 export ROS_HOME="$WS/ros_home" ROS_LOG_DIR="$WS/ros_log" ROS_HOSTNAME=localhost
@@ -62,7 +69,8 @@ catkin_make -j1 "${PY[@]}" run_tests_iaco3d || true
 echo "== results"
 # Every test must have left its result file (a missing one would not count as a failure).
 for f in gtest-iaco3d_defaults_yaml_test gtest-iaco3d_cloud_conversion_test gtest-iaco3d_reconfigure_test \
-         gtest-iaco3d_map_markers_unit_test \
+         gtest-iaco3d_map_markers_unit_test gtest-iaco3d_octomap_message_test gtest-iaco3d_elevation_message_test \
+         rostest-test_ros_map_topics \
          rostest-test_ros_planner_node rostest-test_ros_planner_nodelet \
          rostest-test_ros_bad_parameter rostest-test_ros_planner_frames rostest-test_ros_planner_octomap \
          rostest-test_ros_stress rostest-test_ros_services rostest-test_ros_plan_path rostest-test_ros_replan rostest-test_ros_demo \

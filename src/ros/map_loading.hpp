@@ -36,6 +36,20 @@ MapSourceOptions mapSourceOptions(const Config& c, const std::string& file,
 /// @throw InvalidInput / MapError naming the file and the problem (the caller's map is untouched).
 BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOptions& raster = {});
 
+/// A map read from a message (`what` names it) as a BaseMap: the source's default lattice (or
+/// o.spacing), its corner, the map by its own type.
+template <class Source>
+BaseMap baseMapOf(typename Source::Map map, const MapSourceOptions& o, const std::string& what) {
+  BaseMap b;
+  b.lattice = latticeOf(map, Source::geometry(map, o));
+  b.file = what;
+  b.source = Source::kName;
+  b.corner = lowerLeftCorner(map);
+  b.typed = std::make_shared<const AnySourceMap>(map);
+  b.map = std::make_shared<const AnyMap>(std::move(map));
+  return b;
+}
+
 /// The ~map_bounds message of a map's lattice: its box in the output frame (Frames::frame_id)
 /// [m], shape and spacing.
 iaco3d::MapBounds boundsMessage(const Lattice& lattice, const std::string& file,

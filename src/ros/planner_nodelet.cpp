@@ -15,9 +15,13 @@
 
 #include "../map_sources.hpp"
 #include "cloud_conversion.hpp"
+#include "elevation_message.hpp"
 #include "iaco3d/request.hpp"
 #include "map_loading.hpp"
 #include "map_markers.hpp"
+#ifdef IACO3D_HAVE_OCTOMAP_MSGS
+#include "octomap_message.hpp"
+#endif
 
 namespace iaco3d::ros1 {
 namespace {
@@ -288,6 +292,20 @@ void PlannerNodelet::onInit() {
         guarded("~load_map", [&] { onLoadMap(req, res); });
         return true;
       });
+#ifdef IACO3D_HAVE_OCTOMAP_MSGS
+  // Maps from topics go through load_map's queue: built beside planning, swapped in whole.
+  octomapSub_ = loadMapPnh_.subscribe<octomap_msgs::Octomap>(
+      "octomap", 1, [this](const octomap_msgs::Octomap::ConstPtr& m) {
+        guarded("~octomap", [&] { onOctomap(m); });
+      });
+#endif
+  elevationSub_ = loadMapPnh_.subscribe<sensor_msgs::Image>(
+      "elevation", 1, [this](const sensor_msgs::Image::ConstPtr& m) {
+        guarded("~elevation", [&] { onElevation(m); });
+      });
+  elevationInfoSub_ = loadMapPnh_.subscribe<nav_msgs::MapMetaData>(
+      "elevation_info", 1,
+      [this](const nav_msgs::MapMetaData::ConstPtr& m) { elevationInfo_ = *m; });
   loadMapSpinner_ = std::make_unique<ros::AsyncSpinner>(1, &loadMapQueue_);
   loadMapSpinner_->start();
 
@@ -1012,6 +1030,15 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     NODELET_WARN("~load_map: %s", res.message.c_str());
     return true;
   }
+  res.bounds = installMap(m, req.reorigin, "load_map", res.message);
+  res.success = true;
+  NODELET_INFO("~load_map: %s", res.message.c_str());
+  return true;
+}
+
+iaco3d::MapBounds PlannerNodelet::installMap(BaseMap m, bool reorigin, const char* origin,
+                                             std::string& message) {
+  iaco3d::MapBounds bounds;
   std::shared_ptr<const World> w;
   {
     std::lock_guard<std::mutex> ml(mapMutex_);
@@ -1022,14 +1049,14 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     }
     base_ = m.map, baseLattice_ = std::move(m.lattice), mapFile_ = m.file, mapSource_ = m.source;
     source_ = m.typed;
-    if (req.reorigin && frames().grid_frame != frames().frame_id) {
+    if (reorigin && frames().grid_frame != frames().frame_id) {
       // frame_id's origin moves to the new map's lower-left corner at z 0 (the default rule of
       // ~map_origin); requests in flight convert their outputs with the new origin.
       std::lock_guard<std::mutex> fl(framesMutex_);
       frames_.map_origin = m.corner;
     }
     w = buildWorld(std::move(points));
-    res.bounds = currentBounds();
+    bounds = currentBounds();
     std::unique_lock<std::mutex> lk(mutex_);
     world_ = w;
     ++generation_;  // the running plan's map is stale
@@ -1038,23 +1065,68 @@ bool PlannerNodelet::onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::R
     std::string why;
     const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;
     lk.lock();
-    if (goal && s && !pending_) pending_ = topicRequest(*s, *goal, "load_map");
+    if (goal && s && !pending_) pending_ = topicRequest(*s, *goal, origin);
     wake_.notify_one();
   }
-  res.success = true;
   const Frames f = frames();
-  res.message = "loaded " + describe(w->lattice, m.file, m.source);
+  message = "loaded " + describe(w->lattice, m.file, m.source);
   if (f.grid_frame != f.frame_id)
-    res.message += std::string("; frame '") + f.frame_id + "' " +
-                   (req.reorigin ? "re-origined at " : "keeps its origin ") +
-                   detail::str(f.map_origin) + " in '" + f.grid_frame + "'";
-  if (req.reorigin) publishFrames();  // the new grid_frame -> frame_id on /tf_static
-  NODELET_INFO("~load_map: %s", res.message.c_str());
+    message += std::string("; frame '") + f.frame_id + "' " +
+               (reorigin ? "re-origined at " : "keeps its origin ") + detail::str(f.map_origin) +
+               " in '" + f.grid_frame + "'";
+  if (reorigin) publishFrames();  // the new grid_frame -> frame_id on /tf_static
   std::lock_guard<std::mutex> pl(publishMutex_);
-  boundsPub_.publish(res.bounds);
+  boundsPub_.publish(bounds);
   publishMapMarkers();  // the new seabed (or voxels); only this thread writes source_
   publishMarkers(*w, &lastPath_);
-  return true;
+  return bounds;
+}
+
+void PlannerNodelet::installFromTopic(const std::string& what, const char* origin,
+                                      const std::string& frame,
+                                      const std::function<BaseMap()>& build) {
+  BaseMap m;
+  try {
+    const std::string grid = frames().grid_frame;
+    if (!frame.empty() && frame != grid)
+      throw InvalidInput(what + ": the map is in frame '" + detail::printable(frame) +
+                         "', not in grid_frame '" + grid +
+                         "' (a map is planned in its own coordinates: set ~grid_frame)");
+    m = build();                       // outside every lock: plans go on meanwhile
+  } catch (const std::exception& e) {  // InvalidInput, MapError, bad_alloc: the map stays
+    std::string current;
+    {
+      std::lock_guard<std::mutex> ml(mapMutex_);
+      current = mapFile_;
+    }
+    publishRejection("invalid_map",
+                     std::string(e.what()) + "; the current map (" + current + ") stays", origin,
+                     false);
+    return;
+  }
+  std::string message;
+  installMap(std::move(m), false, origin, message);
+  NODELET_INFO("%s: %s", what.c_str(), message.c_str());
+}
+
+#ifdef IACO3D_HAVE_OCTOMAP_MSGS
+void PlannerNodelet::onOctomap(const octomap_msgs::Octomap::ConstPtr& msg) {
+  const std::string what = "~octomap (" + std::string(msg->binary ? "binary" : "full") +
+                           ", frame '" + detail::printable(msg->header.frame_id) + "')";
+  installFromTopic(what, "octomap", msg->header.frame_id,
+                   [&] { return octomapMessageToMap(cfg_, *msg, what); });
+}
+#endif
+
+void PlannerNodelet::onElevation(const sensor_msgs::Image::ConstPtr& msg) {
+  const std::string what = "~elevation (frame '" + detail::printable(msg->header.frame_id) + "')";
+  installFromTopic(what, "elevation", msg->header.frame_id, [&] {
+    if (!elevationInfo_)
+      throw InvalidInput(what +
+                         ": no ~elevation_info (nav_msgs/MapMetaData) received yet: it "
+                         "georeferences the image (publish it latched, before the image)");
+    return elevationMessageToMap(cfg_, *msg, *elevationInfo_, what);
+  });
 }
 
 iaco3d::MapBounds PlannerNodelet::currentBounds() const {

@@ -2,7 +2,10 @@
 //
 // Subscribes  ~start, ~goal (geometry_msgs/PoseStamped), ~odom (nav_msgs/Odometry, when
 //             ~start_source is auto or odom), ~cloud_in (sensor_msgs/PointCloud2: occupied
-//             points); inputs in frame_id, grid_frame or any frame tf2 reaches
+//             points); inputs in frame_id, grid_frame or any frame tf2 reaches; ~octomap
+//             (octomap_msgs/Octomap in grid_frame, when built with octomap_msgs: a new map, like
+//             ~load_map, octomap_message.hpp), ~elevation (sensor_msgs/Image 32FC1) with
+//             ~elevation_info (nav_msgs/MapMetaData): a bathymetry grid (elevation_message.hpp)
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
 //             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched: the plan),
 //             ~map_markers (visualization_msgs/MarkerArray, latched: the map, once per map),
@@ -33,11 +36,16 @@
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetPlan.h>
+#include <nav_msgs/MapMetaData.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
+#ifdef IACO3D_HAVE_OCTOMAP_MSGS
+#include <octomap_msgs/Octomap.h>
+#endif
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -62,6 +70,7 @@
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/request.hpp"
+#include "map_loading.hpp"
 #include "parameters.hpp"
 #include "reconfigure.hpp"
 
@@ -94,7 +103,7 @@ struct Request {
 struct Outcome {
   /// toString(plan.status) for a planning request (success, timed_out, cancelled, no_path,
   /// limits_unmet, invalid_start, invalid_goal, invalid_request); for an input refused before
-  /// any request, invalid_start, invalid_goal, invalid_cloud or error.
+  /// any request, invalid_start, invalid_goal, invalid_cloud, invalid_map or error.
   std::string status;
   std::string message;
   PlanOutcome plan;        ///< what planRequest returned (one run)
@@ -132,6 +141,22 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// ~load_map: loads the file, then plans on it (the current goal is replanned); a refused file
   /// leaves the current map in place and the reply names the problem.
   bool onLoadMap(iaco3d::LoadMap::Request& req, iaco3d::LoadMap::Response& res);
+  /// Makes `m` the base map (the live ~cloud_in obstacles carry over), replans the current goal
+  /// (a request from `origin`), publishes ~map_bounds and ~map_markers; `message` says what was
+  /// loaded. With `reorigin` frame_id's origin moves to m's lower-left corner. Returns the bounds.
+  iaco3d::MapBounds installMap(BaseMap m, bool reorigin, const char* origin, std::string& message);
+  /// A map from a topic (load_map's queue): refused with `what` when `frame` is neither empty nor
+  /// grid_frame, else build() (outside every lock) and installMap; a refusal (or a throw of
+  /// build) leaves the map in place and ~status (invalid_map, request `origin`) says why.
+  void installFromTopic(const std::string& what, const char* origin, const std::string& frame,
+                        const std::function<BaseMap()>& build);
+  /// ~elevation (with the latest ~elevation_info): a bathymetry grid, like ~load_map of a file.
+  void onElevation(const sensor_msgs::Image::ConstPtr& msg);
+#ifdef IACO3D_HAVE_OCTOMAP_MSGS
+  /// ~octomap (load_map's queue): the tree replaces the map like ~load_map; a refused message
+  /// leaves the map in place and ~status (invalid_map) says why.
+  void onOctomap(const octomap_msgs::Octomap::ConstPtr& msg);
+#endif
   /// ~map_bounds of the current map. Call with mapMutex_ held.
   iaco3d::MapBounds currentBounds() const;
   /// dynamic_reconfigure accepted a change: the next plan uses it.
@@ -219,7 +244,9 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::CallbackQueue topicQueue_, serviceQueue_, loadMapQueue_, actionQueue_;
   std::unique_ptr<ros::AsyncSpinner> topicSpinner_, serviceSpinner_, loadMapSpinner_,
       actionSpinner_;
-  ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_;
+  ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_, octomapSub_, elevationSub_,
+      elevationInfoSub_;
+  std::optional<nav_msgs::MapMetaData> elevationInfo_;  // the latest; load_map's thread only
   ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_, boundsPub_;
   ros::ServiceServer planSrv_, loadMapSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
