@@ -148,8 +148,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo.test DEPENDENCIES planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.
   add_rostest(test/ros/stress.test DEPENDENCIES iaco3d_nodelet)
-  # OctoMap trees as ~map_file, when cmake/optional/octomap.cmake (included later) finds OctoMap.
-  find_package(octomap QUIET)
+  # OctoMap trees as ~map_file, when OctoMap is found (find_package above).
   if(octomap_FOUND)
     add_rostest(test/ros/planner_octomap.test DEPENDENCIES iaco3d_ros_tests)
     add_rostest(test/ros/map_markers_octomap.test DEPENDENCIES iaco3d_map_markers_tests)

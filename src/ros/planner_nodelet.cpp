@@ -1106,7 +1106,7 @@ void PlannerNodelet::installFromTopic(const std::string& what, const char* origi
   }
   std::string message;
   installMap(std::move(m), false, origin, message);
-  NODELET_INFO("%s: %s", what.c_str(), message.c_str());
+  NODELET_INFO("%s", message.c_str());
 }
 
 #ifdef IACO3D_HAVE_OCTOMAP_MSGS

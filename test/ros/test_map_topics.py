@@ -12,12 +12,12 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import PoseStamped
 from iaco3d.msg import MapBounds
 from nav_msgs.msg import MapMetaData
 from nav_msgs.srv import GetPlan
 from sensor_msgs.msg import Image
 from octomap_msgs.msg import Octomap
+from test_plan_path import pose  # beside this script
 
 # Lattice nodes (0, 10, 5) and (20, 4, 6) of the flat shelf (docs/ros.md).
 SHELF_START = (283200.0, 5416800.0, -47.6)
@@ -72,12 +72,9 @@ def octomap(res, data, frame="octomap"):
     return m
 
 
-def pose(p, frame="octomap"):
-    s = PoseStamped()
-    s.header.frame_id = frame
-    s.pose.position.x, s.pose.position.y, s.pose.position.z = p
-    s.pose.orientation.w = 1
-    return s
+def at(p):
+    """A pose at p in the tree's frame (both nodes plan with grid_frame = frame_id = octomap)."""
+    return pose(p, "octomap")
 
 
 def length(path):
@@ -142,7 +139,7 @@ class MapTopics(unittest.TestCase):
         first = self.wait(lambda: self.bounds["/map_planner"][-1:])
         self.assertIsNotNone(first, "no ~map_bounds")
         self.assertEqual(first[0].source, "bathymetry")
-        shelf = self.plan["/map_planner"](pose(SHELF_START), pose(SHELF_GOAL), 0.0).plan
+        shelf = self.plan["/map_planner"](at(SHELF_START), at(SHELF_GOAL), 0.0).plan
         self.assertGreaterEqual(len(shelf.poses), 2)
 
         # Malformed: truncated, trailing bytes, another tree type, another frame. Each is
@@ -155,7 +152,7 @@ class MapTopics(unittest.TestCase):
         for msg, why in bad:
             self.refused(msg, why)
         # The node still answers make_plan on the map it kept, with the same path.
-        again = self.plan["/map_planner"](pose(SHELF_START), pose(SHELF_GOAL), 0.0).plan
+        again = self.plan["/map_planner"](at(SHELF_START), at(SHELF_GOAL), 0.0).plan
         self.assertAlmostEqual(length(again), length(shelf), delta=1e-6 * length(shelf))
 
         # The good message replaces the shelf.
@@ -169,16 +166,19 @@ class MapTopics(unittest.TestCase):
         self.assertEqual(a.feasible_nodes, b.feasible_nodes)
         self.assertLess(a.feasible_nodes, a.shape[0] * a.shape[1] * a.shape[2])
         # Lattice nodes (0, 2, 2) and (nx - 1, 6, 2) of the tree, as in planner_octomap.test.
-        node = lambda i, j, k: tuple(b.min.__getattribute__(ax) + b.spacing[n] * (0.5 + idx)
-                                     for n, (ax, idx) in enumerate(zip("xyz", (i, j, k))))
+        lo = (b.min.x, b.min.y, b.min.z)  # the box is the nodes' +- half a spacing
+
+        def node(*ijk):
+            return tuple(lo[a] + b.spacing[a] * (0.5 + ijk[a]) for a in range(3))
+
         start, goal = node(0, 2, 2), node(b.shape[0] - 1, 6, 2)
-        got = self.plan["/map_planner"](pose(start), pose(goal), 0.0).plan
-        want = self.plan["/tree_planner"](pose(start), pose(goal), 0.0).plan
+        got = self.plan["/map_planner"](at(start), at(goal), 0.0).plan
+        want = self.plan["/tree_planner"](at(start), at(goal), 0.0).plan
         self.assertGreaterEqual(len(want.poses), 2, "the file tree gives no path: nothing to compare")
         self.assertEqual(len(got.poses), len(want.poses))
         self.assertAlmostEqual(length(got), length(want), delta=1e-6 * length(want))
         # The shelf's request is now off the map: refused, not planned on the old map.
-        off = self.plan["/map_planner"](pose(SHELF_START), pose(SHELF_GOAL), 0.0).plan
+        off = self.plan["/map_planner"](at(SHELF_START), at(SHELF_GOAL), 0.0).plan
         self.assertEqual(len(off.poses), 0)
 
         # The shelf again, from ~elevation + ~elevation_info: the path of the shelf's file.
@@ -199,7 +199,7 @@ class MapTopics(unittest.TestCase):
         self.assertIsNotNone(grid, "the elevation image never replaced the tree")
         self.assertEqual(list(grid[0].shape), list(first[0].shape))
         self.assertEqual(grid[0].feasible_nodes, first[0].feasible_nodes)
-        back = self.plan["/map_planner"](pose(SHELF_START), pose(SHELF_GOAL), 0.0).plan
+        back = self.plan["/map_planner"](at(SHELF_START), at(SHELF_GOAL), 0.0).plan
         self.assertEqual(len(back.poses), len(shelf.poses))
         self.assertAlmostEqual(length(back), length(shelf), delta=1e-6 * length(shelf))
 
