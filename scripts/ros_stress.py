@@ -149,7 +149,7 @@ def hostile_elevations(frame="utm"):
         (ok, image(4, 4, encoding="x" * 10000)),
         (ok, image(5, 4, values=[-50.0] * 20)),
         (info(100000, 100000), image(100000, 100000, data=b"\0" * 64)),
-        (info(4294967295, 4294967295), image(4294967295, 4294967295, data=b"")),
+        (info(4294967295, 4294967295), image(4294967295, 4294967295, step=4294967295, data=b"")),
         (ok, image(4, 4, step=4294967295)),
         (ok, image(4, 4, data=b"\0" * 63)),
         (ok, image(4, 4, values=[-50.0] * 15 + [INF])),

@@ -437,6 +437,9 @@ TEST_F(Services, LoadMapRefusesSpecialFilesWhileMakePlanAnswers) {
     normal = std::max(normal, *t);
   }
   const double bound = std::max(0.5, 3 * normal);
+  // The latched bounds reach this fixture's fresh subscriber at some point: wait for them (the
+  // test had read an empty map_file under load).
+  ASSERT_TRUE(waitFor([&] { return count(bounds_) > 0; }, 10)) << "~map_bounds is not latched";
   const iaco3d::MapBounds before = lastBounds();
   const std::string dir = "/tmp/iaco3d_services_special_" + std::to_string(getpid());
   ASSERT_EQ(mkdir(dir.c_str(), 0700), 0) << dir;
