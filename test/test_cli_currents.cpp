@@ -102,7 +102,7 @@ TEST(CliCurrents, EachBadCurrentsInputExitsTwoNamingIt) {
       {"projected_xy.nc", "", "currents_outside = zero"},  // 300 m of field under a 20 km lattice
       {"shelf_jet.nc", " --speed-min-mps 3", "speed_min_mps"},
       {"shelf_jet.nc", " --objective fastest", "allowed auto, length, time, energy"},
-      {"missing.nc", "", "cannot be opened"},
+      {"missing.nc", "", "cannot open currents file"},
   };
   for (const auto& c : cases) {
     const Outcome r = plan(dir, kShelf + currents(c.file) + c.extra);
