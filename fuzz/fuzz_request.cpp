@@ -67,12 +67,20 @@ Endpoint fuzzedEnd(FuzzedDataProvider& in, const Lattice& lattice) {
   return Endpoint::at(p, in.PickValueInArray({0.0, 0.0, g.spacing.maxCoeff(), 1e9}));
 }
 
+/// Where a delivered path must begin or end (issue 23): a refined path at the requested point
+/// when the end was requested as a position and joined (refine/ends.hpp), else at its node.
+Vec3 expectedEnd(const EndJoin& e, const Vec3& node, bool refined) {
+  return refined && e.joined && e.by_position ? e.requested : node;
+}
+
 void checkDelivered(const BathymetryMap& map, const Lattice& lattice, const PlanOutcome& o,
                     const RunOutcome& run, const std::vector<Vec3>& path, const RefineOptions& ro) {
   const bool refined = &path == &run.refined.positions;
   fuzz::check(path.size() >= 2, "a delivered path with fewer than 2 points");
-  fuzz::check(path.front() == lattice.position(o.start), "the path does not begin at the start");
-  fuzz::check(path.back() == lattice.position(o.goal), "the path does not end at the goal");
+  fuzz::check(path.front() == expectedEnd(o.start_join, lattice.position(o.start), refined),
+              "the path does not begin at the start");
+  fuzz::check(path.back() == expectedEnd(o.goal_join, lattice.position(o.goal), refined),
+              "the path does not end at the goal");
   const std::string why = whyPathIsInvalid(map, path, refined ? PathLimits::of(ro) : PathLimits{});
   fuzz::check(why.empty(), std::string(refined ? "refined" : "raw") + " path invalid: " + why);
   for (std::size_t n = 0; n + 1 < path.size(); ++n)
