@@ -736,6 +736,11 @@ TEST_F(Planner, ThePathEndsAtTheGoalPoseWithinThePitchLimit) {
   ASSERT_GE(p.poses.size(), 2u);
   const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
   ASSERT_TRUE(st);
+  if (cfg_.node.publish_raw_path) {  // the lattice path itself, node to node (planner_nodelet)
+    EXPECT_LT((gridOf(p.poses.back().pose.position) - goal_).norm(), 1e-6) << "not the node";
+    expectValidPath(p, *map_, q);
+    return;
+  }
   EXPECT_LT((vec(p.poses.back().pose.position) - (goal - origin_)).norm(), 1e-6)
       << "not the goal pose itself";
   EXPECT_LT((vec(p.poses.front().pose.position) - (start_ - origin_)).norm(), 1e-6)
@@ -1144,8 +1149,7 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
       {"seed", XmlRpc::XmlRpcValue("-1"), {"/bad/seed", "'-1'", "decimal digits"}},
       {"seed", XmlRpc::XmlRpcValue("12abc"), {"/bad/seed", "'12abc'", "decimal digits"}},
       {"seed", XmlRpc::XmlRpcValue(1.5), {"/bad/seed", "quoted string of digits"}},
-      // 2^64 - 1: above the bound 2^64 - 2048; and 2^64 itself, which does not fit 64 bits.
-      {"seed", XmlRpc::XmlRpcValue("18446744073709551615"), {"/bad/seed", "out of range"}},
+      // 2^64, which does not fit 64 bits (2^64 - 1 is allowed: issue 25).
       {"seed", XmlRpc::XmlRpcValue("18446744073709551616"), {"/bad/seed", "out of range"}},
       {"ants", XmlRpc::XmlRpcValue("12"), {"/bad/ants", "'12'", "whole number"}},
       {"map_origin",
@@ -1204,8 +1208,8 @@ TEST(Parameters, ABadValueNamesTheParameterItsValueAndTheRange) {
 TEST(Parameters, TheSeedTakesAll64BitsAsAString) {
   ros::param::del("/seed_test");
   ros::NodeHandle nh("/seed_test");
-  nh.setParam("seed", "18446744073709549568");  // 2^64 - 2048, the largest allowed
-  EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 18446744073709549568ull);
+  nh.setParam("seed", "18446744073709551615");  // 2^64 - 1, the largest allowed (issue 25)
+  EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 18446744073709551615ull);
   nh.setParam("seed", "4294967296");  // 2^32: beyond any XmlRpc integer
   EXPECT_EQ(iaco3d::ros1::readParameters(nh).planner.colony.seed, 4294967296ull);
   nh.setParam("seed", 42);  // a plain integer still works
