@@ -53,7 +53,23 @@ catkin_lint -W1 --strict --ignore missing_file --ignore uninstalled_script --ign
 
 cd "$WS"
 echo "== catkin_make (workspace $WS)"
-catkin_make -j"$JOBS" "${PY[@]}"
+# catkin snapshots the environment of devel/setup.sh at configure time (build/catkin_generated/
+# setup_cached.sh, the environment of every test): on a fresh workspace devel/lib/python3/
+# dist-packages does not exist yet, so the snapshot had PYTHONPATH '' and the Python rostests
+# could not import the package's generated messages (iaco3d.msg: the action; octomap_msgs).
+# The folders exist before the first configure, and a workspace configured without them is
+# configured again.
+mkdir -p "$WS/devel/lib/python3/dist-packages"
+FORCE=()
+if [ -f "$WS/build/catkin_generated/setup_cached.sh" ] &&
+   grep -q "^export PYTHONPATH=''" "$WS/build/catkin_generated/setup_cached.sh"; then
+  FORCE=(--force-cmake)
+fi
+catkin_make -j"$JOBS" "${FORCE[@]}" "${PY[@]}"
+if grep -q "^export PYTHONPATH=''" "$WS/build/catkin_generated/setup_cached.sh"; then
+  echo "ros_test.sh: the tests' environment has no PYTHONPATH (build/catkin_generated/setup_cached.sh)" >&2
+  exit 1
+fi
 echo "== catkin_make tests"
 catkin_make -j"$JOBS" "${PY[@]}" tests
 
