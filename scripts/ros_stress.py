@@ -154,10 +154,13 @@ def hostile_elevations(frame="utm"):
         (ok, image(4, 4, data=b"\0" * 63)),
         (ok, image(4, 4, values=[-50.0] * 15 + [INF])),
         (ok, image(4, 4, values=[NAN] * 16)),
-        (info(4, 4, qz=0.5), image(4, 4)),
-        (info(4, 4, res=NAN), image(4, 4)),
-        (info(4, 4, res=-1.0), image(4, 4)),
-        (info(4, 4, x=INF), image(4, 4)),
+        # A bad georeference with an image valid on its own: 3 x 3, so that in a burst (the node
+        # pairs an image with the latest info, and the two topics can interleave) it never meets
+        # a valid 4 x 4 info and loads.
+        (info(3, 3, qz=0.5), image(3, 3)),
+        (info(3, 3, res=NAN), image(3, 3)),
+        (info(3, 3, res=-1.0), image(3, 3)),
+        (info(3, 3, x=INF), image(3, 3)),
         (ok, image(0, 0, data=b"")),
     ]
 
