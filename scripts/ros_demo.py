@@ -6,7 +6,8 @@ planner's ~status and logs it.
 
 Private parameters: ~planner (the planner's namespace), ~pause_s (between the steps),
 ~start_index, ~goal_index ([i, j] lattice columns; default: those of docs/peers.md's coast
-crossing, 150, 15 and 20, 85).
+crossing, 150, 15 and 20, 85), ~steps (how many of the three steps to run, default 3; 2 stops
+after the replan round the cloud, as scripts/rviz_snapshot.sh does for its picture).
 """
 import math
 import time
@@ -30,6 +31,7 @@ class Demo:
     def __init__(self):
         self.ns = rospy.get_param("~planner", "/iaco3d_planner")
         self.pause = float(rospy.get_param("~pause_s", 4))
+        self.steps = int(rospy.get_param("~steps", 3))
         self.b = rospy.wait_for_message(self.ns + "/map_bounds", MapBounds, timeout=60)
         self.frame = self.b.header.frame_id
         self.statuses, self.path = [], None
@@ -77,8 +79,10 @@ class Demo:
         self.goal_pub.publish(self.pose(b))
         if not self.wait_status(n0, "goal") or not self.path or len(self.path.poses) < 2:
             return
+        if self.steps < 2:
+            return
         time.sleep(self.pause)
-        # 2. A wall of obstacle points across the middle of the path, all depths, 7 columns wide.
+        # 2. A wall of obstacle points across the middle of the path, all depths, 11 columns wide.
         pts = [(p.pose.position.x, p.pose.position.y) for p in self.path.poses]
         half = sum(math.dist(u, v) for u, v in zip(pts, pts[1:])) / 2
         mid = pts[0]
@@ -94,12 +98,15 @@ class Demo:
         sx = self.b.spacing[0]
         wall = [(mid[0] + across[0] * sx * s, mid[1] + across[1] * sx * s,
                  self.b.min.z + self.b.spacing[2] * (0.5 + k))
-                for s in range(-3, 4) for k in range(self.b.shape[2])]
+                for s in range(-5, 6) for k in range(self.b.shape[2])]
         rospy.loginfo("demo: 2. an obstacle cloud of %d points across the path at %s", len(wall),
                       mid)
         n0 = len(self.statuses)
         self.cloud_pub.publish(pc2.create_cloud_xyz32(Header(frame_id=self.frame), wall))
         self.wait_status(n0, "cloud")
+        if self.steps < 3:
+            rospy.loginfo("demo: stopped after step %d (~steps)", self.steps)
+            return
         time.sleep(self.pause)
         # 3. The way back, round the same obstacles.
         rospy.loginfo("demo: 3. back from %s to %s", b, a)

@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
-# A screenshot of RViz showing the iaco3d planner on a bundled map: starts a ROS master, the
-# planner (planner_node) on the map, sends a start and a goal, waits for ~plan, then RViz with
-# config/iaco3d.rviz under Xvfb, its view written into a copy of the config (focal point = the
-# centre of the lattice box as ~map_markers gives it, distance = what shows all of it), and
-# grabs the screen into a PNG (python3-pil, ImageGrab over XCB). Every process it starts is
-# stopped on exit, failure included; each wait is bounded.
+# Screenshots of RViz showing the iaco3d planner on a bundled map. Starts a ROS master and
+#  - coast: launch/demo.launch (rviz:=false, steps:=2): the planner on the Juan de Fuca coast
+#    grid and scripts/ros_demo.py's crossing, then its obstacle cloud across the path; waits for
+#    the replan round it;
+#  - steep: planner_node on the steep slope, a start and a goal; waits for ~plan;
+# then RViz with config/iaco3d.rviz under Xvfb, its view written into a copy of the config
+# (orbit about the lattice box's centre; the distance and field of view that show the whole box
+# and its legends inside RViz's far clip distance; the raw lattice path turned off), plus a
+# legend of the path markers shown (and, for the demo, the path before the cloud, thin white)
+# published by this script; grabs the screen into a PNG (python3-pil, ImageGrab over XCB).
+# Every process it starts is stopped on exit, failure included; each wait is bounded.
 #
 #   scripts/rviz_snapshot.sh [steep|coast|all]    default: all
 #   IACO3D_WS=/tmp/ws scripts/rviz_snapshot.sh    the catkin workspace (scripts/ros_test.sh makes
@@ -52,107 +57,177 @@ export ROS_HOME="$TMP/ros_home" ROS_LOG_DIR="$TMP/ros_log" ROS_HOSTNAME=localhos
 unset ROS_IP
 mkdir -p "$ROS_HOME" "$ROS_LOG_DIR" "$REPO/docs/img"
 
-# --- one picture ----------------------------------------------------------------------------------
-# snapshot NAME MAP "START" "GOAL" EXAGGERATION YAW PITCH [name:=value ...]
-snapshot() {
-  local name="$1" map="$2" start="$3" goal="$4" exaggeration="$5" yaw="$6" pitch="$7"
-  shift 7
-  local out="$REPO/docs/img/rviz_$name.png" port
-  port="$($PY -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')"
-  export ROS_MASTER_URI="http://localhost:$port"
-  local first=${#PIDS[@]}
-  echo "== $name: $map, start $start, goal $goal, exaggeration $exaggeration (master on port $port)"
-  start_bg "$TMP/roscore_$name.log" roscore -p "$port"
-  timeout 30 bash -c 'until rosparam list >/dev/null 2>&1; do sleep 0.5; done' ||
-    { echo "rviz_snapshot.sh: roscore did not start" >&2; cat "$TMP/roscore_$name.log" >&2; return 1; }
-  rosparam load "$REPO/config/iaco3d.yaml" /iaco3d_planner
-  local params=(_map_file:="$map" _marker_exaggeration:="$exaggeration" "$@")
-  start_bg "$TMP/planner_$name.log" rosrun iaco3d planner_node __name:=iaco3d_planner "${params[@]}"
-
-  # Wait for the map markers, send the ends, wait for the plan, write the view.
-  if ! timeout 120 $PY - "$start" "$goal" "$REPO/config/iaco3d.rviz" "$TMP/view.rviz" \
-    "$exaggeration" "$yaw" "$pitch" <<'EOF'; then
-import math, os, re, sys
+# --- the scene of one picture (Python, run by snapshot) -----------------------------------------
+cat >"$TMP/scene.py" <<'EOF'
+# The scene of one picture (written to $TMP/scene.py, run by snapshot()): waits for the map
+# markers and the plan(s), writes RViz's view, publishes the path legend and keeps it latched.
+import math, os, re, sys, time
 import rospy, tf2_ros
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Point
 from nav_msgs.msg import Path
 from diagnostic_msgs.msg import DiagnosticStatus
-from visualization_msgs.msg import MarkerArray
+from visualization_msgs.msg import Marker, MarkerArray
 
-start, goal, template, out = sys.argv[1:5]
-exaggeration, yaw, pitch = (float(v) for v in sys.argv[5:8])
+mode, start, goal, template, out = sys.argv[1:6]
+exaggeration, yaw, pitch = (float(v) for v in sys.argv[6:9])
+ready = sys.argv[9]
 rospy.init_node("rviz_snapshot")
-markers = rospy.wait_for_message("/iaco3d_planner/map_markers", MarkerArray, timeout=90)
+status, plans = [], []
+rospy.Subscriber("/iaco3d_planner/status", DiagnosticStatus, status.append)
+rospy.Subscriber("/iaco3d_planner/plan", Path, plans.append)
+markers = rospy.wait_for_message("/iaco3d_planner/map_markers", MarkerArray, timeout=120)
 box = next(m for m in markers.markers if m.ns == "bounds")
+legend = next(m for m in markers.markers if m.ns == "legend")
 lo = [min(getattr(p, a) for p in box.points) for a in "xyz"]
 hi = [max(getattr(p, a) for p in box.points) for a in "xyz"]
 kinds = ", ".join("%s %d" % (m.ns, len(m.points)) for m in markers.markers if m.ns)
-print("map markers:", kinds, "; box", lo, "..", hi)
-
-# Inputs in the output frame (box.header.frame_id): the ends are given in grid coordinates,
-# moved by the grid -> output transform when the node publishes one (else the two coincide).
+print("map markers:", kinds, "; box", lo, "..", hi, "; legend:", legend.text.replace("\n", " | "))
 frame = box.header.frame_id
-buf = tf2_ros.Buffer()
-tf2_ros.TransformListener(buf)
-shift = [0.0, 0.0, 0.0]
-try:
-    t = buf.lookup_transform(frame, "utm", rospy.Time(0), rospy.Duration(2.0)).transform.translation
-    shift = [t.x, t.y, t.z]
-except Exception as e:  # no grid frame published: grid and output coordinates are the same
-    print("no transform utm ->", frame, "(", type(e).__name__, "): grid coordinates as given")
 
-def pose(text):
-    p = PoseStamped()
-    p.header.frame_id = frame
-    p.pose.position.x, p.pose.position.y, p.pose.position.z = (
-        float(v) + s for v, s in zip(text.split(","), shift))
-    p.pose.orientation.w = 1
-    return p
 
-status = []
-rospy.Subscriber("/iaco3d_planner/status", DiagnosticStatus, lambda m: status.append(m))
-sp = rospy.Publisher("/iaco3d_planner/start", PoseStamped, queue_size=1, latch=True)
-gp = rospy.Publisher("/iaco3d_planner/goal", PoseStamped, queue_size=1, latch=True)
+def value(st, key):
+    return next((kv.value for kv in st.values if kv.key == key), "")
+
+
+def wait_status(request, timeout=150):
+    deadline = time.time() + timeout
+    while time.time() < deadline and not rospy.is_shutdown():
+        for s in status:
+            if value(s, "request") == request and value(s, "poses") not in ("", "0"):
+                return s
+            if value(s, "request") == request and s.level != DiagnosticStatus.OK:
+                sys.exit("%s: %s" % (request, s.message))
+        time.sleep(0.2)
+    sys.exit("no successful ~status for the %s" % request)
+
+
+if mode == "node":
+    # The ends are given in grid coordinates, moved by the grid -> output transform when the
+    # node publishes one (else the two coincide).
+    buf = tf2_ros.Buffer()
+    tf2_ros.TransformListener(buf)
+    shift = [0.0, 0.0, 0.0]
+    try:
+        t = buf.lookup_transform(frame, "utm", rospy.Time(0), rospy.Duration(2.0)).transform
+        shift = [t.translation.x, t.translation.y, t.translation.z]
+    except Exception as e:
+        print("no transform utm ->", frame, "(", type(e).__name__, "): grid coordinates as given")
+
+    def pose(text):
+        p = PoseStamped()
+        p.header.frame_id = frame
+        p.pose.position.x, p.pose.position.y, p.pose.position.z = (
+            float(v) + s for v, s in zip(text.split(","), shift))
+        p.pose.orientation.w = 1
+        return p
+
+    sp = rospy.Publisher("/iaco3d_planner/start", PoseStamped, queue_size=1, latch=True)
+    gp = rospy.Publisher("/iaco3d_planner/goal", PoseStamped, queue_size=1, latch=True)
+    rospy.sleep(1.0)
+    sp.publish(pose(start))
+    rospy.sleep(0.5)
+    gp.publish(pose(goal))
+    print("status:", wait_status("goal").message)
+    before = None
+else:  # the demo: its crossing, then its cloud across the path and the replan round it
+    print("status:", wait_status("goal").message)
+    rospy.sleep(0.5)
+    before = plans[-1] if plans else None
+    print("status:", wait_status("cloud").message)
 rospy.sleep(1.0)
-sp.publish(pose(start))
-rospy.sleep(0.5)
-gp.publish(pose(goal))
-deadline = rospy.Time.now() + rospy.Duration(90)
-while not rospy.is_shutdown() and rospy.Time.now() < deadline:
-    done = [s for s in status if any(v.key == "request" and v.value in ("goal", "start")
-                                     for v in s.values) and s.level != DiagnosticStatus.OK
-            or any(v.key == "poses" and v.value not in ("", "0") for v in s.values)]
-    if done:
-        break
-    rospy.sleep(0.2)
-if not status:
-    sys.exit("no ~status after the goal")
-print("status:", status[-1].message)
-plan = rospy.wait_for_message("/iaco3d_planner/plan", Path, timeout=30)
-if len(plan.poses) < 2:
-    sys.exit("no path on ~plan: " + status[-1].message)
+if not plans or len(plans[-1].poses) < 2 or (mode == "demo" and before is None):
+    sys.exit("no path on ~plan")
 
-# The view: orbit about the box's centre, far enough to show the whole box (45 deg field of view).
-# RViz's camera showed nothing beyond 100 km (Ogre's default far clip distance, which RViz 1.14
-# appears to keep): a larger map is framed on the path instead (its box, half as large again).
-FAR_CLIP = 100000.0
+# The legend of the path markers shown (the raw lattice path is turned off in the view), at the
+# box's near bottom edge; for the demo, the path before the cloud too.
+extent = max(hi[0] - lo[0], hi[1] - lo[1])
+lines = ["path (magenta) from start (green) to goal (red)"]
+arr = MarkerArray()
+if before is not None:
+    lines = ["replanned path (magenta) from start (green) to goal (red)",
+             "obstacle cloud dropped across the first path (orange)",
+             "first path, before the cloud (white)"]
+    m = Marker()
+    m.header.frame_id, m.ns, m.id, m.type = frame, "first_path", 0, Marker.LINE_STRIP
+    m.pose.orientation.w = 1
+    m.points = [Point(q.pose.position.x, q.pose.position.y, exaggeration * q.pose.position.z)
+                for q in before.poses]
+    m.scale.x = extent / 500
+    m.color.r = m.color.g = m.color.b = 0.95
+    m.color.a = 0.9
+    arr.markers.append(m)
+t = Marker()
+t.header.frame_id, t.ns, t.id, t.type = frame, "path_legend", 0, Marker.TEXT_VIEW_FACING
+t.pose.orientation.w = 1
+t.pose.position = Point((lo[0] + hi[0]) / 2, lo[1] - 1.5 * legend.scale.z, lo[2])
+t.scale.z = legend.scale.z
+t.color.r = t.color.g = t.color.b = t.color.a = 1.0
+t.text = "\n".join(lines)
+arr.markers.append(t)
+pub = rospy.Publisher("/rviz_snapshot/markers", MarkerArray, queue_size=1, latch=True)
+pub.publish(arr)
+
+# The view: orbit about the box's centre at the given yaw and pitch. RViz's camera shows nothing
+# deeper than 100 km (Ogre's default far clip distance, which RViz 1.14 appears to keep): the
+# field of view is widened (45 deg first, up to 100) and then the pitch made steeper until the
+# distance that shows the whole box and both legends keeps every point within 90 km of depth.
+FAR_CLIP, ASPECT, MARGIN = 100000.0, 1248 / 708, 0.94
 centre = [(a + b) / 2 for a, b in zip(lo, hi)]
-diag = math.dist(lo, hi)
-distance = 1.1 * diag
-if distance + diag / 2 > 0.9 * FAR_CLIP:
-    xs = [q.pose.position.x for q in plan.poses]
-    ys = [q.pose.position.y for q in plan.poses]
-    plo = [min(xs), min(ys), lo[2]]
-    phi = [max(xs), max(ys), hi[2]]
-    centre = [(a + b) / 2 for a, b in zip(plo, phi)]
-    half = [max(0.75 * (b - a), 5000.0) for a, b in zip(plo[:2], phi[:2])]
-    diag = math.dist((0, 0, lo[2]), (2 * half[0], 2 * half[1], hi[2]))
-    distance = min(1.1 * diag, 0.6 * FAR_CLIP)
-    print("map larger than RViz's 100 km far clip: view framed on the path, distance %.0f m" % distance)
+pts = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+for mk in (legend, t):  # a text line: about half its height per character; centred on its position
+    rows = mk.text.split("\n")
+    half, tall = 0.5 * mk.scale.z * max(len(s) for s in rows) / 2, 0.6 * len(rows) * mk.scale.z
+    p = mk.pose.position
+    pts += [(p.x + sx * half, p.y + sy * tall, p.z + sz * tall)
+            for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+
+
+def fits(distance, fov, pitch):
+    cp = math.cos(pitch)
+    eye = [centre[0] + distance * cp * math.cos(yaw), centre[1] + distance * cp * math.sin(yaw),
+           centre[2] + distance * math.sin(pitch)]
+    f = [(c - e) / distance for c, e in zip(centre, eye)]
+    n = math.hypot(f[0], f[1])
+    r = [f[1] / n, -f[0] / n, 0.0]  # forward x up
+    u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]]
+    th = math.tan(fov / 2)
+    deepest = 0.0
+    for p in pts:
+        d = [a - b for a, b in zip(p, eye)]
+        depth = sum(a * b for a, b in zip(d, f))
+        if depth <= 0:
+            return False, 0.0
+        x = sum(a * b for a, b in zip(d, r)) / (depth * th * ASPECT)
+        y = sum(a * b for a, b in zip(d, u)) / (depth * th)
+        if abs(x) > MARGIN or abs(y) > MARGIN:
+            return False, depth
+        deepest = max(deepest, depth)
+    return True, deepest
+
+
+def frame_view():
+    """(distance, field of view, pitch, deepest): the given pitch first, then steeper ones."""
+    for p in [pitch + 0.05 * n for n in range(40) if pitch + 0.05 * n <= 1.501]:
+        for fov in [math.radians(a) for a in range(45, 101, 5)]:
+            near, far = 1.0, 10 * FAR_CLIP
+            if not fits(far, fov, p)[0]:
+                continue
+            for _ in range(60):
+                mid = (near + far) / 2
+                near, far = (near, mid) if fits(mid, fov, p)[0] else (mid, far)
+            ok, deepest = fits(far, fov, p)
+            if ok and deepest < 0.9 * FAR_CLIP:
+                return far, fov, p, deepest
+    sys.exit("no view up to 100 deg and a pitch of 1.5 shows the whole map within the far clip")
+
+
+distance, fov, pitch, deepest = frame_view()
+print("view: distance %.0f m, field of view %.0f deg, pitch %.2f, deepest point %.0f m"
+      % (distance, math.degrees(fov), pitch, deepest))
 view = """    Current:
       Class: rviz/Orbit
       Distance: %g
-      Field of View: 0.785398
+      Field of View: %g
       Focal Point:
         X: %g
         Y: %g
@@ -166,19 +241,73 @@ view = """    Current:
       Target Frame: <Fixed Frame>
       Yaw: %g
     Saved: ~
-""" % (distance, centre[0], centre[1], centre[2], distance / 1000, pitch, yaw)
+""" % (distance, fov, centre[0], centre[1], centre[2], distance / 1000, pitch, yaw)
 text = open(template).read()
 text = re.sub(r"    Current:\n(?:      .*\n|        .*\n)*    Saved: ~\n", view, text)
 if os.environ.get("IACO3D_SNAPSHOT_PANELS") != "1":  # the 3D view alone (=1: keep the panels)
     text = re.sub(r"Panels:\n(?:  .*\n)*", "Panels: []\n", text, count=1)
 if exaggeration != 1:  # ~plan is true to scale: it would lie below the exaggerated markers
-    text = re.sub(r"(      Enabled: )true(\n(?:      .*\n)*?      Name: iaco3d plan\n)", r"\1false\2", text)
+    text = re.sub(r"(      Enabled: )true(\n(?:      .*\n)*?      Name: iaco3d plan\n)", r"\1false\2",
+                  text)
+# The raw lattice path off (the legend does not name it); this script's markers on.
+text = re.sub(r"(      Marker Topic: /iaco3d_planner/markers\n      Name: iaco3d plan markers\n"
+              r"      Namespaces:\n)        \{\}\n", r"\1        raw_path: false\n", text)
+text = text.replace("  Displays:\n", """  Displays:
+    - Class: rviz/MarkerArray
+      Enabled: true
+      Marker Topic: /rviz_snapshot/markers
+      Name: snapshot legend
+      Namespaces:
+        {}
+      Queue Size: 10
+      Value: true
+""", 1)
 open(out, "w").write(text)
+open(ready, "w").write("ready\n")
+print("view written; publishing the path legend until stopped")
+sys.stdout.flush()
+rospy.spin()
 EOF
-    echo "rviz_snapshot.sh: $name: no plan; planner log:" >&2
+
+# --- one picture ----------------------------------------------------------------------------------
+# snapshot NAME YAW PITCH demo EXAGGERATION              the coast demo (launch/demo.launch)
+# snapshot NAME YAW PITCH node EXAGGERATION MAP "START" "GOAL" [name:=value ...]
+snapshot() {
+  local name="$1" yaw="$2" pitch="$3" mode="$4" exaggeration="$5"
+  shift 5
+  local out="$REPO/docs/img/rviz_$name.png" port start="" goal=""
+  port="$($PY -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')"
+  export ROS_MASTER_URI="http://localhost:$port"
+  local first=${#PIDS[@]}
+  echo "== $name: $mode, exaggeration $exaggeration (master on port $port)"
+  start_bg "$TMP/roscore_$name.log" roscore -p "$port"
+  timeout 30 bash -c 'until rosparam list >/dev/null 2>&1; do sleep 0.5; done' ||
+    { echo "rviz_snapshot.sh: roscore did not start" >&2; cat "$TMP/roscore_$name.log" >&2; return 1; }
+  if [ "$mode" = demo ]; then
+    start_bg "$TMP/planner_$name.log" roslaunch iaco3d demo.launch rviz:=false pause_s:=1 steps:=2 \
+      marker_exaggeration:="$exaggeration"
+  else
+    local map="$1"
+    start="$2" goal="$3"
+    shift 3
+    rosparam load "$REPO/config/iaco3d.yaml" /iaco3d_planner
+    start_bg "$TMP/planner_$name.log" rosrun iaco3d planner_node __name:=iaco3d_planner \
+      _map_file:="$map" _marker_exaggeration:="$exaggeration" "$@"
+  fi
+
+  # Wait for the map markers and the plan(s), write the view, publish the path legend (latched
+  # by this process, which keeps running until the picture is taken).
+  rm -f "$TMP/ready"
+  start_bg "$TMP/scene_$name.log" timeout 400 $PY "$TMP/scene.py" "$mode" "$start" "$goal" \
+    "$REPO/config/iaco3d.rviz" "$TMP/view.rviz" "$exaggeration" "$yaw" "$pitch" "$TMP/ready"
+  local spid="${PIDS[-1]}"
+  if ! timeout 300 bash -c "until [ -e '$TMP/ready' ]; do kill -0 $spid 2>/dev/null || exit 1; sleep 1; done"; then
+    echo "rviz_snapshot.sh: $name: no plan or no view; its log, then the planner's:" >&2
+    tail -20 "$TMP/scene_$name.log" >&2
     tail -20 "$TMP/planner_$name.log" >&2
     return 1
   fi
+  cat "$TMP/scene_$name.log"
 
   # RViz under Xvfb; grab the screen every 5 s until two grabs agree (the picture has settled).
   start_bg "$TMP/rviz_$name.log" xvfb-run -a -s "-screen 0 1280x800x24" bash -c '
@@ -197,7 +326,7 @@ for attempt in range(24):
         img = img.crop((16, 62, 1264, 770))
     colours = len(img.getcolors(1 << 20) or [])
     if last is not None and colours > 500 and ImageChops.difference(img, last).getbbox() is None:
-        img.save(sys.argv[1])
+        img.save(sys.argv[1], optimize=True)
         print("saved", sys.argv[1], img.size, colours, "colours")
         sys.exit(0)
     if last is not None:
@@ -229,13 +358,13 @@ case "$WHICH" in
   steep | all)
     # The continental slope off Vancouver Island, exaggerated 4 times: README's index request
     # (--start-index 0,17,4 --goal-index 20,4,8), from the deep north-west up to the south-east.
-    snapshot steep_slope "$REPO/data/b_steep_slope_21x21.asc" 280300,5343800,-729 300300,5330800,-243 \
-      4 4.0 0.55
+    snapshot steep_slope 4.71 1.0 node 4 "$REPO/data/b_steep_slope_21x21.asc" \
+      280300,5343800,-729 300300,5330800,-243
     ;;&
   coast | all)
-    # Round Cape Flattery on the real coast (land and NODATA), README's routed request.
-    snapshot coast "$REPO/data/e_juan_de_fuca_coast_179x106.asc" 424200,5346300,-100 363200,5333300,-50 \
-      5 4.71 1.05 _clearance:=20 _levels:=31
+    # launch/demo.launch on the Juan de Fuca coast (land and NODATA): the crossing, the obstacle
+    # cloud across it, the replan round the cloud; seen from the south, 6 times exaggerated.
+    snapshot coast 4.71 1.3 demo 6
     ;;
   steep | coast | all) ;;
   *) echo "usage: $0 [steep|coast|all]" >&2; exit 2 ;;

@@ -149,7 +149,9 @@ std_msgs::ColorRGBA landColour(double t) {
   return ramp(kLand, t);
 }
 
-std_msgs::ColorRGBA noDataColour() { return rgba(0.55, 0.55, 0.55); }
+// Dark grey, a little lighter than RViz's background (48, 48, 48): NODATA reads as "nothing
+// known here" without drawing the eye away from the water and the path.
+std_msgs::ColorRGBA noDataColour() { return rgba(0.27, 0.27, 0.29); }
 
 int seabedStride(int ncols, int nrows, std::size_t maxTriangles) {
   const auto triangles = [&](long long s) {
@@ -222,7 +224,7 @@ visualization_msgs::Marker legend(const std::string& text, const LatticeGeometry
       blankMarker(view, "legend", visualization_msgs::Marker::TEXT_VIEW_FACING);
   const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
   const Vec3 extent = hi - lo;
-  const double height = std::max(extent.x(), extent.y()) / 40;
+  const double height = std::max(extent.x(), extent.y()) / 34;
   const Vec3 at((lo.x() + hi.x()) / 2, hi.y(), hi.z());
   m.pose.position = view.place(at);
   m.pose.position.z += 2 * height;
@@ -305,17 +307,38 @@ std::string exaggerationText(double e) {
   return buf;
 }
 
+}  // namespace
+
+std::string seabedLegend(const BathymetryGrid& grid, double exaggeration) {
+  const auto [shallow, deep] = depthRange(grid);
+  bool land = false, noData = false;
+  for (Eigen::Index c = 0; c < grid.elevation.size(); ++c) {
+    const double z = grid.elevation(c);
+    land = land || (std::isfinite(z) && z > 0);
+    noData = noData || !std::isfinite(z);
+  }
+  // Only what the mesh shows (no land or NODATA entry for a map without them), a line each.
+  std::string text;
+  if (std::isfinite(shallow))
+    text += "seabed depth " + metres(shallow) + " (light yellow) .. " + metres(deep) +
+            " (dark blue)\n";
+  if (land && noData)
+    text += "land green-brown, NODATA dark grey (at sea level)\n";
+  else if (land)
+    text += "land green-brown\n";
+  else if (noData)
+    text += "NODATA dark grey (at sea level)\n";
+  return text + exaggerationText(exaggeration);
+}
+
+namespace {
+
 visualization_msgs::MarkerArray bathymetryMarkers(const BathymetryMap& map,
                                                   const LatticeGeometry& g,
                                                   const MarkerView& view) {
   visualization_msgs::MarkerArray arr;
   arr.markers.push_back(seabedMesh(map.grid(), view));
-  const auto [shallow, deep] = depthRange(map.grid());
-  std::string text = "seabed depth ";
-  if (std::isfinite(shallow))
-    text += metres(shallow) + " (light yellow) .. " + metres(deep) + " (dark blue)";
-  text += "; land green-brown, NODATA grey; " + exaggerationText(view.exaggeration);
-  arr.markers.push_back(legend(text, g, view));
+  arr.markers.push_back(legend(seabedLegend(map.grid(), view.exaggeration), g, view));
   return arr;
 }
 

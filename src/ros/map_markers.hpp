@@ -15,6 +15,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "../map_sources.hpp"
@@ -58,11 +59,15 @@ int seabedStride(int ncols, int nrows, std::size_t maxTriangles = kMaxSeabedTria
 /// the slope of the exaggerated surface; quads with a NODATA corner are flat and grey at z = 0.
 visualization_msgs::Marker seabedMesh(const BathymetryGrid& grid, const MarkerView& view);
 
+/// The seabed legend's text: the depth range of the colour map, then land and NODATA only when
+/// the grid has them, then the exaggeration.
+std::string seabedLegend(const BathymetryGrid& grid, double exaggeration);
+
 /// The edges of the box the lattice's nodes span (± half a spacing), a LINE_LIST (ns "bounds").
 visualization_msgs::Marker latticeBox(const LatticeGeometry& g, const MarkerView& view);
 
-/// A text marker (ns "legend") above the lattice box's far corner that names the colour map's
-/// range, the land and NODATA colours and the exaggeration.
+/// A text marker (ns "legend") above the lattice box's far edge showing `text` (seabedLegend's
+/// for a bathymetry grid).
 visualization_msgs::Marker legend(const std::string& text, const LatticeGeometry& g,
                                   const MarkerView& view);
 

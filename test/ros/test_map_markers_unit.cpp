@@ -104,6 +104,26 @@ TEST(MapMarkers, VerticesAreLocalExaggeratedAndLandAndNodataHaveTheirOwnColours)
   EXPECT_GT(lum(iaco3d::ros1::depthColour(0.5)), lum(iaco3d::ros1::depthColour(1)));
 }
 
+TEST(MapMarkers, TheLegendNamesLandAndNodataOnlyWhenTheGridHasThem) {
+  using iaco3d::ros1::seabedLegend;
+  BathymetryGrid sea = slope(20, 20);
+  sea.elevation.block(0, 0, 3, 3).setConstant(-500);  // no NODATA block, no land: the open slope
+  const std::string open = seabedLegend(sea, 4);
+  EXPECT_NE(open.find("seabed depth 100 m (light yellow) .. 1000 m (dark blue)"), std::string::npos)
+      << open;
+  EXPECT_EQ(open.find("land"), std::string::npos) << open;
+  EXPECT_EQ(open.find("NODATA"), std::string::npos) << open;
+  EXPECT_NE(open.find("exaggeration x4"), std::string::npos) << open;
+  const std::string coast = seabedLegend(slope(20, 20, /*land*/ 3), 5);  // land and NODATA
+  EXPECT_NE(coast.find("land green-brown"), std::string::npos) << coast;
+  EXPECT_NE(coast.find("NODATA"), std::string::npos) << coast;
+  BathymetryGrid dry = slope(20, 20, /*land*/ 20);
+  dry.elevation.block(0, 0, 3, 3).setConstant(10);  // all land: no depth range to name
+  const std::string land = seabedLegend(dry, 1);
+  EXPECT_EQ(land.find("seabed depth"), std::string::npos) << land;
+  EXPECT_EQ(land.find("NODATA"), std::string::npos) << land;
+}
+
 TEST(MapMarkers, TheLatticeBoxAndThePathAreLocalAndExaggeratedLikeTheMesh) {
   iaco3d::LatticeGeometry lg;
   lg.origin = Vec3(300050, 5400050, -950);
