@@ -2,7 +2,8 @@
      config/iaco3d.rviz, and a scripted scenario (scripts/ros_demo.py): a crossing of the strait,
      an obstacle cloud dropped across the path (the planner replans round it, say why on ~status),
      then the way back. Frames as planner.launch: utm (the grid) -> map (local, RViz's fixed
-     frame).
+     frame). RViz's view is moved onto the whole map (ros_demo.py's rviz mode: config/iaco3d.rviz's
+     own view is for the 21 km shelf, and RViz clips beyond 100 km).
 
        roslaunch iaco3d demo.launch              # with RViz
        roslaunch iaco3d demo.launch rviz:=false  # headless (test/ros/demo.test)
@@ -15,8 +16,14 @@
   <include file="$(find iaco3d)/launch/planner.launch">
     <arg name="map_file" value="$(find iaco3d)/data/e_juan_de_fuca_coast_179x106.asc"/>
     <arg name="goal_topic" value="/iaco3d_planner/goal"/>
-    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rviz" value="false"/>
   </include>
+  <!-- RViz with config/iaco3d.rviz, its view moved onto the whole coast (ros_demo.py in its rviz mode):
+       the config's own view is for planner.launch's 21 km shelf -->
+  <node if="$(arg rviz)" pkg="iaco3d" type="ros_demo.py" name="demo_rviz"
+        args="--rviz $(find iaco3d)/config/iaco3d.rviz">
+    <param name="planner" value="/iaco3d_planner"/>
+  </node>
   <!-- after planner.launch's config, which sets it to 1: the coast is 179 km wide, 1.2 km deep -->
   <param name="iaco3d_planner/marker_exaggeration" value="$(arg marker_exaggeration)"/>
   <node pkg="iaco3d" type="ros_demo.py" name="demo_scenario" output="screen">

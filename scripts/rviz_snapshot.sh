@@ -71,6 +71,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 mode, start, goal, template, out = sys.argv[1:6]
 exaggeration, yaw, pitch = (float(v) for v in sys.argv[6:9])
 ready = sys.argv[9]
+sys.path.insert(0, sys.argv[10])
+import ros_demo  # noqa: E402 (scripts/)
 rospy.init_node("rviz_snapshot")
 status, plans = [], []
 rospy.Subscriber("/iaco3d_planner/status", DiagnosticStatus, status.append)
@@ -159,7 +161,8 @@ if before is not None:
 t = Marker()
 t.header.frame_id, t.ns, t.id, t.type = frame, "path_legend", 0, Marker.TEXT_VIEW_FACING
 t.pose.orientation.w = 1
-t.pose.position = Point((lo[0] + hi[0]) / 2, lo[1] - 1.5 * legend.scale.z, lo[2])
+# (lines centred on the position: clear of the box by a line, at its bottom, never behind the mesh)
+t.pose.position = Point((lo[0] + hi[0]) / 2, lo[1] - (len(lines) / 2 + 1) * legend.scale.z, lo[2])
 t.scale.z = legend.scale.z
 t.color.r = t.color.g = t.color.b = t.color.a = 1.0
 t.text = "\n".join(lines)
@@ -167,83 +170,13 @@ arr.markers.append(t)
 pub = rospy.Publisher("/rviz_snapshot/markers", MarkerArray, queue_size=1, latch=True)
 pub.publish(arr)
 
-# The view: orbit about the box's centre at the given yaw and pitch. RViz's camera shows nothing
-# deeper than 100 km (Ogre's default far clip distance, which RViz 1.14 appears to keep): the
-# field of view is widened (45 deg first, up to 100) and then the pitch made steeper until the
-# distance that shows the whole box and both legends keeps every point within 90 km of depth.
-FAR_CLIP, ASPECT, MARGIN = 100000.0, 1248 / 708, 0.94
-centre = [(a + b) / 2 for a, b in zip(lo, hi)]
-pts = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-for mk in (legend, t):  # a text line: about half its height per character; centred on its position
-    rows = mk.text.split("\n")
-    half, tall = 0.5 * mk.scale.z * max(len(s) for s in rows) / 2, 0.6 * len(rows) * mk.scale.z
-    p = mk.pose.position
-    pts += [(p.x + sx * half, p.y + sy * tall, p.z + sz * tall)
-            for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
-
-
-def fits(distance, fov, pitch):
-    cp = math.cos(pitch)
-    eye = [centre[0] + distance * cp * math.cos(yaw), centre[1] + distance * cp * math.sin(yaw),
-           centre[2] + distance * math.sin(pitch)]
-    f = [(c - e) / distance for c, e in zip(centre, eye)]
-    n = math.hypot(f[0], f[1])
-    r = [f[1] / n, -f[0] / n, 0.0]  # forward x up
-    u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]]
-    th = math.tan(fov / 2)
-    deepest = 0.0
-    for p in pts:
-        d = [a - b for a, b in zip(p, eye)]
-        depth = sum(a * b for a, b in zip(d, f))
-        if depth <= 0:
-            return False, 0.0
-        x = sum(a * b for a, b in zip(d, r)) / (depth * th * ASPECT)
-        y = sum(a * b for a, b in zip(d, u)) / (depth * th)
-        if abs(x) > MARGIN or abs(y) > MARGIN:
-            return False, depth
-        deepest = max(deepest, depth)
-    return True, deepest
-
-
-def frame_view():
-    """(distance, field of view, pitch, deepest): the given pitch first, then steeper ones."""
-    for p in [pitch + 0.05 * n for n in range(40) if pitch + 0.05 * n <= 1.501]:
-        for fov in [math.radians(a) for a in range(45, 101, 5)]:
-            near, far = 1.0, 10 * FAR_CLIP
-            if not fits(far, fov, p)[0]:
-                continue
-            for _ in range(60):
-                mid = (near + far) / 2
-                near, far = (near, mid) if fits(mid, fov, p)[0] else (mid, far)
-            ok, deepest = fits(far, fov, p)
-            if ok and deepest < 0.9 * FAR_CLIP:
-                return far, fov, p, deepest
-    sys.exit("no view up to 100 deg and a pitch of 1.5 shows the whole map within the far clip")
-
-
-distance, fov, pitch, deepest = frame_view()
+# The view (scripts/ros_demo.py's, as demo.launch's RViz gets it): the whole box and both legends
+# inside RViz's far clip, in the 1248 x 708 view of a 1280 x 800 screen without panels.
+distance, fov, pitch, deepest = ros_demo.frame_view(lo, hi, (legend, t), yaw, pitch, 1248 / 708)
 print("view: distance %.0f m, field of view %.0f deg, pitch %.2f, deepest point %.0f m"
       % (distance, math.degrees(fov), pitch, deepest))
-view = """    Current:
-      Class: rviz/Orbit
-      Distance: %g
-      Field of View: %g
-      Focal Point:
-        X: %g
-        Y: %g
-        Z: %g
-      Focal Shape Fixed Size: true
-      Focal Shape Size: 0.05
-      Invert Z Axis: false
-      Name: Current View
-      Near Clip Distance: %g
-      Pitch: %g
-      Target Frame: <Fixed Frame>
-      Yaw: %g
-    Saved: ~
-""" % (distance, fov, centre[0], centre[1], centre[2], distance / 1000, pitch, yaw)
-text = open(template).read()
-text = re.sub(r"    Current:\n(?:      .*\n|        .*\n)*    Saved: ~\n", view, text)
+centre = [(a + b) / 2 for a, b in zip(lo, hi)]
+text = ros_demo.with_view(open(template).read(), centre, distance, fov, pitch, yaw)
 if os.environ.get("IACO3D_SNAPSHOT_PANELS") != "1":  # the 3D view alone (=1: keep the panels)
     text = re.sub(r"Panels:\n(?:  .*\n)*", "Panels: []\n", text, count=1)
 if exaggeration != 1:  # ~plan is true to scale: it would lie below the exaggerated markers
@@ -299,7 +232,8 @@ snapshot() {
   # by this process, which keeps running until the picture is taken).
   rm -f "$TMP/ready"
   start_bg "$TMP/scene_$name.log" timeout 400 $PY "$TMP/scene.py" "$mode" "$start" "$goal" \
-    "$REPO/config/iaco3d.rviz" "$TMP/view.rviz" "$exaggeration" "$yaw" "$pitch" "$TMP/ready"
+    "$REPO/config/iaco3d.rviz" "$TMP/view.rviz" "$exaggeration" "$yaw" "$pitch" "$TMP/ready" \
+    "$REPO/scripts"
   local spid="${PIDS[-1]}"
   if ! timeout 300 bash -c "until [ -e '$TMP/ready' ]; do kill -0 $spid 2>/dev/null || exit 1; sleep 1; done"; then
     echo "rviz_snapshot.sh: $name: no plan or no view; its log, then the planner's:" >&2

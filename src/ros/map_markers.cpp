@@ -320,8 +320,8 @@ std::string seabedLegend(const BathymetryGrid& grid, double exaggeration) {
   // Only what the mesh shows (no land or NODATA entry for a map without them), a line each.
   std::string text;
   if (std::isfinite(shallow))
-    text += "seabed depth " + metres(shallow) + " (light yellow) .. " + metres(deep) +
-            " (dark blue)\n";
+    text +=
+        "seabed depth " + metres(shallow) + " (light yellow) .. " + metres(deep) + " (dark blue)\n";
   if (land && noData)
     text += "land green-brown, NODATA dark grey (at sea level)\n";
   else if (land)
