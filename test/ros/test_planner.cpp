@@ -749,7 +749,8 @@ TEST_F(Planner, ThePathEndsAtTheGoalPoseWithinThePitchLimit) {
   if (cfg_.refine.limitsPitch()) {
     const Vec3 a = vec(p.poses[p.poses.size() - 2].pose.position);
     const Vec3 b = vec(p.poses.back().pose.position);
-    EXPECT_LE(std::abs(iaco3d::pitchDeg(a, b)), cfg_.refine.max_pitch_deg + 1e-6) << "a steep last join";
+    EXPECT_LE(std::abs(iaco3d::pitchDeg(a, b)), cfg_.refine.max_pitch_deg + 1e-6)
+        << "a steep last join";
   }
   expectValidPath(p, *map_, q);  // the last pose faces as the goal
 }
