@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "fixtures.hpp"
 #include "special_files.hpp"
 
@@ -16,31 +17,6 @@ namespace iaco3d::test {
 namespace {
 
 using Json = nlohmann::json;
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// Runs iaco3d_plan with `args` (a shell-quoted string); returns exit code, stdout, stderr.
-CliRun cli(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
-  const std::string cmd =
-      "'" + std::string(IACO3D_PLAN_EXE) + "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
 
 const std::string kMap = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") + "'";
 const std::string kEnds = " --start-index 0,10,5 --goal-index 20,4,6";

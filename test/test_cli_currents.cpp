@@ -9,32 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "fixtures.hpp"
 
 namespace iaco3d::test {
 namespace {
 
 using Json = nlohmann::json;
-
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Outcome plan(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.path("stdout.txt"), err = dir.path("stderr.txt");
-  const int status = std::system(
-      ("'" + std::string(IACO3D_PLAN_EXE) + "' " + args + " > '" + out + "' 2> '" + err + "'")
-          .c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(out), readText(err)};
-}
 
 const std::string kShelf = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") +
                            "' --start-index 0,10,5 --goal-index 20,4,6 --iterations 20";
@@ -45,9 +26,9 @@ std::string currents(const char* file) {
 TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
   const TempDir dir("cli_currents");
   const std::string json = dir.path("out.json");
-  const Outcome r = plan(dir, kShelf + currents("shelf_jet.nc") + " --json '" + json + "'");
+  const CliRun r = cli(dir, kShelf + currents("shelf_jet.nc") + " --json '" + json + "'");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  const Json doc = Json::parse(readText(json));
+  const Json doc = Json::parse(slurp(json));
   ASSERT_TRUE(doc["optimum_travel_time_s"].is_number()) << doc.dump(1);
   const double fastest = doc["optimum_travel_time_s"],
                shortest = doc["shortest_path_travel_time_s"];
@@ -62,8 +43,8 @@ TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
   EXPECT_NE(r.out.find("time saved"), std::string::npos) << r.out;
   // the request itself is unchanged by --currents
   const std::string plain = dir.path("plain.json");
-  ASSERT_EQ(plan(dir, kShelf + " --json '" + plain + "'").code, 0);
-  const Json p = Json::parse(readText(plain));
+  ASSERT_EQ(cli(dir, kShelf + " --json '" + plain + "'").code, 0);
+  const Json p = Json::parse(slurp(plain));
   EXPECT_FALSE(p.contains("currents"));
   EXPECT_FALSE(p.contains("optimum_travel_time_s"));
   EXPECT_EQ(p["optimum_length_m"], doc["optimum_length_m"]);
@@ -75,12 +56,12 @@ TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
 TEST(CliCurrents, EnergyAndAStrongerVehicle) {
   const TempDir dir("cli_currents");
   const std::string json = dir.path("out.json");
-  const Outcome r = plan(
+  const CliRun r = cli(
       dir, kShelf + currents("shelf_jet.nc") +
                " --objective energy --speed-mps 2 --window-lateral 1 --window-vertical 1 --json '" +
                json + "'");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  const Json doc = Json::parse(readText(json));
+  const Json doc = Json::parse(slurp(json));
   EXPECT_EQ(doc["currents"]["objective"], "energy");
   EXPECT_TRUE(doc["currents"]["optimum_energy_j"].is_number());
   EXPECT_LE(doc["currents"]["optimum_energy_j"].get<double>(),
@@ -105,12 +86,12 @@ TEST(CliCurrents, EachBadCurrentsInputExitsTwoNamingIt) {
       {"missing.nc", "", "cannot open currents file"},
   };
   for (const auto& c : cases) {
-    const Outcome r = plan(dir, kShelf + currents(c.file) + c.extra);
+    const CliRun r = cli(dir, kShelf + currents(c.file) + c.extra);
     EXPECT_EQ(r.code, 2) << c.file << c.extra << "\n" << r.out << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.file << ": " << r.err;
   }
   // outside = zero: still water beyond the small field, planned
-  EXPECT_EQ(plan(dir, kShelf + currents("projected_xy.nc") + " --currents-outside zero").code, 0);
+  EXPECT_EQ(cli(dir, kShelf + currents("projected_xy.nc") + " --currents-outside zero").code, 0);
 }
 
 }  // namespace
