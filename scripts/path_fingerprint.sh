@@ -24,6 +24,8 @@ cases=(
   "--map $F --start-index 10,10,5 --goal-index 10,10,9 --runs 3 --algorithm optimal"
   "--map $S --start-index 0,17,4 --goal-index 20,4,8 --runs 4 --threads 1"
   "--map $S --start-index 0,17,4 --goal-index 20,4,8 --runs 4 --threads 2 --fitness refined"
+  "--map $F --start-index 0,10,5 --goal-index 20,4,6 --algorithm optimal --currents test/data/currents/shelf_jet.nc"
+  "--map $F --start-index 0,10,5 --goal-index 20,4,6 --runs 4 --currents test/data/currents/shelf_jet.nc"
 )
 for spec in "$F 0,10,5 20,4,6" "$S 0,18,5 20,16,8" "$S 0,17,4 20,4,8" "$F 20,3,5 0,17,6"; do
   set -- $spec

@@ -131,6 +131,151 @@ inline double segmentBoxDist2(const Vec3& a, const Vec3& b, const Box3& box) {
   return best;
 }
 
+/// The error of a damaged or refused octree file: names the file and the fault.
+inline MapError octreeError(const std::string& path, const std::string& what) {
+  return MapError("octree file '" + path + "': " + what);
+}
+
+// Header lines (the magic line, comments) and tokens (keywords, values) are bounded, so a
+// file with no newline or whitespace (e.g. /dev/zero behind a link) is refused, never slurped.
+constexpr std::size_t kMaxOctreeHeaderLine = 4096, kMaxOctreeToken = 64;
+
+/// What an OctoMap header declares: the tree type, the resolution [m] and the node count.
+struct OctreeHeader {
+  std::string id;
+  double res = NAN;
+  long long size = -1;
+};
+
+/// Reads an OctoMap header's bounded lines, tokens and numbers from `in`.
+struct OctreeHeaderReader {
+  std::istream& in;
+  const std::string& path;
+
+  MapError fail(const std::string& what) const { return octreeError(path, what); }
+  void line(std::string& out) {
+    if (readLine(in, out, kMaxOctreeHeaderLine) == BoundedRead::kTooLong)
+      throw fail("a header line is longer than " + detail::str(kMaxOctreeHeaderLine) +
+                 " characters (damaged or not an OctoMap file)");
+  }
+  bool next(std::string& out) {
+    const BoundedRead r = readToken(in, out, kMaxOctreeToken);
+    if (r == BoundedRead::kTooLong)
+      throw fail("a header token is longer than " + detail::str(kMaxOctreeToken) +
+                 " characters ('" + detail::printable(out, 40) + "...')");
+    return r == BoundedRead::kOk;
+  }
+  /// A value: one bounded token, all of it a number (strtoll / strtod), else failbit.
+  template <class T>
+  void number(T& value) {
+    std::string v;
+    if (!next(v)) return;
+    char* end = nullptr;
+    errno = 0;
+    if constexpr (std::is_integral_v<T>)
+      value = std::strtoll(v.c_str(), &end, 10);
+    else
+      value = std::strtod(v.c_str(), &end);
+    if (end == v.c_str() || *end != '\0' || errno == ERANGE) in.setstate(std::ios::failbit);
+  }
+};
+
+/// The first line must start with OctoMap's magic for the format (.bt binary, .ot full).
+inline void readOctreeMagic(OctreeHeaderReader& r, bool binary) {
+  const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  std::string text;
+  r.line(text);
+  if (text.compare(0, magic.size(), magic) != 0)
+    throw r.fail(std::string("not an OctoMap ") + (binary ? ".bt" : ".ot") +
+                 " file: the first line must start with \"" + magic + "\"");
+}
+
+/// The keywords up to and including the 'data' line (comments skipped); any other keyword or a
+/// keyword without a valid value is refused.
+inline OctreeHeader readOctreeKeywords(OctreeHeaderReader& r) {
+  OctreeHeader h;
+  std::string token, text;
+  bool data = false;
+  while (!data && r.next(token)) {
+    if (token[0] == '#') {
+      r.line(text);
+    } else if (token == "id") {
+      if (!r.next(h.id)) r.in.setstate(std::ios::failbit);
+    } else if (token == "size") {
+      r.number(h.size);
+    } else if (token == "res") {
+      r.number(h.res);
+    } else if (token == "data") {
+      r.line(text);
+      data = true;
+    } else {
+      throw r.fail("unknown header keyword '" + detail::printable(token) + "'");
+    }
+    if (!r.in) throw r.fail("header keyword '" + detail::printable(token) + "' has no valid value");
+  }
+  if (!data) throw r.fail("the header has no 'data' line");
+  return h;
+}
+
+/// An occupancy tree (OcTree) with a finite resolution > 0 and at least one node.
+inline void checkOctreeHeader(const OctreeHeader& h, const std::string& path) {
+  if (h.id != "OcTree")
+    throw octreeError(path, "holds a tree of type '" + detail::printable(h.id) +
+                                "'; iaco3d reads OcTree (occupancy) files only");
+  if (!(h.res > 0) || !std::isfinite(h.res))
+    throw octreeError(path, "resolution " + detail::str(h.res) + " must be a finite number > 0 m");
+  if (h.size < 0) throw octreeError(path, "the header has no valid 'size'");
+  if (h.size == 0)
+    throw octreeError(path, "the tree is empty (size 0): it holds no free or occupied voxel");
+}
+
+/// Walks an OctoMap node structure without building anything and counts the nodes; depth 0 is
+/// the root, 16 the finest.
+struct OctreeNodeWalker {
+  std::istream& in;
+  bool binary;
+  const std::string& path;
+  long long nodes = 0;
+
+  /// A binary node: 2 bits per child (0 unknown, 1 free, 2 occupied, 3 inner); returns the
+  /// inner children as bits.
+  unsigned binaryChildren(int depth) {
+    unsigned char c[2];
+    if (!in.read(reinterpret_cast<char*>(c), 2)) throw octreeError(path, "truncated node data");
+    unsigned children = 0;  // bit i: child i is a node whose data follows
+    for (int i = 0; i < 8; ++i) {
+      const unsigned bits = (c[i / 4] >> (2 * (i % 4))) & 3u;
+      if (bits == 3)
+        children |= 1u << i;  // an inner node
+      else if (bits != 0)
+        ++nodes;  // a free (1) or occupied (2) leaf
+    }
+    if (children && depth + 1 >= 16)
+      throw octreeError(path,
+                        "an inner node lies at depth 16, below the finest level (damaged data)");
+    return children;
+  }
+  /// A full node: a finite occupancy value and a byte of children.
+  unsigned fullChildren(int depth) {
+    float value;
+    unsigned char c;
+    if (!in.read(reinterpret_cast<char*>(&value), sizeof value) ||
+        !in.read(reinterpret_cast<char*>(&c), 1))
+      throw octreeError(path, "truncated node data");
+    if (!std::isfinite(value)) throw octreeError(path, "a node has a non-finite occupancy value");
+    const unsigned children = c;
+    if (children && depth >= 16)
+      throw octreeError(path, "a node lies deeper than the 16 levels of an OcTree (damaged data)");
+    return children;
+  }
+  void node(int depth) {
+    ++nodes;
+    const unsigned children = binary ? binaryChildren(depth) : fullChildren(depth);
+    for (int i = 0; i < 8; ++i)
+      if (children & (1u << i)) node(depth + 1);
+  }
+};
+
 /// Checks an OctoMap file (.bt or .ot) before OctoMap parses it: header, tree type, resolution,
 /// node structure (no node below depth 16, no truncation, node count as declared, finite
 /// occupancies). OctoMap's own readers trust the data and recurse without a depth limit, so a
@@ -141,118 +286,15 @@ inline void checkOctreeFile(const std::string& path, bool binary) {
   requireRegularFile(path, "octree file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MapError("cannot open octree file '" + path + "'");
-  auto fail = [&](const std::string& what) {
-    return MapError("octree file '" + path + "': " + what);
-  };
-  // Header lines (the magic line, comments) and tokens (keywords, values) are bounded, so a
-  // file with no newline or whitespace (e.g. /dev/zero behind a link) is refused, never slurped.
-  constexpr std::size_t kMaxOctreeHeaderLine = 4096, kMaxOctreeToken = 64;
-  auto line = [&](std::string& out) {
-    if (readLine(in, out, kMaxOctreeHeaderLine) == BoundedRead::kTooLong)
-      throw fail("a header line is longer than " + detail::str(kMaxOctreeHeaderLine) +
-                 " characters (damaged or not an OctoMap file)");
-  };
-  auto next = [&](std::string& out) {
-    const BoundedRead r = readToken(in, out, kMaxOctreeToken);
-    if (r == BoundedRead::kTooLong)
-      throw fail("a header token is longer than " + detail::str(kMaxOctreeToken) +
-                 " characters ('" + detail::printable(out, 40) + "...')");
-    return r == BoundedRead::kOk;
-  };
-  const std::string magic = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
-  std::string text;
-  line(text);
-  if (text.compare(0, magic.size(), magic) != 0)
-    throw fail(std::string("not an OctoMap ") + (binary ? ".bt" : ".ot") +
-               " file: the first line must start with \"" + magic + "\"");
-  std::string id, token;
-  double res = NAN;
-  long long size = -1;
-  bool data = false;
-  // A value: one bounded token, all of it a number (strtoll / strtod), else failbit.
-  auto number = [&](auto& value) {
-    std::string v;
-    if (!next(v)) return;
-    char* end = nullptr;
-    errno = 0;
-    if constexpr (std::is_integral_v<std::decay_t<decltype(value)>>)
-      value = std::strtoll(v.c_str(), &end, 10);
-    else
-      value = std::strtod(v.c_str(), &end);
-    if (end == v.c_str() || *end != '\0' || errno == ERANGE) in.setstate(std::ios::failbit);
-  };
-  while (!data && next(token)) {
-    if (token[0] == '#') {
-      line(text);
-    } else if (token == "id") {
-      if (!next(id)) in.setstate(std::ios::failbit);
-    } else if (token == "size") {
-      number(size);
-    } else if (token == "res") {
-      number(res);
-    } else if (token == "data") {
-      line(text);
-      data = true;
-    } else {
-      throw fail("unknown header keyword '" + detail::printable(token) + "'");
-    }
-    if (!in) throw fail("header keyword '" + detail::printable(token) + "' has no valid value");
-  }
-  if (!data) throw fail("the header has no 'data' line");
-  if (id != "OcTree")
-    throw fail("holds a tree of type '" + detail::printable(id) +
-               "'; iaco3d reads OcTree (occupancy) files only");
-  if (!(res > 0) || !std::isfinite(res))
-    throw fail("resolution " + detail::str(res) + " must be a finite number > 0 m");
-  if (size < 0) throw fail("the header has no valid 'size'");
-  if (size == 0) throw fail("the tree is empty (size 0): it holds no free or occupied voxel");
-  // Walks the node structure without building anything; depth 0 is the root, 16 the finest.
-  struct Walker {
-    std::istream& in;
-    bool binary;
-    MapError (*fail)(const std::string& path, const std::string& what);
-    const std::string& path;
-    long long nodes = 0;
-    void node(int depth) {
-      ++nodes;
-      unsigned children = 0;  // bit i: child i is a node whose data follows
-      if (binary) {
-        unsigned char c[2];
-        if (!in.read(reinterpret_cast<char*>(c), 2)) throw fail(path, "truncated node data");
-        for (int i = 0; i < 8; ++i) {
-          const unsigned bits = (c[i / 4] >> (2 * (i % 4))) & 3u;
-          if (bits == 3)
-            children |= 1u << i;  // an inner node
-          else if (bits != 0)
-            ++nodes;  // a free (1) or occupied (2) leaf
-        }
-        if (children && depth + 1 >= 16)
-          throw fail(path, "an inner node lies at depth 16, below the finest level (damaged data)");
-      } else {
-        float value;
-        unsigned char c;
-        if (!in.read(reinterpret_cast<char*>(&value), sizeof value) ||
-            !in.read(reinterpret_cast<char*>(&c), 1))
-          throw fail(path, "truncated node data");
-        if (!std::isfinite(value)) throw fail(path, "a node has a non-finite occupancy value");
-        children = c;
-        if (children && depth >= 16)
-          throw fail(path, "a node lies deeper than the 16 levels of an OcTree (damaged data)");
-      }
-      for (int i = 0; i < 8; ++i)
-        if (children & (1u << i)) node(depth + 1);
-    }
-  };
-  Walker walker{in, binary,
-                [](const std::string& p, const std::string& what) {
-                  return MapError("octree file '" + p + "': " + what);
-                },
-                path};
+  OctreeHeaderReader reader{in, path};
+  readOctreeMagic(reader, binary);
+  const OctreeHeader header = readOctreeKeywords(reader);
+  checkOctreeHeader(header, path);
+  OctreeNodeWalker walker{in, binary, path};
   walker.node(0);
-  const long long nodes = walker.nodes;
-  if (nodes != size)
-    throw fail("the header declares " + detail::str(size) + " nodes but the data holds " +
-               detail::str(nodes));
+  if (walker.nodes != header.size)
+    throw octreeError(path, "the header declares " + detail::str(header.size) +
+                                " nodes but the data holds " + detail::str(walker.nodes));
 }
 
 }  // namespace detail
