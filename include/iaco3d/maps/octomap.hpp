@@ -509,62 +509,17 @@ class OctomapMap {
   /// clearance.
   Lattice lattice(const LatticeGeometry& g) const {
     g.validate();
-    FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
-    for (int k = 0; k < g.shape[2]; ++k)
-      for (int j = 0; j < g.shape[1]; ++j)
-        for (int i = 0; i < g.shape[0]; ++i)
-          f(i, j, k) = bounds_.contains(g.position(Index3(i, j, k))) ? 1 : 0;
-    // Node coordinates along each axis, exactly as g.position() gives them.
-    std::array<std::vector<double>, 3> coord;
-    for (int a = 0; a < 3; ++a) {
-      coord[a].resize(std::size_t(g.shape[a]));
-      for (int n = 0; n < g.shape[a]; ++n) {
-        Index3 idx = Index3::Zero();
-        idx[a] = n;
-        coord[a][std::size_t(n)] = g.position(idx)[a];
-      }
-    }
-    const Vec3 first = g.position(Index3::Zero()), last = g.position(g.shape - 1);
-    const Box3 reach = around(first, last);
-    const double c = clearance(), cc = c2();
-    // Squared distances well away from cc are decided from per-axis terms; those within a
-    // relative 1e-9 of it by the very test isFree() uses, so the two agree bit for bit.
-    const double ccLo = cc * (1 - 1e-9), ccHi = cc * (1 + 1e-9);
+    FeasibilityTensor f = nodesInsideBounds(g);
+    const std::array<std::vector<double>, 3> coord = nodeCoordinates(g);
+    const Box3 reach = around(g.position(Index3::Zero()), g.position(g.shape - 1));
     std::array<std::vector<double>, 3> d2;  // per-axis squared distances, reused
     descend(
         reach, [&](const Box3& cell) { return cell.overlaps(reach); },
         [&](const Box3& cell, Occupancy o) {
           Box3 ob;
-          if (!obstacle(cell, o, ob)) return;
           Index3 lo, hi;
-          for (int a = 0; a < 3; ++a) {
-            const double l = (ob.min[a] - c - g.origin[a]) / g.spacing[a];
-            const double h = (ob.max[a] + c - g.origin[a]) / g.spacing[a];
-            lo[a] = int(std::max(0.0, std::ceil(l) - 1));
-            hi[a] = int(std::min(double(g.shape[a] - 1), std::floor(h) + 1));
-            if (hi[a] < lo[a]) return;
-            d2[a].resize(std::size_t(hi[a] - lo[a] + 1));
-            for (int n = lo[a]; n <= hi[a]; ++n) {
-              const double x = coord[a][std::size_t(n)];
-              const double d = std::max({ob.min[a] - x, 0.0, x - ob.max[a]});
-              d2[a][std::size_t(n - lo[a])] = d * d;
-            }
-          }
-          for (int k = lo[2]; k <= hi[2]; ++k)
-            for (int j = lo[1]; j <= hi[1]; ++j) {
-              const double yz = d2[1][std::size_t(j - lo[1])] + d2[2][std::size_t(k - lo[2])];
-              if (yz > 0 && yz > ccHi) continue;  // the whole row keeps the clearance
-              for (int i = lo[0]; i <= hi[0]; ++i) {
-                std::uint8_t& v = f(i, j, k);
-                if (!v) continue;
-                const double dd = yz + d2[0][std::size_t(i - lo[0])];
-                if (dd == 0 || dd < ccLo)
-                  v = 0;
-                else if (dd <= ccHi &&
-                         blocks(detail::pointBoxDist2(g.position(Index3(i, j, k)), ob)))
-                  v = 0;
-              }
-            }
+          if (obstacle(cell, o, ob) && nodesNearObstacle(g, coord, ob, lo, hi, d2))
+            clearNodesNearObstacle(g, ob, lo, hi, d2, f);
         });
     return Lattice(g, std::move(f));
   }
@@ -688,6 +643,74 @@ class OctomapMap {
   double c2() const { return opts_.clearance * opts_.clearance; }
   /// An obstacle at squared distance d2 blocks: touching it, or closer than the clearance.
   bool blocks(double d2) const { return d2 <= 0 || d2 < c2(); }
+
+  // --- lattice(): feasibility from the obstacles ------------------------------------------------
+  /// 1 at the nodes of `g` inside the bounds, 0 elsewhere.
+  FeasibilityTensor nodesInsideBounds(const LatticeGeometry& g) const {
+    FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
+    for (int k = 0; k < g.shape[2]; ++k)
+      for (int j = 0; j < g.shape[1]; ++j)
+        for (int i = 0; i < g.shape[0]; ++i)
+          f(i, j, k) = bounds_.contains(g.position(Index3(i, j, k))) ? 1 : 0;
+    return f;
+  }
+  /// Node coordinates along each axis, exactly as g.position() gives them.
+  static std::array<std::vector<double>, 3> nodeCoordinates(const LatticeGeometry& g) {
+    std::array<std::vector<double>, 3> coord;
+    for (int a = 0; a < 3; ++a) {
+      coord[a].resize(std::size_t(g.shape[a]));
+      for (int n = 0; n < g.shape[a]; ++n) {
+        Index3 idx = Index3::Zero();
+        idx[a] = n;
+        coord[a][std::size_t(n)] = g.position(idx)[a];
+      }
+    }
+    return coord;
+  }
+  /// The index range lo..hi of the nodes that may lie within the clearance of obstacle `ob`
+  /// and, per axis, their squared distances to it (d2[a][n - lo[a]]); false when no node does.
+  bool nodesNearObstacle(const LatticeGeometry& g, const std::array<std::vector<double>, 3>& coord,
+                         const Box3& ob, Index3& lo, Index3& hi,
+                         std::array<std::vector<double>, 3>& d2) const {
+    const double c = clearance();
+    for (int a = 0; a < 3; ++a) {
+      const double l = (ob.min[a] - c - g.origin[a]) / g.spacing[a];
+      const double h = (ob.max[a] + c - g.origin[a]) / g.spacing[a];
+      lo[a] = int(std::max(0.0, std::ceil(l) - 1));
+      hi[a] = int(std::min(double(g.shape[a] - 1), std::floor(h) + 1));
+      if (hi[a] < lo[a]) return false;
+      d2[a].resize(std::size_t(hi[a] - lo[a] + 1));
+      for (int n = lo[a]; n <= hi[a]; ++n) {
+        const double x = coord[a][std::size_t(n)];
+        const double d = std::max({ob.min[a] - x, 0.0, x - ob.max[a]});
+        d2[a][std::size_t(n - lo[a])] = d * d;
+      }
+    }
+    return true;
+  }
+  /// Marks infeasible the nodes in lo..hi closer to obstacle `ob` than the clearance. Squared
+  /// distances well away from cc are decided from the per-axis terms d2; those within a relative
+  /// 1e-9 of it by the very test isFree() uses, so the two agree bit for bit.
+  void clearNodesNearObstacle(const LatticeGeometry& g, const Box3& ob, const Index3& lo,
+                              const Index3& hi, const std::array<std::vector<double>, 3>& d2,
+                              FeasibilityTensor& f) const {
+    const double cc = c2();
+    const double ccLo = cc * (1 - 1e-9), ccHi = cc * (1 + 1e-9);
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const double yz = d2[1][std::size_t(j - lo[1])] + d2[2][std::size_t(k - lo[2])];
+        if (yz > 0 && yz > ccHi) continue;  // the whole row keeps the clearance
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          std::uint8_t& v = f(i, j, k);
+          if (!v) continue;
+          const double dd = yz + d2[0][std::size_t(i - lo[0])];
+          if (dd == 0 || dd < ccLo)
+            v = 0;
+          else if (dd <= ccHi && blocks(detail::pointBoxDist2(g.position(Index3(i, j, k)), ob)))
+            v = 0;
+        }
+      }
+  }
   std::string range(int a) const {
     return detail::str(bounds_.min[a]) + " .. " + detail::str(bounds_.max[a]);
   }
