@@ -119,21 +119,13 @@ void diagnoseNoRoute(GlobalRoute& r, const Lattice& lattice, const Map& map,
 
 }  // namespace detail
 
-/// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
-/// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
-/// the result is kTimedOut (or kCancelled) with no route.
-/// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
-/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
-///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
+namespace detail {
+
+/// Refuses an endpoint outside the lattice or infeasible (naming why) and a lattice larger than
+/// kMaxRouteNodes.
 template <class Map>
-GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
-                      const Index3& goal, bool edgeCheck = true,
-                      const Termination& stop = Termination(),
-                      double maxChecks = std::numeric_limits<double>::infinity()) {
-  static_assert(IsMap<Map>::value,
-                "iaco3d::findRoute: the map type needs isFree(Vec3), "
-                "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
-  const auto t0 = std::chrono::steady_clock::now();
+void checkRouteRequest(const Lattice& lattice, const Map& map, const Index3& start,
+                       const Index3& goal) {
   const LatticeGeometry& g = lattice.geometry();
   for (const auto& [n, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
     if (!lattice.contains(n))
@@ -152,65 +144,113 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
                        " lattice nodes exceeds "
                        "its limit of " +
                        detail::str(kMaxRouteNodes) + " (use a coarser spacing)");
+}
+
+/// The A* state per lattice node: cost [m] from the start, parent, 0 new / 1 open / 2 closed;
+/// and the open queue of (f, id), ties towards the lower id.
+struct RouteSearchState {
+  using Entry = std::pair<double, long long>;
+  std::vector<double> cost;
+  std::vector<std::int64_t> parent;
+  std::vector<std::uint8_t> state;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+
+  explicit RouteSearchState(std::size_t n)
+      : cost(n, std::numeric_limits<double>::infinity()), parent(n, -1), state(n, 0) {}
+};
+
+/// Relaxes the 26 edges out of the expanded node `id` (at `pa`): a feasible, not closed
+/// neighbour whose cost falls and whose segment is free (with edgeCheck) is opened with
+/// f = cost + |pb − goal|. Throws once more than maxChecks segment checks are needed.
+template <class Map>
+inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const Map& map,
+                            const Neighbourhood& nb, long long id, const Vec3& pg, bool edgeCheck,
+                            double& checks, double maxChecks, long long expanded) {
+  const LatticeGeometry& g = lattice.geometry();
+  const Index3 a = fromLinearId(g, id);
+  const Vec3 pa = lattice.position(a);
+  for (int m = 0; m < 26; ++m) {
+    const Index3 b = a + nb.offset[m];
+    if (!lattice.feasible(b)) continue;
+    const long long bid = id + nb.delta[m];
+    const double c = s.cost[std::size_t(id)] + nb.length[m];
+    if (s.state[std::size_t(bid)] == 2 || c >= s.cost[std::size_t(bid)]) continue;
+    const Vec3 pb = lattice.position(b);
+    if (edgeCheck && ++checks > maxChecks)
+      throw InvalidInput(
+          "the route search needs more than search.max_edge_checks = " + detail::str(maxChecks) +
+          " segment checks (" + detail::str(expanded) + " of " + detail::str(g.size()) +
+          " nodes expanded): a coarser lattice or a larger "
+          "search.max_edge_checks");
+    if (edgeCheck && !map.isSegmentFree(pa, pb)) continue;
+    s.cost[std::size_t(bid)] = c;
+    s.parent[std::size_t(bid)] = id;
+    s.state[std::size_t(bid)] = 1;
+    s.open.push({c + (pb - pg).norm(), bid});
+  }
+}
+
+/// The route to the expanded goal `gid`, read back along the parents.
+inline void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearchState& s,
+                       long long gid) {
+  for (long long id = gid; id != -1; id = s.parent[std::size_t(id)])
+    r.indices.push_back(fromLinearId(lattice.geometry(), id));
+  std::reverse(r.indices.begin(), r.indices.end());
+  for (const Index3& n : r.indices) r.positions.push_back(lattice.position(n));
+  r.length_m = s.cost[std::size_t(gid)];
+  r.status = Status::kSuccess;
+}
+
+}  // namespace detail
+
+/// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
+/// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
+/// the result is kTimedOut (or kCancelled) with no route.
+/// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
+/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
+///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
+template <class Map>
+GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
+                      const Index3& goal, bool edgeCheck = true,
+                      const Termination& stop = Termination(),
+                      double maxChecks = std::numeric_limits<double>::infinity()) {
+  static_assert(IsMap<Map>::value,
+                "iaco3d::findRoute: the map type needs isFree(Vec3), "
+                "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto seconds = [t0] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  detail::checkRouteRequest(lattice, map, start, goal);
+  const LatticeGeometry& g = lattice.geometry();
   const detail::Neighbourhood nb(g);
-  const std::size_t N = std::size_t(g.size());
-  std::vector<double> cost(N, std::numeric_limits<double>::infinity());
-  std::vector<std::int64_t> parent(N, -1);
-  std::vector<std::uint8_t> state(N, 0);  // 0 new, 1 open, 2 closed
+  detail::RouteSearchState s(std::size_t(g.size()));
   const Vec3 pg = lattice.position(goal);
   const long long sid = detail::linearId(g, start), gid = detail::linearId(g, goal);
-  using Entry = std::pair<double, long long>;  // (f, id): ties towards the lower id
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  cost[std::size_t(sid)] = 0;
-  state[std::size_t(sid)] = 1;
-  open.push({(lattice.position(start) - pg).norm(), sid});
+  s.cost[std::size_t(sid)] = 0;
+  s.state[std::size_t(sid)] = 1;
+  s.open.push({(lattice.position(start) - pg).norm(), sid});
   GlobalRoute r;
   double checks = 0;
-  while (!open.empty()) {
-    const auto [f, id] = open.top();
-    open.pop();
-    if (state[std::size_t(id)] == 2) continue;  // a stale entry
-    state[std::size_t(id)] = 2;
+  while (!s.open.empty()) {
+    const long long id = s.open.top().second;
+    s.open.pop();
+    if (s.state[std::size_t(id)] == 2) continue;  // a stale entry
+    s.state[std::size_t(id)] = 2;
     if (id == gid) break;
     if ((++r.expanded & 1023) == 0 && stop()) {
       r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
       r.message = "the route search stopped before reaching the goal";
-      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.time_s = seconds();
       return r;
     }
-    const Index3 a = detail::fromLinearId(g, id);
-    const Vec3 pa = lattice.position(a);
-    for (int m = 0; m < 26; ++m) {
-      const Index3 b = a + nb.offset[m];
-      if (!lattice.feasible(b)) continue;
-      const long long bid = id + nb.delta[m];
-      const double c = cost[std::size_t(id)] + nb.length[m];
-      if (state[std::size_t(bid)] == 2 || c >= cost[std::size_t(bid)]) continue;
-      const Vec3 pb = lattice.position(b);
-      if (edgeCheck && ++checks > maxChecks)
-        throw InvalidInput(
-            "the route search needs more than search.max_edge_checks = " + detail::str(maxChecks) +
-            " segment checks (" + detail::str(r.expanded) + " of " + detail::str(g.size()) +
-            " nodes expanded): a coarser lattice or a larger "
-            "search.max_edge_checks");
-      if (edgeCheck && !map.isSegmentFree(pa, pb)) continue;
-      cost[std::size_t(bid)] = c;
-      parent[std::size_t(bid)] = id;
-      state[std::size_t(bid)] = 1;
-      open.push({c + (pb - pg).norm(), bid});
-    }
+    detail::relaxRouteEdges(s, lattice, map, nb, id, pg, edgeCheck, checks, maxChecks, r.expanded);
   }
-  if (state[std::size_t(gid)] != 2) {
-    detail::diagnoseNoRoute(r, lattice, map, state, goal);
-  } else {
-    for (long long id = gid; id != -1; id = parent[std::size_t(id)])
-      r.indices.push_back(detail::fromLinearId(g, id));
-    std::reverse(r.indices.begin(), r.indices.end());
-    for (const Index3& n : r.indices) r.positions.push_back(lattice.position(n));
-    r.length_m = cost[std::size_t(gid)];
-    r.status = Status::kSuccess;
-  }
-  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (s.state[std::size_t(gid)] != 2)
+    detail::diagnoseNoRoute(r, lattice, map, s.state, goal);
+  else
+    detail::traceRoute(r, lattice, s, gid);
+  r.time_s = seconds();
   return r;
 }
 
