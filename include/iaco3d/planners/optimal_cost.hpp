@@ -44,6 +44,88 @@ struct LabelPlanResult {
   long long infeasible_edges = 0;  ///< relaxations that returned inf (unholdable, unknown, ...)
 };
 
+namespace detail {
+
+/// False (with the status and why) when g cannot be searched: its build was stopped, or no
+/// lattice path joins start and goal under the move window.
+inline bool graphReadyForLabels(const SearchGraph& g, PlanResult& r) {
+  if (g.status() != Status::kSuccess) {
+    r.status = g.status();
+    r.message = "the search graph was not finished: the request was stopped while building it";
+    return false;
+  }
+  if (!g.reachable()) {
+    r.status = Status::kNoPath;
+    r.message = "no lattice path joins start and goal under the move window";
+    return false;
+  }
+  return true;
+}
+
+/// Relaxes every edge out of the plane whose first node is `first` into buf (by edge offset
+/// from the plane's first successor; inf where the tail has no label), on the graph's threads.
+template <class Relax>
+inline void relaxPlaneEdges(const SearchGraph& g, Relax& relax, const LargeVector<double>& label,
+                            int first, int plane, std::vector<double>& buf) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto& moves = g.moves();
+  const MoveIndex* base = g.successorsBegin(first);
+  const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
+  buf.assign(edges, inf);
+  parallelFor(
+      std::size_t(plane), g.options().threads,
+      [&](std::size_t l) {
+        const int a = first + int(l);
+        if (g.liveIndex(a) < 0) return;
+        const double la = label[std::size_t(g.liveIndex(a))];
+        if (la == inf) return;
+        for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
+          buf[std::size_t(e - base)] = relax(a, g.target(a, moves[*e]), la);
+      },
+      64);
+}
+
+/// Reduces the plane's relaxed edges in id order with a strict "<" (the lowest predecessor id
+/// wins a tie): label and prev of every head improved; counts the infeasible (inf) edges.
+inline void keepBestLabels(const SearchGraph& g, const std::vector<double>& buf, int first,
+                           int plane, LargeVector<double>& label, LargeVector<int>& prev,
+                           long long& infeasible) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto& moves = g.moves();
+  const MoveIndex* base = g.successorsBegin(first);
+  for (int a = first; a < first + plane; ++a) {
+    if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const double nb = buf[std::size_t(e - base)];
+      if (!(nb < inf)) {
+        ++infeasible;
+        continue;
+      }
+      const auto b = std::size_t(g.liveIndex(g.target(a, moves[*e])));
+      if (nb < label[b]) {
+        label[b] = nb;
+        prev[b] = a;
+      }
+    }
+  }
+}
+
+/// The path to the goal read back along prev, with its labels; status kSuccess.
+inline void traceLabelPath(LabelPlanResult& out, const SearchGraph& g,
+                           const LargeVector<double>& label, const LargeVector<int>& prev) {
+  PlanResult& r = out.plan;
+  std::vector<int> ids;
+  for (int n = g.goalId(); n != -1; n = prev[std::size_t(g.liveIndex(n))]) ids.push_back(n);
+  std::reverse(ids.begin(), ids.end());
+  assert(ids.front() == g.startId());
+  for (int id : ids) out.labels.push_back(label[std::size_t(g.liveIndex(id))]);
+  detail::setPath(r, g, ids);
+  r.status = Status::kSuccess;
+  r.history = {r.length_m};
+}
+
+}  // namespace detail
+
 /// The best start–goal path on g for the labels `relax` propagates from `start_label`; status
 /// kNoPath when no path has a finite label (or the graph's status when its build was stopped).
 template <class Relax>
@@ -52,56 +134,18 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
   LabelPlanResult out;
   PlanResult& r = out.plan;
   r.graph_time_s = g.buildTime();
-  if (g.status() != Status::kSuccess) {
-    r.status = g.status();
-    r.message = "the search graph was not finished: the request was stopped while building it";
-    return out;
-  }
-  if (!g.reachable()) {
-    r.status = Status::kNoPath;
-    r.message = "no lattice path joins start and goal under the move window";
-    return out;
-  }
+  if (!detail::graphReadyForLabels(g, r)) return out;
   const double inf = std::numeric_limits<double>::infinity();
   const auto L = std::size_t(g.liveNodeCount());
   LargeVector<double> label(L, inf);  // by live index
   LargeVector<int> prev(L, -1);
   label[std::size_t(g.liveIndex(g.startId()))] = start_label;
-  const auto& moves = g.moves();
   const int plane = g.nu() * g.nv();
   std::vector<double> buf;
   long long infeasible = 0;
-  for (int p = 0; p + 1 < g.planes(); ++p) {
-    const int first = p * plane;
-    const MoveIndex* base = g.successorsBegin(first);
-    const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
-    buf.assign(edges, inf);
-    parallelFor(
-        std::size_t(plane), g.options().threads,
-        [&](std::size_t l) {
-          const int a = first + int(l);
-          if (g.liveIndex(a) < 0) return;
-          const double la = label[std::size_t(g.liveIndex(a))];
-          if (la == inf) return;
-          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
-            buf[std::size_t(e - base)] = relax(a, g.target(a, moves[*e]), la);
-        },
-        64);
-    for (int a = first; a < first + plane; ++a) {
-      if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
-      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-        const double nb = buf[std::size_t(e - base)];
-        if (!(nb < inf)) {
-          ++infeasible;
-          continue;
-        }
-        const auto b = std::size_t(g.liveIndex(g.target(a, moves[*e])));
-        if (nb < label[b]) {
-          label[b] = nb;
-          prev[b] = a;
-        }
-      }
-    }
+  for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
+    detail::relaxPlaneEdges(g, relax, label, p * plane, plane, buf);
+    detail::keepBestLabels(g, buf, p * plane, plane, label, prev, infeasible);
   }
   out.infeasible_edges = infeasible;
   const double goal = label[std::size_t(g.liveIndex(g.goalId()))];
@@ -113,14 +157,7 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
         "against the current (or a current of no information)";
     return out;
   }
-  std::vector<int> ids;
-  for (int n = g.goalId(); n != -1; n = prev[std::size_t(g.liveIndex(n))]) ids.push_back(n);
-  std::reverse(ids.begin(), ids.end());
-  assert(ids.front() == g.startId());
-  for (int id : ids) out.labels.push_back(label[std::size_t(g.liveIndex(id))]);
-  detail::setPath(r, g, ids);
-  r.status = Status::kSuccess;
-  r.history = {r.length_m};
+  detail::traceLabelPath(out, g, label, prev);
   out.label = goal;
   return out;
 }
