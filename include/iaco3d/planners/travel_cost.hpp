@@ -196,29 +196,10 @@ class TravelCost {
     const Vec3 d = delta / L;
     const double tLo = L / (v + field_->maxSpeed());
     const double tolPerM = o_.time_tolerance * tLo / L;  // allowed error per metre
-    const double cell = field_->cellSize();
-    double h = std::min(L, std::isfinite(cell) ? 0.25 * cell : L);
-    if (!(h > 0)) h = L;
+    double h = firstStep(L);
     double l = 0, t = t0;
     // the integrand: dt/dl = 1 / s; NaN means a fault, recorded in r.fault
-    auto rate = [&](double at, double time) {
-      Vec3 c = field_->velocity(a + at * d, time);
-      if (!knownCurrent(c)) {
-        if (o_.unknown_current == UnknownCurrent::kZero) {
-          r.zeroed_unknown = true;
-          c = Vec3::Zero();
-        } else {
-          if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnknown;
-          return std::numeric_limits<double>::quiet_NaN();
-        }
-      }
-      const double s = groundSpeed(c, d, v);
-      if (std::isnan(s)) {
-        if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnholdable;
-        return std::numeric_limits<double>::quiet_NaN();
-      }
-      return 1 / s;
-    };
+    auto rate = [&](double at, double time) { return holdRate(r, a, d, v, at, time); };
     double k0 = rate(0, t);
     int tries = 0;
     while (l < L && r.feasible()) {
@@ -226,27 +207,12 @@ class TravelCost {
         r.fault = SegmentFault::kNotConverged;
         break;
       }
-      h = std::min(h, L - l);
-      const double whole = rk4(rate, l, t, h, k0);
-      const double half = rk4(rate, l, t, 0.5 * h, k0);
-      const double k1 = rate(l + 0.5 * h, t + half);
-      const double both = half + rk4(rate, l + 0.5 * h, t + half, 0.5 * h, k1);
-      if (!r.feasible()) break;
-      const double err = std::abs(both - whole) / 15;
-      const double allowed = tolPerM * h;
-      if (err <= allowed || h <= 1e-9 * L) {
-        t += both + (both - whole) / 15;
-        l = l + h >= L ? L : l + h;
-        r.error_s += err;
-        ++r.steps;
-        k0 = rate(l, t);
-      }
-      const double grow = err > 0 ? 0.9 * std::pow(allowed / err, 0.2) : 4.0;
-      h *= std::clamp(grow, 0.2, 4.0);
+      adaptiveStep(rate, r, L, tolPerM, l, t, h, k0);
     }
     if (!r.feasible()) return r;
     r.time_s = t - t0;
-    r.energy_j = (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;
+    r.energy_j =
+        (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;  // E = (P + c v³) t
     return r;
   }
 
@@ -312,6 +278,60 @@ class TravelCost {
   }
 
  private:
+  /// The first integration step along a segment of length L [m]: a quarter of the field's cell,
+  /// the whole segment where the field has no cell size.
+  double firstStep(double L) const {
+    const double cell = field_->cellSize();
+    double h = std::min(L, std::isfinite(cell) ? 0.25 * cell : L);
+    if (!(h > 0)) h = L;
+    return h;
+  }
+  /// The integrand dt/dl = 1 / s at distance `at` [m] along the track a + at·d and at `time`,
+  /// s the ground speed holding the track at water speed v. NaN on a fault, recorded in r.fault
+  /// (unknown current unless taken as still water, or a current the vehicle cannot hold).
+  double holdRate(SegmentCost& r, const Vec3& a, const Vec3& d, double v, double at,
+                  double time) const {
+    Vec3 c = field_->velocity(a + at * d, time);
+    if (!knownCurrent(c)) {
+      if (o_.unknown_current == UnknownCurrent::kZero) {
+        r.zeroed_unknown = true;
+        c = Vec3::Zero();
+      } else {
+        if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnknown;
+        return std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+    const double s = groundSpeed(c, d, v);
+    if (std::isnan(s)) {
+      if (r.fault == SegmentFault::kNone) r.fault = SegmentFault::kUnholdable;
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    return 1 / s;
+  }
+  /// One adaptive step by step doubling: one RK4 step over h against two over h/2; the step is
+  /// kept (with the Richardson correction (both − whole)/15) when the error estimate
+  /// |both − whole|/15 is within tolPerM·h, and h scaled by 0.9·(allowed/err)^(1/5) in [0.2, 4].
+  template <class Rate>
+  void adaptiveStep(Rate& rate, SegmentCost& r, double L, double tolPerM, double& l, double& t,
+                    double& h, double& k0) const {
+    h = std::min(h, L - l);
+    const double whole = rk4(rate, l, t, h, k0);
+    const double half = rk4(rate, l, t, 0.5 * h, k0);
+    const double k1 = rate(l + 0.5 * h, t + half);
+    const double both = half + rk4(rate, l + 0.5 * h, t + half, 0.5 * h, k1);
+    if (!r.feasible()) return;
+    const double err = std::abs(both - whole) / 15;
+    const double allowed = tolPerM * h;
+    if (err <= allowed || h <= 1e-9 * L) {
+      t += both + (both - whole) / 15;
+      l = l + h >= L ? L : l + h;
+      r.error_s += err;
+      ++r.steps;
+      k0 = rate(l, t);
+    }
+    const double grow = err > 0 ? 0.9 * std::pow(allowed / err, 0.2) : 4.0;
+    h *= std::clamp(grow, 0.2, 4.0);
+  }
   /// One classical RK4 step of dt/dl = f(l, t) from (l, t) over h, f(l, t) = k0 given; returns Δt.
   template <class F>
   static double rk4(F& f, double l, double t, double h, double k0) {
