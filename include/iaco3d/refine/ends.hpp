@@ -105,6 +105,85 @@ bool visitFeasibleNodesNear(const Lattice& lattice, const Vec3& p, double radius
   return false;
 }
 
+/// Plans from / to node n for the requested end `join.requested`: records the node, whether
+/// the path joins the requested point (else the gap and why).
+inline Index3 useEndNode(const Lattice& lattice, EndJoin& join, const Index3& n, bool joined,
+                         std::string why) {
+  join.node = lattice.position(n);
+  join.joined = joined;
+  join.gap_m = joined ? 0.0 : (join.node - join.requested).norm();
+  join.why = std::move(why);
+  return n;
+}
+
+/// Free water at p but no node joinable: outside the lattice, snapToLattice's message; else the
+/// radius searched.
+template <class Map>
+[[noreturn]] void refuseUnjoinableFreeEnd(const Lattice& lattice, const Map& map, const Vec3& p,
+                                          double tolerance, double radius, const char* what) {
+  const LatticeGeometry& g = lattice.geometry();
+  const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
+  if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())
+    snapToLattice(lattice, map, p, what);
+  throw InvalidInput(
+      std::string(what) + " " + detail::str(p) +
+      " is in free water, but no feasible lattice node within " + detail::str(radius) + " m (" +
+      (tolerance > 0 ? "tolerance_m" : "one lattice cell diagonal; see tolerance_m") +
+      ") can be joined to it by a free segment");
+}
+
+/// p in free water: the nearest feasible node within the radius (tolerance, else one cell
+/// diagonal) joined to p by a free segment within the pitch limit; else the nearest joined by a
+/// free segment beyond it (not joined, saying why); else refused.
+template <class Map>
+Index3 joinFreeEnd(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
+                   double maxPitchDeg, const char* what, EndJoin& join) {
+  const double radius = tolerance > 0 ? tolerance : cellDiagonal(lattice.geometry());
+  const PathValidator<Map> pitch(map, PathLimits{maxPitchDeg, 0});
+  std::optional<Index3> freeOnly;  // the nearest node joined by a free segment beyond the pitch
+  std::optional<Index3> joined;
+  visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
+    const Vec3 q = lattice.position(n);
+    if (q == p) return bool(joined = n);
+    if (!map.isSegmentFree(p, q)) return false;
+    if (pitch.pitchOk(p, q)) return bool(joined = n);
+    if (!freeOnly) freeOnly = n;
+    return false;
+  });
+  if (joined) return useEndNode(lattice, join, *joined, true, "");
+  if (!freeOnly) refuseUnjoinableFreeEnd(lattice, map, p, tolerance, radius, what);
+  const Vec3 q = lattice.position(*freeOnly);
+  return useEndNode(lattice, join, *freeOnly, false,
+                    "no lattice node within " + detail::str(radius) +
+                        " m can be joined to it within "
+                        "max_pitch_deg = " +
+                        detail::str(maxPitchDeg) + " (the nearest free join, to " + detail::str(q) +
+                        ", has a pitch of " + detail::str(pitchDeg(p, q)) + " deg)");
+}
+
+/// p not free: snapped as snapToLattice does; failing that, with a tolerance, the nearest
+/// feasible node within it (never joined, saying why).
+template <class Map>
+Index3 snapBlockedEnd(const Lattice& lattice, const Map& map, const Vec3& p, double tolerance,
+                      const char* what, EndJoin& join) {
+  try {
+    const Index3 n = snapToLattice(lattice, map, p, what);  // throws: p is not free
+    return useEndNode(lattice, join, n, false, "it is not free: " + map.whyNotFree(p));
+  } catch (const InvalidInput& first) {
+    if (!(tolerance > 0) || !p.allFinite()) throw;
+    std::optional<Index3> nearest;
+    visitFeasibleNodesNear(lattice, p, tolerance,
+                           [&](const Index3& n) { return bool(nearest = n); });
+    if (!nearest)
+      throw InvalidInput(std::string(first.what()) +
+                         "; no feasible node lies within the tolerance " + detail::str(tolerance) +
+                         " m");
+    std::string why = map.whyNotFree(p);
+    return useEndNode(lattice, join, *nearest, false,
+                      why.empty() ? "its nearest node is infeasible" : "it is not free: " + why);
+  }
+}
+
 }  // namespace detail
 
 /// The lattice node for a requested position p and how the path reaches p (see the top of this
@@ -120,67 +199,12 @@ Index3 resolvePositionEnd(const Lattice& lattice, const Map& map, const Vec3& p,
   join = EndJoin{};
   join.by_position = true;
   join.requested = p;
-  const auto use = [&](const Index3& n, bool joined, std::string why) {
-    join.node = lattice.position(n);
-    join.joined = joined;
-    join.gap_m = joined ? 0.0 : (join.node - p).norm();
-    join.why = std::move(why);
-    return n;
-  };
   if (const std::string out = p.allFinite() ? whyOutsideEnvelope(map, p) : ""; !out.empty())
     throw InvalidInput(std::string(what) + " " + detail::str(p) +
                        " is outside the vehicle's envelope: " + out);
-  if (p.allFinite() && map.isFree(p)) {
-    const double radius = tolerance > 0 ? tolerance : detail::cellDiagonal(lattice.geometry());
-    const PathValidator<Map> pitch(map, PathLimits{maxPitchDeg, 0});
-    std::optional<Index3> freeOnly;  // the nearest node joined by a free segment beyond the pitch
-    std::optional<Index3> joined;
-    detail::visitFeasibleNodesNear(lattice, p, radius, [&](const Index3& n) {
-      const Vec3 q = lattice.position(n);
-      if (q == p) return bool(joined = n);
-      if (!map.isSegmentFree(p, q)) return false;
-      if (pitch.pitchOk(p, q)) return bool(joined = n);
-      if (!freeOnly) freeOnly = n;
-      return false;
-    });
-    if (joined) return use(*joined, true, "");
-    if (freeOnly) {
-      const Vec3 q = lattice.position(*freeOnly);
-      return use(*freeOnly, false,
-                 "no lattice node within " + detail::str(radius) +
-                     " m can be joined to it within "
-                     "max_pitch_deg = " +
-                     detail::str(maxPitchDeg) + " (the nearest free join, to " + detail::str(q) +
-                     ", has a pitch of " + detail::str(pitchDeg(p, q)) + " deg)");
-    }
-    // Free water but nothing joinable: outside the lattice, say so (snapToLattice's message);
-    // else name the radius searched.
-    const LatticeGeometry& g = lattice.geometry();
-    const Vec3 lo = g.origin - g.spacing / 2, hi = g.position(g.shape - 1) + g.spacing / 2;
-    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())
-      snapToLattice(lattice, map, p, what);
-    throw InvalidInput(
-        std::string(what) + " " + detail::str(p) +
-        " is in free water, but no feasible lattice node within " + detail::str(radius) + " m (" +
-        (tolerance > 0 ? "tolerance_m" : "one lattice cell diagonal; see tolerance_m") +
-        ") can be joined to it by a free segment");
-  }
-  try {
-    const Index3 n = snapToLattice(lattice, map, p, what);  // throws: p is not free
-    return use(n, false, "it is not free: " + map.whyNotFree(p));
-  } catch (const InvalidInput& first) {
-    if (!(tolerance > 0) || !p.allFinite()) throw;
-    std::optional<Index3> nearest;
-    detail::visitFeasibleNodesNear(lattice, p, tolerance,
-                                   [&](const Index3& n) { return bool(nearest = n); });
-    if (!nearest)
-      throw InvalidInput(std::string(first.what()) +
-                         "; no feasible node lies within the tolerance " + detail::str(tolerance) +
-                         " m");
-    std::string why = map.whyNotFree(p);
-    return use(*nearest, false,
-               why.empty() ? "its nearest node is infeasible" : "it is not free: " + why);
-  }
+  if (p.allFinite() && map.isFree(p))
+    return detail::joinFreeEnd(lattice, map, p, tolerance, maxPitchDeg, what, join);
+  return detail::snapBlockedEnd(lattice, map, p, tolerance, what, join);
 }
 
 /// The path the refinement takes: the lattice path with the requested points as its first and
