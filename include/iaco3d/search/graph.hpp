@@ -536,68 +536,89 @@ class SearchGraph {
   /// turns the counts into offsets and copies the kept edges into place.
   void keepLiveEdges(std::vector<PlaneMoves>& planes, const PlaneBits& goal,
                      const PlaneBits& live) {
-    const int N = nodeCount(), plane = nu_ * nv_;
-    const std::size_t W = words(), P = std::size_t(plane);
+    const int N = nodeCount();
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
     live_.resize(std::size_t(N));
     const std::size_t count = std::size_t(planes_), grain = planeGrain();
     std::vector<std::uint32_t> planeEdges(count), planeLive(count);
     parallelFor(
         count, opts_.threads,
-        [&](std::size_t p) {  // pass 1
-          const std::uint64_t* here = &live[p * W];
-          const std::uint64_t* next = p + 1 < count ? here + W : nullptr;
-          const std::uint64_t* reaches = next ? &goal[(p + 1) * W] : nullptr;
-          PlaneMoves* pm = next ? &planes[p] : nullptr;
-          std::uint32_t edges = 0, liveHere = 0;
-          for (std::size_t l = 0; l < P; ++l) {
-            const std::size_t a = p * P + l;
-            offs_[a] = 0;  // the node's kept edges, until pass 2
-            live_[a] = bit(here, l) ? 0 : -1;
-            if (live_[a] < 0) continue;
-            ++liveHere;
-            if (!pm) continue;
-            MoveIndex* raw = pm->moves.data() + pm->offs[l];
-            const std::uint32_t n = pm->offs[l + 1] - pm->offs[l];
-            std::uint32_t kept = 0;
-            for (std::uint32_t e = 0; e < n; ++e)
-              if (bit(reaches, std::size_t(std::ptrdiff_t(l) + shift(raw[e]))))
-                raw[kept++] = raw[e];
-            offs_[a] = kept;
-            edges += kept;
-          }
-          planeEdges[p] = edges;
-          planeLive[p] = liveHere;
-        },
+        [&](std::size_t p) { keepPlaneLiveEdges(p, planes, goal, live, planeEdges, planeLive); },
         grain);
     std::vector<std::uint32_t> firstEdge(count), firstLive(count);
+    const std::size_t total = planeStarts(planeEdges, planeLive, firstEdge, firstLive);
+    succ_.resize(total);  // every entry is written by pass 2
+    parallelFor(
+        count, opts_.threads,
+        [&](std::size_t p) { placePlaneLiveEdges(p, planes, firstEdge[p], firstLive[p]); }, grain);
+    offs_[std::size_t(N)] = std::uint32_t(succ_.size());
+  }
+
+  /// keepLiveEdges' pass 1 over plane p: marks its live nodes (live_ 0, else −1), moves each live
+  /// node's kept edges to the front of its raw ones, their count in offs_; the plane's kept
+  /// edges and live nodes in planeEdges[p], planeLive[p].
+  void keepPlaneLiveEdges(std::size_t p, std::vector<PlaneMoves>& planes, const PlaneBits& goal,
+                          const PlaneBits& live, std::vector<std::uint32_t>& planeEdges,
+                          std::vector<std::uint32_t>& planeLive) {
+    const std::size_t W = words(), P = std::size_t(nu_) * std::size_t(nv_);
+    const std::size_t count = std::size_t(planes_);
+    const std::uint64_t* here = &live[p * W];
+    const std::uint64_t* next = p + 1 < count ? here + W : nullptr;
+    const std::uint64_t* reaches = next ? &goal[(p + 1) * W] : nullptr;
+    PlaneMoves* pm = next ? &planes[p] : nullptr;
+    std::uint32_t edges = 0, liveHere = 0;
+    for (std::size_t l = 0; l < P; ++l) {
+      const std::size_t a = p * P + l;
+      offs_[a] = 0;  // the node's kept edges, until pass 2
+      live_[a] = bit(here, l) ? 0 : -1;
+      if (live_[a] < 0) continue;
+      ++liveHere;
+      if (!pm) continue;
+      MoveIndex* raw = pm->moves.data() + pm->offs[l];
+      const std::uint32_t n = pm->offs[l + 1] - pm->offs[l];
+      std::uint32_t kept = 0;
+      for (std::uint32_t e = 0; e < n; ++e)
+        if (bit(reaches, std::size_t(std::ptrdiff_t(l) + shift(raw[e])))) raw[kept++] = raw[e];
+      offs_[a] = kept;
+      edges += kept;
+    }
+    planeEdges[p] = edges;
+    planeLive[p] = liveHere;
+  }
+
+  /// The prefix sums over the planes: each plane's first edge slot and first live number;
+  /// liveNodes_ the live nodes in all; returns the kept edges in all.
+  std::size_t planeStarts(const std::vector<std::uint32_t>& planeEdges,
+                          const std::vector<std::uint32_t>& planeLive,
+                          std::vector<std::uint32_t>& firstEdge,
+                          std::vector<std::uint32_t>& firstLive) {
     std::size_t total = 0;
     liveNodes_ = 0;
-    for (std::size_t p = 0; p < count; ++p) {
+    for (std::size_t p = 0; p < planeEdges.size(); ++p) {
       firstEdge[p] = std::uint32_t(total);
       firstLive[p] = std::uint32_t(liveNodes_);
       total += planeEdges[p];
       liveNodes_ += planeLive[p];
     }
-    succ_.resize(total);  // every entry is written by pass 2
-    parallelFor(
-        count, opts_.threads,
-        [&](std::size_t p) {  // pass 2
-          const PlaneMoves* pm = p + 1 < count ? &planes[p] : nullptr;
-          std::uint32_t at = firstEdge[p], number = firstLive[p];
-          for (std::size_t l = 0; l < P; ++l) {
-            const std::size_t a = p * P + l;
-            const std::uint32_t kept = offs_[a];
-            offs_[a] = at;
-            if (live_[a] < 0) continue;
-            live_[a] = int(number++);
-            if (!pm) continue;
-            std::copy_n(pm->moves.data() + pm->offs[l], kept, succ_.data() + at);
-            at += kept;
-          }
-        },
-        grain);
-    offs_[std::size_t(N)] = std::uint32_t(succ_.size());
+    return total;
+  }
+
+  /// keepLiveEdges' pass 2 over plane p: numbers its live nodes from `number`, turns the kept
+  /// counts into offsets from `at` and copies the kept edges into succ_.
+  void placePlaneLiveEdges(std::size_t p, const std::vector<PlaneMoves>& planes, std::uint32_t at,
+                           std::uint32_t number) {
+    const std::size_t P = std::size_t(nu_) * std::size_t(nv_);
+    const PlaneMoves* pm = p + 1 < std::size_t(planes_) ? &planes[p] : nullptr;
+    for (std::size_t l = 0; l < P; ++l) {
+      const std::size_t a = p * P + l;
+      const std::uint32_t kept = offs_[a];
+      offs_[a] = at;
+      if (live_[a] < 0) continue;
+      live_[a] = int(number++);
+      if (!pm) continue;
+      std::copy_n(pm->moves.data() + pm->offs[l], kept, succ_.data() + at);
+      at += kept;
+    }
   }
 
   /// Heuristic node terms of the live nodes: S (eq. 3) through the summed-volume table, Q (eq. 4).
