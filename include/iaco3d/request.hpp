@@ -491,6 +491,52 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
   runStages(map, RouteRuns<Map>(*built), options, search, until, requestRuns, report, o);
 }
 
+/// Stage 2 on the plane lattice, then stages 3–4 (runStages): the search graph between the
+/// ends; when it is stopped, the status; when no plane path joins the ends, why, and the route
+/// instead (issue 9).
+template <class Map>
+void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptions& options,
+                      const Termination& search, const Termination& until, int requestRuns,
+                      ProgressReporter& report, PlanOutcome& o) {
+  report(Progress{Stage::kGraph});
+  std::optional<SearchGraph> graph;
+  try {
+    graph.emplace(lattice, map, o.start, o.goal, o.search, search);
+  } catch (const InvalidInput& e) {
+    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
+    return;
+  }
+  o.graph = GraphSummary{graph->axis(), graph->sign(), graph->liveNodeCount(), graph->edgeCount(),
+                         graph->buildTime()};
+  if (graph->status() != Status::kSuccess) {  // stopped inside the graph build: no path yet
+    o.status = statusOf(graph->status());
+    o.message = o.status == RequestStatus::kTimedOut
+                    ? "the time limit " + str(options.planner.time_limit_s) +
+                          " s ran out in the graph build, before any path"
+                    : "superseded by a newer request";
+    return;
+  }
+  if (!graph->reachable()) {
+    explainNoPath(lattice, options.refine, o);
+    planAlongRoute(map, lattice, options, search, until, requestRuns, report, o);  // issue 9
+    return;
+  }
+  runStages(map, LatticeRuns<Map>(map, *graph, options.refine), options, search, until, requestRuns,
+            report, o);
+}
+
+/// The outcome's time, and the notes on its ends (issue 23): ends the path does not reach,
+/// and a band too narrow to join them when there is no path.
+template <class Map>
+void finishOutcome(const Map& map, Termination::Clock::time_point t0, PlanOutcome& o) {
+  o.time_s = secondsSince(t0);
+  if (const std::string ends = endsNote(o.start_join, o.goal_join); o && !ends.empty())
+    o.message = o.message.empty() ? ends : o.message + "; " + ends;  // issue 23
+  if (const std::string band = envelopeNote(map);
+      o.status == RequestStatus::kNoPath && !band.empty())
+    o.message += "; " + band;  // issue 23: a band too narrow to join the ends is named
+}
+
 }  // namespace detail
 
 /// Runs every stage of one request on a map and its lattice (see the top of this file).
@@ -512,54 +558,20 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   detail::ProgressReporter report(progress, t0);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();
-  auto done = [&] {
-    o.time_s = detail::secondsSince(t0);
-    if (const std::string ends = endsNote(o.start_join, o.goal_join); o && !ends.empty())
-      o.message = o.message.empty() ? ends : o.message + "; " + ends;  // issue 23
-    if (const std::string band = envelopeNote(map);
-        o.status == RequestStatus::kNoPath && !band.empty())
-      o.message += "; " + band;  // issue 23: a band too narrow to join the ends is named
-    return o;
-  };
-  if (!detail::resolveEnds(map, lattice, request, options.refine, o)) return done();
-
-  // Stage 2: the pitch limit sets the vertical move window, then the search graph.
-  o.search = options.planner.search;
-  applyPitchWindow(o.search, lattice.geometry(), o.start, o.goal, options.refine);
-  if (o.start[0] == o.goal[0] && o.start[1] == o.goal[1] && o.start[2] != o.goal[2]) {
-    // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
-    // route does (issue 9: a path whenever one exists).
-    detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report, o);
-    return done();
+  if (detail::resolveEnds(map, lattice, request, options.refine, o)) {  // stage 1
+    // Stage 2: the pitch limit sets the vertical move window, then the search graph.
+    o.search = options.planner.search;
+    applyPitchWindow(o.search, lattice.geometry(), o.start, o.goal, options.refine);
+    const bool column = o.start[0] == o.goal[0] && o.start[1] == o.goal[1];
+    if (column && o.start[2] != o.goal[2])
+      // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
+      // route does (issue 9: a path whenever one exists).
+      detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report, o);
+    else
+      detail::planOnPlaneGraph(map, lattice, options, searchUntil, until, request.runs, report, o);
   }
-  report(Progress{Stage::kGraph});
-  std::optional<SearchGraph> graph;
-  try {
-    graph.emplace(lattice, map, o.start, o.goal, o.search, searchUntil);
-  } catch (const InvalidInput& e) {
-    o.status = RequestStatus::kInvalidRequest, o.message = e.what();
-    return done();
-  }
-  o.graph = GraphSummary{graph->axis(), graph->sign(), graph->liveNodeCount(), graph->edgeCount(),
-                         graph->buildTime()};
-  if (graph->status() != Status::kSuccess) {  // stopped inside the graph build: no path yet
-    o.status = detail::statusOf(graph->status());
-    o.message = o.status == RequestStatus::kTimedOut
-                    ? "the time limit " + detail::str(options.planner.time_limit_s) +
-                          " s ran out in the graph build, before any path"
-                    : "superseded by a newer request";
-    return done();
-  }
-  if (!graph->reachable()) {
-    detail::explainNoPath(lattice, options.refine, o);
-    detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report,
-                           o);  // issue 9
-    return done();
-  }
-  // Stages 3-4 (see runStages).
-  detail::runStages(map, detail::LatticeRuns<Map>(map, *graph, options.refine), options,
-                    searchUntil, until, request.runs, report, o);
-  return done();
+  detail::finishOutcome(map, t0, o);
+  return o;
 }
 
 }  // namespace iaco3d
