@@ -14,6 +14,7 @@
 
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -22,9 +23,11 @@
 
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
+#include "iaco3d/maps/currents.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
+#include "iaco3d/planners/travel_cost.hpp"
 #include "iaco3d/refine/budget.hpp"
 #include "iaco3d/refine/ends.hpp"
 #include "iaco3d/refine/refine.hpp"
@@ -52,18 +55,24 @@ struct Endpoint {
 struct PlanRequest {
   Endpoint start, goal;
   int runs = 1;
+  /// Issue 21: the ocean currents the vehicle plans through, in the map's frame and CRS (null:
+  /// still water). With a field, RequestOptions::vehicle's objective applies (auto: time).
+  std::shared_ptr<const GridCurrents> currents;
 };
 
 /// Every option of a request: the planners' and the refinement's (vehicle limits).
 struct RequestOptions {
   PlannerOptions planner;
   RefineOptions refine;
+  VehicleOptions vehicle;  ///< issue 21: speed through the water and the objective
 
   /// Throws InvalidInput naming the first option out of range.
   void validate() const {
     planner.validate();
     RefineOptions r = refine;
     r.validate();
+    VehicleOptions v = vehicle;
+    v.validate();
   }
 };
 
