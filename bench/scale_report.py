@@ -178,6 +178,15 @@ for target, bound, rss in [(1e6, 0.5, None), (1e7, 5.0, 1024.0)]:
 if verdicts:
     for v in verdicts:
         print(f"- Target of issue 12 at {v}.")
+r = near(1e6)
+if r:  # issue 22: the whole request at 1e6 nodes, on a quiet machine
+    sp = r["request_1t"] / r["request_2t"]
+    a = attainable(r)
+    met = r["request_2t"] <= 0.25 and sp >= 1.8
+    print(f"- Target of issue 22 at {r['nodes']:.3g} nodes: whole request {r['request_2t']:.3f} s with "
+          f"2 threads (target ≤ 0.25 s) and a 2-thread speed-up of {sp:.2f}× (target ≥ 1.8×"
+          + (f"; attainable {a:.2f}×" if a else "") + f"; CPU time {r['request_cpu_1t']:.3f} s with 1 thread, "
+          f"{r['request_cpu_2t']:.3f} s with 2): " + ("met" if met else "not met") + ".")
 if req:
     print(f"- Speed-up of the whole request with 2 threads: "
           f"{min(r['request_1t'] / r['request_2t'] for r in req):.2f}× to "
