@@ -237,14 +237,16 @@ int main(int argc, char** argv) {
       "aco_gap=%.2f aco_worst=%.2f seeds=%d local_search=%d local_search_rounds=%d "
       "straight_length=%.1f straight_free=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f "
       "request_optimum=%.4f "
-      "request_colony=%.4f request_refine=%.4f request_length=%.1f request_cpu_1t=%.4f "
+      "request_colony=%.4f request_refine=%.4f request_graph_1t=%.4f request_optimum_1t=%.4f "
+      "request_colony_1t=%.4f request_refine_1t=%.4f request_length=%.1f request_cpu_1t=%.4f "
       "request_cpu_2t=%.4f request_faults_1t=%ld request_faults_2t=%ld core_fast_s=%.4f "
       "core_slow_s=%.4f memory_stream_gain=%.2f memory_random_gain=%.2f rss_mib=%.1f\n",
       grid.c_str(), target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live,
       edges, fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, opt.length_m, iacoT / seeds,
       acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, acoWorst, seeds,
       o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree), req1.total,
-      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req2.length, req1.cpu,
+      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req1.graph, req1.optimum,
+      req1.colony, req1.refine, req2.length, req1.cpu,
       req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,
       rss);
   return 0;
