@@ -424,7 +424,7 @@ class Colony {
     PlanResult r;
     r.seed = o_.seed;
     r.graph_time_s = g_.buildTime();
-    if (!graphReady(r)) return r;
+    if (!detail::graphReady(g_, r)) return r;
     Pheromone pher(g_, o_);  // Step 1: all ants at the start, the pheromone initialised
     while (s.status == Status::kSuccess && r.iterations < o_.iterations) {
       buildPaths(pher, s);                 // Steps 2–4: every ant builds its path
@@ -550,21 +550,6 @@ class Colony {
   /// The run's deadline, polled after every ant and after the refined scoring of an iteration:
   /// the termination's deadline has passed (kTimedOut).
   static bool pastDeadline(const Run& s) { return s.stop.expired(); }
-
-  /// A graph the colony can run on; otherwise `r` gets the status and the reason.
-  bool graphReady(PlanResult& r) const {
-    if (g_.status() != Status::kSuccess) {
-      r.status = g_.status();
-      r.message = "the search graph was not finished: the request was stopped while building it";
-      return false;
-    }
-    if (!g_.reachable()) {
-      r.status = Status::kNoPath;
-      r.message = "no lattice path joins start and goal under the move window";
-      return false;
-    }
-    return true;
-  }
 
   /// The ants' paths of the iteration, in ant order: their choices counted, the iteration-best
   /// ant (lowest lattice length, the first on ties), the best so far (lattice fitness) or the

@@ -28,16 +28,7 @@ inline PlanResult planOptimal(const SearchGraph& g, const Termination& stop = {}
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   r.graph_time_s = g.buildTime();
-  if (g.status() != Status::kSuccess) {
-    r.status = g.status();
-    r.message = "the search graph was not finished: the request was stopped while building it";
-    return r;
-  }
-  if (!g.reachable()) {
-    r.status = Status::kNoPath;
-    r.message = "no lattice path joins start and goal under the move window";
-    return r;
-  }
+  if (!detail::graphReady(g, r)) return r;
   const double inf = std::numeric_limits<double>::infinity();
   const auto L = std::size_t(g.liveNodeCount());
   LargeVector<double> dist(L, inf);  // by live index

@@ -46,22 +46,6 @@ struct LabelPlanResult {
 
 namespace detail {
 
-/// False (with the status and why) when g cannot be searched: its build was stopped, or no
-/// lattice path joins start and goal under the move window.
-inline bool graphReadyForLabels(const SearchGraph& g, PlanResult& r) {
-  if (g.status() != Status::kSuccess) {
-    r.status = g.status();
-    r.message = "the search graph was not finished: the request was stopped while building it";
-    return false;
-  }
-  if (!g.reachable()) {
-    r.status = Status::kNoPath;
-    r.message = "no lattice path joins start and goal under the move window";
-    return false;
-  }
-  return true;
-}
-
 /// Relaxes every edge out of the plane whose first node is `first` into buf (by edge offset
 /// from the plane's first successor; inf where the tail has no label), on the graph's threads.
 template <class Relax>
@@ -134,7 +118,7 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
   LabelPlanResult out;
   PlanResult& r = out.plan;
   r.graph_time_s = g.buildTime();
-  if (!detail::graphReadyForLabels(g, r)) return out;
+  if (!detail::graphReady(g, r)) return out;
   const double inf = std::numeric_limits<double>::infinity();
   const auto L = std::size_t(g.liveNodeCount());
   LargeVector<double> label(L, inf);  // by live index

@@ -691,6 +691,22 @@ inline void setPath(PlanResult& r, const SearchGraph& g, const std::vector<int>&
   }
   r.length_m = g.length(ids);
 }
+
+/// The check every planner makes before it plans g: false, with r's status and why, when g's
+/// build was stopped (its status) or no lattice path joins start and goal (kNoPath).
+inline bool graphReady(const SearchGraph& g, PlanResult& r) {
+  if (g.status() != Status::kSuccess) {
+    r.status = g.status();
+    r.message = "the search graph was not finished: the request was stopped while building it";
+    return false;
+  }
+  if (!g.reachable()) {
+    r.status = Status::kNoPath;
+    r.message = "no lattice path joins start and goal under the move window";
+    return false;
+  }
+  return true;
+}
 }  // namespace detail
 
 }  // namespace iaco3d
