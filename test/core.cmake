@@ -12,3 +12,4 @@ iaco3d_add_test(iaco3d_test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohman
 target_compile_definitions(iaco3d_test_cli PRIVATE IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
 add_dependencies(iaco3d_test_cli iaco3d_plan)
 iaco3d_add_test(iaco3d_test_bathymetry SOURCES test_bathymetry.cpp)
+iaco3d_add_test(iaco3d_test_registry SOURCES test_registry.cpp)

@@ -14,6 +14,7 @@
 #include "iaco3d/planners/optimal.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/presets.hpp"
+#include "iaco3d/planners/registry.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/refine/validate.hpp"

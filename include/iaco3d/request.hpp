@@ -420,19 +420,19 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
                const Termination& search, const Termination& until, int requestRuns,
                ProgressReporter& report, PlanOutcome& o) {
   const PlannerOptions& po = options.planner;
-  const bool colonies = po.algorithm != Algorithm::kOptimal;
-  const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
+  const PlannerEntry& entry = plannerEntry(po.algorithm);  // the planner table
+  const bool optimumBeside = !entry.exact && resolveThreads(o.search.threads) > 1;
   if (!optimumBeside) {
     report(Progress{Stage::kOptimum});
     o.optimum = planner.optimum(search);
   }
-  const int runs = colonies ? requestRuns : 1;
+  const int runs = entry.seeded ? requestRuns : 1;
   o.runs.resize(std::size_t(runs));
   std::vector<unsigned char> begun(std::size_t(runs), 0);
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
-    if (!beginRun(search, begun, r, !colonies)) return;  // issue 25: the budget bounds the runs
+    if (!beginRun(search, begun, r, entry.exact)) return;  // issue 25: the budget bounds the runs
     RunOutcome& run = o.runs[r];
-    if (!colonies) {
+    if (entry.exact) {
       run.raw = o.optimum;
       return;
     }

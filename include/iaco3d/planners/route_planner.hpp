@@ -278,7 +278,7 @@ class RoutePlan {
     std::vector<Vec3> pts{leg.from, leg.to};
     if (s.plan) {
       const PlanResult r =
-          opts.algorithm == Algorithm::kOptimal
+          plannerEntry(opts.algorithm).exact
               ? s.optimal
               : detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l, onIteration);
       std::vector<Vec3> p = r ? detail::legPath(*map_, *s.plan, r, leg.from, leg.to, edgeCheck_)
