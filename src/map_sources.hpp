@@ -8,9 +8,10 @@
 //   static bool handles(const std::string& extension);   // lower case, no dot
 //   static Map load(const MapSourceOptions& o);          // reads o.file; throws MapError
 //   static LatticeGeometry geometry(const Map&, const MapSourceOptions& o);
-// Adding a source: write that struct (below or in its own header), add its Map to AnySourceMap
-// and the struct to loadMap's list, and instantiate the conformance suite
-// (test/test_conformance.cpp) for it.
+// Adding a source: write that struct (below or in its own header), give its Map its MapTraits
+// (include/iaco3d/maps/map_traits.hpp: frame name, bounds, the cells that draw it; the ROS node
+// reads only those), add its Map to AnySourceMap and the struct to loadMap's list, and
+// instantiate the conformance suite (test/test_conformance.cpp) for it.
 #pragma once
 
 #include <optional>

@@ -289,4 +289,34 @@ TYPED_TEST(Conformance, InfeasibleOrOutsideStartIsAClearError) {
       InvalidInput);
 }
 
+// The traits the front ends read (maps/map_traits.hpp, issue 20 item 6): the ROS node's frame
+// name, default origin and map markers come from them alone, so every source has them.
+TYPED_TEST(Conformance, TraitsNameTheFrameBoundTheLatticeAndGiveTheCellsThatDrawIt) {
+  using Traits = MapTraits<typename TestFixture::Map>;
+  EXPECT_GT(std::string(Traits::kFrame).size(), 0u);
+  for (const auto& c : TypeParam::cases()) {
+    const Box3 b = Traits::bounds(*c.map);
+    EXPECT_TRUE(b.solid()) << c.name;
+    const LatticeGeometry& g = c.lattice.geometry();
+    for (const Index3& n : {Index3(0, 0, 0), Index3(g.shape - 1)}) {  // across: every node
+      const Vec3 p = g.position(n);
+      EXPECT_TRUE(b.contains(Vec3(p.x(), p.y(), b.min.z())))
+          << c.name << ": node " << detail::str(n) << " outside the bounds";
+    }
+    for (const Index3& n : {c.start, c.goal})  // in depth too: every free node
+      EXPECT_TRUE(b.contains(g.position(n)))
+          << c.name << ": free node " << detail::str(n) << " outside the bounds";
+    const Vec3 corner = lowerLeftCorner(*c.map);
+    EXPECT_EQ(corner, Vec3(b.min.x(), b.min.y(), 0)) << c.name;
+    EXPECT_STREQ(gridFrameName(*c.map), Traits::kFrame);
+    if constexpr (Traits::kCells == MapCells::kSeabedGrid) {
+      const BathymetryGrid& grid = Traits::seabed(*c.map);
+      EXPECT_GT(grid.elevation.size(), 0) << c.name;
+      EXPECT_EQ(corner, Vec3(grid.xll, grid.yll, 0)) << c.name << ": the grid's own corner";
+    } else {
+      EXPECT_EQ(&Traits::octree(*c.map), c.map.get()) << c.name;
+    }
+  }
+}
+
 }  // namespace

@@ -9,6 +9,7 @@
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/maps/bathymetry.hpp"
+#include "iaco3d/maps/map_traits.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
 #include "iaco3d/planners/colony.hpp"
 #include "iaco3d/planners/optimal.hpp"

@@ -14,10 +14,7 @@
 #include <string>
 
 #include "iaco3d/core/types.hpp"
-#include "iaco3d/maps/bathymetry.hpp"
-#ifdef IACO3D_HAVE_OCTOMAP
-#include "iaco3d/maps/octomap.hpp"
-#endif
+#include "iaco3d/maps/map_traits.hpp"
 
 namespace iaco3d::ros1 {
 
@@ -32,15 +29,7 @@ struct Frames {
   Vec3 toGrid(const Vec3& output) const { return output + map_origin; }
 };
 
-/// The default map_origin of a bathymetry grid: its lower-left corner (xllcorner, yllcorner, the
-/// corner of the first cell, not its centre) at z = 0, the sea surface.
-inline Vec3 lowerLeftCorner(const BathymetryMap& m) { return Vec3(m.grid().xll, m.grid().yll, 0); }
-#ifdef IACO3D_HAVE_OCTOMAP
-/// The default map_origin of an OctoMap tree: the min corner (x, y) of its planning bounds (by
-/// default the tree's known box) at z = 0.
-inline Vec3 lowerLeftCorner(const OctomapMap& m) {
-  return Vec3(m.bounds().min.x(), m.bounds().min.y(), 0);
-}
-#endif
+// The default map_origin of a map and the frame ~grid_frame "auto" names come from the map
+// source's traits (iaco3d/maps/map_traits.hpp: lowerLeftCorner, gridFrameName), not from here.
 
 }  // namespace iaco3d::ros1

@@ -41,7 +41,8 @@ BaseMap loadBaseMap(const Config& c, const std::string& file, const RasterOption
   b.typed = std::make_shared<const AnySourceMap>(m.map);
   b.map = std::visit(
       [&b](auto& map) {
-        b.corner = lowerLeftCorner(map);
+        b.corner = lowerLeftCorner(map);  // the source's traits (maps/map_traits.hpp)
+        b.grid_frame = gridFrameName(map);
         return std::make_shared<const AnyMap>(std::move(map));
       },
       m.map);

@@ -22,6 +22,7 @@ struct BaseMap {
   std::string file;            ///< the file it came from
   std::string source;          ///< kName of the map source that read it ("bathymetry", "octomap")
   Vec3 corner = Vec3::Zero();  ///< its lower-left corner at z = 0: the default map_origin
+  std::string grid_frame;      ///< the frame ~grid_frame "auto" names (MapTraits::kFrame)
   std::shared_ptr<const AnySourceMap> typed;  ///< the same map by its own type (~map_markers)
 };
 
@@ -45,6 +46,7 @@ BaseMap baseMapOf(typename Source::Map map, const MapSourceOptions& o, const std
   b.file = what;
   b.source = Source::kName;
   b.corner = lowerLeftCorner(map);
+  b.grid_frame = gridFrameName(map);
   b.typed = std::make_shared<const AnySourceMap>(map);
   b.map = std::make_shared<const AnyMap>(std::move(map));
   return b;

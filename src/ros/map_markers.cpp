@@ -333,12 +333,12 @@ std::string seabedLegend(const BathymetryGrid& grid, double exaggeration) {
 
 namespace {
 
-visualization_msgs::MarkerArray bathymetryMarkers(const BathymetryMap& map,
+visualization_msgs::MarkerArray bathymetryMarkers(const BathymetryGrid& grid,
                                                   const LatticeGeometry& g,
                                                   const MarkerView& view) {
   visualization_msgs::MarkerArray arr;
-  arr.markers.push_back(seabedMesh(map.grid(), view));
-  arr.markers.push_back(legend(seabedLegend(map.grid(), view.exaggeration), g, view));
+  arr.markers.push_back(seabedMesh(grid, view));
+  arr.markers.push_back(legend(seabedLegend(grid, view.exaggeration), g, view));
   return arr;
 }
 
@@ -364,12 +364,12 @@ visualization_msgs::MarkerArray mapMarkers(const AnySourceMap& map, const Lattic
   arr.markers.push_back(deleteAll(view));
   const visualization_msgs::MarkerArray own = std::visit(
       [&](const auto& m) {
-        using M = std::decay_t<decltype(m)>;
-        if constexpr (std::is_same_v<M, BathymetryMap>)
-          return bathymetryMarkers(m, g, view);
+        using Traits = MapTraits<std::decay_t<decltype(m)>>;  // the source's (maps/map_traits.hpp)
+        if constexpr (Traits::kCells == MapCells::kSeabedGrid)
+          return bathymetryMarkers(Traits::seabed(m), g, view);
 #ifdef IACO3D_HAVE_OCTOMAP
         else
-          return octomapMarkers(m, g, view);
+          return octomapMarkers(Traits::octree(m), g, view);
 #endif
       },
       map);

@@ -35,20 +35,17 @@ BaseMap loadStaticMap(const Config& c) {
   return loadBaseMap(c, c.map_file);
 }
 
-/// ~grid_frame "auto": the frame named for what the map's coordinates are: "octomap" for a tree
-/// (its own frame), "utm" for a bathymetry grid (UTM metres: GDAL reprojects a non-metric
-/// raster to UTM; see docs/ros.md for a grid in another projected CRS).
-std::string gridFrameOf(const std::string& param, const std::string& source) {
-  if (param != "auto") return param;
-  return source == "octomap" ? "octomap" : "utm";
-}
-
-/// The frames of REP 105 from the parameters: map_origin as given, else the map's corner.
+/// The frames of REP 105 from the parameters: map_origin as given, else the map's corner;
+/// ~grid_frame "auto" is the frame named for what the map's coordinates are (its source's
+/// MapTraits::kFrame: "octomap" for a tree, its own frame; "utm" for a bathymetry grid, UTM
+/// metres: GDAL reprojects a non-metric raster to UTM; see docs/ros.md for another CRS).
 /// @throw InvalidInput for a non-zero ~map_origin when frame_id is the grid frame ~grid_frame
 ///        "auto" chose (parameters.cpp refuses it when both are given).
-Frames framesOf(const NodeOptions& n, const std::string& source, const Vec3& corner) {
+Frames framesOf(const NodeOptions& n, const BaseMap& m) {
+  const std::string& source = m.source;
+  const Vec3& corner = m.corner;
   Frames f;
-  f.grid_frame = gridFrameOf(n.grid_frame, source);
+  f.grid_frame = n.grid_frame == "auto" ? m.grid_frame : n.grid_frame;
   if (f.grid_frame == n.frame_id && !n.map_origin.empty() &&
       Vec3(n.map_origin[0], n.map_origin[1], n.map_origin[2]) != Vec3::Zero())
     throw InvalidInput("parameter ~map_origin must be [] or [0, 0, 0] when frame_id is '" +
@@ -203,7 +200,7 @@ void PlannerNodelet::onInit() {
     source_ = m.typed;
     // The frames are fixed at start-up: a map loaded later (~load_map) keeps this map_origin,
     // so the local frame never jumps under a running vehicle.
-    frames_ = framesOf(cfg_.node, m.source, m.corner);
+    frames_ = framesOf(cfg_.node, m);
     world_ = buildWorld({});
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).

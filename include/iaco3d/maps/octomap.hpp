@@ -39,6 +39,7 @@
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/maps/distance_field.hpp"
+#include "iaco3d/maps/map_traits.hpp"
 #include "iaco3d/maps/octomap_options.hpp"
 #include "iaco3d/maps/printable.hpp"
 #include "iaco3d/search/lattice.hpp"
@@ -773,5 +774,15 @@ class OctomapMap {
 };
 
 static_assert(IsMap<OctomapMap>::value, "OctomapMap must model the map concept of lattice.hpp");
+
+/// OctoMap trees: the tree's own frame, drawn as its occupied voxels (maps/map_traits.hpp).
+template <>
+struct MapTraits<OctomapMap> {
+  static constexpr const char* kFrame = "octomap";
+  static constexpr MapCells kCells = MapCells::kOctree;
+  /// The planning bounds (by default the tree's known box).
+  static Box3 bounds(const OctomapMap& m) { return m.bounds(); }
+  static const OctomapMap& octree(const OctomapMap& m) { return m; }
+};
 
 }  // namespace iaco3d
