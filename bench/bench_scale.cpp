@@ -205,6 +205,10 @@ int main(int argc, char** argv) {
   const long long nodes = g.nodeCount(), live = g.liveNodeCount(), edges = g.edgeCount();
   const int planes = g.planes();
   delete gp;  // the request below builds its own graph
+  // The request runs the default colony, IACO: the seed loop above leaves o.algorithm at the
+  // classic ACO, with which the whole request was timed until 2026-12-22 (its colony took the
+  // ACO run's 0.048 s at 1e6 nodes instead of IACO's 0.017 s).
+  o.algorithm = Algorithm::kIaco;
   // The request runs the defaults: only in the default row. 1 and 2 threads alternate, each
   // kRequests times, and the repetition of median time stands for each (one request's time
   // varies by tens of percent on a shared machine, and whichever ran first would pay for the
@@ -235,7 +239,7 @@ int main(int argc, char** argv) {
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
       "optimum=%.4f optimum_length=%.1f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f "
       "aco_gap=%.2f aco_worst=%.2f seeds=%d local_search=%d local_search_rounds=%d "
-      "straight_length=%.1f straight_free=%d request_1t=%.4f request_2t=%.4f request_graph=%.4f "
+      "straight_length=%.1f straight_free=%d request_algorithm=%s request_1t=%.4f request_2t=%.4f request_graph=%.4f "
       "request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_graph_1t=%.4f request_optimum_1t=%.4f "
       "request_colony_1t=%.4f request_refine_1t=%.4f request_length=%.1f request_cpu_1t=%.4f "
@@ -244,7 +248,8 @@ int main(int argc, char** argv) {
       grid.c_str(), target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live,
       edges, fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, opt.length_m, iacoT / seeds,
       acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, acoWorst, seeds,
-      o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree), req1.total,
+      o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree),
+      toString(o.algorithm), req1.total,
       req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req1.graph, req1.optimum,
       req1.colony, req1.refine, req2.length, req1.cpu,
       req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,

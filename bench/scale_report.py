@@ -10,8 +10,12 @@ from loglog import fit, slope
 rows = [dict(kv.split("=", 1) for kv in line.split()) for line in sys.stdin if line.strip()]
 for r in rows:
     for k, v in r.items():
-        if k not in ("shape", "grid"):
+        if k not in ("shape", "grid", "request_algorithm"):
             r[k] = float(v)
+    # the whole request is the default IACO's (bench_scale timed the classic ACO's until 2026-12-22)
+    if r.get("request_2t", 0) > 0 and r.get("request_algorithm") != "iaco":
+        sys.exit(f"scale_report: a row's whole request ran {r.get('request_algorithm', 'an unnamed algorithm')}, "
+                 "not iaco: rerun bench_scale (it must print request_algorithm=iaco)")
     r.setdefault("grid", "steep")
     r.setdefault("local_search_rounds", 1)
     # the variant of the colonies' local search: off, one pass (the default before issue 22), or
