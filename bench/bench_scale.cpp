@@ -239,7 +239,8 @@ int main(int argc, char** argv) {
       "footprint_mib=%.1f lattice_1t=%.4f lattice_2t=%.4f graph_1t=%.4f graph_2t=%.4f "
       "optimum=%.4f optimum_length=%.1f iaco=%.4f aco=%.4f iaco_gap=%.2f iaco_worst=%.2f "
       "aco_gap=%.2f aco_worst=%.2f seeds=%d local_search=%d local_search_rounds=%d "
-      "straight_length=%.1f straight_free=%d request_algorithm=%s request_1t=%.4f request_2t=%.4f request_graph=%.4f "
+      "straight_length=%.1f straight_free=%d request_algorithm=%s request_1t=%.4f request_2t=%.4f "
+      "request_graph=%.4f "
       "request_optimum=%.4f "
       "request_colony=%.4f request_refine=%.4f request_graph_1t=%.4f request_optimum_1t=%.4f "
       "request_colony_1t=%.4f request_refine_1t=%.4f request_length=%.1f request_cpu_1t=%.4f "
@@ -249,9 +250,8 @@ int main(int argc, char** argv) {
       edges, fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, opt.length_m, iacoT / seeds,
       acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, acoWorst, seeds,
       o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree),
-      toString(o.algorithm), req1.total,
-      req2.total, req2.graph, req2.optimum, req2.colony, req2.refine, req1.graph, req1.optimum,
-      req1.colony, req1.refine, req2.length, req1.cpu,
+      toString(o.algorithm), req1.total, req2.total, req2.graph, req2.optimum, req2.colony,
+      req2.refine, req1.graph, req1.optimum, req1.colony, req1.refine, req2.length, req1.cpu,
       req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,
       rss);
   return 0;
