@@ -112,6 +112,16 @@ TEST(Quality, DefaultColoniesAreWithinOnePercentOnEveryCrossingAndSeed) {
     }
 }
 
+/// The plane-frame node ids of a planned path (one node a plane, start to goal).
+std::vector<int> planeIds(const SearchGraph& g, const PlanResult& r) {
+  std::vector<int> ids;
+  for (std::size_t n = 0; n < r.indices.size(); ++n) {
+    const Index3& x = r.indices[n];
+    ids.push_back(g.id(int(n), x[g.axis() == Axis::kX ? 1 : 0], x[2]));
+  }
+  return ids;
+}
+
 // The local search is the exact optimum of a corridor that holds its input, so it never returns
 // a longer path, returns its input at radius 0, and only uses edges of the graph; repeated
 // (corridorDescent) it runs until a pass no longer shortens the path.
@@ -124,11 +134,7 @@ TEST(Quality, CorridorOptimumNeverLengthensAPath) {
     o.colony.seed = seed;
     const PlanResult r = plan(g, o);
     ASSERT_TRUE(r);
-    std::vector<int> ids;
-    for (std::size_t n = 0; n < r.indices.size(); ++n) {
-      const Index3& x = r.indices[n];
-      ids.push_back(g.id(int(n), x[g.axis() == Axis::kX ? 1 : 0], x[2]));
-    }
+    const std::vector<int> ids = planeIds(g, r);
     EXPECT_EQ(corridorOptimum(g, ids, 0), ids);
     double previous = g.length(ids);
     for (int radius = 1; radius <= 3; ++radius) {
@@ -154,6 +160,61 @@ TEST(Quality, CorridorOptimumNeverLengthensAPath) {
     EXPECT_GE(g.length(corridorOptimum(g, descended, 1)), g.length(descended))
         << "seed " << seed << ": the descent stopped before a pass gained nothing";
   }
+}
+
+// corridorDescent's passes share one programme that recomputes only the planes from the first
+// one whose path node changed (detail::CorridorRows, detail::corridorPass): every pass must give
+// exactly what a fresh corridorOptimum gives, whatever the programme solved before, so the descent
+// is the plain repetition of corridorOptimum, node for node.
+TEST(Quality, CorridorDescentReusesRowsExactly) {
+  const BathymetryMap map(readEsriAscii(std::string(IACO3D_SOURCE_DIR) + "/data/" + kDiagonal.map));
+  const Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(11));
+  const SearchGraph g(lattice, map, kDiagonal.start, kDiagonal.goal, SearchOptions{});
+  PlannerOptions o = paperPreset();  // poor paths: many passes, changing from varied planes
+  std::vector<std::vector<int>> paths;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    o.colony.seed = seed;
+    const PlanResult r = plan(g, o);
+    ASSERT_TRUE(r);
+    paths.push_back(planeIds(g, r));
+  }
+  int reused = 0;  // passes whose path kept a prefix of the one before (rows were reused)
+  for (int radius = 1; radius <= 3; ++radius) {
+    detail::CorridorRows rows;  // one programme for every path and pass
+    for (const std::vector<int>& ids : paths) {
+      // the plain descent: fresh corridorOptimum passes while they shorten the path
+      std::vector<int> cur = corridorOptimum(g, ids, radius), in = ids;
+      EXPECT_EQ(detail::corridorPass(g, ids, radius, rows), cur);  // after another path's programme
+      double len = g.length(cur);
+      for (int pass = 1; pass < 100000; ++pass) {
+        std::vector<int> next = corridorOptimum(g, cur, radius);
+        reused += cur[1] == in[1];
+        in = cur;
+        EXPECT_EQ(detail::corridorPass(g, cur, radius, rows), next)
+            << "radius " << radius << " pass " << pass;
+        if (!(g.length(next) < len)) break;
+        len = g.length(next);
+        cur = next;
+      }
+      EXPECT_EQ(corridorDescent(g, ids, radius, 100000), cur) << "radius " << radius;
+      for (int rounds = 1; rounds <= 3; ++rounds) {
+        std::vector<int> plain = corridorOptimum(g, ids, radius);
+        for (int r = 1; r < rounds; ++r) {
+          std::vector<int> next = corridorOptimum(g, plain, radius);
+          if (!(g.length(next) < g.length(plain))) break;
+          plain = next;
+        }
+        EXPECT_EQ(corridorDescent(g, ids, radius, rounds), plain)
+            << "radius " << radius << " rounds " << rounds;
+      }
+    }
+  }
+  EXPECT_GT(reused, 0) << "no pass kept the path's first planes: the reuse went untested";
+  detail::CorridorRows mixed;  // one programme for the same path at different radii
+  for (int radius : {1, 3, 2, 1})
+    EXPECT_EQ(detail::corridorPass(g, paths[0], radius, mixed),
+              corridorOptimum(g, paths[0], radius))
+        << "radius " << radius;
 }
 
 // A fine lattice (about 1e5 nodes: 74 × 74 × 18 over the steep slope, bench_scale's series):

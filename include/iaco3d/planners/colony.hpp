@@ -314,26 +314,54 @@ class SharedPheromone {
   double logDecay_;
 };
 
-/// The shortest path on the graph among those that stay, in every plane, within `radius` nodes
-/// across and up/down of `path` (one node per plane, start to goal): dynamic programming over
-/// the corridor, planes × (2 radius + 1)^2 nodes. Never longer than `path`, which lies in it.
-inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<int>& path,
-                                        int radius) {
+namespace detail {
+
+/// The dynamic programme of corridorOptimum, kept between the passes of corridorDescent: row p
+/// (the corridor cells of plane p) depends only on the rows before it and on the path's nodes of
+/// planes p − 1 and p, so a pass whose path first differs from the previous pass's at plane d
+/// recomputes rows d onward and keeps rows 0 … d − 1 as they are: the same values, bit for bit,
+/// as a fresh programme (the same additions in the same order). At 1e6 nodes (steep) a third of
+/// a colony run's descent rows are kept.
+struct CorridorRows {
+  std::vector<int> path;     // the path of the last pass
+  std::vector<double> dist;  // by row (plane) and corridor cell
+  std::vector<int> prev;     // likewise: the best predecessor cell
+  std::vector<int> pu, pv;   // the path's (u, v) by plane
+  int radius = -1;           // the corridor's of the last pass
+};
+
+/// One pass of corridorOptimum on `rows` (empty: a fresh programme).
+inline std::vector<int> corridorPass(const SearchGraph& g, const std::vector<int>& path, int radius,
+                                     CorridorRows& rows) {
   const int w = 2 * radius + 1, cells = w * w, P = int(path.size());
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(std::size_t(P) * cells, inf);
-  std::vector<int> prev(dist.size(), -1);
-  std::vector<int> pu(static_cast<std::size_t>(P)), pv(pu.size());  // the path's (u, v) by plane
-  for (int p = 0; p < P; ++p) {
+  int from = 0;  // the first plane whose row is recomputed
+  if (rows.radius == radius && rows.path.size() == path.size())
+    while (from < P && path[std::size_t(from)] == rows.path[std::size_t(from)]) ++from;
+  std::vector<double>& dist = rows.dist;
+  std::vector<int>& prev = rows.prev;
+  std::vector<int>&pu = rows.pu, &pv = rows.pv;
+  if (from == 0) {
+    dist.assign(std::size_t(P) * cells, inf);
+    prev.assign(dist.size(), -1);
+    pu.resize(std::size_t(P));
+    pv.resize(std::size_t(P));
+  } else if (from < P) {
+    std::fill(dist.begin() + std::ptrdiff_t(from) * cells, dist.end(), inf);
+    std::fill(prev.begin() + std::ptrdiff_t(from) * cells, prev.end(), -1);
+  }
+  rows.path = path;
+  rows.radius = radius;
+  for (int p = from; p < P; ++p) {
     pu[std::size_t(p)] = (path[std::size_t(p)] / g.nv()) % g.nu();
     pv[std::size_t(p)] = path[std::size_t(p)] % g.nv();
   }
   // Corridor cell c of plane p is the node (u, v) = path[p]'s + (c / w − radius, c % w − radius).
   auto node = [&](int p, int c) { return path[p] + (c / w - radius) * g.nv() + (c % w - radius); };
   const int center = radius * w + radius;
-  dist[std::size_t(center)] = 0;
+  if (from == 0) dist[std::size_t(center)] = 0;
   const auto& moves = g.moves();
-  for (int p = 0; p + 1 < P; ++p)
+  for (int p = std::max(from - 1, 0); p + 1 < P; ++p)
     for (int c = 0; c < cells; ++c) {
       const double da = dist[std::size_t(p) * cells + c];
       if (da == inf) continue;
@@ -362,15 +390,28 @@ inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<
   return ids;
 }
 
+}  // namespace detail
+
+/// The shortest path on the graph among those that stay, in every plane, within `radius` nodes
+/// across and up/down of `path` (one node per plane, start to goal): dynamic programming over
+/// the corridor, planes × (2 radius + 1)^2 nodes. Never longer than `path`, which lies in it.
+inline std::vector<int> corridorOptimum(const SearchGraph& g, const std::vector<int>& path,
+                                        int radius) {
+  detail::CorridorRows rows;
+  return detail::corridorPass(g, path, radius, rows);
+}
+
 /// corridorOptimum repeated around its own result while that is shorter, at most `rounds` times:
 /// each pass may move the path by `radius` nodes, so a path far from a shorter one walks to it.
-/// Never longer than `path`.
+/// Never longer than `path`. The passes share one programme (detail::CorridorRows), which
+/// recomputes only the planes from the first one the path changed in.
 inline std::vector<int> corridorDescent(const SearchGraph& g, const std::vector<int>& path,
                                         int radius, int rounds) {
-  std::vector<int> cur = corridorOptimum(g, path, radius);
+  detail::CorridorRows rows;
+  std::vector<int> cur = detail::corridorPass(g, path, radius, rows);
   double len = g.length(cur);
   for (int r = 1; r < rounds; ++r) {
-    std::vector<int> next = corridorOptimum(g, cur, radius);
+    std::vector<int> next = detail::corridorPass(g, cur, radius, rows);
     const double l = g.length(next);
     if (!(l < len)) break;
     cur = std::move(next);
