@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/planners/optimal_cost.hpp"
 
@@ -60,9 +62,23 @@ Json quiver(const Field& f, double x0, double x1, double y0, double y1, int n, d
   return q;
 }
 
-/// Fastest (exact time optimum) and shortest (length optimum) lattice paths and their times.
-template <class Field>
-Json compare(const SearchGraph& g, const Field& f, VehicleOptions o) {
+/// The delivered path: the request's refinement on the objective (refineOnCost) of the exact
+/// time-optimal lattice path, and its travel time.
+template <class Map, class Field>
+void delivered(const Map& map, const TravelCost<Field>& cost, const PlanResult& fast, Json& j) {
+  const RefinedPath d =
+      fast ? refineOnCost(map, fast.positions, RefineOptions{}, cost) : RefinedPath{};
+  const PathMotion m = motionAlong(cost, d.positions);
+  j["delivered_s"] = d && m.feasible ? m.travel_time_s : INFINITY;
+  j["delivered_length_m"] = m.length_m;
+  j["delivered_points"] = d.positions.size();
+  j["delivered_path"] = path2d(d.positions);
+}
+
+/// Fastest (exact time optimum) and shortest (length optimum) lattice paths and their times, and
+/// the delivered path (the fastest lattice path refined on the travel time).
+template <class Map, class Field>
+Json compare(const Map& map, const SearchGraph& g, const Field& f, VehicleOptions o) {
   o.objective = Objective::kTime;
   const TravelCost<Field> cost(f, o);
   const LabelPlanResult fast = planOptimalTravel(g, cost);
@@ -71,6 +87,7 @@ Json compare(const SearchGraph& g, const Field& f, VehicleOptions o) {
   Json j;
   j["fastest_s"] = fast.plan ? fast.label - o.depart_s : INFINITY;
   j["fastest_length_m"] = fast.plan.length_m;
+  delivered(map, cost, fast.plan, j);
   j["shortest_s"] = st.time_s;
   j["shortest_length_m"] = shortest.length_m;
   j["fastest_path"] = path2d(fast.plan.positions);
@@ -114,14 +131,18 @@ Json uniformTable() {
     for (int r = 2; r <= 9; ++r) {
       const double ang = 2 * M_PI * k / 10, c = 0.1 * r;
       const UniformCurrent f{Vec3(c * std::cos(ang), c * std::sin(ang), 0)};
-      const LabelPlanResult fast = planOptimalTravel(g, TravelCost<UniformCurrent>(f, o));
+      const TravelCost<UniformCurrent> cost(f, o);
+      const LabelPlanResult fast = planOptimalTravel(g, cost);
       const double ref = zermelo(Vec3(2000, 0, 0), f.c, o.speed_mps);
-      rows.push_back({{"angle_deg", 36.0 * k},
-                      {"ratio", c},
-                      {"lattice_s", fast.label},
-                      {"zermelo_s", ref},
-                      {"straight", fast.plan.positions.size() == 21 &&
-                                       std::abs(fast.plan.length_m - 2000) < 1e-6}});
+      Json row = {{"angle_deg", 36.0 * k},
+                  {"ratio", c},
+                  {"lattice_s", fast.label},
+                  {"zermelo_s", ref},
+                  {"straight",
+                   fast.plan.positions.size() == 21 && std::abs(fast.plan.length_m - 2000) < 1e-6}};
+      delivered(OpenWater{}, cost, fast.plan, row);
+      row.erase("delivered_path");
+      rows.push_back(row);
     }
   return rows;
 }
@@ -146,7 +167,7 @@ Json resolutionTable(const Field& f, const Case& c, double V) {
       const Lattice lat = Lattice::fromMap(OpenWater{}, geo);
       const Index3 s = geo.nearest(c.start), t = geo.nearest(c.goal);
       const SearchGraph g(lat, OpenWater{}, s, t, planeOptions(2 * m));
-      Json j = compare(g, f, o);
+      Json j = compare(OpenWater{}, g, f, o);
       j["dx_m"] = dx;
       j["dy_m"] = dy;
       j["window_lateral"] = 2 * m;
@@ -154,10 +175,60 @@ Json resolutionTable(const Field& f, const Case& c, double V) {
       if (!(dx == 25 && m == 3)) {  // the paths of the pictures' lattice only
         j.erase("shortest_path");
         j.erase("fastest_path");
+        j.erase("delivered_path");
       }
       rows.push_back(j);
     }
   return rows;
+}
+
+/// Issue 21's speed check: one request on a 1e6-node lattice (a flat seabed, 1000 x 1000 nodes of
+/// 100 m on one level) planned by length and through a steady current (the double gyre with
+/// L = 50 km, U = 0.5 m/s, sampled every 500 m into a GridCurrents), both the exact optimum
+/// (algorithm optimal) and its refinement, one thread, in this one run. Timings: the machine's.
+Json speedCheck() {
+  BathymetryGrid grid;
+  grid.elevation = Eigen::ArrayXXd::Constant(1000, 1000, -200.0);
+  grid.cell = 100;
+  const BathymetryMap map(grid);
+  LatticeGeometry geo;
+  geo.origin = Vec3(50, 50, -100);
+  geo.spacing = Vec3(100, 100, 50);
+  geo.shape = Index3(1000, 1000, 1);
+  const Lattice lat = Lattice::fromMap(map, geo);
+  const DoubleGyre gyre = DoubleGyre::shadden2005(50000, 0.5, false);
+  GridAxis x, y, z{{0.0}}, t{{0.0}};
+  for (double v = 0; v <= 100000; v += 500) x.values.push_back(v), y.values.push_back(v);
+  std::vector<float> u, w;
+  for (double yy : y.values)
+    for (double xx : x.values) {
+      const Vec3 c = gyre.velocity(Vec3(xx, yy, 0), 0);
+      u.push_back(float(c.x()));
+      w.push_back(float(c.y()));
+    }
+  auto field = std::make_shared<const GridCurrents>(x, y, z, t, u, w, std::vector<float>{});
+  PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1};
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.planner.search.threads = 1;
+  PlanOutcome byLength, byTime;
+  const double tl = bench::seconds([&] { byLength = planRequest(map, lat, req, o); });
+  req.currents = field;
+  const double tt = bench::seconds([&] { byTime = planRequest(map, lat, req, o); });
+  Json j;
+  j["nodes"] = lat.shape().prod();
+  j["edges"] = byTime.graph.edges;
+  j["length_request_s"] = tl;
+  j["currents_request_s"] = tt;
+  j["ratio"] = tt / tl;
+  j["length_status"] = toString(byLength.status);
+  j["currents_status"] = toString(byTime.status);
+  if (byTime.currents && byTime.runs.size() == 1 && byTime.runs[0].motion) {
+    j["optimum_travel_time_s"] = byTime.currents->optimum.travel_time_s;
+    j["shortest_path_travel_time_s"] = byTime.currents->shortest.travel_time_s;
+    j["delivered_travel_time_s"] = byTime.runs[0].motion->travel_time_s;
+  }
+  return j;
 }
 
 }  // namespace
@@ -186,7 +257,7 @@ int main(int argc, char** argv) {
     const SearchGraph g(lat, OpenWater{}, Index3(0, 20, 0), Index3(80, 100, 0), planeOptions(6));
     VehicleOptions o;
     o.speed_mps = 1.0;
-    saved["uniform"] = compare(g, u, o);
+    saved["uniform"] = compare(OpenWater{}, g, u, o);
     saved["uniform"]["quiver"] = quiver(u, 0, 2000, 0, 1000, 10, 0);
   }
   saved["vortex"] = doc["vortex"]["resolutions"][8];  // dx 25, m 3
@@ -201,7 +272,7 @@ int main(int argc, char** argv) {
                         planeOptions(6));
     VehicleOptions o;
     o.speed_mps = 1.0;
-    saved["gyre_unsteady"] = compare(g, unsteady, o);
+    saved["gyre_unsteady"] = compare(OpenWater{}, g, unsteady, o);
     saved["gyre_unsteady"]["quiver"] = quiver(unsteady, 0, 1200, 0, 600, 20, 0);
     saved["gyre_unsteady"]["note"] = "departure 0 s, period 3770 s; arrows at t = 0";
   }
@@ -212,7 +283,7 @@ int main(int argc, char** argv) {
     const Lattice lat = Lattice::fromMap(map, geo);
     const SearchGraph g(lat, map, Index3(0, 10, 5), Index3(20, 4, 6), SearchOptions());
     VehicleOptions o;
-    saved["shelf_jet"] = compare(g, ShelfJet{}, o);
+    saved["shelf_jet"] = compare(map, g, ShelfJet{}, o);
     const Vec3 lo = geo.origin, hi = geo.position(geo.shape - 1);
     saved["shelf_jet"]["quiver"] = quiver(ShelfJet{}, lo.x(), hi.x(), lo.y(), hi.y(), 20, 0);
   }
@@ -264,10 +335,11 @@ int main(int argc, char** argv) {
     j["shortest_path"] = path2d(shortest.positions);
     doc["tidal"] = j;
     o.depart_s = sw.best_depart_s;
-    saved["tidal_strait"] = compare(g, tide, o);
+    saved["tidal_strait"] = compare(map, g, tide, o);
     saved["tidal_strait"]["note"] = "the best departure of the sweep";
   }
   doc["saved"] = saved;
+  doc["speed"] = speedCheck();
   if (argc > 1) {
     std::ofstream(argv[1]) << doc.dump(1) << "\n";
   } else {

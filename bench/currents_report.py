@@ -42,6 +42,10 @@ def draw(name, case, title, extra=None, km=False):
             label="shortest lattice path: %.1f s" % case["shortest_s"])
     ax.plot(t[:, 0] * f, t[:, 1] * f, "-", color="tab:red", lw=2,
             label="fastest lattice path: %.1f s" % case["fastest_s"])
+    d = np.array(case.get("delivered_path", []))
+    if len(d):
+        ax.plot(d[:, 0] * f, d[:, 1] * f, "-", color="tab:orange", lw=1.5,
+                label="delivered (refined on time): %.1f s" % case["delivered_s"])
     ax.plot([s[0, 0] * f], [s[0, 1] * f], "ko")
     ax.plot([s[-1, 0] * f], [s[-1, 1] * f], "k*", ms=12)
     ax.set_aspect("equal")
@@ -73,12 +77,21 @@ for name, label in (("vortex", "Rankine vortex"), ("gyre", "steady double gyre")
       % ("yes" if r["x_monotone"] else "no", r["max_abs_slope"]))
     p()
     p("| plane spacing dx [m] | lateral spacing dy [m] | window_lateral | headings | lattice "
-      "optimum [s] | gap to the reference | shortest lattice path [s] |")
-    p("|---|---|---|---|---|---|---|")
-    for row in bench[name]["resolutions"]:
-        p("| %g | %.3g | %d | %d | %.3f | %+.2f %% | %.1f |" % (
+      "optimum [s] | gap to the reference | delivered path [s] | its gap | shortest lattice "
+      "path [s] |")
+    p("|---|---|---|---|---|---|---|---|---|")
+    rows = bench[name]["resolutions"]
+    for row in rows:
+        p("| %g | %.3g | %d | %d | %.3f | %+.2f %% | %.3f | %+.3f %% | %.1f |" % (
             row["dx_m"], row["dy_m"], row["window_lateral"], 2 * row["window_lateral"] + 1,
-            row["fastest_s"], 100 * (row["fastest_s"] / T - 1), row["shortest_s"]))
+            row["fastest_s"], 100 * (row["fastest_s"] / T - 1), row["delivered_s"],
+            100 * (row["delivered_s"] / T - 1), row["shortest_s"]))
+    p()
+    worst = max(r["delivered_s"] / T - 1 for r in rows)
+    p("The delivered path (the request's refinement on the travel time, `refineOnCost`, of the "
+      "lattice optimum) is within **%+.3f %%** of the reference on every lattice above (the "
+      "issue asks 1 %%); never slower than its lattice path: %s."
+      % (100 * worst, "yes" if all(r["delivered_s"] <= r["fastest_s"] for r in rows) else "NO"))
     p()
 
 # 2. the uniform current
@@ -99,6 +112,10 @@ for ratio in sorted({r["ratio"] for r in u}):
     p("| %.1f | " % ratio + " | ".join("%.1f" % r["lattice_s"] for r in rows) + " |")
 p()
 p("(lattice-optimum travel time [s]; each equals Zermelo's T to the last digit shown)")
+p()
+worstd = max(abs(r["delivered_s"] / r["zermelo_s"] - 1) for r in u)
+p("The delivered path (refined on the travel time) is within **%.1e** relative of Zermelo's T "
+  "in all %d cases." % (worstd, len(u)))
 p()
 
 # 3. the tidal strait
@@ -150,13 +167,24 @@ names = [("uniform", "uniform 0.5 V (-0.3, 0.4) m/s, oblique 2.0 × 0.67 km cros
 p("**Time saved** by the fastest lattice path against the shortest lattice path's travel time "
   "on the same lattice:")
 p()
-p("| fixture | shortest path [s] | fastest path [s] | saved | lengths shortest / fastest [m] |")
-p("|---|---|---|---|---|")
+p("| fixture | shortest path [s] | fastest lattice path [s] | saved | delivered path [s] | "
+  "saved | lengths shortest / fastest / delivered [m] |")
+p("|---|---|---|---|---|---|---|")
 for key, label in names:
     s = bench["saved"][key]
-    p("| %s | %.1f | %.1f | %.1f %% | %.0f / %.0f |" % (
+    p("| %s | %.1f | %.1f | %.1f %% | %.1f | %.1f %% | %.0f / %.0f / %.0f |" % (
         label, s["shortest_s"], s["fastest_s"], 100 * (1 - s["fastest_s"] / s["shortest_s"]),
-        s["shortest_length_m"], s["fastest_length_m"]))
+        s["delivered_s"], 100 * (1 - s["delivered_s"] / s["shortest_s"]),
+        s["shortest_length_m"], s["fastest_length_m"], s["delivered_length_m"]))
+p()
+sp = bench["speed"]
+p("**Speed** (`bench_currents`, one run, one thread): a request (algorithm optimal: the exact "
+  "optimum and its refinement) on a %d-node lattice (a flat seabed, 1000 × 1000 nodes of 100 m, "
+  "one level, %d edges) takes %.2f s by length and %.2f s through a steady current (the double "
+  "gyre L = 50 km, U = 0.5 m/s in a GridCurrents sampled every 500 m): **%.1f ×** (the issue "
+  "asks at most 2 ×). Timings measured on the shared machine while other jobs ran: the ratio is "
+  "indicative only, to be regenerated on a quiet machine." % (
+      sp["nodes"], sp["edges"], sp["length_request_s"], sp["currents_request_s"], sp["ratio"]))
 p()
 
 # 5. pictures
@@ -205,8 +233,9 @@ for i in range(0, 179, 8):
 tc["quiver"] = tq
 draw("tidal_strait", tc, "Juan de Fuca, best departure %.0f s (arrows: peak flood; grey land, "
      "light grey no data)" % bench["tidal"]["best_depart_s"], strait, km=True)
-p("Fastest (red) against shortest (blue) lattice path over the current (arrows), with the "
-  "continuous optimum (dashed) where the reference has one:")
+p("Fastest (red) against shortest (blue) lattice path over the current (arrows), the delivered "
+  "path (orange: the fastest lattice path refined on the travel time), with the continuous "
+  "optimum (dashed) where the reference has one:")
 p()
 for n in ("uniform", "vortex", "gyre_steady", "gyre_unsteady", "shelf_jet", "tidal_strait"):
     p("![%s](img/currents_%s.png)" % (n, n))

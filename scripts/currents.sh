@@ -7,7 +7,8 @@
 #                                the vortex and the steady gyre, the Juan de Fuca departure sweep,
 #                                fastest vs shortest on every fixture);
 #   bench/currents_report.py     the tables and pictures.
-# Reports travel times and gaps only (they do not depend on the machine's load), no timings.
+# Reports travel times and gaps (they do not depend on the machine's load), and one timing ratio:
+# the 1e6-node request through a current against by length (bench_currents' speed check).
 # Usage: scripts/currents.sh [BUILD_DIR]   (default build; configured with -DIACO3D_BUILD_BENCH=ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +29,8 @@ machine="$(. /etc/os-release && echo "$PRETTY_NAME"), $(uname -m), $cpu, $(nproc
   echo "Command: \`scripts/currents.sh\` (runs \`bench/currents_reference.py\`,"
   echo "\`build/bench/bench_currents\` and \`bench/currents_report.py\`). Machine: $machine,"
   echo "$(c++ --version | head -1), Release; the machine was shared with other jobs when these"
-  echo "numbers were taken, which does not change travel times or gaps (no timing is reported)."
+  echo "numbers were taken, which does not change travel times or gaps (the one timing, the speed ratio,"
+  echo "is marked as such)."
   echo
   cat "$tmp/section.md"
   echo "<!-- currents-bench:end -->"

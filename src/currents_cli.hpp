@@ -1,10 +1,11 @@
-// iaco3d — the CLI's ocean-current part (issue 21, first step): --currents FILE and the vehicle's
-// options; after the request, the exact time- (or energy-) optimal lattice path through the
-// current, the travel time of the shortest lattice path and of every delivered path. The request
-// itself (colonies, refinement) still plans lengths: without --currents nothing changes.
-// Included by src/iaco3d_plan.cpp only.
+// iaco3d — the CLI's ocean-current part (issue 21): --currents FILE read into the map's CRS and
+// handed to the request (PlanRequest::currents), which plans on the vehicle's objective; this
+// file only formats what the outcome says (PlanOutcome::currents, RunOutcome::motion). The
+// vehicle's and the reader's options are in the CLI's one options table (iaco3d_plan.cpp).
+// Without --currents nothing changes. Included by src/iaco3d_plan.cpp only.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,31 +13,31 @@
 #include <variant>
 
 #include "currents_netcdf.hpp"
-#include "iaco3d/planners/optimal_cost.hpp"
 #include "iaco3d/planners/travel_cost.hpp"
 #include "iaco3d/request.hpp"
 #include "map_sources.hpp"
 
 namespace iaco3d {
 
-/// The CLI's currents options and, once loaded, the field.
+/// The CLI's currents file, its reader's options and, once loaded, the field.
 struct CurrentsCli {
   std::string file;
-  VehicleOptions vehicle;
   CurrentsFileOptions reader;
   std::shared_ptr<const CurrentsFile> loaded;
 
   bool enabled() const { return !file.empty(); }
+  /// The loaded field for PlanRequest::currents (null before loading or without a file).
+  std::shared_ptr<const GridCurrents> field() const {
+    return loaded ? std::shared_ptr<const GridCurrents>(loaded, &loaded->field) : nullptr;
+  }
 };
 
-/// Registers --currents and the vehicle's and reader's tables (`add` registers one table field).
-template <class Cli, class Add>
-void addCurrentsFlags(Cli& app, CurrentsCli& c, Add&& add) {
+/// Registers --currents (the vehicle's and the reader's options are in the options table).
+template <class Cli>
+void addCurrentsFlags(Cli& app, CurrentsCli& c) {
   app.add_option("--currents", c.file,
-                 "ocean currents, a CF NetCDF file (issue 21): reports the time-optimal lattice "
-                 "path and the travel time of every path through it");
-  c.vehicle.visit(add);
-  c.reader.visit(add);
+                 "ocean currents, a CF NetCDF file (issue 21): the request plans on --objective "
+                 "(auto: time) through them and reports every path's travel time");
 }
 
 /// The EPSG code of "EPSG:NNNN", else 0.
@@ -51,9 +52,10 @@ inline int epsgOf(const std::string& crs) {
 
 /// Reads the currents file (if any) into the map's CRS and checks it covers the lattice and the
 /// departure; throws InvalidInput / MapError before any planning.
-inline void loadCurrents(CurrentsCli& c, const LoadedMap& m) {
+inline void loadCurrents(CurrentsCli& c, const LoadedMap& m, const VehicleOptions& vehicle) {
   if (!c.enabled()) return;
-  c.vehicle.validate();
+  VehicleOptions v = vehicle;
+  v.validate();
   c.reader.validate();
   std::string mapCrs;
   if (const auto* b = std::get_if<BathymetryMap>(&m.map)) mapCrs = b->grid().crs;
@@ -65,91 +67,101 @@ inline void loadCurrents(CurrentsCli& c, const LoadedMap& m) {
                        mapCrs + ": allowed a currents file in the map's CRS (or in lon/lat)");
   const LatticeGeometry& g = m.lattice.geometry();
   const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
-  requireCurrentCoverage(f->field, g.origin, hi, c.vehicle.depart_s, c.vehicle.depart_s, ro.outside,
+  requireCurrentCoverage(f->field, g.origin, hi, v.depart_s, v.depart_s, ro.outside,
                          "currents file '" + c.file + "'");
   c.loaded = std::move(f);
 }
 
-/// Adds the currents part of the report: prints it and fills `doc`.
-inline void reportCurrents(const CurrentsCli& c, const LoadedMap& m, const PlanOutcome& o,
+namespace detail {
+
+inline nlohmann::ordered_json finiteOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+inline nlohmann::ordered_json numbers(const std::vector<double>& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (double x : v) a.push_back(finiteOrNull(x));
+  return a;
+}
+
+/// A path's motion as JSON fields of `j`: travel time, energy and the per-point arrays.
+inline void motionJson(const PathMotion& m, nlohmann::ordered_json& j) {
+  j["holdable"] = m.feasible;
+  if (!m.feasible) j["not_holdable"] = m.message;
+  j["travel_time_s"] = m.feasible ? finiteOrNull(m.travel_time_s) : nlohmann::ordered_json(nullptr);
+  j["energy_j"] = m.feasible ? finiteOrNull(m.energy_j) : nlohmann::ordered_json(nullptr);
+  j["eta_s"] = m.feasible ? numbers(m.eta_s) : nlohmann::ordered_json(nullptr);
+  j["crab_deg"] = m.feasible ? numbers(m.crab_deg) : nlohmann::ordered_json(nullptr);
+  j["water_speed_mps"] = m.feasible ? numbers(m.water_speed_mps) : nlohmann::ordered_json(nullptr);
+  j["ground_speed_mps"] =
+      m.feasible ? numbers(m.ground_speed_mps) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace detail
+
+/// Adds the currents part of the report from the outcome: prints it and fills `doc`.
+inline void reportCurrents(const CurrentsCli& c, const PlanOutcome& o,
                            nlohmann::ordered_json& doc) {
   using Json = nlohmann::ordered_json;
-  if (!c.loaded) return;
+  if (!c.loaded || !o.currents) return;
   const CurrentsFile& cf = *c.loaded;
-  const TravelCost<GridCurrents> cost(cf.field, c.vehicle);
-  const double depart = c.vehicle.depart_s;
-  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  const CurrentsOutcome& co = *o.currents;
   Json cur;
   cur["file"] = c.file;
   cur["crs"] = cf.crs;
   cur["crs_source"] = cf.crs_source;
   cur["time_origin"] = cf.time_origin;
   cur["fill_values"] = cf.fill_values;
-  cur["max_speed_mps"] = cf.field.maxSpeed();
-  cur["objective"] = toString(cost.objective());
-  cur["depart_s"] = depart;
+  cur["max_speed_mps"] = co.max_current_mps;
+  cur["objective"] = toString(co.objective);
+  cur["depart_s"] = co.depart_s;
+  cur["infeasible_edges"] = co.infeasible_edges;
+  if (!co.message.empty()) cur["message"] = co.message;
   std::printf(
       "  currents %s: %zu samples (%zu fill values: no information), up to %.3f m/s; "
-      "vehicle %.3f m/s through the water\n",
-      c.file.c_str(), cf.field.sampleCount(), cf.fill_values, cf.field.maxSpeed(),
-      c.vehicle.speed_mps);
-  // the shortest lattice path through the current
-  const PathTravel shortest =
-      o.optimum ? travelAlong(cost, o.optimum.positions, depart) : PathTravel{};
-  doc["shortest_path_travel_time_s"] = o.optimum ? num(shortest.time_s) : Json(nullptr);
-  doc["shortest_path_energy_j"] = o.optimum ? num(shortest.energy_j) : Json(nullptr);
-  // the exact optimum of the objective on the same graph (the request's plane lattice)
-  doc["optimum_travel_time_s"] = nullptr;
-  if (o.route) {
-    cur["optimum_message"] =
-        "planned along a global route: the current's optimum is not computed there yet";
-  } else if (o.optimum && cost.objective() != Objective::kLength) {
-    const LabelPlanResult best = visitMap(m, [&](const auto& map, const auto& lattice) {
-      const SearchGraph g(lattice, map, o.start, o.goal, o.search);
-      return planOptimalTravel(g, cost);
-    });
-    cur["optimum_status"] = toString(best.plan.status);
-    cur["infeasible_edges"] = best.infeasible_edges;
-    if (best.plan) {
-      const PathTravel t = travelAlong(cost, best.plan.positions, depart);
-      doc["optimum_travel_time_s"] = num(t.time_s);
-      cur["optimum_energy_j"] = num(t.energy_j);
-      cur["optimum_length_m"] = best.plan.length_m;
-      Json path = Json::array();
-      for (const Vec3& p : best.plan.positions) path.push_back({p.x(), p.y(), p.z()});
-      cur["optimum_path"] = path;
-      cur["optimum_eta_s"] = t.eta_s;
-      std::printf(
-          "  through the current: %s-optimal lattice path %.1f s, %.0f J, %.4f km; the "
-          "shortest path %s",
-          toString(cost.objective()), t.time_s, t.energy_j, best.plan.length_m / 1000,
-          shortest.feasible ? "" : "cannot be held\n");
-      if (shortest.feasible)
-        std::printf("%.1f s, %.0f J (time saved %.1f s, %.1f %%)\n", shortest.time_s,
-                    shortest.energy_j, shortest.time_s - t.time_s,
-                    100 * (1 - t.time_s / shortest.time_s));
-    } else {
-      cur["optimum_message"] = best.plan.message;
-      std::printf("  through the current: no holdable lattice path: %s\n",
-                  best.plan.message.c_str());
-    }
-  } else if (o.optimum) {
-    std::printf("  through the current: the shortest path takes %.1f s\n", shortest.time_s);
+      "planned on %s\n",
+      c.file.c_str(), cf.field.sampleCount(), cf.fill_values, co.max_current_mps,
+      toString(co.objective));
+  const PathMotion& best = co.optimum;
+  const PathMotion& shortest = co.shortest;
+  doc["optimum_travel_time_s"] =
+      best.feasible ? detail::finiteOrNull(best.travel_time_s) : nlohmann::ordered_json(nullptr);
+  doc["shortest_path_travel_time_s"] = shortest.feasible
+                                           ? detail::finiteOrNull(shortest.travel_time_s)
+                                           : nlohmann::ordered_json(nullptr);
+  doc["shortest_path_energy_j"] =
+      shortest.feasible ? detail::finiteOrNull(shortest.energy_j) : nlohmann::ordered_json(nullptr);
+  if (best.feasible) {
+    cur["optimum_energy_j"] = best.energy_j;
+    cur["optimum_length_m"] = best.length_m;
+    Json path = Json::array();
+    for (const Vec3& p : o.optimum.positions) path.push_back({p.x(), p.y(), p.z()});
+    cur["optimum_path"] = path;
+    cur["optimum_eta_s"] = detail::numbers(best.eta_s);
+    std::printf("  through the current: %s-optimal lattice path %.1f s, %.0f J, %.4f km; ",
+                toString(co.objective), best.travel_time_s, best.energy_j, best.length_m / 1000);
+  } else if (!co.message.empty()) {
+    std::printf("  through the current: %s; ", co.message.c_str());
   }
-  // every delivered path's travel time, energy and ETA per refined point
+  if (shortest.feasible)
+    std::printf("the shortest lattice path %.1f s, %.0f J\n", shortest.travel_time_s,
+                shortest.energy_j);
+  else if (!shortest.eta_s.empty() || o.optimum)
+    std::printf("the shortest lattice path cannot be held\n");
+  if (best.feasible && shortest.feasible)
+    std::printf("  time saved by the optimum: %.1f s (%.1f %%)\n",
+                shortest.travel_time_s - best.travel_time_s,
+                100 * (1 - best.travel_time_s / shortest.travel_time_s));
   for (std::size_t r = 0; r < o.runs.size() && r < doc["runs"].size(); ++r) {
-    const RefinedPath& ref = o.runs[r].refined;
+    const RunOutcome& run = o.runs[r];
     Json& jr = doc["runs"][r];
-    if (!ref) continue;
-    const PathTravel t = travelAlong(cost, ref.positions, depart);
-    jr["travel_time_s"] = t.feasible ? num(t.time_s) : Json(nullptr);
-    jr["energy_j"] = t.feasible ? num(t.energy_j) : Json(nullptr);
-    jr["eta_s"] = t.feasible ? Json(t.eta_s) : Json(nullptr);
-    if (t.feasible)
-      std::printf("    run %zu refined path through the current: %.1f s, %.0f J\n", r + 1, t.time_s,
-                  t.energy_j);
+    if (!run.motion) continue;
+    detail::motionJson(*run.motion, jr);
+    if (run.motion->feasible)
+      std::printf("    run %zu delivered path through the current: %.1f s, %.0f J\n", r + 1,
+                  run.motion->travel_time_s, run.motion->energy_j);
     else
-      std::printf("    run %zu refined path cannot be held against the current\n", r + 1);
+      std::printf("    run %zu delivered path cannot be held: %s\n", r + 1,
+                  run.motion->message.c_str());
   }
   doc["currents"] = cur;
 }

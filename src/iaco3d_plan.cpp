@@ -48,9 +48,9 @@ struct Args {
   int runs = 1;
   bool optionsTable = false;
   iaco3d::MapSourceOptions map;      ///< the file and every map source's options
-  iaco3d::RequestOptions request;    ///< planner options, refinement and vehicle limits
+  iaco3d::RequestOptions request;    ///< planner options, refinement, vehicle limits, vehicle
   std::string boundsMin, boundsMax;  ///< OctoMap planning region (default: the tree's known box)
-  iaco3d::CurrentsCli currents;      ///< --currents and the vehicle (issue 21, currents_cli.hpp)
+  iaco3d::CurrentsCli currents;      ///< --currents and its reader (issue 21, currents_cli.hpp)
 };
 
 /// Parses "a,b,c" into three numbers; throws InvalidInput naming the option.
@@ -157,13 +157,17 @@ void addTableOption(CLI::App& app, T& value, const iaco3d::FieldInfo& f) {
   }
 }
 
-/// Every option a request takes, in the order of the README table: planner, map, refinement.
+/// Every option a request takes, in the order of the README table: planner, map, refinement,
+/// then the vehicle and the currents file's reader (issue 21: used with --currents only).
 template <class V>
 void visitOptions(iaco3d::PlannerOptions& po, iaco3d::MapSourceOptions& mo,
-                  iaco3d::RefineOptions& ro, V&& v) {
+                  iaco3d::RefineOptions& ro, iaco3d::VehicleOptions& vo,
+                  iaco3d::CurrentsFileOptions& co, V&& v) {
   po.visit(v);
   mo.visit(v);
   ro.visit(v);
+  vo.visit(v);
+  co.visit(v);
 }
 
 /// Markdown table of every option, generated from the Options structs (README).
@@ -171,8 +175,10 @@ void printOptionsTable() {
   iaco3d::PlannerOptions po;
   iaco3d::MapSourceOptions mo;
   iaco3d::RefineOptions ro;
+  iaco3d::VehicleOptions vo;
+  iaco3d::CurrentsFileOptions co;
   std::cout << "| option | default | unit | allowed | meaning |\n|---|---|---|---|---|\n";
-  visitOptions(po, mo, ro, [](auto& value, const iaco3d::FieldInfo& f) {
+  visitOptions(po, mo, ro, vo, co, [](auto& value, const iaco3d::FieldInfo& f) {
     using T = std::decay_t<decltype(value)>;
     std::string def, allowed, flag = flagName(f.name);
     if constexpr (std::is_same_v<T, bool>) {
@@ -293,7 +299,15 @@ Json optionsJson(const Args& a, const iaco3d::PlanOutcome& o) {
   po.search = o.search;  // with the pitch window applied
   iaco3d::MapSourceOptions mo = a.map;
   iaco3d::RefineOptions ro = a.request.refine;
-  visitOptions(po, mo, ro, put);
+  po.visit(put);
+  mo.visit(put);
+  ro.visit(put);
+  if (a.currents.enabled()) {  // issue 21: the vehicle's options are used with a current only
+    iaco3d::VehicleOptions vo = a.request.vehicle;
+    iaco3d::CurrentsFileOptions co = a.currents.reader;
+    vo.visit(put);
+    co.visit(put);
+  }
   return options;
 }
 
@@ -480,7 +494,7 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
     printRun(r, o.runs[r], o.optimum.length_m);
   }
   doc["summary"] = summaryJson(o);
-  if (a.currents.enabled()) iaco3d::reportCurrents(a.currents, m, o, doc);  // issue 21
+  if (a.currents.enabled()) iaco3d::reportCurrents(a.currents, o, doc);  // issue 21
   const Json& s = doc["summary"];
   if (!s["mean_length_m"].is_null())
     std::printf(
@@ -519,10 +533,11 @@ int run(Args a) {
         iaco3d::Box3{parseVec(a.boundsMin, "--bounds-min"), parseVec(a.boundsMax, "--bounds-max")};
   if (!a.spacing.empty()) a.map.spacing = parseVec(a.spacing, "--spacing");
   a.request.validate();
-  const iaco3d::PlanRequest req = buildRequest(a);
+  iaco3d::PlanRequest req = buildRequest(a);
   if (!a.json.empty()) checkWritable(a.json);
   const iaco3d::LoadedMap m = iaco3d::loadMap(a.map);
-  iaco3d::loadCurrents(a.currents, m);  // issue 21: refused before any planning
+  iaco3d::loadCurrents(a.currents, m, a.request.vehicle);  // issue 21: refused before planning
+  req.currents = a.currents.field();
   const iaco3d::ProgressCallback progress = terminalProgress();
   const iaco3d::PlanOutcome o = iaco3d::visitMap(m, [&](const auto& map, const auto& lattice) {
     return iaco3d::planRequest(map, lattice, req, a.request, iaco3d::Termination(), progress);
@@ -565,11 +580,9 @@ int main(int argc, char** argv) {
          "named configuration applied before the other options: paper (Table 1, eq. 1-15 as "
          "printed) or default (the library defaults)")
       ->default_str("default");
-  visitOptions(a.request.planner, a.map, a.request.refine,
+  visitOptions(a.request.planner, a.map, a.request.refine, a.request.vehicle, a.currents.reader,
                [&app](auto& value, const iaco3d::FieldInfo& f) { addTableOption(app, value, f); });
-  iaco3d::addCurrentsFlags(app, a.currents, [&app](auto& value, const iaco3d::FieldInfo& f) {
-    addTableOption(app, value, f);
-  });
+  iaco3d::addCurrentsFlags(app, a.currents);
   app.add_option("--bounds-min", a.boundsMin,
                  "OctoMap maps: planning region corner XMIN,YMIN,ZMIN [m] (default: the tree's "
                  "known box)");

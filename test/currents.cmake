@@ -6,6 +6,8 @@ if(IACO3D_HAVE_NETCDF)
 endif()
 # The exact optimum on edge costs (planners/optimal_cost.hpp).
 iaco3d_add_test(iaco3d_test_optimal_cost SOURCES test_optimal_cost.cpp)
+# The request through a current (request.hpp, planners/cost_model.hpp, refine/cost_refine.hpp).
+iaco3d_add_test(iaco3d_test_request_currents SOURCES test_request_currents.cpp)
 # The CLI's --currents (src/currents_cli.hpp), when libnetcdf was found.
 if(IACO3D_HAVE_NETCDF)
   iaco3d_add_test(iaco3d_test_cli_currents SOURCES test_cli_currents.cpp

@@ -38,19 +38,52 @@ TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
   EXPECT_EQ(doc["currents"]["optimum_eta_s"].back(), fastest);
   const Json& run = doc["runs"][0];
   ASSERT_TRUE(run["travel_time_s"].is_number());
-  ASSERT_EQ(run["eta_s"].size(), run["refined_path"].size());
+  const std::size_t points = run["refined_path"].size();
+  ASSERT_EQ(run["eta_s"].size(), points);
   EXPECT_EQ(run["eta_s"].back(), run["travel_time_s"]);
+  for (const char* key : {"crab_deg", "water_speed_mps", "ground_speed_mps"})
+    EXPECT_EQ(run[key].size(), points) << key;
+  EXPECT_TRUE(run["energy_j"].is_number());
+  EXPECT_TRUE(doc["options"].contains("speed_mps"));
   EXPECT_NE(r.out.find("time saved"), std::string::npos) << r.out;
-  // the request itself is unchanged by --currents
+  // without --currents: no currents output, and the vehicle's options are not reported
   const std::string plain = dir.path("plain.json");
   ASSERT_EQ(cli(dir, kShelf + " --json '" + plain + "'").code, 0);
   const Json p = Json::parse(slurp(plain));
   EXPECT_FALSE(p.contains("currents"));
   EXPECT_FALSE(p.contains("optimum_travel_time_s"));
-  EXPECT_EQ(p["optimum_length_m"], doc["optimum_length_m"]);
-  EXPECT_EQ(p["runs"][0]["length_m"], run["length_m"]);
-  EXPECT_EQ(p["runs"][0]["path"], run["path"]);
-  EXPECT_EQ(p["runs"][0]["refined_path"], run["refined_path"]);
+  EXPECT_FALSE(p["options"].contains("speed_mps"));
+  EXPECT_FALSE(p["runs"][0].contains("eta_s"));
+  // through the current the colony scores its ants by travel time: another lattice path
+  EXPECT_NE(p["runs"][0]["path"], run["path"]);
+}
+
+TEST(CliCurrents, TheDeliveredPathOfTheOptimumIsNoSlowerThanTheTimeOptimalLatticePath) {
+  // before the request planned on the current: 11732.4 s (the length-refined path) against the
+  // time-optimal lattice path's 11395.0 s
+  const TempDir dir("cli_currents");
+  const std::string json = dir.path("out.json");
+  const CliRun r =
+      cli(dir, kShelf + currents("shelf_jet.nc") + " --algorithm optimal --json '" + json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const Json doc = Json::parse(slurp(json));
+  const double optimum = doc["optimum_travel_time_s"];
+  const double delivered = doc["runs"][0]["travel_time_s"];
+  EXPECT_LE(delivered, optimum);
+  EXPECT_LT(optimum, doc["shortest_path_travel_time_s"].get<double>());
+  std::printf("shelf_jet.nc: delivered %.1f s, time-optimal lattice path %.1f s, shortest %.1f s\n",
+              delivered, optimum, doc["shortest_path_travel_time_s"].get<double>());
+}
+
+TEST(CliCurrents, NoHoldablePathExitsThreeNamingTheCurrent) {
+  const TempDir dir("cli_currents");
+  // westward into the jet's core (0.73 m/s at the goal) at 0.5 m/s through the water
+  const std::string west = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") +
+                           "' --start-index 20,4,6 --goal-index 0,10,5 --iterations 20";
+  const CliRun r =
+      cli(dir, west + currents("shelf_jet.nc") + " --speed-mps 0.5 --speed-min-mps 0.5");
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("current"), std::string::npos) << r.out;
 }
 
 TEST(CliCurrents, EnergyAndAStrongerVehicle) {

@@ -24,6 +24,7 @@
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/maps/currents.hpp"
+#include "iaco3d/planners/cost_model.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
@@ -131,6 +132,9 @@ using ProgressCallback = std::function<void(const Progress&)>;
 struct RunOutcome {
   PlanResult raw;       ///< the lattice path
   RefinedPath refined;  ///< the refined, vehicle-feasible path (status says when there is none)
+  /// Issue 21: the delivered path through the current (travel time, energy, per-point ETA,
+  /// crab angle, water and ground speed); null without a current field or a delivered path.
+  std::shared_ptr<const PathMotion> motion;
 };
 
 /// The search graph's figures.
@@ -161,6 +165,12 @@ struct PlanOutcome {
   /// was planned along the global route (issue 9): the A* route, the legs, the chained optimum.
   /// `optimum` and `runs` then hold the chained paths (positions only, no lattice indices).
   std::optional<RouteSummary> route;
+  /// Issue 21: with a current field, the objective's exact optimum and the shortest lattice path
+  /// through it (PlanRequest::currents); nullopt in still water.
+  std::optional<CurrentsOutcome> currents;
+  /// Issue 21: planned on a current's objective: only a refined path (one the vehicle can hold)
+  /// is delivered, never the raw lattice path in its place.
+  bool holds_track = false;
 
   /// True when some run delivers a path (see deliveredPath).
   explicit operator bool() const { return best() != nullptr; }
@@ -169,17 +179,18 @@ struct PlanOutcome {
   /// lattice path when it failed and no vehicle limit is active; nothing otherwise.
   const std::vector<Vec3>* deliveredPath(const RunOutcome& r) const {
     if (r.refined) return &r.refined.positions;
-    if (!vehicle_limits && r.raw) return &r.raw.positions;
+    if (!vehicle_limits && !holds_track && r.raw) return &r.raw.positions;
     return nullptr;
   }
-  /// The run whose delivered path is shortest (nullptr when none delivers one).
+  /// The run whose delivered path is shortest (nullptr when none delivers one); through a current,
+  /// the one of least objective (issue 21: time or energy).
   const RunOutcome* best() const {
     const RunOutcome* b = nullptr;
     double bestLen = kInf;
     for (const RunOutcome& r : runs) {
       const std::vector<Vec3>* p = deliveredPath(r);
       if (!p) continue;
-      const double len = polylineLength(*p);
+      const double len = holds_track && r.motion ? r.motion->value : polylineLength(*p);
       if (len < bestLen) bestLen = len, b = &r;
     }
     return b;
@@ -349,11 +360,18 @@ inline RequestStatus skipUnbegunRuns(PlanOutcome& o, const std::vector<unsigned 
 template <class Map>
 class LatticeRuns {
  public:
-  LatticeRuns(const Map& map, const SearchGraph& graph, const RefineOptions& refine)
-      : map_(map), graph_(graph), refine_(refine) {}
-  PlanResult optimum(const Termination& until) const { return planOptimal(graph_, until); }
+  LatticeRuns(const Map& map, const SearchGraph& graph, const RefineOptions& refine,
+              const RequestCost& cost, CurrentsOutcome* currents)
+      : map_(map), graph_(graph), refine_(refine), cost_(cost), currents_(currents) {}
+  PlanResult optimum(const Termination& until) const {
+    if (cost_.onObjective()) return planCostOptimum(graph_, cost_, until, *currents_);  // issue 21
+    return planOptimal(graph_, until);
+  }
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
+    if (cost_.onObjective())  // issue 21: the ants' fitness and deposits on the objective
+      return plan(graph_, onObjective(one), until, onIteration,
+                  travelFitness(graph_, cost_.travel()));
     return plan(graph_, one, until, onIteration,
                 colonyFitness(map_, graph_, one.colony, refine_, until));
   }
@@ -362,6 +380,8 @@ class LatticeRuns {
   const Map& map_;
   const SearchGraph& graph_;
   const RefineOptions& refine_;
+  const RequestCost& cost_;
+  CurrentsOutcome* currents_;
 };
 
 /// Stages 3–4 along the global route (issue 9), laid out once (RoutePlan): the exact optimum
@@ -388,14 +408,17 @@ class RouteRuns {
 
 /// Stage 4: the refinement of run r's path.
 template <class Map>
-void refineRun(const Map& map, const RequestOptions& options, const Termination& until,
-               std::size_t r, int runs, ProgressReporter& report, PlanOutcome& o) {
+void refineRun(const Map& map, const RequestOptions& options, const RequestCost& cost,
+               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
+               PlanOutcome& o) {
   RunOutcome& run = o.runs[r];
   if (!run.raw) return;
   if (r == 0) report(Progress{Stage::kRefine, 0, runs});
   // issue 23: the requested ends are the refinement's fixed first and last points.
-  run.refined = refinePath(map, joinEnds(run.raw.positions, o.start_join, o.goal_join),
-                           options.refine, until);
+  const std::vector<Vec3> joined = joinEnds(run.raw.positions, o.start_join, o.goal_join);
+  run.refined = cost.onObjective()  // issue 21: the refinement minimises the objective
+                    ? refineOnCost(map, joined, options.refine, cost.travel(), until)
+                    : refinePath(map, joined, options.refine, until);
   // A stopped refinement keeps its best valid path so far, which may lack its arcs: under
   // vehicle limits a path the validator refuses is not delivered (found by fuzz_request).
   if (run.refined && run.refined.status != Status::kSuccess && options.refine.limitsVehicle())
@@ -417,8 +440,8 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
 /// stops the optimum and the runs, `until` the refinements (issue 23: budget.hpp's share).
 template <class Map, class Runs>
 void runStages(const Map& map, const Runs& planner, const RequestOptions& options,
-               const Termination& search, const Termination& until, int requestRuns,
-               ProgressReporter& report, PlanOutcome& o) {
+               const RequestCost& cost, const Termination& search, const Termination& until,
+               int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   const PlannerOptions& po = options.planner;
   const bool colonies = po.algorithm != Algorithm::kOptimal;
   const bool optimumBeside = colonies && resolveThreads(o.search.threads) > 1;
@@ -460,7 +483,7 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
     });
   try {
     parallelFor(o.runs.size(), o.search.threads,
-                [&](std::size_t r) { refineRun(map, options, until, r, runs, report, o); });
+                [&](std::size_t r) { refineRun(map, options, cost, until, r, runs, report, o); });
   } catch (...) {
     if (optimum.joinable()) optimum.join();
     throw;
@@ -477,8 +500,8 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
 /// (o.route), then stages 3–4 on them; or kNoPath with the route's diagnostic.
 template <class Map>
 void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                    const Termination& search, const Termination& until, int requestRuns,
-                    ProgressReporter& report, PlanOutcome& o) {
+                    const RequestCost& cost, const Termination& search, const Termination& until,
+                    int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
   std::optional<RoutePlan<Map>> built;
@@ -497,7 +520,7 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
           "; the plane lattice is also ruled out by the vehicle limits: " + o.limits_message;
     return;
   }
-  runStages(map, RouteRuns<Map>(*built), options, search, until, requestRuns, report, o);
+  runStages(map, RouteRuns<Map>(*built), options, cost, search, until, requestRuns, report, o);
 }
 
 /// Stage 2 on the plane lattice, then stages 3–4 (runStages): the search graph between the
@@ -505,8 +528,8 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
 /// instead (issue 9).
 template <class Map>
 void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                      const Termination& search, const Termination& until, int requestRuns,
-                      ProgressReporter& report, PlanOutcome& o) {
+                      const RequestCost& cost, const Termination& search, const Termination& until,
+                      int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
   try {
@@ -527,11 +550,46 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
   }
   if (!graph->reachable()) {
     explainNoPath(lattice, options.refine, o);
-    planAlongRoute(map, lattice, options, search, until, requestRuns, report, o);  // issue 9
+    planAlongRoute(map, lattice, options, cost, search, until, requestRuns, report, o);  // issue 9
     return;
   }
-  runStages(map, LatticeRuns<Map>(map, *graph, options.refine), options, search, until, requestRuns,
-            report, o);
+  if (cost.hasField()) o.currents = cost.outcome();  // issue 21: filled by the optimum
+  runStages(
+      map, LatticeRuns<Map>(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr),
+      options, cost, search, until, requestRuns, report, o);
+}
+
+/// Issue 21: through a current, every delivered path's motion (travel time, energy, per point),
+/// the summary along a global route or for the length objective, and no_path naming the current
+/// when no path the vehicle can hold was found. Still water: nothing changes.
+inline void finishCurrents(const RequestCost& cost, PlanOutcome& o) {
+  if (!cost.hasField()) return;
+  if (!o.currents) {
+    o.currents = cost.outcome();
+    if (o.route && cost.onObjective())
+      o.currents->message =
+          "planned along the global route: its exact optimum is by length there (the route on "
+          "the objective is not built yet)";
+  }
+  CurrentsOutcome& c = *o.currents;
+  if (!cost.onObjective())
+    c.message =
+        "objective = length: planned by length, the travel times through the current beside";
+  if (c.shortest.eta_s.empty() && o.optimum && (o.route || !cost.onObjective()))
+    c.shortest = motionAlong(cost.travel(), o.optimum.positions);
+  for (RunOutcome& r : o.runs)
+    if (const std::vector<Vec3>* p = o.deliveredPath(r))
+      r.motion = std::make_shared<const PathMotion>(motionAlong(cost.travel(), *p));
+  if (!cost.onObjective() || o || o.status == RequestStatus::kTimedOut ||
+      o.status == RequestStatus::kCancelled)
+    return;
+  std::string why = c.unholdable ? o.optimum.message : "";
+  for (const RunOutcome& r : o.runs)
+    if (why.empty() && r.refined.message.rfind(kNotHoldablePrefix, 0) == 0) why = r.refined.message;
+  if (why.empty()) return;
+  o.status = RequestStatus::kNoPath;
+  o.message = "no path the vehicle can hold against the current (" +
+              std::string(toString(c.objective)) + " objective): " + why;
 }
 
 /// The outcome's time, and the notes on its ends (issue 23): ends the path does not reach,
@@ -565,8 +623,13 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   // issue 23: the search stages leave kRefineShare of the time limit to the refinement.
   const Termination searchUntil = searchTermination(until, options.planner.time_limit_s);
   detail::ProgressReporter report(progress, t0);
+  // Issue 21: the cost the stages plan on (length in still water), refused before any work when
+  // the field does not cover the lattice.
+  const RequestCost cost(request.currents, options.vehicle);
+  cost.requireCoverage(lattice);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();
+  o.holds_track = cost.onObjective();
   if (detail::resolveEnds(map, lattice, request, options.refine, o)) {  // stage 1
     // Stage 2: the pitch limit sets the vertical move window, then the search graph.
     o.search = options.planner.search;
@@ -575,10 +638,13 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
     if (column && o.start[2] != o.goal[2])
       // One vertical column: no plane lattice joins the ends (the planes lie along x or y), the
       // route does (issue 9: a path whenever one exists).
-      detail::planAlongRoute(map, lattice, options, searchUntil, until, request.runs, report, o);
+      detail::planAlongRoute(map, lattice, options, cost, searchUntil, until, request.runs, report,
+                             o);
     else
-      detail::planOnPlaneGraph(map, lattice, options, searchUntil, until, request.runs, report, o);
+      detail::planOnPlaneGraph(map, lattice, options, cost, searchUntil, until, request.runs,
+                               report, o);
   }
+  detail::finishCurrents(cost, o);  // issue 21
   detail::finishOutcome(map, t0, o);
   return o;
 }

@@ -31,6 +31,7 @@
 #include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/result.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/planners/travel_cost.hpp"
 #include "iaco3d/search/graph.hpp"
 
@@ -128,8 +129,11 @@ inline void traceLabelPath(LabelPlanResult& out, const SearchGraph& g,
 
 /// The best start–goal path on g for the labels `relax` propagates from `start_label`; status
 /// kNoPath when no path has a finite label (or the graph's status when its build was stopped).
+/// `stop` is polled once per plane: when it fires the result is kTimedOut / kCancelled without a
+/// path (a sweep has no best-so-far path).
 template <class Relax>
-LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double start_label = 0) {
+LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double start_label = 0,
+                                  const Termination& stop = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   LabelPlanResult out;
   PlanResult& r = out.plan;
@@ -144,6 +148,11 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
   std::vector<double> buf;
   long long infeasible = 0;
   for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
+    if (stop()) {
+      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+      r.message = "the exact optimum was stopped before its sweep reached the goal";
+      return out;
+    }
     detail::relaxPlaneEdges(g, relax, label, p * plane, plane, buf);
     detail::keepBestLabels(g, buf, p * plane, plane, label, prev, infeasible);
   }
@@ -200,7 +209,8 @@ PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
 /// only: in a time-varying field the energy label alone does not say when the vehicle arrives;
 /// refused with InvalidInput). Leaves at cost.options().depart_s.
 template <class Field>
-LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>& cost) {
+LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>& cost,
+                                  const Termination& stop = {}) {
   const double depart = cost.options().depart_s;
   if (cost.objective() == Objective::kEnergy) {
     if (!cost.field().steady())
@@ -208,19 +218,23 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
           "vehicle.objective = energy needs a steady current field on the "
           "lattice's exact optimum (a time-varying one is not supported yet): "
           "allowed objective = time");
-    return planOptimalLabels(g, [&](int a, int b, double e) {
-      return e + cost.value(cost.segment(g.position(a), g.position(b), depart));
-    });
+    return planOptimalLabels(
+        g,
+        [&](int a, int b, double e) {
+          return e + cost.value(cost.segment(g.position(a), g.position(b), depart));
+        },
+        0, stop);
   }
   if (cost.objective() == Objective::kLength)
-    return planOptimalLabels(g, [&](int a, int b, double l) { return l + g.stepLength(a, b); });
+    return planOptimalLabels(
+        g, [&](int a, int b, double l) { return l + g.stepLength(a, b); }, 0, stop);
   return planOptimalLabels(
       g,
       [&](int a, int b, double t) {
         const SegmentCost c = cost.fastest(g.position(a), g.position(b), t);
         return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
       },
-      depart);
+      depart, stop);
 }
 
 /// Travel time against departure time: the time-optimal lattice path for each of `count`

@@ -229,6 +229,11 @@ class TravelCost {
   /// The segment at the water speed in [speed_min_mps, speed_mps] of least energy
   /// (golden-section search to kSpeedResolution; both ends compared).
   SegmentCost leastEnergy(const Vec3& a, const Vec3& b, double t0) const {
+    return leastEnergy(a, b, t0, kSpeedResolution);
+  }
+  /// leastEnergy to the speed resolution `resolution` (a fraction of speed_mps): a coarser one
+  /// takes fewer integrations (the refinement's search steps use 1e-2).
+  SegmentCost leastEnergy(const Vec3& a, const Vec3& b, double t0, double resolution) const {
     double lo = o_.speed_min_mps, hi = o_.speed_mps;
     SegmentCost best = atSpeed(a, b, t0, hi);
     if (lo == hi) return best;
@@ -239,7 +244,7 @@ class TravelCost {
     constexpr double g = 0.6180339887498949;
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
     SegmentCost c1 = atSpeed(a, b, t0, x1), c2 = atSpeed(a, b, t0, x2);
-    for (int i = 0; i < 60 && hi - lo > kSpeedResolution * o_.speed_mps; ++i) {
+    for (int i = 0; i < 60 && hi - lo > resolution * o_.speed_mps; ++i) {
       if (c1.energy_j <= c2.energy_j) {  // an infeasible (inf) speed loses
         hi = x2;
         x2 = x1;

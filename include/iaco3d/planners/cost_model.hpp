@@ -1,0 +1,217 @@
+// iaco3d — the cost a request plans on (issue 21 items 3–4): without a current field, length
+// (every stage as before, bit for bit); with one, the vehicle's objective (time by default, or
+// energy) for the exact optimum and the refinement, and what the outcome says about every
+// delivered path: travel time, energy and, per point, the ETA, the heading through the water
+// (crab angle), the water speed and the ground speed.
+//
+// Core header: standard library and Eigen only.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/maps/currents.hpp"
+#include "iaco3d/planners/colony.hpp"
+#include "iaco3d/planners/optimal.hpp"
+#include "iaco3d/planners/optimal_cost.hpp"
+#include "iaco3d/planners/plan.hpp"
+#include "iaco3d/planners/travel_cost.hpp"
+#include "iaco3d/refine/cost_refine.hpp"
+#include "iaco3d/search/lattice.hpp"
+
+namespace iaco3d {
+
+/// A path through the current, point by point. Point n's heading, water speed and ground speed
+/// are those of the segment leaving it, at the point and its ETA (the last point's: of the
+/// segment arriving there).
+struct PathMotion {
+  bool feasible = false;  ///< every segment can be held
+  std::string message;    ///< why not (the first segment that cannot be held)
+  Objective objective = Objective::kTime;
+  double value = kInf;          ///< the objective's value (s, J or m)
+  double travel_time_s = kInf;  ///< [s]
+  double energy_j = kInf;       ///< [J]
+  double length_m = 0;          ///< [m]
+  std::vector<double> eta_s;    ///< seconds after departure at each point (start: 0)
+  /// The heading through the water minus the track's heading, horizontally [deg], positive
+  /// counter-clockwise (the vehicle points to the left of its track); 0 on a vertical segment.
+  std::vector<double> crab_deg;
+  std::vector<double> water_speed_mps;   ///< speed through the water [m/s]
+  std::vector<double> ground_speed_mps;  ///< speed along the track [m/s]
+};
+
+namespace detail {
+
+/// The crab angle [deg] of water heading h against the track direction d, horizontally.
+inline double crabDeg(const Vec3& d, const Vec3& h) {
+  const double cross = d.x() * h.y() - d.y() * h.x(), dot = d.x() * h.x() + d.y() * h.y();
+  return std::hypot(d.x(), d.y()) > 0 ? std::atan2(cross, dot) * 180 / kPi : 0.0;
+}
+
+/// Heading, water and ground speed at p (time t) holding direction `delta` at water speed v.
+template <class Field>
+void motionAt(const TravelCost<Field>& cost, const Vec3& p, double t, const Vec3& delta, double v,
+              PathMotion& m) {
+  Vec3 c = cost.field().velocity(p, t);
+  if (!knownCurrent(c) && cost.options().unknown_current == UnknownCurrent::kZero) c = Vec3::Zero();
+  const double L = delta.norm();
+  double s = 0, crab = 0;
+  if (L > 0) {
+    const Vec3 d = delta / L;
+    s = groundSpeed(c, d, v);
+    crab = std::isfinite(s) ? crabDeg(d, waterHeading(c, d, s, v)) : std::nan("");
+  }
+  m.crab_deg.push_back(crab);
+  m.water_speed_mps.push_back(v);
+  m.ground_speed_mps.push_back(s);
+}
+
+}  // namespace detail
+
+/// The motion along `path` leaving at cost.options().depart_s, each segment at the objective's
+/// water speed (cruise speed for time and length, the least-energy speed for energy).
+template <class Field>
+PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path) {
+  PathMotion m;
+  m.objective = cost.objective();
+  m.length_m = polylineLength(path);
+  const double depart = cost.options().depart_s;
+  double t = depart, energy = 0;
+  for (std::size_t n = 0; n < path.size(); ++n) {
+    m.eta_s.push_back(t - depart);
+    if (n + 1 == path.size()) {  // the goal: the segment arriving there
+      if (n == 0) break;
+      detail::motionAt(cost, path[n], t, path[n] - path[n - 1], m.water_speed_mps.back(), m);
+      break;
+    }
+    const SegmentCost c = cost.segment(path[n], path[n + 1], t);
+    if (!c.feasible()) {
+      m.message = "segment " + detail::str(n) + ", " + detail::str(path[n]) + " -> " +
+                  detail::str(path[n + 1]) + ", cannot be held: " + toString(c.fault);
+      return m;
+    }
+    detail::motionAt(cost, path[n], t, path[n + 1] - path[n], c.water_speed_mps, m);
+    t += c.time_s;
+    energy += c.energy_j;
+  }
+  m.feasible = true;
+  m.travel_time_s = t - depart;
+  m.energy_j = energy;
+  m.value = m.objective == Objective::kEnergy ? m.energy_j
+            : m.objective == Objective::kTime ? m.travel_time_s
+                                              : m.length_m;
+  return m;
+}
+
+/// What a request through a current says beside its runs: the exact optimum of the objective on
+/// the lattice and the shortest lattice path, both through the current ("time saved").
+struct CurrentsOutcome {
+  Objective objective = Objective::kTime;
+  double depart_s = 0;
+  double max_current_mps = 0;  ///< the field's largest speed [m/s]
+  /// The objective's exact optimum on the plane lattice (o.optimum's path); not computed (not
+  /// feasible) along a global route or for the length objective: `message` says why.
+  PathMotion optimum;
+  PathMotion shortest;  ///< the shortest lattice path (length optimum) through the current
+  long long infeasible_edges = 0;  ///< lattice edges the vehicle cannot hold (the optimum's sweep)
+  bool unholdable = false;         ///< the vehicle can hold no lattice path (the optimum's kNoPath)
+  std::string message;
+};
+
+/// The cost a request plans on. Without a field: length, every stage as without currents.
+class RequestCost {
+ public:
+  RequestCost() = default;
+  /// The field (may be null: still water) and the vehicle; throws InvalidInput for bad vehicle
+  /// options or the energy objective in a time-varying field (its labels would need the time too).
+  RequestCost(std::shared_ptr<const GridCurrents> field, const VehicleOptions& vehicle)
+      : field_(std::move(field)) {
+    if (!field_) return;
+    travel_.emplace(*field_, vehicle);
+    if (travel_->objective() == Objective::kEnergy && !field_->steady())
+      throw InvalidInput(
+          "vehicle.objective = energy needs a steady current field (this one varies in time): "
+          "allowed objective = time or auto");
+  }
+
+  bool hasField() const { return bool(field_); }
+  /// A field and an objective other than length: the optimum and the refinement plan on it.
+  bool onObjective() const { return travel_ && travel_->objective() != Objective::kLength; }
+  const TravelCost<GridCurrents>& travel() const { return *travel_; }
+
+  /// Throws InvalidInput when the lattice (or the departure) reaches beyond the field and the
+  /// field's outside is kError (requireCurrentCoverage).
+  void requireCoverage(const Lattice& lattice) const {
+    if (!field_) return;
+    const LatticeGeometry& g = lattice.geometry();
+    const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
+    const double t = travel_->options().depart_s;
+    requireCurrentCoverage(*field_, g.origin, hi, t, t, field_->outside());
+  }
+
+  /// The summary's frame before any path: objective, departure, the field's largest speed.
+  CurrentsOutcome outcome() const {
+    CurrentsOutcome c;
+    c.objective = travel_->objective();
+    c.depart_s = travel_->options().depart_s;
+    c.max_current_mps = field_->maxSpeed();
+    return c;
+  }
+
+ private:
+  std::shared_ptr<const GridCurrents> field_;
+  std::optional<TravelCost<GridCurrents>> travel_;
+};
+
+/// The request's exact optimum on the objective (planOptimalTravel, polled by `until`), with the
+/// shortest lattice path through the current in `out`. kNoPath naming the current when no
+/// lattice path can be held.
+inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
+                                  const Termination& until, CurrentsOutcome& out) {
+  LabelPlanResult best = planOptimalTravel(g, cost.travel(), until);
+  out.infeasible_edges = best.infeasible_edges;
+  out.unholdable = best.plan.status == Status::kNoPath;
+  if (best.plan) out.optimum = motionAlong(cost.travel(), best.plan.positions);
+  const PlanResult shortest = planOptimal(g, until);
+  if (shortest) out.shortest = motionAlong(cost.travel(), shortest.positions);
+  return std::move(best.plan);
+}
+
+/// Issue 21 item 2, the colonies' fitness on the objective: an ant path's travel time (energy)
+/// through the current, in still-water metres — time × speed_mps, or energy over the still-water
+/// energy per metre at cruise speed, (H + k V³) / V — so that the deposits (Q / f, eq. 14–15)
+/// keep their scale and rank paths by the objective; inf when a segment cannot be held. The same
+/// path always gives the same value (the colony caches it). `graph` and `cost` must outlive it.
+template <class Field>
+FitnessFunction travelFitness(const SearchGraph& graph, const TravelCost<Field>& cost) {
+  const VehicleOptions& v = cost.options();
+  const double perMetre =
+      cost.objective() == Objective::kEnergy
+          ? (v.hotel_power_w + v.drag_coefficient * v.speed_mps * v.speed_mps * v.speed_mps) /
+                v.speed_mps
+          : 1 / v.speed_mps;
+  return [&graph, &cost, perMetre](const std::vector<int>& ids) {
+    std::vector<Vec3> positions;
+    positions.reserve(ids.size());
+    for (int id : ids) positions.push_back(graph.position(id));
+    FitnessValue f;
+    f.length_m = detail::CostLabels<Field>(cost).value(positions) / perMetre;
+    return f;
+  };
+}
+
+/// The colony options of a run on the objective: every ant's path scored by travelFitness (the
+/// refined-fitness machinery of issue 12 with the objective for the score).
+inline PlannerOptions onObjective(PlannerOptions one) {
+  one.colony.fitness = Fitness::kRefined;
+  one.colony.fitness_ants = one.colony.ants;
+  return one;
+}
+
+}  // namespace iaco3d

@@ -1,0 +1,351 @@
+// The request through a current (issue 21 items 3–4): with PlanRequest::currents the exact
+// optimum is the objective's, the refinement minimises the objective (the delivered path's travel
+// time is never above its lattice path's), the outcome carries each delivered path's motion (ETA,
+// crab angle, water and ground speed per point), no holdable path is no_path naming the current;
+// without a field every result is as before.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+#include "iaco3d/planners/cost_model.hpp"
+#include "iaco3d/refine/cost_refine.hpp"
+
+namespace iaco3d {
+namespace {
+
+const test::BundledProblem& shelf() {
+  static const test::BundledProblem p("a_flat_shelf_21x21.asc");
+  return p;
+}
+
+PlanRequest crossing(int runs = 1) {
+  return PlanRequest{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 4, 6)), runs,
+                     nullptr};
+}
+
+/// A steady field on a 1 km grid over the shelf (x 280 .. 306 km, y 5404 .. 5430 km), the
+/// velocity f(x, y) at each sample; `times` > 1 samples it at t = 0, 3600, ... with f(x, y, t).
+template <class F>
+std::shared_ptr<const GridCurrents> shelfField(F&& f, int times = 1,
+                                               CurrentsOutside outside = CurrentsOutside::kError,
+                                               double x0 = 280000, double x1 = 306000) {
+  GridAxis x, y, z{{0.0}}, t;
+  for (double v = x0; v <= x1; v += 1000) x.values.push_back(v);
+  for (double v = 5404000; v <= 5430000; v += 1000) y.values.push_back(v);
+  for (int n = 0; n < times; ++n) t.values.push_back(3600.0 * n);
+  std::vector<float> u, v;
+  for (double tt : t.values)
+    for (double yy : y.values)
+      for (double xx : x.values) {
+        const Vec3 c = f(xx, yy, tt);
+        u.push_back(float(c.x()));
+        v.push_back(float(c.y()));
+      }
+  return std::make_shared<const GridCurrents>(x, y, z, t, u, v, std::vector<float>{}, outside);
+}
+
+/// The eastward jet of test/data/currents/shelf_jet.nc: u = 0.8 exp(-((y - 5418 km)/4 km)^2).
+std::shared_ptr<const GridCurrents> jet() {
+  return shelfField([](double, double y, double) {
+    const double q = (y - 5418000.0) / 4000.0;
+    return Vec3(0.8 * std::exp(-q * q), 0, 0);
+  });
+}
+
+/// The travel time of a path through `field` with the request's vehicle.
+PathMotion through(const std::shared_ptr<const GridCurrents>& field, const VehicleOptions& v,
+                   const std::vector<Vec3>& path) {
+  return motionAlong(TravelCost<GridCurrents>(*field, v), path);
+}
+
+std::vector<Vec3> latticePath(const PlanOutcome& o, const RunOutcome& r) {
+  return joinEnds(r.raw.positions, o.start_join, o.goal_join);
+}
+
+TEST(RequestCurrents, TheDeliveredPathIsPlannedOnTimeNeverSlowerThanItsLatticePath) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome plain = planRequest(p.map, p.lattice, crossing(), o);
+  PlanRequest req = crossing();
+  req.currents = jet();
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  ASSERT_TRUE(out.currents);
+  const CurrentsOutcome& c = *out.currents;
+  EXPECT_EQ(c.objective, Objective::kTime);
+  ASSERT_TRUE(c.optimum.feasible && c.shortest.feasible);
+  EXPECT_LT(c.optimum.travel_time_s, 0.95 * c.shortest.travel_time_s);  // the jet: ~7 % saved
+  // the request's exact optimum is the time optimum, the optimum's lattice path
+  EXPECT_DOUBLE_EQ(through(req.currents, o.vehicle, out.optimum.positions).travel_time_s,
+                   c.optimum.travel_time_s);
+  ASSERT_EQ(out.runs.size(), 1u);
+  const RunOutcome& run = out.runs[0];
+  ASSERT_TRUE(run.refined) << run.refined.message;
+  ASSERT_TRUE(run.motion && run.motion->feasible) << (run.motion ? run.motion->message : "");
+  const PathMotion& m = *run.motion;
+  // never slower than its lattice path (here the time optimum), and faster than the
+  // length-refined path of the same request without the field (11732 s against 11395 s before)
+  const double lattice = through(req.currents, o.vehicle, latticePath(out, run)).travel_time_s;
+  EXPECT_LE(m.travel_time_s, lattice);
+  ASSERT_TRUE(plain.runs[0].refined);
+  const double byLength =
+      through(req.currents, o.vehicle, plain.runs[0].refined.positions).travel_time_s;
+  EXPECT_LT(m.travel_time_s, byLength);
+  std::printf(
+      "shelf jet: delivered %.1f s, its lattice path %.1f s, shortest lattice path %.1f s, "
+      "length-refined path %.1f s\n",
+      m.travel_time_s, lattice, c.shortest.travel_time_s, byLength);
+  // the motion per point
+  const std::size_t n = run.refined.positions.size();
+  ASSERT_EQ(m.eta_s.size(), n);
+  ASSERT_EQ(m.crab_deg.size(), n);
+  ASSERT_EQ(m.water_speed_mps.size(), n);
+  ASSERT_EQ(m.ground_speed_mps.size(), n);
+  EXPECT_EQ(m.eta_s.front(), 0);
+  EXPECT_DOUBLE_EQ(m.eta_s.back(), m.travel_time_s);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) {
+      EXPECT_GT(m.eta_s[k], m.eta_s[k - 1]);
+    }
+    EXPECT_EQ(m.water_speed_mps[k], o.vehicle.speed_mps);
+    EXPECT_GT(m.ground_speed_mps[k], 0);
+    EXPECT_TRUE(std::isfinite(m.crab_deg[k]));
+    EXPECT_LT(std::abs(m.crab_deg[k]), 90);
+  }
+  EXPECT_EQ(out.best(), &out.runs[0]);
+}
+
+TEST(RequestCurrents, TheMotionMatchesTheVehicleModelPointByPoint) {
+  // a uniform current across an eastward track: ground speed and crab angle in closed form
+  const auto& p = shelf();
+  const double V = 1.5, w = 0.6;
+  PlanRequest req{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 10, 5)), 1, nullptr};
+  req.currents = shelfField([&](double, double, double) { return Vec3(0, w, 0); });
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.vehicle.speed_mps = V;
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  const PathMotion& m = *out.runs[0].motion;
+  ASSERT_EQ(out.runs[0].refined.positions.size(), 2u) << "a straight line east";
+  const double s = std::sqrt(V * V - w * w);  // the cross current cancelled
+  EXPECT_NEAR(m.ground_speed_mps[0], s, 1e-6);
+  EXPECT_NEAR(m.crab_deg[0], -std::asin(w / V) * 180 / kPi, 1e-6);  // heading to starboard
+  EXPECT_NEAR(m.travel_time_s, 20000 / s, 1e-6 * 20000 / s);
+}
+
+TEST(RequestCurrents, ColoniesDeliverPathsNeverSlowerThanTheirLatticePaths) {
+  const auto& p = shelf();
+  PlanRequest req = crossing(4);
+  req.currents = jet();
+  RequestOptions o;
+  o.planner.colony.iterations = 20;
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  double fastest = kInf;
+  for (const RunOutcome& run : out.runs) {
+    ASSERT_TRUE(run.motion && run.motion->feasible);
+    const PathMotion lattice = through(req.currents, o.vehicle, latticePath(out, run));
+    EXPECT_LE(run.motion->travel_time_s, lattice.travel_time_s);
+    EXPECT_EQ(run.motion->eta_s.size(), run.refined.positions.size());
+    fastest = std::min(fastest, run.motion->travel_time_s);
+  }
+  ASSERT_NE(out.best(), nullptr);
+  EXPECT_EQ(out.best()->motion->travel_time_s, fastest) << "the best run is the fastest";
+}
+
+TEST(RequestCurrents, NoHoldablePathIsNoPathNamingTheCurrent) {
+  const auto& p = shelf();
+  for (Algorithm a : {Algorithm::kOptimal, Algorithm::kIaco}) {
+    PlanRequest req = crossing(2);
+    req.currents = shelfField([](double, double, double) { return Vec3(-2.0, 0, 0); });
+    RequestOptions o;
+    o.planner.algorithm = a;
+    o.planner.colony.iterations = 5;
+    const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+    EXPECT_EQ(out.status, RequestStatus::kNoPath) << toString(out.status) << ": " << out.message;
+    EXPECT_NE(out.message.find("current"), std::string::npos) << out.message;
+    EXPECT_FALSE(out);
+  }
+}
+
+TEST(RequestCurrents, TheEnergyObjectiveLowersTheEnergy) {
+  const auto& p = shelf();
+  PlanRequest req = crossing();
+  req.currents = jet();
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.vehicle.objective = Objective::kEnergy;
+  o.vehicle.time_tolerance = 1e-5;  // energy prices each edge at ~20 speeds: fewer RK4 steps
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  const PathMotion& m = *out.runs[0].motion;
+  ASSERT_TRUE(m.feasible);
+  EXPECT_EQ(m.objective, Objective::kEnergy);
+  EXPECT_EQ(m.value, m.energy_j);
+  EXPECT_LE(m.energy_j, through(req.currents, o.vehicle, latticePath(out, out.runs[0])).energy_j);
+  EXPECT_LE(out.currents->optimum.energy_j, out.currents->shortest.energy_j);
+  for (double v : m.water_speed_mps) {
+    EXPECT_GE(v, o.vehicle.speed_min_mps);
+    EXPECT_LE(v, o.vehicle.speed_mps);
+  }
+}
+
+TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
+  const auto& p = shelf();
+  // a tide along x: flood east 0.9 m/s for the first hours, then ebb
+  const auto tide = shelfField(
+      [](double, double, double t) { return Vec3(0.9 * std::cos(2 * kPi * t / 44712), 0, 0); }, 14);
+  PlanRequest req = crossing();
+  req.currents = tide;
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  const PathMotion& m = *out.runs[0].motion;
+  ASSERT_TRUE(m.feasible);
+  EXPECT_LE(m.travel_time_s, through(tide, o.vehicle, latticePath(out, out.runs[0])).travel_time_s);
+  // leaving at the ebb takes longer
+  o.vehicle.depart_s = 22356;
+  const PlanOutcome ebb = planRequest(p.map, p.lattice, req, o);
+  ASSERT_TRUE(ebb.runs[0].motion && ebb.runs[0].motion->feasible);
+  EXPECT_GT(ebb.runs[0].motion->travel_time_s, m.travel_time_s);
+  // energy labels need a steady field
+  o.vehicle.objective = Objective::kEnergy;
+  EXPECT_THROW(planRequest(p.map, p.lattice, req, o), InvalidInput);
+}
+
+TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {
+  const auto& p = shelf();
+  PlanRequest req = crossing();
+  auto still = [](double, double, double) { return Vec3(0.3, 0, 0); };
+  req.currents = shelfField(still, 1, CurrentsOutside::kError, 290000, 306000);
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  try {
+    planRequest(p.map, p.lattice, req, o);
+    ADD_FAILURE() << "a lattice beyond the field was planned";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("currents_outside = zero"), std::string::npos) << e.what();
+  }
+  req.currents = shelfField(still, 1, CurrentsOutside::kZero, 290000, 306000);
+  EXPECT_EQ(planRequest(p.map, p.lattice, req, o).status, RequestStatus::kSuccess);
+}
+
+TEST(RequestCurrents, WithoutAFieldTheOutcomeIsAsBefore) {
+  const auto& p = shelf();
+  RequestOptions o;
+  o.planner.colony.seed = 3;
+  const PlanOutcome a = planRequest(p.map, p.lattice, crossing(3), o);
+  o.vehicle.speed_mps = 0.7;  // vehicle options do nothing in still water
+  o.vehicle.objective = Objective::kTime;
+  const PlanOutcome b = planRequest(p.map, p.lattice, crossing(3), o);
+  EXPECT_FALSE(b.currents);
+  EXPECT_FALSE(b.holds_track);
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t r = 0; r < a.runs.size(); ++r) {
+    EXPECT_FALSE(b.runs[r].motion);
+    EXPECT_EQ(a.runs[r].raw.length_m, b.runs[r].raw.length_m);
+    EXPECT_EQ(a.runs[r].refined.positions, b.runs[r].refined.positions);
+  }
+  EXPECT_EQ(a.optimum.length_m, b.optimum.length_m);
+}
+
+/// A Rankine vortex over the middle of the shelf: R = 3 km, 1.2 m/s, counter-clockwise.
+std::shared_ptr<const GridCurrents> vortex() {
+  const RankineVortex v{Vec3(293200, 5416800, 0), 3000, 1.2};
+  return shelfField([v](double x, double y, double) { return v.velocity(Vec3(x, y, 0), 0); });
+}
+
+TEST(RequestCurrents, SeededColoniesPlanOnTheTimeNearTheExactOptimum) {
+  // straight across the vortex's centre, west to east: the fast path rides its southern side
+  const auto& p = shelf();
+  PlanRequest req{Endpoint::node(Index3(0, 10, 5)), Endpoint::node(Index3(20, 10, 5)), 8, nullptr};
+  req.currents = vortex();
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome exact = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(exact.status, RequestStatus::kSuccess) << exact.message;
+  const double optimum = exact.currents->optimum.travel_time_s;
+  const double shortest = exact.currents->shortest.travel_time_s;
+  o.planner.algorithm = Algorithm::kIaco;
+  o.planner.colony.seed = 11;
+  const PlanOutcome colonies = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(colonies.status, RequestStatus::kSuccess) << colonies.message;
+  // the same seeds planned by length (objective = length), travelled through the same current
+  o.vehicle.objective = Objective::kLength;
+  const PlanOutcome byLength = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(byLength.status, RequestStatus::kSuccess) << byLength.message;
+  o.vehicle.objective = Objective::kAuto;
+  double lattice = 0, delivered = 0, lengthLattice = 0;
+  for (std::size_t r = 0; r < 8; ++r) {
+    lattice += through(req.currents, o.vehicle, colonies.runs[r].raw.positions).travel_time_s / 8;
+    delivered += colonies.runs[r].motion->travel_time_s / 8;
+    lengthLattice +=
+        through(req.currents, o.vehicle, byLength.runs[r].raw.positions).travel_time_s / 8;
+  }
+  std::printf(
+      "vortex on the shelf: exact lattice optimum %.1f s, shortest %.1f s; colonies' "
+      "lattice paths %.1f s (by length: %.1f s), delivered %.1f s (means of 8 seeds)\n",
+      optimum, shortest, lattice, lengthLattice, delivered);
+  EXPECT_LT(optimum, 0.97 * shortest);
+  // planned on the time the colonies' lattice paths come within 10 % of the exact time optimum
+  // (measured: +5.5 %); planned by length they stay near the shortest path's time
+  EXPECT_LT(lattice, optimum * 1.10) << "the colonies' lattice paths, planned on the time";
+  EXPECT_LT(lattice, 0.9 * lengthLattice);
+  EXPECT_LE(delivered, lattice);
+}
+
+// --- the refinement on its own: a Rankine vortex in open water --------------------------------
+
+struct OpenWater {
+  bool isFree(const Vec3& p) const { return p.allFinite(); }
+  bool isSegmentFree(const Vec3& a, const Vec3& b) const { return isFree(a) && isFree(b); }
+  std::string whyNotFree(const Vec3& p) const { return isFree(p) ? "" : "not finite"; }
+};
+
+TEST(CostRefine, TheVortexLatticePathIsRefinedTowardsTheContinuousOptimum) {
+  // docs/currents.md: R = 150 m, 0.7 m/s at (700, 300), V = 1 m/s, (0, 300) -> (1400, 300); the
+  // continuous optimum (bench/currents_reference.py) takes 1223.293 s; the lattice of 100 m with
+  // 5 headings 1325.4 s (+8.35 %)
+  const RankineVortex vortex{Vec3(700, 300, 0), 150, 0.7};
+  LatticeGeometry geo;
+  geo.origin = Vec3(0, 0, 0);
+  geo.spacing = Vec3(100, 100, 10);
+  geo.shape = Index3(15, 7, 1);
+  const Lattice lat = Lattice::fromMap(OpenWater{}, geo);
+  SearchOptions so;
+  so.window_lateral = 2;
+  so.window_vertical = 0;
+  const SearchGraph g(lat, OpenWater{}, Index3(0, 3, 0), Index3(14, 3, 0), so);
+  VehicleOptions v;
+  v.speed_mps = 1.0;
+  const TravelCost<RankineVortex> cost(vortex, v);
+  const LabelPlanResult best = planOptimalTravel(g, cost);
+  ASSERT_TRUE(best.plan);
+  const double lattice = best.label;
+  const RefinedPath r = refineOnCost(OpenWater{}, best.plan.positions, RefineOptions{}, cost);
+  ASSERT_TRUE(r) << r.message;
+  const PathMotion m = motionAlong(cost, r.positions);
+  ASSERT_TRUE(m.feasible);
+  const double reference = 1223.293277;
+  std::printf("vortex: lattice %.3f s (%+.2f %%), refined %.3f s (%+.3f %%), %zu points\n", lattice,
+              100 * (lattice / reference - 1), m.travel_time_s,
+              100 * (m.travel_time_s / reference - 1), r.positions.size());
+  EXPECT_LT(m.travel_time_s, lattice);
+  EXPECT_GE(m.travel_time_s, reference * (1 - 1e-6)) << "below the continuous optimum";
+  EXPECT_LT(m.travel_time_s, reference * 1.02);
+  EXPECT_EQ(r.positions.front(), best.plan.positions.front());
+  EXPECT_EQ(r.positions.back(), best.plan.positions.back());
+  // the length refinement is the straight line through the vortex's core: slower
+  const RefinedPath straight = refinePath(OpenWater{}, best.plan.positions, RefineOptions{});
+  EXPECT_GT(motionAlong(cost, straight.positions).travel_time_s, m.travel_time_s);
+}
+
+}  // namespace
+}  // namespace iaco3d
