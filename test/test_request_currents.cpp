@@ -5,6 +5,7 @@
 // without a field every result is as before.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -299,6 +300,39 @@ TEST(RequestCurrents, SeededColoniesPlanOnTheTimeNearTheExactOptimum) {
   EXPECT_LT(lattice, optimum * 1.10) << "the colonies' lattice paths, planned on the time";
   EXPECT_LT(lattice, 0.9 * lengthLattice);
   EXPECT_LE(delivered, lattice);
+}
+
+TEST(RequestCurrents, TheTimeLimitBoundsARequestThroughACurrent) {
+  // 1e6 nodes (1000 x 1000 on one level over a flat seabed) through a steady current: the full
+  // request takes 6.6 s on the shared development machine (a 1 km sampled gyre); the
+  // exact optimum's sweep polls the limit once per plane
+  BathymetryGrid grid = test::flatGrid(1000, 1000, -200.0);
+  const BathymetryMap map(grid);
+  LatticeGeometry geo;
+  geo.origin = Vec3(50, 50, -100);
+  geo.spacing = Vec3(100, 100, 50);
+  geo.shape = Index3(1000, 1000, 1);
+  const Lattice lat = Lattice::fromMap(map, geo);
+  GridAxis x, y, z{{0.0}}, t{{0.0}};
+  for (double v = 0; v <= 100000; v += 1000) x.values.push_back(v), y.values.push_back(v);
+  const DoubleGyre gyre = DoubleGyre::shadden2005(50000, 0.5, false);
+  std::vector<float> u, w;
+  for (double yy : y.values)
+    for (double xx : x.values) {
+      const Vec3 c = gyre.velocity(Vec3(xx, yy, 0), 0);
+      u.push_back(float(c.x()));
+      w.push_back(float(c.y()));
+    }
+  PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1,
+                  std::make_shared<const GridCurrents>(x, y, z, t, u, w, std::vector<float>{})};
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.planner.time_limit_s = 0.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(map, lat, req, o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  EXPECT_LT(took, 3.0);  // the whole request: 6.6 s there
 }
 
 // --- the refinement on its own: a Rankine vortex in open water --------------------------------
