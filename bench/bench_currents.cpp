@@ -196,17 +196,9 @@ Json speedCheck() {
   geo.spacing = Vec3(100, 100, 50);
   geo.shape = Index3(1000, 1000, 1);
   const Lattice lat = Lattice::fromMap(map, geo);
-  const DoubleGyre gyre = DoubleGyre::shadden2005(50000, 0.5, false);
-  GridAxis x, y, z{{0.0}}, t{{0.0}};
-  for (double v = 0; v <= 100000; v += 500) x.values.push_back(v), y.values.push_back(v);
-  std::vector<float> u, w;
-  for (double yy : y.values)
-    for (double xx : x.values) {
-      const Vec3 c = gyre.velocity(Vec3(xx, yy, 0), 0);
-      u.push_back(float(c.x()));
-      w.push_back(float(c.y()));
-    }
-  auto field = std::make_shared<const GridCurrents>(x, y, z, t, u, w, std::vector<float>{});
+  const GridAxis axis = regularAxis(0, 100000, 500);
+  auto field = std::make_shared<const GridCurrents>(
+      sampleCurrents(DoubleGyre::shadden2005(50000, 0.5, false), axis, axis));
   PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1};
   RequestOptions o;
   o.planner.algorithm = Algorithm::kOptimal;

@@ -34,19 +34,9 @@ template <class F>
 std::shared_ptr<const GridCurrents> shelfField(F&& f, int times = 1,
                                                CurrentsOutside outside = CurrentsOutside::kError,
                                                double x0 = 280000, double x1 = 306000) {
-  GridAxis x, y, z{{0.0}}, t;
-  for (double v = x0; v <= x1; v += 1000) x.values.push_back(v);
-  for (double v = 5404000; v <= 5430000; v += 1000) y.values.push_back(v);
-  for (int n = 0; n < times; ++n) t.values.push_back(3600.0 * n);
-  std::vector<float> u, v;
-  for (double tt : t.values)
-    for (double yy : y.values)
-      for (double xx : x.values) {
-        const Vec3 c = f(xx, yy, tt);
-        u.push_back(float(c.x()));
-        v.push_back(float(c.y()));
-      }
-  return std::make_shared<const GridCurrents>(x, y, z, t, u, v, std::vector<float>{}, outside);
+  return std::make_shared<const GridCurrents>(sampleCurrents(
+      [&](const Vec3& p, double t) { return f(p.x(), p.y(), t); }, regularAxis(x0, x1, 1000),
+      regularAxis(5404000, 5430000, 1000), regularAxis(0, 3600.0 * (times - 1), 3600), outside));
 }
 
 /// The eastward jet of test/data/currents/shelf_jet.nc: u = 0.8 exp(-((y - 5418 km)/4 km)^2).
@@ -306,25 +296,13 @@ TEST(RequestCurrents, TheTimeLimitBoundsARequestThroughACurrent) {
   // 1e6 nodes (1000 x 1000 on one level over a flat seabed) through a steady current: the full
   // request takes 6.6 s on the shared development machine (a 1 km sampled gyre); the
   // exact optimum's sweep polls the limit once per plane
-  BathymetryGrid grid = test::flatGrid(1000, 1000, -200.0);
-  const BathymetryMap map(grid);
-  LatticeGeometry geo;
-  geo.origin = Vec3(50, 50, -100);
-  geo.spacing = Vec3(100, 100, 50);
-  geo.shape = Index3(1000, 1000, 1);
-  const Lattice lat = Lattice::fromMap(map, geo);
-  GridAxis x, y, z{{0.0}}, t{{0.0}};
-  for (double v = 0; v <= 100000; v += 1000) x.values.push_back(v), y.values.push_back(v);
-  const DoubleGyre gyre = DoubleGyre::shadden2005(50000, 0.5, false);
-  std::vector<float> u, w;
-  for (double yy : y.values)
-    for (double xx : x.values) {
-      const Vec3 c = gyre.velocity(Vec3(xx, yy, 0), 0);
-      u.push_back(float(c.x()));
-      w.push_back(float(c.y()));
-    }
+  const BathymetryMap map(test::flatGrid(1000, 1000, -200.0));
+  const Lattice lat = Lattice::fromMap(
+      map, test::geometry(Index3(1000, 1000, 1), Vec3(100, 100, 50), Vec3(50, 50, -100)));
+  const GridAxis axis = regularAxis(0, 100000, 1000);
   PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1,
-                  std::make_shared<const GridCurrents>(x, y, z, t, u, w, std::vector<float>{})};
+                  std::make_shared<const GridCurrents>(
+                      sampleCurrents(DoubleGyre::shadden2005(50000, 0.5, false), axis, axis))};
   RequestOptions o;
   o.planner.algorithm = Algorithm::kOptimal;
   o.planner.time_limit_s = 0.5;

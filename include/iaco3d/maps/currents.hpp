@@ -357,6 +357,35 @@ class GridCurrents {
   double maxSpeed_ = 0;
 };
 
+/// A field sampled on the horizontal grid x × y (one depth, no vertical current) at the times
+/// of `t`: a GridCurrents from an analytic field (tests, benchmarks, examples). `field` is any
+/// callable velocity(p, t) or current field.
+template <class F>
+GridCurrents sampleCurrents(const F& field, GridAxis x, GridAxis y, GridAxis t = GridAxis{{0.0}},
+                            CurrentsOutside outside = CurrentsOutside::kError) {
+  std::vector<float> u, v;
+  for (double tt : t.values)
+    for (double yy : y.values)
+      for (double xx : x.values) {
+        Vec3 c;
+        if constexpr (IsCurrentField<F>::value)
+          c = field.velocity(Vec3(xx, yy, 0), tt);
+        else
+          c = field(Vec3(xx, yy, 0), tt);
+        u.push_back(float(c.x()));
+        v.push_back(float(c.y()));
+      }
+  return GridCurrents(std::move(x), std::move(y), GridAxis{{0.0}}, std::move(t), std::move(u),
+                      std::move(v), {}, outside);
+}
+
+/// The axis lo, lo + step, ... up to hi.
+inline GridAxis regularAxis(double lo, double hi, double step) {
+  GridAxis a;
+  for (double v = lo; v <= hi + 1e-9 * step; v += step) a.values.push_back(v);
+  return a;
+}
+
 static_assert(IsCurrentField<UniformCurrent>::value && IsCurrentField<RankineVortex>::value &&
                   IsCurrentField<DoubleGyre>::value && IsCurrentField<TidalCurrent>::value &&
                   IsCurrentField<GridCurrents>::value,
