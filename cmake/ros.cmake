@@ -20,7 +20,7 @@ find_package(catkin REQUIRED COMPONENTS ${IACO3D_ROS_COMPONENTS} message_generat
 # iaco3d/MapBounds.h, iaco3d/LoadMap.h, iaco3d/PlanPathAction.h; the Python modules rostopic,
 # rosservice and actionlib's clients need).
 add_message_files(FILES MapBounds.msg)
-add_service_files(FILES LoadMap.srv)
+add_service_files(FILES LoadMap.srv LoadCurrents.srv)
 add_action_files(FILES PlanPath.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
 
@@ -46,7 +46,10 @@ add_library(iaco3d_nodelet SHARED src/ros/planner_nodelet.cpp src/ros/parameters
   src/ros/elevation_message.cpp)
 target_include_directories(iaco3d_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 # OctoMap trees as ~map_file when cmake/optional/octomap.cmake (included later) found OctoMap.
-target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
+# ~currents_file / ~load_currents read CF NetCDF through iaco3d_currents (cmake/optional/
+# currents.cmake, included later: libnetcdf when found, else the reader says it is missing).
+target_link_libraries(iaco3d_nodelet PUBLIC iaco3d_cloud_conversion iaco3d_io iaco3d_currents
+  $<TARGET_NAME_IF_EXISTS:iaco3d_octomap> ${catkin_LIBRARIES})
 target_compile_options(iaco3d_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(iaco3d_nodelet ${catkin_EXPORTED_TARGETS} ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
@@ -144,6 +147,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/plan_path.test DEPENDENCIES planner_node iaco3d_nodelet)
   # ~replan_period_s: the periodic replan follows the robot, an unchanged path is not republished.
   add_rostest(test/ros/replan.test DEPENDENCIES planner_node iaco3d_nodelet)
+  # Ocean currents (issue 21): ~currents_file, ~load_currents, ETA stamps, the vehicle options
+  # through reconfigure, the action's overrides and costs, the current and ground-speed markers;
+  # a map update replans only when it invalidates the path (issue 24).
+  add_rostest(test/ros/currents.test DEPENDENCIES planner_node iaco3d_nodelet)
   # launch/demo.launch (without RViz) starts and its scenario plans, replans, returns.
   add_rostest(test/ros/demo.test DEPENDENCIES planner_node iaco3d_nodelet)
   # >= 1,000 hostile messages and calls, then alive, a correct path and bounded RSS.

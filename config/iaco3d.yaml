@@ -3,6 +3,8 @@
 #   rosrun iaco3d iaco3d_defaults_yaml > config/iaco3d.yaml
 # the test iaco3d_defaults_yaml_test fails when this file and the tables differ).
 # map_file is not here: give it to planner.launch (map_file:=...) or as _map_file:=...
+# currents_file (a CF NetCDF current field) is not here either: as map_file, or at run
+# time through ~load_currents.
 
 # --- node
 frame_id: map                # output frame (REP 105 map): local, its origin map_origin in grid_frame
@@ -77,3 +79,17 @@ min_turn_radius_m: 0         # minimum horizontal turning radius (0: none) [m] (
 window_from_pitch: true      # derive window_vertical from max_pitch_deg when it is < 90 (true/false)
 densify_spacing_m: 0         # longest segment of the refined path (0: corners only) [m] (0 .. 1000000000)
 arc_step_deg: 5              # heading change between arc points [deg] (0.1 .. 45)
+
+# --- vehicle and objective (used with an ocean current field: ~currents_file)
+speed_mps: 1.5               # speed through the water [m/s] (0.001 .. 100)
+speed_min_mps: 0.5           # slowest water speed the energy objective may choose (<= speed_mps) [m/s] (0.001 .. 100)
+objective: auto              # what the path minimises (auto: length without currents, time with) (auto, length, time, energy)
+hotel_power_w: 20            # hotel power (sensors, computers) [W] (0 .. 10000000)
+drag_coefficient: 10         # k of the propulsion power k v^3 [W s^3/m^3] (0 .. 1000000000)
+depart_s: 0                  # departure, seconds after the current field's time origin [s] (-1000000000000 .. 1000000000000)
+unknown_current: infeasible  # segments meeting a fill value (no information): infeasible, or still water (infeasible, zero)
+time_tolerance: 1.0e-07      # relative error allowed in a segment's travel time (1.0e-12 .. 0.01)
+
+# --- currents file reading (~currents_file, ~load_currents)
+currents_outside: error      # a lattice or time beyond the current field: refused, or still water (error, zero)
+currents_target_epsg: 0      # EPSG code of the metric CRS a lon/lat currents file is put into (0: the UTM zone of its centre) (0 .. 999999)

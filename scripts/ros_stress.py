@@ -7,7 +7,10 @@ in a frame with a live transform, every kind of malformed PointCloud2, make_plan
 tolerances, bursts of goals, ~plan_path action goals with hostile poses, tolerances and
 overrides (and cancels of some of them), and (from a thread of its own, all through the stress) ~load_map of
 files that are not regular files: a FIFO, /dev/zero behind .asc and .bt symlinks, /dev/urandom,
-a directory, a missing file (issue 25) -- then checks that
+a directory, a missing file (issue 25); and (another thread) ~load_currents of a FIFO, /dev/zero
+and /dev/urandom as .nc, a directory, a missing file and garbage NetCDF (a classic header then
+random bytes, huge dimensions, random bytes, an empty file, a truncated real one) -- then checks
+that
 
   * the planner (and, for a nodelet, its manager process) is still alive,
   * it answers a valid make_plan request, a valid goal and a valid ~plan_path goal with a path
@@ -15,6 +18,7 @@ a directory, a missing file (issue 25) -- then checks that
   * every ~load_map of a special file was refused naming it, and the map in use is the first one,
   * hostile map messages on ~elevation/~elevation_info and ~octomap (when built) were all
     refused, the map kept;
+  * every ~load_currents of a hostile file was refused naming it, the node in still water;
   * the process's resident memory grew by at most ~max_rss_growth_mb (default 64 MB) over the
     stress, measured from /proc/PID/status after a warm-up plan.
 
@@ -51,7 +55,7 @@ from sensor_msgs.msg import Image, PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
 
 from iaco3d.msg import PlanPathAction, PlanPathActionGoal, PlanPathGoal, PlanPathResult
-from iaco3d.srv import LoadMap, LoadMapRequest
+from iaco3d.srv import LoadCurrents, LoadCurrentsRequest, LoadMap, LoadMapRequest
 
 try:  # built only with octomap_msgs (test/ros/octomap_msgs_stub in the test workspace)
     from octomap_msgs.msg import Octomap
@@ -222,34 +226,77 @@ class LiveTransform(threading.Thread):
             time.sleep(0.05)
 
 
-class SpecialMapFiles(threading.Thread):
-    """Calls ~load_map with files that are not regular files, one after another, until stopped;
-    keeps every (file, reply) and the slowest reply's seconds."""
+class HostileFiles(threading.Thread):
+    """Calls a file-loading service (`service` of type `srv`, the request made by `request(f)`)
+    with hostile files, one after another, until stopped: a FIFO, a directory, a missing file and
+    links to devices named `ext` (and those `extra(dir)` adds); keeps every (file, reply) and the
+    slowest reply's seconds."""
 
-    def __init__(self, ns):
+    def __init__(self, ns, service, srv, request, exts, extra=None):
         super().__init__(daemon=True)
         self.dir = tempfile.mkdtemp(prefix="iaco3d_stress_")
-        fifo = os.path.join(self.dir, "fifo.asc")
+        fifo = os.path.join(self.dir, "fifo" + exts[0])
         os.mkfifo(fifo)
-        self.files = [fifo, self.dir, os.path.join(self.dir, "missing.asc")]
-        for target, name in (("/dev/zero", "zero.asc"), ("/dev/zero", "zero.bt"),
-                             ("/dev/urandom", "urandom.asc"), ("/dev/null", "null.tif")):
+        self.files = [fifo, self.dir, os.path.join(self.dir, "missing" + exts[0])]
+        links = [("/dev/zero", "zero" + e) for e in exts] + [("/dev/urandom", "urandom" + exts[0])]
+        for target, name in links:
             os.symlink(target, os.path.join(self.dir, name))
             self.files.append(os.path.join(self.dir, name))
-        rospy.wait_for_service(ns + "/load_map", timeout=30)
-        self.load_map = rospy.ServiceProxy(ns + "/load_map", LoadMap)
+        self.files += extra(self.dir) if extra else []
+        rospy.wait_for_service(ns + "/" + service, timeout=30)
+        self.call = rospy.ServiceProxy(ns + "/" + service, srv)
+        self.request = request
         self.replies, self.slowest, self.stop = [], 0.0, False
 
     def run(self):
         while not self.stop and not rospy.is_shutdown():
             for f in self.files:
                 t = time.time()
-                r = self.load_map(LoadMapRequest(map_file=f))
+                r = self.call(self.request(f))
                 self.slowest = max(self.slowest, time.time() - t)
                 self.replies.append((f, r))
 
     def cleanup(self):
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def special_map_files(ns):
+    """~load_map of special files (also /dev/null as a GeoTIFF)."""
+    def null_tif(d):
+        os.symlink("/dev/null", os.path.join(d, "null.tif"))
+        return [os.path.join(d, "null.tif")]
+    return HostileFiles(ns, "load_map", LoadMap, lambda f: LoadMapRequest(map_file=f),
+                        [".asc", ".bt"], null_tif)
+
+
+def garbage_netcdf(d):
+    """NetCDF-looking garbage: a classic header then random bytes, a truncated real file, a
+    header claiming huge dimensions, and plain random bytes."""
+    rng = random.Random(7)
+    out = []
+    for name, data in (("garbage.nc", b"CDF\x01" + bytes(rng.randrange(256) for _ in range(4096))),
+                       ("huge_dims.nc", b"CDF\x01\x00\x00\x00\x00\x00\x00\x00\x0a\x00\x00"
+                        b"\x00\x01\x00\x00\x00\x01x\x00\x00\x00\x7f\xff\xff\xff" + bytes(64)),
+                       ("random.nc", bytes(rng.randrange(256) for _ in range(8192))),
+                       ("empty.nc", b"")):
+        with open(os.path.join(d, name), "wb") as f:
+            f.write(data)
+        out.append(os.path.join(d, name))
+    jet = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "test", "data",
+                       "currents", "shelf_jet.nc")
+    if os.path.exists(jet):
+        with open(jet, "rb") as f:
+            data = f.read()
+        with open(os.path.join(d, "truncated.nc"), "wb") as f:
+            f.write(data[:len(data) // 2])
+        out.append(os.path.join(d, "truncated.nc"))
+    return out
+
+
+def special_currents_files(ns):
+    """~load_currents (issue 21) of special files and garbage NetCDF."""
+    return HostileFiles(ns, "load_currents", LoadCurrents, lambda f: LoadCurrentsRequest(path=f),
+                        [".nc"], garbage_netcdf)
 
 
 class Stress(unittest.TestCase):
@@ -287,13 +334,15 @@ class Stress(unittest.TestCase):
             time.sleep(0.05)
         self.live = LiveTransform()
         self.live.start()
-        self.special = SpecialMapFiles(self.ns)
+        self.special = special_map_files(self.ns)
+        self.currents = special_currents_files(self.ns)
         self.sent = {}
 
     def tearDown(self):
         self.live.stop = True
-        self.special.stop = True
-        self.special.cleanup()
+        for t in (self.special, self.currents):
+            t.stop = True
+            t.cleanup()
 
     def _on(self, store):
         def cb(m):
@@ -363,6 +412,7 @@ class Stress(unittest.TestCase):
         good = pose(self.goal)
         rounds = 0
         self.special.start()
+        self.currents.start()
         while time.time() < end and (rounds < 3 or sum(self.sent.values()) < 1000):
             rounds += 1
             for p in hostile:  # topics: goal, start, odom
@@ -411,10 +461,12 @@ class Stress(unittest.TestCase):
                 self.pubs["goal"].publish(pose(p))
                 self._count("goal burst")
             time.sleep(0.05)
-        self.special.stop = True
-        self.special.join(timeout=10)
-        self.assertFalse(self.special.is_alive(), "a ~load_map call never returned")
-        self.sent["load_map special file"] = len(self.special.replies)
+        for t, name in ((self.special, "load_map special file"),
+                        (self.currents, "load_currents hostile file")):
+            t.stop = True
+            t.join(timeout=10)
+            self.assertFalse(t.is_alive(), "a %s call never returned" % name)
+            self.sent[name] = len(t.replies)
         elapsed = time.time() - t0
         self.pubs["cloud_in"].publish(xyz_cloud([]))  # clear any obstacles
         self.pubs["start"].publish(pose(self.start))
@@ -451,6 +503,17 @@ class Stress(unittest.TestCase):
         print("ros_stress: %d ~load_map calls of special files, all refused, the slowest reply "
               "in %.3f s" % (len(self.special.replies), self.special.slowest))
         self.assertLess(self.special.slowest, 5.0)
+        # Every hostile currents file was refused naming it; the node stays in still water.
+        self.assertGreater(len(self.currents.replies), 0)
+        for f, r in self.currents.replies:
+            self.assertFalse(r.success, "~load_currents accepted %s" % f)
+            self.assertIn(f, r.message)
+            self.assertIn("refused", r.message)
+            self.assertIn("none: still water", r.message)
+        print("ros_stress: %d ~load_currents calls of hostile files (%d kinds), all refused, the "
+              "slowest reply in %.3f s" % (len(self.currents.replies), len(self.currents.files),
+                                           self.currents.slowest))
+        self.assertLess(self.currents.slowest, 5.0)
         after = rss_kb(pid)
         print("ros_stress: RSS of %s (pid %d) %.1f MB before, %.1f MB after (bound +%.0f MB)" %
               (self.process_node, pid, before / 1024, after / 1024, self.max_growth_kb / 1024))

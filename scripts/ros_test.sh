@@ -89,7 +89,7 @@ for f in gtest-iaco3d_defaults_yaml_test gtest-iaco3d_cloud_conversion_test gtes
          rostest-test_ros_map_topics \
          rostest-test_ros_planner_node rostest-test_ros_planner_nodelet \
          rostest-test_ros_bad_parameter rostest-test_ros_planner_frames rostest-test_ros_planner_octomap \
-         rostest-test_ros_stress rostest-test_ros_services rostest-test_ros_plan_path rostest-test_ros_replan rostest-test_ros_demo \
+         rostest-test_ros_stress rostest-test_ros_services rostest-test_ros_plan_path rostest-test_ros_replan rostest-test_ros_demo rostest-test_ros_currents \
          rostest-test_ros_map_markers rostest-test_ros_map_markers_octomap; do
   if [ ! -s "$WS/build/test_results/iaco3d/$f.xml" ]; then
     echo "ros_test.sh: no result file $f.xml: the test did not run" >&2

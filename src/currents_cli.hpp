@@ -39,35 +39,17 @@ void addCurrentsFlags(Cli& app, CurrentsCli& c, Add&& add) {
   c.reader.visit(add);
 }
 
-/// The EPSG code of "EPSG:NNNN", else 0.
-inline int epsgOf(const std::string& crs) {
-  if (crs.rfind("EPSG:", 0) != 0) return 0;
-  try {
-    return std::stoi(crs.substr(5));
-  } catch (const std::exception&) {
-    return 0;
-  }
-}
-
 /// Reads the currents file (if any) into the map's CRS and checks it covers the lattice and the
 /// departure; throws InvalidInput / MapError before any planning.
 inline void loadCurrents(CurrentsCli& c, const LoadedMap& m) {
   if (!c.enabled()) return;
   c.vehicle.validate();
-  c.reader.validate();
   std::string mapCrs;
   if (const auto* b = std::get_if<BathymetryMap>(&m.map)) mapCrs = b->grid().crs;
-  CurrentsFileOptions ro = c.reader;
-  if (ro.target_epsg == 0) ro.target_epsg = epsgOf(mapCrs);  // lon/lat into the map's CRS
-  auto f = std::make_shared<CurrentsFile>(readCurrentsNetcdf(c.file, ro));
-  if (!mapCrs.empty() && !f->crs.empty() && f->crs != mapCrs)
-    throw InvalidInput("currents file '" + c.file + "' is in " + f->crs + " but the map is in " +
-                       mapCrs + ": allowed a currents file in the map's CRS (or in lon/lat)");
   const LatticeGeometry& g = m.lattice.geometry();
   const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
-  requireCurrentCoverage(f->field, g.origin, hi, c.vehicle.depart_s, c.vehicle.depart_s, ro.outside,
-                         "currents file '" + c.file + "'");
-  c.loaded = std::move(f);
+  c.loaded = std::make_shared<CurrentsFile>(
+      readCurrentsFor(c.file, c.reader, mapCrs, g.origin, hi, c.vehicle.depart_s));
 }
 
 /// Adds the currents part of the report: prints it and fills `doc`.

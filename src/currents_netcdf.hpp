@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <exception>
 #include <string>
 
 #include "iaco3d/core/options.hpp"
@@ -61,5 +62,35 @@ CurrentsFile readCurrentsNetcdf(const std::string& path, const CurrentsFileOptio
 /// The same from a file's bytes in memory (the fuzz harness); `name` appears in messages.
 CurrentsFile readCurrentsNetcdfMemory(const void* data, std::size_t size, const std::string& name,
                                       const CurrentsFileOptions& options = {});
+
+/// The EPSG code of "EPSG:NNNN", else 0.
+inline int epsgOf(const std::string& crs) {
+  if (crs.rfind("EPSG:", 0) != 0) return 0;
+  try {
+    return std::stoi(crs.substr(5));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+/// Reads a currents file for a lattice of a map in CRS `mapCrs` ("" when the map states none):
+/// a lon/lat file goes into the map's CRS (when options.target_epsg is 0), a projected file in
+/// another CRS is refused, and the lattice's box [lo, hi] and the departure `depart_s` must lie
+/// within the field's information (requireCurrentCoverage). Used by the CLI (--currents) and the
+/// ROS node (~currents_file, ~load_currents).
+/// @throw InvalidInput / MapError naming the file and the problem.
+inline CurrentsFile readCurrentsFor(const std::string& path, CurrentsFileOptions options,
+                                    const std::string& mapCrs, const Vec3& lo, const Vec3& hi,
+                                    double depart_s) {
+  options.validate();
+  if (options.target_epsg == 0) options.target_epsg = epsgOf(mapCrs);
+  CurrentsFile f = readCurrentsNetcdf(path, options);
+  if (!mapCrs.empty() && !f.crs.empty() && f.crs != mapCrs)
+    throw InvalidInput("currents file '" + path + "' is in " + f.crs + " but the map is in " +
+                       mapCrs + ": allowed a currents file in the map's CRS (or in lon/lat)");
+  requireCurrentCoverage(f.field, lo, hi, depart_s, depart_s, options.outside,
+                         "currents file '" + path + "'");
+  return f;
+}
 
 }  // namespace iaco3d

@@ -9,6 +9,10 @@
 #include <cstdio>
 #include <unordered_set>
 
+#include <Eigen/Geometry>
+
+#include "iaco3d/refine/geometry.hpp"
+
 namespace iaco3d::ros1 {
 namespace {
 
@@ -382,7 +386,8 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
                                             const std::vector<Vec3>& raw,
                                             const std::vector<Vec3>& obstacles,
                                             const Vec3& halfExtent, const LatticeGeometry& g,
-                                            const MarkerView& view) {
+                                            const MarkerView& view,
+                                            const std::vector<SpeedSample>& groundSpeed) {
   using visualization_msgs::Marker;
   visualization_msgs::MarkerArray arr;
   arr.markers.push_back(deleteAll(view));
@@ -397,6 +402,27 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
           view.placeOutput(Vec3(ps.pose.position.x, ps.pose.position.y, ps.pose.position.z)));
     m.scale.x = width;
     m.color = rgba(0.95, 0.05, 0.45);  // magenta-red: the path a vehicle follows
+    const geometry_msgs::Point first = m.points.front(), last = m.points.back();
+    if (groundSpeed.size() >= 2) {  // through a current field: coloured by ground speed
+      double lo = kInf, hi = -kInf;
+      for (const SpeedSample& s : groundSpeed)
+        lo = std::min(lo, s.speed_mps), hi = std::max(hi, s.speed_mps);
+      m.points.clear();
+      for (const SpeedSample& s : groundSpeed) {
+        m.points.push_back(view.place(s.position));
+        m.colors.push_back(speedColour(hi > lo ? (s.speed_mps - lo) / (hi - lo) : 0.5));
+      }
+      m.scale.x = 1.5 * width;
+      Marker t = blankMarker(view, "path_legend", Marker::TEXT_VIEW_FACING);
+      t.pose.position = first;
+      t.scale.z = 10 * width;
+      t.pose.position.z += 2 * t.scale.z;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "path ground speed %.2f .. %.2f m/s (blue slow, red fast)", lo,
+                    hi);
+      t.text = buf;
+      arr.markers.push_back(t);
+    }
     add(m);
     const auto end = [&](const char* ns, const geometry_msgs::Point& p, std_msgs::ColorRGBA c) {
       Marker s = blankMarker(view, ns, Marker::SPHERE);
@@ -405,8 +431,8 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
       s.color = c;
       add(s);
     };
-    end("start", m.points.front(), rgba(0.1, 0.85, 0.1));
-    end("goal", m.points.back(), rgba(0.9, 0.1, 0.1));
+    end("start", first, rgba(0.1, 0.85, 0.1));
+    end("goal", last, rgba(0.9, 0.1, 0.1));
   }
   if (path && raw.size() >= 2) {
     Marker m = blankMarker(view, "raw_path", Marker::LINE_STRIP);
@@ -423,6 +449,100 @@ visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
     m.color = rgba(1.0, 0.55, 0.0, 0.7);  // orange: live ~cloud_in obstacles
     add(m);
   }
+  return arr;
+}
+
+std_msgs::ColorRGBA speedColour(double t) {
+  static const std::array<std::array<double, 3>, 4> kStops{
+      {{0.15, 0.3, 1.0}, {0.0, 0.85, 0.9}, {0.95, 0.9, 0.1}, {0.95, 0.1, 0.05}}};
+  return ramp(kStops, t);
+}
+
+std::vector<SpeedSample> groundSpeedAlong(const GridCurrents& field, const VehicleOptions& vehicle,
+                                          const std::vector<Vec3>& path, const PathTravel& travel,
+                                          std::size_t maxSamples) {
+  std::vector<SpeedSample> out;
+  if (!travel.feasible || path.size() < 2 || travel.eta_s.size() != path.size() ||
+      travel.water_speed_mps.size() + 1 != path.size())
+    return out;
+  const double step =
+      std::max(polylineLength(path) / double(std::max<std::size_t>(maxSamples, 1)), 1e-9);
+  for (std::size_t n = 0; n + 1 < path.size(); ++n) {
+    const Vec3 a = path[n], d = path[n + 1] - a;
+    const double L = d.norm();
+    if (!(L > 0)) continue;
+    const Vec3 u = d / L;
+    const int k = int(std::min(std::ceil(L / step), double(maxSamples)));
+    const double t0 = vehicle.depart_s + travel.eta_s[n],
+                 t1 = vehicle.depart_s + travel.eta_s[n + 1];
+    for (int i = n == 0 ? 0 : 1; i <= k; ++i) {  // a segment's first point is the last one's end
+      const double f = double(i) / k;
+      const Vec3 p = a + f * d;
+      const double s =
+          groundSpeed(field.velocity(p, t0 + f * (t1 - t0)), u, travel.water_speed_mps[n]);
+      out.push_back({p, std::isfinite(s) ? s : 0.0});
+    }
+  }
+  return out;
+}
+
+int currentStride(const Index3& shape, std::size_t maxArrows) {
+  const auto count = [&](int s) {
+    double n = 1;
+    for (int a = 0; a < 3; ++a) n *= std::ceil(double(shape[a]) / s);
+    return n;
+  };
+  int s = 1;
+  while (count(s) > double(std::max<std::size_t>(maxArrows, 1))) ++s;
+  return s;
+}
+
+visualization_msgs::MarkerArray currentMarkers(const GridCurrents* field, double t,
+                                               const LatticeGeometry& g, const MarkerView& view,
+                                               std::size_t maxArrows, std::size_t* arrows) {
+  using visualization_msgs::Marker;
+  visualization_msgs::MarkerArray arr;
+  arr.markers.push_back(deleteAll(view));
+  if (arrows) *arrows = 0;
+  if (!field) return arr;
+  const int s = currentStride(g.shape, maxArrows);
+  const double peak = field->maxSpeed();
+  const double spacing = s * std::min(g.spacing.x(), g.spacing.y());
+  Marker m = blankMarker(view, "currents", Marker::LINE_LIST);
+  m.scale.x = markerWidth(g) / 2;
+  std::size_t drawn = 0;
+  for (int k = 0; k < g.shape[2]; k += s)
+    for (int j = 0; j < g.shape[1]; j += s)
+      for (int i = 0; i < g.shape[0]; i += s) {
+        const Vec3 p = g.position(Index3(i, j, k));
+        const Vec3 c = field->velocity(p, t);
+        const double speed = c.norm();
+        if (!knownCurrent(c) || !(speed > 0) || !(peak > 0)) continue;
+        const Vec3 tip = p + c * (0.9 * spacing / peak);
+        // the head: two strokes back from the tip, ±25° about the vertical (or about y for a
+        // vertical current), a third of the arrow long
+        const Vec3 back = (p - tip) / 3;
+        const Vec3 axis = std::abs(c.normalized().z()) > 0.99 ? Vec3::UnitY() : Vec3::UnitZ();
+        const Eigen::AngleAxisd left(0.436, axis), right(-0.436, axis);
+        const std_msgs::ColorRGBA colour = speedColour(speed / peak);
+        for (const Vec3& e :
+             {p, tip, tip, Vec3(tip + left * back), tip, Vec3(tip + right * back)}) {
+          m.points.push_back(view.place(e));
+          m.colors.push_back(colour);
+        }
+        ++drawn;
+      }
+  if (!m.points.empty()) arr.markers.push_back(m);
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "current 0 .. %.2f m/s (blue slow, red fast) at t = %.0f s, %zu arrows (every %d "
+                "nodes)",
+                peak, t, drawn, s);
+  Marker legendText = legend(buf, g, view);
+  legendText.ns = "currents_legend";
+  legendText.pose.position.z += 1.5 * legendText.scale.z;  // above the map's legend
+  arr.markers.push_back(legendText);
+  if (arrows) *arrows = drawn;
   return arr;
 }
 

@@ -20,6 +20,9 @@
 
 #include "../map_sources.hpp"
 #include "frames.hpp"
+#include "iaco3d/maps/currents.hpp"
+#include "iaco3d/planners/optimal_cost.hpp"
+#include "iaco3d/planners/travel_cost.hpp"
 
 namespace iaco3d::ros1 {
 
@@ -28,6 +31,18 @@ namespace iaco3d::ros1 {
 constexpr std::size_t kMaxSeabedTriangles = 200000;
 /// At most this many cubes for an OctoMap's occupied voxels: coarsened by 2 per axis beyond it.
 constexpr std::size_t kMaxVoxelCubes = 100000;
+
+/// At most this many arrows for a current field (~current_markers): the lattice's nodes are
+/// sampled every currentStride() nodes per axis beyond it.
+constexpr std::size_t kMaxCurrentArrows = 4000;
+/// At most this many points in a path coloured by ground speed.
+constexpr std::size_t kMaxSpeedSamples = 2000;
+
+/// A point of a path (grid_frame) and the vehicle's ground speed there [m/s] (0: not holdable).
+struct SpeedSample {
+  Vec3 position = Vec3::Zero();
+  double speed_mps = 0;
+};
 
 /// Where and how markers are drawn.
 struct MarkerView {
@@ -95,10 +110,44 @@ visualization_msgs::MarkerArray mapMarkers(const AnySourceMap& map, const Lattic
 /// on ~plan (ns "path", positions already in frame_id), the raw lattice path behind a refined
 /// one (ns "raw_path", grid_frame), start and goal (ns "start", "goal": the path's ends), and
 /// the live ~cloud_in obstacle boxes (ns "obstacles", grid_frame centres, halfExtent [m]).
+/// With `groundSpeed` (at least two samples: a current field) the "path" line goes through the
+/// samples, each vertex coloured by its ground speed (speedColour over the samples' range), and
+/// a text marker (ns "path_legend") above the path's start names the range.
 visualization_msgs::MarkerArray pathMarkers(const nav_msgs::Path* path,
                                             const std::vector<Vec3>& raw,
                                             const std::vector<Vec3>& obstacles,
                                             const Vec3& halfExtent, const LatticeGeometry& g,
-                                            const MarkerView& view);
+                                            const MarkerView& view,
+                                            const std::vector<SpeedSample>& groundSpeed = {});
+
+/// The speed colour map: blue (t = 0, slow) through cyan and yellow to red (t = 1, fast).
+std_msgs::ColorRGBA speedColour(double t);
+
+/// The vehicle's ground speed along `path` (grid_frame) through `field`: the path sampled every
+/// segment's length / ceil(length / step) (step: the path's length / maxSamples, so at most about
+/// maxSamples + the number of segments points), each at the time the vehicle is there
+/// (travel.eta_s after `vehicle.depart_s`) and the segment's water speed (travel.water_speed_mps):
+/// groundSpeed (planners/travel_cost.hpp) along the segment, 0 where the track cannot be held.
+/// Empty when travel is not feasible or the path has fewer than two points.
+std::vector<SpeedSample> groundSpeedAlong(const GridCurrents& field, const VehicleOptions& vehicle,
+                                          const std::vector<Vec3>& path, const PathTravel& travel,
+                                          std::size_t maxSamples = kMaxSpeedSamples);
+
+/// The sampling step [nodes] that keeps a lattice of `shape` nodes within maxArrows samples: the
+/// smallest s >= 1 with ceil(nx/s)·ceil(ny/s)·ceil(nz/s) <= maxArrows.
+int currentStride(const Index3& shape, std::size_t maxArrows = kMaxCurrentArrows);
+
+/// The current field at time t on the lattice's nodes, published latched on ~current_markers: a
+/// DELETEALL, then (with a field) the arrows as one LINE_LIST (ns "currents": a shaft and two
+/// head strokes per arrow, 6 points, every vertex coloured by the current's speed with
+/// speedColour over 0 .. the field's largest speed), at most maxArrows arrows (nodes sampled
+/// every currentStride() per axis; nodes with no information or no current get none), each as
+/// long as 0.9 of the sample spacing at the field's largest speed; and a legend (ns
+/// "currents_legend") naming the speed range, the time and the sampling. `arrows` returns the
+/// number drawn when given.
+visualization_msgs::MarkerArray currentMarkers(const GridCurrents* field, double t,
+                                               const LatticeGeometry& g, const MarkerView& view,
+                                               std::size_t maxArrows = kMaxCurrentArrows,
+                                               std::size_t* arrows = nullptr);
 
 }  // namespace iaco3d::ros1

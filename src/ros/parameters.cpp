@@ -139,8 +139,9 @@ class Reader {
 };
 
 std::set<std::string> knownNames() {
-  std::set<std::string> names{"map_file",    "frame_id", "grid_frame", "map_origin",
-                              "robot_frame", "spacing",  "preset"};
+  std::set<std::string> names{"map_file",   "frame_id",      "grid_frame",
+                              "map_origin", "robot_frame",   "spacing",
+                              "preset",     "currents_file", "test_inject_fault"};
   const auto add = [&names](const auto&, const FieldInfo& f) {
     names.insert(parameterName(f.name));
   };
@@ -148,6 +149,8 @@ std::set<std::string> knownNames() {
   BathymetryOptions().visit(add);
   PlannerOptions().visit(add);
   RefineOptions().visit(add);
+  VehicleOptions().visit(add);
+  CurrentsFileOptions().visit(add);
 #ifdef IACO3D_HAVE_OCTOMAP
   OctomapOptions o;
   visitOctomapOwn(o, add);
@@ -219,7 +222,17 @@ Config readParameters(const ros::NodeHandle& pnh) {
     out = static_cast<std::string>(x);
   };
   readString("map_file", c.map_file);
+  readString("currents_file", c.currents_file);
   readString("preset", c.preset);
+  {
+    XmlRpc::XmlRpcValue x;
+    if (pnh.getParam("test_inject_fault", x)) {
+      if (x.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+        throw InvalidInput("parameter " + pnh.resolveName("test_inject_fault") + " = " + text(x) +
+                           " is " + typeName(x) + "; expected true or false (tests only)");
+      c.test_inject_fault = static_cast<bool>(x);
+    }
+  }
   try {  // the preset first: the planner parameters below override single options of it
     c.planner = preset(c.preset);
   } catch (const InvalidInput&) {
@@ -248,12 +261,18 @@ Config readParameters(const ros::NodeHandle& pnh) {
 #endif
   c.planner.visit(read);
   c.refine.visit(read);
+  c.vehicle.visit(read);
+  c.currents.visit(read);
   checkStartSource(pnh, c.node);
   try {  // cross-field rules (e.g. IACO needs two ants)
     PlannerOptions check = c.planner;
     check.validate();
     RefineOptions refine = c.refine;
     refine.validate();
+    VehicleOptions vehicle = c.vehicle;
+    vehicle.validate();
+    CurrentsFileOptions currents = c.currents;
+    currents.validate();
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("parameters in ") + pnh.getNamespace() + ": " + e.what());
   }

@@ -21,6 +21,14 @@ struct Config {
   std::string preset = "default";  ///< ~preset: the planner options before the parameters
   PlannerOptions planner;          ///< every planner option (colony options held once)
   RefineOptions refine;            ///< path refinement and vehicle limits
+  /// ~currents_file: a CF NetCDF current field ("" = still water; ~load_currents changes it)
+  std::string currents_file;
+  VehicleOptions vehicle;        ///< speed through the water, objective, departure (currents)
+  CurrentsFileOptions currents;  ///< how a currents file is read (outside, target EPSG)
+  /// ~test_inject_fault (tests only, docs/ros.md): every request throws inside the planner, so
+  /// that the INTERNAL_ERROR path (status "error") is reached by a rostest. Never set it on a
+  /// vehicle.
+  bool test_inject_fault = false;
 };
 
 /// Reads every parameter of the private namespace `pnh` from the tables, with the library's

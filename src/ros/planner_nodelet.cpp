@@ -132,21 +132,67 @@ geometry_msgs::Quaternion alongDirection(const Vec3& d) {
   return q;
 }
 
-/// plan_path's per-request overrides, checked: "" when allowed (the time limit, > 0, goes into
-/// timeLimit), else why not, naming the field, its value and what is allowed.
-std::string checkOverrides(const iaco3d::PlanPathGoal& g, double& timeLimit) {
+/// plan_path's per-request overrides, checked, into r: "" when allowed (a time limit > 0, an
+/// objective, a speed > 0), else why not, naming the field, its value and what is allowed.
+std::string checkOverrides(const iaco3d::PlanPathGoal& g, Request& r) {
   if (!(g.time_limit_s >= 0))
     return "time_limit_s = " + detail::str(g.time_limit_s) +
            " is not allowed: allowed 0 (the node's time_limit) or seconds > 0 (inf: no limit)";
-  timeLimit = g.time_limit_s;
-  const std::string noCurrents =
-      " (travel time and energy need ocean currents, which this planner does not model yet)";
-  if (!g.objective.empty() && g.objective != "length")
-    return "objective '" + g.objective +
-           "' is not available: allowed '' or 'length' (the shortest path)" + noCurrents;
-  if (g.speed_mps != 0)
-    return "speed_mps = " + detail::str(g.speed_mps) + " is not allowed: allowed 0" + noCurrents;
+  r.time_limit_s = g.time_limit_s;
+  std::string names;
+  FieldInfo speed{};
+  VehicleOptions().visit([&](const auto& value, const FieldInfo& f) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, Objective>) {
+      for (std::size_t i = 0; i < f.choices.size(); ++i) {
+        names += std::string(i ? ", " : "") + f.choices[i];
+        if (g.objective == f.choices[i]) r.objective = Objective(i);
+      }
+    }
+    if (std::string(f.name) == "speed_mps") speed = f;
+  });
+  if (!g.objective.empty() && !r.objective)
+    return "objective '" + detail::printable(g.objective) +
+           "' is not allowed: allowed '' (the node's ~objective), " + names;
+  if (g.speed_mps != 0 && !(g.speed_mps >= speed.min && g.speed_mps <= speed.max))
+    return "speed_mps = " + detail::str(g.speed_mps) + " is not allowed: allowed 0 (the node's " +
+           "~speed_mps) or " + yamlNumber(speed.min) + " .. " + yamlNumber(speed.max) + " m/s";
+  r.speed_mps = g.speed_mps;
   return "";
+}
+
+/// A stamp `s` seconds after t (to the nanosecond: an ETA of 0 is t itself), or t when that is
+/// not a ros::Time (negative, or beyond its 32-bit seconds).
+ros::Time after(const ros::Time& t, double s) {
+  if (!(s >= 0 && s < 2147483647.0 && t.toSec() + s < 4294967295.0)) return t;
+  try {
+    return t + ros::Duration(s);
+  } catch (const std::exception&) {  // ros::Time arithmetic out of range
+    return t;
+  }
+}
+
+/// The map's CRS ("" for a tree or a grid that states none): lon/lat currents go into it.
+std::string crsOf(const AnySourceMap& m) {
+  if (const auto* b = std::get_if<BathymetryMap>(&m)) return b->grid().crs;
+  return "";
+}
+
+/// The box the lattice's nodes span [m].
+std::pair<Vec3, Vec3> nodeBox(const LatticeGeometry& g) {
+  return {g.origin, g.position(g.shape - 1)};
+}
+
+/// One line on a current field for the log, ~load_currents and ~status.
+std::string describeCurrents(const CurrentsFile& f, const std::string& file) {
+  const GridCurrents& c = f.field;
+  return "currents '" + file + "': " + std::to_string(c.sampleCount()) + " samples (" +
+         std::to_string(f.fill_values) + " fill values: no information), up to " +
+         detail::str(c.maxSpeed()) + " m/s, " +
+         (c.steady() ? std::string("steady")
+                     : "time-varying over " + detail::str(c.bounds().t_hi - c.bounds().t_lo) +
+                           " s from " + f.time_origin) +
+         (f.crs.empty() ? "" : ", CRS " + f.crs);
 }
 
 /// The PlanPath result's outcome code of a status name (Outcome::status).
@@ -205,6 +251,11 @@ void PlannerNodelet::onInit() {
     // so the local frame never jumps under a running vehicle.
     frames_ = framesOf(cfg_.node, m.source, m.corner);
     world_ = buildWorld({});
+    if (!cfg_.currents_file.empty()) {  // a bad file stops the node, as a bad map does
+      currents_ = readCurrentsFile(cfg_.currents_file);
+      currentsFile_ = cfg_.currents_file;
+      NODELET_INFO("%s", describeCurrents(*currents_, currentsFile_).c_str());
+    }
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
     NODELET_FATAL("iaco3d planner cannot start: %s", e.what());
@@ -220,18 +271,20 @@ void PlannerNodelet::onInit() {
   planPub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   markerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   mapMarkerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("map_markers", 1, true);
+  currentMarkerPub_ = pnh_.advertise<visualization_msgs::MarkerArray>("current_markers", 1, true);
   statusPub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 20, true);
   boundsPub_ = pnh_.advertise<iaco3d::MapBounds>("map_bounds", 1, true);
   boundsPub_.publish(currentBounds());
   diagnostics_ = std::make_unique<PlannerDiagnostics>(nh_, pnh_, getName());
   reconfigure_ = std::make_unique<ReconfigureServer>(
-      pnh_, LiveOptions{cfg_.planner, cfg_.refine},
+      pnh_, LiveOptions{cfg_.planner, cfg_.refine, cfg_.vehicle},
       [this](const LiveOptions& o) { applyLiveOptions(o); },
       [this](const std::string& m) {
         publishRejection("invalid_parameter", m, "set_parameters", false);
       });
 
   publishMapMarkers();  // the seabed (or voxels) and the lattice box, at once
+  publishCurrentMarkers();
   publishMarkers(*world_, nullptr);
   worker_ = std::thread([this] {
     while (!stop_) guarded("the planning worker", [this] { workerLoop(); });
@@ -257,6 +310,17 @@ void PlannerNodelet::onInit() {
         guarded("~load_map", [&] { onLoadMap(req, res); });
         return true;
       });
+  // ~load_currents on the same queue: a large field is read beside planning; it and the maps
+  // are installed one at a time.
+  loadCurrentsSrv_ =
+      loadMapPnh_.advertiseService<iaco3d::LoadCurrents::Request, iaco3d::LoadCurrents::Response>(
+          "load_currents",
+          [this](iaco3d::LoadCurrents::Request& req, iaco3d::LoadCurrents::Response& res) {
+            res.success = false;
+            res.message = "~load_currents failed: see ~status";
+            guarded("~load_currents", [&] { onLoadCurrents(req, res); });
+            return true;
+          });
 #ifdef IACO3D_HAVE_OCTOMAP_MSGS
   // Maps from topics go through load_map's queue: built beside planning, swapped in whole.
   octomapSub_ = loadMapPnh_.subscribe<octomap_msgs::Octomap>(
@@ -660,8 +724,8 @@ void PlannerNodelet::workerLoop() {
     pending_.reset();
     const std::uint64_t gen = generation_;
     const std::shared_ptr<const World> w = world_;
+    busy_ = true;  // with the world taken: installMap sees a plan on the old map as running
     lk.unlock();
-    busy_ = true;
     Outcome o = solveSafely(*w, r, [this, gen] { return !stop_ && generation_ == gen; });
     busy_ = false;
     if (!r.reason.empty()) o.message = o.message.empty() ? r.reason : r.reason + "; " + o.message;
@@ -680,15 +744,55 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
                               const std::function<bool()>& keepGoing,
                               const ProgressCallback& progress) const {
   // make_plan's tolerance applies to both ends (checkTolerance bounds it by the lattice).
-  const PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance),
-                            1};
+  PlanRequest request{Endpoint::at(r.start, r.tolerance), Endpoint::at(r.goal, r.tolerance), 1,
+                      nullptr};
   Outcome o;
   RequestOptions options;
+  std::shared_ptr<const CurrentsFile> currents;
+  bool fault;
   {
     std::lock_guard<std::mutex> lk(mutex_);  // dynamic_reconfigure may change them
-    options = RequestOptions{cfg_.planner, cfg_.refine};
+    options = RequestOptions{cfg_.planner, cfg_.refine, cfg_.vehicle};
+    currents = currents_;
+    fault = cfg_.test_inject_fault;
   }
   if (r.time_limit_s > 0) options.planner.time_limit_s = r.time_limit_s;  // plan_path
+  if (r.objective) options.vehicle.objective = *r.objective;
+  if (r.speed_mps > 0) {  // ~speed_min_mps is capped at the requested speed
+    options.vehicle.speed_mps = r.speed_mps;
+    options.vehicle.speed_min_mps = std::min(options.vehicle.speed_min_mps, r.speed_mps);
+  }
+  if (fault)  // tests only: the planner's fault path (status "error", INTERNAL_ERROR)
+    throw std::runtime_error(
+        "a fault injected inside the planner: ~test_inject_fault is true (tests only)");
+  try {  // the overrides against the node's other vehicle options (e.g. energy with no power)
+    VehicleOptions v = options.vehicle;
+    v.validate();
+  } catch (const InvalidInput& e) {
+    o.status = toString(RequestStatus::kInvalidRequest);
+    o.message = e.what();
+    return o;
+  }
+  const Objective objective = options.vehicle.effective(bool(currents));
+  if (!currents && objective != Objective::kLength) {
+    o.status = toString(RequestStatus::kInvalidRequest);
+    o.message = std::string("objective '") + toString(objective) +
+                "' needs an ocean current field, and none is loaded: load one with "
+                "~currents_file or ~load_currents, or plan for auto or length";
+    return o;
+  }
+  if (currents) {
+    const auto [lo, hi] = nodeBox(w.lattice.geometry());
+    try {  // a map loaded after the field may reach beyond it
+      requireCurrentCoverage(currents->field, lo, hi, options.vehicle.depart_s,
+                             options.vehicle.depart_s, currents->field.outside(), "current field");
+    } catch (const InvalidInput& e) {
+      o.status = toString(RequestStatus::kInvalidRequest);
+      o.message = e.what();
+      return o;
+    }
+    request.currents = std::shared_ptr<const GridCurrents>(currents, &currents->field);
+  }
   const PlannerDiagnostics::Scope running(diagnostics_.get(), r.origin);
   o.plan = planRequest(*w.map, w.lattice, request, options,
                        Termination([keepGoing] { return !keepGoing(); }, kInf),
@@ -704,6 +808,14 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     o.message += " [positions in grid frame '" + frames().grid_frame + "' = frame '" +
                  frames().frame_id + "' + " + detail::str(frames().map_origin) + "]";
   choosePath(o);  // the core joined the exact ends (refine/ends.hpp) or says why not
+  if (currents && !o.path.empty()) {  // the ETA of every pose through the field
+    o.currents = currents, o.vehicle = options.vehicle;
+    o.travel = travelAlong(TravelCost<GridCurrents>(currents->field, options.vehicle), o.path,
+                           options.vehicle.depart_s);
+    if (!o.travel->feasible)
+      o.message += std::string(o.message.empty() ? "" : "; ") +
+                   "the path cannot be held against the current field somewhere: no ETA";
+  }
   return o;
 }
 
@@ -745,8 +857,14 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 // --- outputs ------------------------------------------------------------------------------------
 
+nav_msgs::Path PlannerNodelet::pathOf(const Outcome& o, const Request& r) const {
+  const bool eta = o.travel && o.travel->feasible && o.travel->eta_s.size() == o.path.size();
+  return toPath(o.path, ros::Time::now(), r.goal_orientation, eta ? &o.travel->eta_s : nullptr);
+}
+
 nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp,
-                                      const Eigen::Quaterniond& goal) const {
+                                      const Eigen::Quaterniond& goal,
+                                      const std::vector<double>* eta) const {
   const Frames f = frames();
   nav_msgs::Path path;
   path.header.frame_id = f.frame_id;
@@ -757,6 +875,7 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
     ps.pose.position = point(f.toOutput(p[n]));
     // Along the segment ahead (the direction of travel); the last pose is the goal's.
     ps.pose.orientation = n + 1 < p.size() ? alongDirection(p[n + 1] - p[n]) : toMessage(goal);
+    if (eta) ps.header.stamp = after(stamp, (*eta)[n]);  // the departure (now) + the ETA
     path.poses.push_back(ps);
   }
   return path;
@@ -765,9 +884,11 @@ nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Tim
 diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, const Request& r,
                                                           bool planTopic) {
   if (planTopic) {
-    lastPath_ = toPath(o.path, ros::Time::now(), r.goal_orientation);
+    lastPath_ = pathOf(o, r);
     lastGridPath_ = o.path;
     lastRaw_ = o.path_kind == "refined" ? o.run()->raw.positions : std::vector<Vec3>{};
+    lastSpeeds_ = o.travel ? groundSpeedAlong(o.currents->field, o.vehicle, o.path, *o.travel)
+                           : std::vector<SpeedSample>{};
     planPub_.publish(lastPath_);
   }
   diagnostic_msgs::DiagnosticStatus st;
@@ -792,6 +913,7 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
   const bool hasRaw = bool(raw), hasPath = !o.path.empty();
   const double gap = hasRaw ? raw.length_m / optimum - 1 : std::nan("");
   const double length = hasPath ? polylineLength(o.path) : std::nan("");
+  const bool travel = o.travel && o.travel->feasible;
   st.message = o.status + (o.message.empty() ? "" : ": " + o.message);
   if (hasRaw) {
     char buf[320];
@@ -804,6 +926,11 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
                   hasPath ? o.path_kind.c_str() : "nothing published", refinedText, raw.length_m,
                   100 * gap, optimum, 1000 * raw.time_s, 1000 * refined.time_s);
     st.message = o.status + ": " + buf + (o.message.empty() ? "" : " (" + o.message + ")");
+    if (travel) {
+      std::snprintf(buf, sizeof buf, "; through the current: %.1f s, %.0f J (%s)", o.travel->time_s,
+                    o.travel->energy_j, toString(o.vehicle.effective(true)));
+      st.message += buf;
+    }
   }
   st.values = {kv("status", o.status),
                kv("request", r.origin),
@@ -820,6 +947,8 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
                kv("plan_time_s", yamlNumber(raw.time_s)),
                kv("refine_time_s", yamlNumber(refined.time_s)),
                kv("request_time_s", yamlNumber(o.plan.time_s)),
+               kv("travel_time_s", travel ? yamlNumber(o.travel->time_s) : ""),
+               kv("energy_j", travel ? yamlNumber(o.travel->energy_j) : ""),
                kv("reason", o.message)};
   statusPub_.publish(st);
   if (diagnostics_) diagnostics_->setLast(st);
@@ -884,7 +1013,7 @@ bool PlannerNodelet::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPl
   const bool robot = req.start.header.frame_id.empty();
   if (readEnds(robot ? nullptr : &req.start, req.goal, req.tolerance, "invalid_goal", *w, r, o))
     o = solveSafely(*w, r, [this] { return !stop_; });
-  res.plan = toPath(o.path, ros::Time::now(), r.goal_orientation);  // what ~plan would carry
+  res.plan = pathOf(o, r);  // what ~plan would carry
   std::lock_guard<std::mutex> pl(publishMutex_);
   publish(o, r, false);  // the service answers the path; ~plan keeps the topics' path
   return true;
@@ -903,7 +1032,7 @@ void PlannerNodelet::onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal) {
     w = world_;
     nodeTimeLimit = cfg_.planner.time_limit_s;
   }
-  const std::string bad = checkOverrides(*goal, r.time_limit_s);
+  const std::string bad = checkOverrides(*goal, r);
   if (!bad.empty())
     o.status = toString(RequestStatus::kInvalidRequest), o.message = bad;
   else if (readEnds(goal->use_start_pose ? &goal->start_pose : nullptr, goal->target_pose,
@@ -941,8 +1070,10 @@ void PlannerNodelet::onPlanPath(const iaco3d::PlanPathGoalConstPtr& goal) {
     }
   }
   iaco3d::PlanPathResult res;
-  res.path = toPath(o.path, ros::Time::now(), r.goal_orientation);
+  res.path = pathOf(o, r);
   res.cost = o.path.empty() ? 0 : polylineLength(o.path);
+  if (o.travel && o.travel->feasible)
+    res.travel_time_s = o.travel->time_s, res.energy_j = o.travel->energy_j;
   res.outcome = outcomeCode(o.status);
   res.status = o.status;
   {
@@ -983,6 +1114,7 @@ iaco3d::MapBounds PlannerNodelet::installMap(BaseMap m, bool reorigin, const cha
                                              std::string& message) {
   iaco3d::MapBounds bounds;
   std::shared_ptr<const World> w;
+  std::string reason, kept;  // why the goal is replanned, or why the path is kept
   {
     std::lock_guard<std::mutex> ml(mapMutex_);
     std::vector<Vec3> points;  // the live ~cloud_in obstacles carry over
@@ -1002,13 +1134,37 @@ iaco3d::MapBounds PlannerNodelet::installMap(BaseMap m, bool reorigin, const cha
     bounds = currentBounds();
     std::unique_lock<std::mutex> lk(mutex_);
     world_ = w;
-    ++generation_;  // the running plan's map is stale
+    const bool running = busy_;
+    if (running) ++generation_;  // the running plan's map is stale
     const std::optional<GridPose> goal = goal_;
     lk.unlock();  // currentStart takes mutex_ itself (and tf may wait)
     std::string why;
     const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;
+    std::vector<Vec3> path;
+    {
+      std::lock_guard<std::mutex> pl(publishMutex_);
+      path = lastGridPath_;
+    }
+    // Like a cloud (issue 24): replan at once only when the new map invalidates the rest of the
+    // published path (from the start's nearest point on), when there is none, or when a plan on
+    // the old map was running; else the path stays and ~status says why.
+    const std::string what = std::string("the new map (") + origin + ")";
+    if (goal && s) {
+      if (running)
+        reason = "replanned: " + what + " arrived while a plan on the old one ran";
+      else if (path.empty())
+        reason = "replanned: " + what + ", and no path was published";
+      else if (const std::string blocked = whyPathBlocked(*w, path, *s); !blocked.empty())
+        reason = "replanned: " + what + " blocks the path: " + blocked;
+      else
+        kept = what + " leaves the published path valid from the current start " +
+               detail::str(frames().toOutput(*s)) + " on: no replan, ~plan unchanged";
+    }
     lk.lock();
-    if (goal && s && !pending_) pending_ = topicRequest(*s, *goal, origin);
+    if (!reason.empty() && !pending_) {
+      pending_ = topicRequest(*s, *goal, origin);
+      pending_->reason = reason;
+    }
     wake_.notify_one();
   }
   const Frames f = frames();
@@ -1018,10 +1174,19 @@ iaco3d::MapBounds PlannerNodelet::installMap(BaseMap m, bool reorigin, const cha
                (reorigin ? "re-origined at " : "keeps its origin ") + detail::str(f.map_origin) +
                " in '" + f.grid_frame + "'";
   if (reorigin) publishFrames();  // the new grid_frame -> frame_id on /tf_static
+  publishCurrentMarkers();        // the arrows on the new lattice
   std::lock_guard<std::mutex> pl(publishMutex_);
   boundsPub_.publish(bounds);
   publishMapMarkers();  // the new seabed (or voxels); only this thread writes source_
   publishMarkers(*w, &lastPath_);
+  if (!kept.empty()) {
+    Outcome o;
+    o.status = toString(RequestStatus::kSuccess);
+    o.message = kept;
+    Request r;
+    r.origin = origin;
+    publish(o, r, false);
+  }
   return bounds;
 }
 
@@ -1077,19 +1242,106 @@ iaco3d::MapBounds PlannerNodelet::currentBounds() const {
 }
 
 void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
-  std::lock_guard<std::mutex> pl(publishMutex_);  // publish() reads the algorithm
-  std::lock_guard<std::mutex> lk(mutex_);
-  cfg_.planner = o.planner;
-  cfg_.refine = o.refine;
+  bool departs;
+  {
+    std::lock_guard<std::mutex> pl(publishMutex_);  // publish() reads the algorithm
+    std::lock_guard<std::mutex> lk(mutex_);
+    departs = cfg_.vehicle.depart_s != o.vehicle.depart_s && currents_;
+    cfg_.planner = o.planner;
+    cfg_.refine = o.refine;
+    cfg_.vehicle = o.vehicle;
+  }
   NODELET_INFO(
-      "dynamic_reconfigure: the next plan uses the new options (%s, %d ants, %d iterations)",
-      toString(o.planner.algorithm), o.planner.colony.ants, o.planner.colony.iterations);
+      "dynamic_reconfigure: the next plan uses the new options (%s, %d ants, %d iterations, "
+      "%.3g m/s, objective %s)",
+      toString(o.planner.algorithm), o.planner.colony.ants, o.planner.colony.iterations,
+      o.vehicle.speed_mps, toString(o.vehicle.objective));
+  if (departs) publishCurrentMarkers();  // the arrows at the new departure time
+}
+
+std::shared_ptr<const CurrentsFile> PlannerNodelet::readCurrentsFile(
+    const std::string& path) const {
+  std::shared_ptr<const World> w;
+  double depart;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    w = world_;
+    depart = cfg_.vehicle.depart_s;
+  }
+  const auto [lo, hi] = nodeBox(w->lattice.geometry());
+  // source_ is written by load_map's thread only, which is this one (or onInit)
+  return std::make_shared<const CurrentsFile>(
+      readCurrentsFor(path, cfg_.currents, crsOf(*source_), lo, hi, depart));
+}
+
+bool PlannerNodelet::onLoadCurrents(iaco3d::LoadCurrents::Request& req,
+                                    iaco3d::LoadCurrents::Response& res) {
+  std::shared_ptr<const CurrentsFile> f;
+  if (!req.path.empty()) {
+    try {
+      f = readCurrentsFile(req.path);    // outside every lock: plans go on meanwhile
+    } catch (const std::exception& e) {  // InvalidInput, MapError, bad_alloc: the field stays
+      std::string kept;
+      {
+        std::lock_guard<std::mutex> lk(mutex_);
+        kept = currents_ ? "'" + currentsFile_ + "'" : "none: still water";
+      }
+      res.success = false;
+      res.message = "currents file '" + req.path + "' refused: " + e.what() +
+                    "; the current field (" + kept + ") stays";
+      NODELET_WARN("~load_currents: %s", res.message.c_str());
+      return true;
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    currents_ = f;
+    currentsFile_ = req.path;
+  }
+  res.success = true;
+  res.message = f ? "loaded " + describeCurrents(*f, req.path)
+                  : std::string("currents cleared: the planner plans in still water");
+  NODELET_INFO("~load_currents: %s", res.message.c_str());
+  publishCurrentMarkers();
+  replanGoal("load_currents", "replanned: " + res.message);
+  return true;
+}
+
+void PlannerNodelet::replanGoal(const char* origin, const std::string& reason) {
+  std::optional<GridPose> goal;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    ++generation_;  // the running plan's costs are stale
+    goal = goal_;
+  }
+  std::string why;
+  const std::optional<Vec3> s = goal ? currentStart(why) : std::nullopt;  // tf may wait
+  std::lock_guard<std::mutex> lk(mutex_);
+  if (goal && s && !pending_) {
+    pending_ = topicRequest(*s, *goal, origin);
+    pending_->reason = reason;
+  }
+  wake_.notify_one();
+}
+
+void PlannerNodelet::publishCurrentMarkers() {
+  std::shared_ptr<const World> w;
+  std::shared_ptr<const CurrentsFile> f;
+  double depart;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    w = world_, f = currents_, depart = cfg_.vehicle.depart_s;
+  }
+  const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
+  currentMarkerPub_.publish(
+      currentMarkers(f ? &f->field : nullptr, depart, w->lattice.geometry(), view));
 }
 
 void PlannerNodelet::publishMarkers(const World& w, const nav_msgs::Path* path) {
   const MarkerView view{frames(), cfg_.node.marker_exaggeration, ros::Time::now()};
   markerPub_.publish(pathMarkers(path, lastRaw_, w.map->points(), w.map->halfExtent(),
-                                 w.lattice.geometry(), view));
+                                 w.lattice.geometry(), view,
+                                 path ? lastSpeeds_ : std::vector<SpeedSample>{}));
 }
 
 void PlannerNodelet::publishMapMarkers() {

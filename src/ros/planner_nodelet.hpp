@@ -9,12 +9,15 @@
 // Publishes   ~plan (nav_msgs/Path, latched: the refined path, or the raw lattice path with
 //             ~publish_raw_path), ~markers (visualization_msgs/MarkerArray, latched: the plan),
 //             ~map_markers (visualization_msgs/MarkerArray, latched: the map, once per map),
+//             ~current_markers (visualization_msgs/MarkerArray, latched: the current field as
+//             arrows coloured by speed, once per field, map or departure),
 //             ~status (diagnostic_msgs/DiagnosticStatus, latched: what the last request got),
 //             /diagnostics (diagnostics.hpp), ~map_bounds (iaco3d/MapBounds, latched),
 //             all in frame_id; the static transform grid_frame -> frame_id on /tf_static
 // Action      ~plan_path (iaco3d/PlanPath: outcome codes, feedback, cancel; action/PlanPath.action)
 // Service     ~make_plan (nav_msgs/GetPlan; an empty start frame: the robot's pose from tf),
 //             ~load_map (iaco3d/LoadMap: map_loading.hpp),
+//             ~load_currents (iaco3d/LoadCurrents: an ocean current field, issue 21),
 //             ~set_parameters (dynamic_reconfigure: reconfigure.hpp)
 // tf          reads robot_frame -> grid_frame for the start from tf (~start_source, make_plan)
 //
@@ -62,15 +65,19 @@
 
 #include <Eigen/Geometry>
 
+#include "../currents_netcdf.hpp"
 #include "../map_sources.hpp"
 #include "diagnostics.hpp"
 #include "frames.hpp"
+#include "iaco3d/LoadCurrents.h"
 #include "iaco3d/LoadMap.h"
 #include "iaco3d/PlanPathAction.h"
 #include "iaco3d/maps/any_map.hpp"
 #include "iaco3d/maps/obstacle_map.hpp"
+#include "iaco3d/planners/optimal_cost.hpp"
 #include "iaco3d/request.hpp"
 #include "map_loading.hpp"
+#include "map_markers.hpp"
 #include "parameters.hpp"
 #include "reconfigure.hpp"
 
@@ -97,6 +104,8 @@ struct Request {
   std::string origin;  ///< "goal", "start", "cloud", "replan", "load_map", "make_plan", "plan_path"
   std::string reason;  ///< why a replan was made (added to the status message), or ""
   double time_limit_s = 0;  ///< > 0: this request's time limit, not the node's (plan_path)
+  std::optional<Objective> objective;  ///< this request's objective, not the node's (plan_path)
+  double speed_mps = 0;                ///< > 0: this request's speed through the water (plan_path)
 };
 
 /// What a request got: published on ~status, and the path on ~plan.
@@ -109,6 +118,11 @@ struct Outcome {
   PlanOutcome plan;        ///< what planRequest returned (one run)
   std::vector<Vec3> path;  ///< what ~plan and make_plan give (grid_frame): refined, raw, or nothing
   std::string path_kind;   ///< "refined", "raw" or "" (no path)
+  /// With a current field: the field planned through, the vehicle options used, and the travel
+  /// of `path` through it (travelAlong: time, energy, ETA per pose); else null / nullopt.
+  std::shared_ptr<const CurrentsFile> currents;
+  VehicleOptions vehicle;
+  std::optional<PathTravel> travel;
 
   /// The request's run (nullptr before the colony stage).
   const RunOutcome* run() const { return plan.runs.empty() ? nullptr : &plan.runs.front(); }
@@ -150,6 +164,18 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// build) leaves the map in place and ~status (invalid_map, request `origin`) says why.
   void installFromTopic(const std::string& what, const char* origin, const std::string& frame,
                         const std::function<BaseMap()>& build);
+  /// ~load_currents (load_map's queue): reads the file (empty: clears the field), then replans
+  /// the current goal; a refused file keeps the current field and the reply names the error.
+  bool onLoadCurrents(iaco3d::LoadCurrents::Request& req, iaco3d::LoadCurrents::Response& res);
+  /// Reads a currents file for the current map (its CRS, its lattice box, ~depart_s).
+  /// @throw InvalidInput / MapError naming the file and the problem.
+  std::shared_ptr<const CurrentsFile> readCurrentsFile(const std::string& path) const;
+  /// Replans the current goal from the current start (a request from `origin`, `reason` in its
+  /// status), cancelling the running plan; nothing without a goal or a start.
+  void replanGoal(const char* origin, const std::string& reason);
+  /// ~current_markers (map_markers.hpp currentMarkers): the field's arrows on the lattice at
+  /// ~depart_s, or only a DELETEALL without a field.
+  void publishCurrentMarkers();
   /// ~elevation (with the latest ~elevation_info): a bathymetry grid, like ~load_map of a file.
   void onElevation(const sensor_msgs::Image::ConstPtr& msg);
 #ifdef IACO3D_HAVE_OCTOMAP_MSGS
@@ -212,8 +238,13 @@ class PlannerNodelet : public nodelet::Nodelet {
   void publishRejection(const std::string& status, const std::string& message,
                         const std::string& origin, bool replaces = true);
   /// The path in frame_id: each pose faces along the path, the last one takes `goal`.
+  /// With `eta` (seconds after `stamp`, one per position) each pose's stamp is stamp + eta.
   nav_msgs::Path toPath(const std::vector<Vec3>& positions, const ros::Time& stamp,
-                        const Eigen::Quaterniond& goal = Eigen::Quaterniond::Identity()) const;
+                        const Eigen::Quaterniond& goal = Eigen::Quaterniond::Identity(),
+                        const std::vector<double>* eta = nullptr) const;
+  /// o's path as toPath gives it, stamped now: with a current field, the departure (now) plus
+  /// each pose's ETA through it.
+  nav_msgs::Path pathOf(const Outcome& o, const Request& r) const;
   /// ~markers (map_markers.hpp pathMarkers): the path, and lastRaw_ (the raw lattice path) when
   /// the path shown is the refined one, its ends, the live obstacles.
   void publishMarkers(const World& world, const nav_msgs::Path* path);
@@ -244,8 +275,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::Subscriber startSub_, goalSub_, odomSub_, cloudSub_, octomapSub_, elevationSub_,
       elevationInfoSub_;
   std::optional<nav_msgs::MapMetaData> elevationInfo_;  // the latest; load_map's thread only
-  ros::Publisher planPub_, markerPub_, mapMarkerPub_, statusPub_, boundsPub_;
-  ros::ServiceServer planSrv_, loadMapSrv_;
+  ros::Publisher planPub_, markerPub_, mapMarkerPub_, currentMarkerPub_, statusPub_, boundsPub_;
+  ros::ServiceServer planSrv_, loadMapSrv_, loadCurrentsSrv_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> tfListener_;
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> staticTf_;
@@ -253,6 +284,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   mutable std::mutex mutex_;  // guards everything below
   std::condition_variable wake_;
   std::shared_ptr<const World> world_;
+  std::shared_ptr<const CurrentsFile> currents_;   // the current field (null: still water)
+  std::string currentsFile_;                       // the file it came from
   std::optional<Request> pending_;                 // the one-slot mailbox
   std::optional<std::vector<Vec3>> pendingCloud_;  // the latest unprocessed cloud
   std::optional<Vec3> start_, odomStart_;          // latest inputs in grid_frame
@@ -262,8 +295,9 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::uint64_t statusSeq_ = 0;
   std::mutex publishMutex_;  // orders ~plan/~status output; guards lastPath_ and lastRaw_
   nav_msgs::Path lastPath_;
-  std::vector<Vec3> lastGridPath_;  // lastPath_'s positions in grid_frame
-  std::vector<Vec3> lastRaw_;       // the raw lattice path behind lastPath_, for the markers
+  std::vector<Vec3> lastGridPath_;       // lastPath_'s positions in grid_frame
+  std::vector<Vec3> lastRaw_;            // the raw lattice path behind lastPath_, for the markers
+  std::vector<SpeedSample> lastSpeeds_;  // lastPath_'s ground speed through the current field
   std::thread worker_;
   std::atomic<bool> busy_{false};  // the worker is planning
   ros::Timer replanTimer_;

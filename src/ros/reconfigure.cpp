@@ -196,9 +196,10 @@ void checkNamesKnown(const dr::Config& c, const std::string& ns) {
       [&](const auto&, const FieldInfo& f) { known.push_back(parameterName(f.name)); });
   const auto check = [&](const std::string& name) {
     if (std::find(known.begin(), known.end(), name) == known.end())
-      throw InvalidInput("parameter " + ns + "/" + name +
-                         " cannot be reconfigured: only the planner and refinement options can "
-                         "(config/iaco3d.yaml lists them)");
+      throw InvalidInput(
+          "parameter " + ns + "/" + name +
+          " cannot be reconfigured: only the planner, refinement and vehicle options can "
+          "(config/iaco3d.yaml lists them)");
   };
   for (const auto& p : c.bools) check(p.name);
   for (const auto& p : c.ints) check(p.name);
@@ -249,6 +250,8 @@ LiveOptions applyConfig(const dr::Config& c, const LiveOptions& current, const s
     next.planner.validate();
     RefineOptions refine = next.refine;
     refine.validate();
+    VehicleOptions vehicle = next.vehicle;
+    vehicle.validate();
   } catch (const InvalidInput& e) {
     throw InvalidInput("parameters in " + ns + ": " + e.what());
   }

@@ -8,10 +8,10 @@
 //   out) ~parameter_descriptions  dynamic_reconfigure/ConfigDescription (latched; one group
 //   "Default") ~parameter_updates       dynamic_reconfigure/Config (latched; republished on every
 //   change)
-// and builds all three from PlannerOptions::visit and RefineOptions::visit (FieldInfo: name,
-// unit, range, help, enum choices). Types: bool -> bool, enum -> str (with an enum edit_method),
-// an integer whose range fits 32 bits -> int, the 64-bit seed -> str of decimal digits, floating
-// point -> double.
+// and builds all three from PlannerOptions::visit, RefineOptions::visit and VehicleOptions::visit
+// (FieldInfo: name, unit, range, help, enum choices). Types: bool -> bool, enum -> str (with an
+// enum edit_method), an integer whose range fits 32 bits -> int, the 64-bit seed -> str of decimal
+// digits, floating point -> double.
 #pragma once
 
 #include <dynamic_reconfigure/Config.h>
@@ -30,17 +30,19 @@
 namespace iaco3d::ros1 {
 
 /// The options dynamic_reconfigure may change while the node runs: every field of the planner
-/// table (algorithm, search graph, colony with time_limit, IACO, ACO) and of the refinement
-/// table. The node options and the map options are not here: they shape the lattice, which
-/// ~load_map rebuilds.
+/// table (algorithm, search graph, colony with time_limit, IACO, ACO), of the refinement table
+/// and of the vehicle table (speed, objective, departure: planners/travel_cost.hpp). The node
+/// options and the map options are not here: they shape the lattice, which ~load_map rebuilds.
 struct LiveOptions {
   PlannerOptions planner;
   RefineOptions refine;
+  VehicleOptions vehicle;
 
   template <class V>
   void visit(V&& v) {
     planner.visit(v);
     refine.visit(v);
+    vehicle.visit(v);
   }
 };
 

@@ -1,6 +1,7 @@
 // The RViz markers of src/ros/map_markers.hpp without a ROS master: the seabed mesh is bounded,
 // land and NODATA are told apart, positions are local and exaggerated, an OctoMap's voxels are
-// coarsened beyond their bound and still cover every occupied voxel.
+// coarsened beyond their bound and still cover every occupied voxel; the current field's arrows
+// are bounded and coloured by speed, and the ground speed along a path is Zermelo's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -210,5 +211,89 @@ TEST(MapMarkers, OctomapVoxelsAreACubeListCoarsenedBeyondTheBoundAndCoverEveryOc
   }
 }
 #endif
+
+/// A field over x, y 0 .. 10 km (11 × 11 samples), one depth, steady: an eastward current growing
+/// from 0 in the west to 1 m/s in the east, and no information (fill values) where y > 8 km.
+iaco3d::GridCurrents eastwardRamp() {
+  using iaco3d::GridAxis;
+  GridAxis x, y, z{{0}}, t{{0}};
+  for (int i = 0; i <= 10; ++i) x.values.push_back(1000.0 * i), y.values.push_back(1000.0 * i);
+  std::vector<float> u, v;
+  for (double yy : y.values)
+    for (double xx : x.values) {
+      u.push_back(yy > 8000 ? NAN : float(xx / 10000));
+      v.push_back(0);
+    }
+  return iaco3d::GridCurrents(x, y, z, t, u, v, {});
+}
+
+TEST(CurrentMarkers, ArrowsAreBoundedAndColouredBySpeedAndOnlyWhereTheFieldKnows) {
+  const iaco3d::GridCurrents field = eastwardRamp();
+  iaco3d::LatticeGeometry g;
+  g.origin = Vec3(0, 0, -100);
+  g.spacing = Vec3(50, 50, 10);
+  g.shape = iaco3d::Index3(201, 201, 11);  // 444,411 nodes
+  MarkerView v = localView(1);
+  v.frames.map_origin = Vec3::Zero();
+  std::size_t arrows = 0;
+  const auto arr = iaco3d::ros1::currentMarkers(&field, 0, g, v, 4000, &arrows);
+  ASSERT_GE(arr.markers.size(), 3u);
+  EXPECT_EQ(arr.markers[0].action, Marker::DELETEALL);
+  const Marker& m = arr.markers[1];
+  EXPECT_EQ(m.ns, "currents");
+  EXPECT_EQ(m.type, Marker::LINE_LIST);
+  EXPECT_EQ(m.points.size(), 6 * arrows);
+  EXPECT_EQ(m.colors.size(), m.points.size());
+  EXPECT_LE(arrows, 4000u);
+  EXPECT_GE(arrows, 1000u);  // the bound is used, not a handful of arrows
+  const int s = iaco3d::ros1::currentStride(g.shape, 4000);
+  EXPECT_GT(s, 1);
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t a = 0; a < arrows; ++a) {
+    const auto& p = m.points[6 * a];
+    EXPECT_LE(p.y, 8000 + 1e-6) << "an arrow where the field has no information";
+    const double len = std::hypot(m.points[6 * a + 1].x - p.x, m.points[6 * a + 1].y - p.y);
+    EXPECT_NEAR(len, 0.9 * s * 50 * (p.x / 10000), 1e-4);  // the longest: 0.9 of the spacing
+    lo = std::min(lo, double(m.colors[6 * a].b)), hi = std::max(hi, double(m.colors[6 * a].b));
+  }
+  EXPECT_GT(hi - lo, 0.5) << "slow (blue) and fast (red) arrows differ";
+  EXPECT_NE(arr.markers[2].text.find("every " + std::to_string(s) + " nodes"), std::string::npos);
+  // a small lattice gets an arrow on every node with a current (x = 0 has none)
+  g.shape = iaco3d::Index3(11, 9, 2);
+  g.spacing = Vec3(1000, 1000, 10);
+  iaco3d::ros1::currentMarkers(&field, 0, g, v, 4000, &arrows);
+  EXPECT_EQ(arrows, std::size_t(10 * 9 * 2));
+  // no field: only the DELETEALL
+  const auto none = iaco3d::ros1::currentMarkers(nullptr, 0, g, v);
+  ASSERT_EQ(none.markers.size(), 1u);
+  EXPECT_EQ(none.markers[0].action, Marker::DELETEALL);
+}
+
+TEST(CurrentMarkers, GroundSpeedAlongAPathIsZermelosAndBounded) {
+  using iaco3d::GridAxis;
+  // a uniform 0.5 m/s eastward current as a grid
+  GridAxis x{{-1e5, 1e5}}, y{{-1e5, 1e5}}, z{{0}}, t{{0}};
+  const iaco3d::GridCurrents field(x, y, z, t, std::vector<float>(4, 0.5f),
+                                   std::vector<float>(4, 0.f), {});
+  iaco3d::VehicleOptions vehicle;  // 1.5 m/s
+  const iaco3d::TravelCost<iaco3d::GridCurrents> cost(field, vehicle);
+  const std::vector<Vec3> path{Vec3(0, 0, -10), Vec3(3000, 0, -10), Vec3(3000, 4000, -10),
+                               Vec3(0, 4000, -10)};
+  const iaco3d::PathTravel travel = iaco3d::travelAlong(cost, path, vehicle.depart_s);
+  ASSERT_TRUE(travel.feasible);
+  const auto samples = iaco3d::ros1::groundSpeedAlong(field, vehicle, path, travel, 100);
+  ASSERT_GE(samples.size(), 100u);
+  EXPECT_LE(samples.size(), 100u + path.size());
+  const double across = std::sqrt(1.5 * 1.5 - 0.5 * 0.5);
+  for (const auto& s : samples) {
+    const double want = s.position.y() == 0      ? 2.0            // with the current
+                        : s.position.y() == 4000 ? 1.0            // against it
+                                                 : across;        // across: crabbing
+    if (s.position.y() == 0 && s.position.x() == 3000) continue;  // the corner: either
+    if (s.position.y() == 4000 && s.position.x() == 3000) continue;
+    EXPECT_NEAR(s.speed_mps, want, 1e-9) << iaco3d::detail::str(s.position);
+  }
+  EXPECT_TRUE(iaco3d::ros1::groundSpeedAlong(field, vehicle, {path[0]}, travel).empty());
+}
 
 }  // namespace

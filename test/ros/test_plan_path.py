@@ -7,7 +7,8 @@ tf, INVALID_START, INVALID_GOAL, INVALID_REQUEST for each bad override, NO_PATH 
 the topic goal and make_plan still answer. On the coast node (1,005,622 nodes, one thread): a
 cancel in each stage (search graph, exact optimum, colony, refinement) ends the request within
 0.1 s of wall time with CANCELLED, and a time limit override that runs out gives TIMED_OUT with
-the best path so far. INTERNAL_ERROR (an exception inside the planner) is not reached here.
+the best path so far. INTERNAL_ERROR (an exception inside the planner) is reached on a third
+node whose ~test_inject_fault (a test-only parameter) makes every request throw inside the planner.
 """
 import math
 import sys
@@ -101,6 +102,7 @@ class PlanPath(unittest.TestCase):
     def setUpClass(cls):
         cls.shelf = Node(rospy.get_param("~shelf", "/shelf"))
         cls.coast = Node(rospy.get_param("~coast", "/coast"))
+        cls.faulty = Node(rospy.get_param("~faulty", "/faulty"))
 
     def expect(self, result, outcome, *named):
         self.assertEqual(result.outcome, outcome, "%s: %s" % (result.status, result.message))
@@ -135,8 +137,12 @@ class PlanPath(unittest.TestCase):
         self.expect(r, PlanPathResult.INVALID_GOAL, "nowhere")
 
     def test_invalid_request_names_the_field(self):
-        for over, named in (({"objective": "time"}, ["objective", "time", "length"]),
-                            ({"speed_mps": 1.5}, ["speed_mps", "1.5"]),
+        # (this node has no current field: time and energy need one; a speed is allowed)
+        for over, named in (({"objective": "time"}, ["objective", "time", "current field"]),
+                            ({"objective": "energy"}, ["objective", "energy", "current field"]),
+                            ({"objective": "fastest"}, ["objective", "fastest", "length"]),
+                            ({"speed_mps": -1.0}, ["speed_mps", "-1"]),
+                            ({"speed_mps": 1000.0}, ["speed_mps", "1000"]),
                             ({"time_limit_s": -1.0}, ["time_limit_s", "-1"]),
                             ({"time_limit_s": float("nan")}, ["time_limit_s"]),
                             ({"tolerance": -2.0}, ["tolerance", "-2"]),
@@ -144,9 +150,30 @@ class PlanPath(unittest.TestCase):
             r, _ = self.shelf.plan(goal_of(SHELF_START, SHELF_GOAL, **over))
             self.expect(r, PlanPathResult.INVALID_REQUEST, *named)
             self.assertEqual(r.status, "invalid_request")
-        # "length" is the objective the planner has: accepted.
-        r, _ = self.shelf.plan(goal_of(SHELF_START, SHELF_GOAL, objective="length"))
-        self.expect(r, PlanPathResult.SUCCESS)
+        # "length" (and auto: length without a field) is planned, a speed is accepted
+        for over in ({"objective": "length"}, {"objective": "auto"}, {"speed_mps": 1.5}):
+            r, _ = self.shelf.plan(goal_of(SHELF_START, SHELF_GOAL, **over))
+            self.expect(r, PlanPathResult.SUCCESS)
+            self.assertEqual((r.travel_time_s, r.energy_j), (0.0, 0.0))  # no current field
+
+    def test_internal_error_from_a_fault_inside_the_planner(self):
+        # ~test_inject_fault (tests only): the planner throws; the action answers INTERNAL_ERROR,
+        # ~status says "error" at level ERROR, and the node goes on answering.
+        statuses = []
+        sub = rospy.Subscriber(self.faulty.ns + "/status", DiagnosticStatus, statuses.append)
+        for _ in range(2):
+            r, state = self.faulty.plan(goal_of(SHELF_START, SHELF_GOAL))
+            self.expect(r, PlanPathResult.INTERNAL_ERROR, "fault injected", "test_inject_fault")
+            self.assertEqual(state, GoalStatus.ABORTED)
+            self.assertEqual(r.status, "error")
+            self.assertEqual(len(r.path.poses), 0)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and not any(
+                s.level == DiagnosticStatus.ERROR and "fault injected" in s.message for s in statuses):
+            time.sleep(0.05)
+        sub.unregister()
+        self.assertTrue(any(s.level == DiagnosticStatus.ERROR for s in statuses),
+                        [s.message for s in statuses])
 
     def test_no_path_behind_a_wall_of_obstacles(self):
         # Every node of the plane x = 10 taken by a ~cloud_in point: no path crosses it.
