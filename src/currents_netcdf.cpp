@@ -144,9 +144,10 @@ void checkClassicHeader(const Bytes& b, const std::string& name) {
   };
   big(countBytes);                                       // numrecs
   const std::uint64_t dims = list(10, 8, "dimensions");  // NC_DIMENSION
+  std::vector<bool> record;  // per dimension: the record (unlimited) one, length 0
   for (std::uint64_t i = 0; i < dims; ++i) {
     skipName();
-    big(countBytes);
+    record.push_back(big(countBytes) == 0);
   }
   skipAttributes();
   const std::uint64_t vars = list(11, 16, "variables");  // NC_VARIABLE
@@ -154,12 +155,22 @@ void checkClassicHeader(const Bytes& b, const std::string& name) {
     skipName();
     const std::uint64_t ndims = big(countBytes);
     fits(ndims, countBytes, "dimension ids");
-    for (std::uint64_t d = 0; d < ndims; ++d)
-      if (big(countBytes) >= dims) throw damaged("names a dimension id beyond its dimensions");
+    bool isRecord = false;
+    for (std::uint64_t d = 0; d < ndims; ++d) {
+      const std::uint64_t id = big(countBytes);
+      if (id >= dims) throw damaged("names a dimension id beyond its dimensions");
+      if (d == 0) isRecord = record[id];
+    }
     skipAttributes();
     typeSize();
-    big(countBytes);            // vsize
-    big(version == 1 ? 4 : 8);  // begin
+    const std::uint64_t vsize = big(countBytes);
+    const std::uint64_t begin = big(version == 1 ? 4 : 8);
+    // A fixed-size variable's data must be in the file (a truncated file: libnetcdf reads the
+    // missing values as fill values, found by scripts/ros_stress.py through ~load_currents).
+    if (!isRecord && (begin > b.size || vsize > b.size - begin))
+      throw damaged("places a variable's " + detail::str(vsize) + " bytes at byte " +
+                    detail::str(begin) + " of a " + detail::str(b.size) +
+                    "-byte file: the file is truncated");
   }
 }
 

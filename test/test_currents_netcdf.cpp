@@ -118,6 +118,31 @@ TEST(CurrentsNetcdf, EachFaultOfAFileIsANamedError) {
     EXPECT_NE(errorOf(f).find(f), std::string::npos) << "names the file";
 }
 
+// Found by scripts/ros_stress.py (~load_currents): the first half of a valid file loaded, the
+// missing values read as fill values by libnetcdf. Every cut that loses variable data is refused.
+TEST(CurrentsNetcdf, ATruncatedFileIsRefusedNamingIt) {
+  std::ifstream in(kDir + "shelf_jet.nc", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_NO_THROW(readCurrentsNetcdfMemory(bytes.data(), bytes.size(), "whole.nc"));
+  const std::string file = std::string(IACO3D_BINARY_DIR) + "/cut.nc";
+  for (const std::size_t cut : {bytes.size() / 2, bytes.size() - 4, bytes.size() - 1}) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc).write(bytes.data(), long(cut));
+    for (const bool memory : {false, true}) {  // the file path (nc_open) read it as fill values
+      try {
+        if (memory)
+          readCurrentsNetcdfMemory(bytes.data(), cut, "cut.nc");
+        else
+          readCurrentsNetcdf(file);
+        ADD_FAILURE() << "a file cut at " << cut << " of " << bytes.size() << " bytes loaded"
+                      << (memory ? " from memory" : "");
+      } catch (const MapError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.nc"), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
 TEST(CurrentsNetcdf, NotARegularFileOrNotNetcdfIsRefusedBeforeReading) {
   EXPECT_THROW(readCurrentsNetcdf("/dev/zero"), MapError);
   EXPECT_THROW(readCurrentsNetcdf(kDir), MapError);

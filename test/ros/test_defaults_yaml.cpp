@@ -42,6 +42,8 @@ TEST(DefaultsYaml, EveryOptionHasOneLine) {
   iaco3d::BathymetryOptions().visit(collect);
   iaco3d::PlannerOptions().visit(collect);
   iaco3d::RefineOptions().visit(collect);
+  iaco3d::VehicleOptions().visit(collect);
+  iaco3d::CurrentsFileOptions().visit(collect);
 #ifdef IACO3D_HAVE_OCTOMAP
   iaco3d::OctomapOptions o;
   iaco3d::ros1::visitOctomapOwn(o, collect);
