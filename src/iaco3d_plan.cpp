@@ -340,6 +340,13 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
   doc["runs_requested"] = o.runs.size() + std::size_t(o.runs_skipped);
   doc["runs_begun"] = o.runs.size();
   doc["runs_skipped"] = o.runs_skipped;
+  Json corridors = Json::array();  // issue 23 item 3: the other corridors the request refined
+  for (const iaco3d::RunOutcome& c : o.corridors)
+    corridors.push_back(
+        {{"length_m", c.raw.length_m},
+         {"refined_status", iaco3d::toString(c.refined.status)},
+         {"refined_length_m", c.refined ? Json(c.refined.length_m) : Json(nullptr)}});
+  doc["corridors"] = corridors;
   if (o.route) doc["route"] = routeJson(*o.route);
   return doc;
 }
@@ -364,6 +371,7 @@ Json runJson(const iaco3d::RunOutcome& run, double optimum) {
   jr["refined_length_m"] = ref ? Json(ref.length_m) : Json(nullptr);
   jr["refine_time_s"] = ref.time_s;
   jr["refined_path"] = refined;
+  jr["refined_from"] = run.corridor < 0 ? Json("run") : Json(run.corridor);  // issue 23 item 3
   jr["history"] = res.history;
   return jr;
 }
@@ -385,6 +393,11 @@ void printRun(std::size_t r, const iaco3d::RunOutcome& run, double optimum) {
                 1000 * ref.time_s);
   else if (res)
     std::printf("    refined: none: %s\n", ref.message.c_str());
+  if (ref && run.corridor >= 0)  // issue 23: another side of an obstacle refined shorter
+    std::printf(
+        "    (the refined path is the lattice's corridor %d on another side of an obstacle: "
+        "it refines shorter than this run's own path)\n",
+        run.corridor + 1);
 }
 
 /// The summary over the runs that have a path.

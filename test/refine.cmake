@@ -8,3 +8,5 @@ iaco3d_add_test(iaco3d_refine_stage_tests SOURCES test_refine_stages.cpp)
 iaco3d_add_test(iaco3d_test_ends SOURCES test_ends.cpp)
 # The one path validator (include/iaco3d/refine/validate.hpp).
 iaco3d_add_test(iaco3d_test_validate SOURCES test_validate.cpp)
+# The best side of every obstacle: corridor paths and the request's choice (issue 23 item 3).
+iaco3d_add_test(iaco3d_test_sides SOURCES test_sides.cpp)

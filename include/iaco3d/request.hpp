@@ -24,6 +24,7 @@
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/maps/currents.hpp"
+#include "iaco3d/planners/alternatives.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/planners/route_planner.hpp"
@@ -131,6 +132,9 @@ using ProgressCallback = std::function<void(const Progress&)>;
 struct RunOutcome {
   PlanResult raw;       ///< the lattice path
   RefinedPath refined;  ///< the refined, vehicle-feasible path (status says when there is none)
+  /// Issue 23 (the best side of every obstacle): −1 when `refined` is this run's own lattice path
+  /// refined; k when it is PlanOutcome::corridors[k]'s refinement, valid and shorter than it.
+  int corridor = -1;
 };
 
 /// The search graph's figures.
@@ -151,6 +155,10 @@ struct PlanOutcome {
   GraphSummary graph;
   PlanResult optimum;            ///< the exact optimum on the same graph
   std::vector<RunOutcome> runs;  ///< one per run begun, seeds in order
+  /// Issue 23: the best lattice paths through the graph's other corridors (other sides of the
+  /// obstacles, planners/alternatives.hpp) and their refinements; a run delivers one of them
+  /// (RunOutcome::corridor) when it refines shorter than the run's own path.
+  std::vector<RunOutcome> corridors;
   /// Runs never begun because the time limit (or the stop predicate) ended first: a request runs
   /// at most its budget whatever `runs` is (issue 25); runs.size() + runs_skipped = the runs asked.
   int runs_skipped = 0;
@@ -352,6 +360,10 @@ class LatticeRuns {
   LatticeRuns(const Map& map, const SearchGraph& graph, const RefineOptions& refine)
       : map_(map), graph_(graph), refine_(refine) {}
   PlanResult optimum(const Termination& until) const { return planOptimal(graph_, until); }
+  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>& known,
+                                    const Termination& until) const {
+    return corridorPaths(graph_, known, until);
+  }
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
     return plan(graph_, one, until, onIteration,
@@ -374,6 +386,11 @@ class RouteRuns {
     PlannerOptions dp;
     dp.algorithm = Algorithm::kOptimal;
     return asPlanResult(route_.run(dp, until));
+  }
+  /// Along a route the legs are planned one by one: no corridors are compared (yet).
+  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>&,
+                                    const Termination&) const {
+    return {};
   }
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
@@ -405,6 +422,31 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
       run.refined.positions.clear();
       run.refined.length_m = kInf;
       run.refined.message += "; not delivered: " + why;
+    }
+}
+
+/// Issue 23 item 3, the best side of every obstacle: the corridor paths of the graph other than
+/// the runs' own lattice paths are refined once, and each run delivers the shortest valid refined
+/// path among its own and theirs (RunOutcome::corridor says which). Runs and corridors do not
+/// depend on the thread count, so neither does the choice.
+template <class Map, class Runs>
+void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
+                      const Termination& until, PlanOutcome& o) {
+  if (o.runs.empty() || until()) return;
+  std::vector<std::vector<Index3>> known;  // the runs' own corridors are not refined again
+  for (const RunOutcome& r : o.runs) known.push_back(r.raw.indices);
+  for (PlanResult& c : planner.corridors(known, until))
+    o.corridors.push_back(RunOutcome{std::move(c), {}, -1});
+  std::vector<PlanResult> raw;
+  for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
+  std::vector<RefinedPath> refined =
+      refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until);
+  for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
+  for (RunOutcome& r : o.runs)
+    for (std::size_t k = 0; k < o.corridors.size(); ++k) {
+      const RefinedPath& c = o.corridors[k].refined;
+      if (c && c.status == Status::kSuccess && c.length_m < r.refined.length_m)
+        r.refined = c, r.corridor = int(k);
     }
 }
 
@@ -467,6 +509,7 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
   }
   if (optimum.joinable()) optimum.join();
   if (optimumError) std::rethrow_exception(optimumError);
+  deliverBestSides(map, planner, options, until, o);  // issue 23: the best side of each obstacle
   settleStatus(o, skipped);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message =

@@ -1,0 +1,125 @@
+// The best side of every obstacle (issue 23 item 3, planners/alternatives.hpp): the request
+// refines the best lattice path through each distinct corridor of the search graph besides the
+// runs' own paths, and delivers the shortest valid refined path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "iaco3d/iaco3d.hpp"
+#include "side_fixtures.hpp"
+
+namespace iaco3d {
+namespace {
+
+using side_fixtures::NearTieBank;
+
+using side_fixtures::kTieOffset;
+using side_fixtures::kTieRise;
+
+/// Every segment free under dense sampling too (a tenth of the smallest spacing).
+::testing::AssertionResult denselyFree(const BathymetryMap& map, const std::vector<Vec3>& p,
+                                       double step) {
+  for (std::size_t n = 1; n < p.size(); ++n) {
+    const int k = int(std::ceil((p[n] - p[n - 1]).norm() / step));
+    for (int t = 0; t <= k; ++t) {
+      const Vec3 q = p[n - 1] + (p[n] - p[n - 1]) * (double(t) / std::max(k, 1));
+      if (!map.isFree(q))
+        return ::testing::AssertionFailure() << detail::str(q) << ": " << map.whyNotFree(q);
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Sides, ANearTieBankIsPassedOnItsShorterSide) {
+  const NearTieBank b(kTieOffset, kTieRise);
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome out = planRequest(b.map, b.lattice, b.request(), o);
+  ASSERT_TRUE(out) << out.message;
+  const std::vector<Vec3>& path = *out.deliveredPath(*out.best());
+  // What the lattice optimum alone refines to (the request before issue 23 item 3).
+  const RefinedPath own = refinePath(
+      b.map, joinEnds(out.runs[0].raw.positions, out.start_join, out.goal_join), o.refine);
+  ASSERT_TRUE(own) << own.message;
+  const double delivered = polylineLength(path);
+  EXPECT_EQ(NearTieBank::side(path, NearTieBank::kY + b.offset), -1)
+      << "the bank lies north of the crossing: the south side is the shorter";
+  EXPECT_LT(delivered, own.length_m * 0.99)
+      << "the optimum's own side refines to " << own.length_m << " m";
+  EXPECT_TRUE(test::validDelivered(b.map, path));
+  EXPECT_TRUE(denselyFree(b.map, path, 1.0));
+  EXPECT_EQ(path.front(), b.start);
+  EXPECT_EQ(path.back(), b.goal);
+}
+
+TEST(Sides, ColonyRunsDeliverTheShorterSideTheSameForAnyThreadCount) {
+  const NearTieBank b(kTieOffset, kTieRise);
+  std::vector<std::vector<Vec3>> paths;
+  for (int threads : {1, 2, 3}) {
+    RequestOptions o;
+    o.planner.colony.seed = 11;
+    o.planner.search.threads = threads;
+    const PlanOutcome out = planRequest(b.map, b.lattice, b.request(3), o);
+    ASSERT_TRUE(out) << out.message;
+    ASSERT_EQ(out.runs.size(), 3u);
+    for (const RunOutcome& r : out.runs) {
+      ASSERT_TRUE(r.refined) << r.refined.message;
+      EXPECT_EQ(NearTieBank::side(r.refined.positions, NearTieBank::kY + b.offset), -1);
+      paths.push_back(r.refined.positions);
+    }
+  }
+  for (std::size_t k = 3; k < paths.size(); ++k)
+    EXPECT_EQ(paths[k], paths[k % 3]) << "the same seed gives the same path for any thread count";
+}
+
+TEST(Sides, TheBankHasOneCorridorOnEachSideAndTheFirstIsAnOptimum) {
+  const NearTieBank b(kTieOffset, kTieRise);
+  const Index3 s = b.lattice.geometry().nearest(b.start), g = b.lattice.geometry().nearest(b.goal);
+  const SearchGraph graph(b.lattice, b.map, s, g, SearchOptions{});
+  const std::vector<PlanResult> c = corridorPaths(graph);
+  ASSERT_GE(c.size(), 2u);
+  EXPECT_LE(int(c.size()), kCorridorPaths) << "a fixed bound on the extra refinements";
+  EXPECT_NEAR(c[0].length_m, planOptimal(graph).length_m, 1e-9 * c[0].length_m);
+  int north = 0, south = 0;
+  for (const PlanResult& p : c) {
+    EXPECT_LE(p.length_m, c[0].length_m * (1 + kCorridorSlack) + 1e-9);
+    EXPECT_TRUE(b.map.isFree(p.positions.front()));
+    for (std::size_t n = 1; n < p.indices.size(); ++n)
+      EXPECT_TRUE(b.map.isSegmentFree(p.positions[n - 1], p.positions[n]));
+    const int side = NearTieBank::side(p.positions, NearTieBank::kY + b.offset);
+    north += side == 1, south += side == -1;
+  }
+  EXPECT_GE(north, 1);
+  EXPECT_GE(south, 1);
+  EXPECT_EQ(corridorPaths(graph)[1].positions, c[1].positions) << "deterministic";
+  const std::vector<PlanResult> other = corridorPaths(graph, {c[0].indices});
+  ASSERT_GE(other.size(), 1u);
+  EXPECT_EQ(other[0].positions, c[1].positions) << "a known path's corridor is not returned";
+}
+
+TEST(Sides, OpenWaterHasOneCorridorAndDeliversTheStraightLine) {
+  const BathymetryMap map(test::flatGrid(40, 20, -100, 100));
+  const Lattice l = Lattice::fromMap(map, map.defaultGeometry(11));
+  const Vec3 s(250, 1050, -50), g(3750, 650, -40);
+  const SearchGraph graph(l, map, l.geometry().nearest(s), l.geometry().nearest(g), {});
+  EXPECT_EQ(corridorPaths(graph).size(), 1u);
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome out =
+      planRequest(map, l, PlanRequest{Endpoint::at(s), Endpoint::at(g), 1, nullptr}, o);
+  ASSERT_TRUE(out) << out.message;
+  EXPECT_TRUE(out.corridors.empty()) << "the one corridor is the run's own path";
+  EXPECT_EQ(out.runs[0].refined.positions.size(), 2u);
+  EXPECT_NEAR(out.runs[0].refined.length_m, (g - s).norm(), 1e-9);
+}
+
+TEST(Sides, AStoppedGraphHasNoCorridors) {
+  const NearTieBank b(kTieOffset, kTieRise);
+  const Index3 s = b.lattice.geometry().nearest(b.start), g = b.lattice.geometry().nearest(b.goal);
+  const SearchGraph graph(b.lattice, b.map, s, g, SearchOptions{});
+  EXPECT_TRUE(corridorPaths(graph, {}, Termination([] { return true; }, kInf)).empty());
+}
+
+}  // namespace
+}  // namespace iaco3d
