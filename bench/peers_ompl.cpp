@@ -33,6 +33,7 @@
 
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/refine/refine.hpp"
+#include "paper_scenes.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "iaco3d/maps/octomap.hpp"
 #endif
@@ -93,11 +94,7 @@ class SegmentValidator : public ob::MotionValidator {
   const Map& map_;
 };
 
-struct Scenario {
-  std::string name, file, note;
-  double min_depth = 0, clearance = 0;
-  Index3 start, goal;
-};
+using bench::Scenario;
 
 /// Mean, min, max of a sample (NaN when empty).
 struct Stats {
@@ -474,21 +471,7 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(1);  // OMPL's seed can be set once per process: runs follow from it
 
-  const std::string A = data + "/a_flat_shelf_21x21.asc", B = data + "/b_steep_slope_21x21.asc";
-  // Obstructed start/goal pairs were chosen as the west→east (or south→north) pair of the paper
-  // lattice whose straight line is blocked and whose detour is longest.
-  const std::vector<Scenario> scenarios = {
-      {"A shelf, open", A, "straight line free", 0, 0, Index3(0, 10, 5), Index3(20, 4, 6)},
-      {"B slope, open", B, "straight line free", 0, 0, Index3(0, 10, 5), Index3(20, 10, 9)},
-      {"A shelf, seabed ridge", A, "the seabed blocks the straight line", 0, 0, Index3(0, 10, 4),
-       Index3(20, 2, 4)},
-      {"A shelf, banks as walls", A, "min_depth 57 m: banks shallower than 57 m are walls", 57, 0,
-       Index3(0, 18, 4), Index3(20, 2, 4)},
-      {"B slope, ridge as wall", B, "min_depth 480 m: the shelf edge is a wall", 480, 0,
-       Index3(18, 0, 6), Index3(18, 20, 6)},
-      {"A shelf, 10 m clearance", A, "clearance 10 m: the seabed ridge blocks the straight line", 0,
-       10, Index3(0, 10, 5), Index3(20, 2, 5)},
-  };
+  const std::vector<Scenario> scenarios = bench::paperScenarios(data);
 
   std::vector<Summary> summaries;
   std::printf("## Results per scenario\n\n");

@@ -12,18 +12,6 @@
 //
 // Usage: iaco3d_peers_topology [--seeds N] [--budget S]
 //        iaco3d_peers_topology --picture OUT.json   (the data of docs/img/route_planes_fjord.png)
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/SpaceInformation.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathSimplifier.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/geometric/planners/rrt/RRTstar.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,10 +25,9 @@
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/request.hpp"
+#include "ompl_peer.hpp"
 #include "route_fixtures.hpp"
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
 using namespace iaco3d;
 using Clock = std::chrono::steady_clock;
 
@@ -56,65 +43,15 @@ double cpuSeconds() {
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-Vec3 asVec(const ob::State* s) {
-  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
-  return Vec3(r->values[0], r->values[1], r->values[2]);
-}
+using bench::Peer;
+using bench::validPath;
 
-/// OMPL motions checked with the map's own segment test.
-template <class Map>
-class MapMotions : public ob::MotionValidator {
- public:
-  MapMotions(const ob::SpaceInformationPtr& si, const Map& map)
-      : ob::MotionValidator(si), map_(map) {}
-  bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    return map_.isSegmentFree(asVec(a), asVec(b));
-  }
-  bool checkMotion(const ob::State* a, const ob::State* b,
-                   std::pair<ob::State*, double>& last) const override {
-    if (checkMotion(a, b)) return true;
-    last.second = 0;  // the planners used here only need the verdict
-    if (last.first) si_->copyState(last.first, a);
-    return false;
-  }
-
- private:
-  const Map& map_;
-};
-
-enum class Peer { kRrtConnect, kRrtStar, kBitStar };
-const char* name(Peer p) {
-  return p == Peer::kRrtConnect ? "RRT-Connect + simplify" : p == Peer::kRrtStar ? "RRT*" : "BIT*";
-}
-
-/// One OMPL run in the box [lo, hi] with a wall-clock budget [s]; the length [m] or NaN.
+/// One OMPL run's length [m] (NaN when it found none).
 template <class Map>
 double omplLength(const Map& map, const Vec3& lo, const Vec3& hi, const Vec3& s, const Vec3& g,
                   Peer peer, double budget) {
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
-  ob::RealVectorBounds b(3);
-  for (int a = 0; a < 3; ++a) b.setLow(a, lo[a]), b.setHigh(a, hi[a]);
-  space->setBounds(b);
-  og::SimpleSetup ss(space);
-  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-  ss.setStateValidityChecker(
-      [&map, si](const ob::State* st) { return si->satisfiesBounds(st) && map.isFree(asVec(st)); });
-  si->setMotionValidator(std::make_shared<MapMotions<Map>>(si, map));
-  ob::ScopedState<> from(space), to(space);
-  for (int a = 0; a < 3; ++a) from[a] = s[a], to[a] = g[a];
-  ss.setStartAndGoalStates(from, to);
-  auto obj = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-  obj->setCostThreshold(ob::Cost(0.0));
-  ss.setOptimizationObjective(obj);
-  if (peer == Peer::kRrtConnect) ss.setPlanner(std::make_shared<og::RRTConnect>(si));
-  if (peer == Peer::kRrtStar) ss.setPlanner(std::make_shared<og::RRTstar>(si));
-  if (peer == Peer::kBitStar) ss.setPlanner(std::make_shared<og::BITstar>(si));
-  const auto t0 = Clock::now();
-  if (ss.solve(budget) != ob::PlannerStatus::EXACT_SOLUTION) return NAN;
-  og::PathGeometric path = ss.getSolutionPath();
-  if (peer == Peer::kRrtConnect)
-    og::PathSimplifier(si).simplify(path, std::max(0.0, budget - since(t0)));
-  return path.length();
+  const std::vector<Vec3> p = bench::omplPath(map, lo, hi, s, g, peer, budget);
+  return p.empty() ? NAN : polylineLength(p);
 }
 
 /// What one iaco3d request delivers.
@@ -124,19 +61,6 @@ struct Delivered {
   std::size_t legs = 1;
   bool valid = false;
 };
-
-/// Valid under the library's path validator (every point and segment free under the map's
-/// checks), and every segment free under dense sampling too.
-template <class Map>
-bool validPath(const Map& map, const std::vector<Vec3>& p, double step) {
-  if (!whyPathIsInvalid(map, p).empty()) return false;
-  for (std::size_t n = 1; n < p.size(); ++n) {
-    const int k = int(std::ceil((p[n] - p[n - 1]).norm() / step));
-    for (int t = 0; t <= k; ++t)
-      if (!map.isFree(p[n - 1] + (p[n] - p[n - 1]) * (double(t) / std::max(k, 1)))) return false;
-  }
-  return !p.empty();
-}
 
 /// One request through the pipeline every front end uses (planRequest: graph, optimum, route
 /// when the plane lattice cannot join the ends, colony, refinement), on one thread.
@@ -281,7 +205,7 @@ void runScene(const std::string& title, const Map& map, const Lattice& l, const 
       if (b == budget)
         bestOmpl = std::isnan(bestOmpl) ? minOf(len) : std::min(bestOmpl, minOf(len));
       std::printf("| OMPL %s, %.3f s%s | %.3f (%.3f .. %.3f) | %.4f min | %.3f | found %d/%d |\n",
-                  name(p), b, b == budget ? "" : " (iaco3d's time)", mean(len) / unit,
+                  bench::name(p), b, b == budget ? "" : " (iaco3d's time)", mean(len) / unit,
                   minOf(len) / unit, maxOf(len) / unit, minOf(len) / A, b, found, seeds);
     }
   std::printf(

@@ -401,4 +401,43 @@ TEST(GdalCrs, RasterOptionsAreValidatedFromTheirTable) {
   EXPECT_EQ(fields, 2);
 }
 
+// Issue 23's "Why": a geographic NetCDF (GEBCO's layout: CF lat/lon axes in degrees, elevation
+// in metres; the fixture is written by ncgen, test/data/bathymetry/make_bathymetry_fixtures.py)
+// is reprojected to UTM, and a request between two points in open water delivers a path that
+// begins and ends exactly at them (it began 540 m from the start, at its lattice node).
+TEST(GdalCrs, AGeographicNetCdfPlansFromTheRequestedPointToTheRequestedPoint) {
+  if (!haveNetCdf()) GTEST_SKIP() << "this GDAL has no netCDF driver";
+  const iaco3d::BathymetryGrid g = iaco3d::readBathymetry(std::string(IACO3D_SOURCE_DIR) +
+                                                          "/test/data/bathymetry/lonlat_shelf.nc");
+  EXPECT_EQ(g.crs, "EPSG:32610");
+  EXPECT_FALSE(g.crs_source.empty()) << "reprojected (a CF grid mapping names no EPSG code)";
+  EXPECT_GT(g.cell, 1000);
+  EXPECT_LT(g.cell, 2000);
+  iaco3d::BathymetryOptions bo;
+  bo.clearance = 10;
+  const iaco3d::BathymetryMap map(g, bo);
+  const iaco3d::Lattice lattice = iaco3d::Lattice::fromMap(map, map.defaultGeometry(11));
+  const iaco3d::LatticeGeometry& lg = lattice.geometry();
+  // Two points in open water, off the nodes (a third of a cell from them, between levels).
+  const iaco3d::Vec3 start = lg.position(iaco3d::Index3(2, 12, 8)) +
+                             lg.spacing.cwiseProduct(iaco3d::Vec3(0.3, -0.35, 0.4));
+  const iaco3d::Vec3 goal = lg.position(iaco3d::Index3(lg.shape[0] - 3, 10, 8)) +
+                            lg.spacing.cwiseProduct(iaco3d::Vec3(-0.3, 0.3, -0.45));
+  ASSERT_TRUE(map.isFree(start)) << map.whyNotFree(start);
+  ASSERT_TRUE(map.isFree(goal)) << map.whyNotFree(goal);
+  iaco3d::RequestOptions o;
+  o.planner.algorithm = iaco3d::Algorithm::kOptimal;
+  const iaco3d::PlanOutcome out = iaco3d::planRequest(
+      map, lattice, iaco3d::PlanRequest{iaco3d::Endpoint::at(start), iaco3d::Endpoint::at(goal), 1},
+      o);
+  ASSERT_EQ(out.status, iaco3d::RequestStatus::kSuccess) << out.message;
+  const std::vector<iaco3d::Vec3>& path = *out.deliveredPath(*out.best());
+  EXPECT_EQ(path.front(), start);
+  EXPECT_EQ(path.back(), goal);
+  EXPECT_TRUE(out.start_join.joined);
+  EXPECT_TRUE(out.goal_join.joined);
+  EXPECT_GT((start - lg.position(out.start)).norm(), 100) << "the start is no lattice node";
+  EXPECT_EQ(iaco3d::whyPathIsInvalid(map, path), "");
+}
+
 }  // namespace

@@ -55,6 +55,10 @@ TEST(Sides, ANearTieBankIsPassedOnItsShorterSide) {
 
 TEST(Sides, ColonyRunsDeliverTheShorterSideTheSameForAnyThreadCount) {
   const NearTieBank b(kTieOffset, kTieRise);
+  RequestOptions dp;
+  dp.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome best = planRequest(b.map, b.lattice, b.request(), dp);
+  ASSERT_TRUE(best) << best.message;
   std::vector<std::vector<Vec3>> paths;
   for (int threads : {1, 2, 3}) {
     RequestOptions o;
@@ -66,6 +70,9 @@ TEST(Sides, ColonyRunsDeliverTheShorterSideTheSameForAnyThreadCount) {
     for (const RunOutcome& r : out.runs) {
       ASSERT_TRUE(r.refined) << r.refined.message;
       EXPECT_EQ(NearTieBank::side(r.refined.positions, NearTieBank::kY + b.offset), -1);
+      EXPECT_LE(r.refined.length_m, best.runs[0].refined.length_m + 1e-6)
+          << "the corridors' best paths are refined for every run (a colony's own path through "
+             "the same corridor refined to 20,498 m)";
       paths.push_back(r.refined.positions);
     }
   }
@@ -109,7 +116,7 @@ TEST(Sides, OpenWaterHasOneCorridorAndDeliversTheStraightLine) {
   const PlanOutcome out =
       planRequest(map, l, PlanRequest{Endpoint::at(s), Endpoint::at(g), 1, nullptr}, o);
   ASSERT_TRUE(out) << out.message;
-  EXPECT_TRUE(out.corridors.empty()) << "the one corridor is the run's own path";
+  EXPECT_LE(out.corridors.size(), 1u) << "one corridor: at most its best path besides the run's";
   EXPECT_EQ(out.runs[0].refined.positions.size(), 2u);
   EXPECT_NEAR(out.runs[0].refined.length_m, (g - s).norm(), 1e-9);
 }

@@ -425,18 +425,20 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
     }
 }
 
-/// Issue 23 item 3, the best side of every obstacle: the corridor paths of the graph other than
-/// the runs' own lattice paths are refined once, and each run delivers the shortest valid refined
-/// path among its own and theirs (RunOutcome::corridor says which). Runs and corridors do not
-/// depend on the thread count, so neither does the choice.
+/// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of the
+/// graph (but a run's own lattice path) is refined once, and each run delivers the shortest valid
+/// refined path among its own and theirs (RunOutcome::corridor says which). Runs and corridors do
+/// not depend on the thread count, so neither does the choice.
 template <class Map, class Runs>
 void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
                       const Termination& until, PlanOutcome& o) {
   if (o.runs.empty() || until()) return;
-  std::vector<std::vector<Index3>> known;  // the runs' own corridors are not refined again
-  for (const RunOutcome& r : o.runs) known.push_back(r.raw.indices);
-  for (PlanResult& c : planner.corridors(known, until))
-    o.corridors.push_back(RunOutcome{std::move(c), {}, -1});
+  // Every corridor's best lattice path, the runs' own corridors too (a run's path through a
+  // corridor may refine longer than the corridor's best path), but none a run took already.
+  for (PlanResult& c : planner.corridors({}, until))
+    if (std::none_of(o.runs.begin(), o.runs.end(),
+                     [&](const RunOutcome& r) { return r.raw.positions == c.positions; }))
+      o.corridors.push_back(RunOutcome{std::move(c), {}, -1});
   std::vector<PlanResult> raw;
   for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
   std::vector<RefinedPath> refined =
