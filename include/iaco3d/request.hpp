@@ -427,7 +427,8 @@ void refineRun(const Map& map, const RequestOptions& options, const Termination&
 
 /// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of the
 /// graph (but a run's own lattice path) is refined once, and each run delivers the shortest valid
-/// refined path among its own and theirs (RunOutcome::corridor says which). Runs and corridors do
+/// refined path among its own and theirs (RunOutcome::corridor says which), each polished by up to
+/// kPolishPasses more refinements of itself (planners/alternatives.hpp). Runs and corridors do
 /// not depend on the thread count, so neither does the choice.
 template <class Map, class Runs>
 void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
@@ -444,12 +445,14 @@ void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions&
   std::vector<RefinedPath> refined =
       refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until);
   for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
-  for (RunOutcome& r : o.runs)
+  for (RunOutcome& r : o.runs) {
+    polishRefined(map, r.refined, options.refine, until);
     for (std::size_t k = 0; k < o.corridors.size(); ++k) {
       const RefinedPath& c = o.corridors[k].refined;
       if (c && c.status == Status::kSuccess && c.length_m < r.refined.length_m)
         r.refined = c, r.corridor = int(k);
     }
+  }
 }
 
 /// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in

@@ -195,9 +195,32 @@ inline std::vector<PlanResult> corridorPaths(const SearchGraph& g,
   return out;
 }
 
+/// At most this many extra refinement passes polish a refined path (polishRefined).
+constexpr int kPolishPasses = 2;
+
+/// A refined path refined again from its own few vertices, while that shortens it (at most
+/// kPolishPasses): the taut stage then shortcuts between the corners the first pass left on a
+/// curved wall (the near-tie bank: 20,524 m → 20,352 m, 0.4 % above the best OMPL path instead of
+/// 1.2 %). `r` changes only to a pass that finished, is shorter and that the validator accepts;
+/// its ends stay the same points (refinePath keeps them exactly).
+template <class Map>
+void polishRefined(const Map& map, RefinedPath& r, const RefineOptions& opts,
+                   const Termination& until) {
+  for (int pass = 0; pass < kPolishPasses && r && r.status == Status::kSuccess && !until();
+       ++pass) {
+    RefinedPath next = refinePath(map, r.positions, opts, until);
+    if (!(next && next.status == Status::kSuccess && next.length_m < r.length_m)) return;
+    if (!whyPathIsInvalid(map, next.positions, PathLimits::of(opts)).empty()) return;
+    next.time_s += r.time_s;
+    next.segment_checks += r.segment_checks;
+    next.rounds += r.rounds;
+    r = std::move(next);
+  }
+}
+
 /// The refinement of each corridor path with the request's exact ends joined (refine/ends.hpp)
-/// and its options; a refined path the validator refuses (a refinement stopped before its arcs)
-/// is dropped: the result then has no positions.
+/// and its options, polished (polishRefined); a refined path the validator refuses (a refinement
+/// stopped before its arcs) is dropped: the result then has no positions.
 template <class Map>
 std::vector<RefinedPath> refineCorridors(const Map& map, const std::vector<PlanResult>& paths,
                                          const EndJoin& start, const EndJoin& goal,
@@ -208,6 +231,7 @@ std::vector<RefinedPath> refineCorridors(const Map& map, const std::vector<PlanR
     out[k] = refinePath(map, joinEnds(paths[k].positions, start, goal), opts, until);
     if (out[k] && !whyPathIsInvalid(map, out[k].positions, PathLimits::of(opts)).empty())
       out[k].positions.clear(), out[k].length_m = kInf;
+    polishRefined(map, out[k], opts, until);
   }
   return out;
 }
