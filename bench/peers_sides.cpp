@@ -153,9 +153,8 @@ void printTable(int seeds, double budget) {
                                   : "**no**");
   }
   std::printf(
-      "\nDelivered ≤ 1.005 × the best dense-valid OMPL path (%d seeds × 3 planners, %.3g s each) "
-      "on "
-      "%d of %d scenes compared; worst ratio %.4f.\n",
+      "\nDelivered ≤ 1.005 × the best dense-valid OMPL path (%d seeds × 3 planners, %.3g s "
+      "each) on %d of %d scenes compared; worst ratio %.4f.\n",
       seeds, budget, met, compared, worst);
 }
 

@@ -32,7 +32,7 @@ def read_asc(path):
     with open(path) as f:
         for line in f:
             parts = line.split()
-            if len(parts) == 2 and parts[0].isalpha():
+            if len(parts) == 2 and not parts[0].lstrip("-").replace(".", "").isdigit():
                 head[parts[0].lower()] = float(parts[1])
             elif parts:
                 rows.append([float(v) for v in parts])
@@ -94,7 +94,7 @@ def main():
     d, z, h = profile(band)
     ax.fill_between(d, h + CLEARANCE, h + MAX_ALTITUDE, color="tab:green", alpha=0.18,
                     label="band: %g m to %g m above the seabed" % (CLEARANCE, MAX_ALTITUDE))
-    ax.fill_between(d, h.min() - 100, h, color="0.55", label="seabed under the path")
+    ax.fill_between(d, h.min() - 100, h, color="0.55", label="seabed under the banded path")
     ax.plot(d, z, color="tab:green", lw=2,
             label="max_altitude_m %g: %.2f km" % (MAX_ALTITUDE, np.sum(np.linalg.norm(np.diff(band, axis=0), axis=1)) / 1000))
     df, zf, _ = profile(free)
