@@ -24,6 +24,7 @@
 #include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/maps/currents.hpp"
+#include "iaco3d/planners/alternatives.hpp"
 #include "iaco3d/planners/cost_model.hpp"
 #include "iaco3d/planners/fitness.hpp"
 #include "iaco3d/planners/plan.hpp"
@@ -135,6 +136,9 @@ struct RunOutcome {
   /// Issue 21: the delivered path through the current (travel time, energy, per-point ETA,
   /// crab angle, water and ground speed); null without a current field or a delivered path.
   std::shared_ptr<const PathMotion> motion;
+  /// Issue 23 (the best side of every obstacle): −1 when `refined` is this run's own lattice path
+  /// refined; k when it is PlanOutcome::corridors[k]'s refinement, valid and shorter than it.
+  int corridor = -1;
 };
 
 /// The search graph's figures.
@@ -155,6 +159,10 @@ struct PlanOutcome {
   GraphSummary graph;
   PlanResult optimum;            ///< the exact optimum on the same graph
   std::vector<RunOutcome> runs;  ///< one per run begun, seeds in order
+  /// Issue 23: the best lattice paths through the graph's other corridors (other sides of the
+  /// obstacles, planners/alternatives.hpp) and their refinements; a run delivers one of them
+  /// (RunOutcome::corridor) when it refines shorter than the run's own path.
+  std::vector<RunOutcome> corridors;
   /// Runs never begun because the time limit (or the stop predicate) ended first: a request runs
   /// at most its budget whatever `runs` is (issue 25); runs.size() + runs_skipped = the runs asked.
   int runs_skipped = 0;
@@ -367,6 +375,11 @@ class LatticeRuns {
     if (cost_.onObjective()) return planCostOptimum(graph_, cost_, until, *currents_);  // issue 21
     return planOptimal(graph_, until);
   }
+  /// Issue 23: the best lattice path of each distinct corridor, by length.
+  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>& known,
+                                    const Termination& until) const {
+    return corridorPaths(graph_, known, until);
+  }
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
     if (cost_.onObjective())  // issue 21: the ants' fitness and deposits on the objective
@@ -394,6 +407,11 @@ class RouteRuns {
     PlannerOptions dp;
     dp.algorithm = Algorithm::kOptimal;
     return asPlanResult(route_.run(dp, until));
+  }
+  /// Along a route the legs are planned one by one: no corridors are compared (yet).
+  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>&,
+                                    const Termination&) const {
+    return {};
   }
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
@@ -429,6 +447,36 @@ void refineRun(const Map& map, const RequestOptions& options, const RequestCost&
       run.refined.length_m = kInf;
       run.refined.message += "; not delivered: " + why;
     }
+}
+
+/// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of the
+/// graph (but a run's own lattice path) is refined once, and each run delivers the shortest valid
+/// refined path among its own and theirs (RunOutcome::corridor says which), each polished by up to
+/// kPolishPasses more refinements of itself (planners/alternatives.hpp). Runs and corridors do
+/// not depend on the thread count, so neither does the choice.
+template <class Map, class Runs>
+void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
+                      const Termination& until, PlanOutcome& o) {
+  if (o.runs.empty() || until()) return;
+  // Every corridor's best lattice path, the runs' own corridors too (a run's path through a
+  // corridor may refine longer than the corridor's best path), but none a run took already.
+  for (PlanResult& c : planner.corridors({}, until))
+    if (std::none_of(o.runs.begin(), o.runs.end(),
+                     [&](const RunOutcome& r) { return r.raw.positions == c.positions; }))
+      o.corridors.push_back(RunOutcome{std::move(c), {}, -1});
+  std::vector<PlanResult> raw;
+  for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
+  std::vector<RefinedPath> refined =
+      refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until);
+  for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
+  for (RunOutcome& r : o.runs) {
+    polishRefined(map, r.refined, options.refine, until);
+    for (std::size_t k = 0; k < o.corridors.size(); ++k) {
+      const RefinedPath& c = o.corridors[k].refined;
+      if (c && c.status == Status::kSuccess && c.length_m < r.refined.length_m)
+        r.refined = c, r.corridor = int(k);
+    }
+  }
 }
 
 /// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
@@ -490,6 +538,9 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
   }
   if (optimum.joinable()) optimum.join();
   if (optimumError) std::rethrow_exception(optimumError);
+  // issue 23: the best side of each obstacle, by length (through a current the refinement on the
+  // objective decides instead: corridors and polish compare lengths)
+  if (!cost.onObjective()) deliverBestSides(map, planner, options, until, o);
   settleStatus(o, skipped);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message =
