@@ -194,7 +194,13 @@ TEST(Fitness, RefinedFitnessBeatsDpThenRefineWhereTheOptimumsCorridorIsNotTheBes
   dp.planner.algorithm = Algorithm::kOptimal;
   const PlanOutcome exact = planRequest(map, lattice, req, dp);
   ASSERT_TRUE(exact.runs.at(0).refined) << exact.message;
-  const double dpThenRefine = exact.runs[0].refined.length_m;
+  // The optimum's own lattice path refined alone (since issue 23 the request also refines every
+  // corridor's best path and delivers the shortest, which reaches the other corridor too).
+  const RefinedPath alone = refinePath(map, exact.runs[0].raw.positions, dp.refine);
+  ASSERT_TRUE(alone);
+  const double dpThenRefine = alone.length_m;
+  const double delivered = exact.runs[0].refined.length_m;
+  EXPECT_LT(delivered, dpThenRefine) << "the corridors' refinement finds the better corridor";
   RequestOptions o;
   o.planner.colony.fitness = Fitness::kRefined;
   const PlanOutcome out = planRequest(map, lattice, req, o);
@@ -203,6 +209,7 @@ TEST(Fitness, RefinedFitnessBeatsDpThenRefineWhereTheOptimumsCorridorIsNotTheBes
   for (const RunOutcome& run : out.runs) {
     ASSERT_TRUE(run.refined);
     EXPECT_LT(run.refined.length_m, dpThenRefine) << "seed " << run.raw.seed;
+    EXPECT_LE(run.refined.length_m, delivered + 1e-6) << "seed " << run.raw.seed;
     sum += run.refined.length_m;
   }
   EXPECT_LE(sum / double(out.runs.size()), dpThenRefine * (1 - 4e-4));
