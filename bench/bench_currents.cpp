@@ -7,6 +7,7 @@
 // and the fastest against the shortest lattice path's travel time on every fixture. Writes one
 // JSON document (paths, field samples for the pictures) to the file given, else stdout.
 // Usage: bench_currents [OUT.json]   (bench/currents_report.py draws and tabulates it)
+//        bench_currents --speed      (the 1e6-node speed check alone, JSON on stdout)
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -185,7 +186,8 @@ Json resolutionTable(const Field& f, const Case& c, double V) {
 /// Issue 21's speed check: one request on a 1e6-node lattice (a flat seabed, 1000 x 1000 nodes of
 /// 100 m on one level) planned by length and through a steady current (the double gyre with
 /// L = 50 km, U = 0.5 m/s, sampled every 500 m into a GridCurrents), both the exact optimum
-/// (algorithm optimal) and its refinement, one thread, in this one run. Timings: the machine's.
+/// (algorithm optimal) and its refinement, on 1 and on 2 threads, in this one run. Timings: the
+/// machine's, wall and CPU (user + system of the whole process); ratio = currents / length.
 Json speedCheck() {
   BathymetryGrid grid;
   grid.elevation = Eigen::ArrayXXd::Constant(1000, 1000, -200.0);
@@ -199,26 +201,38 @@ Json speedCheck() {
   const GridAxis axis = regularAxis(0, 100000, 500);
   auto field = std::make_shared<const GridCurrents>(
       sampleCurrents(DoubleGyre::shadden2005(50000, 0.5, false), axis, axis));
-  PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1};
-  RequestOptions o;
-  o.planner.algorithm = Algorithm::kOptimal;
-  o.planner.search.threads = 1;
-  PlanOutcome byLength, byTime;
-  const double tl = bench::seconds([&] { byLength = planRequest(map, lat, req, o); });
-  req.currents = field;
-  const double tt = bench::seconds([&] { byTime = planRequest(map, lat, req, o); });
   Json j;
   j["nodes"] = lat.shape().prod();
-  j["edges"] = byTime.graph.edges;
-  j["length_request_s"] = tl;
-  j["currents_request_s"] = tt;
-  j["ratio"] = tt / tl;
-  j["length_status"] = toString(byLength.status);
-  j["currents_status"] = toString(byTime.status);
-  if (byTime.currents && byTime.runs.size() == 1 && byTime.runs[0].motion) {
-    j["optimum_travel_time_s"] = byTime.currents->optimum.travel_time_s;
-    j["shortest_path_travel_time_s"] = byTime.currents->shortest.travel_time_s;
-    j["delivered_travel_time_s"] = byTime.runs[0].motion->travel_time_s;
+  for (int threads : {1, 2}) {
+    PlanRequest req{Endpoint::node(Index3(0, 500, 0)), Endpoint::node(Index3(999, 250, 0)), 1};
+    RequestOptions o;
+    o.planner.algorithm = Algorithm::kOptimal;
+    o.planner.search.threads = threads;
+    PlanOutcome byLength, byTime;
+    double c0 = bench::cpuSeconds();
+    const double tl = bench::seconds([&] { byLength = planRequest(map, lat, req, o); });
+    const double cl = bench::cpuSeconds() - c0;
+    req.currents = field;
+    c0 = bench::cpuSeconds();
+    const double tt = bench::seconds([&] { byTime = planRequest(map, lat, req, o); });
+    const double ct = bench::cpuSeconds() - c0;
+    Json k;
+    k["threads"] = threads;
+    k["edges"] = byTime.graph.edges;
+    k["length_request_s"] = tl;
+    k["currents_request_s"] = tt;
+    k["ratio"] = tt / tl;
+    k["length_request_cpu_s"] = cl;
+    k["currents_request_cpu_s"] = ct;
+    k["cpu_ratio"] = ct / cl;
+    k["length_status"] = toString(byLength.status);
+    k["currents_status"] = toString(byTime.status);
+    if (byTime.currents && byTime.runs.size() == 1 && byTime.runs[0].motion) {
+      k["optimum_travel_time_s"] = byTime.currents->optimum.travel_time_s;
+      k["shortest_path_travel_time_s"] = byTime.currents->shortest.travel_time_s;
+      k["delivered_travel_time_s"] = byTime.runs[0].motion->travel_time_s;
+    }
+    j["runs"].push_back(k);
   }
   return j;
 }
@@ -227,6 +241,10 @@ Json speedCheck() {
 
 int main(int argc, char** argv) {
   Json doc;
+  if (argc > 1 && std::string(argv[1]) == "--speed") {  // the speed check alone
+    std::cout << speedCheck().dump(1) << "\n";
+    return 0;
+  }
   doc["uniform"] = uniformTable();
 
   // Rankine vortex (the lattice test's: R = 150 m, 0.7 m/s, centre on the line, V = 1 m/s)

@@ -178,13 +178,17 @@ for key, label in names:
         s["shortest_length_m"], s["fastest_length_m"], s["delivered_length_m"]))
 p()
 sp = bench["speed"]
-p("**Speed** (`bench_currents`, one run, one thread): a request (algorithm optimal: the exact "
+runs = "; ".join(
+    "%d thread%s: %.2f s by length and %.2f s through the current, **%.1f ×** wall, %.1f × CPU "
+    "(user + system)" % (r["threads"], "" if r["threads"] == 1 else "s", r["length_request_s"],
+                         r["currents_request_s"], r["ratio"], r["cpu_ratio"])
+    for r in sp["runs"])
+p("**Speed** (`bench_currents --speed`, one run): a request (algorithm optimal: the exact "
   "optimum and its refinement) on a %d-node lattice (a flat seabed, 1000 × 1000 nodes of 100 m, "
-  "one level, %d edges) takes %.2f s by length and %.2f s through a steady current (the double "
-  "gyre L = 50 km, U = 0.5 m/s in a GridCurrents sampled every 500 m): **%.1f ×** (the issue "
-  "asks at most 2 ×). Timings measured on the shared machine while other jobs ran: the ratio is "
-  "indicative only, to be regenerated on a quiet machine." % (
-      sp["nodes"], sp["edges"], sp["length_request_s"], sp["currents_request_s"], sp["ratio"]))
+  "one level, %d edges) by length and through a steady current (the double gyre L = 50 km, "
+  "U = 0.5 m/s in a GridCurrents sampled every 500 m): %s (the issue asks at most 2 ×). The lead "
+  "regenerates these timings on a quiet machine (scripts/currents.sh); a run on a shared machine "
+  "is indicative only." % (sp["nodes"], sp["runs"][0]["edges"], runs))
 p()
 
 # 5. pictures

@@ -114,6 +114,48 @@ TEST(OptimalCost, SteadyTravelTimesEqualBruteForceAndBeatTheShortestPathsTime) {
               fast.label, fast.plan.length_m, shortestTime, shortest.length_m, paths);
 }
 
+/// A steady field presented as time-varying: TravelCost integrates it by RK4 (the reference).
+template <class F>
+struct AsUnsteady {
+  const F* f;
+  Vec3 velocity(const Vec3& p, double t) const { return f->velocity(p, t); }
+  bool steady() const { return false; }
+  CurrentBounds bounds() const { return f->bounds(); }
+  double maxSpeed() const { return f->maxSpeed(); }
+  double cellSize() const { return f->cellSize(); }
+};
+
+TEST(OptimalCost, SteadyQuadratureOptimumIsRk4sPathAndTheSameForAnyThreadCount) {
+  // the steady optimum reads each node's current once and integrates its edges by quadrature:
+  // the RK4 optimum's path and time up to rounding, and bit for bit the same on 1 or 2 threads
+  const RankineVortex vortex{Vec3(700, 300, 0), 150, 0.7};
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  o.objective = Objective::kTime;
+  const AsUnsteady<RankineVortex> slow{&vortex};
+  const TravelCost<RankineVortex> cost(vortex, o);
+  const TravelCost<AsUnsteady<RankineVortex>> rk(slow, o);
+  LabelPlanResult one;
+  for (int threads : {1, 2}) {
+    Problem p(Index3(15, 13, 1), Vec3(100, 50, 10), Index3(0, 6, 0), Index3(14, 6, 0), 2, 0, 0,
+              threads);
+    const LabelPlanResult fast = planOptimalTravel(p.graph, cost);
+    ASSERT_EQ(fast.plan.status, Status::kSuccess);
+    if (threads == 1) {
+      one = fast;
+      const LabelPlanResult ref = planOptimalTravel(p.graph, rk);
+      ASSERT_EQ(ref.plan.status, Status::kSuccess);
+      EXPECT_EQ(fast.plan.positions, ref.plan.positions);
+      EXPECT_NEAR(fast.label, ref.label, 1e-12 * ref.label);
+      EXPECT_EQ(fast.infeasible_edges, ref.infeasible_edges);
+    } else {
+      EXPECT_EQ(fast.plan.positions, one.plan.positions);
+      EXPECT_EQ(fast.label, one.label);
+      EXPECT_EQ(fast.labels, one.labels);
+    }
+  }
+}
+
 /// A time-varying field frozen at one instant (steady).
 struct Frozen {
   const DoubleGyre* g;

@@ -153,6 +153,88 @@ TEST(TravelCost, TheIntegrationErrorBoundHoldsOnTheRankineVortex) {
   }
 }
 
+/// A field that counts its samples; `steady` false makes TravelCost integrate it as a
+/// time-varying one (the RK4 path) although its velocities do not depend on time.
+template <class F>
+struct Counted {
+  const F* f;
+  bool is_steady;
+  long long* samples;
+  Vec3 velocity(const Vec3& p, double t) const {
+    ++*samples;
+    return f->velocity(p, t);
+  }
+  bool steady() const { return is_steady; }
+  CurrentBounds bounds() const { return f->bounds(); }
+  double maxSpeed() const { return f->maxSpeed(); }
+  double cellSize() const { return f->cellSize(); }
+};
+
+TEST(TravelCost, SteadyQuadratureMatchesRk4AtFewerSamples) {
+  // a steady field's time is a plain quadrature (adaptive Simpson with Richardson): the same
+  // error estimate and step control as RK4's step doubling, at 4 samples a step instead of 10
+  const RankineVortex vortex{Vec3(50, -30, 0), 150, 0.9};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-600, 600);
+  for (double tol : {1e-5, 1e-7, 1e-9}) {
+    VehicleOptions o;
+    o.speed_mps = 1.2;
+    o.time_tolerance = tol;
+    long long quadSamples = 0, rkSamples = 0, steps = 0;
+    const Counted<RankineVortex> steadyField{&vortex, true, &quadSamples};
+    const Counted<RankineVortex> asUnsteady{&vortex, false, &rkSamples};
+    const TravelCost<Counted<RankineVortex>> quad(steadyField, o), rk(asUnsteady, o);
+    int feasible = 0;
+    for (int n = 0; n < 40; ++n) {
+      const Vec3 a(u(rng), u(rng), 0), b(u(rng), u(rng), 0);
+      const SegmentCost q = quad.fastest(a, b, 0), r = rk.fastest(a, b, 0);
+      ASSERT_EQ(q.fault, r.fault) << "segment " << n;
+      if (!q.feasible()) continue;
+      ++feasible;
+      steps += q.steps;
+      // two error-controlled discretisations (their step sequences part where rounding moves a
+      // sample): they agree within the sum of their estimates, far inside the tolerance
+      EXPECT_LE(std::abs(q.time_s - r.time_s), q.error_s + r.error_s) << "segment " << n;
+      EXPECT_LE(std::abs(q.time_s - r.time_s), 1e-2 * tol * r.time_s) << "segment " << n;
+      EXPECT_LE(q.error_s, tol * q.time_s);
+      // with the ends' samples given, the same segment bit for bit
+      const long long counted = quadSamples;
+      const SegmentCost g =
+          quad.steadyAtSpeed(a, b, 0, o.speed_mps, vortex.velocity(a, 0), vortex.velocity(b, 0));
+      EXPECT_EQ(g.time_s, q.time_s);
+      EXPECT_EQ(g.steps, q.steps);
+      quadSamples = counted;
+    }
+    EXPECT_GE(feasible, 30);
+    // rejected steps cost samples too; kept steps alone bound the count from below
+    EXPECT_LT(2 * quadSamples, rkSamples) << "tol " << tol;
+    std::printf("tolerance %.0e: %lld steps, %lld samples (quadrature) vs %lld (RK4)\n", tol, steps,
+                quadSamples, rkSamples);
+  }
+}
+
+TEST(TravelCost, SteadyQuadratureIsZermeloInAUniformCurrentAtOneStep) {
+  // the integrand is constant: one step, its estimate 0, the closed form to rounding
+  const double V = 1.5;
+  for (double k : {0.2, 0.6, 0.95}) {
+    const UniformCurrent w{Vec3(k * V * 0.6, -k * V * 0.8, 0)};
+    long long samples = 0;
+    const Counted<UniformCurrent> f{&w, true, &samples};
+    VehicleOptions o;
+    o.speed_mps = V;
+    const TravelCost<Counted<UniformCurrent>> cost(f, o);
+    for (const Vec3& b : {Vec3(300, 0, 0), Vec3(-120, 250, 40), Vec3(0, -400, 0)}) {
+      samples = 0;
+      const SegmentCost c = cost.fastest(Vec3::Zero(), b, 0);
+      ASSERT_TRUE(c.feasible());
+      const double T = zermelo(b, w.velocity(Vec3::Zero(), 0), V);
+      EXPECT_NEAR(c.time_s, T, 1e-13 * T);
+      EXPECT_EQ(c.steps, 1);
+      EXPECT_EQ(samples, 5);  // ends, midpoint, quarters
+    }
+  }
+}
+
 TEST(TravelCost, TimeVaryingFieldsAreEvaluatedWhenTheVehicleIsThere) {
   // along the axis of a tidal current, x(t) = V t - (A/w)(cos(w t) - 1): the arrival time solves
   // x(T) = L, found here by bisection

@@ -187,6 +187,20 @@ PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
   return out;
 }
 
+/// The current at every live node of g (by live index) at time t, on the graph's threads.
+template <class Field>
+std::vector<Vec3> nodeCurrents(const SearchGraph& g, const Field& field, double t) {
+  std::vector<Vec3> out(std::size_t(g.liveNodeCount()), Vec3::Zero());
+  parallelFor(
+      std::size_t(g.nodeCount()), g.options().threads,
+      [&](std::size_t n) {
+        const int live = g.liveIndex(int(n));
+        if (live >= 0) out[std::size_t(live)] = field.velocity(g.position(int(n)), t);
+      },
+      4096);
+  return out;
+}
+
 /// The exact optimum of the vehicle's objective on g (time, energy; length gives planOptimal's
 /// length): labels are arrival times for the time objective (exact for steady fields, and for
 /// time-varying ones where edges are FIFO), energies for the energy objective (steady fields
@@ -212,6 +226,21 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
   if (cost.objective() == Objective::kLength)
     return planOptimalLabels(
         g, [&](int a, int b, double l) { return l + g.stepLength(a, b); }, 0, stop);
+  if (cost.field().steady()) {
+    // a plain quadrature per edge (TravelCost::steadyAtSpeed), the nodes' current samples
+    // taken once (in parallel: each its own) and shared by the edges that meet there
+    const std::vector<Vec3> at = nodeCurrents(g, cost.field(), depart);
+    const double V = cost.options().speed_mps;
+    return planOptimalLabels(
+        g,
+        [&](int a, int b, double t) {
+          const SegmentCost c =
+              cost.steadyAtSpeed(g.position(a), g.position(b), t, V,
+                                 at[std::size_t(g.liveIndex(a))], at[std::size_t(g.liveIndex(b))]);
+          return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
+        },
+        depart, stop);
+  }
   return planOptimalLabels(
       g,
       [&](int a, int b, double t) {

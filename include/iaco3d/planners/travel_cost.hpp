@@ -18,7 +18,9 @@
 // and the result is Richardson-extrapolated. The sum of the estimates is reported (error_s); it
 // bounds the error where the integrand is smooth on the scale of a step (steps start at a quarter
 // of the field's cell size), and the tests check it against fine references on the vortex. In a
-// steady field RK4 is Simpson's rule; in a uniform steady field it is exact.
+// steady field RK4 is Simpson's rule, so a steady field's time (a plain quadrature) is integrated
+// as that (steadyTime: the same estimate and step control at 4 field samples a step instead of
+// 10); in a uniform steady field it is exact.
 //
 // Energy: hotel power H [W] for the whole time plus propulsion k·v³ [W] at water speed v:
 //   E(v) = (H + k v³) · T(v),
@@ -27,6 +29,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -183,6 +186,8 @@ class TravelCost {
 
   /// The segment a -> b at water speed v, leaving a at time t0.
   SegmentCost atSpeed(const Vec3& a, const Vec3& b, double t0, double v) const {
+    if (field_->steady())
+      return steadyAtSpeed(a, b, t0, v, field_->velocity(a, t0), field_->velocity(b, t0));
     SegmentCost r;
     r.water_speed_mps = v;
     const Vec3 delta = b - a;
@@ -209,11 +214,29 @@ class TravelCost {
       }
       adaptiveStep(rate, r, L, tolPerM, l, t, h, k0);
     }
-    if (!r.feasible()) return r;
-    r.time_s = t - t0;
-    r.energy_j =
-        (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;  // E = (P + c v³) t
-    return r;
+    if (r.feasible()) r.time_s = t - t0;
+    return finish(r, v);
+  }
+
+  /// The segment a -> b at water speed v in a steady field whose velocities at a and b are
+  /// ca and cb (nodes' samples shared between the edges that meet there; unknownCurrent() for
+  /// no information). The same time, error estimate and faults as atSpeed up to rounding.
+  SegmentCost steadyAtSpeed(const Vec3& a, const Vec3& b, double t0, double v, const Vec3& ca,
+                            const Vec3& cb) const {
+    assert(field_->steady());
+    SegmentCost r;
+    r.water_speed_mps = v;
+    const Vec3 delta = b - a;
+    const double L = delta.norm();
+    r.length_m = L;
+    if (L == 0) {
+      r.time_s = 0;
+      r.energy_j = 0;
+      return r;
+    }
+    const double tLo = L / (v + field_->maxSpeed());
+    steadyTime(r, a, delta / L, L, v, t0, o_.time_tolerance * tLo / L, ca, cb);
+    return finish(r, v);
   }
 
   /// The segment at cruise speed (the time objective's cost).
@@ -234,29 +257,36 @@ class TravelCost {
   /// leastEnergy to the speed resolution `resolution` (a fraction of speed_mps): a coarser one
   /// takes fewer integrations (the refinement's search steps use 1e-2).
   SegmentCost leastEnergy(const Vec3& a, const Vec3& b, double t0, double resolution) const {
+    // a steady field's end samples are the same at every speed: taken once
+    const bool steady = field_->steady();
+    const Vec3 ca = steady ? field_->velocity(a, t0) : Vec3::Zero();
+    const Vec3 cb = steady ? field_->velocity(b, t0) : Vec3::Zero();
+    auto at = [&](double v) {
+      return steady ? steadyAtSpeed(a, b, t0, v, ca, cb) : atSpeed(a, b, t0, v);
+    };
     double lo = o_.speed_min_mps, hi = o_.speed_mps;
-    SegmentCost best = atSpeed(a, b, t0, hi);
+    SegmentCost best = at(hi);
     if (lo == hi) return best;
     auto keep = [&](const SegmentCost& c) {
       if (c.feasible() && (!best.feasible() || c.energy_j < best.energy_j)) best = c;
     };
-    keep(atSpeed(a, b, t0, lo));
+    keep(at(lo));
     constexpr double g = 0.6180339887498949;
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    SegmentCost c1 = atSpeed(a, b, t0, x1), c2 = atSpeed(a, b, t0, x2);
+    SegmentCost c1 = at(x1), c2 = at(x2);
     for (int i = 0; i < 60 && hi - lo > resolution * o_.speed_mps; ++i) {
       if (c1.energy_j <= c2.energy_j) {  // an infeasible (inf) speed loses
         hi = x2;
         x2 = x1;
         c2 = c1;
         x1 = hi - g * (hi - lo);
-        c1 = atSpeed(a, b, t0, x1);
+        c1 = at(x1);
       } else {
         lo = x1;
         x1 = x2;
         c1 = c2;
         x2 = lo + g * (hi - lo);
-        c2 = atSpeed(a, b, t0, x2);
+        c2 = at(x2);
       }
     }
     keep(c1);
@@ -283,20 +313,13 @@ class TravelCost {
   }
 
  private:
-  /// The first integration step along a segment of length L [m]: a quarter of the field's cell,
-  /// the whole segment where the field has no cell size.
-  double firstStep(double L) const {
-    const double cell = field_->cellSize();
-    double h = std::min(L, std::isfinite(cell) ? 0.25 * cell : L);
-    if (!(h > 0)) h = L;
-    return h;
+  /// The energy of a segment whose time is known, E = (P + k v³) t; r unchanged when infeasible.
+  SegmentCost& finish(SegmentCost& r, double v) const {
+    if (r.feasible()) r.energy_j = (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;
+    return r;
   }
-  /// The integrand dt/dl = 1 / s at distance `at` [m] along the track a + at·d and at `time`,
-  /// s the ground speed holding the track at water speed v. NaN on a fault, recorded in r.fault
-  /// (unknown current unless taken as still water, or a current the vehicle cannot hold).
-  double holdRate(SegmentCost& r, const Vec3& a, const Vec3& d, double v, double at,
-                  double time) const {
-    Vec3 c = field_->velocity(a + at * d, time);
+  /// The integrand 1 / s for the current c (holdRate without the field lookup).
+  double rateOf(SegmentCost& r, Vec3 c, const Vec3& d, double v) const {
     if (!knownCurrent(c)) {
       if (o_.unknown_current == UnknownCurrent::kZero) {
         r.zeroed_unknown = true;
@@ -313,6 +336,61 @@ class TravelCost {
     }
     return 1 / s;
   }
+  /// A steady field's time ∫₀ᴸ dℓ / s(a + ℓ d): a plain quadrature, no ODE. Adaptive Simpson
+  /// with Richardson extrapolation: the step [l, l + h] is Simpson's rule once whole (ends and
+  /// midpoint) and once as two halves (two more samples); |both − whole| / 15 is the estimate,
+  /// accepted and h scaled exactly as RK4's step doubling (adaptiveStep), which in a steady field
+  /// is this rule, so the result and error_s are RK4's up to rounding, at 4 field samples a step
+  /// instead of 10 (the end samples ca, cb are given: shared between the edges of a node).
+  void steadyTime(SegmentCost& r, const Vec3& a, const Vec3& d, double L, double v, double t0,
+                  double tolPerM, const Vec3& ca, const Vec3& cb) const {
+    auto rate = [&](double at) { return rateOf(r, field_->velocity(a + at * d, t0), d, v); };
+    const double f1 = rateOf(r, cb, d, v);
+    double f0 = rateOf(r, ca, d, v);
+    double h = firstStep(L), l = 0, t = 0;
+    int tries = 0;
+    while (l < L && r.feasible()) {
+      if (++tries > kMaxSteps) {
+        r.fault = SegmentFault::kNotConverged;
+        break;
+      }
+      h = std::min(h, L - l);
+      const bool last = l + h >= L;
+      const double fe = last ? f1 : rate(l + h);
+      const double fm = rate(l + 0.5 * h), fq = rate(l + 0.25 * h), f3 = rate(l + 0.75 * h);
+      if (!r.feasible()) break;
+      const double whole = h * (f0 + 4 * fm + fe) / 6;
+      const double both = h * (f0 + 4 * fq + 2 * fm + 4 * f3 + fe) / 12;
+      const double err = std::abs(both - whole) / 15;
+      const double allowed = tolPerM * h;
+      if (err <= allowed || h <= 1e-9 * L) {
+        t += both + (both - whole) / 15;
+        l = last ? L : l + h;
+        r.error_s += err;
+        ++r.steps;
+        f0 = fe;
+      }
+      const double grow = err > 0 ? 0.9 * std::pow(allowed / err, 0.2) : 4.0;
+      h *= std::clamp(grow, 0.2, 4.0);
+    }
+    if (r.feasible()) r.time_s = t;
+  }
+  /// The first integration step along a segment of length L [m]: a quarter of the field's cell,
+  /// the whole segment where the field has no cell size.
+  double firstStep(double L) const {
+    const double cell = field_->cellSize();
+    double h = std::min(L, std::isfinite(cell) ? 0.25 * cell : L);
+    if (!(h > 0)) h = L;
+    return h;
+  }
+  /// The integrand dt/dl = 1 / s at distance `at` [m] along the track a + at·d and at `time`,
+  /// s the ground speed holding the track at water speed v. NaN on a fault, recorded in r.fault
+  /// (unknown current unless taken as still water, or a current the vehicle cannot hold).
+  double holdRate(SegmentCost& r, const Vec3& a, const Vec3& d, double v, double at,
+                  double time) const {
+    return rateOf(r, field_->velocity(a + at * d, time), d, v);
+  }
+
   /// One adaptive step by step doubling: one RK4 step over h against two over h/2; the step is
   /// kept (with the Richardson correction (both − whole)/15) when the error estimate
   /// |both − whole|/15 is within tolPerM·h, and h scaled by 0.9·(allowed/err)^(1/5) in [0.2, 4].
