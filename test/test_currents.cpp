@@ -186,4 +186,33 @@ TEST(Currents, AGridWithInconsistentSamplesIsRefused) {
   EXPECT_NEAR(g.velocity(Vec3(0.5, 0.5, -1e4), 1e9).x(), 0.5, 1e-7);
 }
 
+TEST(Currents, AxisLocateFindsTheCellOfEveryPoint) {
+  // the evenly spaced guess is kept only when it holds x: any axis, the binary search's cell
+  std::mt19937 rng(3);
+  const std::vector<GridAxis> axes = {regularAxis(0, 100000, 500), regularAxis(-7.3, 11.9, 0.1),
+                                      GridAxis{{0, 1, 2, 50, 51, 400, 1e4}},
+                                      GridAxis{{-5, -4.999, 3}}};
+  for (const GridAxis& a : axes) {
+    std::uniform_real_distribution<double> u(a.values.front() - 1, a.values.back() + 1);
+    std::vector<double> xs(a.values.begin(), a.values.end());
+    for (int n = 0; n < 20000; ++n) xs.push_back(u(rng));
+    for (double x : xs) {
+      const auto [i, f] = a.locate(x);
+      const std::size_t n = a.values.size();
+      if (x <= a.values.front()) {
+        EXPECT_EQ(i, 0u);
+        EXPECT_EQ(f, 0.0);
+      } else if (x >= a.values.back()) {
+        EXPECT_EQ(i, n - 2);
+        EXPECT_EQ(f, 1.0);
+      } else {
+        ASSERT_LT(i + 1, n);
+        EXPECT_LE(a.values[i], x) << x;
+        EXPECT_LT(x, a.values[i + 1]) << x;
+        EXPECT_EQ(f, (x - a.values[i]) / (a.values[i + 1] - a.values[i]));
+      }
+    }
+  }
+}
+
 }  // namespace

@@ -49,8 +49,9 @@ struct CurrentBounds {
   double t_lo = -kInf;              ///< [s] from the field's time origin
   double t_hi = kInf;               ///< [s]
 
-  bool containsPoint(const Vec3& p) const {
-    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  bool containsPoint(const Vec3& p) const {  // scalar compares: on every field sample
+    return p.x() >= lo.x() && p.y() >= lo.y() && p.z() >= lo.z() && p.x() <= hi.x() &&
+           p.y() <= hi.y() && p.z() <= hi.z();
   }
   bool containsTime(double t) const { return t >= t_lo && t <= t_hi; }
 };
@@ -227,8 +228,12 @@ struct GridAxis {
     const std::size_t n = values.size();
     if (n == 1 || x <= values.front()) return {0, 0.0};
     if (x >= values.back()) return {n - 2, 1.0};
-    const auto it = std::upper_bound(values.begin(), values.end(), x);
-    const std::size_t i = std::size_t(it - values.begin()) - 1;
+    // the cell an evenly spaced axis puts x in, kept when it holds x (values[i] <= x <
+    // values[i + 1]: the same cell as the binary search's, which finds it otherwise)
+    std::size_t i = std::min(n - 2, std::size_t((x - values.front()) /
+                                                (values.back() - values.front()) * double(n - 1)));
+    if (!(values[i] <= x && x < values[i + 1]))
+      i = std::size_t(std::upper_bound(values.begin(), values.end(), x) - values.begin()) - 1;
     return {i, (x - values[i]) / (values[i + 1] - values[i])};
   }
   double lo() const { return size() == 1 ? -std::numeric_limits<double>::infinity() : values[0]; }

@@ -370,7 +370,9 @@ class TravelCost {
         ++r.steps;
         f0 = fe;
       }
-      const double grow = err > 0 ? 0.9 * std::pow(allowed / err, 0.2) : 4.0;
+      // 0.9 (allowed / err)^(1/5) >= 4 when err <= allowed 0.9⁵ / 4⁵: the clamp, without pow
+      const double grow =
+          err <= allowed * (0.59049 / 1024) ? 4.0 : 0.9 * std::pow(allowed / err, 0.2);
       h *= std::clamp(grow, 0.2, 4.0);
     }
     if (r.feasible()) r.time_s = t;
