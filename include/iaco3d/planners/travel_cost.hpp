@@ -189,16 +189,9 @@ class TravelCost {
     if (field_->steady())
       return steadyAtSpeed(a, b, t0, v, field_->velocity(a, t0), field_->velocity(b, t0));
     SegmentCost r;
-    r.water_speed_mps = v;
-    const Vec3 delta = b - a;
-    const double L = delta.norm();
-    r.length_m = L;
-    if (L == 0) {
-      r.time_s = 0;
-      r.energy_j = 0;
-      return r;
-    }
-    const Vec3 d = delta / L;
+    if (zeroLength(r, a, b, v)) return r;
+    const double L = r.length_m;
+    const Vec3 d = (b - a) / L;
     const double tLo = L / (v + field_->maxSpeed());
     const double tolPerM = o_.time_tolerance * tLo / L;  // allowed error per metre
     double h = firstStep(L);
@@ -225,17 +218,10 @@ class TravelCost {
                             const Vec3& cb) const {
     assert(field_->steady());
     SegmentCost r;
-    r.water_speed_mps = v;
-    const Vec3 delta = b - a;
-    const double L = delta.norm();
-    r.length_m = L;
-    if (L == 0) {
-      r.time_s = 0;
-      r.energy_j = 0;
-      return r;
-    }
+    if (zeroLength(r, a, b, v)) return r;
+    const double L = r.length_m;
     const double tLo = L / (v + field_->maxSpeed());
-    steadyTime(r, a, delta / L, L, v, t0, o_.time_tolerance * tLo / L, ca, cb);
+    steadyTime(r, a, (b - a) / L, L, v, t0, o_.time_tolerance * tLo / L, ca, cb);
     return finish(r, v);
   }
 
@@ -313,6 +299,16 @@ class TravelCost {
   }
 
  private:
+  /// Starts r for the segment a -> b at water speed v: its length; true (time and energy 0)
+  /// when a = b.
+  static bool zeroLength(SegmentCost& r, const Vec3& a, const Vec3& b, double v) {
+    r.water_speed_mps = v;
+    r.length_m = (b - a).norm();
+    if (r.length_m != 0) return false;
+    r.time_s = 0;
+    r.energy_j = 0;
+    return true;
+  }
   /// The energy of a segment whose time is known, E = (P + k v³) t; r unchanged when infeasible.
   SegmentCost& finish(SegmentCost& r, double v) const {
     if (r.feasible()) r.energy_j = (o_.hotel_power_w + o_.drag_coefficient * v * v * v) * r.time_s;
@@ -347,7 +343,7 @@ class TravelCost {
     auto rate = [&](double at) { return rateOf(r, field_->velocity(a + at * d, t0), d, v); };
     const double f1 = rateOf(r, cb, d, v);
     double f0 = rateOf(r, ca, d, v);
-    double h = firstStep(L), l = 0, t = 0;
+    double h = firstStep(L), l = 0, t = t0;  // t from t0: RK4's rounding
     int tries = 0;
     while (l < L && r.feasible()) {
       if (++tries > kMaxSteps) {
@@ -357,10 +353,13 @@ class TravelCost {
       h = std::min(h, L - l);
       const bool last = l + h >= L;
       const double fe = last ? f1 : rate(l + h);
-      const double fm = rate(l + 0.5 * h), fq = rate(l + 0.25 * h), f3 = rate(l + 0.75 * h);
+      // RK4's samples and sums with k2 = k3 (the same rounding: in a uniform field both = whole)
+      const double half = 0.5 * h, mid = l + half;
+      const double fm = rate(mid), fq = rate(l + 0.5 * half), f3 = rate(mid + 0.5 * half);
       if (!r.feasible()) break;
-      const double whole = h * (f0 + 4 * fm + fe) / 6;
-      const double both = h * (f0 + 4 * fq + 2 * fm + 4 * f3 + fe) / 12;
+      const double whole = h * (f0 + 2 * fm + 2 * fm + fe) / 6;
+      const double both =
+          half * (f0 + 2 * fq + 2 * fq + fm) / 6 + half * (fm + 2 * f3 + 2 * f3 + fe) / 6;
       const double err = std::abs(both - whole) / 15;
       const double allowed = tolPerM * h;
       if (err <= allowed || h <= 1e-9 * L) {
@@ -375,7 +374,7 @@ class TravelCost {
           err <= allowed * (0.59049 / 1024) ? 4.0 : 0.9 * std::pow(allowed / err, 0.2);
       h *= std::clamp(grow, 0.2, 4.0);
     }
-    if (r.feasible()) r.time_s = t;
+    if (r.feasible()) r.time_s = t - t0;
   }
   /// The first integration step along a segment of length L [m]: a quarter of the field's cell,
   /// the whole segment where the field has no cell size.
