@@ -456,21 +456,26 @@ void refineRun(const Map& map, const RequestOptions& options, const RequestCost&
 /// not depend on the thread count, so neither does the choice.
 template <class Map, class Runs>
 void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
-                      const Termination& until, PlanOutcome& o) {
+                      const Termination& until, PlanOutcome& o,
+                      std::optional<std::vector<PlanResult>> found = std::nullopt) {
   if (o.runs.empty() || until()) return;
   // Every corridor's best lattice path, the runs' own corridors too (a run's path through a
-  // corridor may refine longer than the corridor's best path), but none a run took already.
-  for (PlanResult& c : planner.corridors({}, until))
+  // corridor may refine longer than the corridor's best path), but none a run took already;
+  // `found`: the corridors computed beside the refinements (runStages), else here.
+  if (!found) found = planner.corridors({}, until);
+  for (PlanResult& c : *found)
     if (std::none_of(o.runs.begin(), o.runs.end(),
                      [&](const RunOutcome& r) { return r.raw.positions == c.positions; }))
-      o.corridors.push_back(RunOutcome{std::move(c), {}, -1});
+      o.corridors.push_back(RunOutcome{std::move(c), {}, nullptr, -1});
   std::vector<PlanResult> raw;
   for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
-  std::vector<RefinedPath> refined =
-      refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until);
+  std::vector<RefinedPath> refined = refineCorridors(map, raw, o.start_join, o.goal_join,
+                                                     options.refine, until, o.search.threads);
   for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
+  parallelFor(o.runs.size(), o.search.threads, [&](std::size_t r) {
+    polishRefined(map, o.runs[r].refined, options.refine, until);  // each run its own slot
+  });
   for (RunOutcome& r : o.runs) {
-    polishRefined(map, r.refined, options.refine, until);
     for (std::size_t k = 0; k < o.corridors.size(); ++k) {
       const RefinedPath& c = o.corridors[k].refined;
       if (c && c.status == Status::kSuccess && c.length_m < r.refined.length_m)
@@ -521,10 +526,13 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
   const RequestStatus skipped = skipUnbegunRuns(o, begun, search);
   std::thread optimum;
   std::exception_ptr optimumError;
+  std::optional<std::vector<PlanResult>> corridors;  // issue 23: found beside the refinements
+  const bool bySides = !cost.onObjective();
   if (optimumBeside)
     optimum = std::thread([&] {
       try {
         o.optimum = planner.optimum(until);
+        if (bySides && !o.runs.empty()) corridors = planner.corridors({}, until);
       } catch (...) {
         optimumError = std::current_exception();
       }
@@ -540,7 +548,7 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
   if (optimumError) std::rethrow_exception(optimumError);
   // issue 23: the best side of each obstacle, by length (through a current the refinement on the
   // objective decides instead: corridors and polish compare lengths)
-  if (!cost.onObjective()) deliverBestSides(map, planner, options, until, o);
+  if (bySides) deliverBestSides(map, planner, options, until, o, std::move(corridors));
   settleStatus(o, skipped);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message =

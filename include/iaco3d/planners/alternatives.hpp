@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "iaco3d/core/memory.hpp"
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/core/result.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/planners/optimal.hpp"
@@ -220,19 +221,22 @@ void polishRefined(const Map& map, RefinedPath& r, const RefineOptions& opts,
 
 /// The refinement of each corridor path with the request's exact ends joined (refine/ends.hpp)
 /// and its options, polished (polishRefined); a refined path the validator refuses (a refinement
-/// stopped before its arcs) is dropped: the result then has no positions.
+/// stopped before its arcs) is dropped: the result then has no positions. The corridors are
+/// refined in parallel on up to `threads` threads (each writes only its own slot: the same result
+/// for any thread count).
 template <class Map>
 std::vector<RefinedPath> refineCorridors(const Map& map, const std::vector<PlanResult>& paths,
                                          const EndJoin& start, const EndJoin& goal,
-                                         const RefineOptions& opts, const Termination& until) {
+                                         const RefineOptions& opts, const Termination& until,
+                                         int threads = 1) {
   std::vector<RefinedPath> out(paths.size());
-  for (std::size_t k = 0; k < paths.size(); ++k) {
-    if (until()) break;
+  parallelFor(paths.size(), threads, [&](std::size_t k) {
+    if (until()) return;
     out[k] = refinePath(map, joinEnds(paths[k].positions, start, goal), opts, until);
     if (out[k] && !whyPathIsInvalid(map, out[k].positions, PathLimits::of(opts)).empty())
       out[k].positions.clear(), out[k].length_m = kInf;
     polishRefined(map, out[k], opts, until);
-  }
+  });
   return out;
 }
 
