@@ -186,9 +186,10 @@ runs = "; ".join(
 p("**Speed** (`bench_currents --speed`, one run): a request (algorithm optimal: the exact "
   "optimum and its refinement) on a %d-node lattice (a flat seabed, 1000 × 1000 nodes of 100 m, "
   "one level, %d edges) by length and through a steady current (the double gyre L = 50 km, "
-  "U = 0.5 m/s in a GridCurrents sampled every 500 m): %s (the issue asks at most 2 ×). The lead "
-  "regenerates these timings on a quiet machine (scripts/currents.sh); a run on a shared machine "
-  "is indicative only." % (sp["nodes"], sp["runs"][0]["edges"], runs))
+  "U = 0.5 m/s in a GridCurrents sampled every 500 m): %s (the issue asks at most 2 ×: %s; the "
+  "load average beside the command above says whether the machine was quiet)." % (
+      sp["nodes"], sp["runs"][0]["edges"], runs,
+      "met" if all(r["ratio"] <= 2 for r in sp["runs"]) else "not met"))
 p()
 
 # 5. pictures

@@ -18,8 +18,10 @@ py=/usr/bin/python3  # Debian's python3-numpy and python3-matplotlib
 cmake --build "$build" -j2 --target bench_currents >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+load0=$(cut -d" " -f1-3 /proc/loadavg)
 "$py" bench/currents_reference.py "$tmp/ref.json" 2>/dev/null
 "$build/bench/bench_currents" "$tmp/bench.json"
+load1=$(cut -d" " -f1-3 /proc/loadavg)
 "$py" bench/currents_report.py "$tmp/ref.json" "$tmp/bench.json" docs/img >"$tmp/section.md"
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//' || echo unknown)
 machine="$(. /etc/os-release && echo "$PRETTY_NAME"), $(uname -m), $cpu, $(nproc) cores"
@@ -28,9 +30,9 @@ machine="$(. /etc/os-release && echo "$PRETTY_NAME"), $(uname -m), $cpu, $(nproc
   echo
   echo "Command: \`scripts/currents.sh\` (runs \`bench/currents_reference.py\`,"
   echo "\`build/bench/bench_currents\` and \`bench/currents_report.py\`). Machine: $machine,"
-  echo "$(c++ --version | head -1), Release; the machine was shared with other jobs when these"
-  echo "numbers were taken, which does not change travel times or gaps (the one timing, the speed ratio,"
-  echo "is marked as such)."
+  echo "$(c++ --version | head -1), Release, $(date -u +%Y-%m-%d). Load average when the run started:"
+  echo "$load0; when it ended: $load1 (other processes share the cores: that does not change travel"
+  echo "times or gaps; the one timing, the speed ratio, is marked as such)."
   echo
   cat "$tmp/section.md"
   echo "<!-- currents-bench:end -->"

@@ -469,8 +469,8 @@ void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions&
       o.corridors.push_back(RunOutcome{std::move(c), {}, nullptr, -1});
   std::vector<PlanResult> raw;
   for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
-  std::vector<RefinedPath> refined = refineCorridors(map, raw, o.start_join, o.goal_join,
-                                                     options.refine, until, o.search.threads);
+  std::vector<RefinedPath> refined =
+      refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until, o.search.threads);
   for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
   parallelFor(o.runs.size(), o.search.threads, [&](std::size_t r) {
     polishRefined(map, o.runs[r].refined, options.refine, until);  // each run its own slot
@@ -482,6 +482,23 @@ void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions&
         r.refined = c, r.corridor = int(k);
     }
   }
+}
+
+/// The thread that computes the exact optimum (and, `bySides`, the corridors: issue 23) beside
+/// the refinements; it writes only o.optimum, `corridors` and `error`, which nothing else reads
+/// before it is joined.
+template <class Runs>
+std::thread startBeside(const Runs& planner, const Termination& until, bool bySides, PlanOutcome& o,
+                        std::optional<std::vector<PlanResult>>& corridors,
+                        std::exception_ptr& error) {
+  return std::thread([&planner, &until, bySides, &o, &corridors, &error] {
+    try {
+      o.optimum = planner.optimum(until);
+      if (bySides && !o.runs.empty()) corridors = planner.corridors({}, until);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
 }
 
 /// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
@@ -524,19 +541,11 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
     });
   });
   const RequestStatus skipped = skipUnbegunRuns(o, begun, search);
-  std::thread optimum;
   std::exception_ptr optimumError;
   std::optional<std::vector<PlanResult>> corridors;  // issue 23: found beside the refinements
   const bool bySides = !cost.onObjective();
-  if (optimumBeside)
-    optimum = std::thread([&] {
-      try {
-        o.optimum = planner.optimum(until);
-        if (bySides && !o.runs.empty()) corridors = planner.corridors({}, until);
-      } catch (...) {
-        optimumError = std::current_exception();
-      }
-    });
+  std::thread optimum;
+  if (optimumBeside) optimum = startBeside(planner, until, bySides, o, corridors, optimumError);
   try {
     parallelFor(o.runs.size(), o.search.threads,
                 [&](std::size_t r) { refineRun(map, options, cost, until, r, runs, report, o); });
