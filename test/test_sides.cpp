@@ -130,3 +130,25 @@ TEST(Sides, AStoppedGraphHasNoCorridors) {
 
 }  // namespace
 }  // namespace iaco3d
+
+namespace iaco3d {
+namespace {
+
+// The polish refines a path's corners, not the points a densification put on its straight
+// segments: a 1 m-densified 150 km path (147,650 points) was refined whole, 3.8 s past a 1.5 s
+// time limit (rostest plan_path's time-limit test).
+TEST(Sides, ThePolishRefinesTheCornersOfADensifiedPath) {
+  std::vector<Vec3> path;
+  for (int i = 0; i <= 100; ++i) path.push_back(Vec3(i, 0, 0));         // straight, densified
+  for (int j = 1; j <= 50; ++j) path.push_back(Vec3(100, j, 0.5 * j));  // a corner, then straight
+  const std::vector<Vec3> c = cornersOf(path);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c[0], path.front());
+  EXPECT_EQ(c[1], Vec3(100, 0, 0));
+  EXPECT_EQ(c[2], path.back());
+  EXPECT_EQ(cornersOf({Vec3(0, 0, 0), Vec3(1, 1, 1)}).size(), 2u);
+  EXPECT_NEAR(polylineLength(c), polylineLength(path), 1e-9);
+}
+
+}  // namespace
+}  // namespace iaco3d

@@ -204,12 +204,28 @@ constexpr int kPolishPasses = 2;
 /// curved wall (the near-tie bank: 20,524 m → 20,352 m, 0.4 % above the best OMPL path instead of
 /// 1.2 %). `r` changes only to a pass that finished, is shorter and that the validator accepts;
 /// its ends stay the same points (refinePath keeps them exactly).
+/// The points of `path` that are corners: a point within 1e-6 m of the segment joining the last
+/// corner kept and the next point is dropped (the points a densification put on a straight
+/// segment), so polishing a densified path refines its few corners, not its many points.
+inline std::vector<Vec3> cornersOf(const std::vector<Vec3>& path) {
+  if (path.size() <= 2) return path;
+  std::vector<Vec3> out{path.front()};
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Vec3 a = out.back(), b = path[i + 1], d = b - a;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((path[i] - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    if ((a + t * d - path[i]).norm() > 1e-6) out.push_back(path[i]);
+  }
+  out.push_back(path.back());
+  return out;
+}
+
 template <class Map>
 void polishRefined(const Map& map, RefinedPath& r, const RefineOptions& opts,
                    const Termination& until) {
   for (int pass = 0; pass < kPolishPasses && r && r.status == Status::kSuccess && !until();
        ++pass) {
-    RefinedPath next = refinePath(map, r.positions, opts, until);
+    RefinedPath next = refinePath(map, cornersOf(r.positions), opts, until);
     if (!(next && next.status == Status::kSuccess && next.length_m < r.length_m)) return;
     if (!whyPathIsInvalid(map, next.positions, PathLimits::of(opts)).empty()) return;
     next.time_s += r.time_s;
