@@ -589,7 +589,9 @@ void PlannerNodelet::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     publishRejection("invalid_start", why, "goal");
     return;
   }
-  submit(topicRequest(*s, g, "goal"));
+  Request r = topicRequest(*s, g, "goal");
+  r.goal_seq = std::to_string(msg->header.seq);
+  submit(r);
 }
 
 void PlannerNodelet::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -931,6 +933,7 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
   }
   st.values = {kv("status", o.status),
                kv("request", r.origin),
+               kv("goal_seq", r.goal_seq),
                kv("seq", std::to_string(++statusSeq_)),
                kv("algorithm", toString(cfg_.planner.algorithm)),
                kv("path", o.path_kind),
@@ -972,6 +975,7 @@ bool PlannerNodelet::readEnds(const geometry_msgs::PoseStamped* start,
                               const geometry_msgs::PoseStamped& goal, double tolerance,
                               const char* toleranceStatus, const World& w, Request& r,
                               Outcome& o) const {
+  r.goal_seq = std::to_string(goal.header.seq);  // echoed on ~status (goal_seq)
   try {
     r.tolerance = checkTolerance(tolerance, w.lattice.geometry());
   } catch (const InvalidInput& e) {

@@ -106,6 +106,10 @@ struct Request {
   double time_limit_s = 0;  ///< > 0: this request's time limit, not the node's (plan_path)
   std::optional<Objective> objective;  ///< this request's objective, not the node's (plan_path)
   double speed_mps = 0;                ///< > 0: this request's speed through the water (plan_path)
+  /// The goal pose's header.seq (make_plan, plan_path: as the caller set it; the goal topic: the
+  /// publisher's count), echoed as "goal_seq" on ~status so a caller can tell which request a
+  /// status answers; empty for requests of the node's own (replan, cloud, load_map, start).
+  std::string goal_seq;
 };
 
 /// What a request got: published on ~status, and the path on ~plan.

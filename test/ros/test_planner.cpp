@@ -27,6 +27,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -159,6 +160,20 @@ class Planner : public ::testing::Test {
   std::size_t statusCount() {
     std::lock_guard<std::mutex> lk(mutex_);
     return statuses_.size();
+  }
+  /// A goal number no other request of this process used: set it as the goal's header.seq, and
+  /// waitMakePlan waits for the status of exactly that request (~status echoes it as goal_seq),
+  /// not a late status of an earlier test's request.
+  static std::uint32_t nextGoalSeq() {
+    static std::uint32_t seq = 1000;
+    return ++seq;
+  }
+  std::optional<diagnostic_msgs::DiagnosticStatus> waitMakePlan(std::size_t from,
+                                                                std::uint32_t goalSeq) {
+    const std::string key = std::to_string(goalSeq);
+    return waitStatus(from, [&key](const auto& s) {
+      return value(s, "request") == "make_plan" && value(s, "goal_seq") == key;
+    });
   }
   /// Waits for a status message, arrived after index `from`, that satisfies pred.
   std::optional<diagnostic_msgs::DiagnosticStatus> waitStatus(
@@ -691,11 +706,11 @@ TEST_F(Planner, MakePlanRefusesAnAbsurdTolerance) {
   for (float tol : {3.4e38f, -1.0f, NAN}) {
     SCOPED_TRACE(tol);
     srv.request.tolerance = tol;
+    srv.request.goal.header.seq = nextGoalSeq();
     const std::size_t n0 = statusCount();
     ASSERT_TRUE(client.call(srv));
     EXPECT_TRUE(srv.response.plan.poses.empty()) << "a goal at 1e9 m was snapped onto the lattice";
-    const auto st =
-        waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+    const auto st = waitMakePlan(n0, srv.request.goal.header.seq);
     ASSERT_TRUE(st);
     EXPECT_EQ(value(*st, "status"), "invalid_goal");
     EXPECT_NE(st->message.find("tolerance"), std::string::npos) << st->message;
@@ -730,11 +745,12 @@ TEST_F(Planner, ThePathEndsAtTheGoalPoseWithinThePitchLimit) {
   const Eigen::Quaterniond q = yaw(30);
   srv.request.start = mapPose(start_);
   srv.request.goal = withOrientation(mapPose(goal), q.x(), q.y(), q.z(), q.w());
+  srv.request.goal.header.seq = nextGoalSeq();
   const std::size_t n0 = statusCount();
   ASSERT_TRUE(client.call(srv));
   const nav_msgs::Path& p = srv.response.plan;
   ASSERT_GE(p.poses.size(), 2u);
-  const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+  const auto st = waitMakePlan(n0, srv.request.goal.header.seq);
   ASSERT_TRUE(st);
   if (cfg_.node.publish_raw_path) {  // the lattice path itself, node to node (planner_nodelet)
     EXPECT_LT((gridOf(p.poses.back().pose.position) - goal_).norm(), 1e-6) << "not the node";
@@ -762,10 +778,11 @@ TEST_F(Planner, MakePlanWithAnEmptyStartFrameAndNoRobotInTfNamesTheFrames) {
   srv.request.start = mapPose(start_);
   srv.request.start.header.frame_id = "";  // move_base: no start, the robot's pose
   srv.request.goal = mapPose(goal_);
+  srv.request.goal.header.seq = nextGoalSeq();
   const std::size_t n0 = statusCount();
   ASSERT_TRUE(client.call(srv));
   EXPECT_TRUE(srv.response.plan.poses.empty());
-  const auto st = waitStatus(n0, [](const auto& s) { return value(s, "request") == "make_plan"; });
+  const auto st = waitMakePlan(n0, srv.request.goal.header.seq);
   ASSERT_TRUE(st);
   EXPECT_EQ(value(*st, "status"), "invalid_start");
   for (const std::string m :
