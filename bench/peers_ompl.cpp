@@ -34,6 +34,7 @@
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "paper_scenes.hpp"
+#include "peer_flags.hpp"
 #ifdef IACO3D_HAVE_OCTOMAP
 #include "iaco3d/maps/octomap.hpp"
 #endif
@@ -451,23 +452,15 @@ int main(int argc, char** argv) {
   int seeds = 5;
   double budget = 1.0;
   std::string data = std::string(IACO3D_SOURCE_DIR) + "/data";
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string k = argv[a];
-    if (k == "--seeds")
-      seeds = std::atoi(argv[a + 1]);
-    else if (k == "--budget")
-      budget = std::atof(argv[a + 1]);
-    else if (k == "--data")
-      data = argv[a + 1];
-    else {
-      std::fprintf(stderr, "usage: iaco3d_peers [--seeds N] [--budget S] [--data DIR]\n");
-      return 2;
-    }
-  }
-  if (seeds < 1 || !(budget > 0)) {
-    std::fprintf(stderr, "iaco3d_peers: --seeds must be >= 1 and --budget > 0\n");
+  if (!bench::parsePeerFlags(argc, argv, seeds, budget, [&](const std::string& k, const char* v) {
+        if (k != "--data") return false;
+        data = v;
+        return true;
+      })) {
+    std::fprintf(stderr, "usage: iaco3d_peers [--seeds N] [--budget S] [--data DIR]\n");
     return 2;
   }
+  if (!bench::peerFlagsValid("iaco3d_peers", seeds, budget)) return 2;
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(1);  // OMPL's seed can be set once per process: runs follow from it
 

@@ -28,6 +28,7 @@
 #endif
 #include "ompl_peer.hpp"
 #include "paper_scenes.hpp"
+#include "peer_flags.hpp"
 #include "route_fixtures.hpp"
 #include "side_fixtures.hpp"
 
@@ -163,21 +164,12 @@ void printTable(int seeds, double budget) {
 int main(int argc, char** argv) {
   int seeds = 3;
   double budget = 1.0;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string k = argv[a];
-    if (k == "--seeds")
-      seeds = std::atoi(argv[a + 1]);
-    else if (k == "--budget")
-      budget = std::atof(argv[a + 1]);
-    else {
-      std::fprintf(stderr, "usage: iaco3d_peers_sides [--seeds N] [--budget S]\n");
-      return 2;
-    }
-  }
-  if (seeds < 1 || !(budget > 0)) {
-    std::fprintf(stderr, "iaco3d_peers_sides: --seeds must be >= 1 and --budget > 0\n");
+  if (!bench::parsePeerFlags(argc, argv, seeds, budget,
+                             [](const std::string&, const char*) { return false; })) {
+    std::fprintf(stderr, "usage: iaco3d_peers_sides [--seeds N] [--budget S]\n");
     return 2;
   }
+  if (!bench::peerFlagsValid("iaco3d_peers_sides", seeds, budget)) return 2;
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const std::string data = std::string(IACO3D_SOURCE_DIR) + "/data";
   for (const bench::Scenario& sc : bench::paperScenarios(data)) {

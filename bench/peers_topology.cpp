@@ -26,6 +26,7 @@
 #include "iaco3d/planners/route_planner.hpp"
 #include "iaco3d/request.hpp"
 #include "ompl_peer.hpp"
+#include "peer_flags.hpp"
 #include "route_fixtures.hpp"
 
 using namespace iaco3d;
@@ -286,20 +287,18 @@ void writePicture(const std::string& file) {
 int main(int argc, char** argv) {
   int seeds = 3;
   double budget = 1.0;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string k = argv[a];
-    if (k == "--picture") {
-      writePicture(argv[a + 1]);
-      return 0;
-    }
-    if (k == "--seeds")
-      seeds = std::atoi(argv[a + 1]);
-    else if (k == "--budget")
-      budget = std::atof(argv[a + 1]);
-    else {
-      std::fprintf(stderr, "usage: iaco3d_peers_topology [--seeds N] [--budget S] | --picture F\n");
-      return 2;
-    }
+  std::string picture;
+  if (!bench::parsePeerFlags(argc, argv, seeds, budget, [&](const std::string& k, const char* v) {
+        if (k != "--picture") return false;
+        picture = v;
+        return true;
+      })) {
+    std::fprintf(stderr, "usage: iaco3d_peers_topology [--seeds N] [--budget S] | --picture F\n");
+    return 2;
+  }
+  if (!picture.empty()) {
+    writePicture(picture);
+    return 0;
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   namespace rf = route_fixtures;
