@@ -10,3 +10,6 @@ else()
 endif()
 target_compile_definitions(iaco3d_test_route PRIVATE IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
 add_dependencies(iaco3d_test_route iaco3d_plan)
+# The route on a current's objective (issue 21 item 3: planners/cost_route.hpp, the request's
+# better of the plane lattice and the route).
+iaco3d_add_test(iaco3d_test_route_cost SOURCES test_route_cost.cpp)

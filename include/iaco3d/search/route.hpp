@@ -6,6 +6,9 @@
 // without it, nodes only, as the plane graph does). Edge cost = Euclidean length [m]; the
 // heuristic is the Euclidean distance to the goal, admissible and consistent, so the first time
 // the goal is expanded its cost is the exact shortest path on this graph (the route optimum).
+// The search is generic in its pricing (findRouteWith): a label per node, an edge relaxation and
+// a heuristic; planners/cost_route.hpp prices the 26 moves by a current's travel time or energy
+// (issue 21).
 // When the goal cannot be reached, the search has exhausted the start's free component, and the
 // result says so: its size, the node of it nearest to the goal, and what the map says about the
 // first blocked point beyond that node towards the goal (land, seabed, clearance, min depth,
@@ -20,6 +23,7 @@
 #include <limits>
 #include <queue>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -36,7 +40,10 @@ struct GlobalRoute {
   std::vector<Index3> indices;  ///< the route as lattice indices, start first
   std::vector<Vec3> positions;  ///< the same route as world positions [m]
   double length_m = std::numeric_limits<double>::infinity();  ///< exact shortest length [m]
-  long long expanded = 0;                                     ///< nodes expanded by the search
+  /// The route's value on its pricing (m for the length search; s or J on a current's objective,
+  /// planners/cost_route.hpp): exact on the 26-connected graph.
+  double cost = std::numeric_limits<double>::infinity();
+  long long expanded = 0;                 ///< nodes expanded by the search
   long long component = 0;                ///< no route: nodes of the start's free component
   Index3 nearest = Index3::Constant(-1);  ///< no route: reachable node nearest to the goal
   double nearest_gap_m = std::numeric_limits<double>::infinity();  ///< its distance to the goal
@@ -146,8 +153,8 @@ void checkRouteRequest(const Lattice& lattice, const Map& map, const Index3& sta
                        detail::str(kMaxRouteNodes) + " (use a coarser spacing)");
 }
 
-/// The A* state per lattice node: cost [m] from the start, parent, 0 new / 1 open / 2 closed;
-/// and the open queue of (f, id), ties towards the lower id.
+/// The A* state per lattice node: label (cost [m] from the start, or the pricing's label),
+/// parent, 0 new / 1 open / 2 closed; and the open queue of (f, id), ties towards the lower id.
 struct RouteSearchState {
   using Entry = std::pair<double, long long>;
   std::vector<double> cost;
@@ -159,13 +166,27 @@ struct RouteSearchState {
       : cost(n, std::numeric_limits<double>::infinity()), parent(n, -1), state(n, 0) {}
 };
 
+/// The route's pricing by length: label = metres from the start, edge = the move's length,
+/// heuristic = the straight distance to the goal (admissible and consistent).
+struct LengthPricing {
+  const Neighbourhood* nb = nullptr;
+  Vec3 goal = Vec3::Zero();
+  double start() const { return 0; }
+  double relax(const Vec3&, const Vec3&, int m, double label) const {
+    return label + nb->length[std::size_t(m)];
+  }
+  double heuristic(const Vec3& p) const { return (p - goal).norm(); }
+  double value(const std::vector<Vec3>&, double label) const { return label; }
+};
+
 /// Relaxes the 26 edges out of the expanded node `id` (at `pa`): a feasible, not closed
-/// neighbour whose cost falls and whose segment is free (with edgeCheck) is opened with
-/// f = cost + |pb − goal|. Throws once more than maxChecks segment checks are needed.
-template <class Map>
+/// neighbour whose label the pricing lowers (inf: a move it refuses) and whose segment is free
+/// (with edgeCheck) is opened with f = label + heuristic. Throws once more than maxChecks
+/// segment checks are needed.
+template <class Map, class Pricing>
 inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const Map& map,
-                            const Neighbourhood& nb, long long id, const Vec3& pg, bool edgeCheck,
-                            double& checks, double maxChecks, long long expanded) {
+                            const Neighbourhood& nb, long long id, const Pricing& price,
+                            bool edgeCheck, double& checks, double maxChecks, long long expanded) {
   const LatticeGeometry& g = lattice.geometry();
   const Index3 a = fromLinearId(g, id);
   const Vec3 pa = lattice.position(a);
@@ -173,9 +194,10 @@ inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const M
     const Index3 b = a + nb.offset[m];
     if (!lattice.feasible(b)) continue;
     const long long bid = id + nb.delta[m];
-    const double c = s.cost[std::size_t(id)] + nb.length[m];
-    if (s.state[std::size_t(bid)] == 2 || c >= s.cost[std::size_t(bid)]) continue;
+    if (s.state[std::size_t(bid)] == 2) continue;
     const Vec3 pb = lattice.position(b);
+    const double c = price.relax(pa, pb, m, s.cost[std::size_t(id)]);
+    if (!(c < s.cost[std::size_t(bid)])) continue;  // not lower, or refused (inf, NaN)
     if (edgeCheck && ++checks > maxChecks)
       throw InvalidInput(
           "the route search needs more than search.max_edge_checks = " + detail::str(maxChecks) +
@@ -186,37 +208,41 @@ inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const M
     s.cost[std::size_t(bid)] = c;
     s.parent[std::size_t(bid)] = id;
     s.state[std::size_t(bid)] = 1;
-    s.open.push({c + (pb - pg).norm(), bid});
+    s.open.push({c + price.heuristic(pb), bid});
   }
 }
 
 /// The route to the expanded goal `gid`, read back along the parents.
-inline void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearchState& s,
-                       long long gid) {
+template <class Pricing>
+void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearchState& s, long long gid,
+                const Pricing& price) {
   for (long long id = gid; id != -1; id = s.parent[std::size_t(id)])
     r.indices.push_back(fromLinearId(lattice.geometry(), id));
   std::reverse(r.indices.begin(), r.indices.end());
   for (const Index3& n : r.indices) r.positions.push_back(lattice.position(n));
-  r.length_m = s.cost[std::size_t(gid)];
+  r.cost = price.value(r.positions, s.cost[std::size_t(gid)]);
+  if (std::is_same<Pricing, LengthPricing>::value) {
+    r.length_m = r.cost;  // as summed by the search
+  } else {
+    r.length_m = 0;
+    for (std::size_t n = 1; n < r.positions.size(); ++n)
+      r.length_m += (r.positions[n] - r.positions[n - 1]).norm();
+  }
   r.status = Status::kSuccess;
 }
 
 }  // namespace detail
 
-/// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
-/// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
-/// the result is kTimedOut (or kCancelled) with no route.
-/// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
-/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
-///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
-template <class Map>
-GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
-                      const Index3& goal, bool edgeCheck = true,
-                      const Termination& stop = Termination(),
-                      double maxChecks = std::numeric_limits<double>::infinity()) {
-  static_assert(IsMap<Map>::value,
-                "iaco3d::findRoute: the map type needs isFree(Vec3), "
-                "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
+/// The 26-connected A* from `start` to `goal` on `price` (see LengthPricing: start(), relax(pa,
+/// pb, move, label), heuristic(p), value(path, label)); exact when the pricing's relaxation is
+/// non-decreasing in its label and its heuristic consistent. Ties are broken by node id, so the
+/// route is deterministic. Polls `stop` every 1024 expansions: when it fires the result is
+/// kTimedOut (or kCancelled) with no route. `maxChecks` bounds the segment checks.
+/// @throw InvalidInput as findRoute.
+template <class Map, class Pricing>
+GlobalRoute findRouteWith(const Lattice& lattice, const Map& map, const Index3& start,
+                          const Index3& goal, const Pricing& price, bool edgeCheck,
+                          const Termination& stop, double maxChecks) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto seconds = [t0] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -225,11 +251,10 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
   const LatticeGeometry& g = lattice.geometry();
   const detail::Neighbourhood nb(g);
   detail::RouteSearchState s(std::size_t(g.size()));
-  const Vec3 pg = lattice.position(goal);
   const long long sid = detail::linearId(g, start), gid = detail::linearId(g, goal);
-  s.cost[std::size_t(sid)] = 0;
+  s.cost[std::size_t(sid)] = price.start();
   s.state[std::size_t(sid)] = 1;
-  s.open.push({(lattice.position(start) - pg).norm(), sid});
+  s.open.push({price.start() + price.heuristic(lattice.position(start)), sid});
   GlobalRoute r;
   double checks = 0;
   while (!s.open.empty()) {
@@ -244,14 +269,34 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
       r.time_s = seconds();
       return r;
     }
-    detail::relaxRouteEdges(s, lattice, map, nb, id, pg, edgeCheck, checks, maxChecks, r.expanded);
+    detail::relaxRouteEdges(s, lattice, map, nb, id, price, edgeCheck, checks, maxChecks,
+                            r.expanded);
   }
   if (s.state[std::size_t(gid)] != 2)
     detail::diagnoseNoRoute(r, lattice, map, s.state, goal);
   else
-    detail::traceRoute(r, lattice, s, gid);
+    detail::traceRoute(r, lattice, s, gid, price);
   r.time_s = seconds();
   return r;
+}
+
+/// Exact shortest 26-connected path from `start` to `goal` on the lattice (A* by length, see
+/// findRouteWith). Ties are broken by node id, so the route is deterministic. Polls `stop` every
+/// 1024 expansions: when it fires the result is kTimedOut (or kCancelled) with no route.
+/// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
+/// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
+///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
+template <class Map>
+GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& start,
+                      const Index3& goal, bool edgeCheck = true,
+                      const Termination& stop = Termination(),
+                      double maxChecks = std::numeric_limits<double>::infinity()) {
+  static_assert(IsMap<Map>::value,
+                "iaco3d::findRoute: the map type needs isFree(Vec3), "
+                "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
+  const detail::Neighbourhood nb(lattice.geometry());
+  const detail::LengthPricing price{&nb, lattice.position(goal)};
+  return findRouteWith(lattice, map, start, goal, price, edgeCheck, stop, maxChecks);
 }
 
 /// Any-angle waypoints of a route (string pulling): from each anchor, the furthest later route

@@ -1,0 +1,150 @@
+// iaco3d — the global route on a current's objective (issue 21 item 3): the 26-connected A* of
+// search/route.hpp with each move priced by the vehicle's travel time (or energy) through the
+// field, so that the route is the exact time-optimal (energy-optimal) path on the 26-connected
+// lattice graph. Unlike a plane lattice's paths it may curve back against any axis (it rides a
+// vortex).
+//
+//   label: time — the arrival time [s after the field's origin] from depart_s; energy — the
+//          energy [J] spent from the start (steady fields only: RequestCost refuses the rest);
+//   edge:  the label at b when the straight move a -> b is taken at a's label (CostLabels, the
+//          refinement's labels): the field at the time the vehicle is there; a move the vehicle
+//          cannot hold (or that meets unknown current) is inf, i.e. skipped;
+//   heuristic: the straight distance to the goal times objectivePerMetreBound (see there: a
+//          lower bound of the objective per metre of any track, so it never overestimates and is
+//          consistent).
+//
+// Exact: A* with a consistent heuristic expands the goal with its least label whenever the
+// relaxation is non-decreasing in the label: always for sums (steady fields), and for arrival
+// times when edges are FIFO (leaving later never arrives earlier: docs/currents.md, the same
+// assumption as the plane lattice's arrival-time DP). Up to the integration's tolerance.
+//
+// Core header: standard library and Eigen only.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "iaco3d/core/termination.hpp"
+#include "iaco3d/planners/travel_cost.hpp"
+#include "iaco3d/refine/cost_refine.hpp"
+#include "iaco3d/search/route.hpp"
+
+namespace iaco3d {
+
+/// A lower bound of the objective per metre of track, anywhere and at any time in the field:
+///
+/// - time [s/m]: 1 / (V + C), V = speed_mps, C = the field's maxSpeed(). Holding the unit track
+///   direction d in current c the ground speed is s = c·d + sqrt(V² − |c|² + (c·d)²); since
+///   (c·d)² ≤ |c|² the root is at most V, and c·d ≤ |c| ≤ C, so s ≤ V + C at every point (also
+///   where unknown current is taken as zero, and outside a field whose outside is zero). A track
+///   of length ℓ takes ∫ dℓ / s ≥ ℓ / (V + C), and any track from p to the goal is at least
+///   |p − goal| long: the heuristic |p − goal| / (V + C) never overestimates. It is consistent:
+///   a move a -> b takes at least |a − b| / (V + C) ≥ (|a − g| − |b − g|) / (V + C) = h(a) − h(b)
+///   (triangle inequality).
+/// - energy [J/m]: at water speed u (one per segment, in [speed_min_mps, V]) the power is
+///   H + k u³ and the time at least ℓ / (u + C), so E ≥ ℓ · φ(u), φ(u) = (H + k u³) / (u + C).
+///   φ'(u) has the sign of 2k u³ + 3k C u² − H, increasing in u ≥ 0: φ falls, then rises, and its
+///   least value on [speed_min_mps, V] is at its root clamped to the interval (found by
+///   bisection). The same triangle argument makes it consistent.
+///
+/// Both are scaled by (1 − 2 · time_tolerance): the integrated edge times are within that
+/// tolerance of the exact ones, so the heuristic stays below the search's own edge values too.
+template <class Field>
+double objectivePerMetreBound(const TravelCost<Field>& cost) {
+  const VehicleOptions& v = cost.options();
+  const double C = cost.field().maxSpeed(), V = v.speed_mps;
+  const double slack = 1 - 2 * v.time_tolerance;
+  if (cost.objective() == Objective::kLength) return 1.0;
+  if (cost.objective() != Objective::kEnergy) return slack / (V + C);
+  const double H = v.hotel_power_w, k = v.drag_coefficient;
+  const auto phi = [&](double u) { return (H + k * u * u * u) / (u + C); };
+  const auto slope = [&](double u) { return 2 * k * u * u * u + 3 * k * C * u * u - H; };
+  double lo = v.speed_min_mps, hi = V, u = lo;
+  if (slope(lo) >= 0)
+    u = lo;
+  else if (slope(hi) <= 0)
+    u = hi;
+  else {
+    for (int i = 0; i < 200 && hi - lo > 1e-12 * V; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (slope(mid) < 0 ? lo : hi) = mid;
+    }
+    u = 0.5 * (lo + hi);
+  }
+  // φ is flat at its least value: the bisection's rounding is far inside the slack
+  return slack * std::min({phi(u), phi(lo), phi(hi)});
+}
+
+namespace detail {
+
+/// The route's pricing on a current's objective (see the top of this file).
+template <class Field>
+struct TravelPricing {
+  CostLabels<Field> labels;
+  Vec3 goal = Vec3::Zero();
+  double perMetre = 0;  ///< objectivePerMetreBound
+
+  double start() const { return labels.start(); }
+  double relax(const Vec3& a, const Vec3& b, int, double label) const {
+    return labels.relax(a, b, label);
+  }
+  double heuristic(const Vec3& p) const { return (p - goal).norm() * perMetre; }
+  double value(const std::vector<Vec3>&, double label) const { return label - labels.start(); }
+};
+
+}  // namespace detail
+
+/// The exact time-optimal (energy-optimal) 26-connected lattice path from `start` to `goal`
+/// through the field of `cost` (findRouteWith with the moves priced by the objective; see the
+/// top of this file): GlobalRoute::cost is its time [s] (energy [J]), length_m its length. The
+/// length objective is findRoute's search. kNoPath with the component diagnostic when no
+/// collision-free lattice path exists, also when none the vehicle can hold does (the message
+/// then names the current).
+/// @throw InvalidInput as findRoute.
+template <class Map, class Field>
+GlobalRoute findRouteOnCost(const Lattice& lattice, const Map& map, const Index3& start,
+                            const Index3& goal, const TravelCost<Field>& cost,
+                            bool edgeCheck = true, const Termination& stop = Termination(),
+                            double maxChecks = std::numeric_limits<double>::infinity()) {
+  if (cost.objective() == Objective::kLength)
+    return findRoute(lattice, map, start, goal, edgeCheck, stop, maxChecks);
+  const detail::TravelPricing<Field> price{detail::CostLabels<Field>(cost), lattice.position(goal),
+                                           objectivePerMetreBound(cost)};
+  GlobalRoute r = findRouteWith(lattice, map, start, goal, price, edgeCheck, stop, maxChecks);
+  if (r.status == Status::kNoPath)
+    r.message = "no 26-connected lattice path the vehicle can hold against the current (" +
+                std::string(toString(cost.objective())) + " objective), or " + r.message;
+  return r;
+}
+
+/// Any-angle waypoints of a route on a current's objective: string pulling (stringPull) where a
+/// straight segment from the anchor is taken only when it is free and reaches the later route
+/// point no later (no dearer) than the route does, the route's label at the anchor as its start.
+/// So the pulled path's label at every waypoint is at most the route's (by induction, under FIFO)
+/// and the route's curves that ride the current stay. Returns indices into `points`, first and
+/// last included.
+template <class Map, class Field>
+std::vector<int> stringPullOnCost(const Map& map, const std::vector<Vec3>& points,
+                                  const TravelCost<Field>& cost) {
+  std::vector<int> way;
+  if (points.empty()) return way;
+  const detail::CostLabels<Field> labels(cost);
+  const std::vector<double> route = labels.along(points);
+  int anchor = 0;
+  way.push_back(0);
+  const int last = int(points.size()) - 1;
+  while (anchor < last) {
+    int j = anchor + 1;  // route neighbours are joined by checked segments
+    const Vec3& a = points[std::size_t(anchor)];
+    while (j < last && map.isSegmentFree(a, points[std::size_t(j + 1)]) &&
+           labels.relax(a, points[std::size_t(j + 1)], route[std::size_t(anchor)]) <=
+               route[std::size_t(j + 1)])
+      ++j;
+    way.push_back(j);
+    anchor = j;
+  }
+  return way;
+}
+
+}  // namespace iaco3d
