@@ -175,5 +175,159 @@ TEST(RouteOnCost, TheHeuristicNeverOverestimates) {
   EXPECT_GT(objectivePerMetreBound(energy), least * (1 - 1e-6));
 }
 
+// --- the request: the better of the plane lattice and the route ----------------------------
+
+const test::BundledProblem& shelf() {
+  static const test::BundledProblem p("a_flat_shelf_21x21.asc");
+  return p;
+}
+
+/// A Rankine vortex 4 km south and west of the shelf's node (10, 14), counter-clockwise, R = 3 km,
+/// peak 1.2 m/s (the vehicle: 1.5 m/s), sampled every 500 m.
+std::shared_ptr<const GridCurrents> shelfVortex() {
+  const RankineVortex v{Vec3(293200, 5416800, 0), 3000, 1.2};
+  return std::make_shared<const GridCurrents>(sampleCurrents(
+      [v](const Vec3& q, double) { return v.velocity(Vec3(q.x(), q.y(), 0), 0); },
+      regularAxis(280000, 306000, 500), regularAxis(5404000, 5430000, 500), regularAxis(0, 0, 1),
+      CurrentsOutside::kError));
+}
+
+/// From 4 km north of the vortex's centre to 4 km east of it: against the current on the short
+/// way (it flows west there), with it the long way round (west, south, east, then north).
+PlanRequest aroundTheVortex(int runs = 1) {
+  const auto& p = shelf();
+  return PlanRequest{Endpoint::node(p.over(10, 14, 4)), Endpoint::node(p.over(14, 10, 4)), runs,
+                     shelfVortex()};
+}
+
+/// How far a path goes back against the plane lattice's main axis (its largest retreat) [m].
+double retreat(const PlanOutcome& o, const std::vector<Vec3>& path) {
+  const int a = int(o.graph.axis);
+  double ahead = -kInf, back = 0;
+  for (const Vec3& q : path) {
+    const double s = o.graph.sign * q[a];
+    ahead = std::max(ahead, s);
+    back = std::max(back, ahead - s);
+  }
+  return back;
+}
+
+/// The plane lattice's exact time optimum refined on the time, as the request refines a run.
+double latticeRefined(const PlanOutcome& o, const RequestOptions& opts, const GridCurrents& f) {
+  const TravelCost<GridCurrents> cost(f, opts.vehicle);
+  const std::vector<Vec3> joined = joinEnds(o.optimum.positions, o.start_join, o.goal_join);
+  const RefinedPath r = refineOnCost(shelf().map, joined, opts.refine, cost);
+  EXPECT_TRUE(r) << r.message;
+  return motionAlong(cost, r.positions).travel_time_s;
+}
+
+TEST(RouteOnCost, TheRouteRidesTheVortexAndTheRequestDeliversItOverThePlaneLattice) {
+  const PlanRequest req = aroundTheVortex();
+  RequestOptions opts;
+  opts.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome o = planRequest(shelf().map, shelf().lattice, req, opts);
+  ASSERT_EQ(o.status, RequestStatus::kSuccess) << o.message;
+  ASSERT_FALSE(o.route) << "the plane lattice joins the ends";
+  ASSERT_TRUE(o.currents && o.best());
+  const CurrentsOutcome& c = *o.currents;
+  const double lattice = latticeRefined(o, opts, *req.currents);
+  const double delivered = o.best()->motion->travel_time_s;
+  std::printf(
+      "around the vortex: plane lattice optimum %.1f s, refined %.1f s; route %.1f s (%lld "
+      "nodes expanded), refined %.1f s; delivered %.1f s (%s); shortest %.1f s\n",
+      c.optimum.travel_time_s, lattice, c.route_raw_value, c.route_expanded,
+      c.route.travel_time_s, delivered, c.planned_on.c_str(), c.shortest.travel_time_s);
+  EXPECT_EQ(c.planned_on, "route");
+  EXPECT_LT(delivered, 0.9 * lattice) << "the route beats the plane lattice's refined optimum";
+  EXPECT_LT(c.route_raw_value, c.optimum.travel_time_s) << "already unrefined";
+  EXPECT_DOUBLE_EQ(delivered, c.route.travel_time_s);
+  // the route goes back against the main axis (riding the vortex), which no plane path can
+  EXPECT_GT(retreat(o, *o.deliveredPath(*o.best())), 1000.0);
+  EXPECT_LT(retreat(o, o.optimum.positions), 1e-6);
+  EXPECT_TRUE(test::validDelivered(shelf().map, *o.deliveredPath(*o.best())));
+  EXPECT_EQ(o.best()->motion->eta_s.size(), o.deliveredPath(*o.best())->size());
+}
+
+TEST(RouteOnCost, SeededColoniesDeliverTheBetterOfTheirPathsAndTheRoute) {
+  const PlanRequest req = aroundTheVortex(3);
+  RequestOptions opts;
+  opts.planner.colony.seed = 5;
+  const PlanOutcome o = planRequest(shelf().map, shelf().lattice, req, opts);
+  ASSERT_EQ(o.status, RequestStatus::kSuccess) << o.message;
+  ASSERT_EQ(o.runs.size(), 3u);
+  const CurrentsOutcome& c = *o.currents;
+  EXPECT_EQ(c.planned_on, "route");
+  for (const RunOutcome& r : o.runs) {
+    ASSERT_TRUE(r.motion);
+    EXPECT_LE(r.motion->travel_time_s, c.route.travel_time_s) << "seed " << r.raw.seed;
+    // each run's delivered path is never slower than its own lattice path
+    EXPECT_LE(r.motion->travel_time_s,
+              motionAlong(TravelCost<GridCurrents>(*req.currents, opts.vehicle),
+                          joinEnds(r.raw.positions, o.start_join, o.goal_join))
+                  .travel_time_s);
+  }
+  // with a current that does not favour going round, the plane lattice's paths stay
+  PlanRequest plain = req;
+  plain.currents = std::make_shared<const GridCurrents>(sampleCurrents(
+      [](const Vec3&, double) { return Vec3(0.3, -0.3, 0); }, regularAxis(280000, 306000, 2000),
+      regularAxis(5404000, 5430000, 2000), regularAxis(0, 0, 1), CurrentsOutside::kError));
+  const PlanOutcome q = planRequest(shelf().map, shelf().lattice, plain, opts);
+  ASSERT_EQ(q.status, RequestStatus::kSuccess) << q.message;
+  EXPECT_EQ(q.currents->planned_on, "lattice");
+  EXPECT_TRUE(q.currents->route.feasible) << q.currents->route_message;
+  for (const RunOutcome& r : q.runs) EXPECT_LE(r.motion->value, q.currents->route.value);
+}
+
+TEST(RouteOnCost, AlongTheRouteTheOptimumIsTheObjectives) {
+  // one vertical column: no plane lattice joins the ends, the route does (issue 9)
+  const auto& p = shelf();
+  PlanRequest req{Endpoint::node(p.over(10, 14, 1)), Endpoint::node(p.over(10, 14, 8)), 1,
+                  shelfVortex()};
+  RequestOptions opts;
+  opts.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome o = planRequest(p.map, p.lattice, req, opts);
+  ASSERT_EQ(o.status, RequestStatus::kSuccess) << o.message;
+  ASSERT_TRUE(o.route && o.currents);
+  const CurrentsOutcome& c = *o.currents;
+  EXPECT_EQ(c.planned_on, "route");
+  ASSERT_TRUE(c.optimum.feasible && c.shortest.feasible);
+  EXPECT_NEAR(c.optimum.travel_time_s, o.route->route.cost, 1e-6 * o.route->route.cost);
+  EXPECT_LE(c.optimum.travel_time_s, c.shortest.travel_time_s);
+  EXPECT_LE(o.best()->motion->travel_time_s, c.optimum.travel_time_s);
+  EXPECT_TRUE(o.route->shortest);
+  EXPECT_NEAR(o.route->shortest.length_m, o.route->shortest.cost, 1e-9);
+}
+
+TEST(RouteOnCost, WithoutAFieldTheRouteIsTheOneByLength) {
+  // the length pricing is findRoute's: the brute force by length gives its length, and a route
+  // on the length objective through a current is the same path
+  const BoxWater map{Vec3(350, 250, -100), Vec3(450, 650, 1000)};
+  const Lattice lat = Lattice::fromMap(map, grid(11, 9, 3));
+  const Index3 s(0, 4, 1), g(10, 4, 1);
+  const GlobalRoute byLength = findRoute(lat, map, s, g);
+  ASSERT_TRUE(byLength);
+  const RankineVortex vortex{Vec3(500, 450, 0), 150, 0.8};
+  const GlobalRoute onLength = findRouteOnCost(
+      lat, map, s, g, TravelCost<RankineVortex>(vortex, vehicle(1.0, Objective::kLength)));
+  EXPECT_EQ(onLength.positions, byLength.positions);
+  EXPECT_EQ(byLength.length_m, byLength.cost);
+  double brute = kInf;  // Dijkstra by length: a still-water vehicle at 1 m/s takes metres seconds
+  const UniformCurrent still{Vec3::Zero()};
+  brute = bruteForce(lat, map, s, g, TravelCost<UniformCurrent>(still, vehicle(1.0)));
+  EXPECT_NEAR(byLength.length_m, brute, 1e-9 * brute);
+  // and a request without a field reports no currents and plans by length along the route
+  PlanRequest req{Endpoint::node(shelf().over(10, 14, 1)), Endpoint::node(shelf().over(10, 14, 8)),
+                  1, nullptr};
+  RequestOptions opts;
+  opts.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome o = planRequest(shelf().map, shelf().lattice, req, opts);
+  ASSERT_EQ(o.status, RequestStatus::kSuccess) << o.message;
+  EXPECT_FALSE(o.currents);
+  ASSERT_TRUE(o.route);
+  EXPECT_FALSE(o.route->shortest);
+  EXPECT_EQ(o.route->route.positions,
+            findRoute(shelf().lattice, shelf().map, o.start, o.goal).positions);
+}
+
 }  // namespace
 }  // namespace iaco3d

@@ -404,6 +404,7 @@ class RouteRuns {
  public:
   explicit RouteRuns(const RoutePlan<Map>& route) : route_(route) {}
   PlanResult optimum(const Termination& until) const {
+    if (route_.onCost()) return asPlanResult(route_.route());  // issue 21: exact on the objective
     PlannerOptions dp;
     dp.algorithm = Algorithm::kOptimal;
     return asPlanResult(route_.run(dp, until));
@@ -424,14 +425,10 @@ class RouteRuns {
   const RoutePlan<Map>& route_;
 };
 
-/// Stage 4: the refinement of run r's path.
+/// The refinement of one run's lattice path (refineRun; issue 21: the route on the objective).
 template <class Map>
-void refineRun(const Map& map, const RequestOptions& options, const RequestCost& cost,
-               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
-               PlanOutcome& o) {
-  RunOutcome& run = o.runs[r];
-  if (!run.raw) return;
-  if (r == 0) report(Progress{Stage::kRefine, 0, runs});
+void refineRunPath(const Map& map, const RequestOptions& options, const RequestCost& cost,
+                   const Termination& until, const PlanOutcome& o, RunOutcome& run) {
   // issue 23: the requested ends are the refinement's fixed first and last points.
   const std::vector<Vec3> joined = joinEnds(run.raw.positions, o.start_join, o.goal_join);
   run.refined = cost.onObjective()  // issue 21: the refinement minimises the objective
@@ -447,6 +444,72 @@ void refineRun(const Map& map, const RequestOptions& options, const RequestCost&
       run.refined.length_m = kInf;
       run.refined.message += "; not delivered: " + why;
     }
+}
+
+/// Stage 4: the refinement of run r's path.
+template <class Map>
+void refineRun(const Map& map, const RequestOptions& options, const RequestCost& cost,
+               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
+               PlanOutcome& o) {
+  RunOutcome& run = o.runs[r];
+  if (!run.raw) return;
+  if (r == 0) report(Progress{Stage::kRefine, 0, runs});
+  refineRunPath(map, options, cost, until, o, run);
+}
+
+/// Issue 21 item 3, the better of the two: the 26-connected route on the objective (`route`,
+/// exact on that graph) is refined on the objective as a run's path is; every run whose
+/// delivered path is slower (dearer) delivers the route's instead, and currents.planned_on says
+/// "route". The runs are compared by their delivered paths, so the choice does not depend on the
+/// thread count either.
+template <class Map>
+void offerCostRoute(const Map& map, const RequestOptions& options, const RequestCost& cost,
+                    const GlobalRoute& route, const Termination& until, PlanOutcome& o) {
+  CurrentsOutcome& c = *o.currents;
+  c.route_expanded = route.expanded;
+  c.route_raw_value = route.cost;
+  if (!route) {
+    c.route_message = route.message;
+    return;
+  }
+  RunOutcome candidate{asPlanResult(route), {}, nullptr, -1};
+  if (!until()) refineRunPath(map, options, cost, until, o, candidate);
+  if (!candidate.refined) {
+    c.route_message = "the route was not refined: " + candidate.refined.message;
+    return;
+  }
+  c.route = motionAlong(cost.travel(), candidate.refined.positions);
+  if (!c.route.feasible) return;
+  bool replaced = false;
+  for (RunOutcome& r : o.runs) {
+    const std::vector<Vec3>* p = o.deliveredPath(r);
+    if (p && !(c.route.value < motionAlong(cost.travel(), *p).value)) continue;
+    r.refined = candidate.refined, r.corridor = -1, replaced = true;
+  }
+  if (!replaced) return;
+  c.planned_on = "route";
+  if (o.status == RequestStatus::kNoPath || o.status == RequestStatus::kLimitsUnmet)
+    o.status = RequestStatus::kSuccess, o.message.clear();
+}
+
+/// Issue 21 item 3: beside the plane lattice's runs, the route on the objective
+/// (findRouteOnCost on the request's lattice, polled by `until`), offered as the other candidate.
+template <class Map>
+void planRouteOnCost(const Map& map, const Lattice& lattice, const RequestOptions& options,
+                     const RequestCost& cost, const Termination& until, PlanOutcome& o) {
+  if (until()) {
+    o.currents->route_message = "the time limit ran out before the route on the objective";
+    return;
+  }
+  GlobalRoute route;
+  try {
+    route = findRouteOnCost(lattice, map, o.start, o.goal, cost.travel(), o.search.edge_check,
+                            until, o.search.max_edge_checks);
+  } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
+    o.currents->route_message = e.what();
+    return;
+  }
+  offerCostRoute(map, options, cost, route, until, o);
 }
 
 /// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of the
@@ -564,6 +627,25 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
         "the time limit " + str(po.time_limit_s) + " s ran out: this is the best path so far";
 }
 
+/// Issue 21: along a route on the objective, its exact optimum and the shortest route through
+/// the current, and (colonies: the runs planned the legs) the route itself offered.
+template <class Map>
+void finishRouteOnCost(const Map& map, const RequestOptions& options, const RequestCost& cost,
+                       const RouteSummary& route, const Termination& until, PlanOutcome& o) {
+  o.currents = cost.outcome();
+  CurrentsOutcome& c = *o.currents;
+  if (o.optimum) c.optimum = motionAlong(cost.travel(), o.optimum.positions);
+  if (route.shortest) c.shortest = motionAlong(cost.travel(), route.shortest.positions);
+  if (!plannerEntry(options.planner.algorithm).exact) {
+    offerCostRoute(map, options, cost, route.route, until, o);
+  } else {
+    c.route_expanded = route.route.expanded;
+    c.route_raw_value = route.route.cost;
+    if (const RunOutcome* b = o.best()) c.route = motionAlong(cost.travel(), *o.deliveredPath(*b));
+  }
+  c.planned_on = "route";  // no plane lattice joins the ends
+}
+
 /// Plans the request along the global route (issue 9): lays out the route and its legs
 /// (o.route), then stages 3–4 on them; or kNoPath with the route's diagnostic.
 template <class Map>
@@ -573,8 +655,9 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
   PlannerOptions po = options.planner;
   po.search = o.search;  // the pitch window applied
   std::optional<RoutePlan<Map>> built;
-  try {
-    built.emplace(map, lattice, o.start, o.goal, po, search);
+  try {  // issue 21: through a current the route is on the objective
+    built.emplace(map, lattice, o.start, o.goal, po, search,
+                  cost.hasField() ? &cost.travel() : nullptr);
   } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
     o.status = RequestStatus::kInvalidRequest, o.message = e.what();
     return;
@@ -589,6 +672,7 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
     return;
   }
   runStages(map, RouteRuns<Map>(*built), options, cost, search, until, requestRuns, report, o);
+  if (built->onCost()) finishRouteOnCost(map, options, cost, built->summary(), until, o);
 }
 
 /// Stage 2 on the plane lattice, then stages 3–4 (runStages): the search graph between the
@@ -625,6 +709,7 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
   runStages(
       map, LatticeRuns<Map>(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr),
       options, cost, search, until, requestRuns, report, o);
+  if (cost.onObjective()) planRouteOnCost(map, lattice, options, cost, until, o);  // issue 21
 }
 
 /// Issue 21: through a current, every delivered path's motion (travel time, energy, per point),
@@ -632,18 +717,12 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
 /// when no path the vehicle can hold was found. Still water: nothing changes.
 inline void finishCurrents(const RequestCost& cost, PlanOutcome& o) {
   if (!cost.hasField()) return;
-  if (!o.currents) {
-    o.currents = cost.outcome();
-    if (o.route && cost.onObjective())
-      o.currents->message =
-          "planned along the global route: its exact optimum is by length there (the route on "
-          "the objective is not built yet)";
-  }
+  if (!o.currents) o.currents = cost.outcome();
   CurrentsOutcome& c = *o.currents;
   if (!cost.onObjective())
     c.message =
         "objective = length: planned by length, the travel times through the current beside";
-  if (c.shortest.eta_s.empty() && o.optimum && (o.route || !cost.onObjective()))
+  if (c.shortest.eta_s.empty() && o.optimum && !cost.onObjective())
     c.shortest = motionAlong(cost.travel(), o.optimum.positions);
   for (RunOutcome& r : o.runs)
     if (const std::vector<Vec3>* p = o.deliveredPath(r))

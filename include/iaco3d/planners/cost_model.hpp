@@ -122,6 +122,17 @@ struct CurrentsOutcome {
   long long infeasible_edges = 0;  ///< lattice edges the vehicle cannot hold (the optimum's sweep)
   bool unholdable = false;         ///< the vehicle can hold no lattice path (the optimum's kNoPath)
   std::string message;
+  /// Issue 21 item 3: where the delivered paths come from: "lattice" (the plane lattice's runs)
+  /// or "route" (the 26-connected route on the objective, refined: when it beats the plane
+  /// lattice's runs, or when no plane lattice joins the ends).
+  std::string planned_on = "lattice";
+  /// The 26-connected route on the objective (planners/cost_route.hpp), refined on it, through
+  /// the current: the request's other candidate (not feasible when it was not planned or failed;
+  /// `route_message` says why). route_raw_value: the A* route's own value (s or J).
+  PathMotion route;
+  double route_raw_value = kInf;
+  long long route_expanded = 0;  ///< nodes the route search expanded
+  std::string route_message;
 };
 
 /// The cost a request plans on. Without a field: length, every stage as without currents.

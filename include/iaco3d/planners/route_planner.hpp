@@ -11,9 +11,15 @@
 //      the chosen planner (IACO / ACO / DP); the legs' paths are chained at the junctions.
 //
 // Exact: the A* route (shortest on the 26-connected lattice graph) and each leg's DP (shortest
-// on its leg lattice between its junctions). Heuristic: where the junctions are (string pulling
-// and the greedy merge), so the sum of the legs' optima is the exact optimum over the chained
-// legs, not over every possible chain.
+// on its leg lattice between its junctions).
+//
+// Through a current, on the time or energy objective (issue 21; the RoutePlan's TravelCost): the
+// A* route is the objective's (planners/cost_route.hpp: exact time- or energy-optimal on the
+// 26-connected graph, and the request's exact optimum there), the string pulling keeps a straight
+// segment only where it is no slower than the route (stringPullOnCost), and the shortest route by
+// length is found beside it (the "time saved" reference); the legs' DPs stay by length. Heuristic:
+// where the junctions are (string pulling and the greedy merge), so the sum of the legs' optima is
+// the exact optimum over the chained legs, not over every possible chain.
 #pragma once
 
 #include <chrono>
@@ -22,6 +28,7 @@
 #include <vector>
 
 #include "iaco3d/core/termination.hpp"
+#include "iaco3d/planners/cost_route.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/search/leg_lattice.hpp"
@@ -66,6 +73,9 @@ struct RouteSummary {
   std::vector<RouteLeg> legs;
   double optimum_length_m = std::numeric_limits<double>::infinity();
   double build_time_s = 0;  ///< route search + leg lattices and graphs [s]
+  /// Issue 21: with the route on a current's objective (`route` is then the time- or
+  /// energy-optimal one), the shortest route by length; empty otherwise.
+  GlobalRoute shortest;
 };
 
 namespace detail {
@@ -172,19 +182,32 @@ class RoutePlan {
   /// Finds the route and lays out its legs. Status kNoPath with the component diagnostic when no
   /// collision-free lattice path exists; kTimedOut / kCancelled when `stop` fires first (before
   /// the route: no path; during the legs: the remaining pieces stay straight).
+  /// `travel` (issue 21, may be null; it must outlive the plan): the current and vehicle whose
+  /// objective the route is found on (time or energy; length or null: by length).
   /// @throw InvalidInput for infeasible or out-of-lattice endpoints, start == goal, or invalid
   ///        options.
   RoutePlan(const Map& map, const Lattice& lattice, const Index3& start, const Index3& goal,
-            const PlannerOptions& opts, const Termination& stop = Termination())
-      : map_(&map), edgeCheck_(opts.search.edge_check) {
+            const PlannerOptions& opts, const Termination& stop = Termination(),
+            const TravelCost<GridCurrents>* travel = nullptr)
+      : map_(&map),
+        edgeCheck_(opts.search.edge_check),
+        travel_(travel && travel->objective() != Objective::kLength ? travel : nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     PlannerOptions po = opts;
     po.validate();
     if ((start == goal).all())
       throw InvalidInput("start and goal are the same lattice node " + detail::str(start) +
                          ": there is nothing to plan");
-    route_ =
-        findRoute(lattice, map, start, goal, po.search.edge_check, stop, po.search.max_edge_checks);
+    if (travel_) {  // issue 21: on the objective, and the shortest beside it
+      route_ = findRouteOnCost(lattice, map, start, goal, *travel_, po.search.edge_check, stop,
+                               po.search.max_edge_checks);
+      if (route_)
+        shortest_ = findRoute(lattice, map, start, goal, po.search.edge_check, stop,
+                              po.search.max_edge_checks);
+    } else {
+      route_ = findRoute(lattice, map, start, goal, po.search.edge_check, stop,
+                         po.search.max_edge_checks);
+    }
     status_ = route_.status;
     message_ = route_.message;
     if (route_) layOutLegs(lattice, po.search, stop);
@@ -196,13 +219,15 @@ class RoutePlan {
   Status status() const { return status_; }
   const std::string& message() const { return message_; }
   const GlobalRoute& route() const { return route_; }
+  /// Issue 21: true when the route is on a current's time or energy objective.
+  bool onCost() const { return travel_ != nullptr; }
   /// The exact optimum over the chained legs: Σ of each leg's DP optimum [m].
   double optimumLength() const { return optimum_; }
   std::size_t legCount() const { return legs_.size(); }
   /// Seconds spent on the route and the legs' lattices and graphs.
   double buildTime() const { return time_s_; }
   /// The route, the legs as laid out and the chained optimum.
-  RouteSummary summary() const { return {route_, legs(), optimum_, time_s_}; }
+  RouteSummary summary() const { return {route_, legs(), optimum_, time_s_, shortest_}; }
   /// The legs as laid out (junctions, lattice shapes, exact optima; no planner run yet).
   std::vector<RouteLeg> legs() const {
     std::vector<RouteLeg> out;
@@ -241,7 +266,8 @@ class RoutePlan {
   /// Greedy merge: extend each leg while one plane lattice still joins its ends.
   void layOutLegs(const Lattice& lattice, const SearchOptions& search, const Termination& stop) {
     const std::vector<Vec3>& pts = route_.positions;
-    const std::vector<int> way = stringPull(*map_, pts);
+    const std::vector<int> way =
+        travel_ ? stringPullOnCost(*map_, pts, *travel_) : stringPull(*map_, pts);
     optimum_ = 0;
     for (std::size_t i = 0; i + 1 < way.size();) {
       std::unique_ptr<detail::LegPlan> best;
@@ -297,7 +323,8 @@ class RoutePlan {
 
   const Map* map_;
   bool edgeCheck_ = true;
-  GlobalRoute route_;
+  const TravelCost<GridCurrents>* travel_ = nullptr;
+  GlobalRoute route_, shortest_;
   Status status_ = Status::kNoPath;
   std::string message_;
   std::vector<Slot> legs_;
@@ -316,6 +343,19 @@ inline PlanResult asPlanResult(const RouteResult& r) {
   p.time_s = r.time_s;
   for (const RouteLeg& leg : r.legs) p.iterations += leg.iterations;
   p.history = {r.length_m};
+  return p;
+}
+
+/// The A* route itself as a PlanResult (positions only): the exact optimum on the 26-connected
+/// graph (by length, or on a current's objective).
+inline PlanResult asPlanResult(const GlobalRoute& route) {
+  PlanResult p;
+  p.status = route.status;
+  p.message = route.message;
+  p.positions = route.positions;
+  p.length_m = route.length_m;
+  p.time_s = route.time_s;
+  p.history = {route.length_m};
   return p;
 }
 
