@@ -129,6 +129,17 @@ inline void reportCurrents(const CurrentsCli& c, const PlanOutcome& o,
                 shortest.energy_j);
   else if (!shortest.eta_s.empty() || o.optimum)
     std::printf("the shortest lattice path cannot be held\n");
+  // issue 21 item 3: the 26-connected route on the objective, and which the runs deliver
+  cur["planned_on"] = co.planned_on;
+  cur["route_value"] = detail::finiteOrNull(co.route_raw_value);
+  cur["route_travel_time_s"] =
+      co.route.feasible ? detail::finiteOrNull(co.route.travel_time_s) : Json(nullptr);
+  cur["route_expanded"] = co.route_expanded;
+  if (!co.route_message.empty()) cur["route_message"] = co.route_message;
+  if (co.route.feasible)
+    std::printf("  the 26-connected route on the %s, refined: %.1f s, %.0f J; delivered: %s\n",
+                toString(co.objective), co.route.travel_time_s, co.route.energy_j,
+                co.planned_on.c_str());
   if (best.feasible && shortest.feasible)
     std::printf("  time saved by the optimum: %.1f s (%.1f %%)\n",
                 shortest.travel_time_s - best.travel_time_s,
