@@ -186,10 +186,10 @@ const test::BundledProblem& shelf() {
 /// peak 1.2 m/s (the vehicle: 1.5 m/s), sampled every 500 m.
 std::shared_ptr<const GridCurrents> shelfVortex() {
   const RankineVortex v{Vec3(293200, 5416800, 0), 3000, 1.2};
-  return std::make_shared<const GridCurrents>(sampleCurrents(
-      [v](const Vec3& q, double) { return v.velocity(Vec3(q.x(), q.y(), 0), 0); },
-      regularAxis(280000, 306000, 500), regularAxis(5404000, 5430000, 500), regularAxis(0, 0, 1),
-      CurrentsOutside::kError));
+  return std::make_shared<const GridCurrents>(
+      sampleCurrents([v](const Vec3& q, double) { return v.velocity(Vec3(q.x(), q.y(), 0), 0); },
+                     regularAxis(280000, 306000, 500), regularAxis(5404000, 5430000, 500),
+                     regularAxis(0, 0, 1), CurrentsOutside::kError));
 }
 
 /// From 4 km north of the vortex's centre to 4 km east of it: against the current on the short
@@ -235,8 +235,8 @@ TEST(RouteOnCost, TheRouteRidesTheVortexAndTheRequestDeliversItOverThePlaneLatti
   std::printf(
       "around the vortex: plane lattice optimum %.1f s, refined %.1f s; route %.1f s (%lld "
       "nodes expanded), refined %.1f s; delivered %.1f s (%s); shortest %.1f s\n",
-      c.optimum.travel_time_s, lattice, c.route_raw_value, c.route_expanded,
-      c.route.travel_time_s, delivered, c.planned_on.c_str(), c.shortest.travel_time_s);
+      c.optimum.travel_time_s, lattice, c.route_raw_value, c.route_expanded, c.route.travel_time_s,
+      delivered, c.planned_on.c_str(), c.shortest.travel_time_s);
   EXPECT_EQ(c.planned_on, "route");
   EXPECT_LT(delivered, 0.9 * lattice) << "the route beats the plane lattice's refined optimum";
   EXPECT_LT(c.route_raw_value, c.optimum.travel_time_s) << "already unrefined";
@@ -296,6 +296,26 @@ TEST(RouteOnCost, AlongTheRouteTheOptimumIsTheObjectives) {
   EXPECT_LE(o.best()->motion->travel_time_s, c.optimum.travel_time_s);
   EXPECT_TRUE(o.route->shortest);
   EXPECT_NEAR(o.route->shortest.length_m, o.route->shortest.cost, 1e-9);
+}
+
+TEST(RouteOnCost, NoHoldableRouteIsNoPathNamingTheCurrent) {
+  // a 2 m/s current everywhere against a 1.5 m/s vehicle: no move but with the current can be
+  // held, and the column's vertical moves cannot (the cross current beats the vehicle)
+  const auto& p = shelf();
+  PlanRequest req{Endpoint::node(p.over(10, 14, 1)), Endpoint::node(p.over(10, 14, 8)), 1, nullptr};
+  req.currents = std::make_shared<const GridCurrents>(sampleCurrents(
+      [](const Vec3&, double) { return Vec3(2.0, 0, 0); }, regularAxis(280000, 306000, 2000),
+      regularAxis(5404000, 5430000, 2000), regularAxis(0, 0, 1), CurrentsOutside::kError));
+  RequestOptions opts;
+  opts.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome o = planRequest(p.map, p.lattice, req, opts);
+  std::printf("%s\n", o.message.c_str());
+  EXPECT_EQ(o.status, RequestStatus::kNoPath);
+  EXPECT_NE(o.message.find("against the current"), std::string::npos) << o.message;
+  EXPECT_NE(o.message.find("a collision-free route of"), std::string::npos) << o.message;
+  // in still water the same column is planned
+  req.currents = nullptr;
+  EXPECT_EQ(planRequest(p.map, p.lattice, req, opts).status, RequestStatus::kSuccess);
 }
 
 TEST(RouteOnCost, WithoutAFieldTheRouteIsTheOneByLength) {

@@ -474,8 +474,8 @@ void offerCostRoute(const Map& map, const RequestOptions& options, const Request
   }
   RunOutcome candidate{asPlanResult(route), {}, nullptr, -1};
   if (!until()) refineRunPath(map, options, cost, until, o, candidate);
-  if (!candidate.refined) {
-    c.route_message = "the route was not refined: " + candidate.refined.message;
+  if (!candidate.refined || candidate.refined.status != Status::kSuccess) {
+    c.route_message = "the route's refinement did not finish: " + candidate.refined.message;
     return;
   }
   c.route = motionAlong(cost.travel(), candidate.refined.positions);

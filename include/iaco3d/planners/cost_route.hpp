@@ -99,8 +99,8 @@ struct TravelPricing {
 /// through the field of `cost` (findRouteWith with the moves priced by the objective; see the
 /// top of this file): GlobalRoute::cost is its time [s] (energy [J]), length_m its length. The
 /// length objective is findRoute's search. kNoPath with the component diagnostic when no
-/// collision-free lattice path exists, also when none the vehicle can hold does (the message
-/// then names the current).
+/// collision-free lattice path exists; kNoPath naming the current when collision-free ones do but
+/// none the vehicle can hold (a second search, by length, tells the two apart).
 /// @throw InvalidInput as findRoute.
 template <class Map, class Field>
 GlobalRoute findRouteOnCost(const Lattice& lattice, const Map& map, const Index3& start,
@@ -112,9 +112,16 @@ GlobalRoute findRouteOnCost(const Lattice& lattice, const Map& map, const Index3
   const detail::TravelPricing<Field> price{detail::CostLabels<Field>(cost), lattice.position(goal),
                                            objectivePerMetreBound(cost)};
   GlobalRoute r = findRouteWith(lattice, map, start, goal, price, edgeCheck, stop, maxChecks);
-  if (r.status == Status::kNoPath)
-    r.message = "no 26-connected lattice path the vehicle can hold against the current (" +
-                std::string(toString(cost.objective())) + " objective), or " + r.message;
+  if (r.status != Status::kNoPath) return r;
+  // why: the obstacles (no collision-free route either: its diagnostic), or the current
+  GlobalRoute free = findRoute(lattice, map, start, goal, edgeCheck, stop, maxChecks);
+  if (!free) return free;
+  r.message = "no 26-connected lattice path the vehicle can hold against the current (" +
+              std::string(toString(cost.objective())) + " objective): a collision-free route of " +
+              detail::str(free.length_m) +
+              " m exists, but every way meets a current the vehicle cannot hold (or unknown "
+              "current); the vehicle's reach holds " +
+              detail::str(r.component) + " nodes";
   return r;
 }
 
