@@ -24,12 +24,13 @@
 
 namespace iaco3d::route_fixtures {
 
-/// Shortest 26-connected path [m] between two lattice nodes, by textbook Dijkstra (linear scan
-/// for the next node): feasible nodes, and with `edgeCheck` segments the map's isSegmentFree
-/// accepts. inf when none exists. O(N²): small lattices only.
-template <class Map>
-double bruteForceShortest(const Lattice& l, const Map& map, const Index3& s, const Index3& g,
-                          bool edgeCheck = true) {
+/// The least label at `g` from `s` over the 26-connected lattice graph, by textbook Dijkstra
+/// (linear scan for the next node): feasible nodes, and with `edgeCheck` segments the map's
+/// isSegmentFree accepts; the label at s is `start`, an edge relaxes label -> relax(pa, pb, label)
+/// (inf: refused). inf when none reaches g. O(N²): small lattices only.
+template <class Map, class Relax>
+double bruteForceLabel(const Lattice& l, const Map& map, const Index3& s, const Index3& g,
+                       double start, const Relax& relax, bool edgeCheck = true) {
   const Index3 shape = l.shape();
   const int N = shape[0] * shape[1] * shape[2];
   const auto id = [&](const Index3& n) { return n[0] + shape[0] * (n[1] + shape[1] * n[2]); };
@@ -39,7 +40,7 @@ double bruteForceShortest(const Lattice& l, const Map& map, const Index3& s, con
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> d(std::size_t(N), inf);
   std::vector<char> done(std::size_t(N), 0);
-  d[std::size_t(id(s))] = 0;
+  d[std::size_t(id(s))] = start;
   for (;;) {
     int u = -1;
     for (int i = 0; i < N; ++i)
@@ -57,10 +58,19 @@ double bruteForceShortest(const Lattice& l, const Map& map, const Index3& s, con
           if (b.isApprox(a) || !l.feasible(b) || done[std::size_t(id(b))]) continue;
           const Vec3 pa = l.position(a), pb = l.position(b);
           if (edgeCheck && !map.isSegmentFree(pa, pb)) continue;
-          d[std::size_t(id(b))] =
-              std::min(d[std::size_t(id(b))], d[std::size_t(u)] + (pb - pa).norm());
+          d[std::size_t(id(b))] = std::min(d[std::size_t(id(b))], relax(pa, pb, d[std::size_t(u)]));
         }
   }
+}
+
+/// Shortest 26-connected path [m] between two lattice nodes (bruteForceLabel by length).
+template <class Map>
+double bruteForceShortest(const Lattice& l, const Map& map, const Index3& s, const Index3& g,
+                          bool edgeCheck = true) {
+  return bruteForceLabel(
+      l, map, s, g, 0.0,
+      [](const Vec3& pa, const Vec3& pb, double label) { return label + (pb - pa).norm(); },
+      edgeCheck);
 }
 
 // --- bathymetry grids ------------------------------------------------------------------------

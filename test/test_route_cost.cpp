@@ -14,6 +14,7 @@
 #include "iaco3d/iaco3d.hpp"
 #include "iaco3d/planners/cost_model.hpp"
 #include "iaco3d/planners/cost_route.hpp"
+#include "route_fixtures.hpp"
 
 namespace iaco3d {
 namespace {
@@ -41,44 +42,16 @@ LatticeGeometry grid(int nx, int ny, int nz, double h = 100, double dz = 20) {
   return g;
 }
 
-/// The least label at `goal` from `start` by brute force: Dijkstra with an O(n) scan for the
-/// least open node, every feasible 26-neighbour whose segment is free relaxed with the same
-/// labels (CostLabels) the route search prices its moves by.
+/// The least value at `goal` from `start` by brute force (route_fixtures' O(N²) Dijkstra, no
+/// heap, no heuristic), every edge relaxed with the same labels (CostLabels) the route search
+/// prices its moves by.
 template <class Map, class Field>
 double bruteForce(const Lattice& lat, const Map& map, const Index3& start, const Index3& goal,
                   const TravelCost<Field>& cost) {
   const detail::CostLabels<Field> labels(cost);
-  const Index3 shape = lat.shape();
-  const auto id = [&](const Index3& n) { return n[0] + shape[0] * (n[1] + shape[1] * n[2]); };
-  const int size = shape.prod();
-  std::vector<double> label(std::size_t(size), kInf);
-  std::vector<char> done(std::size_t(size), 0);
-  std::vector<Index3> node(static_cast<std::size_t>(size));
-  for (int k = 0; k < shape[2]; ++k)
-    for (int j = 0; j < shape[1]; ++j)
-      for (int i = 0; i < shape[0]; ++i) node[std::size_t(id(Index3(i, j, k)))] = Index3(i, j, k);
-  label[std::size_t(id(start))] = labels.start();
-  for (;;) {
-    int best = -1;
-    for (int n = 0; n < size; ++n)
-      if (!done[std::size_t(n)] && label[std::size_t(n)] < kInf &&
-          (best < 0 || label[std::size_t(n)] < label[std::size_t(best)]))
-        best = n;
-    if (best < 0) return kInf;
-    if (best == id(goal)) return label[std::size_t(best)] - labels.start();
-    done[std::size_t(best)] = 1;
-    const Index3 a = node[std::size_t(best)];
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const Index3 b = a + Index3(di, dj, dk);
-          if ((b == a).all() || !lat.contains(b) || !lat.feasible(b)) continue;
-          const Vec3 pa = lat.position(a), pb = lat.position(b);
-          if (!map.isSegmentFree(pa, pb)) continue;
-          const double l = labels.relax(pa, pb, label[std::size_t(best)]);
-          if (l < label[std::size_t(id(b))]) label[std::size_t(id(b))] = l;
-        }
-  }
+  const auto relax = [&](const Vec3& a, const Vec3& b, double l) { return labels.relax(a, b, l); };
+  return route_fixtures::bruteForceLabel(lat, map, start, goal, labels.start(), relax) -
+         labels.start();
 }
 
 VehicleOptions vehicle(double speed, Objective objective = Objective::kAuto) {

@@ -332,32 +332,30 @@ class RoutePlan {
   double time_s_ = 0;
 };
 
-/// A route run as a PlanResult (what the request pipeline and the front ends carry): the chained
-/// positions, no lattice indices (see PlanResult::operator bool), the colony iterations summed.
-inline PlanResult asPlanResult(const RouteResult& r) {
+/// A route's path as a PlanResult (what the request pipeline and the front ends carry):
+/// positions, no lattice indices (see PlanResult::operator bool). `R`: RouteResult or GlobalRoute.
+template <class R>
+PlanResult positionsAsPlanResult(const R& r) {
   PlanResult p;
   p.status = r.status;
   p.message = r.message;
   p.positions = r.positions;
   p.length_m = r.length_m;
   p.time_s = r.time_s;
-  for (const RouteLeg& leg : r.legs) p.iterations += leg.iterations;
   p.history = {r.length_m};
+  return p;
+}
+
+/// A route run as a PlanResult: the chained positions, the colony iterations summed.
+inline PlanResult asPlanResult(const RouteResult& r) {
+  PlanResult p = positionsAsPlanResult(r);
+  for (const RouteLeg& leg : r.legs) p.iterations += leg.iterations;
   return p;
 }
 
 /// The A* route itself as a PlanResult (positions only): the exact optimum on the 26-connected
 /// graph (by length, or on a current's objective).
-inline PlanResult asPlanResult(const GlobalRoute& route) {
-  PlanResult p;
-  p.status = route.status;
-  p.message = route.message;
-  p.positions = route.positions;
-  p.length_m = route.length_m;
-  p.time_s = route.time_s;
-  p.history = {route.length_m};
-  return p;
-}
+inline PlanResult asPlanResult(const GlobalRoute& route) { return positionsAsPlanResult(route); }
 
 /// Plans from `start` to `goal` (lattice indices) in any topology: the global route, its legs,
 /// the chosen planner on each leg (RoutePlan, then run()). Status kNoPath with the component
