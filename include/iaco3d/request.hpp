@@ -472,6 +472,12 @@ void offerCostRoute(const Map& map, const RequestOptions& options, const Request
     c.route_message = route.message;
     return;
   }
+  for (const RunOutcome& r : o.runs)  // the route is a run's own lattice path: refined already
+    if (r.raw.positions == route.positions && o.deliveredPath(r)) {
+      c.route = motionAlong(cost.travel(), *o.deliveredPath(r));
+      c.route_message = "the route is the plane lattice path of run " + str(&r - &o.runs[0] + 1);
+      return;
+    }
   RunOutcome candidate{asPlanResult(route), {}, nullptr, -1};
   if (!until()) refineRunPath(map, options, cost, until, o, candidate);
   if (!candidate.refined || candidate.refined.status != Status::kSuccess) {

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "iaco3d/core/termination.hpp"
@@ -78,19 +79,47 @@ double objectivePerMetreBound(const TravelCost<Field>& cost) {
 
 namespace detail {
 
-/// The route's pricing on a current's objective (see the top of this file).
+/// The route's pricing on a current's objective (see the top of this file). In a steady field on
+/// the time objective each node's current is sampled once and shared by the 26 moves that meet
+/// there (TravelCost::steadyAtSpeed: the same time as CostLabels' bit for bit), on lattices of up
+/// to kSharedSampleNodes nodes (25 bytes a node).
 template <class Field>
 struct TravelPricing {
+  static constexpr long long kSharedSampleNodes = 8000000;
+
   CostLabels<Field> labels;
   Vec3 goal = Vec3::Zero();
   double perMetre = 0;  ///< objectivePerMetreBound
+  mutable std::vector<Vec3> current;
+  mutable std::vector<std::uint8_t> sampled;
+
+  TravelPricing(const TravelCost<Field>& cost, const Vec3& g, long long nodes)
+      : labels(cost), goal(g), perMetre(objectivePerMetreBound(cost)) {
+    if (cost.field().steady() && cost.objective() == Objective::kTime &&
+        nodes <= kSharedSampleNodes) {
+      current.resize(std::size_t(nodes));
+      sampled.assign(std::size_t(nodes), 0);
+    }
+  }
 
   double start() const { return labels.start(); }
-  double relax(const Vec3& a, const Vec3& b, int, double label) const {
-    return labels.relax(a, b, label);
+  double relax(const Vec3& a, const Vec3& b, long long aid, long long bid, int,
+               double label) const {
+    if (sampled.empty()) return labels.relax(a, b, label);
+    const TravelCost<Field>& cost = labels.cost();
+    const SegmentCost c = cost.steadyAtSpeed(a, b, label, cost.options().speed_mps,
+                                             at(a, aid, label), at(b, bid, label));
+    return c.feasible() ? label + c.time_s : kInf;
   }
   double heuristic(const Vec3& p) const { return (p - goal).norm() * perMetre; }
   double value(const std::vector<Vec3>&, double label) const { return label - labels.start(); }
+
+ private:
+  const Vec3& at(const Vec3& p, long long id, double t) const {
+    if (!sampled[std::size_t(id)])
+      current[std::size_t(id)] = labels.cost().field().velocity(p, t), sampled[std::size_t(id)] = 1;
+    return current[std::size_t(id)];
+  }
 };
 
 }  // namespace detail
@@ -109,8 +138,7 @@ GlobalRoute findRouteOnCost(const Lattice& lattice, const Map& map, const Index3
                             double maxChecks = std::numeric_limits<double>::infinity()) {
   if (cost.objective() == Objective::kLength)
     return findRoute(lattice, map, start, goal, edgeCheck, stop, maxChecks);
-  const detail::TravelPricing<Field> price{detail::CostLabels<Field>(cost), lattice.position(goal),
-                                           objectivePerMetreBound(cost)};
+  const detail::TravelPricing<Field> price(cost, lattice.position(goal), lattice.geometry().size());
   GlobalRoute r = findRouteWith(lattice, map, start, goal, price, edgeCheck, stop, maxChecks);
   if (r.status != Status::kNoPath) return r;
   // why: the obstacles (no collision-free route either: its diagnostic), or the current

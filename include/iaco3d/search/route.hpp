@@ -172,7 +172,7 @@ struct LengthPricing {
   const Neighbourhood* nb = nullptr;
   Vec3 goal = Vec3::Zero();
   double start() const { return 0; }
-  double relax(const Vec3&, const Vec3&, int m, double label) const {
+  double relax(const Vec3&, const Vec3&, long long, long long, int m, double label) const {
     return label + nb->length[std::size_t(m)];
   }
   double heuristic(const Vec3& p) const { return (p - goal).norm(); }
@@ -196,7 +196,7 @@ inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const M
     const long long bid = id + nb.delta[m];
     if (s.state[std::size_t(bid)] == 2) continue;
     const Vec3 pb = lattice.position(b);
-    const double c = price.relax(pa, pb, m, s.cost[std::size_t(id)]);
+    const double c = price.relax(pa, pb, id, bid, m, s.cost[std::size_t(id)]);
     if (!(c < s.cost[std::size_t(bid)])) continue;  // not lower, or refused (inf, NaN)
     if (edgeCheck && ++checks > maxChecks)
       throw InvalidInput(
@@ -234,10 +234,10 @@ void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearchState& 
 }  // namespace detail
 
 /// The 26-connected A* from `start` to `goal` on `price` (see LengthPricing: start(), relax(pa,
-/// pb, move, label), heuristic(p), value(path, label)); exact when the pricing's relaxation is
-/// non-decreasing in its label and its heuristic consistent. Ties are broken by node id, so the
-/// route is deterministic. Polls `stop` every 1024 expansions: when it fires the result is
-/// kTimedOut (or kCancelled) with no route. `maxChecks` bounds the segment checks.
+/// pb, id a, id b, move, label), heuristic(p), value(path, label)); exact when the pricing's
+/// relaxation is non-decreasing in its label and its heuristic consistent. Ties are broken by node
+/// id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires the result
+/// is kTimedOut (or kCancelled) with no route. `maxChecks` bounds the segment checks.
 /// @throw InvalidInput as findRoute.
 template <class Map, class Pricing>
 GlobalRoute findRouteWith(const Lattice& lattice, const Map& map, const Index3& start,
