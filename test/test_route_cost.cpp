@@ -239,6 +239,16 @@ TEST(RouteOnCost, SeededColoniesDeliverTheBetterOfTheirPathsAndTheRoute) {
                           joinEnds(r.raw.positions, o.start_join, o.goal_join))
                   .travel_time_s);
   }
+  // the same delivered paths on 1 and on 2 threads
+  for (int threads : {1, 2}) {
+    RequestOptions t = opts;
+    t.planner.search.threads = threads;
+    const PlanOutcome u = planRequest(shelf().map, shelf().lattice, req, t);
+    ASSERT_EQ(u.runs.size(), o.runs.size());
+    EXPECT_EQ(u.currents->planned_on, c.planned_on);
+    for (std::size_t r = 0; r < u.runs.size(); ++r)
+      EXPECT_EQ(*u.deliveredPath(u.runs[r]), *o.deliveredPath(o.runs[r])) << threads;
+  }
   // with a current that does not favour going round, the plane lattice's paths stay
   PlanRequest plain = req;
   plain.currents = std::make_shared<const GridCurrents>(sampleCurrents(
