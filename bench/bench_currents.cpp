@@ -4,10 +4,12 @@
 //   - the continuous optimum of bench/currents_reference.py (Rankine vortex, steady double gyre)
 //     at several lattice resolutions,
 //   - the departure time over one M2 period on the Juan de Fuca strait (tidal current along it),
-// and the fastest against the shortest lattice path's travel time on every fixture. Writes one
+// and the fastest against the shortest lattice path's travel time on every fixture, and the
+// request's 26-connected route on the time around a vortex (issue 21 item 3). Writes one
 // JSON document (paths, field samples for the pictures) to the file given, else stdout.
 // Usage: bench_currents [OUT.json]   (bench/currents_report.py draws and tabulates it)
 //        bench_currents --speed      (the 1e6-node speed check alone, JSON on stdout)
+//        bench_currents --route      (the route around the vortex alone, JSON on stdout)
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -239,10 +241,63 @@ Json speedCheck() {
 
 }  // namespace
 
+/// Issue 21 item 3 (test_route_cost's case): the flat shelf, a counter-clockwise Rankine vortex
+/// (R = 3 km, 1.2 m/s, sampled every 500 m), a 1.5 m/s vehicle from 4 km north of its centre to
+/// 4 km east of it, the request's exact optimum (algorithm optimal): the plane lattice's exact
+/// time optimum and its refinement on the time, the 26-connected route on the time and its
+/// refinement, which the request delivers, and how far back against the main axis it goes.
+Json routeAroundVortex(const std::string& data) {
+  const BathymetryMap map(readEsriAscii(data + "a_flat_shelf_21x21.asc"));
+  const Lattice lat = Lattice::fromMap(map, map.defaultGeometry(11));
+  const auto over = [&](int i, int j) {  // 4 levels over the lowest feasible node
+    for (int k = 0; k < lat.shape()[2]; ++k)
+      if (lat.feasible(Index3(i, j, k))) return Index3(i, j, std::min(k + 4, lat.shape()[2] - 1));
+    return Index3(i, j, lat.shape()[2] - 1);
+  };
+  const RankineVortex v{Vec3(293200, 5416800, 0), 3000, 1.2};
+  const auto field = std::make_shared<const GridCurrents>(
+      sampleCurrents([v](const Vec3& q, double) { return v.velocity(Vec3(q.x(), q.y(), 0), 0); },
+                     regularAxis(280000, 306000, 500), regularAxis(5404000, 5430000, 500),
+                     regularAxis(0, 0, 1), CurrentsOutside::kError));
+  const PlanRequest req{Endpoint::node(over(10, 14)), Endpoint::node(over(14, 10)), 1, field};
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  const PlanOutcome out = planRequest(map, lat, req, o);
+  Json j;
+  j["status"] = toString(out.status);
+  if (!out.currents || !out.best()) return j;
+  const CurrentsOutcome& c = *out.currents;
+  const TravelCost<GridCurrents> cost(*field, o.vehicle);
+  const RefinedPath lr = refineOnCost(
+      map, joinEnds(out.optimum.positions, out.start_join, out.goal_join), o.refine, cost);
+  const std::vector<Vec3>& delivered = *out.deliveredPath(*out.best());
+  double ahead = -INFINITY, back = 0;  // the largest retreat along the main axis
+  for (const Vec3& q : delivered) {
+    const double s = out.graph.sign * q[int(out.graph.axis)];
+    ahead = std::max(ahead, s);
+    back = std::max(back, ahead - s);
+  }
+  j["lattice_optimum_s"] = c.optimum.travel_time_s;
+  j["lattice_refined_s"] = motionAlong(cost, lr.positions).travel_time_s;
+  j["route_s"] = c.route_raw_value;
+  j["route_refined_s"] = c.route.travel_time_s;
+  j["route_expanded"] = c.route_expanded;
+  j["nodes"] = lat.shape().prod();
+  j["delivered_s"] = out.best()->motion->travel_time_s;
+  j["planned_on"] = c.planned_on;
+  j["retreat_m"] = back;
+  j["shortest_s"] = c.shortest.travel_time_s;
+  return j;
+}
+
 int main(int argc, char** argv) {
   Json doc;
   if (argc > 1 && std::string(argv[1]) == "--speed") {  // the speed check alone
     std::cout << speedCheck().dump(1) << "\n";
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "--route") {  // the route around the vortex alone
+    std::cout << routeAroundVortex(std::string(IACO3D_SOURCE_DIR) + "/data/").dump(1) << "\n";
     return 0;
   }
   doc["uniform"] = uniformTable();
@@ -349,6 +404,7 @@ int main(int argc, char** argv) {
     saved["tidal_strait"]["note"] = "the best departure of the sweep";
   }
   doc["saved"] = saved;
+  doc["route"] = routeAroundVortex(data);
   doc["speed"] = speedCheck();
   if (argc > 1) {
     std::ofstream(argv[1]) << doc.dump(1) << "\n";

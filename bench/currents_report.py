@@ -177,6 +177,21 @@ for key, label in names:
         s["delivered_s"], 100 * (1 - s["delivered_s"] / s["shortest_s"]),
         s["shortest_length_m"], s["fastest_length_m"], s["delivered_length_m"]))
 p()
+rt = bench.get("route")
+if rt and "delivered_s" in rt:
+    p("**The route on the objective** (`bench_currents --route`; issue 21 item 3, test "
+      "`RouteOnCost.TheRouteRidesTheVortexAndTheRequestDeliversItOverThePlaneLattice`): the flat "
+      "shelf (%d nodes), a counter-clockwise Rankine vortex (R = 3 km, 1.2 m/s), V 1.5 m/s from "
+      "4 km north of its centre to 4 km east of it. The plane lattice's exact time optimum "
+      "%.1f s, refined on the time %.1f s; the 26-connected route on the time %.1f s (%d nodes "
+      "expanded), refined %.1f s; the request delivers the %s's, %.1f s, %.1f %% under the plane "
+      "lattice's refined optimum; it goes %.0f m back against the main axis (the shortest "
+      "lattice path: %.1f s)." % (
+          rt["nodes"], rt["lattice_optimum_s"], rt["lattice_refined_s"], rt["route_s"],
+          rt["route_expanded"], rt["route_refined_s"], rt["planned_on"], rt["delivered_s"],
+          100 * (1 - rt["delivered_s"] / rt["lattice_refined_s"]), rt["retreat_m"],
+          rt["shortest_s"]))
+    p()
 sp = bench["speed"]
 runs = "; ".join(
     "%d thread%s: %.2f s by length and %.2f s through the current, **%.1f ×** wall, %.1f × CPU "
