@@ -93,10 +93,12 @@ inline bool advancesAlongChord(const std::vector<Vec3>& pts, const std::vector<i
   return prev > 0;
 }
 
-/// The leg lattice of route points [first, last] of `pts`, or null when it cannot join them.
+/// The leg lattice of route points [first, last] of `pts`, or null when it cannot join them or
+/// `stop` fired while its lattice or graph was built (polled once per lattice row and per plane).
 template <class Map>
 std::unique_ptr<LegPlan> tryLeg(const Map& map, const Lattice& world, const std::vector<Vec3>& pts,
-                                int first, int last, const SearchOptions& search) {
+                                int first, int last, const SearchOptions& search,
+                                const Termination& stop) {
   const LatticeGeometry& wg = world.geometry();
   const double step = std::min(wg.spacing.x(), wg.spacing.y());
   const Vec3 a = pts[std::size_t(first)], b = pts[std::size_t(last)];
@@ -108,12 +110,14 @@ std::unique_ptr<LegPlan> tryLeg(const Map& map, const Lattice& world, const std:
   auto leg = std::make_unique<LegPlan>();
   if (!layoutLeg(a, b, step, half, wg, leg->layout)) return nullptr;
   const FramedMap<Map> local(map, leg->layout.frame);
-  leg->lattice = std::make_unique<Lattice>(Lattice::fromMap(local, leg->layout.geometry));
+  SharedPoll poll(stop);
+  leg->lattice = std::make_unique<Lattice>(Lattice::fromMap(local, leg->layout.geometry, 0, &poll));
+  if (poll.fired()) return nullptr;
   if (!leg->lattice->feasible(leg->layout.start) || !leg->lattice->feasible(leg->layout.goal))
     return nullptr;
   leg->graph = std::make_unique<SearchGraph>(*leg->lattice, local, leg->layout.start,
-                                             leg->layout.goal, search);
-  if (!leg->graph->reachable()) return nullptr;
+                                             leg->layout.goal, search, stop);
+  if (!leg->graph->reachable()) return nullptr;  // no leg path, or the build was stopped
   return leg;
 }
 
@@ -238,29 +242,40 @@ class RoutePlan {
     PlanResult optimal;                     // the leg's DP path
   };
 
-  /// Greedy merge: extend each leg while one plane lattice still joins its ends.
+  /// Greedy merge: extend each leg while one plane lattice still joins its ends. Once `stop`
+  /// fires (polled before each try and inside it) the legs stop growing: each remaining piece is
+  /// the free straight segment between consecutive string-pulled waypoints.
   void layOutLegs(const Lattice& lattice, const SearchOptions& search, const Termination& stop) {
     const std::vector<Vec3>& pts = route_.positions;
     const std::vector<int> way = stringPull(*map_, pts);
+    const auto stopped = [&] {
+      if (status_ != Status::kSuccess) return true;
+      if (!stop()) return false;
+      status_ = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+      message_ = "the time limit ran out while the route's legs were laid out";
+      if (status_ == Status::kCancelled)
+        message_ = "cancelled while the route's legs were laid out";
+      return true;
+    };
     optimum_ = 0;
     for (std::size_t i = 0; i + 1 < way.size();) {
       std::unique_ptr<detail::LegPlan> best;
       std::size_t j = i + 1;
-      for (std::size_t k = i + 1; k < way.size(); ++k) {
-        if (stop()) {
-          status_ = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-          break;
-        }
+      for (std::size_t k = i + 1; k < way.size() && !stopped(); ++k) {
         if (!detail::advancesAlongChord(pts, way, int(i), int(k))) break;
-        auto leg = detail::tryLeg(*map_, lattice, pts, way[i], way[k], search);
+        auto leg = detail::tryLeg(*map_, lattice, pts, way[i], way[k], search, stop);
         if (!leg) break;
         best = std::move(leg);
         j = k;
       }
       Slot slot;
+      if (best) slot.optimal = planOptimal(*best->graph, stop);
+      if (best && !slot.optimal) {  // stopped: no merged leg, the next free segment instead
+        best.reset();
+        j = i + 1;
+      }
       slot.leg = detail::straightLeg(pts[std::size_t(way[i])], pts[std::size_t(way[j])]);
       if (best) {
-        slot.optimal = planOptimal(*best->graph);
         slot.leg.plane_lattice = true;
         slot.leg.shape = best->layout.geometry.shape;
         slot.leg.optimum_m = slot.optimal.length_m;

@@ -11,7 +11,9 @@
 // (each move's nodes of a plane are a bit set, shifted onto the next plane); every per-node
 // array a planner reads is indexed by a compact live index (liveIndex()), so memory follows the
 // live nodes; the memory the build needs is estimated and bounded before any work is done; a
-// Termination is polled once per plane.
+// Termination is polled once per plane in every pass (edge checks, both reachability passes,
+// both compaction passes), once per level row of the safety grade and once per block of the
+// heuristic terms, so that a request stops within about one plane's work of its deadline.
 #pragma once
 
 #include <algorithm>
@@ -78,9 +80,10 @@ class SearchGraph {
 
   /// Builds the graph. Throws InvalidInput when start or goal are outside the lattice,
   /// infeasible or in the same plane, or when the build would need more than kMaxBytes (checked
-  /// before any work); an unreachable goal is not an error (reachable() false). `stop` is polled
-  /// once per plane: when it fires, the graph is left empty with status() kTimedOut or
-  /// kCancelled and every planner returns that status.
+  /// before any work); an unreachable goal is not an error (reachable() false: no edges, no live
+  /// node, no safety field). `stop` is polled once per plane of every pass: when it fires, the
+  /// graph is left empty with status() kTimedOut or kCancelled and every planner returns that
+  /// status.
   template <class Map>
   SearchGraph(const Lattice& lattice, const Map& map, const Index3& start, const Index3& goal,
               SearchOptions opts, const Termination& stop = Termination())
@@ -450,30 +453,26 @@ class SearchGraph {
     return std::max<std::size_t>(1, 200000 / std::max<std::size_t>(perPlane, 1));
   }
 
-  /// Every plane's moves, planes in parallel; false when `stop` fired (polled once per plane,
-  /// under a lock, so the predicate needs no thread safety of its own).
-  template <class Map>
-  bool collectMoves(const Map& map, const Termination& stop, std::vector<PlaneMoves>& planes) {
-    planes.assign(std::size_t(planes_ - 1), PlaneMoves{});
-    std::atomic<bool> fired{false};
-    std::mutex pollLock;
-    const std::size_t grain = planeGrain();
+  /// f(p) for the planes p in [0, count) in parallel, each after a poll of `poll` (SharedPoll: the
+  /// predicate is called under a lock); false, the planes after the poll left undone, when it
+  /// fired.
+  template <class F>
+  bool forPlanes(std::size_t count, SharedPoll& poll, F&& f) const {
     parallelFor(
-        planes.size(), opts_.threads,
+        count, opts_.threads,
         [&](std::size_t p) {
-          if (fired.load(std::memory_order_relaxed)) return;
-          {
-            const std::lock_guard<std::mutex> lock(pollLock);
-            if (stop()) {
-              status_ = stop.cancelled() ? Status::kCancelled : Status::kTimedOut;
-              fired = true;
-              return;
-            }
-          }
-          planes[p] = collectPlane(map, int(p));
+          if (!poll()) f(p);
         },
-        grain);
-    return !fired;
+        planeGrain());
+    return !poll.fired();
+  }
+
+  /// Every plane's moves, planes in parallel; false when `poll` fired (once per plane).
+  template <class Map>
+  bool collectMoves(const Map& map, SharedPoll& poll, std::vector<PlaneMoves>& planes) {
+    planes.assign(std::size_t(planes_ - 1), PlaneMoves{});
+    return forPlanes(planes.size(), poll,
+                     [&](std::size_t p) { planes[p] = collectPlane(map, int(p)); });
   }
 
   /// Bit sets over the nodes, plane by plane (words() words a plane).
@@ -482,13 +481,16 @@ class SearchGraph {
   /// Backward reachability from the goal: bit a set when some path leads from node a to the
   /// goal. Plane by plane from the goal's, 64 nodes a word: a node reaches the goal when one of its
   /// moves m leads to a node that does, so plane p's set is the OR over the moves of has(m) AND the
-  /// next plane's set shifted by m. Exact booleans: the same for any thread count.
-  PlaneBits markGoalReachable(const std::vector<PlaneMoves>& planes) const {
+  /// next plane's set shifted by m. Exact booleans: the same for any thread count. False when
+  /// `poll` fired (once per plane).
+  bool markGoalReachable(const std::vector<PlaneMoves>& planes, SharedPoll& poll,
+                         PlaneBits& goal) const {
     const std::size_t W = words();
-    PlaneBits goal(std::size_t(planes_) * W, 0);
+    goal.assign(std::size_t(planes_) * W, 0);
     const std::size_t g = std::size_t(goalId() - (planes_ - 1) * nu_ * nv_);
     goal[std::size_t(planes_ - 1) * W + (g >> 6)] = std::uint64_t(1) << (g & 63);
     for (int p = planes_ - 2; p >= 0; --p) {
+      if (poll()) return false;
       std::uint64_t* here = &goal[std::size_t(p) * W];
       const std::uint64_t* next = here + W;
       for (std::size_t m = 0; m < moves_.size(); ++m) {
@@ -498,19 +500,21 @@ class SearchGraph {
           if (has[w]) here[w] |= has[w] & bitsFrom(next, W, std::ptrdiff_t(64 * w) + s);
       }
     }
-    return goal;
+    return true;
   }
 
   /// Forward reachability from the start among the nodes that reach the goal: bit a set when a
   /// is on some start–goal path (live). A node of plane p + 1 is reached when a live node of
   /// plane p has a move to it; live = reached AND reaches the goal. 64 nodes a word, as above.
-  PlaneBits markLive(const std::vector<PlaneMoves>& planes, const PlaneBits& goal) const {
+  /// False when `poll` fired (once per plane).
+  bool markLive(const std::vector<PlaneMoves>& planes, const PlaneBits& goal, SharedPoll& poll,
+                PlaneBits& live) const {
     const std::size_t W = words();
-    PlaneBits live(std::size_t(planes_) * W, 0);
-    if (!reachable_) return live;
+    live.assign(std::size_t(planes_) * W, 0);
     const std::size_t s0 = std::size_t(startId());
     live[s0 >> 6] = std::uint64_t(1) << (s0 & 63);
     for (int p = 0; p + 1 < planes_; ++p) {
+      if (poll()) return false;
       const std::uint64_t* here = &live[std::size_t(p) * W];
       std::uint64_t* next = &live[std::size_t(p + 1) * W];
       for (std::size_t m = 0; m < moves_.size(); ++m) {
@@ -524,7 +528,7 @@ class SearchGraph {
       const std::uint64_t* reaches = &goal[std::size_t(p + 1) * W];
       for (std::size_t w = 0; w < W; ++w) next[w] &= reaches[w];
     }
-    return live;
+    return true;
   }
 
   /// Keeps the edges between live nodes (`live`, from markLive) and numbers the live nodes
@@ -533,25 +537,28 @@ class SearchGraph {
   /// the goal, which a live node's moves make live) to the front of its raw ones and notes their
   /// count in offs_, and counts its live nodes and kept edges. A prefix sum over the planes gives
   /// each plane its first live number and edge slot. Pass 2: each plane numbers its live nodes,
-  /// turns the counts into offsets and copies the kept edges into place.
-  void keepLiveEdges(std::vector<PlaneMoves>& planes, const PlaneBits& goal,
-                     const PlaneBits& live) {
+  /// turns the counts into offsets and copies the kept edges into place. False when `poll` fired
+  /// (once per plane of each pass).
+  bool keepLiveEdges(std::vector<PlaneMoves>& planes, const PlaneBits& goal, const PlaneBits& live,
+                     SharedPoll& poll) {
     const int N = nodeCount();
     offs_.resize(std::size_t(N) + 1);  // every entry is written below
     live_.resize(std::size_t(N));
-    const std::size_t count = std::size_t(planes_), grain = planeGrain();
+    const std::size_t count = std::size_t(planes_);
     std::vector<std::uint32_t> planeEdges(count), planeLive(count);
-    parallelFor(
-        count, opts_.threads,
-        [&](std::size_t p) { keepPlaneLiveEdges(p, planes, goal, live, planeEdges, planeLive); },
-        grain);
+    if (!forPlanes(count, poll, [&](std::size_t p) {
+          keepPlaneLiveEdges(p, planes, goal, live, planeEdges, planeLive);
+        }))
+      return false;
     std::vector<std::uint32_t> firstEdge(count), firstLive(count);
     const std::size_t total = planeStarts(planeEdges, planeLive, firstEdge, firstLive);
     succ_.resize(total);  // every entry is written by pass 2
-    parallelFor(
-        count, opts_.threads,
-        [&](std::size_t p) { placePlaneLiveEdges(p, planes, firstEdge[p], firstLive[p]); }, grain);
+    if (!forPlanes(count, poll, [&](std::size_t p) {
+          placePlaneLiveEdges(p, planes, firstEdge[p], firstLive[p]);
+        }))
+      return false;
     offs_[std::size_t(N)] = std::uint32_t(succ_.size());
+    return true;
   }
 
   /// keepLiveEdges' pass 1 over plane p: marks its live nodes (live_ 0, else −1), moves each live
@@ -622,45 +629,63 @@ class SearchGraph {
   }
 
   /// Heuristic node terms of the live nodes: S (eq. 3) through the summed-volume table, Q (eq. 4).
-  void computeNodeHeuristic() {
+  /// False when `poll` fired (once per level row of S, once per block of kGrain nodes here).
+  bool computeNodeHeuristic(SharedPoll& poll) {
     VisualDomain dom;
     dom.axis = axis_;
     dom.sign = sign_;
     dom.lookahead = opts_.safety_lookahead;
     dom.lateral = opts_.safety_lateral;
     dom.vertical = opts_.safety_vertical;
-    safety_ = safetyGrade(lattice_->feasibility(), dom, opts_.threads);
+    safety_ = safetyGrade(lattice_->feasibility(), dom, opts_.threads, &poll);
+    if (poll.fired()) return false;
     nodeLogHeur_.resize(std::size_t(liveNodes_));  // every entry is written below, on every thread
     const Vec3 g = lattice_->position(goal_);
     const double qFloor = 1e-6 * lattice_->geometry().spacing.minCoeff();
     constexpr double kSFloor = 1e-6;       // S = 0 only where nothing ahead is free; keep ln finite
     constexpr std::size_t kGrain = 50000;  // nodes worth a thread (~0.5 ms of logs at live ones)
-    parallelFor(
-        std::size_t(nodeCount()), opts_.threads,
-        [&](std::size_t a) {
-          const int c = live_[a];
-          if (c < 0) return;
-          const Index3 n = index(int(a));
-          const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
-          const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
-          nodeLogHeur_[std::size_t(c)] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
-        },
-        kGrain);
+    const std::size_t N = std::size_t(nodeCount()), blocks = (N + kGrain - 1) / kGrain;
+    parallelFor(blocks, opts_.threads, [&](std::size_t b) {
+      if (poll()) return;
+      for (std::size_t a = b * kGrain; a < std::min(N, (b + 1) * kGrain); ++a) {
+        const int c = live_[a];
+        if (c < 0) continue;
+        const Index3 n = index(int(a));
+        const double S = std::max(double(safety_(n[0], n[1], n[2])), kSFloor);
+        const double Q = std::max((lattice_->position(n) - g).norm(), qFloor);
+        nodeLogHeur_[std::size_t(c)] = opts_.w_safety * std::log(S) - opts_.w_goal * std::log(Q);
+      }
+    });
+    return !poll.fired();
   }
 
+  /// The passes of the build, each polling `stop`; an unreachable goal ends it after the first
+  /// reachability pass (the request plans along the route then), a fired poll anywhere leaves
+  /// the graph empty with status() kTimedOut or kCancelled.
   template <class Map>
   void build(const Map& map, const Termination& stop) {
+    SharedPoll poll(stop);
     std::vector<PlaneMoves> planes;
-    if (!collectMoves(map, stop, planes)) {  // stopped: an empty graph, reachable() false
-      offs_.assign(std::size_t(nodeCount()) + 1, 0);
-      live_.assign(std::size_t(nodeCount()), -1);
-      return;
+    PlaneBits goal, live;
+    if (collectMoves(map, poll, planes) && markGoalReachable(planes, poll, goal)) {
+      reachable_ = bit(goal.data(), std::size_t(startId()));
+      if (reachable_ && markLive(planes, goal, poll, live) &&
+          keepLiveEdges(planes, goal, live, poll) && computeNodeHeuristic(poll))
+        return;
     }
-    const PlaneBits goal = markGoalReachable(planes);
-    reachable_ = bit(goal.data(), std::size_t(startId()));
-    const PlaneBits live = markLive(planes, goal);
-    keepLiveEdges(planes, goal, live);
-    computeNodeHeuristic();
+    if (poll.fired()) status_ = poll.cancelled() ? Status::kCancelled : Status::kTimedOut;
+    leaveEmpty();
+  }
+
+  /// No edges and no live node: the graph of an unreachable goal or of a stopped build.
+  void leaveEmpty() {
+    reachable_ = false;
+    liveNodes_ = 0;
+    offs_.assign(std::size_t(nodeCount()) + 1, 0);
+    live_.assign(std::size_t(nodeCount()), -1);
+    succ_.clear();
+    nodeLogHeur_.clear();
+    safety_ = FieldTensor();
   }
 
   const Lattice* lattice_;

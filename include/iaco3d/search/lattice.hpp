@@ -10,6 +10,7 @@
 
 #include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
 
 namespace iaco3d {
@@ -86,8 +87,11 @@ class Lattice {
 
   /// Builds the lattice by asking the map about every node, rows of nodes on `threads` threads
   /// (0: all cores; each row writes only its own nodes, so the result does not depend on it).
+  /// With `poll`, polled once per row: once it has fired the lattice is unfinished (the caller
+  /// drops it).
   template <class Map>
-  static Lattice fromMap(const Map& map, const LatticeGeometry& g, int threads = 0) {
+  static Lattice fromMap(const Map& map, const LatticeGeometry& g, int threads = 0,
+                         SharedPoll* poll = nullptr) {
     static_assert(IsMap<Map>::value,
                   "iaco3d::Lattice::fromMap: the map type needs isFree(Vec3), "
                   "isSegmentFree(Vec3, Vec3) and whyNotFree(Vec3) const members");
@@ -95,6 +99,7 @@ class Lattice {
     FeasibilityTensor f(g.shape[0], g.shape[1], g.shape[2]);
     adviseHugePages(f.data(), std::size_t(f.size()));
     parallelFor(std::size_t(g.shape[1]) * g.shape[2], threads, [&](std::size_t row) {
+      if (poll && (*poll)()) return;
       const int j = int(row % std::size_t(g.shape[1])), k = int(row / std::size_t(g.shape[1]));
       for (int i = 0; i < g.shape[0]; ++i)
         f(i, j, k) = map.isFree(g.position(Index3(i, j, k))) ? 1 : 0;

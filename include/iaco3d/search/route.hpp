@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/core/types.hpp"
 #include "iaco3d/search/lattice.hpp"
@@ -95,7 +96,7 @@ std::string firstBlockBetween(const Map& map, const Vec3& from, const Vec3& to, 
 
 template <class Map>
 void diagnoseNoRoute(GlobalRoute& r, const Lattice& lattice, const Map& map,
-                     const std::vector<std::uint8_t>& state, const Index3& goal) {
+                     const LargeVector<std::uint8_t>& state, const Index3& goal) {
   const LatticeGeometry& g = lattice.geometry();
   const Vec3 pg = lattice.position(goal);
   long long best = -1;
@@ -150,13 +151,29 @@ void checkRouteRequest(const Lattice& lattice, const Map& map, const Index3& sta
 /// and the open queue of (f, id), ties towards the lower id.
 struct RouteSearchState {
   using Entry = std::pair<double, long long>;
-  std::vector<double> cost;
-  std::vector<std::int64_t> parent;
-  std::vector<std::uint8_t> state;
+  LargeVector<double> cost;
+  LargeVector<std::int64_t> parent;
+  LargeVector<std::uint8_t> state;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
 
-  explicit RouteSearchState(std::size_t n)
-      : cost(n, std::numeric_limits<double>::infinity()), parent(n, -1), state(n, 0) {}
+  /// Sizes and fills the state of n nodes block by block, polling `stop` before each block: a
+  /// fresh page faults in on its first write, which on the project machine (a VM) took ~80 ms for
+  /// the 17 MB of a 1e6-node lattice on 4 KiB pages. False when `stop` fired.
+  bool fill(std::size_t n, const Termination& stop) {
+    cost.resize(n);  // LargeAllocator: unwritten until filled below
+    parent.resize(n);
+    state.resize(n);
+    constexpr std::size_t kBlock = std::size_t(1) << 16;  // nodes: ~1 MB of fresh pages
+    for (std::size_t lo = 0; lo < n; lo += kBlock) {
+      if (stop()) return false;
+      const std::size_t hi = std::min(n, lo + kBlock);
+      std::fill(cost.begin() + std::ptrdiff_t(lo), cost.begin() + std::ptrdiff_t(hi),
+                std::numeric_limits<double>::infinity());
+      std::fill(parent.begin() + std::ptrdiff_t(lo), parent.begin() + std::ptrdiff_t(hi), -1);
+      std::fill(state.begin() + std::ptrdiff_t(lo), state.begin() + std::ptrdiff_t(hi), 0);
+    }
+    return true;
+  }
 };
 
 /// Relaxes the 26 edges out of the expanded node `id` (at `pa`): a feasible, not closed
@@ -204,8 +221,8 @@ inline void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearch
 }  // namespace detail
 
 /// Exact shortest 26-connected path from `start` to `goal` on the lattice (A*). Ties are broken
-/// by node id, so the route is deterministic. Polls `stop` every 1024 expansions: when it fires
-/// the result is kTimedOut (or kCancelled) with no route.
+/// by node id, so the route is deterministic. Polls `stop` every 256 expansions (about 1 ms):
+/// when it fires the result is kTimedOut (or kCancelled) with no route.
 /// `maxChecks` bounds the segment checks (SearchOptions::max_edge_checks).
 /// @throw InvalidInput when an endpoint is outside the lattice or infeasible (naming why), the
 ///        lattice exceeds kMaxRouteNodes, or the search would need more than maxChecks checks.
@@ -224,13 +241,22 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
   detail::checkRouteRequest(lattice, map, start, goal);
   const LatticeGeometry& g = lattice.geometry();
   const detail::Neighbourhood nb(g);
-  detail::RouteSearchState s(std::size_t(g.size()));
+  GlobalRoute r;
+  const auto stopped = [&] {  // no route: why
+    r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+    r.message = r.status == Status::kTimedOut
+                    ? "the time limit ran out in the global route search (A*), before any path"
+                    : "the global route search (A*) was cancelled before reaching the goal";
+    r.time_s = seconds();
+    return r;
+  };
+  detail::RouteSearchState s;
+  if (!s.fill(std::size_t(g.size()), stop)) return stopped();
   const Vec3 pg = lattice.position(goal);
   const long long sid = detail::linearId(g, start), gid = detail::linearId(g, goal);
   s.cost[std::size_t(sid)] = 0;
   s.state[std::size_t(sid)] = 1;
   s.open.push({(lattice.position(start) - pg).norm(), sid});
-  GlobalRoute r;
   double checks = 0;
   while (!s.open.empty()) {
     const long long id = s.open.top().second;
@@ -238,12 +264,7 @@ GlobalRoute findRoute(const Lattice& lattice, const Map& map, const Index3& star
     if (s.state[std::size_t(id)] == 2) continue;  // a stale entry
     s.state[std::size_t(id)] = 2;
     if (id == gid) break;
-    if ((++r.expanded & 1023) == 0 && stop()) {
-      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-      r.message = "the route search stopped before reaching the goal";
-      r.time_s = seconds();
-      return r;
-    }
+    if ((++r.expanded & 255) == 0 && stop()) return stopped();
     detail::relaxRouteEdges(s, lattice, map, nb, id, pg, edgeCheck, checks, maxChecks, r.expanded);
   }
   if (s.state[std::size_t(gid)] != 2)

@@ -8,6 +8,7 @@
 
 #include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/parallel.hpp"
+#include "iaco3d/core/termination.hpp"
 #include "iaco3d/search/lattice.hpp"
 
 namespace iaco3d {
@@ -18,10 +19,12 @@ namespace iaco3d {
 ///
 /// Built as three one-dimensional prefix sums (along i, then j, then k), each pass in parallel
 /// over the lines it sums; the sums are exact integers, so the table is the same for any
-/// thread count and any order.
+/// thread count and any order. With `poll`, polled once per slice and once per row: once it has
+/// fired the table is unfinished (the caller drops it).
 class SummedVolumeTable {
  public:
-  explicit SummedVolumeTable(const FeasibilityTensor& f, int threads = 1)
+  explicit SummedVolumeTable(const FeasibilityTensor& f, int threads = 1,
+                             SharedPoll* poll = nullptr)
       : nx_(int(f.dimension(0))), ny_(int(f.dimension(1))), nz_(int(f.dimension(2))) {
     const std::size_t rx = std::size_t(nx_) + 1, slice = rx * (std::size_t(ny_) + 1);
     sum_.resize(slice * (std::size_t(nz_) + 1));  // every entry is written below
@@ -32,6 +35,7 @@ class SummedVolumeTable {
     parallelFor(
         std::size_t(nz_), threads,
         [&](std::size_t k) {
+          if (poll && (*poll)()) return;
           std::uint32_t* s = &sum_[(k + 1) * slice];
           std::fill(s, s + rx, 0u);  // the j = 0 face
           for (int j = 0; j < ny_; ++j) {
@@ -52,6 +56,7 @@ class SummedVolumeTable {
     parallelFor(
         rows, threads,
         [&](std::size_t j) {
+          if (poll && (*poll)()) return;
           for (int k = 1; k <= nz_; ++k) {
             std::uint32_t* row = &sum_[std::size_t(k) * slice + j * rx];
             const std::uint32_t* below = row - slice;
@@ -105,9 +110,13 @@ struct VisualDomain {
 /// ones; the literal "Num = feasible nodes" would make S negative). S = 0 for an infeasible node
 /// ("0 if the points cannot choose"); S = 1 where the domain lies wholly outside the lattice.
 /// O(N) whatever the size of the domain; depth levels in parallel on `threads` threads (0: all
-/// cores), each writing only its own level, so S does not depend on the thread count.
-inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d, int threads = 1) {
-  const SummedVolumeTable svt(f, threads);
+/// cores), each writing only its own level, so S does not depend on the thread count. With
+/// `poll`, polled once per row of a level (and by the table): once it has fired the grade is
+/// unfinished (the caller drops it).
+inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d, int threads = 1,
+                               SharedPoll* poll = nullptr) {
+  const SummedVolumeTable svt(f, threads, poll);
+  if (poll && poll->fired()) return FieldTensor();
   const int nx = int(f.dimension(0)), ny = int(f.dimension(1)), nz = int(f.dimension(2));
   FieldTensor s(nx, ny, nz);
   adviseHugePages(s.data(), std::size_t(s.size()) * sizeof(float));
@@ -118,7 +127,8 @@ inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d
       std::size_t(nz), threads,
       [&](std::size_t kk) {
         const int k = int(kk);
-        for (int j = 0; j < ny; ++j)
+        for (int j = 0; j < ny; ++j) {
+          if (poll && (*poll)()) return;
           for (int i = 0; i < nx; ++i) {
             if (!f(i, j, k)) {
               s(i, j, k) = 0.f;
@@ -137,6 +147,7 @@ inline FieldTensor safetyGrade(const FeasibilityTensor& f, const VisualDomain& d
             const long long num = svt.count(lo, hi, &vol);
             s(i, j, k) = vol == 0 ? 1.f : float(double(num) / double(vol));
           }
+        }
       },
       grain);
   return s;
