@@ -51,6 +51,10 @@ cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
   echo "cores: medians resist that, maxima and single timings do not)."
   echo "Do not edit by hand: rerun the script."
   echo
+  echo "How \`time_limit_s\` bounds a whole request on the paper-sized and 1e6-node lattices (the reserved"
+  echo "share of the refinement, the overrun beyond the limit): [time_limit.md](time_limit.md)"
+  echo "(scripts/time_limit.sh)."
+  echo
   echo "## The paper-sized lattice"
   echo
   echo "21 × 21 × 11 lattice, 10 ants, 100 iterations, single-threaded, with the library defaults"
