@@ -128,6 +128,44 @@ double leastOfThree(double bound, F&& attempt) {
   return least;
 }
 
+double fakeNow = 0;  // the injected clock of the test below [s]
+double fakeClock() { return fakeNow; }
+
+TEST(TimeLimit, AnInjectedClockDrivesTheDeadlineAndEveryDeadlineWithinIt) {
+  fakeNow = 100;
+  const Termination t(std::function<bool()>(), 1.0, &fakeClock);
+  EXPECT_FALSE(t());
+  EXPECT_DOUBLE_EQ(t.remainingSeconds(), 1.0);
+  fakeNow = 100.5;
+  const Termination sooner = t.within(0.25);  // fires at 100.75, on the same clock
+  const Termination later = t.within(5.0);    // no later than t's own deadline
+  fakeNow = 100.7;
+  EXPECT_FALSE(sooner());
+  fakeNow = 100.75;
+  EXPECT_TRUE(sooner.expired());
+  EXPECT_FALSE(later());
+  fakeNow = 101;
+  EXPECT_TRUE(t.expired());
+  EXPECT_TRUE(later.expired());
+  EXPECT_FALSE(t.cancelled());
+  EXPECT_FALSE(Termination(std::function<bool()>(), kInf, &fakeClock).within(kInf)());
+}
+
+TEST(TimeLimit, ASharedPollCallsThePredicateUntilItFiresAndNeverAfter) {
+  int calls = 0;
+  const Termination t([&calls] { return ++calls >= 3; }, kInf);
+  SharedPoll poll(t);
+  EXPECT_FALSE(poll());
+  EXPECT_FALSE(poll());
+  EXPECT_FALSE(poll.fired());
+  EXPECT_TRUE(poll());  // the third call fires
+  EXPECT_TRUE(poll.fired());
+  EXPECT_TRUE(poll.cancelled()) << "through the predicate, not the deadline";
+  const int after = calls;
+  for (int k = 0; k < 10; ++k) EXPECT_TRUE(poll());
+  EXPECT_EQ(calls, after) << "a fired poll answers without calling the predicate again";
+}
+
 TEST(TimeLimit, EveryPassOfTheGraphBuildStopsWithinALittleWorkOfItsDeadline) {
   const Scene& s = canyon();
   SearchOptions so;
