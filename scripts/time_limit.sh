@@ -59,8 +59,8 @@ tables=$(echo "$out" | grep -v '^max_overrun_s=')
   echo "  iteration count, ends the colony; freed memory kept for the next request, as the CLI and the"
   echo "  ROS node keep it. *refined*: how many of the $REPEATS requests delivered a refined path (*refined"
   echo "  (stopped)*: the refinement's best valid path when its share ran out); *none*: no path yet, the"
-  echo "  status message names the stage the time ran out in. Below a few tenths of a second a 1e6-node"
-  echo "  graph build or route does not finish: no path exists yet to refine."
+  echo "  status message names the stage the time ran out in: where the graph build or the route has"
+  echo "  not finished within the search stages' share, no lattice path exists yet to refine."
   echo
   echo "## Results"
   echo
