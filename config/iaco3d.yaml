@@ -59,6 +59,7 @@ local_search: 1              # corridor half-width of the local search on each i
 local_search_rounds: 10      # passes of the local search, each around the last one's result, while it shortens (1 .. 100000)
 fitness: lattice             # what an ant path's fitness measures: its lattice length (the paper) or the length of its refined path (lattice, refined)
 fitness_ants: 3              # fitness refined: the iteration's shortest distinct ant paths refined and compared (1 .. 100000)
+stop_at_optimum: true        # stop a colony once its best equals the request's exact optimum (fitness lattice; off: every iteration runs, the paper) (true/false)
 deposit: 100                 # Q^k, pheromone deposit of eq. 11 and 15 (0 .. 1.0e+100)
 local_factor: 0              # scale of the local update eq. 11 (1: the paper) (0 .. 1000000)
 global_deposit: best_ant     # whose field gets the global deposit (best_ant, all_ants)

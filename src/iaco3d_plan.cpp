@@ -376,6 +376,7 @@ Json runJson(const iaco3d::RunOutcome& run, double optimum) {
   jr["gap"] = res.length_m / optimum - 1.0;
   jr["time_s"] = res.time_s;
   jr["iterations"] = res.iterations;
+  jr["stopped_at_optimum"] = res.stopped_at_optimum;  // issue 23 item 5
   jr["ant_steps"] = res.ant_steps;
   jr["path"] = pathJson(res);
   Json refined = Json::array();  // same point form, no lattice index (off the lattice)
@@ -397,6 +398,9 @@ void printRun(std::size_t r, const iaco3d::RunOutcome& run, double optimum) {
   std::printf("  run %zu seed %llu: %s, length %.4f km, gap to optimum %+.3f %%, %.3f ms\n", r + 1,
               (unsigned long long)res.seed, iaco3d::toString(res.status), res.length_m / 1000,
               100 * (res.length_m / optimum - 1), 1000 * res.time_s);
+  if (res.stopped_at_optimum)  // issue 23 item 5
+    std::printf("    stopped after %d iterations: its best equals the exact optimum\n",
+                res.iterations);
   if (ref && ref.status != iaco3d::Status::kSuccess)  // stopped: say so, never just "refined"
     std::printf("    refinement %s: %.4f km (%+.3f %% vs lattice path), %zu points: %s\n",
                 iaco3d::toString(ref.status), ref.length_m / 1000,

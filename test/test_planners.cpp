@@ -4,6 +4,8 @@
 // and cancelled.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 
@@ -359,6 +361,60 @@ TEST(Planners, CallbackReturningFalseCancels) {
     const PlanResult without = plan(p.lattice, p.map, s, g, quick(a, 9, 6, 20));
     EXPECT_TRUE(identical(with, without));
     EXPECT_EQ(with.status, Status::kSuccess);
+  }
+}
+
+// --- the stop at the known optimum (issue 23 item 5) -------------------------------------------
+
+TEST(Planners, AColonyStopsAtTheKnownOptimumWithThePathOfTheFullRun) {
+  const BundledProblem p("b_steep_slope_21x21.asc");
+  const Index3 s = p.over(0, 10), g = p.over(20, 4);
+  const SearchGraph graph(p.lattice, p.map, s, g, SearchOptions{});
+  const double optimum = planOptimal(graph).length_m;
+  int stopped = 0;
+  for (const Algorithm a : {Algorithm::kIaco, Algorithm::kAco})
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      PlannerOptions po = quick(a, seed, 10, 100);
+      po.colony.local_search_rounds = 1;  // the optimum found after some iterations, not at once
+      const PlanResult full = plan(graph, po);
+      EXPECT_FALSE(full.stopped_at_optimum) << "no optimum known: no stop";
+      po.colony.known_optimum_m = optimum;
+      for (int threads : {1, 2, 3}) {
+        po.search.threads = threads;
+        std::vector<IterationRecord> seen;
+        const PlanResult r = plan(graph, po, [&seen](const IterationRecord& rec) {
+          seen.push_back(rec);
+          return true;
+        });
+        const auto at = std::find(full.history.begin(), full.history.end(), optimum);
+        const bool reaches = at != full.history.end();
+        EXPECT_EQ(r.stopped_at_optimum, reaches) << toString(a) << " seed " << seed;
+        EXPECT_EQ(r.iterations, reaches ? int(at - full.history.begin()) + 1 : 100);
+        EXPECT_EQ(r.positions, full.positions) << "the path of the full run, bit for bit";
+        EXPECT_TRUE(sameBits(r.length_m, full.length_m));
+        ASSERT_EQ(int(seen.size()), r.iterations);
+        EXPECT_EQ(seen.back().at_optimum, reaches);
+        stopped += reaches && r.iterations > 1 && threads == 1;
+      }
+    }
+  EXPECT_GE(stopped, 2) << "some colonies must reach the optimum after their first iteration";
+}
+
+TEST(Planners, TheStopAtTheOptimumIsOffForThePaperAndAKnownOptimumMustBeALength) {
+  const BundledProblem p("b_steep_slope_21x21.asc");
+  const SearchGraph graph(p.lattice, p.map, p.over(0, 10), p.over(20, 4), SearchOptions{});
+  PlannerOptions po = paperPreset();
+  po.colony.known_optimum_m = planOptimal(graph).length_m;
+  po.colony.iterations = 30;
+  for (const Algorithm a : {Algorithm::kIaco, Algorithm::kAco}) {
+    po.algorithm = a;
+    const PlanResult r = plan(graph, po);
+    EXPECT_EQ(r.iterations, 30) << toString(a);
+    EXPECT_FALSE(r.stopped_at_optimum);
+  }
+  for (double bad : {-1.0, kInf, std::nan("")}) {
+    po.colony.known_optimum_m = bad;
+    EXPECT_THROW(plan(graph, po), InvalidInput) << bad;
   }
 }
 

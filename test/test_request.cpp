@@ -2,6 +2,7 @@
 // thread counts, the whole-request time limit, cancellation, vehicle limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
 
@@ -237,6 +238,7 @@ TEST(Request, TheStopPredicateCancels) {
   const auto& p = shelf();
   RequestOptions o;
   o.planner.colony.iterations = 100000000;
+  o.planner.colony.stop_at_optimum = false;  // a colony that would run for ever
   std::atomic<int> polls{0};
   const Termination stop([&polls] { return ++polls > 50; }, kInf);
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o, stop);
@@ -324,11 +326,72 @@ TEST(Request, ProgressIsReportedStageByStageInTheOrderTheStagesRun) {
     });
     return stages;
   };
-  // One thread: the optimum first. Two: it runs beside the refinement, within that stage.
-  const std::vector<Stage> one{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
-  const std::vector<Stage> two{Stage::kGraph, Stage::kColony, Stage::kRefine};
-  EXPECT_EQ(stagesWith(1), one);
-  EXPECT_EQ(stagesWith(2), two);
+  // The optimum first for any thread count (issue 23 item 5: the colonies stop at its length;
+  // until then two threads computed it beside the refinement and never reported kOptimum).
+  const std::vector<Stage> order{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
+  EXPECT_EQ(stagesWith(1), order);
+  EXPECT_EQ(stagesWith(2), order);
+}
+
+// Issue 23 item 5: the colonies stop once their best equals the exact optimum, computed before
+// them for any thread count: fewer iterations than configured, the same paths as without the
+// stop, the same for 1, 2 and 3 threads.
+TEST(Request, TheColoniesStopAtTheOptimumWithTheSamePathsForAnyThreadCount) {
+  static const test::BundledProblem p("b_steep_slope_21x21.asc");
+  const PlanRequest r{Endpoint::node(Index3(0, 17, 4)), Endpoint::node(Index3(20, 4, 8)), 8,
+                      nullptr};
+  auto outcome = [&](bool stop, int threads) {
+    RequestOptions o;
+    o.planner.colony.stop_at_optimum = stop;
+    o.planner.search.threads = threads;
+    return planRequest(p.map, p.lattice, r, o);
+  };
+  const PlanOutcome full = outcome(false, 1);
+  ASSERT_EQ(full.status, RequestStatus::kSuccess) << full.message;
+  int reached = 0;  // runs whose full run holds the optimum before its last iteration
+  for (const RunOutcome& run : full.runs) {
+    EXPECT_EQ(run.raw.iterations, 100);
+    EXPECT_FALSE(run.raw.stopped_at_optimum);
+    reached += run.raw.history[98] == full.optimum.length_m;
+  }
+  ASSERT_GE(reached, 4) << "the crossing must let default colonies find the optimum early";
+  for (int threads : {1, 2, 3}) {
+    const PlanOutcome out = outcome(true, threads);
+    ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+    ASSERT_EQ(out.runs.size(), full.runs.size());
+    for (std::size_t k = 0; k < out.runs.size(); ++k) {
+      const PlanResult &a = out.runs[k].raw, &b = full.runs[k].raw;
+      EXPECT_EQ(a.positions, b.positions) << "run " << k << ", " << threads << " threads";
+      EXPECT_EQ(a.length_m, b.length_m);
+      EXPECT_EQ(out.runs[k].refined.positions, full.runs[k].refined.positions);
+      const bool atOptimum = b.length_m == full.optimum.length_m;
+      EXPECT_EQ(a.stopped_at_optimum, atOptimum) << "run " << k;
+      if (atOptimum) {
+        // it stops after the first iteration whose best is the optimum
+        const auto first = std::find(b.history.begin(), b.history.end(), b.length_m);
+        EXPECT_EQ(a.iterations, int(first - b.history.begin()) + 1) << "run " << k;
+        EXPECT_LT(a.iterations, b.iterations);
+      }
+    }
+  }
+}
+
+TEST(Request, ThePaperPresetAndTheRefinedFitnessRunEveryIteration) {
+  const auto& p = shelf();
+  RequestOptions paper;
+  paper.planner = paperPreset();
+  EXPECT_FALSE(paper.planner.colony.stop_at_optimum) << "the paper's rows stay as printed";
+  RequestOptions refined;
+  refined.planner.colony.fitness = Fitness::kRefined;
+  refined.planner.colony.iterations = 20;
+  for (const RequestOptions& o : {paper, refined}) {
+    const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
+    ASSERT_TRUE(out) << out.message;
+    for (const RunOutcome& run : out.runs) {
+      EXPECT_EQ(run.raw.iterations, o.planner.colony.iterations);
+      EXPECT_FALSE(run.raw.stopped_at_optimum);
+    }
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "fixtures.hpp"
 #include "iaco3d/iaco3d.hpp"
@@ -119,6 +120,49 @@ TEST(Sides, OpenWaterHasOneCorridorAndDeliversTheStraightLine) {
   EXPECT_LE(out.corridors.size(), 1u) << "one corridor: at most its best path besides the run's";
   EXPECT_EQ(out.runs[0].refined.positions.size(), 2u);
   EXPECT_NEAR(out.runs[0].refined.length_m, (g - s).norm(), 1e-9);
+}
+
+// Issue 22: the optimum read from the corridors' labels is planOptimal's, bit for bit, and the
+// labels (their two sweeps side by side), the regions (plane by plane in parallel) and the
+// corridors are the same for 1, 2 and 3 threads, on a lattice large enough to use them.
+TEST(Sides, TheLabelsRegionsAndCorridorsAreTheSameForAnyThreadCount) {
+  const BathymetryMap map(readEsriAscii(test::sourcePath("data/b_steep_slope_21x21.asc")));
+  const LatticeGeometry base = map.defaultGeometry(18);
+  const Lattice l = Lattice::fromMap(
+      map, map.geometryWithSpacing(Vec3(21000.0 / 74, 21000.0 / 74, base.spacing.z())));
+  const Index3 top = l.shape() - 1;
+  Index3 s(0, 62, 7), g(top[0], 15, 14);
+  while (!l.feasible(s)) ++s[2];
+  while (!l.feasible(g)) ++g[2];
+  const SearchGraph graph(l, map, s, g, SearchOptions{});
+  ASSERT_TRUE(graph.reachable());
+  ASSERT_GE(graph.liveNodeCount(), detail::kParallelSweepNodes) << "large enough for threads";
+  const PlanResult optimum = planOptimal(graph);
+  detail::ViaLabels one;
+  ASSERT_TRUE(detail::viaLabels(graph, {}, one, 1).backward);
+  const PlanResult read = optimumFromLabels(graph, one);
+  EXPECT_EQ(read.positions, optimum.positions);
+  EXPECT_EQ(std::memcmp(&read.length_m, &optimum.length_m, sizeof(double)), 0);
+  const double limit = optimum.length_m * (1 + kCorridorSlack);
+  detail::CorridorRegions regionsOne;
+  ASSERT_TRUE(detail::corridorRegions(graph, one, limit, {}, regionsOne, 1));
+  const std::vector<PlanResult> corridorsOne = corridorPathsFrom(graph, one, {}, {}, 1);
+  ASSERT_GE(corridorsOne.size(), 1u);
+  for (int threads : {2, 3}) {
+    detail::ViaLabels v;
+    const detail::SweepsDone done = detail::viaLabels(graph, {}, v, threads);
+    ASSERT_TRUE(done.forward && done.backward);
+    EXPECT_TRUE(v.f == one.f && v.b == one.b && v.pred == one.pred && v.next == one.next)
+        << threads << " threads";
+    detail::CorridorRegions c;
+    ASSERT_TRUE(detail::corridorRegions(graph, v, limit, {}, c, threads));
+    EXPECT_TRUE(c.region == regionsOne.region) << threads << " threads";
+    EXPECT_TRUE(c.best == regionsOne.best) << threads << " threads";
+    const std::vector<PlanResult> corridors = corridorPathsFrom(graph, v, {}, {}, threads);
+    ASSERT_EQ(corridors.size(), corridorsOne.size());
+    for (std::size_t k = 0; k < corridors.size(); ++k)
+      EXPECT_EQ(corridors[k].positions, corridorsOne[k].positions) << threads << " threads";
+  }
 }
 
 TEST(Sides, AStoppedGraphHasNoCorridors) {

@@ -3,9 +3,9 @@
 // only build a PlanRequest and format the PlanOutcome.
 //
 //   snap start and goal -> vehicle limits set the vertical window -> search graph (edge checks,
-//   pruning, S) -> exact optimum -> colony runs (in parallel, one seed each) -> refinement and
-//   vehicle limits per run -> status
-//   (with threads to spare, the exact optimum runs beside the refinements instead)
+//   pruning, S) -> exact optimum (and the corridors' backward labels beside it) -> colony runs
+//   (in parallel, one seed each; each stops at the optimum's length) -> the corridors, then the
+//   refinement and vehicle limits of every run and corridor in parallel -> status
 //
 // Errors: bad options throw InvalidInput (tier 1: configuration, checked before any work); a bad
 // start or goal, no path, limits that cannot be met, a timeout or a cancellation are a
@@ -103,9 +103,9 @@ inline const char* toString(RequestStatus s) {
   return "unknown";
 }
 
-/// Which stage a request is in, for progress reports on long requests, in the order they run:
-/// with one thread the exact optimum runs before the colonies; with several (and colonies to
-/// run) it runs beside the refinements, inside the kRefine stage, and kOptimum is not reported.
+/// Which stage a request is in, for progress reports on long requests, in the order they run
+/// (the exact optimum before the colonies for any thread count: issue 23 item 5; the corridors
+/// of issue 23 item 3 are found inside kRefine).
 enum class Stage : std::uint8_t { kGraph, kOptimum, kColony, kRefine };
 
 inline const char* toString(Stage s) {
@@ -371,21 +371,47 @@ class LatticeRuns {
   LatticeRuns(const Map& map, const SearchGraph& graph, const RefineOptions& refine,
               const RequestCost& cost, CurrentsOutcome* currents)
       : map_(map), graph_(graph), refine_(refine), cost_(cost), currents_(currents) {}
-  PlanResult optimum(const Termination& until) const {
+  /// The exact optimum, computed before the colonies (issue 23 item 5: they stop at its length).
+  /// In still water (or by length) it is read from the corridors' labels (issue 23 item 3), whose
+  /// backward sweep runs beside the optimum's forward one on a second thread (issue 22); the
+  /// labels stay for corridors() (24 bytes per live node, until releaseLabels()).
+  PlanResult optimum(const Termination& until, int threads) {
     if (cost_.onObjective()) return planCostOptimum(graph_, cost_, until, *currents_);  // issue 21
-    return planOptimal(graph_, until);
+    const auto t0 = Termination::Clock::now();
+    PlanResult r;
+    r.graph_time_s = graph_.buildTime();
+    if (!graphReady(graph_, r)) return r;
+    labels_.emplace();
+    const SweepsDone done = viaLabels(graph_, until, *labels_, threads);
+    if (!done.forward) {
+      optimumStopped(until, r);
+      labels_.reset();
+      return r;
+    }
+    r = optimumFromLabels(graph_, *labels_);
+    if (!done.backward) labels_.reset();  // stopped: no corridors
+    r.time_s = secondsSince(t0);
+    optimumLength_ = r.length_m;
+    return r;
   }
-  /// Issue 23: the best lattice path of each distinct corridor, by length.
+  /// Issue 23: the best lattice path of each distinct corridor, by length, from the labels of
+  /// optimum() (none when it did not finish them).
   std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>& known,
-                                    const Termination& until) const {
-    return corridorPaths(graph_, known, until);
+                                    const Termination& until, int threads) const {
+    if (!labels_) return {};
+    return corridorPathsFrom(graph_, *labels_, known, until, threads);
   }
+  void releaseLabels() { labels_.reset(); }
+  /// A colony run; by length it knows the exact optimum's length and stops there (issue 23 item
+  /// 5, ColonyOptions::stop_at_optimum).
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
     if (cost_.onObjective())  // issue 21: the ants' fitness and deposits on the objective
       return plan(graph_, onObjective(one), until, onIteration,
                   travelFitness(graph_, cost_.travel()));
-    return plan(graph_, one, until, onIteration,
+    PlannerOptions known = one;
+    known.colony.known_optimum_m = optimumLength_;
+    return plan(graph_, known, until, onIteration,
                 colonyFitness(map_, graph_, one.colony, refine_, until));
   }
 
@@ -395,6 +421,8 @@ class LatticeRuns {
   const RefineOptions& refine_;
   const RequestCost& cost_;
   CurrentsOutcome* currents_;
+  std::optional<ViaLabels> labels_;
+  double optimumLength_ = 0;  // 0: unknown (the colonies run every iteration)
 };
 
 /// Stages 3–4 along the global route (issue 9), laid out once (RoutePlan): the exact optimum
@@ -403,16 +431,18 @@ template <class Map>
 class RouteRuns {
  public:
   explicit RouteRuns(const RoutePlan<Map>& route) : route_(route) {}
-  PlanResult optimum(const Termination& until) const {
+  PlanResult optimum(const Termination& until, int) const {
     PlannerOptions dp;
     dp.algorithm = Algorithm::kOptimal;
     return asPlanResult(route_.run(dp, until));
   }
-  /// Along a route the legs are planned one by one: no corridors are compared (yet).
-  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>&,
-                                    const Termination&) const {
+  /// Along a route the legs are planned one by one: no corridors are compared (yet), and the
+  /// legs' colonies know no optimum of their own (they run every iteration).
+  std::vector<PlanResult> corridors(const std::vector<std::vector<Index3>>&, const Termination&,
+                                    int) const {
     return {};
   }
+  void releaseLabels() {}
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
     PlanResult r = asPlanResult(route_.run(one, until, onIteration));
@@ -427,11 +457,9 @@ class RouteRuns {
 /// Stage 4: the refinement of run r's path.
 template <class Map>
 void refineRun(const Map& map, const RequestOptions& options, const RequestCost& cost,
-               const Termination& until, std::size_t r, int runs, ProgressReporter& report,
-               PlanOutcome& o) {
+               const Termination& until, std::size_t r, PlanOutcome& o) {
   RunOutcome& run = o.runs[r];
   if (!run.raw) return;
-  if (r == 0) report(Progress{Stage::kRefine, 0, runs});
   // issue 23: the requested ends are the refinement's fixed first and last points.
   const std::vector<Vec3> joined = joinEnds(run.raw.positions, o.start_join, o.goal_join);
   run.refined = cost.onObjective()  // issue 21: the refinement minimises the objective
@@ -449,79 +477,59 @@ void refineRun(const Map& map, const RequestOptions& options, const RequestCost&
     }
 }
 
-/// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of the
-/// graph (but a run's own lattice path) is refined once, and each run delivers the shortest valid
-/// refined path among its own and theirs (RunOutcome::corridor says which), each polished by up to
-/// kPolishPasses more refinements of itself (planners/alternatives.hpp). Runs and corridors do
-/// not depend on the thread count, so neither does the choice.
-template <class Map, class Runs>
-void deliverBestSides(const Map& map, const Runs& planner, const RequestOptions& options,
-                      const Termination& until, PlanOutcome& o,
-                      std::optional<std::vector<PlanResult>> found = std::nullopt) {
+/// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of
+/// the graph (the runs' own corridors too: a run's path through a corridor may refine longer
+/// than the corridor's best path), but none a run took already, in o.corridors.
+template <class Runs>
+void selectCorridors(const Runs& planner, const Termination& until, PlanOutcome& o) {
   if (o.runs.empty() || until()) return;
-  // Every corridor's best lattice path, the runs' own corridors too (a run's path through a
-  // corridor may refine longer than the corridor's best path), but none a run took already;
-  // `found`: the corridors computed beside the refinements (runStages), else here.
-  if (!found) found = planner.corridors({}, until);
-  for (PlanResult& c : *found)
+  for (PlanResult& c : planner.corridors({}, until, o.search.threads))
     if (std::none_of(o.runs.begin(), o.runs.end(),
                      [&](const RunOutcome& r) { return r.raw.positions == c.positions; }))
       o.corridors.push_back(RunOutcome{std::move(c), {}, nullptr, -1});
-  std::vector<PlanResult> raw;
-  for (const RunOutcome& c : o.corridors) raw.push_back(c.raw);
-  std::vector<RefinedPath> refined =
-      refineCorridors(map, raw, o.start_join, o.goal_join, options.refine, until, o.search.threads);
-  for (std::size_t k = 0; k < refined.size(); ++k) o.corridors[k].refined = std::move(refined[k]);
-  parallelFor(o.runs.size(), o.search.threads, [&](std::size_t r) {
-    polishRefined(map, o.runs[r].refined, options.refine, until);  // each run its own slot
-  });
-  for (RunOutcome& r : o.runs) {
+}
+
+/// Issue 23 item 3: each run delivers the shortest valid refined path among its own and the
+/// corridors' (RunOutcome::corridor says which). Runs and corridors do not depend on the thread
+/// count, so neither does the choice.
+inline void chooseSides(PlanOutcome& o) {
+  for (RunOutcome& r : o.runs)
     for (std::size_t k = 0; k < o.corridors.size(); ++k) {
       const RefinedPath& c = o.corridors[k].refined;
       if (c && c.status == Status::kSuccess && c.length_m < r.refined.length_m)
         r.refined = c, r.corridor = int(k);
     }
-  }
 }
 
-/// The thread that computes the exact optimum (and, `bySides`, the corridors: issue 23) beside
-/// the refinements; it writes only o.optimum, `corridors` and `error`, which nothing else reads
-/// before it is joined.
-template <class Runs>
-std::thread startBeside(const Runs& planner, const Termination& until, bool bySides, PlanOutcome& o,
-                        std::optional<std::vector<PlanResult>>& corridors,
-                        std::exception_ptr& error) {
-  return std::thread([&planner, &until, bySides, &o, &corridors, &error] {
-    try {
-      o.optimum = planner.optimum(until);
-      if (bySides && !o.runs.empty()) corridors = planner.corridors({}, until);
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-}
-
-/// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): independent runs in
-/// parallel, run r with seed colony.seed + r (the optimum once, for the optimal algorithm), then
-/// their refinements in parallel; run r writes only o.runs[r], so any thread count gives the
-/// same outcome. The exact optimum reads only the planner and writes only o.optimum, which
-/// neither the runs nor the refinements read: with threads to spare (and colonies to run) it is
-/// computed on a thread of its own beside the refinements, else first. Then the status. `search`
-/// stops the optimum and the runs, `until` the refinements (issue 23: budget.hpp's share).
+/// Stage 4: the corridors (`bySides`), then the refinement of every run (polished by up to
+/// kPolishPasses more refinements of itself when `bySides`, planners/alternatives.hpp) and of
+/// every corridor, all in one parallel loop (issue 22: a corridor's refinement runs beside a
+/// run's), each item writing only its own slot; then each run's side.
 template <class Map, class Runs>
-void runStages(const Map& map, const Runs& planner, const RequestOptions& options,
-               const RequestCost& cost, const Termination& search, const Termination& until,
-               int requestRuns, ProgressReporter& report, PlanOutcome& o) {
-  const PlannerOptions& po = options.planner;
-  const PlannerEntry& entry = plannerEntry(po.algorithm);  // the planner table
-  const bool optimumBeside = !entry.exact && resolveThreads(o.search.threads) > 1;
-  if (!optimumBeside) {
-    report(Progress{Stage::kOptimum});
-    o.optimum = planner.optimum(search);
-  }
-  const int runs = entry.seeded ? requestRuns : 1;
+void refineStage(const Map& map, const Runs& planner, const RequestOptions& options,
+                 const RequestCost& cost, const Termination& until, bool bySides, PlanOutcome& o) {
+  if (bySides) selectCorridors(planner, until, o);
+  const std::size_t runs = o.runs.size();
+  parallelFor(runs + o.corridors.size(), o.search.threads, [&](std::size_t i) {
+    if (i >= runs) {
+      RunOutcome& c = o.corridors[i - runs];
+      c.refined = refineCorridor(map, c.raw, o.start_join, o.goal_join, options.refine, until);
+      return;
+    }
+    refineRun(map, options, cost, until, i, o);
+    if (bySides) polishRefined(map, o.runs[i].refined, options.refine, until);
+  });
+  if (bySides) chooseSides(o);
+}
+
+/// Stage 3: the colonies, run r with seed colony.seed + r, in parallel (the optimum once, for
+/// the optimal algorithm); run r writes only o.runs[r]. `begun[r]`: run r was begun (issue 25).
+template <class Runs>
+void runColonies(const Runs& planner, const PlannerEntry& entry, const PlannerOptions& po,
+                 const Termination& search, int runs, ProgressReporter& report, PlanOutcome& o,
+                 std::vector<unsigned char>& begun) {
   o.runs.resize(std::size_t(runs));
-  std::vector<unsigned char> begun(std::size_t(runs), 0);
+  begun.assign(std::size_t(runs), 0);
   parallelFor(std::size_t(runs), o.search.threads, [&](std::size_t r) {
     if (!beginRun(search, begun, r, entry.exact)) return;  // issue 25: the budget bounds the runs
     RunOutcome& run = o.runs[r];
@@ -540,24 +548,30 @@ void runStages(const Map& map, const Runs& planner, const RequestOptions& option
       return true;
     });
   });
+}
+
+/// Stages 3–4 with either per-run planner (LatticeRuns, RouteRuns): the exact optimum first
+/// (issue 23 item 5: for any thread count, so every colony knows the length it may stop at),
+/// then the independent runs in parallel, then their refinements and the corridors' in parallel
+/// (refineStage); any thread count gives the same outcome. Then the status. `search` stops the
+/// optimum and the runs, `until` the refinements (issue 23: budget.hpp's share).
+template <class Map, class Runs>
+void runStages(const Map& map, Runs& planner, const RequestOptions& options,
+               const RequestCost& cost, const Termination& search, const Termination& until,
+               int requestRuns, ProgressReporter& report, PlanOutcome& o) {
+  const PlannerOptions& po = options.planner;
+  const PlannerEntry& entry = plannerEntry(po.algorithm);  // the planner table
+  report(Progress{Stage::kOptimum});
+  o.optimum = planner.optimum(search, o.search.threads);
+  const int runs = entry.seeded ? requestRuns : 1;
+  std::vector<unsigned char> begun;
+  runColonies(planner, entry, po, search, runs, report, o, begun);
   const RequestStatus skipped = skipUnbegunRuns(o, begun, search);
-  std::exception_ptr optimumError;
-  std::optional<std::vector<PlanResult>> corridors;  // issue 23: found beside the refinements
-  const bool bySides = !cost.onObjective();
-  std::thread optimum;
-  if (optimumBeside) optimum = startBeside(planner, until, bySides, o, corridors, optimumError);
-  try {
-    parallelFor(o.runs.size(), o.search.threads,
-                [&](std::size_t r) { refineRun(map, options, cost, until, r, runs, report, o); });
-  } catch (...) {
-    if (optimum.joinable()) optimum.join();
-    throw;
-  }
-  if (optimum.joinable()) optimum.join();
-  if (optimumError) std::rethrow_exception(optimumError);
+  report(Progress{Stage::kRefine, 0, runs});
   // issue 23: the best side of each obstacle, by length (through a current the refinement on the
   // objective decides instead: corridors and polish compare lengths)
-  if (bySides) deliverBestSides(map, planner, options, until, o, std::move(corridors));
+  refineStage(map, planner, options, cost, until, !cost.onObjective(), o);
+  planner.releaseLabels();
   settleStatus(o, skipped);
   if (o.status == RequestStatus::kTimedOut && o)
     o.message =
@@ -588,7 +602,8 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
           "; the plane lattice is also ruled out by the vehicle limits: " + o.limits_message;
     return;
   }
-  runStages(map, RouteRuns<Map>(*built), options, cost, search, until, requestRuns, report, o);
+  RouteRuns<Map> runs(*built);
+  runStages(map, runs, options, cost, search, until, requestRuns, report, o);
 }
 
 /// Stage 2 on the plane lattice, then stages 3–4 (runStages): the search graph between the
@@ -622,9 +637,8 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
     return;
   }
   if (cost.hasField()) o.currents = cost.outcome();  // issue 21: filled by the optimum
-  runStages(
-      map, LatticeRuns<Map>(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr),
-      options, cost, search, until, requestRuns, report, o);
+  LatticeRuns<Map> runs(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr);
+  runStages(map, runs, options, cost, search, until, requestRuns, report, o);
 }
 
 /// Issue 21: through a current, every delivered path's motion (travel time, energy, per point),

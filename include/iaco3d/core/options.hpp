@@ -228,6 +228,24 @@ struct ColonyOptions {
   /// With fitness = refined: how many of each iteration's ant paths, the shortest distinct ones
   /// by lattice length, are refined and compared by refined length (results are cached by path).
   int fitness_ants = 3;
+  /// Issue 23 item 5 (not in the paper; `paperPreset()`: off): stop a run after the iteration
+  /// whose best path's lattice length equals the exact optimum already known for the request
+  /// (known_optimum_m), since no later iteration can find a shorter one: the best path is the
+  /// one the full run would return, bit for bit (see Colony::atKnownOptimum and
+  /// docs/algorithm.md). With fitness = lattice only (a refined fitness is not the lattice
+  /// optimum's measure).
+  bool stop_at_optimum = true;
+  /// The exact optimum's length [m] on the colony's graph, when known: planRequest sets it from
+  /// the dynamic programme it runs before the colonies; 0 (the default): unknown, no stop. A fact
+  /// of the request, not an option of the table.
+  double known_optimum_m = 0;
+
+  /// Throws InvalidInput when known_optimum_m is not a finite length >= 0 (it is no table field).
+  void validateKnownOptimum() const {
+    if (!(known_optimum_m >= 0 && known_optimum_m < kInf))
+      throw InvalidInput("colony known_optimum_m = " + detail::str(known_optimum_m) +
+                         " m: allowed a finite length >= 0 (0: unknown)");
+  }
 
   template <class V>
   void visitColony(V&& v) {
@@ -266,6 +284,10 @@ struct ColonyOptions {
       FieldInfo{"fitness_ants", "", 1, 100000,
                 "fitness refined: the iteration's shortest distinct ant paths refined and "
                 "compared"});
+    v(stop_at_optimum,
+      FieldInfo{"stop_at_optimum", "", 0, 1,
+                "stop a colony once its best equals the request's exact optimum (fitness "
+                "lattice; off: every iteration runs, the paper)"});
   }
 };
 
@@ -319,6 +341,7 @@ struct IacoOptions : ColonyOptions, ExclusionOptions {
   }
   void validate() {
     detail::validateFields("iaco", *this);
+    validateKnownOptimum();
     if (ants < 2)
       throw InvalidInput("ants = " + detail::str(ants) +
                          " is out of range for IACO: pheromone exclusion (eq. 7) needs at least 2 "
@@ -333,7 +356,10 @@ struct AcoOptions : ColonyOptions, SharedOptions {
     visitColony(v);
     SharedOptions::visit(v);
   }
-  void validate() { detail::validateFields("aco", *this); }
+  void validate() {
+    detail::validateFields("aco", *this);
+    validateKnownOptimum();
+  }
 };
 
 }  // namespace iaco3d

@@ -22,6 +22,9 @@ struct PlanResult {
   double time_s = 0;            ///< planning time (graph excluded) [s]
   double graph_time_s = 0;      ///< graph build time (edge checks, pruning, S) [s]
   std::uint64_t seed = 0;       ///< the seed the run used
+  /// Issue 23 item 5: the colony stopped after `iterations` because its best equalled the known
+  /// exact optimum (ColonyOptions::stop_at_optimum); the path is the one a full run returns.
+  bool stopped_at_optimum = false;
 
   /// True when the result carries a path (finished, or the best so far when stopped early).
   /// A path planned along a route (planAlongRoute) has positions only: its leg lattices'

@@ -46,41 +46,53 @@ constexpr double kCorridorSlack = 0.10;
 namespace detail {
 
 /// Forward (f, pred) and backward (b, next) shortest-path labels of every live node, by live
-/// index; ties go to the lowest move index, as in planOptimal.
+/// index; ties go to the lowest move index, as in planOptimal (the forward labels are its sweep,
+/// detail::forwardSweep, so the optimum read from them is planOptimal's bit for bit).
 struct ViaLabels {
   LargeVector<double> f, b;
   LargeVector<int> pred, next;  // node ids, −1 at the ends
 };
 
-/// The two sweeps; false when `stop` fired (polled every kOptimalPollEvery nodes).
-inline bool viaLabels(const SearchGraph& g, const Termination& stop, ViaLabels& v) {
-  const double inf = std::numeric_limits<double>::infinity();
+/// Which of the two sweeps finished (a sweep `stop` ended has no labels).
+struct SweepsDone {
+  bool forward = false, backward = false;
+};
+
+/// Live nodes from which the two sweeps run on two threads (below, waking a second thread costs
+/// more than the backward sweep: about 10 ns a node).
+constexpr long long kParallelSweepNodes = 1 << 14;
+
+/// The backward sweep: b = shortest node → goal, next = the successor on it; false when `stop`
+/// fired (polled every kOptimalPollEvery nodes). Each node reads only the plane after its own.
+inline bool backwardSweep(const SearchGraph& g, const Termination& stop, LargeVector<double>& b,
+                          LargeVector<int>& next) {
   const auto L = std::size_t(g.liveNodeCount());
-  v.f.assign(L, inf), v.b.assign(L, inf), v.pred.assign(L, -1), v.next.assign(L, -1);
+  b.assign(L, std::numeric_limits<double>::infinity()), next.assign(L, -1);
   const auto& moves = g.moves();
-  v.f[std::size_t(g.liveIndex(g.startId()))] = 0;
-  for (int a = 0; a < g.nodeCount(); ++a) {  // ids increase plane by plane: topological order
-    if (a % kOptimalPollEvery == 0 && stop()) return false;
-    const int la = g.liveIndex(a);
-    if (la < 0 || v.f[std::size_t(la)] == inf) continue;
-    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-      const auto lb = std::size_t(g.liveIndex(g.target(a, moves[*e])));
-      const double d = v.f[std::size_t(la)] + moves[*e].length;
-      if (d < v.f[lb]) v.f[lb] = d, v.pred[lb] = a;
-    }
-  }
-  v.b[std::size_t(g.liveIndex(g.goalId()))] = 0;
+  b[std::size_t(g.liveIndex(g.goalId()))] = 0;
   for (int a = g.nodeCount() - 1; a >= 0; --a) {
     if (a % kOptimalPollEvery == 0 && stop()) return false;
     const int la = g.liveIndex(a);
     if (la < 0) continue;
     for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
       const int t = g.target(a, moves[*e]);
-      const double d = moves[*e].length + v.b[std::size_t(g.liveIndex(t))];
-      if (d < v.b[std::size_t(la)]) v.b[std::size_t(la)] = d, v.next[std::size_t(la)] = t;
+      const double d = moves[*e].length + b[std::size_t(g.liveIndex(t))];
+      if (d < b[std::size_t(la)]) b[std::size_t(la)] = d, next[std::size_t(la)] = t;
     }
   }
   return true;
+}
+
+/// The two sweeps, independent of each other: side by side on two threads when `threads` allows
+/// and the graph is large enough (issue 22: they were the request's longest serial stage), each
+/// writing only its own arrays, so the labels are the same for any thread count.
+inline SweepsDone viaLabels(const SearchGraph& g, const Termination& stop, ViaLabels& v,
+                            int threads = 1) {
+  bool done[2] = {false, false};
+  parallelFor(2, g.liveNodeCount() >= kParallelSweepNodes ? threads : 1, [&](std::size_t k) {
+    done[k] = k == 0 ? forwardSweep(g, stop, v.f, v.pred) : backwardSweep(g, stop, v.b, v.next);
+  });
+  return {done[0], done[1]};
 }
 
 /// The regions of each plane: region[live index] (−1 outside the band), and per region its best
@@ -90,46 +102,79 @@ struct CorridorRegions {
   std::vector<std::pair<double, int>> best;  // (via length, node id) per region
 };
 
-/// Labels the 8-connected regions of the band via ≤ limit, plane by plane; false when `stop`
-/// fired (polled once a plane).
-inline bool corridorRegions(const SearchGraph& g, const ViaLabels& v, double limit,
-                            const Termination& stop, CorridorRegions& c) {
-  c.region.assign(std::size_t(g.liveNodeCount()), -1);
+/// Labels the 8-connected regions of plane p's band via ≤ limit, numbered from 0 in the order of
+/// their first node (region[] of the plane's nodes; best[k]: region k's best node).
+inline void planeRegions(const SearchGraph& g, const ViaLabels& v, double limit, int p,
+                         LargeVector<int>& region, std::vector<std::pair<double, int>>& best) {
   const auto inBand = [&](int id) {
     const int l = g.liveIndex(id);
     return l >= 0 && v.f[std::size_t(l)] + v.b[std::size_t(l)] <= limit;
   };
   std::vector<int> stack;
-  for (int p = 0; p < g.planes(); ++p) {
-    if (stop()) return false;
-    for (int u = 0; u < g.nu(); ++u)
-      for (int w = 0; w < g.nv(); ++w) {
-        const int seed = g.id(p, u, w);
-        if (!inBand(seed) || c.region[std::size_t(g.liveIndex(seed))] >= 0) continue;
-        const int label = int(c.best.size());
-        c.best.emplace_back(std::numeric_limits<double>::infinity(), -1);
-        c.region[std::size_t(g.liveIndex(seed))] = label;
-        stack.assign(1, seed);
-        while (!stack.empty()) {
-          const int n = stack.back();
-          stack.pop_back();
-          const auto ln = std::size_t(g.liveIndex(n));
-          const std::pair<double, int> here(v.f[ln] + v.b[ln], n);
-          if (here < c.best[std::size_t(label)]) c.best[std::size_t(label)] = here;
-          const int nu = (n / g.nv()) % g.nu(), nw = n % g.nv();
-          for (int du = -1; du <= 1; ++du)
-            for (int dw = -1; dw <= 1; ++dw) {
-              const int uu = nu + du, ww = nw + dw;
-              if ((du == 0 && dw == 0) || uu < 0 || ww < 0 || uu >= g.nu() || ww >= g.nv())
-                continue;
-              const int m = g.id(p, uu, ww);
-              if (!inBand(m) || c.region[std::size_t(g.liveIndex(m))] >= 0) continue;
-              c.region[std::size_t(g.liveIndex(m))] = label;
-              stack.push_back(m);
-            }
-        }
+  for (int u = 0; u < g.nu(); ++u)
+    for (int w = 0; w < g.nv(); ++w) {
+      const int seed = g.id(p, u, w);
+      if (!inBand(seed) || region[std::size_t(g.liveIndex(seed))] >= 0) continue;
+      const int label = int(best.size());
+      best.emplace_back(std::numeric_limits<double>::infinity(), -1);
+      region[std::size_t(g.liveIndex(seed))] = label;
+      stack.assign(1, seed);
+      while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        const auto ln = std::size_t(g.liveIndex(n));
+        const std::pair<double, int> here(v.f[ln] + v.b[ln], n);
+        if (here < best[std::size_t(label)]) best[std::size_t(label)] = here;
+        const int nu = (n / g.nv()) % g.nu(), nw = n % g.nv();
+        for (int du = -1; du <= 1; ++du)
+          for (int dw = -1; dw <= 1; ++dw) {
+            const int uu = nu + du, ww = nw + dw;
+            if ((du == 0 && dw == 0) || uu < 0 || ww < 0 || uu >= g.nu() || ww >= g.nv()) continue;
+            const int m = g.id(p, uu, ww);
+            if (!inBand(m) || region[std::size_t(g.liveIndex(m))] >= 0) continue;
+            region[std::size_t(g.liveIndex(m))] = label;
+            stack.push_back(m);
+          }
       }
+    }
+}
+
+/// Nodes of planes from which the planes' regions are labelled on several threads.
+constexpr int kParallelRegionNodes = 1 << 13;
+
+/// Labels the 8-connected regions of the band via ≤ limit, plane by plane on up to `threads`
+/// threads (issue 22: a plane's regions lie in that plane alone; each plane writes only its own
+/// nodes' labels and its own list), then numbers them in plane order, as one sweep over the planes
+/// would: the same regions for any thread count. False when `stop` fired (polled once a plane).
+inline bool corridorRegions(const SearchGraph& g, const ViaLabels& v, double limit,
+                            const Termination& stop, CorridorRegions& c, int threads = 1) {
+  c.region.assign(std::size_t(g.liveNodeCount()), -1);
+  c.best.clear();
+  const auto planes = std::size_t(g.planes()), planeNodes = std::size_t(g.nu()) * g.nv();
+  std::vector<std::vector<std::pair<double, int>>> best(planes);
+  std::vector<char> stopped(planes, 0);
+  const std::size_t grain = std::max<std::size_t>(1, kParallelRegionNodes / planeNodes);
+  parallelFor(
+      planes, threads,
+      [&](std::size_t p) {
+        if (!(stopped[p] = stop())) planeRegions(g, v, limit, int(p), c.region, best[p]);
+      },
+      grain);
+  if (std::find(stopped.begin(), stopped.end(), 1) != stopped.end()) return false;
+  std::vector<int> offset(planes, 0);  // the first global label of each plane
+  for (std::size_t p = 0; p < planes; ++p) {
+    offset[p] = int(c.best.size());
+    c.best.insert(c.best.end(), best[p].begin(), best[p].end());
   }
+  parallelFor(
+      planes, threads,
+      [&](std::size_t p) {
+        if (offset[p] == 0) return;
+        for (std::size_t id = p * planeNodes; id < (p + 1) * planeNodes; ++id)
+          if (const int l = g.liveIndex(int(id)); l >= 0 && c.region[std::size_t(l)] >= 0)
+            c.region[std::size_t(l)] += offset[p];
+      },
+      grain);
   return true;
 }
 
@@ -157,21 +202,27 @@ inline int graphId(const SearchGraph& g, const Index3& n) {
 }
 }  // namespace detail
 
+/// The exact optimum read from the labels' forward sweep: planOptimal's path and length, bit
+/// for bit (issue 22: the request sweeps once for both).
+inline PlanResult optimumFromLabels(const SearchGraph& g, const detail::ViaLabels& v) {
+  PlanResult r;
+  r.graph_time_s = g.buildTime();
+  detail::optimumFromSweep(g, v.pred, r);
+  return r;
+}
+
 /// Up to kCorridorPaths lattice paths through distinct corridors of the graph (see the top of
-/// this file), shortest first, none through a corridor that a `known` path (lattice indices, e.g.
-/// the runs' paths) passes through; without known paths the first is an optimum. Empty when the
-/// graph has no path or `stop` fired. Deterministic: the same graph and known paths give the same
-/// paths. Memory: 28 bytes per live node for the sweeps.
-inline std::vector<PlanResult> corridorPaths(const SearchGraph& g,
-                                             const std::vector<std::vector<Index3>>& known = {},
-                                             const Termination& stop = {}) {
+/// this file) from its labels (both sweeps finished), shortest first, none through a corridor
+/// that a `known` path (lattice indices, e.g. the runs' paths) passes through; without known
+/// paths the first is an optimum. Empty when `stop` fired. Deterministic: the same graph and
+/// known paths give the same paths for any `threads` (the regions' labelling).
+inline std::vector<PlanResult> corridorPathsFrom(const SearchGraph& g, const detail::ViaLabels& v,
+                                                 const std::vector<std::vector<Index3>>& known,
+                                                 const Termination& stop, int threads = 1) {
   std::vector<PlanResult> out;
-  if (g.status() != Status::kSuccess || !g.reachable()) return out;
-  detail::ViaLabels v;
-  if (!detail::viaLabels(g, stop, v)) return out;
   const double optimum = v.f[std::size_t(g.liveIndex(g.goalId()))];
   detail::CorridorRegions c;
-  if (!detail::corridorRegions(g, v, optimum * (1 + kCorridorSlack), stop, c)) return out;
+  if (!detail::corridorRegions(g, v, optimum * (1 + kCorridorSlack), stop, c, threads)) return out;
   std::vector<int> order(c.best.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = int(k);
   std::sort(order.begin(), order.end(),
@@ -194,6 +245,18 @@ inline std::vector<PlanResult> corridorPaths(const SearchGraph& g,
     if (int(out.size()) == kCorridorPaths) break;
   }
   return out;
+}
+
+/// The same from the graph alone: its two sweeps first (viaLabels). Empty when the graph has no
+/// path or `stop` fired. Memory: 24 bytes per live node for the sweeps.
+inline std::vector<PlanResult> corridorPaths(const SearchGraph& g,
+                                             const std::vector<std::vector<Index3>>& known = {},
+                                             const Termination& stop = {}, int threads = 1) {
+  if (g.status() != Status::kSuccess || !g.reachable()) return {};
+  detail::ViaLabels v;
+  const detail::SweepsDone done = detail::viaLabels(g, stop, v, threads);
+  if (!done.forward || !done.backward) return {};
+  return corridorPathsFrom(g, v, known, stop, threads);
 }
 
 /// At most this many extra refinement passes polish a refined path (polishRefined).
@@ -235,11 +298,24 @@ void polishRefined(const Map& map, RefinedPath& r, const RefineOptions& opts,
   }
 }
 
-/// The refinement of each corridor path with the request's exact ends joined (refine/ends.hpp)
+/// The refinement of one corridor path with the request's exact ends joined (refine/ends.hpp)
 /// and its options, polished (polishRefined); a refined path the validator refuses (a refinement
-/// stopped before its arcs) is dropped: the result then has no positions. The corridors are
-/// refined in parallel on up to `threads` threads (each writes only its own slot: the same result
-/// for any thread count).
+/// stopped before its arcs) is dropped: the result then has no positions.
+template <class Map>
+RefinedPath refineCorridor(const Map& map, const PlanResult& path, const EndJoin& start,
+                           const EndJoin& goal, const RefineOptions& opts,
+                           const Termination& until) {
+  RefinedPath out;
+  if (until()) return out;
+  out = refinePath(map, joinEnds(path.positions, start, goal), opts, until);
+  if (out && !whyPathIsInvalid(map, out.positions, PathLimits::of(opts)).empty())
+    out.positions.clear(), out.length_m = kInf;
+  polishRefined(map, out, opts, until);
+  return out;
+}
+
+/// refineCorridor of each corridor path, in parallel on up to `threads` threads (each writes
+/// only its own slot: the same result for any thread count).
 template <class Map>
 std::vector<RefinedPath> refineCorridors(const Map& map, const std::vector<PlanResult>& paths,
                                          const EndJoin& start, const EndJoin& goal,
@@ -247,11 +323,7 @@ std::vector<RefinedPath> refineCorridors(const Map& map, const std::vector<PlanR
                                          int threads = 1) {
   std::vector<RefinedPath> out(paths.size());
   parallelFor(paths.size(), threads, [&](std::size_t k) {
-    if (until()) return;
-    out[k] = refinePath(map, joinEnds(paths[k].positions, start, goal), opts, until);
-    if (out[k] && !whyPathIsInvalid(map, out[k].positions, PathLimits::of(opts)).empty())
-      out[k].positions.clear(), out[k].length_m = kInf;
-    polishRefined(map, out[k], opts, until);
+    out[k] = refineCorridor(map, paths[k], start, goal, opts, until);
   });
   return out;
 }

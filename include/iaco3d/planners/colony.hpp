@@ -37,6 +37,8 @@ struct IterationRecord {
   double best_length_m = 0;     ///< best length found so far [m]
   double iteration_best_m = 0;  ///< best length of this iteration [m]
   double elapsed_s = 0;         ///< planning time so far [s]
+  /// Issue 23 item 5: the best equals the known exact optimum: this was the run's last iteration.
+  bool at_optimum = false;
 };
 /// Called after each iteration; returning false stops the run (status kCancelled).
 using IterationCallback = std::function<bool(const IterationRecord&)>;
@@ -467,7 +469,8 @@ class Colony {
     r.graph_time_s = g_.buildTime();
     if (!detail::graphReady(g_, r)) return r;
     Pheromone pher(g_, o_);  // Step 1: all ants at the start, the pheromone initialised
-    while (s.status == Status::kSuccess && r.iterations < o_.iterations) {
+    while (s.status == Status::kSuccess && r.iterations < o_.iterations &&
+           !r.stopped_at_optimum) {        // issue 23 item 5: no iteration after the optimum
       buildPaths(pher, s);                 // Steps 2–4: every ant builds its path
       if (!collectPaths(s, r)) break;      // their lengths and the best so far, in ant order
       localUpdate(pher, s);                // Step 3: eq. 11 (IACO) or eq. 10 (ACO)
@@ -688,13 +691,31 @@ class Colony {
           ColonyPaths{s.paths, s.lengths, s.paths[s.iterBest], s.iterFit, s.iterBest});
   }
 
-  /// The iteration counted, the best length so far in the history, the observer called (its
-  /// false stops the run: kCancelled).
+  /// Issue 23 item 5: the best so far equals the known exact optimum, so no later iteration can
+  /// replace it (the best so far changes only to a strictly shorter path). Compared exactly, not
+  /// within a tolerance: every length here is its moves' D summed from the start in path order
+  /// (construct, SearchGraph::length), as the optimum's dynamic programme sums them, and since
+  /// rounding is monotone the programme's value at the goal is the least such sum over all
+  /// paths. So the stop fires only at a path no path is shorter than, bit for bit, and the run
+  /// returns what it would have after every iteration. (A tolerance would stop at a path a few
+  /// ulps longer, of equal length in exact arithmetic, where the full run goes on to the shorter
+  /// sum: on the steep slope without edge checks two of eight runs then returned another path.)
+  /// A path of equal length but a larger sum does not stop the run: it runs on, as without it.
+  bool atKnownOptimum(const Run& s) const {
+    return o_.stop_at_optimum && o_.fitness == Fitness::kLattice && o_.known_optimum_m > 0 &&
+           s.best.length <= o_.known_optimum_m;
+  }
+
+  /// The iteration counted, the best length so far in the history, whether it is the known
+  /// optimum (the run's last iteration then), the observer called (its false stops the run:
+  /// kCancelled).
   void recordIteration(Run& s, PlanResult& r, const IterationCallback& onIteration) const {
     ++r.iterations;
     r.history.push_back(s.best.length);
+    r.stopped_at_optimum = s.status == Status::kSuccess && atKnownOptimum(s);
     if (onIteration &&
-        !onIteration(IterationRecord{r.iterations, s.best.length, s.iterFit, s.elapsed()}) &&
+        !onIteration(IterationRecord{r.iterations, s.best.length, s.iterFit, s.elapsed(),
+                                     r.stopped_at_optimum}) &&
         s.status == Status::kSuccess)
       s.status = Status::kCancelled;
   }

@@ -35,6 +35,7 @@ inline PlannerOptions paperPreset() {
   c.best_path = BestPath::kIterationBest;
   c.local_search = 0;             // no local search: the paper's colonies only
   c.fitness = Fitness::kLattice;  // f is the lattice path length (eq. 14–15)
+  c.stop_at_optimum = false;      // every iteration runs (Table 1's 100), the rows as printed
   ExclusionOptions& i = p.iaco;
   i.deposit = 100.0;     // Q^k (Table 1: ϱ' = 100)
   i.local_factor = 1.0;  // eq. 11 as printed
