@@ -12,7 +12,8 @@
 //             (0,20) -> (311,270), each end at the lowest feasible level of its column.
 // Prints one line of key=value pairs: per-stage seconds with 1 and 2 threads, live nodes,
 // edges, the colonies' mean and worst gaps to the exact optimum over SEEDS seeds, the whole
-// request (planRequest: graph, optimum, one default IACO run, refinement) with its refined
+// request (planRequest: graph, optimum, one default IACO run — stopped at the optimum once it
+// finds it, issue 23 item 5: its iterations are printed — refinement) with its refined
 // length beside the straight line (and whether that is free), with 1 and 2 threads (on steep:
 // alternating, the median of up to 5 repetitions; the 1-thread ones pinned to the faster core;
 // elsewhere one request each) and its stages, the peak RSS, and the speed of the two cores
@@ -58,8 +59,10 @@ Index3 feasibleNear(const Lattice& lat, int i, int j, int k) {
 /// One whole request through the pipeline every front end uses (request.hpp), timed per stage.
 struct RequestTiming {
   double total = 0, graph = 0, optimum = 0, colony = 0, refine = 0, length = 0;
-  double cpu = 0;   ///< CPU seconds of the process during the request (every thread)
-  long faults = 0;  ///< page faults during the request (fresh pages faulted in: huge or small)
+  double cpu = 0;        ///< CPU seconds of the process during the request (every thread)
+  long faults = 0;       ///< page faults during the request (fresh pages faulted in: huge or small)
+  int iterations = 0;    ///< the colony's iterations run (issue 23 item 5: it stops at the optimum)
+  bool stopped = false;  ///< the colony stopped at the exact optimum
 };
 
 /// CPU seconds of the process so far (user + system, every thread): unlike wall time, it
@@ -86,7 +89,11 @@ RequestTiming timeRequest(const BathymetryMap& map, const Lattice& lat, const In
   t.total = o.time_s;
   t.graph = o.graph.build_time_s;
   t.optimum = o.optimum.time_s;
-  if (!o.runs.empty()) t.colony = o.runs[0].raw.time_s;
+  if (!o.runs.empty()) {
+    t.colony = o.runs[0].raw.time_s;
+    t.iterations = o.runs[0].raw.iterations;
+    t.stopped = o.runs[0].raw.stopped_at_optimum;
+  }
   if (refineAt > 0) t.refine = o.time_s - refineAt;
   if (const RunOutcome* b = o.best()) t.length = polylineLength(*o.deliveredPath(*b));
   if (o.status != RequestStatus::kSuccess)
@@ -245,14 +252,15 @@ int main(int argc, char** argv) {
       "request_colony=%.4f request_refine=%.4f request_graph_1t=%.4f request_optimum_1t=%.4f "
       "request_colony_1t=%.4f request_refine_1t=%.4f request_length=%.1f request_cpu_1t=%.4f "
       "request_cpu_2t=%.4f request_faults_1t=%ld request_faults_2t=%ld core_fast_s=%.4f "
-      "core_slow_s=%.4f memory_stream_gain=%.2f memory_random_gain=%.2f rss_mib=%.1f\n",
+      "core_slow_s=%.4f memory_stream_gain=%.2f memory_random_gain=%.2f rss_mib=%.1f "
+      "request_iterations=%d request_stopped_at_optimum=%d\n",
       grid.c_str(), target, nodes, lat.shape()[0], lat.shape()[1], lat.shape()[2], planes, live,
       edges, fp.bytes / (1 << 20), lat1, lat2, graph1, graph2, optT, opt.length_m, iacoT / seeds,
       acoT / seeds, iacoGap / seeds, iacoWorst, acoGap / seeds, acoWorst, seeds,
       o.colony.local_search, o.colony.local_search_rounds, straight, int(straightFree),
       toString(o.algorithm), req1.total, req2.total, req2.graph, req2.optimum, req2.colony,
       req2.refine, req1.graph, req1.optimum, req1.colony, req1.refine, req2.length, req1.cpu,
-      req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random,
-      rss);
+      req2.cpu, req1.faults, req2.faults, cores.fast, cores.slow, memory.stream, memory.random, rss,
+      req2.iterations, int(req2.stopped));
   return 0;
 }

@@ -98,7 +98,7 @@ def scenario_section(scn, img):
         r["paper_iaco"]["command"], r["default_iaco"]["command"], scn["optimum"]["command"]))
     for kind, cap in (("3d", "terrain in 3D with the best ACO, the best IACO and the optimum (perspective)"),
                       ("top", "top view over depth contours"),
-                      ("fitness", "fitness: best length so far per iteration, mean and min-max band over the 8 colonies")):
+                      ("fitness", "fitness: best length so far per iteration, mean and min-max band over the 8 colonies (a colony stopped at the optimum keeps its length)")):
         L.append("![Scenario %d: %s](%s/results_s%d_%s.png)\n" % (scn["id"], cap, img, scn["id"], kind))
     return "\n".join(L)
 
@@ -158,6 +158,22 @@ def yes(b):
     return "yes" if b else "**no**"
 
 
+def stop_text(V):
+    """Issue 23 item 5: how many iterations the default colonies ran before they stopped at the
+    exact optimum (the paper preset runs every iteration)."""
+    def mean_it(s):
+        it = s.get("iterations") or []
+        return statistics.mean(it) if it else float("nan")
+    return ("The default colonies stop once their best equals the exact optimum, which the request "
+            "computes before them (`stop_at_optimum`, issue 23 item 5; no later iteration can shorten "
+            "it, so the path is the one the full run returns, bit for bit): they ran %s (IACO) and %s "
+            "(ACO) iterations of 100 on average in Simulations %s, and their times are those of the "
+            "iterations run. The paper preset runs all 100.\n" % (
+                " / ".join("%.1f" % mean_it(v["def"]) for v in V),
+                " / ".join("%.1f" % mean_it(v["def_aco"]) for v in V),
+                "–".join(str(v["id"]) for v in (V[0], V[-1]))))
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -210,6 +226,7 @@ def main():
             cmp(d["std_km"], da["std_km"]), d["std_km"], da["std_km"], pct(d["gap_mean_pct"]),
             pct(da["gap_mean_pct"])))
     L.append("")
+    L.append(stop_text(V))
     n_short = sum(v["shorter"] for v in V)
     imp_iaco = [improved_after_first(v["iaco"]) for v in V]
     imp_aco = [improved_after_first(v["aco"]) for v in V]

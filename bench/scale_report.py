@@ -113,11 +113,13 @@ print()
 print("### The whole request")
 print()
 print("One request through `planRequest` (request.hpp, the pipeline of the CLI and the ROS node):")
-print("graph, exact optimum, one default IACO run and its refinement, in a fresh graph, with")
+print("graph, exact optimum, one default IACO run (it stops once its best equals the optimum: issue 23")
+print("item 5: \"IACO\" then gives its iterations) and its refinement, in a fresh graph, with")
 print("`threads 1` (pinned to the faster core) and `threads 2` alternating in the same process (5 times each up to 2e6 nodes, 3")
 print("times up to 2e7, once beyond; the repetition of median time stands for each); the stages are")
-print("those of the 2-thread request (the optimum runs beside the refinement there, so \"refinement\" is the")
-print("longer of the two). \"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
+print("those of the 2-thread request (\"optimum\": its forward sweep with the corridors' backward sweep beside")
+print("it; \"refinement\": the corridors, then the run's and the corridors' refinements side by side).")
+print("\"end to end\" adds the lattice (2 t): map to refined path. \"CPU 1 t\" is the CPU time")
 print("of the 1-thread request (user + system): on a busy machine it stays near the idle wall time of")
 print("one thread, which the wall times do not. \"attainable\" is what a second thread can gain at")
 print("most over the faster core alone at the time: 1 + (the faster core's time / the slower core's) on a fixed")
@@ -140,11 +142,18 @@ def attainable_text(r):
     return f"{a:.2f}×" if a else "–"
 
 
+def iterations_text(r):
+    """The request colony's iterations when it stopped at the optimum (issue 23 item 5)."""
+    if not r.get("request_stopped_at_optimum"):
+        return ""
+    return f" ({int(r['request_iterations'])} it.)"
+
+
 req = [r for r in on if r.get("request_2t", 0) > 0]
 for r in req:
     r["e2e"] = r["lattice_2t"] + r["request_2t"]
     print(f"| {r['nodes']:.3g} | {r['lattice_2t']:.3f} | {r['request_graph']:.3f} | {r['request_optimum']:.3f} "
-          f"| {r['request_colony']:.3f} | {r['request_refine']:.3f} "
+          f"| {r['request_colony']:.3f}{iterations_text(r)} | {r['request_refine']:.3f} "
           f"| {r['request_1t']:.3f} / {r['request_2t']:.3f} | {r['request_1t'] / r['request_2t']:.2f}× "
           f"| {attainable_text(r)} "
           f"| {r['request_cpu_1t']:.3f} / {r['request_cpu_2t']:.3f} | {r['e2e']:.3f} | {r['request_length']:.0f} m |")

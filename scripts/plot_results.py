@@ -124,8 +124,10 @@ def plot_fitness(scn, out):
         if not s:
             continue
         H = s["histories_km"]
-        n = min(len(h) for h in H)
-        A = np.array([h[:n] for h in H])
+        # a colony stopped at the exact optimum (issue 23 item 5) keeps its best: its history
+        # continues at that length to the longest run's last iteration
+        n = max(len(h) for h in H)
+        A = np.array([h + [h[-1]] * (n - len(h)) for h in H])
         it = np.arange(1, n + 1)
         ax.fill_between(it, A.min(axis=0), A.max(axis=0), color=colour, alpha=0.18, lw=0)
         ax.plot(it, A.mean(axis=0), color=colour, lw=2, label="%s: mean of %d, band min-max" % (label, len(H)))
