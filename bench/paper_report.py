@@ -165,8 +165,8 @@ def stop_text(V):
         it = s.get("iterations") or []
         return statistics.mean(it) if it else float("nan")
     return ("The default colonies stop once their best equals the exact optimum, which the request "
-            "computes before them (`stop_at_optimum`, issue 23 item 5; no later iteration can shorten "
-            "it, so the path is the one the full run returns, bit for bit): they ran %s (IACO) and %s "
+            "computes before them (`stop_at_optimum`, issue 23 item 5: within 1e-9 relative; no later "
+            "iteration can shorten it, docs/algorithm.md): they ran %s (IACO) and %s "
             "(ACO) iterations of 100 on average in Simulations %s, and their times are those of the "
             "iterations run. The paper preset runs all 100.\n" % (
                 " / ".join("%.1f" % mean_it(v["def"]) for v in V),

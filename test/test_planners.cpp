@@ -371,33 +371,46 @@ TEST(Planners, AColonyStopsAtTheKnownOptimumWithThePathOfTheFullRun) {
   const Index3 s = p.over(0, 10), g = p.over(20, 4);
   const SearchGraph graph(p.lattice, p.map, s, g, SearchOptions{});
   const double optimum = planOptimal(graph).length_m;
-  int stopped = 0;
+  const double within = optimum * (1 + kOptimumTolerance);
+  int stopped = 0, same = 0;
   for (const Algorithm a : {Algorithm::kIaco, Algorithm::kAco})
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       PlannerOptions po = quick(a, seed, 10, 100);
       po.colony.local_search_rounds = 1;  // the optimum found after some iterations, not at once
       const PlanResult full = plan(graph, po);
       EXPECT_FALSE(full.stopped_at_optimum) << "no optimum known: no stop";
+      const auto at = std::find_if(full.history.begin(), full.history.end(),
+                                   [&](double h) { return h <= within; });
+      const bool reaches = at != full.history.end();
       po.colony.known_optimum_m = optimum;
+      std::vector<PlanResult> byThreads;
       for (int threads : {1, 2, 3}) {
         po.search.threads = threads;
         std::vector<IterationRecord> seen;
-        const PlanResult r = plan(graph, po, [&seen](const IterationRecord& rec) {
+        byThreads.push_back(plan(graph, po, [&seen](const IterationRecord& rec) {
           seen.push_back(rec);
           return true;
-        });
-        const auto at = std::find(full.history.begin(), full.history.end(), optimum);
-        const bool reaches = at != full.history.end();
+        }));
+        const PlanResult& r = byThreads.back();
         EXPECT_EQ(r.stopped_at_optimum, reaches) << toString(a) << " seed " << seed;
         EXPECT_EQ(r.iterations, reaches ? int(at - full.history.begin()) + 1 : 100);
-        EXPECT_EQ(r.positions, full.positions) << "the path of the full run, bit for bit";
-        EXPECT_TRUE(sameBits(r.length_m, full.length_m));
         ASSERT_EQ(int(seen.size()), r.iterations);
         EXPECT_EQ(seen.back().at_optimum, reaches);
-        stopped += reaches && r.iterations > 1 && threads == 1;
+        EXPECT_TRUE(identical(r, byThreads.front())) << threads << " threads";
       }
+      const PlanResult& r = byThreads.front();
+      // Its best is the full run's at that iteration: the full run's own path, or (a tie) another
+      // order of the same moves whose sum the full run later beat by a few ulps.
+      EXPECT_TRUE(sameBits(r.length_m, reaches ? *at : full.length_m));
+      EXPECT_LE(r.length_m, full.length_m * (1 + kOptimumTolerance));
+      if (sameBits(r.length_m, full.length_m)) {
+        EXPECT_EQ(r.positions, full.positions) << "the path of the full run, bit for bit";
+        same += reaches;
+      }
+      stopped += reaches && r.iterations > 1;
     }
   EXPECT_GE(stopped, 2) << "some colonies must reach the optimum after their first iteration";
+  EXPECT_GE(same, 2) << "and return the full run's path";
 }
 
 TEST(Planners, TheStopAtTheOptimumIsOffForThePaperAndAKnownOptimumMustBeALength) {

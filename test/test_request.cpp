@@ -334,8 +334,8 @@ TEST(Request, ProgressIsReportedStageByStageInTheOrderTheStagesRun) {
 }
 
 // Issue 23 item 5: the colonies stop once their best equals the exact optimum, computed before
-// them for any thread count: fewer iterations than configured, the same paths as without the
-// stop, the same for 1, 2 and 3 threads.
+// them for any thread count: fewer iterations than configured, the full runs' paths (where the
+// full run does not go on to another order of the same moves), the same for 1, 2 and 3 threads.
 TEST(Request, TheColoniesStopAtTheOptimumWithTheSamePathsForAnyThreadCount) {
   static const test::BundledProblem p("b_steep_slope_21x21.asc");
   const PlanRequest r{Endpoint::node(Index3(0, 17, 4)), Endpoint::node(Index3(20, 4, 8)), 8,
@@ -348,29 +348,36 @@ TEST(Request, TheColoniesStopAtTheOptimumWithTheSamePathsForAnyThreadCount) {
   };
   const PlanOutcome full = outcome(false, 1);
   ASSERT_EQ(full.status, RequestStatus::kSuccess) << full.message;
+  const double within = full.optimum.length_m * (1 + kOptimumTolerance);
   int reached = 0;  // runs whose full run holds the optimum before its last iteration
   for (const RunOutcome& run : full.runs) {
     EXPECT_EQ(run.raw.iterations, 100);
     EXPECT_FALSE(run.raw.stopped_at_optimum);
-    reached += run.raw.history[98] == full.optimum.length_m;
+    reached += run.raw.history[98] <= within;
   }
   ASSERT_GE(reached, 4) << "the crossing must let default colonies find the optimum early";
-  for (int threads : {1, 2, 3}) {
-    const PlanOutcome out = outcome(true, threads);
+  std::vector<PlanOutcome> outs;
+  for (int threads : {1, 2, 3}) outs.push_back(outcome(true, threads));
+  for (const PlanOutcome& out : outs) {
     ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
     ASSERT_EQ(out.runs.size(), full.runs.size());
     for (std::size_t k = 0; k < out.runs.size(); ++k) {
       const PlanResult &a = out.runs[k].raw, &b = full.runs[k].raw;
-      EXPECT_EQ(a.positions, b.positions) << "run " << k << ", " << threads << " threads";
-      EXPECT_EQ(a.length_m, b.length_m);
-      EXPECT_EQ(out.runs[k].refined.positions, full.runs[k].refined.positions);
-      const bool atOptimum = b.length_m == full.optimum.length_m;
-      EXPECT_EQ(a.stopped_at_optimum, atOptimum) << "run " << k;
-      if (atOptimum) {
-        // it stops after the first iteration whose best is the optimum
-        const auto first = std::find(b.history.begin(), b.history.end(), b.length_m);
-        EXPECT_EQ(a.iterations, int(first - b.history.begin()) + 1) << "run " << k;
-        EXPECT_LT(a.iterations, b.iterations);
+      EXPECT_EQ(a.positions, outs[0].runs[k].raw.positions) << "any thread count: run " << k;
+      EXPECT_EQ(out.runs[k].refined.positions, outs[0].runs[k].refined.positions);
+      const auto at =
+          std::find_if(b.history.begin(), b.history.end(), [&](double h) { return h <= within; });
+      EXPECT_EQ(a.stopped_at_optimum, at != b.history.end()) << "run " << k;
+      if (at == b.history.end()) {
+        EXPECT_EQ(a.positions, b.positions) << "no stop: the full run, run " << k;
+        continue;
+      }
+      EXPECT_EQ(a.iterations, int(at - b.history.begin()) + 1) << "run " << k;
+      EXPECT_LT(a.iterations, b.iterations);
+      EXPECT_EQ(a.length_m, *at);
+      if (a.length_m == b.length_m) {  // else a tie the full run beat by a few ulps
+        EXPECT_EQ(a.positions, b.positions) << "run " << k;
+        EXPECT_EQ(out.runs[k].refined.positions, full.runs[k].refined.positions);
       }
     }
   }

@@ -106,6 +106,12 @@ void validateFields(const char* owner, Opts& o) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// Issue 23 item 5: a colony's best equals the known exact optimum when it is at most this much
+/// longer, relative. Paths of the same length in exact arithmetic (the same moves in another
+/// order, common on large lattices) differ in their rounded sums by ~1e-15 relative a move, far
+/// below it; the shortest lattice move over the longest path (1e-5 and below) is far above it.
+constexpr double kOptimumTolerance = 1e-9;
+
 /// The largest move-window half-width / half-height (window_lateral, window_vertical): the one
 /// capacity limit every per-move buffer and index type is sized from.
 constexpr int kMaxWindow = 7;
@@ -230,10 +236,9 @@ struct ColonyOptions {
   int fitness_ants = 3;
   /// Issue 23 item 5 (not in the paper; `paperPreset()`: off): stop a run after the iteration
   /// whose best path's lattice length equals the exact optimum already known for the request
-  /// (known_optimum_m), since no later iteration can find a shorter one: the best path is the
-  /// one the full run would return, bit for bit (see Colony::atKnownOptimum and
-  /// docs/algorithm.md). With fitness = lattice only (a refined fitness is not the lattice
-  /// optimum's measure).
+  /// (known_optimum_m, within kOptimumTolerance relative), since no later iteration can find a
+  /// shorter one (see Colony::atKnownOptimum and docs/algorithm.md). With fitness = lattice only
+  /// (a refined fitness is not the lattice optimum's measure).
   bool stop_at_optimum = true;
   /// The exact optimum's length [m] on the colony's graph, when known: planRequest sets it from
   /// the dynamic programme it runs before the colonies; 0 (the default): unknown, no stop. A fact

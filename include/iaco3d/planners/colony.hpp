@@ -691,19 +691,17 @@ class Colony {
           ColonyPaths{s.paths, s.lengths, s.paths[s.iterBest], s.iterFit, s.iterBest});
   }
 
-  /// Issue 23 item 5: the best so far equals the known exact optimum, so no later iteration can
-  /// replace it (the best so far changes only to a strictly shorter path). Compared exactly, not
-  /// within a tolerance: every length here is its moves' D summed from the start in path order
-  /// (construct, SearchGraph::length), as the optimum's dynamic programme sums them, and since
-  /// rounding is monotone the programme's value at the goal is the least such sum over all
-  /// paths. So the stop fires only at a path no path is shorter than, bit for bit, and the run
-  /// returns what it would have after every iteration. (A tolerance would stop at a path a few
-  /// ulps longer, of equal length in exact arithmetic, where the full run goes on to the shorter
-  /// sum: on the steep slope without edge checks two of eight runs then returned another path.)
-  /// A path of equal length but a larger sum does not stop the run: it runs on, as without it.
+  /// Issue 23 item 5: the best so far equals the known exact optimum, within kOptimumTolerance
+  /// relative, so no later iteration can find a shorter path. Not compared exactly: the same
+  /// moves in another order are a path of the same length whose rounded sum differs in the last
+  /// bits (on the steep slope at 1e6 nodes the default IACO holds one 1.1e-11 m above the
+  /// optimum's sum for all 100 iterations), and a path's sum depends on nothing but its moves and
+  /// their order, so the stop does not depend on the thread count. Where the full run would go
+  /// on from such a tie to another one a few ulps shorter, the stopped run keeps the tie it
+  /// found first: a path of the same length, another order of moves.
   bool atKnownOptimum(const Run& s) const {
     return o_.stop_at_optimum && o_.fitness == Fitness::kLattice && o_.known_optimum_m > 0 &&
-           s.best.length <= o_.known_optimum_m;
+           s.best.length <= o_.known_optimum_m * (1 + kOptimumTolerance);
   }
 
   /// The iteration counted, the best length so far in the history, whether it is the known
