@@ -40,14 +40,20 @@ TEST(Cli, PlansAndWritesTheDocumentedJson) {
   double sum = 0, lo = kInf, hi = 0;
   for (std::size_t n = 0; n < 3; ++n) {
     const Json& run = doc["runs"][n];
-    for (const char* key :
-         {"seed", "status", "length_m", "gap", "time_s", "iterations", "path", "history"})
+    for (const char* key : {"seed", "status", "length_m", "gap", "time_s", "iterations",
+                            "stopped_at_optimum", "path", "history"})
       ASSERT_TRUE(run.contains(key)) << key;
     EXPECT_EQ(run["seed"], 7 + n);  // seeds S, S+1, S+2
     EXPECT_EQ(run["status"], "success");
-    EXPECT_EQ(run["iterations"], 20);
-    EXPECT_EQ(run["history"].size(), 20u);
     const double len = run["length_m"];
+    // issue 23 item 5: a colony stops once its best equals the exact optimum
+    if (run["stopped_at_optimum"].get<bool>()) {
+      EXPECT_LT(run["iterations"].get<int>(), 20);
+      EXPECT_LE(len, opt * (1 + kOptimumTolerance));
+    } else {
+      EXPECT_EQ(run["iterations"], 20);
+    }
+    EXPECT_EQ(run["history"].size(), run["iterations"].get<std::size_t>());
     EXPECT_GE(len, opt * (1 - 1e-12));
     EXPECT_NEAR(run["gap"].get<double>(), len / opt - 1, 1e-12);
     sum += len;
@@ -227,7 +233,10 @@ TEST(Cli, TheTimeLimitBoundsManyRunsAndTheJsonListsOnlyTheRunsBegun) {
   const TempDir dir("cli");
   const std::string json = dir.path("many.json");
   const auto t0 = std::chrono::steady_clock::now();
-  const CliRun r = cli(dir, kMap + kEnds + " --runs 100000 --time-limit 3 --json '" + json + "'");
+  // (runs of every iteration: stopped at the optimum, each takes a fraction of a millisecond)
+  const CliRun r =
+      cli(dir, kMap + kEnds + " --runs 100000 --no-stop-at-optimum --time-limit 3 --json '" + json +
+                   "'");
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(took, 4.0);
   ASSERT_EQ(r.code, 0) << r.out << r.err;  // timed out with the best path so far
@@ -250,7 +259,8 @@ TEST(Cli, ATimeLimitEndedBeforeAnyPathExitsWithFive) {
   EXPECT_EQ(r.code, 5) << r.out << r.err;
   EXPECT_NE(r.out.find("timed_out: "), std::string::npos) << r.out;
   EXPECT_EQ(Json::parse(slurp(json))["status"], "timed_out");
-  const CliRun best = cli(dir, kMap + kEnds + " --iterations 100000000 --time-limit 0.3");
+  const CliRun best =
+      cli(dir, kMap + kEnds + " --iterations 100000000 --no-stop-at-optimum --time-limit 0.3");
   EXPECT_EQ(best.code, 0) << best.out << best.err;
   EXPECT_NE(best.out.find("timed_out: "), std::string::npos) << best.out;
 }

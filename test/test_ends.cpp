@@ -438,6 +438,7 @@ TEST(Budget, ARequestThatRunsOutOfTimeStillDeliversARefinedPath) {
   const test::BundledProblem p("a_flat_shelf_21x21.asc");
   RequestOptions o;
   o.planner.colony.iterations = 100000000;
+  o.planner.colony.stop_at_optimum = false;  // nor stop at the optimum
   o.planner.time_limit_s = 0.3;
   const auto t0 = std::chrono::steady_clock::now();
   const PlanOutcome out = planRequest(

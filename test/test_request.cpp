@@ -67,7 +67,8 @@ TEST(Request, TheSameSeedGivesTheSameOutcomeForAnyThreadCount) {
 }
 
 TEST(Request, TheSameRequestAsTheOneCallPlannerGivesTheSamePath) {
-  // planRequest's run 0 is exactly plan() on the same graph with the same options.
+  // planRequest's run 0 is exactly plan() on the same graph with the same options, and the
+  // exact optimum's length it knows (issue 23 item 5: it stops there).
   const auto& p = shelf();
   RequestOptions o;
   o.planner.algorithm = Algorithm::kAco;
@@ -76,6 +77,7 @@ TEST(Request, TheSameRequestAsTheOneCallPlannerGivesTheSamePath) {
   const SearchGraph graph(p.lattice, p.map, Index3(0, 10, 5), Index3(20, 4, 6), o.planner.search);
   AcoOptions aco;
   aco.ants = 3;
+  aco.known_optimum_m = planOptimal(graph).length_m;
   const PlanResult direct = Aco(graph, aco).run();
   ASSERT_TRUE(out);
   EXPECT_TRUE(sameIndices(out.runs[0].raw.indices, direct.indices));
@@ -138,7 +140,8 @@ TEST(Request, BadOptionsThrowBeforeAnyWork) {
 TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   const auto& p = shelf();
   RequestOptions o;
-  o.planner.colony.iterations = 100000000;  // would run for hours
+  o.planner.colony.iterations = 100000000;   // would run for hours
+  o.planner.colony.stop_at_optimum = false;  // and not stop at the optimum
   o.planner.time_limit_s = 0.2;
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;

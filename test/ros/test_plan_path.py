@@ -215,19 +215,20 @@ class PlanPath(unittest.TestCase):
         self.assertEqual(state, GoalStatus.ABORTED)
 
     def test_a_newer_goal_cancels_the_running_one(self):
-        self.shelf.set(ints=[("iterations", 100000000)])
+        self.shelf.set(ints=[("iterations", 100000000)], bools=[("stop_at_optimum", False)])
         try:
             results = []
             c = self.shelf.client
             c.send_goal(goal_of(SHELF_START, SHELF_GOAL),
                         done_cb=lambda st, r: results.append((st, r)))
             time.sleep(0.5)
-            self.shelf.set(ints=[("iterations", 100)])  # the next goal's plan ends by itself
+            # the next goal's plan ends by itself
+            self.shelf.set(ints=[("iterations", 100)], bools=[("stop_at_optimum", True)])
             c.send_goal(goal_of(SHELF_START, SHELF_GOAL))
             self.assertTrue(c.wait_for_result(rospy.Duration(30)))
             self.expect(c.get_result(), PlanPathResult.SUCCESS)
         finally:
-            self.shelf.set(ints=[("iterations", 100)])
+            self.shelf.set(ints=[("iterations", 100)], bools=[("stop_at_optimum", True)])
         # The first goal's result: preempted with CANCELLED (its done_cb may not fire once the
         # client tracks the second goal; ~status says it too).
         if results:
@@ -286,17 +287,19 @@ class PlanPath(unittest.TestCase):
                 ("exact optimum", 100000000, lambda f: True),
                 ("colony", 100000000, lambda f: f.iteration >= 5),
                 ("refinement", 100, lambda f: True)):
-            self.coast.set(ints=[("iterations", iterations)])
+            # an endless colony also runs past the optimum (issue 23 item 5: it would stop there)
+            self.coast.set(ints=[("iterations", iterations)],
+                           bools=[("stop_at_optimum", iterations < 100000000)])
             took, r, state = self.cancel_in(stage, when)
             print("plan_path: cancel in the %s stage: result %.3f s after the cancel (%s)" %
                   (stage, took, r.status))
             self.expect(r, PlanPathResult.CANCELLED)
             self.assertEqual(state, GoalStatus.PREEMPTED)
             self.assertLess(took, CANCEL_BOUND_S, stage)
-        self.coast.set(ints=[("iterations", 100)])
+        self.coast.set(ints=[("iterations", 100)], bools=[("stop_at_optimum", True)])
 
     def test_feedback_and_a_time_limit_that_runs_out(self):
-        self.coast.set(ints=[("iterations", 100000000)])
+        self.coast.set(ints=[("iterations", 100000000)], bools=[("stop_at_optimum", False)])
         try:
             feedback = []
             c = self.coast.client
@@ -305,7 +308,7 @@ class PlanPath(unittest.TestCase):
             self.assertTrue(c.wait_for_result(rospy.Duration(30)))
             took = time.monotonic() - t0
         finally:
-            self.coast.set(ints=[("iterations", 100)])
+            self.coast.set(ints=[("iterations", 100)], bools=[("stop_at_optimum", True)])
         r = c.get_result()
         self.expect(r, PlanPathResult.TIMED_OUT, "time limit")
         # The limit bounds the request; what follows it (the result's path, markers, status on a

@@ -157,6 +157,13 @@ class Services : public ::testing::Test {
     c.ints.push_back(p);
     return c;
   }
+  static dr::Config bools(const std::string& name, bool v) {
+    dr::Config c;
+    dr::BoolParameter p;
+    p.name = name, p.value = v;
+    c.bools.push_back(p);
+    return c;
+  }
   static dr::Config doubles(const std::string& name, double v) {
     dr::Config c;
     dr::DoubleParameter p;
@@ -346,9 +353,11 @@ TEST_F(Services, ReconfigureRefusesABadValueAndKeepsTheOldOne) {
 // --- /diagnostics during a long request ----------------------------------------------------------
 
 TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
-  // An iteration cap the 3 s budget cannot reach: the colony runs for 3 s, then times out.
+  // An iteration cap the 3 s budget cannot reach, and no stop at the optimum (issue 23 item 5):
+  // the colony runs for 3 s, then times out.
   dr::Config c = ints("iterations", 100000000);
   c.doubles = doubles("time_limit", 3.0).doubles;
+  c.bools = bools("stop_at_optimum", false).bools;
   ASSERT_TRUE(reconfigure(c));
   const std::size_t before = count(diagnostics_);
   std::optional<diagnostic_msgs::DiagnosticStatus> result;
@@ -376,6 +385,7 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   EXPECT_EQ(value(*result, "status"), "timed_out") << result->message;
   dr::Config back = ints("iterations", 100);
   back.doubles = doubles("time_limit", iaco3d::kInf).doubles;
+  back.bools = bools("stop_at_optimum", true).bools;
   ASSERT_TRUE(reconfigure(back));
 }
 
