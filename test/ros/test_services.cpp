@@ -157,13 +157,6 @@ class Services : public ::testing::Test {
     c.ints.push_back(p);
     return c;
   }
-  static dr::Config bools(const std::string& name, bool v) {
-    dr::Config c;
-    dr::BoolParameter p;
-    p.name = name, p.value = v;
-    c.bools.push_back(p);
-    return c;
-  }
   static dr::Config doubles(const std::string& name, double v) {
     dr::Config c;
     dr::DoubleParameter p;
@@ -357,7 +350,9 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   // the colony runs for 3 s, then times out.
   dr::Config c = ints("iterations", 100000000);
   c.doubles = doubles("time_limit", 3.0).doubles;
-  c.bools = bools("stop_at_optimum", false).bools;
+  dr::BoolParameter endless;
+  endless.name = "stop_at_optimum", endless.value = false;
+  c.bools.push_back(endless);
   ASSERT_TRUE(reconfigure(c));
   const std::size_t before = count(diagnostics_);
   std::optional<diagnostic_msgs::DiagnosticStatus> result;
@@ -385,7 +380,8 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   EXPECT_EQ(value(*result, "status"), "timed_out") << result->message;
   dr::Config back = ints("iterations", 100);
   back.doubles = doubles("time_limit", iaco3d::kInf).doubles;
-  back.bools = bools("stop_at_optimum", true).bools;
+  back.bools = c.bools;
+  back.bools[0].value = true;
   ASSERT_TRUE(reconfigure(back));
 }
 
