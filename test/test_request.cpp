@@ -2,6 +2,7 @@
 // thread counts, the whole-request time limit, cancellation, vehicle limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
 
@@ -66,7 +67,8 @@ TEST(Request, TheSameSeedGivesTheSameOutcomeForAnyThreadCount) {
 }
 
 TEST(Request, TheSameRequestAsTheOneCallPlannerGivesTheSamePath) {
-  // planRequest's run 0 is exactly plan() on the same graph with the same options.
+  // planRequest's run 0 is exactly plan() on the same graph with the same options, and the
+  // exact optimum's length it knows (issue 23 item 5: it stops there).
   const auto& p = shelf();
   RequestOptions o;
   o.planner.algorithm = Algorithm::kAco;
@@ -75,6 +77,7 @@ TEST(Request, TheSameRequestAsTheOneCallPlannerGivesTheSamePath) {
   const SearchGraph graph(p.lattice, p.map, Index3(0, 10, 5), Index3(20, 4, 6), o.planner.search);
   AcoOptions aco;
   aco.ants = 3;
+  aco.known_optimum_m = planOptimal(graph).length_m;
   const PlanResult direct = Aco(graph, aco).run();
   ASSERT_TRUE(out);
   EXPECT_TRUE(sameIndices(out.runs[0].raw.indices, direct.indices));
@@ -137,7 +140,8 @@ TEST(Request, BadOptionsThrowBeforeAnyWork) {
 TEST(Request, TheTimeLimitBoundsTheWholeRequestAndKeepsTheBestPathSoFar) {
   const auto& p = shelf();
   RequestOptions o;
-  o.planner.colony.iterations = 100000000;  // would run for hours
+  o.planner.colony.iterations = 100000000;   // would run for hours
+  o.planner.colony.stop_at_optimum = false;  // and not stop at the optimum
   o.planner.time_limit_s = 0.2;
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
   EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
@@ -237,6 +241,7 @@ TEST(Request, TheStopPredicateCancels) {
   const auto& p = shelf();
   RequestOptions o;
   o.planner.colony.iterations = 100000000;
+  o.planner.colony.stop_at_optimum = false;  // a colony that would run for ever
   std::atomic<int> polls{0};
   const Termination stop([&polls] { return ++polls > 50; }, kInf);
   const PlanOutcome out = planRequest(p.map, p.lattice, crossing(), o, stop);
@@ -324,11 +329,79 @@ TEST(Request, ProgressIsReportedStageByStageInTheOrderTheStagesRun) {
     });
     return stages;
   };
-  // One thread: the optimum first. Two: it runs beside the refinement, within that stage.
-  const std::vector<Stage> one{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
-  const std::vector<Stage> two{Stage::kGraph, Stage::kColony, Stage::kRefine};
-  EXPECT_EQ(stagesWith(1), one);
-  EXPECT_EQ(stagesWith(2), two);
+  // The optimum first for any thread count (issue 23 item 5: the colonies stop at its length;
+  // until then two threads computed it beside the refinement and never reported kOptimum).
+  const std::vector<Stage> order{Stage::kGraph, Stage::kOptimum, Stage::kColony, Stage::kRefine};
+  EXPECT_EQ(stagesWith(1), order);
+  EXPECT_EQ(stagesWith(2), order);
+}
+
+// Issue 23 item 5: the colonies stop once their best equals the exact optimum, computed before
+// them for any thread count: fewer iterations than configured, the full runs' paths (where the
+// full run does not go on to another order of the same moves), the same for 1, 2 and 3 threads.
+TEST(Request, TheColoniesStopAtTheOptimumWithTheSamePathsForAnyThreadCount) {
+  static const test::BundledProblem p("b_steep_slope_21x21.asc");
+  const PlanRequest r{Endpoint::node(Index3(0, 17, 4)), Endpoint::node(Index3(20, 4, 8)), 8,
+                      nullptr};
+  auto outcome = [&](bool stop, int threads) {
+    RequestOptions o;
+    o.planner.colony.stop_at_optimum = stop;
+    o.planner.search.threads = threads;
+    return planRequest(p.map, p.lattice, r, o);
+  };
+  const PlanOutcome full = outcome(false, 1);
+  ASSERT_EQ(full.status, RequestStatus::kSuccess) << full.message;
+  const double within = full.optimum.length_m * (1 + kOptimumTolerance);
+  int reached = 0;  // runs whose full run holds the optimum before its last iteration
+  for (const RunOutcome& run : full.runs) {
+    EXPECT_EQ(run.raw.iterations, 100);
+    EXPECT_FALSE(run.raw.stopped_at_optimum);
+    reached += run.raw.history[98] <= within;
+  }
+  ASSERT_GE(reached, 4) << "the crossing must let default colonies find the optimum early";
+  std::vector<PlanOutcome> outs;
+  for (int threads : {1, 2, 3}) outs.push_back(outcome(true, threads));
+  for (const PlanOutcome& out : outs) {
+    ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+    ASSERT_EQ(out.runs.size(), full.runs.size());
+    for (std::size_t k = 0; k < out.runs.size(); ++k) {
+      const PlanResult &a = out.runs[k].raw, &b = full.runs[k].raw;
+      EXPECT_EQ(a.positions, outs[0].runs[k].raw.positions) << "any thread count: run " << k;
+      EXPECT_EQ(out.runs[k].refined.positions, outs[0].runs[k].refined.positions);
+      const auto at =
+          std::find_if(b.history.begin(), b.history.end(), [&](double h) { return h <= within; });
+      EXPECT_EQ(a.stopped_at_optimum, at != b.history.end()) << "run " << k;
+      if (at == b.history.end()) {
+        EXPECT_EQ(a.positions, b.positions) << "no stop: the full run, run " << k;
+        continue;
+      }
+      EXPECT_EQ(a.iterations, int(at - b.history.begin()) + 1) << "run " << k;
+      EXPECT_LT(a.iterations, b.iterations);
+      EXPECT_EQ(a.length_m, *at);
+      if (a.length_m == b.length_m) {  // else a tie the full run beat by a few ulps
+        EXPECT_EQ(a.positions, b.positions) << "run " << k;
+        EXPECT_EQ(out.runs[k].refined.positions, full.runs[k].refined.positions);
+      }
+    }
+  }
+}
+
+TEST(Request, ThePaperPresetAndTheRefinedFitnessRunEveryIteration) {
+  const auto& p = shelf();
+  RequestOptions paper;
+  paper.planner = paperPreset();
+  EXPECT_FALSE(paper.planner.colony.stop_at_optimum) << "the paper's rows stay as printed";
+  RequestOptions refined;
+  refined.planner.colony.fitness = Fitness::kRefined;
+  refined.planner.colony.iterations = 20;
+  for (const RequestOptions& o : {paper, refined}) {
+    const PlanOutcome out = planRequest(p.map, p.lattice, crossing(2), o);
+    ASSERT_TRUE(out) << out.message;
+    for (const RunOutcome& run : out.runs) {
+      EXPECT_EQ(run.raw.iterations, o.planner.colony.iterations);
+      EXPECT_FALSE(run.raw.stopped_at_optimum);
+    }
+  }
 }
 
 }  // namespace

@@ -346,9 +346,13 @@ TEST_F(Services, ReconfigureRefusesABadValueAndKeepsTheOldOne) {
 // --- /diagnostics during a long request ----------------------------------------------------------
 
 TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
-  // An iteration cap the 3 s budget cannot reach: the colony runs for 3 s, then times out.
+  // An iteration cap the 3 s budget cannot reach, and no stop at the optimum (issue 23 item 5):
+  // the colony runs for 3 s, then times out.
   dr::Config c = ints("iterations", 100000000);
   c.doubles = doubles("time_limit", 3.0).doubles;
+  dr::BoolParameter endless;
+  endless.name = "stop_at_optimum", endless.value = false;
+  c.bools.push_back(endless);
   ASSERT_TRUE(reconfigure(c));
   const std::size_t before = count(diagnostics_);
   std::optional<diagnostic_msgs::DiagnosticStatus> result;
@@ -376,6 +380,8 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   EXPECT_EQ(value(*result, "status"), "timed_out") << result->message;
   dr::Config back = ints("iterations", 100);
   back.doubles = doubles("time_limit", iaco3d::kInf).doubles;
+  back.bools = c.bools;
+  back.bools[0].value = true;
   ASSERT_TRUE(reconfigure(back));
 }
 

@@ -106,6 +106,12 @@ void validateFields(const char* owner, Opts& o) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// Issue 23 item 5: a colony's best equals the known exact optimum when it is at most this much
+/// longer, relative. Paths of the same length in exact arithmetic (the same moves in another
+/// order, common on large lattices) differ in their rounded sums by ~1e-15 relative a move, far
+/// below it; the shortest lattice move over the longest path (1e-5 and below) is far above it.
+constexpr double kOptimumTolerance = 1e-9;
+
 /// The largest move-window half-width / half-height (window_lateral, window_vertical): the one
 /// capacity limit every per-move buffer and index type is sized from.
 constexpr int kMaxWindow = 7;
@@ -228,6 +234,23 @@ struct ColonyOptions {
   /// With fitness = refined: how many of each iteration's ant paths, the shortest distinct ones
   /// by lattice length, are refined and compared by refined length (results are cached by path).
   int fitness_ants = 3;
+  /// Issue 23 item 5 (not in the paper; `paperPreset()`: off): stop a run after the iteration
+  /// whose best path's lattice length equals the exact optimum already known for the request
+  /// (known_optimum_m, within kOptimumTolerance relative), since no later iteration can find a
+  /// shorter one (see Colony::atKnownOptimum and docs/algorithm.md). With fitness = lattice only
+  /// (a refined fitness is not the lattice optimum's measure).
+  bool stop_at_optimum = true;
+  /// The exact optimum's length [m] on the colony's graph, when known: planRequest sets it from
+  /// the dynamic programme it runs before the colonies; 0 (the default): unknown, no stop. A fact
+  /// of the request, not an option of the table.
+  double known_optimum_m = 0;
+
+  /// Throws InvalidInput when known_optimum_m is not a finite length >= 0 (it is no table field).
+  void validateKnownOptimum() const {
+    if (!(known_optimum_m >= 0 && known_optimum_m < kInf))
+      throw InvalidInput("colony known_optimum_m = " + detail::str(known_optimum_m) +
+                         " m: allowed a finite length >= 0 (0: unknown)");
+  }
 
   template <class V>
   void visitColony(V&& v) {
@@ -266,6 +289,10 @@ struct ColonyOptions {
       FieldInfo{"fitness_ants", "", 1, 100000,
                 "fitness refined: the iteration's shortest distinct ant paths refined and "
                 "compared"});
+    v(stop_at_optimum,
+      FieldInfo{"stop_at_optimum", "", 0, 1,
+                "stop a colony once its best equals the request's exact optimum (fitness "
+                "lattice; off: every iteration runs, the paper)"});
   }
 };
 
@@ -319,6 +346,7 @@ struct IacoOptions : ColonyOptions, ExclusionOptions {
   }
   void validate() {
     detail::validateFields("iaco", *this);
+    validateKnownOptimum();
     if (ants < 2)
       throw InvalidInput("ants = " + detail::str(ants) +
                          " is out of range for IACO: pheromone exclusion (eq. 7) needs at least 2 "
@@ -333,7 +361,10 @@ struct AcoOptions : ColonyOptions, SharedOptions {
     visitColony(v);
     SharedOptions::visit(v);
   }
-  void validate() { detail::validateFields("aco", *this); }
+  void validate() {
+    detail::validateFields("aco", *this);
+    validateKnownOptimum();
+  }
 };
 
 }  // namespace iaco3d
