@@ -213,6 +213,162 @@ TEST(TravelCost, SteadyQuadratureMatchesRk4AtFewerSamples) {
   }
 }
 
+/// A gridded vortex with three depth levels and a vertical current: 100 m cells in x and y,
+/// 50 m in z, the Rankine vortex's horizontal velocity scaled by depth and w = 0.1 sin(x / 300).
+GridCurrents gridVortex(CurrentsOutside outside) {
+  const RankineVortex vortex{Vec3(40, -20, 0), 180, 0.8};
+  GridAxis x, y, z{{-100, -50, 0}}, t{{0}};
+  for (double v = -600; v <= 600; v += 100) x.values.push_back(v), y.values.push_back(v);
+  std::vector<float> u, v, w;
+  for (double zz : z.values)
+    for (double yy : y.values)
+      for (double xx : x.values) {
+        const Vec3 c = vortex.velocity(Vec3(xx, yy, 0), 0) * (1 + zz / 400);
+        u.push_back(float(c.x()));
+        v.push_back(float(c.y()));
+        w.push_back(float(0.1 * std::sin(xx / 300)));
+      }
+  return GridCurrents(x, y, z, t, u, v, w, outside);
+}
+
+/// The time along a -> b through a gridded field, written apart from the planner's: the
+/// segment cut wherever it crosses a grid value of any axis (found by scanning every value),
+/// composite Simpson with n intervals on each part, field.velocity at every point.
+double gridSimpsonTime(const GridCurrents& f, const Vec3& a, const Vec3& b, double V, int n) {
+  const double L = (b - a).norm();
+  const Vec3 d = (b - a) / L;
+  std::vector<double> cuts = {0.0, L};
+  const GridAxis* axes[3] = {&f.xAxis(), &f.yAxis(), &f.zAxis()};
+  for (int k = 0; k < 3; ++k)
+    for (double g : axes[k]->values)
+      if (d[k] != 0) {
+        const double l = (g - a[k]) / d[k];
+        if (l > 0 && l < L) cuts.push_back(l);
+      }
+  std::sort(cuts.begin(), cuts.end());
+  auto g = [&](double l) {
+    Vec3 c = f.velocity(a + l * d, 0);
+    if (!c.allFinite()) c = Vec3::Zero();
+    return 1 / (c.dot(d) + std::sqrt(V * V - c.dot(c) + c.dot(d) * c.dot(d)));
+  };
+  // 3-point Gauss–Legendre on n intervals of each part: no sample on a cut, where rounding
+  // could put it across the grid's edge (outside = zero is a jump there)
+  const double r = std::sqrt(0.6);
+  double total = 0;
+  for (std::size_t p = 1; p < cuts.size(); ++p) {
+    const double l0 = cuts[p - 1], h = (cuts[p] - l0) / n;
+    for (int i = 0; i < n; ++i) {
+      const double m = l0 + (i + 0.5) * h, q = 0.5 * h * r;
+      total += h * (5 * g(m - q) + 8 * g(m) + 5 * g(m + q)) / 18;
+    }
+  }
+  return total;
+}
+
+/// A gridded field hidden behind the plain field concept: its segments are not cut at its
+/// cells (no CellLine), the quarter-cell steps of any field.
+struct Uncut {
+  const GridCurrents* f;
+  Vec3 velocity(const Vec3& p, double t) const { return f->velocity(p, t); }
+  bool steady() const { return f->steady(); }
+  CurrentBounds bounds() const { return f->bounds(); }
+  double maxSpeed() const { return f->maxSpeed(); }
+  double cellSize() const { return f->cellSize(); }
+};
+
+TEST(TravelCost, AGriddedFieldIsIntegratedCellByCellWithinTheStatedBound) {
+  // GridCurrents cuts a segment at its cells (CellLine: inside a cell the trilinear field is a
+  // polynomial along the segment, so no step straddles the interpolation's kink): the stated
+  // bound holds on segments across many cells, along grid lines, from grid lines, through
+  // corners and out of the grid (outside = zero), against an independent fine quadrature
+  const GridCurrents field = gridVortex(CurrentsOutside::kZero);
+  static_assert(HasCellLines<GridCurrents>::value && !HasCellLines<Uncut>::value, "the hook");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-650, 650), zz(-100, 0);
+  std::vector<std::pair<Vec3, Vec3>> segs = {
+      {Vec3(-300, 0, -50), Vec3(300, 0, -50)},       // along grid lines (x, and z)
+      {Vec3(-300, 0, -50), Vec3(300, 300, -50)},     // from a grid line, through corners
+      {Vec3(-250, -250, -75), Vec3(250, 250, -75)},  // through cell corners
+      {Vec3(-500, 100, -100), Vec3(-500, 500, 0)},   // along x = -500, up
+      {Vec3(-700, 50, -20), Vec3(700, 80, -30)},     // leaves the grid at both ends (zero)
+      {Vec3(100, 100, 0), Vec3(100, 100, -100)}};    // vertical, on a grid corner
+  for (int n = 0; n < 40; ++n)
+    segs.push_back({Vec3(u(rng), u(rng), zz(rng)), Vec3(u(rng), u(rng), zz(rng))});
+  for (double tol : {1e-5, 1e-7, 1e-9}) {
+    VehicleOptions o;
+    o.speed_mps = 1.3;
+    o.time_tolerance = tol;
+    o.unknown_current = UnknownCurrent::kZero;
+    const TravelCost<GridCurrents> cost(field, o);
+    double worst = 0;
+    int feasible = 0;
+    for (std::size_t n = 0; n < segs.size(); ++n) {
+      const auto& [a, b] = segs[n];
+      const SegmentCost c = cost.segment(a, b, 0);
+      if (!c.feasible()) continue;
+      ++feasible;
+      const double ref = gridSimpsonTime(field, a, b, 1.3, 2000);
+      ASSERT_LT(std::abs(ref - gridSimpsonTime(field, a, b, 1.3, 1000)), 1e-2 * tol * ref)
+          << "segment " << n;
+      EXPECT_LE(std::abs(c.time_s - ref), tol * ref) << "tol " << tol << " segment " << n;
+      // the ends' samples given (the lattice's shared node samples): the same time
+      const SegmentCost s =
+          cost.steadyAtSpeed(a, b, 0, 1.3, field.velocity(a, 0), field.velocity(b, 0));
+      EXPECT_NEAR(s.time_s, c.time_s, 1e-12 * c.time_s);
+      worst = std::max(worst, std::abs(c.time_s - ref) / ref);
+    }
+    EXPECT_GE(feasible, 40);
+    std::printf("tolerance %.0e: worst relative error %.2e over %d segments\n", tol, worst,
+                feasible);
+  }
+}
+
+TEST(TravelCost, CellByCellTakesFewerStepsThanQuarterCellsAcrossTheKinks) {
+  // the same segments through the same grid without the cut (Uncut): a step that straddles a
+  // cell's edge meets the integrand's kink, where the step-doubling estimate converges slowly
+  // and is not a bound: the plain path takes more steps and errs more
+  const GridCurrents field = gridVortex(CurrentsOutside::kError);
+  const Uncut plain{&field};
+  VehicleOptions o;
+  o.speed_mps = 1.3;
+  const TravelCost<GridCurrents> cut(field, o);
+  const TravelCost<Uncut> uncut(plain, o);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-590, 590), zz(-100, 0);
+  long long cutSteps = 0, uncutSteps = 0;
+  double cutWorst = 0, uncutWorst = 0;
+  for (int n = 0; n < 100; ++n) {
+    const Vec3 a(u(rng), u(rng), zz(rng)), b(u(rng), u(rng), zz(rng));
+    const SegmentCost x = cut.segment(a, b, 0), y = uncut.segment(a, b, 0);
+    ASSERT_TRUE(x.feasible() && y.feasible());
+    const double ref = gridSimpsonTime(field, a, b, 1.3, 1000);
+    cutWorst = std::max(cutWorst, std::abs(x.time_s - ref) / ref);
+    uncutWorst = std::max(uncutWorst, std::abs(y.time_s - ref) / ref);
+    cutSteps += x.steps;
+    uncutSteps += y.steps;
+  }
+  EXPECT_LE(cutWorst, o.time_tolerance);
+  EXPECT_LT(2 * cutSteps, uncutSteps);
+  std::printf("steps: %lld cut at cells, %lld not; worst relative error %.1e and %.1e\n", cutSteps,
+              uncutSteps, cutWorst, uncutWorst);
+}
+
+TEST(TravelCost, CellByCellKeepsTheFillValueRules) {
+  // a cell with a fill value is sampled as velocity() samples it: a segment along the grid line
+  // whose other side is a fill cell (weights 0 there) is known, one into the cell is not
+  GridAxis x{{0, 100, 200}}, y{{0, 100, 200}}, z{{0}}, t{{0}};
+  std::vector<float> u(9, 0.2f), v(9, 0.f);
+  u[8] = NAN;  // (i 2, j 2): the cell (1, 1) has no information
+  const GridCurrents g(x, y, z, t, u, v, {});
+  VehicleOptions o;
+  const TravelCost<GridCurrents> cost(g, o);
+  const SegmentCost along = cost.segment(Vec3(10, 100, 0), Vec3(190, 100, 0), 0);
+  ASSERT_TRUE(along.feasible());
+  EXPECT_NEAR(along.time_s, 180 / (1.5 + double(0.2f)), 1e-9);
+  EXPECT_EQ(cost.segment(Vec3(10, 100, 0), Vec3(190, 150, 0), 0).fault, SegmentFault::kUnknown);
+  EXPECT_EQ(cost.segment(Vec3(150, 150, 0), Vec3(190, 190, 0), 0).fault, SegmentFault::kUnknown);
+}
+
 TEST(TravelCost, SteadyQuadratureIsZermeloInAUniformCurrentAtOneStep) {
   // the integrand is constant: one step, its estimate 0, the closed form to rounding
   const double V = 1.5;

@@ -293,6 +293,11 @@ class GridCurrents {
       peak2 = std::max(peak2, a * a + b * b + c * c);
     }
     maxSpeed_ = std::sqrt(peak2);
+    cell_ = std::min({x_.minStep(), y_.minStep(), z_.minStep()});
+    const GridAxis* axes[3] = {&x_, &y_, &z_};
+    for (int a = 0; a < 3; ++a)
+      for (std::size_t i = 1; i < axes[a]->size(); ++i)
+        inverseStep_[a].push_back(1 / (axes[a]->values[i] - axes[a]->values[i - 1]));
   }
 
   Vec3 velocity(const Vec3& p, double t) const {
@@ -317,7 +322,7 @@ class GridCurrents {
   }
   /// The largest sample speed: interpolation (a convex combination) never exceeds it.
   double maxSpeed() const { return maxSpeed_; }
-  double cellSize() const { return std::min({x_.minStep(), y_.minStep(), z_.minStep()}); }
+  double cellSize() const { return cell_; }  // taken once: on every segment's first step
 
   CurrentsOutside outside() const { return outside_; }
   void setOutside(CurrentsOutside o) { outside_ = o; }
@@ -334,6 +339,137 @@ class GridCurrents {
     return Vec3(u_[at], v_[at], w_.empty() ? 0.0f : w_[at]);
   }
 
+  /// The field along the line a + ℓ d (|d| = 1) inside one grid cell at time index 0 (steady
+  /// fields), a polynomial in ℓ there (trilinear: each weight is linear in ℓ), evaluated from the
+  /// cell's samples loaded once (no cell search a sample). Equal to velocity(a + ℓ d, t) up to
+  /// rounding inside the cell; where the cell has a fill value or lies outside the grid, it is
+  /// velocity itself (the same zero-weight and outside rules). Made by alongCells.
+  class CellLine {
+   public:
+    Vec3 at(double l) const {
+      if (!fast_) return field_->velocity(a_ + l * d_, t_);
+      const double x = weight(f_[0], l), y = weight(f_[1], l);
+      const Vec3 x00 = corner_[0] + x * (corner_[1] - corner_[0]);
+      const Vec3 x10 = corner_[2] + x * (corner_[3] - corner_[2]);
+      const Vec3 y0 = x00 + y * (x10 - x00);
+      if (!deep_) return y0;
+      const Vec3 x01 = corner_[4] + x * (corner_[5] - corner_[4]);
+      const Vec3 x11 = corner_[6] + x * (corner_[7] - corner_[6]);
+      return y0 + weight(f_[2], l) * (x01 + y * (x11 - x01) - y0);
+    }
+
+   private:
+    friend class GridCurrents;
+    struct Affine {  // the weight of the upper sample at ℓ: f0 + ℓ df
+      double f0 = 0, df = 0;
+    };
+    CellLine(const GridCurrents& field, const Vec3& a, const Vec3& d, double t)
+        : field_(&field), a_(a), d_(d), t_(t), deep_(field.z_.size() > 1) {}
+    /// Loads the cell (i, j, k) (-1 or beyond the last cell: outside the grid).
+    void load(const long (&cell)[3]) {
+      const GridAxis* axes[3] = {&field_->x_, &field_->y_, &field_->z_};
+      std::size_t at[3] = {0, 0, 0};
+      fast_ = field_->steady();
+      for (int n = 0; n < 3 && fast_; ++n) {
+        const auto& v = axes[n]->values;
+        if (v.size() == 1) {
+          at[n] = 0;
+          continue;
+        }
+        fast_ = cell[n] >= 0 && cell[n] + 1 < long(v.size());
+        if (!fast_) break;
+        at[n] = std::size_t(cell[n]);
+        const double inv = field_->inverseStep_[n][at[n]];  // 1 / the cell's width
+        f_[n].f0 = (a_[n] - v[at[n]]) * inv;
+        f_[n].df = d_[n] * inv;
+      }
+      for (int c = 0; c < (deep_ ? 8 : 4) && fast_; ++c) {
+        corner_[c] =
+            field_->sample(at[0] + (c & 1), at[1] + (c & 2 ? 1 : 0), at[2] + (c & 4 ? 1 : 0), 0);
+        fast_ = knownCurrent(corner_[c]);
+      }
+    }
+    static double weight(const Affine& f, double l) {
+      return std::clamp(f.f0 + l * f.df, 0.0, 1.0);
+    }
+    const GridCurrents* field_;
+    Vec3 a_, d_;
+    double t_;
+    bool deep_, fast_ = false;
+    Affine f_[3];
+    Vec3 corner_[8];
+  };
+
+  /// Cuts [0, L] of the line a + ℓ d (|d| = 1) where it crosses the grid's lines and calls
+  /// piece(l0, l1, line) for each part in order, `line` the field inside its cell (CellLine);
+  /// stops when piece returns false. Crossings closer than 10⁻⁹ L are merged (a corner).
+  template <class Piece>
+  void alongCells(const Vec3& a, const Vec3& d, double L, double t, Piece&& piece) const {
+    Crossings cx(x_, a.x(), d.x()), cy(y_, a.y(), d.y()), cz(z_, a.z(), d.z());
+    const double merge = 1e-9 * L;
+    auto pass = [&](double l) {
+      cx.passed(l);
+      cy.passed(l);
+      cz.passed(l);
+    };
+    pass(merge);  // a on a grid line
+    CellLine line(*this, a, d, t);
+    double l0 = 0;
+    while (l0 < L) {
+      double l1 = std::min({L, cx.next, cy.next, cz.next});
+      if (L - l1 <= merge) l1 = L;
+      line.load({cx.cell(), cy.cell(), cz.cell()});
+      if (!piece(l0, l1, static_cast<const CellLine&>(line))) return;
+      pass(l1 + merge);
+      l0 = l1;
+    }
+  }
+
+ private:
+  /// The line's crossings of one axis's grid values, in order of ℓ: `next` the coming one, and
+  /// the cell the line is in before it (-1 or size - 1: outside the axis).
+  struct Crossings {
+    Crossings(const GridAxis& axis, double a, double d) : v(&axis.values), a(a), d(d), inv(1 / d) {
+      const auto& x = *v;
+      if (x.size() < 2) return;
+      if (d == 0) {  // parallel to the axis's lines: one cell
+        k = x[0] <= a && a <= x.back() ? long(axis.locate(a).first) : -1;
+        return;
+      }
+      // the first value above a (going up) or the last below it (going down), from the cell
+      // locate finds (no search on an evenly spaced axis)
+      if (a < x[0] || a >= x.back()) {
+        const long n = long(x.size());
+        k = d > 0 ? (a < x[0] ? 0 : n) : (a < x[0] ? -1 : a > x.back() ? n - 1 : n - 2);
+      } else {
+        const auto i = long(axis.locate(a).first);  // x[i] <= a < x[i + 1]
+        k = d > 0 ? i + 1 : (x[std::size_t(i)] < a ? i : i - 1);
+      }
+      set();
+    }
+    /// Moves past every crossing at ℓ <= l.
+    void passed(double l) {
+      while (next <= l) {
+        k += d > 0 ? 1 : -1;
+        set();
+      }
+    }
+    void set() {
+      next = k >= 0 && k < long(v->size()) ? ((*v)[std::size_t(k)] - a) * inv
+                                           : std::numeric_limits<double>::infinity();
+    }
+    /// The cell before the next crossing: between values k - 1 and k going up, k and k + 1 down.
+    long cell() const {
+      if (v->size() < 2) return 0;
+      return d > 0 ? k - 1 : k;
+    }
+    const std::vector<double>* v;
+    double a, d, inv;  // inv = 1 / d
+    long k = -1;
+    double next = std::numeric_limits<double>::infinity();
+  };
+
+ public:
  private:
   std::size_t index(std::size_t i, std::size_t j, std::size_t k, std::size_t n) const {
     return ((n * z_.size() + k) * y_.size() + j) * x_.size() + i;
@@ -360,6 +496,8 @@ class GridCurrents {
   CurrentsOutside outside_ = CurrentsOutside::kError;
   std::size_t fill_ = 0;
   double maxSpeed_ = 0;
+  double cell_ = std::numeric_limits<double>::infinity();
+  std::vector<double> inverseStep_[3];  ///< 1 / the width of each cell of x, y, z (CellLine)
 };
 
 /// A field sampled on the horizontal grid x × y (one depth, no vertical current) at the times

@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "iaco3d/core/options.hpp"
 #include "iaco3d/maps/currents.hpp"
@@ -166,6 +167,13 @@ struct SegmentCost {
   bool feasible() const { return fault == SegmentFault::kNone; }
 };
 
+/// A field whose segments are cut at its cells (GridCurrents::alongCells, CellLine): inside a
+/// cell its interpolation is a polynomial along the segment.
+template <class F, class = void>
+struct HasCellLines : std::false_type {};
+template <class F>
+struct HasCellLines<F, std::void_t<typename F::CellLine>> : std::true_type {};
+
 /// The vehicle's costs in one current field. Thread safe (const), holds a reference to the field.
 template <class Field>
 class TravelCost {
@@ -220,8 +228,9 @@ class TravelCost {
     SegmentCost r;
     if (zeroLength(r, a, b, v)) return r;
     const double L = r.length_m;
-    const double tLo = L / (v + field_->maxSpeed());
-    steadyTime(r, a, (b - a) / L, L, v, t0, o_.time_tolerance * tLo / L, ca, cb);
+    // tolerance · T_lo / L per metre, T_lo = L / (v + |c|max)
+    steadyTime(r, a, (b - a) * (1 / L), L, v, t0, o_.time_tolerance / (v + field_->maxSpeed()), ca,
+               cb);
     return finish(r, v);
   }
 
@@ -333,48 +342,74 @@ class TravelCost {
     return 1 / s;
   }
   /// A steady field's time ∫₀ᴸ dℓ / s(a + ℓ d): a plain quadrature, no ODE. Adaptive Simpson
-  /// with Richardson extrapolation: the step [l, l + h] is Simpson's rule once whole (ends and
+  /// with Richardson extrapolation (simpsonPiece). A field that cuts a segment into the parts
+  /// inside its cells (HasCellLines: GridCurrents) is integrated part by part, each from one
+  /// whole-part step: inside a cell the trilinear field is a polynomial in ℓ, so the integrand
+  /// is smooth on every step and the estimate bounds the error (a step across a cell's edge would
+  /// straddle the kink of the interpolation, where the step-doubling estimate is only heuristic
+  /// and converges slowly). Other fields: [0, L] from a quarter-cell first step. The end samples
+  /// ca, cb are given (shared between the edges of a node).
+  void steadyTime(SegmentCost& r, const Vec3& a, const Vec3& d, double L, double v, double t0,
+                  double tolPerM, const Vec3& ca, const Vec3& cb) const {
+    const double f1 = rateOf(r, cb, d, v);
+    double f0 = rateOf(r, ca, d, v);
+    double t = t0;  // t from t0: RK4's rounding
+    int tries = 0;
+    if constexpr (HasCellLines<Field>::value) {
+      field_->alongCells(a, d, L, t0, [&](double l0, double l1, const auto& line) {
+        auto rate = [&](double at) { return rateOf(r, line.at(at), d, v); };
+        const double fe = l1 >= L ? f1 : rate(l1);
+        simpsonPiece(r, rate, l0, l1, l1 - l0, f0, fe, tolPerM, t, tries);
+        f0 = fe;
+        return r.feasible();
+      });
+    } else {
+      auto rate = [&](double at) { return rateOf(r, field_->velocity(a + at * d, t0), d, v); };
+      simpsonPiece(r, rate, 0, L, firstStep(L), f0, f1, tolPerM, t, tries);
+    }
+    if (r.feasible()) r.time_s = t - t0;
+  }
+  /// Adds ∫ dℓ / s over [l0, l1] to t by adaptive Simpson from the first step h, the rates f0
+  /// and f1 at the ends given: the step [l, l + h] is Simpson's rule once whole (ends and
   /// midpoint) and once as two halves (two more samples); |both − whole| / 15 is the estimate,
   /// accepted and h scaled exactly as RK4's step doubling (adaptiveStep), which in a steady field
   /// is this rule, so the result and error_s are RK4's up to rounding, at 4 field samples a step
-  /// instead of 10 (the end samples ca, cb are given: shared between the edges of a node).
-  void steadyTime(SegmentCost& r, const Vec3& a, const Vec3& d, double L, double v, double t0,
-                  double tolPerM, const Vec3& ca, const Vec3& cb) const {
-    auto rate = [&](double at) { return rateOf(r, field_->velocity(a + at * d, t0), d, v); };
-    const double f1 = rateOf(r, cb, d, v);
-    double f0 = rateOf(r, ca, d, v);
-    double h = firstStep(L), l = 0, t = t0;  // t from t0: RK4's rounding
-    int tries = 0;
-    while (l < L && r.feasible()) {
+  /// instead of 10. `tries` counts the steps tried against kMaxSteps.
+  template <class Rate>
+  void simpsonPiece(SegmentCost& r, Rate& rate, double l0, double l1, double h, double f0,
+                    double f1, double tolPerM, double& t, int& tries) const {
+    const double span = l1 - l0;
+    double l = l0;
+    while (l < l1 && r.feasible()) {
       if (++tries > kMaxSteps) {
         r.fault = SegmentFault::kNotConverged;
         break;
       }
-      h = std::min(h, L - l);
-      const bool last = l + h >= L;
+      h = std::min(h, l1 - l);
+      const bool last = l + h >= l1;
       const double fe = last ? f1 : rate(l + h);
-      // RK4's samples and sums with k2 = k3 (the same rounding: in a uniform field both = whole)
+      // RK4's samples (k2 = k3), its sums multiplied out: no division
       const double half = 0.5 * h, mid = l + half;
       const double fm = rate(mid), fq = rate(l + 0.5 * half), f3 = rate(mid + 0.5 * half);
       if (!r.feasible()) break;
-      const double whole = h * (f0 + 2 * fm + 2 * fm + fe) / 6;
-      const double both =
-          half * (f0 + 2 * fq + 2 * fq + fm) / 6 + half * (fm + 2 * f3 + 2 * f3 + fe) / 6;
-      const double err = std::abs(both - whole) / 15;
+      constexpr double kSixth = 1.0 / 6, kFifteenth = 1.0 / 15;
+      const double whole = h * kSixth * (f0 + 4 * fm + fe);
+      const double both = half * kSixth * (f0 + 4 * fq + 2 * fm + 4 * f3 + fe);
+      const double err = std::abs(both - whole) * kFifteenth;
       const double allowed = tolPerM * h;
-      if (err <= allowed || h <= 1e-9 * L) {
-        t += both + (both - whole) / 15;
-        l = last ? L : l + h;
+      if (err <= allowed || h <= 1e-9 * span) {
+        t += both + (both - whole) * kFifteenth;
+        l = last ? l1 : l + h;
         r.error_s += err;
         ++r.steps;
         f0 = fe;
+        if (last) break;  // no next step to size
       }
       // 0.9 (allowed / err)^(1/5) >= 4 when err <= allowed 0.9⁵ / 4⁵: the clamp, without pow
       const double grow =
           err <= allowed * (0.59049 / 1024) ? 4.0 : 0.9 * std::pow(allowed / err, 0.2);
       h *= std::clamp(grow, 0.2, 4.0);
     }
-    if (r.feasible()) r.time_s = t - t0;
   }
   /// The first integration step along a segment of length L [m]: a quarter of the field's cell,
   /// the whole segment where the field has no cell size.

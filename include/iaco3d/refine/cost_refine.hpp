@@ -46,6 +46,11 @@ namespace iaco3d {
 /// objective ends its stage.
 constexpr double kCostRefineTolerance = 1e-6;
 
+/// Two paths whose objectives differ by less than this fraction are a tie, which the length
+/// refinement's path (the shorter, with fewer corners) wins: the integrated times of equal paths
+/// differ by rounding (a segment is summed cell by cell).
+constexpr double kCostTie = 1e-12;
+
 /// The search steps of the refinement price segments at this relative time tolerance (at most
 /// the vehicle's time_tolerance) and, for energy, this speed resolution: a search step is a
 /// heuristic, and the delivered path is chosen on the vehicle's own tolerance.
@@ -338,7 +343,7 @@ RefinedPath refineOnCost(const Map& map, const std::vector<Vec3>& path, RefineOp
   const double mine = labels.value(r.positions);
   const double theirs = byLength ? labels.value(byLength.positions) : kInf;
   const double input = R > 0 ? kInf : labels.value(path);
-  if (theirs < mine && !(input < theirs)) return byLength;
+  if (theirs < mine + kCostTie * mine && !(input < theirs)) return byLength;
   if (input < mine && input < kInf) {
     r.positions = path;
     return done(test.hasStopped() ? test.stopStatus() : Status::kSuccess,
