@@ -360,3 +360,42 @@ TEST(OptimalCost, DepartureSweepFollowsTheTide) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OptimalCost, EdgePricesAreEachEdgesCostTheSameForAnyThreadCount) {
+  // a gridded gyre (cell by cell): every edge priced once (priceEdges) is the segment's own time,
+  // bit for bit on 1 and 3 threads; the sweep over the prices is the brute-force optimum
+  const GridCurrents field = sampleCurrents(DoubleGyre::shadden2005(300, 0.4, false),
+                                            regularAxis(-100, 800, 50), regularAxis(-100, 400, 50));
+  VehicleOptions o;
+  o.speed_mps = 1.0;
+  const TravelCost<GridCurrents> cost(field, o);
+  Problem one(Index3(9, 6, 1), Vec3(80, 60, 10), Index3(0, 2, 0), Index3(8, 3, 0), 2, 0, 0, 1);
+  Problem three(Index3(9, 6, 1), Vec3(80, 60, 10), Index3(0, 2, 0), Index3(8, 3, 0), 2, 0, 0, 3);
+  const LargeVector<double> p1 = priceEdges(one.graph, cost), p3 = priceEdges(three.graph, cost);
+  ASSERT_EQ(p1.size(), std::size_t(one.graph.edgeCount()));
+  ASSERT_EQ(p1, p3);
+  const SearchGraph& g = one.graph;
+  int checked = 0;
+  for (int a = 0; a < g.nodeCount(); ++a) {
+    if (g.liveIndex(a) < 0) continue;
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e, ++checked) {
+      const int b = g.target(a, g.moves()[*e]);
+      EXPECT_EQ(p1[g.edgeIndex(e)], cost.value(cost.fastest(g.position(a), g.position(b), 0)));
+    }
+  }
+  EXPECT_GT(checked, 50);
+  const LabelPlanResult fast = planOptimalOnEdgeCosts(g, p1);
+  long long paths = 0;
+  const double brute = bruteForce(g, arrival(g, cost), 0.0, paths);
+  EXPECT_GT(paths, 100);
+  EXPECT_EQ(fast.label, brute);
+  EXPECT_EQ(planOptimalTravel(g, cost).label, brute);
+  // a stop before the pricing: no path, the stop's status
+  const LabelPlanResult stopped =
+      planOptimalTravel(g, cost, Termination([] { return true; }, kInf));
+  EXPECT_EQ(stopped.plan.status, Status::kCancelled);
+}
+
+}  // namespace

@@ -622,6 +622,8 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
     return;
   }
   if (cost.hasField()) o.currents = cost.outcome();  // issue 21: filled by the optimum
+  // issue 21: every edge priced once on the objective, for the optimum and the colonies' D
+  priceGraph(*graph, cost, options.planner.algorithm != Algorithm::kOptimal, search);
   runStages(
       map, LatticeRuns<Map>(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr),
       options, cost, search, until, requestRuns, report, o);

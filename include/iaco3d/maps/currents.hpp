@@ -298,6 +298,15 @@ class GridCurrents {
     for (int a = 0; a < 3; ++a)
       for (std::size_t i = 1; i < axes[a]->size(); ++i)
         inverseStep_[a].push_back(1 / (axes[a]->values[i] - axes[a]->values[i - 1]));
+    for (int a = 0; a < 3; ++a) {  // evenly spaced to 1e-9 of a step: cellOf's guess
+      const auto& v = axes[a]->values;
+      if (v.size() < 2) continue;
+      const double step = (v.back() - v.front()) / double(v.size() - 1);
+      bool even = true;
+      for (std::size_t i = 1; i < v.size() && even; ++i)
+        even = std::abs(v[i] - v[i - 1] - step) <= 1e-9 * step;
+      if (even) evenInv_[a] = double(v.size() - 1) / (v.back() - v.front());
+    }
   }
 
   Vec3 velocity(const Vec3& p, double t) const {
@@ -405,7 +414,8 @@ class GridCurrents {
   /// stops when piece returns false. Crossings closer than 10⁻⁹ L are merged (a corner).
   template <class Piece>
   void alongCells(const Vec3& a, const Vec3& d, double L, double t, Piece&& piece) const {
-    Crossings cx(x_, a.x(), d.x()), cy(y_, a.y(), d.y()), cz(z_, a.z(), d.z());
+    Crossings cx(x_, evenInv_[0], a.x(), d.x()), cy(y_, evenInv_[1], a.y(), d.y()),
+        cz(z_, evenInv_[2], a.z(), d.z());
     const double merge = 1e-9 * L;
     auto pass = [&](double l) {
       cx.passed(l);
@@ -426,14 +436,26 @@ class GridCurrents {
   }
 
  private:
+  /// locate(x).first for x in [front, back], without a division on an evenly spaced axis
+  /// (evenInv = (n − 1) / (back − front); 0: uneven).
+  static std::size_t cellOf(const GridAxis& axis, double evenInv, double x) {
+    const auto& v = axis.values;
+    const std::size_t n = v.size();
+    if (evenInv > 0) {
+      const std::size_t i = std::min(n - 2, std::size_t((x - v[0]) * evenInv));
+      if (v[i] <= x && (x < v[i + 1] || i == n - 2)) return i;
+    }
+    return axis.locate(x).first;
+  }
   /// The line's crossings of one axis's grid values, in order of ℓ: `next` the coming one, and
   /// the cell the line is in before it (-1 or size - 1: outside the axis).
   struct Crossings {
-    Crossings(const GridAxis& axis, double a, double d) : v(&axis.values), a(a), d(d), inv(1 / d) {
+    Crossings(const GridAxis& axis, double evenInv, double a, double d)
+        : v(&axis.values), a(a), d(d), inv(1 / d) {
       const auto& x = *v;
       if (x.size() < 2) return;
       if (d == 0) {  // parallel to the axis's lines: one cell
-        k = x[0] <= a && a <= x.back() ? long(axis.locate(a).first) : -1;
+        k = x[0] <= a && a <= x.back() ? long(cellOf(axis, evenInv, a)) : -1;
         return;
       }
       // the first value above a (going up) or the last below it (going down), from the cell
@@ -442,7 +464,7 @@ class GridCurrents {
         const long n = long(x.size());
         k = d > 0 ? (a < x[0] ? 0 : n) : (a < x[0] ? -1 : a > x.back() ? n - 1 : n - 2);
       } else {
-        const auto i = long(axis.locate(a).first);  // x[i] <= a < x[i + 1]
+        const auto i = long(cellOf(axis, evenInv, a));  // x[i] <= a < x[i + 1]
         k = d > 0 ? i + 1 : (x[std::size_t(i)] < a ? i : i - 1);
       }
       set();
@@ -498,6 +520,7 @@ class GridCurrents {
   double maxSpeed_ = 0;
   double cell_ = std::numeric_limits<double>::infinity();
   std::vector<double> inverseStep_[3];  ///< 1 / the width of each cell of x, y, z (CellLine)
+  double evenInv_[3] = {0, 0, 0};       ///< cellOf's guess per axis (0: uneven)
 };
 
 /// A field sampled on the horizontal grid x × y (one depth, no vertical current) at the times

@@ -498,8 +498,11 @@ class Colony {
     assert(n <= kMaxMoves && "a node has at most kMaxMoves successors");
     for (int c = 0; c < n; ++c) targets[c] = g_.target(node, moves[e0[c]]);
     pher.logWeights(k, targets, n, logw);  // eq. 5–8 (IACO) or τ^α (ACO)
-    for (int c = 0; c < n; ++c)            // ln(η · H), eq. 1 and 9
-      logw[c] += moves[e0[c]].logHeur + g_.nodeLogHeur(targets[c]);
+    // D of eq. 2: the move's length, or through a current the edge's objective (issue 21)
+    const auto& edgeD = g_.edgeLogHeuristic();
+    const double* eh = edgeD.empty() ? nullptr : edgeD.data() + g_.edgeIndex(e0);
+    for (int c = 0; c < n; ++c)  // ln(η · H), eq. 1 and 9
+      logw[c] += (eh ? eh[c] : moves[e0[c]].logHeur) + g_.nodeLogHeur(targets[c]);
   }
 
  private:

@@ -169,12 +169,69 @@ class RequestCost {
   std::optional<TravelCost<GridCurrents>> travel_;
 };
 
-/// The request's exact optimum on the objective (planOptimalTravel, polled by `until`), with the
-/// shortest lattice path through the current in `out`. kNoPath naming the current when no
-/// lattice path can be held.
+/// The still-water metres of one unit of the objective: 1 / speed_mps for time (s), or for
+/// energy (J) the still-water energy per metre at cruise speed, (H + k V³) / V, inverted — so a
+/// path's time or energy over it is in the paper's length units (eq. 1–4, 14–15 keep their scale).
+inline double stillWaterMetresPerUnit(const VehicleOptions& v, Objective objective) {
+  const double V = v.speed_mps;
+  return objective == Objective::kEnergy ? V / (v.hotel_power_w + v.drag_coefficient * V * V * V)
+                                         : V;
+}
+
+/// Issue 21 item 3, the colonies' D (eq. 2) on the objective: −w_distance · ln D per edge, D the
+/// edge's price (priceEdges) in still-water metres; an edge the vehicle cannot hold gets D =
+/// kUnholdableD × its length (finite: an ant at a node whose every edge is unholdable still
+/// moves, its path scored inf by the fitness). Q (eq. 4) stays the distance to the goal: its
+/// objective's counterpart, the lower bound of the time to the goal distance / (V + |c|max) in
+/// still-water metres, is a constant multiple of it, which the roulette's normalisation cancels.
+inline LargeVector<double> edgeLogHeuristic(const SearchGraph& g, const LargeVector<double>& price,
+                                            double metresPerUnit) {
+  constexpr double kUnholdableD = 1e6;
+  const double w = g.options().w_distance;
+  LargeVector<double> out(price.size(), 0.0);
+  const auto& moves = g.moves();
+  parallelFor(
+      std::size_t(g.nodeCount()), g.options().threads,
+      [&](std::size_t a) {
+        if (g.liveIndex(int(a)) < 0) return;
+        for (const MoveIndex* e = g.successorsBegin(int(a)); e != g.successorsEnd(int(a)); ++e) {
+          const std::size_t i = g.edgeIndex(e);
+          const double D = price[i] < kInf ? std::max(price[i] * metresPerUnit, 1e-9)
+                                           : kUnholdableD * moves[*e].length;
+          out[i] = -w * std::log(D);
+        }
+      },
+      4096);
+  return out;
+}
+
+/// Issue 21: prices every edge of g on the request's objective once (priceEdges) — through a
+/// steady field the exact optimum's edge costs (g.edgeCosts()), and when colonies run their D
+/// (g.edgeLogHeuristic(); a time-varying field frozen at depart_s: a heuristic, the fitness
+/// stays the true travel time). Nothing without a field or for the length objective.
+inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
+                       const Termination& until) {
+  if (!cost.onObjective()) return;
+  const TravelCost<GridCurrents>& travel = cost.travel();
+  const bool steady = travel.field().steady();
+  if (!steady && !colonies) return;
+  LargeVector<double> price = priceEdges(g, travel, until);
+  if (price.empty()) return;  // stopped: the stages stop too
+  const Objective unit = steady ? travel.objective() : Objective::kTime;
+  if (colonies)
+    g.setEdgeLogHeuristic(
+        edgeLogHeuristic(g, price, stillWaterMetresPerUnit(travel.options(), unit)));
+  if (steady) g.setEdgeCosts(std::move(price));
+}
+
+/// The request's exact optimum on the objective (planOptimalTravel on the graph's edge costs when
+/// priced, polled by `until`), with the shortest lattice path through the current in `out`.
+/// kNoPath naming the current when no lattice path can be held.
 inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
                                   const Termination& until, CurrentsOutcome& out) {
-  LabelPlanResult best = planOptimalTravel(g, cost.travel(), until);
+  const bool priced = !g.edgeCosts().empty() && cost.travel().field().steady();
+  LabelPlanResult best =
+      planOptimalTravel(g, cost.travel(), until, priced ? &g.edgeCosts() : nullptr);
   out.infeasible_edges = best.infeasible_edges;
   out.unholdable = best.plan.status == Status::kNoPath;
   if (best.plan) out.optimum = motionAlong(cost.travel(), best.plan.positions);
@@ -190,12 +247,7 @@ inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
 /// path always gives the same value (the colony caches it). `graph` and `cost` must outlive it.
 template <class Field>
 FitnessFunction travelFitness(const SearchGraph& graph, const TravelCost<Field>& cost) {
-  const VehicleOptions& v = cost.options();
-  const double perMetre =
-      cost.objective() == Objective::kEnergy
-          ? (v.hotel_power_w + v.drag_coefficient * v.speed_mps * v.speed_mps * v.speed_mps) /
-                v.speed_mps
-          : 1 / v.speed_mps;
+  const double perMetre = 1 / stillWaterMetresPerUnit(cost.options(), cost.objective());
   return [&graph, &cost, perMetre](const std::vector<int>& ids) {
     std::vector<Vec3> positions;
     positions.reserve(ids.size());

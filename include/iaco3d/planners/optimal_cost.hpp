@@ -21,6 +21,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -111,13 +112,14 @@ inline void traceLabelPath(LabelPlanResult& out, const SearchGraph& g,
 
 }  // namespace detail
 
-/// The best start–goal path on g for the labels `relax` propagates from `start_label`; status
-/// kNoPath when no path has a finite label (or the graph's status when its build was stopped).
-/// `stop` is polled once per plane: when it fires the result is kTimedOut / kCancelled without a
-/// path (a sweep has no best-so-far path).
-template <class Relax>
-LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double start_label = 0,
-                                  const Termination& stop = {}) {
+namespace detail {
+
+/// The plane sweep of planOptimalLabels: fill(label, first, plane, buf) puts the labels every
+/// edge out of the plane whose first node is `first` gives its head into buf (by edge offset from
+/// the plane's first successor, inf where the tail has no label); the best kept per head.
+template <class Fill>
+LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_label,
+                            const Termination& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   LabelPlanResult out;
   PlanResult& r = out.plan;
@@ -137,7 +139,7 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
       r.message = "the exact optimum was stopped before its sweep reached the goal";
       return out;
     }
-    detail::relaxPlaneEdges(g, relax, label, p * plane, plane, buf);
+    fill(label, p * plane, plane, buf);
     detail::keepBestLabels(g, buf, p * plane, plane, label, prev, infeasible);
   }
   out.infeasible_edges = infeasible;
@@ -153,6 +155,49 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
   detail::traceLabelPath(out, g, label, prev);
   out.label = goal;
   return out;
+}
+
+}  // namespace detail
+
+/// The best start–goal path on g for the labels `relax` propagates from `start_label`; status
+/// kNoPath when no path has a finite label (or the graph's status when its build was stopped).
+/// `stop` is polled once per plane: when it fires the result is kTimedOut / kCancelled without a
+/// path (a sweep has no best-so-far path).
+template <class Relax>
+LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double start_label = 0,
+                                  const Termination& stop = {}) {
+  return detail::sweepLabels(
+      g,
+      [&](const LargeVector<double>& label, int first, int plane, std::vector<double>& buf) {
+        detail::relaxPlaneEdges(g, relax, label, first, plane, buf);
+      },
+      start_label, stop);
+}
+
+/// The same for labels that add a fixed cost per edge (`cost` by edge index, inf: infeasible):
+/// the sweep alone, each edge one addition (the costs priced once, edgeCosts).
+inline LabelPlanResult planOptimalOnEdgeCosts(const SearchGraph& g, const LargeVector<double>& cost,
+                                              double start_label = 0,
+                                              const Termination& stop = {}) {
+  assert(cost.size() == std::size_t(g.edgeCount()));
+  return detail::sweepLabels(
+      g,
+      [&](const LargeVector<double>& label, int first, int plane, std::vector<double>& buf) {
+        const double inf = std::numeric_limits<double>::infinity();
+        const MoveIndex* base = g.successorsBegin(first);
+        const std::size_t b0 = g.edgeIndex(base);
+        buf.assign(std::size_t(g.successorsEnd(first + plane - 1) - base), inf);
+        for (int a = first; a < first + plane; ++a) {
+          if (g.liveIndex(a) < 0) continue;
+          const double la = label[std::size_t(g.liveIndex(a))];
+          if (la == inf) continue;
+          for (std::size_t e = g.edgeIndex(g.successorsBegin(a)),
+                           end = g.edgeIndex(g.successorsEnd(a));
+               e < end; ++e)
+            buf[e - b0] = la + cost[e];
+        }
+      },
+      start_label, stop);
 }
 
 /// The travel time, energy and ETA of a path (world positions) leaving at `depart_s`, each
@@ -201,46 +246,128 @@ std::vector<Vec3> nodeCurrents(const SearchGraph& g, const Field& field, double 
   return out;
 }
 
+/// A field frozen at time t: every sample at t, steady (the colonies' heuristic of a
+/// time-varying field, priceEdges).
+template <class Field>
+struct FrozenField {
+  const Field* field;
+  double t;
+  Vec3 velocity(const Vec3& p, double) const { return field->velocity(p, t); }
+  bool steady() const { return true; }
+  CurrentBounds bounds() const {
+    CurrentBounds b = field->bounds();
+    b.t_lo = -CurrentBounds::kInf;
+    b.t_hi = CurrentBounds::kInf;
+    return b;
+  }
+  double maxSpeed() const { return field->maxSpeed(); }
+  double cellSize() const { return field->cellSize(); }
+};
+
+namespace detail {
+template <class Field>
+LargeVector<double> priceSteadyEdges(const SearchGraph& g, const TravelCost<Field>& cost,
+                                     const Termination& stop);
+}  // namespace detail
+
+/// The objective's value (s or J) of every edge of g by edgeIndex, inf where the vehicle cannot
+/// hold it, leaving at depart_s: exact in a steady field (the time or energy the exact optimum
+/// adds up); a time-varying field is frozen at depart_s (a heuristic for the colonies, not the
+/// edge's time). Priced once, plane by plane on the graph's threads, each edge on its own (the
+/// same for any thread count); the time objective's nodes' current samples taken once and shared
+/// by the edges that meet there. Empty when `stop` fired first.
+template <class Field>
+LargeVector<double> priceEdges(const SearchGraph& g, const TravelCost<Field>& cost,
+                               const Termination& stop = {}) {
+  if (cost.field().steady()) return detail::priceSteadyEdges(g, cost, stop);
+  const FrozenField<Field> frozen{&cost.field(), cost.options().depart_s};
+  VehicleOptions o = cost.options();
+  if (o.effective(true) == Objective::kEnergy) o.objective = Objective::kTime;
+  return detail::priceSteadyEdges(g, TravelCost<FrozenField<Field>>(frozen, o), stop);
+}
+
+namespace detail {
+
+/// priceEdges in a steady field.
+template <class Field>
+LargeVector<double> priceSteadyEdges(const SearchGraph& g, const TravelCost<Field>& cost,
+                                     const Termination& stop) {
+  const double depart = cost.options().depart_s;
+  LargeVector<double> out(std::size_t(g.edgeCount()), std::numeric_limits<double>::infinity());
+  const bool energy = cost.objective() == Objective::kEnergy;
+  const std::vector<Vec3> at = energy ? std::vector<Vec3>{} : nodeCurrents(g, cost.field(), depart);
+  // the live nodes' positions, taken once (a node id's position costs integer divisions)
+  std::vector<Vec3> pos(std::size_t(g.liveNodeCount()));
+  parallelFor(
+      std::size_t(g.nodeCount()), g.options().threads,
+      [&](std::size_t n) {
+        if (const int live = g.liveIndex(int(n)); live >= 0)
+          pos[std::size_t(live)] = g.position(int(n));
+      },
+      4096);
+  const double V = cost.options().speed_mps;
+  const int plane = g.nu() * g.nv();
+  std::atomic<bool> stopped{false};
+  const auto& moves = g.moves();
+  parallelFor(
+      std::size_t(g.planes()), g.options().threads,
+      [&](std::size_t p) {
+        if (stopped.load(std::memory_order_relaxed) || (stop() && (stopped = true))) return;
+        for (int a = int(p) * plane; a < int(p + 1) * plane; ++a) {
+          const auto la = std::size_t(g.liveIndex(a));
+          if (g.liveIndex(a) < 0) continue;
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+            const auto lb = std::size_t(g.liveIndex(g.target(a, moves[*e])));
+            const SegmentCost c =
+                energy ? cost.segment(pos[la], pos[lb], depart)
+                       : cost.steadyAtSpeed(pos[la], pos[lb], depart, V, at[la], at[lb]);
+            out[g.edgeIndex(e)] = cost.value(c);
+          }
+        }
+      },
+      4);
+  if (stopped) out.clear();
+  return out;
+}
+
+}  // namespace detail
+
 /// The exact optimum of the vehicle's objective on g (time, energy; length gives planOptimal's
 /// length): labels are arrival times for the time objective (exact for steady fields, and for
 /// time-varying ones where edges are FIFO), energies for the energy objective (steady fields
 /// only: in a time-varying field the energy label alone does not say when the vehicle arrives;
-/// refused with InvalidInput). Leaves at cost.options().depart_s.
+/// refused with InvalidInput). Leaves at cost.options().depart_s. In a steady field every edge
+/// is priced once (priceEdges; `priced` when given: that table, for this cost and graph) and the
+/// sweep adds the prices.
 template <class Field>
 LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>& cost,
-                                  const Termination& stop = {}) {
+                                  const Termination& stop = {},
+                                  const LargeVector<double>* priced = nullptr) {
   const double depart = cost.options().depart_s;
-  if (cost.objective() == Objective::kEnergy) {
-    if (!cost.field().steady())
-      throw InvalidInput(
-          "vehicle.objective = energy needs a steady current field on the "
-          "lattice's exact optimum (a time-varying one is not supported yet): "
-          "allowed objective = time");
-    return planOptimalLabels(
-        g,
-        [&](int a, int b, double e) {
-          return e + cost.value(cost.segment(g.position(a), g.position(b), depart));
-        },
-        0, stop);
-  }
   if (cost.objective() == Objective::kLength)
     return planOptimalLabels(
         g, [&](int a, int b, double l) { return l + g.stepLength(a, b); }, 0, stop);
   if (cost.field().steady()) {
-    // a plain quadrature per edge (TravelCost::steadyAtSpeed), the nodes' current samples
-    // taken once (in parallel: each its own) and shared by the edges that meet there
-    const std::vector<Vec3> at = nodeCurrents(g, cost.field(), depart);
-    const double V = cost.options().speed_mps;
-    return planOptimalLabels(
-        g,
-        [&](int a, int b, double t) {
-          const SegmentCost c =
-              cost.steadyAtSpeed(g.position(a), g.position(b), t, V,
-                                 at[std::size_t(g.liveIndex(a))], at[std::size_t(g.liveIndex(b))]);
-          return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
-        },
-        depart, stop);
+    LargeVector<double> own;
+    if (!priced) {
+      own = priceEdges(g, cost, stop);
+      if (own.empty() && g.edgeCount() > 0) {  // stopped while pricing
+        LabelPlanResult out;
+        out.plan.graph_time_s = g.buildTime();
+        out.plan.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+        out.plan.message = "the exact optimum was stopped while it priced the edges";
+        return out;
+      }
+      priced = &own;
+    }
+    return planOptimalOnEdgeCosts(g, *priced, cost.objective() == Objective::kEnergy ? 0 : depart,
+                                  stop);
   }
+  if (cost.objective() == Objective::kEnergy)
+    throw InvalidInput(
+        "vehicle.objective = energy needs a steady current field on the "
+        "lattice's exact optimum (a time-varying one is not supported yet): "
+        "allowed objective = time");
   return planOptimalLabels(
       g,
       [&](int a, int b, double t) {

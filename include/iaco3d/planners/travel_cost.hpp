@@ -353,7 +353,7 @@ class TravelCost {
                   double tolPerM, const Vec3& ca, const Vec3& cb) const {
     const double f1 = rateOf(r, cb, d, v);
     double f0 = rateOf(r, ca, d, v);
-    double t = t0;  // t from t0: RK4's rounding
+    double t = 0;  // from 0: the same time leaving at any t0, bit for bit (edge prices)
     int tries = 0;
     if constexpr (HasCellLines<Field>::value) {
       field_->alongCells(a, d, L, t0, [&](double l0, double l1, const auto& line) {
@@ -367,7 +367,7 @@ class TravelCost {
       auto rate = [&](double at) { return rateOf(r, field_->velocity(a + at * d, t0), d, v); };
       simpsonPiece(r, rate, 0, L, firstStep(L), f0, f1, tolPerM, t, tries);
     }
-    if (r.feasible()) r.time_s = t - t0;
+    if (r.feasible()) r.time_s = t;
   }
   /// Adds ∫ dℓ / s over [l0, l1] to t by adaptive Simpson from the first step h, the rates f0
   /// and f1 at the ends given: the step [l, l + h] is Simpson's rule once whole (ends and

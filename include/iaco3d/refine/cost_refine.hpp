@@ -343,8 +343,12 @@ RefinedPath refineOnCost(const Map& map, const std::vector<Vec3>& path, RefineOp
   const double mine = labels.value(r.positions);
   const double theirs = byLength ? labels.value(byLength.positions) : kInf;
   const double input = R > 0 ? kInf : labels.value(path);
-  if (theirs < mine + kCostTie * mine && !(input < theirs)) return byLength;
-  if (input < mine && input < kInf) {
+  // the least of the three; a tie (within kCostTie) goes to the fewer corners: the length
+  // refinement's path, then this one, then the input
+  const double least = std::min({mine, theirs, input});
+  const auto ties = [&](double v) { return v <= least + kCostTie * least; };
+  if (least < kInf && ties(theirs)) return byLength;
+  if (least < kInf && !ties(mine) && ties(input)) {
     r.positions = path;
     return done(test.hasStopped() ? test.stopStatus() : Status::kSuccess,
                 "the lattice path itself: no refinement step lowered its " +

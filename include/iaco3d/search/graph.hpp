@@ -184,6 +184,25 @@ class SearchGraph {
   /// Number of nodes that lie on some start–goal path.
   long long liveNodeCount() const { return liveNodes_; }
 
+  /// The index of the edge at `e` (a pointer into a node's successors) in 0 .. edgeCount() − 1:
+  /// nodes in id order, each node's successors in order.
+  std::size_t edgeIndex(const MoveIndex* e) const { return std::size_t(e - succ_.data()); }
+  /// Issue 21: the objective's cost of every edge (by edgeIndex; inf: the vehicle cannot hold
+  /// it), priced once through a steady current and read by the exact optimum; empty: none.
+  void setEdgeCosts(LargeVector<double> cost) {
+    assert(cost.empty() || cost.size() == succ_.size());
+    edgeCost_ = std::move(cost);
+  }
+  const LargeVector<double>& edgeCosts() const { return edgeCost_; }
+  /// Issue 21: −w_distance · ln D of every edge (by edgeIndex), D from the objective in
+  /// still-water metres (planners/cost_model.hpp), in place of the move's logHeur in the
+  /// colonies' eq. 1; empty: the move's D, the length (every colony as without currents).
+  void setEdgeLogHeuristic(LargeVector<double> logHeur) {
+    assert(logHeur.empty() || logHeur.size() == succ_.size());
+    edgeLogHeur_ = std::move(logHeur);
+  }
+  const LargeVector<double>& edgeLogHeuristic() const { return edgeLogHeur_; }
+
   /// Length [m] of a path given as plane-frame ids: the sum, from the start, of the lengths D of
   /// its moves (eq. 2), the sum the exact optimum minimises, so no path is ever shorter than the
   /// optimum by rounding. A step that is no move of the window counts as its straight distance.
@@ -671,8 +690,9 @@ class SearchGraph {
   std::vector<Move> moves_;
   LargeVector<std::uint32_t> offs_;
   LargeVector<MoveIndex> succ_;
-  LargeVector<int> live_;            // liveIndex() of every node
-  LargeVector<double> nodeLogHeur_;  // by live index
+  LargeVector<int> live_;                       // liveIndex() of every node
+  LargeVector<double> nodeLogHeur_;             // by live index
+  LargeVector<double> edgeCost_, edgeLogHeur_;  // issue 21: by edge index, or empty
   FieldTensor safety_;
   Status status_ = Status::kSuccess;
   bool reachable_ = false;
