@@ -286,10 +286,52 @@ TEST(RequestCurrents, SeededColoniesPlanOnTheTimeNearTheExactOptimum) {
       optimum, shortest, lattice, lengthLattice, delivered);
   EXPECT_LT(optimum, 0.97 * shortest);
   // planned on the time the colonies' lattice paths come within 10 % of the exact time optimum
-  // (measured: +5.5 %); planned by length they stay near the shortest path's time
+  // (measured: +7.3 %, D on the time); planned by length they stay near the shortest path's time
   EXPECT_LT(lattice, optimum * 1.10) << "the colonies' lattice paths, planned on the time";
   EXPECT_LT(lattice, 0.9 * lengthLattice);
   EXPECT_LE(delivered, lattice);
+}
+
+TEST(RequestCurrents, TheColoniesDOnTheTimeDeliversFasterPathsThanTheLengthsD) {
+  // the vortex crossing above, the colonies (IACO, 8 seeds) run as a request runs them (fitness
+  // on the time) on the one graph, D of eq. 1–2 from the edges' times (priceGraph) against D
+  // from their lengths (no edge heuristic): each delivered path refined on the time
+  const auto& p = shelf();
+  const RequestCost cost(vortex(), VehicleOptions{});
+  SearchGraph g(p.lattice, p.map, Index3(0, 10, 5), Index3(20, 10, 5), SearchOptions{});
+  ASSERT_TRUE(g.reachable());
+  priceGraph(g, cost, true, {});
+  ASSERT_EQ(g.edgeLogHeuristic().size(), std::size_t(g.edgeCount()));
+  const LargeVector<double> onTime = g.edgeLogHeuristic();
+  auto mean = [&](double& latticeMean) {
+    double delivered = 0;
+    latticeMean = 0;
+    for (int r = 0; r < 8; ++r) {
+      PlannerOptions one;
+      one.colony.seed = 11 + std::uint64_t(r);
+      const PlanResult run =
+          plan(g, onObjective(one), Termination(), {}, travelFitness(g, cost.travel()));
+      EXPECT_TRUE(run);
+      latticeMean += motionAlong(cost.travel(), run.positions).travel_time_s / 8;
+      const RefinedPath refined =
+          refineOnCost(p.map, run.positions, RefineOptions{}, cost.travel());
+      delivered += motionAlong(cost.travel(), refined.positions).travel_time_s / 8;
+    }
+    return delivered;
+  };
+  double latticeTime = 0, latticeLength = 0;
+  const double deliveredTime = mean(latticeTime);
+  g.setEdgeLogHeuristic({});  // D from the moves' lengths, as without a current
+  const double deliveredLength = mean(latticeLength);
+  g.setEdgeLogHeuristic(onTime);
+  std::printf(
+      "colonies' D on the time: lattice paths %.1f s, delivered %.1f s; on the length: %.1f s, "
+      "%.1f s (means of 8 seeds)\n",
+      latticeTime, deliveredTime, latticeLength, deliveredLength);
+  // measured: delivered 1.0 % faster (and over seeds 101, 202, 303: 0.4–1.3 %); the lattice
+  // paths alone within 1.5 % of each other either way
+  EXPECT_LT(deliveredTime, deliveredLength);
+  EXPECT_LT(std::abs(latticeTime - latticeLength), 0.03 * latticeLength);
 }
 
 TEST(RequestCurrents, TheTimeLimitBoundsARequestThroughACurrent) {
