@@ -17,7 +17,9 @@
 // time_tolerance · T_lo · h / L (T_lo = L / (v + |c|max), a lower bound of the segment's time)
 // and the result is Richardson-extrapolated. The sum of the estimates is reported (error_s); it
 // bounds the error where the integrand is smooth on the scale of a step (steps start at a quarter
-// of the field's cell size), and the tests check it against fine references on the vortex. In a
+// of the field's cell size; a gridded field's segment is cut at its cells and each part, where
+// the trilinear field is a polynomial, starts whole: HasCellLines), and the tests check it
+// against fine references on the vortex and a gridded vortex. In a
 // steady field RK4 is Simpson's rule, so a steady field's time (a plain quadrature) is integrated
 // as that (steadyTime: the same estimate and step control at 4 field samples a step instead of
 // 10); in a uniform steady field it is exact.
