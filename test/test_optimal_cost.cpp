@@ -1,7 +1,9 @@
 // The exact optimum for edge costs (issue 21 item 3): the label DP equals planOptimal on lengths
 // bit for bit, equals brute force over every lattice path for travel times in steady and
 // time-varying (unsteady double gyre) fields and for energy, the FIFO assumption holds on the
-// gyre's edges, and the fastest path beats the shortest one's time through a vortex.
+// gyre's edges, and the fastest path beats the shortest one's time through a vortex; with
+// vehicle.max_wait_s, a tidal cross current stronger than the vehicle at peak is crossed by
+// waiting for slack water, as early as a brute force over every path and departure arrives.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -357,6 +359,111 @@ TEST(OptimalCost, DepartureSweepFollowsTheTide) {
   VehicleOptions e;
   e.objective = Objective::kEnergy;
   EXPECT_THROW(sweepDepartures(p.graph, tide, e, 0, 10, 2), InvalidInput);
+}
+
+/// The least arrival at the goal over every start-goal path of g and every departure from each
+/// of its nodes at t, t + step, ..., t + max_wait (the arrival there t): the segments priced by
+/// fastest (no wait of the planner's own), so the waits are the brute force's.
+template <class Field>
+double bruteForceOverDepartures(const SearchGraph& g, const TravelCost<Field>& cost, double step,
+                                double maxWait, long long& tried) {
+  double best = std::numeric_limits<double>::infinity();
+  const int waits = int(std::floor(maxWait / step + 1e-9));
+  std::function<void(int, double)> walk = [&](int a, double t) {
+    if (a == g.goalId()) {
+      best = std::min(best, t);
+      return;
+    }
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const int b = g.target(a, g.moves()[*e]);
+      for (int k = 0; k <= waits; ++k) {
+        ++tried;
+        const SegmentCost c = cost.fastest(g.position(a), g.position(b), t + k * step);
+        if (c.feasible()) walk(b, t + k * step + c.time_s);
+      }
+    }
+  };
+  walk(g.startId(), cost.options().depart_s);
+  return best;
+}
+
+TEST(OptimalCost, WaitingForSlackWaterCrossesATideStrongerThanTheVehicle) {
+  // a tidal current across the track (along y), 3 m/s at peak, period 3600 s, against a
+  // vehicle of 1 m/s: at peak no edge can be held (not even the diagonals with the current:
+  // 3 sin 45° > 1); near slack water (|c| < 1 m/s, ~390 s around each turn of the tide) every one
+  TidalCurrent tide;
+  tide.axis = Vec3::UnitY();
+  tide.amplitude_mps = 3;
+  tide.period_s = 3600;
+  VehicleOptions o;
+  o.speed_mps = 1;
+  o.depart_s = 900;  // the peak of the flood
+  Problem p(Index3(4, 3, 1), Vec3(100, 100, 10), Index3(0, 1, 0), Index3(3, 1, 0), 1);
+  ASSERT_TRUE(p.graph.reachable());
+  // without waiting: no path, the message names the current and the missing wait
+  const LabelPlanResult none = planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, o));
+  EXPECT_EQ(none.plan.status, Status::kNoPath);
+  EXPECT_NE(none.plan.message.find("current"), std::string::npos) << none.plan.message;
+  EXPECT_NE(none.plan.message.find("max_wait_s = 0"), std::string::npos) << none.plan.message;
+  // waiting up to 1800 s (longer than the ~1410 s the edges cannot be held): a path
+  o.max_wait_s = 1800;
+  o.wait_step_s = 60;
+  const TravelCost<TidalCurrent> cost(tide, o);
+  const LabelPlanResult dp = planOptimalTravel(p.graph, cost);
+  ASSERT_EQ(dp.plan.status, Status::kSuccess) << dp.plan.message;
+  // its arrival is the brute force's over every path and every departure on a 60 s grid (the
+  // planner's waits are continuous: never later than the grid's best, and within a step of it)
+  long long tried = 0;
+  const double brute = bruteForceOverDepartures(p.graph, cost, 60, o.max_wait_s, tried);
+  ASSERT_TRUE(std::isfinite(brute));
+  EXPECT_LE(dp.label, brute * (1 + 1e-9)) << dp.label << " vs " << brute;
+  EXPECT_GE(dp.label, brute - 60) << dp.label << " vs " << brute;
+  // and the least arrival over every path, each waiting only where an edge cannot be held yet
+  // (the planner's rule): the label sweep is exact with waits too (its relax stays monotone)
+  long long paths = 0;
+  EXPECT_EQ(dp.label, bruteForce(
+                          p.graph,
+                          [&](int a, int b, double t) {
+                            const SegmentCost c =
+                                cost.departing(p.graph.position(a), p.graph.position(b), t);
+                            return c.feasible() ? t + c.time_s : INFINITY;
+                          },
+                          o.depart_s, paths));
+  // the path's motion: the waits, the arrival the label's, each segment held when it is flown
+  const PathTravel along = travelAlong(cost, dp.plan.positions, o.depart_s);
+  ASSERT_TRUE(along.feasible);
+  EXPECT_NEAR(o.depart_s + along.time_s, dp.label, 1e-9 * dp.label);
+  ASSERT_EQ(along.wait_s.size(), dp.plan.positions.size());
+  double waited = 0;
+  for (std::size_t n = 0; n + 1 < dp.plan.positions.size(); ++n) {
+    waited += along.wait_s[n];
+    const double leave = o.depart_s + along.eta_s[n] + along.wait_s[n];
+    EXPECT_TRUE(cost.fastest(dp.plan.positions[n], dp.plan.positions[n + 1], leave).feasible())
+        << n;
+    if (along.wait_s[n] > 0) {  // it waited because it could not leave a little earlier
+      EXPECT_FALSE(
+          cost.fastest(dp.plan.positions[n], dp.plan.positions[n + 1], leave - 1e-3).feasible())
+          << n;
+    }
+  }
+  // the first edge, a diagonal with the current, can be held once 3 sin(2π t / 3600) <= √2
+  // (the cross component c sin 45° within the vehicle's 1 m/s): the wait from the peak, exactly
+  const double slack = 3600 * (kPi - std::asin(std::sqrt(2.0) / 3)) / (2 * kPi);
+  EXPECT_NEAR(along.wait_s[0], slack - o.depart_s, 1e-3);
+  EXPECT_EQ(along.wait_s.back(), 0);
+  std::printf(
+      "tidal cross current: arrival %.3f s after %.3f s of waits (the first %.3f s; brute force "
+      "over departures on a 60 s grid %.3f s, %lld segments tried)\n",
+      dp.label - o.depart_s, waited, along.wait_s[0], brute - o.depart_s, tried);
+  // a wait cut off by max_wait_s shorter than the spell the edges cannot be held: no path
+  o.max_wait_s = 600;
+  const LabelPlanResult cut = planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, o));
+  EXPECT_EQ(cut.plan.status, Status::kNoPath);
+  EXPECT_NE(cut.plan.message.find("max_wait_s = 600"), std::string::npos) << cut.plan.message;
+  // a bad wait step is named
+  o.max_wait_s = 1e7;
+  o.wait_step_s = 1;
+  EXPECT_THROW(TravelCost<TidalCurrent>(tide, o), InvalidInput);
 }
 
 }  // namespace

@@ -28,8 +28,8 @@
 namespace iaco3d {
 
 /// A path through the current, point by point. Point n's heading, water speed and ground speed
-/// are those of the segment leaving it, at the point and its ETA (the last point's: of the
-/// segment arriving there).
+/// are those of the segment leaving it, at the point when it leaves (its ETA plus its wait; the
+/// last point's: of the segment arriving there, at its ETA).
 struct PathMotion {
   bool feasible = false;  ///< every segment can be held
   std::string message;    ///< why not (the first segment that cannot be held)
@@ -38,7 +38,10 @@ struct PathMotion {
   double travel_time_s = kInf;  ///< [s]
   double energy_j = kInf;       ///< [J]
   double length_m = 0;          ///< [m]
-  std::vector<double> eta_s;    ///< seconds after departure at each point (start: 0)
+  std::vector<double> eta_s;    ///< seconds after departure at each point (start: 0), arriving
+  /// Seconds waited at each point before leaving it (time-varying fields, vehicle.max_wait_s:
+  /// the segment leaving it cannot be held before; the goal: 0); the next point's ETA includes it.
+  std::vector<double> wait_s;
   /// The heading through the water minus the track's heading, horizontally [deg], positive
   /// counter-clockwise (the vehicle points to the left of its track); 0 on a vertical segment.
   std::vector<double> crab_deg;
@@ -86,6 +89,7 @@ PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
   for (std::size_t n = 0; n < path.size(); ++n) {
     m.eta_s.push_back(t - depart);
     if (n + 1 == path.size()) {  // the goal: the segment arriving there
+      m.wait_s.push_back(0);
       if (n == 0) break;
       detail::motionAt(cost, path[n], t, path[n] - path[n - 1], m.water_speed_mps.back(), m);
       break;
@@ -94,9 +98,12 @@ PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
     if (!c.feasible()) {
       m.message = "segment " + detail::str(n) + ", " + detail::str(path[n]) + " -> " +
                   detail::str(path[n + 1]) + ", cannot be held: " + toString(c.fault);
+      if (cost.options().max_wait_s > 0 && !cost.field().steady())
+        m.message += " (waiting up to " + detail::str(cost.options().max_wait_s) + " s)";
       return m;
     }
-    detail::motionAt(cost, path[n], t, path[n + 1] - path[n], c.water_speed_mps, m);
+    m.wait_s.push_back(c.wait_s);  // leaves at t + wait: heading and speeds then
+    detail::motionAt(cost, path[n], t + c.wait_s, path[n + 1] - path[n], c.water_speed_mps, m);
     t += c.time_s;
     energy += c.energy_j;
   }

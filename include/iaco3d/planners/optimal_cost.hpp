@@ -12,8 +12,13 @@
 //     (leaving later never arrives earlier). A vehicle holding a track obeys dt/dℓ = 1/s(ℓ, t);
 //     two departures' solutions t(ℓ) of that ODE cannot cross where 1/s is Lipschitz in t
 //     (s above the stall), so the exact edges are FIFO and the integrated ones are FIFO up to
-//     the integration error (tested on the unsteady double gyre). Under FIFO, waiting at a node
-//     never arrives earlier, so no waiting is modelled.
+//     the integration error (tested on the unsteady double gyre). Under FIFO, waiting before an
+//     edge the vehicle can hold never arrives earlier; but an edge it cannot hold now may be
+//     holdable later (a cross current stronger than the vehicle at peak tide, not at slack):
+//     with vehicle.max_wait_s > 0 the relax waits there for the earliest time it can
+//     (TravelCost::departing), and stays non-decreasing (a later arrival never leaves earlier)
+//     while no wait is cut off by max_wait_s (an earlier arrival that would need to wait longer
+//     than that is lost to a later one that would not: then the optimum is not exact).
 //
 // Edges of one plane are relaxed on SearchOptions::threads threads into a buffer, then reduced in
 // id order with a strict "<" (the lowest predecessor id wins a tie): the same path for any thread
@@ -156,11 +161,13 @@ LabelPlanResult planOptimalLabels(const SearchGraph& g, Relax&& relax, double st
 }
 
 /// The travel time, energy and ETA of a path (world positions) leaving at `depart_s`, each
-/// segment at the objective's water speed; inf time when a segment cannot be held.
+/// segment at the objective's water speed (waiting where it cannot be held yet, up to
+/// max_wait_s); inf time when a segment cannot be held.
 struct PathTravel {
   double time_s = 0;
   double energy_j = 0;
   std::vector<double> eta_s;            ///< seconds after departure at each point (start: 0)
+  std::vector<double> wait_s;           ///< waited at each point before leaving it (goal: 0)
   std::vector<double> water_speed_mps;  ///< per segment
   bool feasible = true;
 };
@@ -181,8 +188,10 @@ PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
     t += c.time_s;
     out.energy_j += c.energy_j;
     out.eta_s.push_back(t - depart_s);
+    out.wait_s.push_back(c.wait_s);
     out.water_speed_mps.push_back(c.water_speed_mps);
   }
+  if (!path.empty()) out.wait_s.push_back(0);
   out.time_s = t - depart_s;
   return out;
 }
@@ -241,13 +250,22 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
         },
         depart, stop);
   }
-  return planOptimalLabels(
+  // time-varying: arrival-time labels, waiting where an edge cannot be held yet (departing)
+  LabelPlanResult r = planOptimalLabels(
       g,
       [&](int a, int b, double t) {
-        const SegmentCost c = cost.fastest(g.position(a), g.position(b), t);
+        const SegmentCost c = cost.departing(g.position(a), g.position(b), t);
         return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
       },
       depart, stop);
+  if (r.plan.status == Status::kNoPath)
+    r.plan.message +=
+        cost.options().max_wait_s > 0
+            ? "; waiting up to vehicle.max_wait_s = " + detail::str(cost.options().max_wait_s) +
+                  " s at a node does not help"
+            : "; the vehicle does not wait (vehicle.max_wait_s = 0): waiting for the current "
+              "to turn, or another departure, may help";
+  return r;
 }
 
 /// Travel time against departure time: the time-optimal lattice path for each of `count`

@@ -22,6 +22,10 @@
 // as that (steadyTime: the same estimate and step control at 4 field samples a step instead of
 // 10); in a uniform steady field it is exact.
 //
+// Waiting (time-varying fields, max_wait_s > 0): a segment that cannot be held when the vehicle
+// reaches its start may be held later (a cross current stronger than the vehicle at peak tide is
+// not at slack water): departing() waits for the earliest time it can, up to max_wait_s.
+//
 // Energy: hotel power H [W] for the whole time plus propulsion k·v³ [W] at water speed v:
 //   E(v) = (H + k v³) · T(v),
 // v chosen per segment in [speed_min_mps, speed_mps] by golden-section search (exact when E(v)
@@ -78,6 +82,12 @@ struct VehicleOptions {
   UnknownCurrent unknown_current = UnknownCurrent::kInfeasible;
   /// Relative error allowed in a segment's time (see the header comment).
   double time_tolerance = 1e-7;
+  /// Time-varying fields: the longest the vehicle may wait at a node for a segment it cannot
+  /// hold yet (0: it never waits; every result as without waiting) [s].
+  double max_wait_s = 0;
+  /// The wait search's step: the first of t + k·wait_step_s at which the segment can be held is
+  /// refined by bisection (TravelCost::departing) [s].
+  double wait_step_s = 60;
 
   template <class V>
   void visit(V&& v) {
@@ -105,6 +115,11 @@ struct VehicleOptions {
                                  {"infeasible", "zero"}});
     v(time_tolerance, FieldInfo{"time_tolerance", "", 1e-12, 1e-2,
                                 "relative error allowed in a segment's travel time"});
+    v(max_wait_s, FieldInfo{"max_wait_s", "s", 0, 1e7,
+                            "time-varying currents: longest wait at a node for a segment that "
+                            "cannot be held yet (0: never wait)"});
+    v(wait_step_s,
+      FieldInfo{"wait_step_s", "s", 1e-3, 1e6, "step of the wait search (refined by bisection)"});
   }
   void validate() {
     detail::validateFields("vehicle", *this);
@@ -116,7 +131,14 @@ struct VehicleOptions {
       throw InvalidInput(
           "vehicle.objective = energy with hotel_power_w = 0 and "
           "drag_coefficient = 0: every path costs nothing; allowed a positive one");
+    if (max_wait_s > kMaxWaitSteps * wait_step_s)
+      throw InvalidInput("vehicle.max_wait_s = " + detail::str(max_wait_s) + " is more than " +
+                         detail::str(kMaxWaitSteps) +
+                         " steps of vehicle.wait_step_s = " + detail::str(wait_step_s) +
+                         ": allowed max_wait_s <= " + detail::str(kMaxWaitSteps) + " wait_step_s");
   }
+  /// The most steps of wait_step_s one wait search may take (validate).
+  static constexpr double kMaxWaitSteps = 100000;
   /// The objective in effect: kAuto resolved by whether a current field is given.
   Objective effective(bool haveCurrents) const {
     if (objective != Objective::kAuto) return objective;
@@ -160,6 +182,9 @@ struct SegmentCost {
   double time_s = std::numeric_limits<double>::infinity();
   double energy_j = std::numeric_limits<double>::infinity();
   double water_speed_mps = 0;   ///< the water speed used
+  /// Waited at the segment's start before it could be held (TravelCost::departing); included in
+  /// time_s and, at hotel power, in energy_j [s].
+  double wait_s = 0;
   double error_s = 0;           ///< the integration's error estimate [s]
   int steps = 0;                ///< integration steps kept
   bool zeroed_unknown = false;  ///< unknown current was taken as still water on the way
@@ -230,6 +255,51 @@ class TravelCost {
     return atSpeed(a, b, t0, o_.speed_mps);
   }
 
+  /// Halvings of the wait search's last step: the wait is known to wait_step_s / 2^20.
+  static constexpr int kWaitBisections = 20;
+
+  /// The segment at cruise speed for a vehicle at a from t0 that may wait there up to
+  /// max_wait_s: it leaves at t0 when the segment can be held then, and waits only when it
+  /// cannot (under FIFO, leaving later never arrives earlier, so waiting before a segment that
+  /// can be held never pays). Else it leaves at the earliest time it can: the first of
+  /// t0 + k·wait_step_s (k = 1, 2, ...; the last step is t0 + max_wait_s) at which the segment
+  /// can be held, refined by kWaitBisections bisections against the step before; so a later
+  /// arrival never leaves earlier (where the segment stays holdable once it is, within a step).
+  /// time_s and energy_j include the wait (at hotel power: the vehicle keeps its place, on the
+  /// seabed or loitering; holding station against the current is not priced), wait_s says how
+  /// long. No wait in a steady field (it never changes), with max_wait_s = 0, or for a current of
+  /// no information (waiting only goes further past the field's time): fastest itself.
+  SegmentCost departing(const Vec3& a, const Vec3& b, double t0) const {
+    SegmentCost c = fastest(a, b, t0);
+    if (c.feasible() || !(o_.max_wait_s > 0) || field_->steady() ||
+        c.fault == SegmentFault::kUnknown)
+      return c;
+    double lo = 0, hi = 0;
+    SegmentCost held;
+    while (hi < o_.max_wait_s) {
+      lo = hi;
+      hi = std::min(hi + o_.wait_step_s, o_.max_wait_s);
+      held = fastest(a, b, t0 + hi);
+      if (held.feasible()) break;
+      if (held.fault == SegmentFault::kUnknown) return c;  // beyond the field's time
+    }
+    if (!held.feasible()) return c;  // the first fault: not holdable within max_wait_s
+    for (int i = 0; i < kWaitBisections; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      SegmentCost m = fastest(a, b, t0 + mid);
+      if (m.feasible()) {
+        hi = mid;
+        held = m;
+      } else {
+        lo = mid;
+      }
+    }
+    held.wait_s = hi;
+    held.time_s += hi;
+    held.energy_j += o_.hotel_power_w * hi;
+    return held;
+  }
+
   /// The golden-section search stops when the speed is known to this fraction of speed_mps:
   /// E is flat at its minimum, so E is then within ~1e-8 of the least (about 20 integrations of
   /// the segment, against 1 for the time objective).
@@ -280,9 +350,10 @@ class TravelCost {
     return best;
   }
 
-  /// The segment as the objective prices it (length and time: at cruise speed).
+  /// The segment as the objective prices it (length and time: at cruise speed, waiting up to
+  /// max_wait_s when it cannot be held yet: departing).
   SegmentCost segment(const Vec3& a, const Vec3& b, double t0) const {
-    return objective_ == Objective::kEnergy ? leastEnergy(a, b, t0) : fastest(a, b, t0);
+    return objective_ == Objective::kEnergy ? leastEnergy(a, b, t0) : departing(a, b, t0);
   }
   /// The objective's value of a segment (m, s or J); inf when infeasible.
   double value(const SegmentCost& c) const {

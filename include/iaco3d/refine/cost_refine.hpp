@@ -15,8 +15,11 @@
 //     vehicle's.
 // A time label is exact under FIFO (optimal_cost.hpp): arriving earlier at the next corner never
 // arrives later at the goal along the same rest of the path, so a local step that lowers it
-// lowers the travel time. Energy labels are used on steady fields only (the request refuses the
-// energy objective in a time-varying field).
+// lowers the travel time. The time labels wait where a segment cannot be held yet
+// (TravelCost::departing, vehicle.max_wait_s), as the delivered path's motion does: every
+// segment of the refined path is priced, and held, at the time it is flown after its wait. Energy
+// labels are used on steady fields only (the request refuses the energy objective in a time-varying
+// field).
 //
 // Then, as refinePath does: arcs of the turning radius (fitTurns on the chain, else on the input)
 // and the densified points. The delivered path is the best by the objective of three: this chain,
@@ -88,7 +91,7 @@ class CostLabels {
       const SegmentCost c = cost_->leastEnergy(a, b, cost_->options().depart_s, resolution_);
       return c.feasible() ? label + c.energy_j : kInf;
     }
-    const SegmentCost c = cost_->fastest(a, b, label);
+    const SegmentCost c = cost_->departing(a, b, label);  // waits where it cannot be held yet
     return c.feasible() ? label + c.time_s : kInf;
   }
   /// The label at every point of p (inf from the first segment that cannot be held).
