@@ -72,10 +72,25 @@ inline void motionJson(const PathMotion& m, nlohmann::ordered_json& j) {
   j["travel_time_s"] = m.feasible ? finiteOrNull(m.travel_time_s) : nlohmann::ordered_json(nullptr);
   j["energy_j"] = m.feasible ? finiteOrNull(m.energy_j) : nlohmann::ordered_json(nullptr);
   j["eta_s"] = m.feasible ? numbers(m.eta_s) : nlohmann::ordered_json(nullptr);
+  // seconds waited at each point before leaving it (vehicle.max_wait_s; eta_s includes them)
+  j["wait_s"] = m.feasible ? numbers(m.wait_s) : nlohmann::ordered_json(nullptr);
   j["crab_deg"] = m.feasible ? numbers(m.crab_deg) : nlohmann::ordered_json(nullptr);
   j["water_speed_mps"] = m.feasible ? numbers(m.water_speed_mps) : nlohmann::ordered_json(nullptr);
   j["ground_speed_mps"] =
       m.feasible ? numbers(m.ground_speed_mps) : nlohmann::ordered_json(nullptr);
+}
+
+/// ", waiting 123.4 s at 2 points" (vehicle.max_wait_s), or "" when the path never waits.
+inline std::string waitsNote(const std::vector<double>& wait) {
+  double total = 0;
+  int points = 0;
+  for (double w : wait)
+    if (w > 0) total += w, ++points;
+  if (points == 0) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ", waiting %.1f s at %d point%s", total, points,
+                points == 1 ? "" : "s");
+  return buf;
 }
 
 }  // namespace detail
@@ -119,8 +134,10 @@ inline void reportCurrents(const CurrentsCli& c, const PlanOutcome& o,
     for (const Vec3& p : o.optimum.positions) path.push_back({p.x(), p.y(), p.z()});
     cur["optimum_path"] = path;
     cur["optimum_eta_s"] = detail::numbers(best.eta_s);
-    std::printf("  through the current: %s-optimal lattice path %.1f s, %.0f J, %.4f km; ",
-                toString(co.objective), best.travel_time_s, best.energy_j, best.length_m / 1000);
+    cur["optimum_wait_s"] = detail::numbers(best.wait_s);
+    std::printf("  through the current: %s-optimal lattice path %.1f s, %.0f J, %.4f km%s; ",
+                toString(co.objective), best.travel_time_s, best.energy_j, best.length_m / 1000,
+                detail::waitsNote(best.wait_s).c_str());
   } else if (!co.message.empty()) {
     std::printf("  through the current: %s; ", co.message.c_str());
   }
@@ -139,8 +156,9 @@ inline void reportCurrents(const CurrentsCli& c, const PlanOutcome& o,
     if (!run.motion) continue;
     detail::motionJson(*run.motion, jr);
     if (run.motion->feasible)
-      std::printf("    run %zu delivered path through the current: %.1f s, %.0f J\n", r + 1,
-                  run.motion->travel_time_s, run.motion->energy_j);
+      std::printf("    run %zu delivered path through the current: %.1f s, %.0f J%s\n", r + 1,
+                  run.motion->travel_time_s, run.motion->energy_j,
+                  detail::waitsNote(run.motion->wait_s).c_str());
     else
       std::printf("    run %zu delivered path cannot be held: %s\n", r + 1,
                   run.motion->message.c_str());

@@ -1,7 +1,8 @@
 // The CLI's --currents (issue 21, src/currents_cli.hpp), run as a program: the time-optimal
 // lattice path through an eastward jet over the bundled shelf beats the shortest path's time,
 // every run gets travel_time_s / energy_j / eta_s, each named error exits 2, and without
-// --currents the result is what it was.
+// --currents the result is what it was; a tidal cross current stronger than the vehicle is
+// crossed by waiting (--max-wait-s), every segment held when it is flown.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -125,6 +126,68 @@ TEST(CliCurrents, EachBadCurrentsInputExitsTwoNamingIt) {
   }
   // outside = zero: still water beyond the small field, planned
   EXPECT_EQ(cli(dir, kShelf + currents("projected_xy.nc") + " --currents-outside zero").code, 0);
+}
+
+/// shelf_tide.nc's northward current at t [s]: 4 sin(2π t / 44712) m/s sampled every 1800 s,
+/// linear in between (as the field interpolates it).
+double shelfTide(double t) {
+  const auto at = [](double s) { return 4 * std::sin(2 * kPi * s / 44712); };
+  const double k = std::floor(t / 1800), f = t / 1800 - k;
+  return (1 - f) * at(1800 * k) + f * at(1800 * (k + 1));
+}
+
+TEST(CliCurrents, ATideStrongerThanTheVehicleIsCrossedByWaiting) {
+  // the shelf crossing at the flood's peak (t = 11178 s): 4 m/s northward across the track
+  // against 1.5 m/s through the water, no lattice edge can be held
+  const TempDir dir("cli_currents");
+  const std::string tide = kShelf + currents("shelf_tide.nc") +
+                           " --algorithm optimal --window-lateral 1 --window-vertical 1 "
+                           "--depart-s 11178";
+  const CliRun none = cli(dir, tide);
+  EXPECT_EQ(none.code, 3) << none.out << none.err;
+  EXPECT_NE(none.out.find("current"), std::string::npos) << none.out;
+  EXPECT_NE(none.out.find("max_wait_s = 0"), std::string::npos) << none.out;
+  // waiting up to 20000 s at a node (searched in 600 s steps, then bisected)
+  const std::string json = dir.path("wait.json");
+  const CliRun r = cli(dir, tide + " --max-wait-s 20000 --wait-step-s 600 --json '" + json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("waiting"), std::string::npos) << r.out;
+  const Json doc = Json::parse(slurp(json));
+  EXPECT_EQ(doc["options"]["max_wait_s"], 20000);
+  EXPECT_EQ(doc["currents"]["optimum_wait_s"].size(), doc["currents"]["optimum_eta_s"].size());
+  const Json& run = doc["runs"][0];
+  ASSERT_TRUE(run["holdable"].get<bool>()) << run.dump(1);
+  const Json& path = run["refined_path"];
+  ASSERT_EQ(run["wait_s"].size(), path.size());
+  ASSERT_EQ(run["eta_s"].size(), path.size());
+  EXPECT_EQ(run["eta_s"].back(), run["travel_time_s"]);
+  double waited = 0;
+  const double V = 1.5;
+  for (std::size_t n = 0; n + 1 < path.size(); ++n) {
+    const double wait = run["wait_s"][n], eta = run["eta_s"][n], next = run["eta_s"][n + 1];
+    waited += wait;
+    EXPECT_GT(next, eta + wait) << n;  // the ETA includes the wait
+    // the segment can be held where it starts when it is flown: the cross component of the
+    // current (northward) within the vehicle's speed
+    const Json &p = path[n]["position"], &q = path[n + 1]["position"];
+    const double dx = q[0].get<double>() - p[0].get<double>(),
+                 dy = q[1].get<double>() - p[1].get<double>(),
+                 dz = q[2].get<double>() - p[2].get<double>();
+    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const auto across = [&](double t) {  // |c|² − (c·d)² at time t
+      const double c = shelfTide(11178 + t), along = c * dy / L;
+      return c * c - along * along;
+    };
+    // (within the file's float32 samples: a wait ends where the current just lets it go)
+    EXPECT_LE(across(eta + wait), V * V * (1 + 1e-5)) << "segment " << n << " at " << eta + wait;
+    if (wait > 0) {  // and a minute earlier it could not
+      EXPECT_GT(across(eta + wait - 60), V * V) << "segment " << n << " at " << eta + wait;
+    }
+  }
+  EXPECT_EQ(run["wait_s"].back(), 0);
+  EXPECT_GT(waited, 3000);  // the flood's peak does not pass in less
+  std::printf("shelf_tide.nc at the flood's peak: delivered %.1f s, of which %.1f s waiting\n",
+              run["travel_time_s"].get<double>(), waited);
 }
 
 }  // namespace

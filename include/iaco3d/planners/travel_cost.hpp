@@ -263,41 +263,47 @@ class TravelCost {
   /// cannot (under FIFO, leaving later never arrives earlier, so waiting before a segment that
   /// can be held never pays). Else it leaves at the earliest time it can: the first of
   /// t0 + k·wait_step_s (k = 1, 2, ...; the last step is t0 + max_wait_s) at which the segment
-  /// can be held, refined by kWaitBisections bisections against the step before; so a later
-  /// arrival never leaves earlier (where the segment stays holdable once it is, within a step).
-  /// time_s and energy_j include the wait (at hotel power: the vehicle keeps its place, on the
-  /// seabed or loitering; holding station against the current is not priced), wait_s says how
-  /// long. No wait in a steady field (it never changes), with max_wait_s = 0, or for a current of
-  /// no information (waiting only goes further past the field's time): fastest itself.
+  /// can be held, refined by kWaitBisections bisections against the step before — first on the
+  /// segment's start alone (one field sample a probe: where the current at a turns, the whole
+  /// segment usually can be held from then), then, if the segment cannot be held from there, on
+  /// the whole segment. So a later arrival never leaves earlier (where the segment stays
+  /// holdable once it is, within a step). time_s and energy_j include the wait (at hotel power:
+  /// the vehicle keeps its place, on the seabed or loitering; holding station against the
+  /// current is not priced), wait_s says how long. No wait in a steady field (it never changes),
+  /// with max_wait_s = 0, or for a current of no information (waiting only goes further past the
+  /// field's time): fastest itself.
   SegmentCost departing(const Vec3& a, const Vec3& b, double t0) const {
     SegmentCost c = fastest(a, b, t0);
     if (c.feasible() || !(o_.max_wait_s > 0) || field_->steady() ||
         c.fault == SegmentFault::kUnknown)
       return c;
+    const Vec3 d = (b - a).normalized();  // b != a: a zero-length segment is feasible
     double lo = 0, hi = 0;
-    SegmentCost held;
     while (hi < o_.max_wait_s) {
       lo = hi;
       hi = std::min(hi + o_.wait_step_s, o_.max_wait_s);
-      held = fastest(a, b, t0 + hi);
-      if (held.feasible()) break;
+      SegmentCost held = fastest(a, b, t0 + hi);
       if (held.fault == SegmentFault::kUnknown) return c;  // beyond the field's time
-    }
-    if (!held.feasible()) return c;  // the first fault: not holdable within max_wait_s
-    for (int i = 0; i < kWaitBisections; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      SegmentCost m = fastest(a, b, t0 + mid);
-      if (m.feasible()) {
-        hi = mid;
-        held = m;
-      } else {
-        lo = mid;
+      if (!held.feasible()) continue;
+      double from = lo, to = hi;  // the start: cannot be held at `from` (or the rest cannot)
+      for (int i = 0; i < kWaitBisections; ++i) {
+        const double mid = 0.5 * (from + to);
+        SegmentCost probe;
+        (std::isnan(rateOf(probe, field_->velocity(a, t0 + mid), d, o_.speed_mps)) ? from : to) =
+            mid;
       }
+      if (SegmentCost first = fastest(a, b, t0 + to); first.feasible()) return waited(first, to);
+      for (lo = to; hi - lo > o_.wait_step_s / (1 << kWaitBisections);) {  // the whole segment
+        const double mid = 0.5 * (lo + hi);
+        SegmentCost m = fastest(a, b, t0 + mid);
+        if (m.feasible())
+          hi = mid, held = m;
+        else
+          lo = mid;
+      }
+      return waited(held, hi);
     }
-    held.wait_s = hi;
-    held.time_s += hi;
-    held.energy_j += o_.hotel_power_w * hi;
-    return held;
+    return c;  // the first fault: it cannot be held within max_wait_s
   }
 
   /// The golden-section search stops when the speed is known to this fraction of speed_mps:
@@ -379,6 +385,13 @@ class TravelCost {
     r.time_s = 0;
     r.energy_j = 0;
     return true;
+  }
+  /// c left after waiting `wait` [s]: the wait in its time and, at hotel power, its energy.
+  SegmentCost waited(SegmentCost c, double wait) const {
+    c.wait_s = wait;
+    c.time_s += wait;
+    c.energy_j += o_.hotel_power_w * wait;
+    return c;
   }
   /// The energy of a segment whose time is known, E = (P + k v³) t; r unchanged when infeasible.
   SegmentCost& finish(SegmentCost& r, double v) const {

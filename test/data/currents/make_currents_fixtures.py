@@ -169,3 +169,25 @@ data:
   v = {values([0.0] * len(su))};
 }}
 """)
+
+# --- a tidal current across the shelf's track (northward), uniform in space: v = 4 sin(2π t / P)
+# m/s, P the M2 period 44,712 s: around each peak no lattice edge can be held by a 1.5 m/s vehicle
+# (waiting, vehicle.max_wait_s); sampled every 1800 s over a day from 2020-01-01T00:00:00Z ---
+TT = [1800.0 * k for k in range(49)]
+TX = [270000.0, 320000.0]
+TY = [5390000.0, 5440000.0]
+tv = [4.0 * math.sin(2 * math.pi * t / 44712.0) for t in TT for y in TY for x in TX]
+write("shelf_tide.nc", f"""netcdf shelf_tide {{
+dimensions: time = {len(TT)}; y = {len(TY)}; x = {len(TX)};
+variables:
+  double time(time); time:units = "seconds since 2020-01-01 00:00:00"; time:calendar = "standard";
+  double y(y); y:units = "m"; y:standard_name = "projection_y_coordinate";
+  double x(x); x:units = "m"; x:standard_name = "projection_x_coordinate";
+  float u(time, y, x); u:units = "m/s"; u:standard_name = "eastward_sea_water_velocity";
+  float v(time, y, x); v:units = "m/s"; v:standard_name = "northward_sea_water_velocity";
+data:
+  time = {values(TT)}; y = {values(TY)}; x = {values(TX)};
+  u = {values([0.0] * len(tv))};
+  v = {values(tv)};
+}}
+""")
