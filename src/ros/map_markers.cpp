@@ -473,7 +473,9 @@ std::vector<SpeedSample> groundSpeedAlong(const GridCurrents& field, const Vehic
     if (!(L > 0)) continue;
     const Vec3 u = d / L;
     const int k = int(std::min(std::ceil(L / step), double(maxSamples)));
-    const double t0 = vehicle.depart_s + travel.eta_s[n],
+    // the segment is flown from its start's ETA plus the wait there to the next ETA
+    const double wait = travel.wait_s.size() == path.size() ? travel.wait_s[n] : 0.0;
+    const double t0 = vehicle.depart_s + travel.eta_s[n] + wait,
                  t1 = vehicle.depart_s + travel.eta_s[n + 1];
     for (int i = n == 0 ? 0 : 1; i <= k; ++i) {  // a segment's first point is the last one's end
       const double f = double(i) / k;

@@ -739,6 +739,24 @@ void PlannerNodelet::workerLoop() {
   }
 }
 
+namespace {
+
+/// A delivered path's motion (RunOutcome::motion) as the travel the node stamps and colours the
+/// poses by: time, energy, the ETA and the wait of each pose, each segment's water speed.
+PathTravel travelOf(const PathMotion& m) {
+  PathTravel t;
+  t.feasible = m.feasible;
+  t.time_s = m.travel_time_s;
+  t.energy_j = m.energy_j;
+  t.eta_s = m.eta_s;
+  t.wait_s = m.wait_s;
+  if (!m.water_speed_mps.empty())
+    t.water_speed_mps.assign(m.water_speed_mps.begin(), m.water_speed_mps.end() - 1);
+  return t;
+}
+
+}  // namespace
+
 Outcome PlannerNodelet::solve(const World& w, const Request& r,
                               const std::function<bool()>& keepGoing,
                               const ProgressCallback& progress) const {
@@ -809,8 +827,15 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
   choosePath(o);  // the core joined the exact ends (refine/ends.hpp) or says why not
   if (currents && !o.path.empty()) {  // the ETA of every pose through the field
     o.currents = currents, o.vehicle = options.vehicle;
-    o.travel = travelAlong(TravelCost<GridCurrents>(currents->field, options.vehicle), o.path,
-                           options.vehicle.depart_s);
+    const RunOutcome* run = o.run();
+    // the delivered path's motion, as the request computed it (RunOutcome::motion, waits and
+    // all); the raw lattice path (publish_raw_path) is travelled here
+    const std::vector<Vec3>* delivered = run ? o.plan.deliveredPath(*run) : nullptr;
+    if (delivered && *delivered == o.path && run->motion)
+      o.travel = travelOf(*run->motion);
+    else
+      o.travel = travelAlong(TravelCost<GridCurrents>(currents->field, options.vehicle), o.path,
+                             options.vehicle.depart_s);
     if (!o.travel->feasible)
       o.message += std::string(o.message.empty() ? "" : "; ") +
                    "the path cannot be held against the current field somewhere: no ETA";

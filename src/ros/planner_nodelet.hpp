@@ -123,7 +123,8 @@ struct Outcome {
   std::vector<Vec3> path;  ///< what ~plan and make_plan give (grid_frame): refined, raw, or nothing
   std::string path_kind;   ///< "refined", "raw" or "" (no path)
   /// With a current field: the field planned through, the vehicle options used, and the travel
-  /// of `path` through it (travelAlong: time, energy, ETA per pose); else null / nullopt.
+  /// of `path` through it (the delivered path's RunOutcome::motion, else travelAlong: time,
+  /// energy, the ETA and the wait of each pose); else null / nullopt.
   std::shared_ptr<const CurrentsFile> currents;
   VehicleOptions vehicle;
   std::optional<PathTravel> travel;

@@ -184,6 +184,37 @@ class Currents(unittest.TestCase):
             self.set(doubles=[("speed_mps", SPEED)])
         self.assertAlmostEqual(etas(self.plan())[-1], slow, delta=1e-3)
 
+    def test_a_tide_stronger_than_the_vehicle_is_crossed_by_waiting(self):
+        # shelf_tide.nc: 4 m/s northward across the track at the flood's peak (t = 11178 s)
+        # against 1.5 m/s through the water: no path unless the vehicle waits (~max_wait_s)
+        with self.lock:
+            seen = len(self.statuses)
+        try:
+            r = self.load_currents(os.path.join(self.fixtures, "shelf_tide.nc"))
+            self.assertTrue(r.success, r.message)
+            self.set(doubles=[("depart_s", 11178.0)], strs=[("algorithm", "optimal")])
+            none = self.make_plan(GetPlanRequest(start=pose(START), goal=pose(GOAL))).plan
+            self.assertEqual(len(none.poses), 0)
+
+            def refused():
+                return [st for st in self.statuses[seen:]
+                        if value(st, "request") == "make_plan" and "max_wait_s = 0" in st.message]
+            self.assertTrue(self.wait(refused), "no_path names the current and max_wait_s")
+            with self.lock:
+                self.assertIn("current", refused()[0].message)
+            reply = self.set(doubles=[("max_wait_s", 20000.0), ("wait_step_s", 600.0)])
+            self.assertFalse([x for x in reply.strs if x.name == "refused"])
+            eta = etas(self.plan())
+            self.assertEqual(eta[0], 0.0)
+            gaps = [b - a for a, b in zip(eta, eta[1:])]
+            self.assertTrue(all(g > 0 for g in gaps), eta)
+            # a stamp is the arrival: the pose the vehicle waits at is followed by a stamp that
+            # includes the wait (the flood's peak does not pass in less than ~3000 s)
+            self.assertGreater(max(gaps), 3000, eta)
+        finally:
+            self.set(doubles=[("depart_s", 0.0), ("max_wait_s", 0.0), ("wait_step_s", 60.0)],
+                     strs=[("algorithm", "iaco")])
+
     # --- the action ----------------------------------------------------------------------------
 
     def act(self, **overrides):
