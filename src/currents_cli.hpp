@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -22,6 +23,7 @@ namespace iaco3d {
 /// The CLI's currents file, its reader's options and, once loaded, the field.
 struct CurrentsCli {
   std::string file;
+  std::string depart;  ///< --depart: an ISO 8601 time or seconds ("" : vehicle.depart_s)
   CurrentsFileOptions reader;
   std::shared_ptr<const CurrentsFile> loaded;
 
@@ -38,18 +40,69 @@ void addCurrentsFlags(Cli& app, CurrentsCli& c) {
   app.add_option("--currents", c.file,
                  "ocean currents, a CF NetCDF file (issue 21): the request plans on --objective "
                  "(auto: time) through them and reports every path's travel time");
+  app.add_option("--depart", c.depart,
+                 "departure with --currents: an ISO 8601 time (2020-01-01T06:00:00Z), converted "
+                 "with the current field's time origin, or seconds after it (as --depart-s)");
+}
+
+/// The departure --depart gives, in seconds after the field's time origin: a number as it is, an
+/// ISO 8601 time converted with CurrentsFile::time_origin. Throws InvalidInput naming the value
+/// when it is neither, when the field has no ISO time origin, or when the time is outside the
+/// field's time axis (unless `outside` is zero), naming both.
+inline double departSeconds(const std::string& text, const CurrentsFile& f, const std::string& file,
+                            CurrentsOutside outside) {
+  const std::string what = "--depart " + text;
+  char* end = nullptr;
+  const double number = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end && *end == '\0' && std::isfinite(number)) return number;
+  const double at = isoSeconds(text);
+  if (!std::isfinite(at))
+    throw InvalidInput(what +
+                       " is neither an ISO 8601 time (YYYY-MM-DDThh:mm:ssZ, or with a zone "
+                       "+hh:mm) nor seconds after the current field's time origin");
+  const double origin = isoSeconds(f.time_origin);
+  if (!std::isfinite(origin))
+    throw InvalidInput(what + " needs the current field's time origin in ISO 8601, and '" + file +
+                       "' has none (its time origin: '" + f.time_origin +
+                       "'; no CF time axis, or another calendar): allowed --depart-s seconds");
+  const double t = at - origin;
+  const CurrentBounds b = f.field.bounds();
+  if (!b.containsTime(t) && outside == CurrentsOutside::kError)
+    throw InvalidInput(what + " is " + detail::str(t) + " s after the time origin of '" + file +
+                       "', outside its time axis " + isoTimeAfter(f.time_origin, b.t_lo) + " .. " +
+                       isoTimeAfter(f.time_origin, b.t_hi) + " (" + detail::str(b.t_lo) + " .. " +
+                       detail::str(b.t_hi) +
+                       " s): allowed a departure inside it, or currents_outside = zero");
+  return t;
 }
 
 /// Reads the currents file (if any) into the map's CRS and checks it covers the lattice and the
-/// departure; throws InvalidInput / MapError before any planning.
-inline void loadCurrents(CurrentsCli& c, const LoadedMap& m, const VehicleOptions& vehicle) {
-  if (!c.enabled()) return;
+/// departure (--depart sets vehicle.depart_s: departSeconds); throws InvalidInput / MapError
+/// before any planning.
+inline void loadCurrents(CurrentsCli& c, const LoadedMap& m, VehicleOptions& vehicle) {
+  if (!c.enabled()) {
+    if (!c.depart.empty())
+      throw InvalidInput("--depart " + c.depart +
+                         " needs --currents (a departure is a time in the current field)");
+    return;
+  }
+  if (!c.depart.empty() && vehicle.depart_s != 0)
+    throw InvalidInput("--depart " + c.depart + " and --depart-s " + detail::str(vehicle.depart_s) +
+                       ": allowed one of them");
   VehicleOptions v = vehicle;
   v.validate();
   std::string mapCrs;
   if (const auto* b = std::get_if<BathymetryMap>(&m.map)) mapCrs = b->grid().crs;
   const LatticeGeometry& g = m.lattice.geometry();
   const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
+  if (!c.depart.empty()) {  // the time origin is the file's: read it first, at t = 0
+    auto f =
+        std::make_shared<CurrentsFile>(readCurrentsFor(c.file, c.reader, mapCrs, g.origin, hi, 0));
+    vehicle.depart_s = departSeconds(c.depart, *f, c.file, c.reader.outside);
+    vehicle.validate();
+    c.loaded = std::move(f);
+    return;
+  }
   c.loaded = std::make_shared<CurrentsFile>(
       readCurrentsFor(c.file, c.reader, mapCrs, g.origin, hi, v.depart_s));
 }

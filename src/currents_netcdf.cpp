@@ -854,6 +854,47 @@ CurrentsFile readOpen(int nc, const std::string& name, const CurrentsFileOptions
 
 }  // namespace
 
+double isoSeconds(const std::string& iso) {
+  // YYYY-MM-DD[Thh:mm[:ss[.fff]]][Z | ±hh[:mm]] (a space in place of the T too)
+  int Y = 0, M = 0, D = 0, h = 0, mi = 0, used = 0;
+  double s = 0;
+  const char* c = iso.c_str();
+  if (std::sscanf(c, "%5d-%2d-%2d%n", &Y, &M, &D, &used) != 3)
+    return std::numeric_limits<double>::quiet_NaN();
+  c += used;
+  if (*c == 'T' || *c == ' ') {
+    ++c;
+    if (std::sscanf(c, "%2d:%2d%n", &h, &mi, &used) != 2)
+      return std::numeric_limits<double>::quiet_NaN();
+    c += used;
+    if (*c == ':') {
+      if (std::sscanf(c + 1, "%lf%n", &s, &used) != 1 || !std::isdigit(c[1]))
+        return std::numeric_limits<double>::quiet_NaN();
+      c += 1 + used;
+    }
+  }
+  double zone = 0;  // seconds east of UTC
+  if (*c == 'Z') {
+    ++c;
+  } else if (*c == '+' || *c == '-') {
+    int zh = 0, zm = 0;
+    const int sign = *c == '-' ? -1 : 1;
+    if (std::sscanf(c + 1, "%2d%n", &zh, &used) != 1)
+      return std::numeric_limits<double>::quiet_NaN();
+    c += 1 + used;
+    if (*c == ':' && std::sscanf(c + 1, "%2d%n", &zm, &used) == 1) c += 1 + used;
+    zone = sign * (zh * 3600.0 + zm * 60.0);
+  }
+  if (*c != '\0' || M < 1 || M > 12 || D < 1 || D > 31 || h < 0 || h > 24 || mi < 0 || mi > 59 ||
+      !(s >= 0 && s < 61))
+    return std::numeric_limits<double>::quiet_NaN();
+  return double(daysFromCivil(Y, unsigned(M), unsigned(D))) * 86400 + h * 3600 + mi * 60 + s - zone;
+}
+
+std::string isoTimeAfter(const std::string& origin, double offset_s) {
+  return isoTime(origin, offset_s);
+}
+
 bool haveNetcdf() { return true; }
 
 CurrentsFile readCurrentsNetcdf(const std::string& path, const CurrentsFileOptions& options) {
@@ -888,6 +929,9 @@ CurrentsFile readCurrentsNetcdfMemory(const void* data, std::size_t size, const 
 
 #else
 bool haveNetcdf() { return false; }
+
+double isoSeconds(const std::string&) { return std::numeric_limits<double>::quiet_NaN(); }
+std::string isoTimeAfter(const std::string&, double) { return ""; }
 
 CurrentsFile readCurrentsNetcdf(const std::string& path, const CurrentsFileOptions&) {
   throw MapError("cannot read currents file '" + path +

@@ -51,6 +51,14 @@ struct CurrentsFile {
 /// True when this build reads NetCDF currents.
 bool haveNetcdf();
 
+/// Seconds from 1970-01-01T00:00:00Z to an ISO 8601 time YYYY-MM-DD[Thh:mm[:ss[.fff]]][Z|±hh[:mm]]
+/// (UTC without a zone; proleptic Gregorian); NaN when it is not one (or without NetCDF).
+double isoSeconds(const std::string& iso);
+
+/// The ISO 8601 time `offset_s` seconds after `origin` (an ISO time, CurrentsFile::time_origin),
+/// to the second; "" when origin is not one (or without NetCDF).
+std::string isoTimeAfter(const std::string& origin, double offset_s);
+
 /// Reads a CF NetCDF currents file: velocities by standard_name (eastward/northward/upward_sea_
 /// water_velocity), else u/v/w, uo/vo/wo, water_u/water_v/water_w; m/s or cm/s (packed values
 /// unpacked); dimensions (time?, depth?, y|lat, x|lon) in any order; depth positive down or up

@@ -190,5 +190,47 @@ TEST(CliCurrents, ATideStrongerThanTheVehicleIsCrossedByWaiting) {
               run["travel_time_s"].get<double>(), waited);
 }
 
+TEST(CliCurrents, AnIsoDepartureIsTheSecondsAfterTheFieldsTimeOrigin) {
+  // shelf_tide.nc's time axis: seconds since 2020-01-01 00:00:00, 0 .. 86400 s
+  const TempDir dir("cli_currents");
+  const std::string tide = kShelf + currents("shelf_tide.nc") +
+                           " --algorithm optimal --window-lateral 1 --window-vertical 1 "
+                           "--max-wait-s 20000 --wait-step-s 600";
+  const auto optimum = [&](const std::string& depart, double& at) {
+    const std::string json = dir.path("depart.json");
+    const CliRun r = cli(dir, tide + " " + depart + " --json '" + json + "'");
+    EXPECT_EQ(r.code, 0) << depart << "\n" << r.out << r.err;
+    if (r.code != 0) return 0.0;
+    const Json doc = Json::parse(slurp(json));
+    at = doc["currents"]["depart_s"];
+    return doc["optimum_travel_time_s"].get<double>();
+  };
+  double iso = -1, seconds = -1;
+  const double a = optimum("--depart 2020-01-01T06:00:00Z", iso),
+               c = optimum("--depart-s 21600", seconds);
+  EXPECT_EQ(iso, 21600);
+  EXPECT_EQ(seconds, 21600);
+  EXPECT_EQ(a, c);
+  // named errors, exit 2: outside the time axis (naming both; a zone is taken off), a field
+  // without a time origin, neither a time nor seconds, both flags, no field
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {tide + " --depart 2020-01-03T00:00:00Z",
+       "2020-01-03T00:00:00Z is 172800 s after the time origin"},
+      {tide + " --depart 2020-01-03T00:00:00Z", "2020-01-01T00:00:00Z .. 2020-01-02T00:00:00Z"},
+      {tide + " --depart 2020-01-03T01:30:00+01:30", "is 172800 s after the time origin"},
+      {kShelf + currents("shelf_jet.nc") + " --depart 2020-01-01T06:00:00Z", "time origin"},
+      {tide + " --depart tomorrow", "neither an ISO 8601 time"},
+      {tide + " --depart 2020-01-01T06:00:00Z --depart-s 5", "allowed one of them"},
+      {kShelf + " --depart 2020-01-01T06:00:00Z", "needs --currents"},
+  };
+  for (const auto& k : cases) {
+    const CliRun r = cli(dir, k.args);
+    EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(k.says), std::string::npos) << k.args << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace iaco3d::test
