@@ -460,10 +460,17 @@ TEST(OptimalCost, WaitingForSlackWaterCrossesATideStrongerThanTheVehicle) {
   const LabelPlanResult cut = planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, o));
   EXPECT_EQ(cut.plan.status, Status::kNoPath);
   EXPECT_NE(cut.plan.message.find("max_wait_s = 600"), std::string::npos) << cut.plan.message;
-  // a bad wait step is named
-  o.max_wait_s = 1e7;
+  // more than 10,000 steps of the wait search is refused, naming both options
   o.wait_step_s = 1;
-  EXPECT_THROW(TravelCost<TidalCurrent>(tide, o), InvalidInput);
+  o.max_wait_s = 10000;
+  EXPECT_NO_THROW(TravelCost<TidalCurrent>(tide, o));
+  o.max_wait_s = 10001;
+  try {
+    TravelCost<TidalCurrent> refused(tide, o);
+    ADD_FAILURE() << "max_wait_s 10001 in steps of 1 s accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("wait_step_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

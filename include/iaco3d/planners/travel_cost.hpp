@@ -137,8 +137,10 @@ struct VehicleOptions {
                          " steps of vehicle.wait_step_s = " + detail::str(wait_step_s) +
                          ": allowed max_wait_s <= " + detail::str(kMaxWaitSteps) + " wait_step_s");
   }
-  /// The most steps of wait_step_s one wait search may take (validate).
-  static constexpr double kMaxWaitSteps = 100000;
+  /// The most steps of wait_step_s one wait search may take (validate): each is a field sample
+  /// at least, on every edge that cannot be held, so the sweep between two polls of the time
+  /// limit (a plane) stays bounded.
+  static constexpr double kMaxWaitSteps = 10000;
   /// The objective in effect: kAuto resolved by whether a current field is given.
   Objective effective(bool haveCurrents) const {
     if (objective != Objective::kAuto) return objective;
