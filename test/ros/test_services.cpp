@@ -164,6 +164,13 @@ class Services : public ::testing::Test {
     c.doubles.push_back(p);
     return c;
   }
+  static dr::Config bools(const std::string& name, bool v) {
+    dr::Config c;
+    dr::BoolParameter p;
+    p.name = name, p.value = v;
+    c.bools.push_back(p);
+    return c;
+  }
   static dr::Config strs(const std::string& name, const std::string& v) {
     dr::Config c;
     dr::StrParameter p;
@@ -283,6 +290,9 @@ TEST_F(Services, ReconfigureDescriptionComesFromTheTables) {
 }
 
 TEST_F(Services, ReconfigureChangesTheNextPlan) {
+  // The status's iterations are those run: no stop at the optimum (issue 23 item 5), so that they
+  // are the configured ones.
+  ASSERT_TRUE(reconfigure(bools("stop_at_optimum", false)));
   const auto before = makePlan(kShelfStart, kShelfGoal);
   ASSERT_TRUE(before);
   ASSERT_EQ(value(*before, "status"), "success") << before->message;
@@ -304,7 +314,9 @@ TEST_F(Services, ReconfigureChangesTheNextPlan) {
 }
 
 TEST_F(Services, ReconfigureRefusesABadValueAndKeepsTheOldOne) {
-  ASSERT_TRUE(reconfigure(ints("iterations", 9)));
+  dr::Config nine = ints("iterations", 9);
+  nine.bools = bools("stop_at_optimum", false).bools;  // the iterations run are the configured
+  ASSERT_TRUE(reconfigure(nine));
   struct Bad {
     dr::Config change;
     std::vector<std::string> named;  // what the refusal must name
@@ -350,9 +362,7 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   // the colony runs for 3 s, then times out.
   dr::Config c = ints("iterations", 100000000);
   c.doubles = doubles("time_limit", 3.0).doubles;
-  dr::BoolParameter endless;
-  endless.name = "stop_at_optimum", endless.value = false;
-  c.bools.push_back(endless);
+  c.bools = bools("stop_at_optimum", false).bools;
   ASSERT_TRUE(reconfigure(c));
   const std::size_t before = count(diagnostics_);
   std::optional<diagnostic_msgs::DiagnosticStatus> result;
@@ -380,8 +390,7 @@ TEST_F(Services, DiagnosticsShowTheStageWhileARequestRuns) {
   EXPECT_EQ(value(*result, "status"), "timed_out") << result->message;
   dr::Config back = ints("iterations", 100);
   back.doubles = doubles("time_limit", iaco3d::kInf).doubles;
-  back.bools = c.bools;
-  back.bools[0].value = true;
+  back.bools = bools("stop_at_optimum", true).bools;
   ASSERT_TRUE(reconfigure(back));
 }
 
