@@ -483,7 +483,12 @@ TEST_F(Planner, CloudThatBlocksThePathGivesAPathAroundIt) {
 // clouds at 10 Hz on a lattice corner far from the path give no status and no new ~plan.
 TEST_F(Planner, CloudsAwayFromThePathTriggerNoReplan) {
   publishCloud({});
-  const nav_msgs::Path before = planByTopics(start_, goal_);
+  ASSERT_TRUE(endsAt(planByTopics(start_, goal_), start_, goal_));
+  // A plan still under way (the start and the goal each ask for one) may publish once more, 2 ms
+  // later (seen once in a full run): the path the clouds must leave alone is the last one after
+  // the publishing settles.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const nav_msgs::Path before = lastPath();
   ASSERT_TRUE(endsAt(before, start_, goal_));
   // The lattice corner farthest from the path's poses (at least 3 spacings away).
   const auto& g = lattice_.geometry();
