@@ -186,7 +186,7 @@ struct SegmentCost {
   double length_m = 0;
   double time_s = std::numeric_limits<double>::infinity();
   double energy_j = std::numeric_limits<double>::infinity();
-  double water_speed_mps = 0;   ///< the water speed used
+  double water_speed_mps = 0;  ///< the water speed used
   /// Waited at the segment's start before it could be held (TravelCost::departing); included in
   /// time_s and, at hotel power, in energy_j [s].
   double wait_s = 0;
