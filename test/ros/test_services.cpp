@@ -150,33 +150,24 @@ class Services : public ::testing::Test {
     return ok;
   }
 
-  static dr::Config ints(const std::string& name, int v) {
+  /// A change of one parameter of the given list (ints, doubles, bools, strs).
+  template <class Param, class Value>
+  static dr::Config one(std::vector<Param> dr::Config::*list, const std::string& name, Value v) {
     dr::Config c;
-    dr::IntParameter p;
+    Param p;
     p.name = name, p.value = v;
-    c.ints.push_back(p);
+    (c.*list).push_back(p);
     return c;
   }
+  static dr::Config ints(const std::string& name, int v) { return one(&dr::Config::ints, name, v); }
   static dr::Config doubles(const std::string& name, double v) {
-    dr::Config c;
-    dr::DoubleParameter p;
-    p.name = name, p.value = v;
-    c.doubles.push_back(p);
-    return c;
+    return one(&dr::Config::doubles, name, v);
   }
   static dr::Config bools(const std::string& name, bool v) {
-    dr::Config c;
-    dr::BoolParameter p;
-    p.name = name, p.value = v;
-    c.bools.push_back(p);
-    return c;
+    return one(&dr::Config::bools, name, v);
   }
   static dr::Config strs(const std::string& name, const std::string& v) {
-    dr::Config c;
-    dr::StrParameter p;
-    p.name = name, p.value = v;
-    c.strs.push_back(p);
-    return c;
+    return one(&dr::Config::strs, name, v);
   }
   static std::optional<std::string> strIn(const dr::Config& c, const std::string& name) {
     for (const auto& p : c.strs)
