@@ -10,6 +10,7 @@
 // Usage: bench_currents [OUT.json]   (bench/currents_report.py draws and tabulates it)
 //        bench_currents --speed      (the 1e6-node speed check alone, JSON on stdout)
 //        bench_currents --route      (the route around the vortex alone, JSON on stdout)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -188,8 +189,9 @@ Json resolutionTable(const Field& f, const Case& c, double V) {
 /// Issue 21's speed check: one request on a 1e6-node lattice (a flat seabed, 1000 x 1000 nodes of
 /// 100 m on one level) planned by length and through a steady current (the double gyre with
 /// L = 50 km, U = 0.5 m/s, sampled every 500 m into a GridCurrents), both the exact optimum
-/// (algorithm optimal) and its refinement, on 1 and on 2 threads, in this one run. Timings: the
-/// machine's, wall and CPU (user + system of the whole process); ratio = currents / length.
+/// (algorithm optimal) and its refinement, on 1 and on 2 threads, in this one run, each request
+/// three times (interleaved) and its median. Timings: the machine's, wall and CPU (user + system
+/// of the whole process); ratio = currents / length.
 Json speedCheck() {
   BathymetryGrid grid;
   grid.elevation = Eigen::ArrayXXd::Constant(1000, 1000, -200.0);
@@ -211,13 +213,23 @@ Json speedCheck() {
     o.planner.algorithm = Algorithm::kOptimal;
     o.planner.search.threads = threads;
     PlanOutcome byLength, byTime;
-    double c0 = bench::cpuSeconds();
-    const double tl = bench::seconds([&] { byLength = planRequest(map, lat, req, o); });
-    const double cl = bench::cpuSeconds() - c0;
-    req.currents = field;
-    c0 = bench::cpuSeconds();
-    const double tt = bench::seconds([&] { byTime = planRequest(map, lat, req, o); });
-    const double ct = bench::cpuSeconds() - c0;
+    // three runs of each, interleaved; the median of each's wall and CPU time
+    std::vector<double> tls, tts, cls, cts;
+    for (int rep = 0; rep < 3; ++rep) {
+      req.currents = nullptr;
+      double c0 = bench::cpuSeconds();
+      tls.push_back(bench::seconds([&] { byLength = planRequest(map, lat, req, o); }));
+      cls.push_back(bench::cpuSeconds() - c0);
+      req.currents = field;
+      c0 = bench::cpuSeconds();
+      tts.push_back(bench::seconds([&] { byTime = planRequest(map, lat, req, o); }));
+      cts.push_back(bench::cpuSeconds() - c0);
+    }
+    const auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    const double tl = median(tls), tt = median(tts), cl = median(cls), ct = median(cts);
     Json k;
     k["threads"] = threads;
     k["edges"] = byTime.graph.edges;
@@ -228,6 +240,10 @@ Json speedCheck() {
     k["currents_request_cpu_s"] = ct;
     k["cpu_ratio"] = ct / cl;
     k["length_status"] = toString(byLength.status);
+    if (byTime.currents) {
+      k["edges_priced"] = byTime.currents->edges_priced;
+      k["route_expanded"] = byTime.currents->route_expanded;
+    }
     k["currents_status"] = toString(byTime.status);
     if (byTime.currents && byTime.runs.size() == 1 && byTime.runs[0].motion) {
       k["optimum_travel_time_s"] = byTime.currents->optimum.travel_time_s;

@@ -198,13 +198,18 @@ runs = "; ".join(
     "(user + system)" % (r["threads"], "" if r["threads"] == 1 else "s", r["length_request_s"],
                          r["currents_request_s"], r["ratio"], r["cpu_ratio"])
     for r in sp["runs"])
-p("**Speed** (`bench_currents --speed`, one run): a request (algorithm optimal: the exact "
-  "optimum and its refinement) on a %d-node lattice (a flat seabed, 1000 × 1000 nodes of 100 m, "
-  "one level, %d edges) by length and through a steady current (the double gyre L = 50 km, "
-  "U = 0.5 m/s in a GridCurrents sampled every 500 m): %s (the issue asks at most 2 ×: %s; the "
-  "load average beside the command above says whether the machine was quiet)." % (
-      sp["nodes"], sp["runs"][0]["edges"], runs,
-      "met" if all(r["ratio"] <= 2 for r in sp["runs"]) else "not met"))
+r0 = sp["runs"][0]
+p("**Speed** (`bench_currents --speed`, each request 3 times, the median): a request (algorithm "
+  "optimal: the exact optimum and its refinement, and the route on the objective) on a %d-node "
+  "lattice (a flat seabed, 1000 × 1000 nodes of 100 m, one level, %d edges) by length and "
+  "through a steady current (the double gyre L = 50 km, U = 0.5 m/s in a GridCurrents sampled "
+  "every 500 m): %s (the issue asks at most 2 ×: %s; the load average beside the command above "
+  "says whether the machine was quiet). Through the current the exact optimum priced %d of the "
+  "%d edges (%.1f %%) and the route's A\\* expanded %d nodes." % (
+      sp["nodes"], r0["edges"], runs,
+      "met" if all(r["ratio"] <= 2 for r in sp["runs"]) else "not met",
+      r0["edges_priced"], r0["edges"], 100.0 * r0["edges_priced"] / r0["edges"],
+      r0["route_expanded"]))
 p()
 
 # 5. pictures

@@ -16,3 +16,6 @@ if(IACO3D_HAVE_NETCDF)
                              IACO3D_PLAN_EXE="$<TARGET_FILE:iaco3d_plan>")
   add_dependencies(iaco3d_test_cli_currents iaco3d_plan)
 endif()
+# The time bounds, the lazy exact optimum and the route's heuristic (planners/cost_bounds.hpp,
+# lazy_optimum.hpp, cost_route.hpp).
+iaco3d_add_test(iaco3d_test_cost_bounds SOURCES test_cost_bounds.cpp)

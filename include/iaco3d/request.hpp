@@ -12,8 +12,10 @@
 // RequestStatus in the outcome (tier 3), because a vehicle sends them at run time.
 #pragma once
 
+#include <atomic>
 #include <exception>
 #include <functional>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -525,24 +527,81 @@ void offerCostRoute(const Map& map, const RequestOptions& options, const Request
     o.status = RequestStatus::kSuccess, o.message.clear();
 }
 
-/// Issue 21 item 3: beside the plane lattice's runs, the route on the objective
-/// (findRouteOnCost on the request's lattice, polled by `until`), offered as the other candidate.
+/// Issue 21 item 3: beside the plane lattice's runs, the route on the objective (findRouteOnCost
+/// on the request's lattice), offered as the other candidate (offerCostRoute). It needs only the
+/// lattice, the map and the cost, so with two threads or more it is searched on a thread of its
+/// own from before the graph build, beside the plane lattice's stages; with one, after them. The
+/// route does not depend on which, so neither does the outcome. The thread polls the deadline of
+/// `until` and its own flag, not the request's stop predicate (which need not be thread safe):
+/// take() raises the flag when that predicate has fired, and so does the destructor.
 template <class Map>
-void planRouteOnCost(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                     const RequestCost& cost, const Termination& until, PlanOutcome& o) {
-  if (until()) {
-    o.currents->route_message = "the time limit ran out before the route on the objective";
+class CostRouteSearch {
+ public:
+  CostRouteSearch(const Map& map, const Lattice& lattice, const RequestCost& cost,
+                  const PlanOutcome& o, const Termination& until)
+      : map_(&map),
+        lattice_(&lattice),
+        cost_(&cost),
+        start_(o.start),
+        goal_(o.goal),
+        search_(o.search) {
+    if (resolveThreads(o.search.threads) > 1)
+      beside_ = std::async(
+          std::launch::async,
+          [this, t = until.withStop([this] { return abandon_.load(); })] { return search(t); });
+  }
+  CostRouteSearch(const CostRouteSearch&) = delete;
+  CostRouteSearch& operator=(const CostRouteSearch&) = delete;
+  ~CostRouteSearch() {
+    abandon_ = true;
+    if (beside_.valid()) beside_.wait();
+  }
+
+  /// The route, or why there is none (`route_message`).
+  struct Found {
+    GlobalRoute route;
+    std::string error;  ///< a bound of the options (max_edge_checks, route size), or the limit
+  };
+  Found take(const Termination& until) {
+    if (beside_.valid()) {
+      if (until.cancelled()) abandon_ = true;
+      return beside_.get();
+    }
+    if (until()) return {{}, "the time limit ran out before the route on the objective"};
+    return search(until);
+  }
+
+ private:
+  Found search(const Termination& until) const {
+    try {
+      return {findRouteOnCost(*lattice_, *map_, start_, goal_, cost_->travel(), search_.edge_check,
+                              until, search_.max_edge_checks),
+              ""};
+    } catch (const InvalidInput& e) {
+      return {{}, e.what()};
+    }
+  }
+
+  const Map* map_;
+  const Lattice* lattice_;
+  const RequestCost* cost_;
+  Index3 start_, goal_;
+  SearchOptions search_;
+  std::atomic<bool> abandon_{false};
+  std::future<Found> beside_;
+};
+
+/// The route on the objective offered as the other candidate, once the plane lattice's stages
+/// are done.
+template <class Map>
+void planRouteOnCost(const Map& map, const RequestOptions& options, const RequestCost& cost,
+                     CostRouteSearch<Map>& search, const Termination& until, PlanOutcome& o) {
+  typename CostRouteSearch<Map>::Found found = search.take(until);
+  if (!found.error.empty()) {
+    o.currents->route_message = found.error;
     return;
   }
-  GlobalRoute route;
-  try {
-    route = findRouteOnCost(lattice, map, o.start, o.goal, cost.travel(), o.search.edge_check,
-                            until, o.search.max_edge_checks);
-  } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
-    o.currents->route_message = e.what();
-    return;
-  }
-  offerCostRoute(map, options, cost, route, until, o);
+  offerCostRoute(map, options, cost, found.route, until, o);
 }
 
 /// Issue 23 item 3, the best side of every obstacle: the best lattice path of each corridor of
@@ -703,6 +762,8 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
                       const RequestCost& cost, const Termination& search, const Termination& until,
                       int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   report(Progress{Stage::kGraph});
+  std::optional<CostRouteSearch<Map>> costRoute;  // issue 21: beside the stages from here on
+  if (cost.onObjective()) costRoute.emplace(map, lattice, cost, o, until);
   std::optional<SearchGraph> graph;
   try {
     graph.emplace(lattice, map, o.start, o.goal, o.search, search);
@@ -730,7 +791,7 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
   priceGraph(*graph, cost, options.planner.algorithm != Algorithm::kOptimal, search);
   LatticeRuns<Map> runs(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr);
   runStages(map, runs, options, cost, search, until, requestRuns, report, o);
-  if (cost.onObjective()) planRouteOnCost(map, lattice, options, cost, until, o);  // issue 21
+  if (costRoute) planRouteOnCost(map, options, cost, *costRoute, until, o);  // issue 21
 }
 
 /// Issue 21: through a current, every delivered path's motion (travel time, energy, per point),

@@ -40,6 +40,14 @@ class Termination {
   bool cancelled() const { return stop_ && stop_(); }
   /// Seconds left before the deadline (inf when there is none).
   double remainingSeconds() const { return deadline_ < kNever ? deadline_ - now() : kNever; }
+  /// The same deadline (and clock) with another stop predicate: for a thread of its own, which
+  /// must not call the request's predicate beside the request's stages (it need not be thread
+  /// safe: SharedPoll).
+  Termination withStop(std::function<bool()> stop) const {
+    Termination t = *this;
+    t.stop_ = std::move(stop);
+    return t;
+  }
   /// The same predicate with a deadline no later than `seconds` from now.
   Termination within(double seconds) const {
     Termination t = *this;

@@ -18,6 +18,7 @@
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/maps/currents.hpp"
 #include "iaco3d/planners/colony.hpp"
+#include "iaco3d/planners/lazy_optimum.hpp"
 #include "iaco3d/planners/optimal.hpp"
 #include "iaco3d/planners/optimal_cost.hpp"
 #include "iaco3d/planners/plan.hpp"
@@ -126,7 +127,9 @@ struct CurrentsOutcome {
   /// feasible) along a global route or for the length objective: `message` says why.
   PathMotion optimum;
   PathMotion shortest;  ///< the shortest lattice path (length optimum) through the current
-  long long infeasible_edges = 0;  ///< lattice edges the vehicle cannot hold (the optimum's sweep)
+  long long infeasible_edges = 0;  ///< lattice edges the vehicle cannot hold (the optimum's sweep;
+                                   ///< on the time without colonies: among those it priced)
+  long long edges_priced = 0;      ///< edges the optimum priced (planOptimalTimeLazy: not all)
   bool unholdable = false;         ///< the vehicle can hold no lattice path (the optimum's kNoPath)
   std::string message;
   /// Issue 21 item 3: where the delivered paths come from: "lattice" (the plane lattice's runs)
@@ -232,7 +235,8 @@ inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
   if (!cost.onObjective()) return;
   const TravelCost<GridCurrents>& travel = cost.travel();
   const bool steady = travel.field().steady();
-  if (!steady && !colonies) return;
+  // the exact optimum on the time prices only the edges that can matter (planOptimalTimeLazy)
+  if (!colonies && (!steady || travel.objective() == Objective::kTime)) return;
   LargeVector<double> price = priceEdges(g, travel, until);
   if (price.empty()) return;  // stopped: the stages stop too
   const Objective unit = steady ? travel.objective() : Objective::kTime;
@@ -248,9 +252,13 @@ inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
 inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
                                   const Termination& until, CurrentsOutcome& out) {
   const bool priced = !g.edgeCosts().empty() && cost.travel().field().steady();
+  long long relaxed = g.edgeCount();
   LabelPlanResult best =
-      planOptimalTravel(g, cost.travel(), until, priced ? &g.edgeCosts() : nullptr);
+      priced || cost.travel().objective() != Objective::kTime
+          ? planOptimalTravel(g, cost.travel(), until, priced ? &g.edgeCosts() : nullptr)
+          : planOptimalTimeLazy(g, cost.travel(), until, &relaxed);
   out.infeasible_edges = best.infeasible_edges;
+  out.edges_priced = relaxed;
   out.unholdable = best.plan.status == Status::kNoPath;
   if (best.plan) out.optimum = motionAlong(cost.travel(), best.plan.positions);
   const PlanResult shortest = planOptimal(g, until);

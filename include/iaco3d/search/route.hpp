@@ -189,10 +189,10 @@ struct LengthPricing {
   const Neighbourhood* nb = nullptr;
   Vec3 goal = Vec3::Zero();
   double start() const { return 0; }
-  double relax(const Vec3&, const Vec3&, long long, long long, int m, double label) const {
+  double relax(const Vec3&, const Vec3&, long long, long long, int m, double label, double) const {
     return label + nb->length[std::size_t(m)];
   }
-  double heuristic(const Vec3& p) const { return (p - goal).norm(); }
+  double heuristic(const Vec3& p, long long) const { return (p - goal).norm(); }
   double value(const std::vector<Vec3>&, double label) const { return label; }
 };
 
@@ -213,7 +213,8 @@ inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const M
     const long long bid = id + nb.delta[m];
     if (s.state[std::size_t(bid)] == 2) continue;
     const Vec3 pb = lattice.position(b);
-    const double c = price.relax(pa, pb, id, bid, m, s.cost[std::size_t(id)]);
+    const double c =
+        price.relax(pa, pb, id, bid, m, s.cost[std::size_t(id)], s.cost[std::size_t(bid)]);
     if (!(c < s.cost[std::size_t(bid)])) continue;  // not lower, or refused (inf, NaN)
     if (edgeCheck && ++checks > maxChecks)
       throw InvalidInput(
@@ -225,7 +226,7 @@ inline void relaxRouteEdges(RouteSearchState& s, const Lattice& lattice, const M
     s.cost[std::size_t(bid)] = c;
     s.parent[std::size_t(bid)] = id;
     s.state[std::size_t(bid)] = 1;
-    s.open.push({c + price.heuristic(pb), bid});
+    s.open.push({c + price.heuristic(pb, bid), bid});
   }
 }
 
@@ -251,7 +252,8 @@ void traceRoute(GlobalRoute& r, const Lattice& lattice, const RouteSearchState& 
 }  // namespace detail
 
 /// The 26-connected A* from `start` to `goal` on `price` (see LengthPricing: start(), relax(pa,
-/// pb, id a, id b, move, label), heuristic(p), value(path, label)); exact when the pricing's
+/// pb, id a, id b, move, label, b's label so far: inf where it cannot lower it), heuristic(p,
+/// id), value(path, label)); exact when the pricing's
 /// relaxation is non-decreasing in its label and its heuristic consistent. Ties are broken by node
 /// id, so the route is deterministic. Polls `stop` every 256 expansions (about 1 ms): when it fires
 /// the result is kTimedOut (or kCancelled) with no route. `maxChecks` bounds the segment checks.
@@ -281,7 +283,7 @@ GlobalRoute findRouteWith(const Lattice& lattice, const Map& map, const Index3& 
   const long long sid = detail::linearId(g, start), gid = detail::linearId(g, goal);
   s.cost[std::size_t(sid)] = price.start();
   s.state[std::size_t(sid)] = 1;
-  s.open.push({price.start() + price.heuristic(lattice.position(start)), sid});
+  s.open.push({price.start() + price.heuristic(lattice.position(start), sid), sid});
   double checks = 0;
   while (!s.open.empty()) {
     const long long id = s.open.top().second;

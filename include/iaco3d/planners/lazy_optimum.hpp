@@ -1,0 +1,211 @@
+// iaco3d — the exact time optimum on the plane lattice, pricing only the edges that can matter
+// (issue 21, the speed target: a steady-current request within 2× the length-only one). Core
+// header: standard library and Eigen only.
+//
+// The plane sweep of planOptimalLabels relaxes every edge out of a plane, and through a current
+// each relaxation is a segment's integrated time (about 150 ns, against one addition by length).
+// Here each edge first gets a lower bound of its head's label, label(tail) + bound(edge)
+// (cost_bounds.hpp: the largest ground speed along the edge in the field's cells around the
+// tail), then per head:
+//   1. the edge of least bound is priced: its label U is an upper bound of the head's label;
+//   2. every other edge whose bound is below U is priced; the rest are not (their true label is
+//      above their bound, so at or above U, and strictly above the head's label: bounds are
+//      scaled below the integrated times, so none of them could win, nor tie);
+//   3. the head's label and predecessor are reduced in id order exactly as planOptimalLabels
+//      does (keepBestLabels), the edges not priced carrying the largest finite double.
+// So labels, predecessors and the path are those of the full sweep, bit for bit, for any thread
+// count (tested); only `infeasible_edges` counts the unholdable edges among those priced (and
+// those the bound already shows unholdable), and `priced` says how many were priced.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "iaco3d/core/parallel.hpp"
+#include "iaco3d/planners/cost_bounds.hpp"
+#include "iaco3d/planners/optimal_cost.hpp"
+
+namespace iaco3d {
+
+namespace detail {
+
+/// The edge bounds of one graph: a GroundSpeedBound over the graph's move directions and the
+/// box the moves out of a node span.
+template <class Field>
+class EdgeBounds {
+ public:
+  EdgeBounds(const SearchGraph& g, const TravelCost<Field>& cost)
+      : g_(&g),
+        V_(cost.options().speed_mps),
+        tol_(cost.options().time_tolerance),
+        reach_(reach(g)),
+        lo_(g.lattice().geometry().origin),
+        hi_(lo_ + ((g.lattice().geometry().shape - 1).cast<double>() *
+                   g.lattice().geometry().spacing.array())
+                      .matrix()),
+        bound_(cost.field(), directions(g), V_, lo_, hi_) {}
+
+  using Cells = typename GroundSpeedBound<Field>::Cells;
+  /// The field's cells of every move out of the node at p.
+  Cells cellsFrom(const Vec3& p) const {
+    return bound_.cellsOf((p - reach_).cwiseMax(lo_), (p + reach_).cwiseMin(hi_));
+  }
+  /// A lower bound of the time of move `mi` out of a node whose cells are `c`.
+  double of(std::size_t mi, const Cells& c) const {
+    return timeBoundOf(g_->moves()[mi].length, bound_.speedMax(mi, c), V_, tol_);
+  }
+
+ private:
+  /// The world displacement of every move of g, as a unit vector.
+  static std::vector<Vec3> directions(const SearchGraph& g) {
+    std::vector<Vec3> out;
+    for (const Move& m : g.moves()) out.push_back(displacement(g, m).normalized());
+    return out;
+  }
+  static Vec3 displacement(const SearchGraph& g, const Move& m) {
+    const Vec3& s = g.lattice().geometry().spacing;
+    const int main = g.axis() == Axis::kX ? 0 : 1;
+    Vec3 d = Vec3::Zero();
+    d[main] = g.sign() * s[main];
+    d[1 - main] = m.du * s[1 - main];
+    d[2] = m.dv * s[2];
+    return d;
+  }
+  /// The half-widths of the box that holds every move out of a node.
+  static Vec3 reach(const SearchGraph& g) {
+    Vec3 r = Vec3::Zero();
+    for (const Move& m : g.moves()) r = r.cwiseMax(displacement(g, m).cwiseAbs());
+    return r;
+  }
+
+  const SearchGraph* g_;
+  double V_, tol_;
+  Vec3 reach_, lo_, hi_;
+  GroundSpeedBound<Field> bound_;
+};
+
+}  // namespace detail
+
+/// planOptimalLabels for arrival-time labels that `relax(a, b, t)` propagates (t + the edge's
+/// time from a to b leaving at t, waits included; inf where it cannot be held), from
+/// `start_label`, relaxing only the edges that can matter (see the top of this file): the same
+/// result, bit for bit. `priced` (when given) counts the relaxations made.
+template <class Field, class Relax>
+LabelPlanResult planOptimalLazy(const SearchGraph& g, const TravelCost<Field>& cost, Relax&& relax,
+                                double start_label, const Termination& stop = {},
+                                long long* priced = nullptr) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double skipped = std::numeric_limits<double>::max();  // not lower, and not unholdable
+  const detail::EdgeBounds<Field> bounds(g, cost);
+  const auto& moves = g.moves();
+  const int threads = g.options().threads;
+  std::vector<double> lower;              // per edge of the plane: label(tail) + bound
+  std::vector<double> least;              // per head: the least bound, and its edge
+  std::vector<std::ptrdiff_t> leastEdge;  // (offset from the plane's first edge; −1: none)
+  std::vector<int> leastTail;
+  std::atomic<long long> count{0};
+  auto fill = [&](const LargeVector<double>& label, int first, int plane,
+                  std::vector<double>& buf) {
+    const MoveIndex* base = g.successorsBegin(first);
+    const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
+    buf.assign(edges, inf);
+    lower.assign(edges, inf);
+    const auto labelOf = [&](int a) {
+      const int live = g.liveIndex(a);
+      return live < 0 ? inf : label[std::size_t(live)];
+    };
+    parallelFor(  // the bounds
+        std::size_t(plane), threads,
+        [&](std::size_t l) {
+          const int a = first + int(l);
+          const double la = labelOf(a);
+          if (la == inf) return;
+          const auto cells = bounds.cellsFrom(g.position(a));
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
+            lower[std::size_t(e - base)] = la + bounds.of(*e, cells);
+        },
+        64);
+    const int next = first + plane;  // the heads are the next plane's nodes
+    least.assign(std::size_t(plane), inf);
+    leastEdge.assign(std::size_t(plane), -1);
+    leastTail.assign(std::size_t(plane), -1);
+    for (int a = first; a < next; ++a) {  // per head the least bound, in id order
+      if (labelOf(a) == inf) continue;
+      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+        const auto h = std::size_t(g.target(a, moves[*e]) - next);
+        const double b = lower[std::size_t(e - base)];
+        if (b < least[h]) least[h] = b, leastEdge[h] = e - base, leastTail[h] = a;
+      }
+    }
+    parallelFor(  // 1: each head's edge of least bound
+        std::size_t(plane), threads,
+        [&](std::size_t h) {
+          if (leastEdge[h] < 0) return;
+          const int a = leastTail[h];
+          buf[std::size_t(leastEdge[h])] = relax(a, next + int(h), labelOf(a));
+          count.fetch_add(1, std::memory_order_relaxed);
+        },
+        64);
+    parallelFor(  // 2: the edges whose bound is below their head's upper bound
+        std::size_t(plane), threads,
+        [&](std::size_t l) {
+          const int a = first + int(l);
+          const double la = labelOf(a);
+          if (la == inf) return;
+          long long n = 0;
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+            const std::ptrdiff_t at = e - base;
+            const int b = g.target(a, moves[*e]);
+            const auto h = std::size_t(b - next);
+            if (at == leastEdge[h]) continue;
+            const double lb = lower[std::size_t(at)];
+            if (lb == inf) continue;  // the bound shows it cannot be held: inf, as priced
+            if (!(lb < buf[std::size_t(leastEdge[h])])) {
+              buf[std::size_t(at)] = skipped;
+              continue;
+            }
+            buf[std::size_t(at)] = relax(a, b, la);
+            ++n;
+          }
+          count.fetch_add(n, std::memory_order_relaxed);
+        },
+        64);
+  };
+  LabelPlanResult r = detail::sweepLabels(g, fill, start_label, stop);
+  if (priced) *priced = count.load();
+  return r;
+}
+
+/// The exact time optimum of the vehicle of `cost` on g (planOptimalTravel's, bit for bit: the
+/// arrival-time labels from depart_s, waits included) by planOptimalLazy; steady fields price
+/// each segment with the nodes' current samples shared, as priceEdges does.
+template <class Field>
+LabelPlanResult planOptimalTimeLazy(const SearchGraph& g, const TravelCost<Field>& cost,
+                                    const Termination& stop = {}, long long* priced = nullptr) {
+  assert(cost.objective() == Objective::kTime);
+  const double depart = cost.options().depart_s;
+  if (!cost.field().steady())
+    return planOptimalLazy(
+        g, cost,
+        [&](int a, int b, double t) {
+          const SegmentCost c = cost.departing(g.position(a), g.position(b), t);
+          return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
+        },
+        depart, stop, priced);
+  const std::vector<Vec3> at = nodeCurrents(g, cost.field(), depart);
+  const double V = cost.options().speed_mps;
+  return planOptimalLazy(
+      g, cost,
+      [&](int a, int b, double t) {
+        const std::size_t la = std::size_t(g.liveIndex(a)), lb = std::size_t(g.liveIndex(b));
+        const SegmentCost c =
+            cost.steadyAtSpeed(g.position(a), g.position(b), depart, V, at[la], at[lb]);
+        return t + cost.value(c);
+      },
+      depart, stop, priced);
+}
+
+}  // namespace iaco3d
