@@ -187,14 +187,17 @@ LabelPlanResult planOptimalTimeLazy(const SearchGraph& g, const TravelCost<Field
                                     const Termination& stop = {}, long long* priced = nullptr) {
   assert(cost.objective() == Objective::kTime);
   const double depart = cost.options().depart_s;
-  if (!cost.field().steady())
-    return planOptimalLazy(
+  if (!cost.field().steady()) {
+    LabelPlanResult r = planOptimalLazy(
         g, cost,
         [&](int a, int b, double t) {
           const SegmentCost c = cost.departing(g.position(a), g.position(b), t);
           return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
         },
         depart, stop, priced);
+    if (r.plan.status == Status::kNoPath) r.plan.message += detail::waitingNote(cost.options());
+    return r;
+  }
   const std::vector<Vec3> at = nodeCurrents(g, cost.field(), depart);
   const double V = cost.options().speed_mps;
   return planOptimalLazy(

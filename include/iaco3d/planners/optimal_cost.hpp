@@ -53,6 +53,14 @@ struct LabelPlanResult {
 
 namespace detail {
 
+/// What waiting would do where no lattice path can be held in a time-varying field.
+inline std::string waitingNote(const VehicleOptions& o) {
+  return o.max_wait_s > 0 ? "; waiting up to vehicle.max_wait_s = " + str(o.max_wait_s) +
+                                " s at a node does not help"
+                          : "; the vehicle does not wait (vehicle.max_wait_s = 0): waiting for "
+                            "the current to turn, or another departure, may help";
+}
+
 /// Relaxes every edge out of the plane whose first node is `first` into buf (by edge offset
 /// from the plane's first successor; inf where the tail has no label), on the graph's threads.
 template <class Relax>
@@ -385,13 +393,7 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
         return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
       },
       depart, stop);
-  if (r.plan.status == Status::kNoPath)
-    r.plan.message +=
-        cost.options().max_wait_s > 0
-            ? "; waiting up to vehicle.max_wait_s = " + detail::str(cost.options().max_wait_s) +
-                  " s at a node does not help"
-            : "; the vehicle does not wait (vehicle.max_wait_s = 0): waiting for the current "
-              "to turn, or another departure, may help";
+  if (r.plan.status == Status::kNoPath) r.plan.message += detail::waitingNote(cost.options());
   return r;
 }
 
