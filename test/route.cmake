@@ -13,3 +13,6 @@ add_dependencies(iaco3d_test_route iaco3d_plan)
 # The route on a current's objective (issue 21 item 3: planners/cost_route.hpp, the request's
 # better of the plane lattice and the route).
 iaco3d_add_test(iaco3d_test_route_cost SOURCES test_route_cost.cpp)
+# The route's legs on a current's objective (issue 21 item 3 along the route: each leg lattice's
+# exact optimum and colonies on the time, on the real coast).
+iaco3d_add_test(iaco3d_test_route_legs_cost SOURCES test_route_legs_cost.cpp)

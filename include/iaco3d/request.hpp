@@ -426,13 +426,13 @@ class LatticeRuns {
 };
 
 /// Stages 3–4 along the global route (issue 9), laid out once (RoutePlan): the exact optimum
-/// over the chained legs, and per run the legs planned with the run's seed.
+/// over the chained legs (issue 21: on a current's objective, each leg's optimum on it), and per
+/// run the legs planned with the run's seed.
 template <class Map>
 class RouteRuns {
  public:
   explicit RouteRuns(const RoutePlan<Map>& route) : route_(route) {}
   PlanResult optimum(const Termination& until, int) const {
-    if (route_.onCost()) return asPlanResult(route_.route());  // issue 21: exact on the objective
     PlannerOptions dp;
     dp.algorithm = Algorithm::kOptimal;
     return asPlanResult(route_.run(dp, until));
@@ -646,8 +646,10 @@ void runStages(const Map& map, Runs& planner, const RequestOptions& options,
         "the time limit " + str(po.time_limit_s) + " s ran out: this is the best path so far";
 }
 
-/// Issue 21: along a route on the objective, its exact optimum and the shortest route through
-/// the current, and (colonies: the runs planned the legs) the route itself offered.
+/// Issue 21: along a route on the objective, the chained legs' optimum on it (o.optimum: each
+/// leg's exact optimum, CurrentsOutcome::optimum its motion) and the shortest route through the
+/// current; the 26-connected route on the objective itself offered beside the runs (each leg
+/// lattice's paths and the route's: the better delivered, as on the plane lattice).
 template <class Map>
 void finishRouteOnCost(const Map& map, const RequestOptions& options, const RequestCost& cost,
                        const RouteSummary& route, const Termination& until, PlanOutcome& o) {
@@ -655,13 +657,7 @@ void finishRouteOnCost(const Map& map, const RequestOptions& options, const Requ
   CurrentsOutcome& c = *o.currents;
   if (o.optimum) c.optimum = motionAlong(cost.travel(), o.optimum.positions);
   if (route.shortest) c.shortest = motionAlong(cost.travel(), route.shortest.positions);
-  if (!plannerEntry(options.planner.algorithm).exact) {
-    offerCostRoute(map, options, cost, route.route, until, o);
-  } else {
-    c.route_expanded = route.route.expanded;
-    c.route_raw_value = route.route.cost;
-    if (const RunOutcome* b = o.best()) c.route = motionAlong(cost.travel(), *o.deliveredPath(*b));
-  }
+  offerCostRoute(map, options, cost, route.route, until, o);
   c.planned_on = "route";  // no plane lattice joins the ends
 }
 

@@ -17,9 +17,18 @@
 // A* route is the objective's (planners/cost_route.hpp: exact time- or energy-optimal on the
 // 26-connected graph, and the request's exact optimum there), the string pulling keeps a straight
 // segment only where it is no slower than the route (stringPullOnCost), and the shortest route by
-// length is found beside it (the "time saved" reference); the legs' DPs stay by length. Heuristic:
-// where the junctions are (string pulling and the greedy merge), so the sum of the legs' optima is
-// the exact optimum over the chained legs, not over every possible chain.
+// length is found beside it (the "time saved" reference). The legs are laid out by length (the
+// greedy merge asks the length DP whether a leg lattice joins its ends), then each leg lattice is
+// planned on the objective (planners/leg_cost.hpp: the current seen in the leg's frame): its edges
+// priced (steady fields), its exact optimum by planOptimalTravel, its colonies scored by the
+// travel time (energy) with the D term from the priced edges, as on the plane lattice. The legs
+// are planned in order, each leaving at the time the chained path so far arrives at its first
+// junction (a time-varying field); a straight leg is its segment's time (energy) from then.
+// Exact: each leg's optimum on its own leg lattice between its junctions, from its departure; so
+// (FIFO edges) the chained optima are the best path through those junctions. Heuristic: where
+// the junctions are (string pulling and the greedy merge), so the sum of the legs' optima is the
+// exact optimum over the chained legs, not over every possible chain (a path that crosses a leg's
+// end plane elsewhere than at the junction is not searched).
 #pragma once
 
 #include <chrono>
@@ -29,6 +38,7 @@
 
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/planners/cost_route.hpp"
+#include "iaco3d/planners/leg_cost.hpp"
 #include "iaco3d/planners/plan.hpp"
 #include "iaco3d/refine/refine.hpp"
 #include "iaco3d/search/leg_lattice.hpp"
@@ -42,10 +52,14 @@ struct RouteLeg {
   /// its junctions (no plane lattice joins them).
   bool plane_lattice = false;
   Vec3 from = Vec3::Zero(), to = Vec3::Zero();  ///< junctions [m]
-  Vec3 direction = Vec3::UnitX();    ///< unit horizontal normal of the leg's planes (x, y, 0)
-  Index3 shape = Index3::Zero();     ///< leg lattice (planes, nodes across, levels); 0 if straight
-  double optimum_m = 0;              ///< exact shortest path on the leg lattice [m]
-  double length_m = 0;               ///< the delivered path of this leg [m]
+  Vec3 direction = Vec3::UnitX();  ///< unit horizontal normal of the leg's planes (x, y, 0)
+  Index3 shape = Index3::Zero();   ///< leg lattice (planes, nodes across, levels); 0 if straight
+  double optimum_m = 0;            ///< exact shortest path on the leg lattice [m]
+  /// Issue 21, on a current's objective: the leg's exact optimum's value (s or J) on its leg
+  /// lattice (a straight leg: its segment's), leaving at depart_s; inf when it cannot be held.
+  double optimum_value = std::numeric_limits<double>::infinity();
+  double depart_s = 0;  ///< on a current's objective: when the chained optimum leaves the leg [s]
+  double length_m = 0;  ///< the delivered path of this leg [m]
   Status status = Status::kSuccess;  ///< the leg planner's status
   int iterations = 0;                ///< colony iterations run on this leg
   std::size_t first = 0, last = 0;   ///< its points in RouteResult::positions (inclusive)
@@ -76,6 +90,9 @@ struct RouteSummary {
   /// Issue 21: with the route on a current's objective (`route` is then the time- or
   /// energy-optimal one), the shortest route by length; empty otherwise.
   GlobalRoute shortest;
+  /// Issue 21, on a current's objective: Σ of the legs' optima's values (s or J; the chained
+  /// optimum's travel time or energy, each leg leaving when the one before arrives); inf else.
+  double optimum_value = std::numeric_limits<double>::infinity();
 };
 
 namespace detail {
@@ -132,13 +149,17 @@ std::unique_ptr<LegPlan> tryLeg(const Map& map, const Lattice& world, const std:
 }
 
 /// Runs the chosen planner on one leg graph, stopping when `stop` fires.
+/// `fitness` (issue 21, may be empty): every ant's path scored by it (travelFitness: the leg's
+/// travel time or energy) instead of its length.
 inline PlanResult planLeg(const SearchGraph& graph, const PlannerOptions& opts,
                           const Termination& stop, std::uint64_t seed,
-                          const IterationCallback& onIteration) {
-  PlannerOptions o = opts;
+                          const IterationCallback& onIteration,
+                          const FitnessFunction& fitness = {}) {
+  PlannerOptions o = fitness ? onObjective(opts) : opts;
   o.colony.seed = seed;
-  o.colony.fitness = Fitness::kLattice;  // a leg alone has no refined length of the whole route
-  return plan(graph, o, stop, onIteration);
+  if (!fitness)
+    o.colony.fitness = Fitness::kLattice;  // a leg alone has no refined length of the whole route
+  return plan(graph, o, stop, onIteration, fitness);
 }
 
 /// Appends a leg's points to the chained path (its first point is the previous leg's last).
@@ -215,6 +236,7 @@ class RoutePlan {
     status_ = route_.status;
     message_ = route_.message;
     if (route_) layOutLegs(lattice, po.search, stop);
+    if (route_ && travel_) planLegsOnCost(!plannerEntry(po.algorithm).exact, stop);
     time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
@@ -227,11 +249,24 @@ class RoutePlan {
   bool onCost() const { return travel_ != nullptr; }
   /// The exact optimum over the chained legs: Σ of each leg's DP optimum [m].
   double optimumLength() const { return optimum_; }
+  /// Issue 21, on the objective: Σ of each leg's optimum's value (s or J); inf by length.
+  double optimumValue() const { return optimumValue_; }
+  /// Leg l's graph, in its own frame (null for a straight leg); on the objective its edges
+  /// priced (steady fields).
+  const SearchGraph* legGraph(std::size_t l) const {
+    return legs_[l].plan ? legs_[l].plan->graph.get() : nullptr;
+  }
+  /// Leg l's frame (null for a straight leg).
+  const LegFrame* legFrame(std::size_t l) const {
+    return legs_[l].plan ? &legs_[l].plan->layout.frame : nullptr;
+  }
   std::size_t legCount() const { return legs_.size(); }
   /// Seconds spent on the route and the legs' lattices and graphs.
   double buildTime() const { return time_s_; }
   /// The route, the legs as laid out and the chained optimum.
-  RouteSummary summary() const { return {route_, legs(), optimum_, time_s_, shortest_}; }
+  RouteSummary summary() const {
+    return {route_, legs(), optimum_, time_s_, shortest_, optimumValue_};
+  }
   /// The legs as laid out (junctions, lattice shapes, exact optima; no planner run yet).
   std::vector<RouteLeg> legs() const {
     std::vector<RouteLeg> out;
@@ -251,8 +286,9 @@ class RoutePlan {
     out.message = message_;
     if (route_) {
       out.optimum_length_m = optimum_;
+      double clock = travel_ ? travel_->options().depart_s : 0;  // issue 21: when each leg leaves
       for (std::size_t l = 0; l < legs_.size(); ++l)
-        runLeg(legs_[l], opts, stop, onIteration, l, out);
+        runLeg(legs_[l], opts, stop, onIteration, l, clock, out);
       out.length_m = polylineLength(out.positions);
     }
     out.time_s =
@@ -261,11 +297,79 @@ class RoutePlan {
   }
 
  private:
+  using LegField = FramedCurrents<GridCurrents>;
   struct Slot {
     RouteLeg leg;                           // junctions, shape, optimum
     std::unique_ptr<detail::LegPlan> plan;  // null: a straight leg
     PlanResult optimal;                     // the leg's DP path
+    std::unique_ptr<LegField> field;        // issue 21: the current in the leg's frame
+    PlanResult costOptimal;                 // issue 21: the leg's exact optimum on the objective
   };
+
+  /// True (status_ and message_ set once) when `stop` has fired or the plan has stopped already;
+  /// `while_` says in which step.
+  bool stopped(const Termination& stop, const std::string& while_) {
+    if (status_ != Status::kSuccess) return true;
+    if (!stop()) return false;
+    status_ = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+    message_ = status_ == Status::kCancelled ? "cancelled while " + while_
+                                             : "the time limit ran out while " + while_;
+    return true;
+  }
+
+  /// The vehicle's cost on leg s leaving at t (the current in the leg's frame).
+  TravelCost<LegField> legCost(const Slot& s, double t) const {
+    return TravelCost<LegField>(*s.field, departingAt(travel_->options(), t));
+  }
+
+  /// Issue 21: every leg on the objective, in order, each leaving when the chained optimum
+  /// arrives at its first junction: its graph priced (`colonies`: their D too), its exact optimum
+  /// (a straight leg: its segment). Once `stop` fires the remaining legs keep their length DP
+  /// as their optimum (value inf).
+  void planLegsOnCost(bool colonies, const Termination& stop) {
+    const bool energy = travel_->objective() == Objective::kEnergy;
+    double t = travel_->options().depart_s;
+    optimumValue_ = 0;
+    for (Slot& s : legs_) {
+      RouteLeg& leg = s.leg;
+      leg.depart_s = t;
+      std::vector<Vec3> pts{leg.from, leg.to};
+      if (s.plan && !stopped(stop, "the route's legs were planned on the objective")) {
+        s.field = std::make_unique<LegField>(travel_->field(), s.plan->layout.frame);
+        const TravelCost<LegField> cost = legCost(s, t);
+        SearchGraph& g = *s.plan->graph;
+        if (priceLegGraph(g, cost, colonies, stop)) {
+          const bool priced = !g.edgeCosts().empty();
+          LabelPlanResult r = planOptimalTravel(g, cost, stop, priced ? &g.edgeCosts() : nullptr);
+          std::vector<Vec3> p =
+              r.plan ? detail::legPath(*map_, *s.plan, r.plan, leg.from, leg.to, edgeCheck_)
+                     : std::vector<Vec3>{};
+          if (!p.empty()) {
+            s.costOptimal = std::move(r.plan);
+            leg.optimum_value = energy ? r.label : r.label - t;
+            pts = std::move(p);
+          }
+        }
+      } else if (!s.plan) {
+        leg.optimum_value = travel_->value(travel_->segment(leg.from, leg.to, t));
+      }
+      if (s.plan && !s.costOptimal)  // stopped or not holdable: the length DP's path, as a run
+        if (std::vector<Vec3> p =
+                detail::legPath(*map_, *s.plan, s.optimal, leg.from, leg.to, edgeCheck_);
+            !p.empty())
+          pts = std::move(p);
+      optimumValue_ += leg.optimum_value;
+      advance(pts, t);
+    }
+  }
+
+  /// Issue 21: the clock t moved on by the travel time along pts from t (unchanged when a
+  /// segment cannot be held: the chained path is not holdable anyway).
+  void advance(const std::vector<Vec3>& pts, double& t) const {
+    if (!travel_ || pts.size() < 2) return;
+    const PathTravel along = travelAlong(*travel_, pts, t);
+    if (along.feasible) t += along.time_s;
+  }
 
   /// Greedy merge: extend each leg while one plane lattice still joins its ends. Once `stop`
   /// fires (polled before each try and inside it) the legs stop growing: each remaining piece is
@@ -274,20 +378,12 @@ class RoutePlan {
     const std::vector<Vec3>& pts = route_.positions;
     const std::vector<int> way =
         travel_ ? stringPullOnCost(*map_, pts, *travel_) : stringPull(*map_, pts);
-    const auto stopped = [&] {
-      if (status_ != Status::kSuccess) return true;
-      if (!stop()) return false;
-      status_ = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-      message_ = "the time limit ran out while the route's legs were laid out";
-      if (status_ == Status::kCancelled)
-        message_ = "cancelled while the route's legs were laid out";
-      return true;
-    };
     optimum_ = 0;
     for (std::size_t i = 0; i + 1 < way.size();) {
       std::unique_ptr<detail::LegPlan> best;
       std::size_t j = i + 1;
-      for (std::size_t k = i + 1; k < way.size() && !stopped(); ++k) {
+      for (std::size_t k = i + 1;
+           k < way.size() && !stopped(stop, "the route's legs were laid out"); ++k) {
         if (!detail::advancesAlongChord(pts, way, int(i), int(k))) break;
         auto leg = detail::tryLeg(*map_, lattice, pts, way[i], way[k], search, stop);
         if (!leg) break;
@@ -313,20 +409,31 @@ class RoutePlan {
     }
   }
 
+  /// Plans leg l of a run leaving it at `clock` (issue 21; moved on to its arrival), appends it.
   void runLeg(const Slot& s, const PlannerOptions& opts, const Termination& stop,
-              const IterationCallback& onIteration, std::size_t l, RouteResult& out) const {
+              const IterationCallback& onIteration, std::size_t l, double& clock,
+              RouteResult& out) const {
     RouteLeg leg = s.leg;
     std::vector<Vec3> pts{leg.from, leg.to};
     if (s.plan) {
-      const PlanResult r =
-          plannerEntry(opts.algorithm).exact
-              ? s.optimal
-              : detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l, onIteration);
+      // issue 21: on the objective, the leg's optimum on it; its colony scored by the leg's
+      // travel time (energy) leaving when this run arrives at the junction
+      const PlanResult& optimal = s.costOptimal ? s.costOptimal : s.optimal;
+      PlanResult r;
+      if (plannerEntry(opts.algorithm).exact) {
+        r = optimal;
+      } else if (s.field) {
+        const TravelCost<LegField> cost = legCost(s, clock);
+        r = detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l, onIteration,
+                            travelFitness(*s.plan->graph, cost));
+      } else {
+        r = detail::planLeg(*s.plan->graph, opts, stop, opts.colony.seed + l, onIteration);
+      }
       std::vector<Vec3> p = r ? detail::legPath(*map_, *s.plan, r, leg.from, leg.to, edgeCheck_)
                               : std::vector<Vec3>{};
       // The colony's path failed the world re-check, or it was stopped before its first path:
       // keep the DP's (the straight chord of a lattice leg may cross the obstacles it avoids).
-      if (p.empty()) p = detail::legPath(*map_, *s.plan, s.optimal, leg.from, leg.to, edgeCheck_);
+      if (p.empty()) p = detail::legPath(*map_, *s.plan, optimal, leg.from, leg.to, edgeCheck_);
       if (!p.empty()) pts = std::move(p);
       leg.status = r.status;
       leg.iterations = r.iterations;
@@ -334,6 +441,7 @@ class RoutePlan {
     }
     detail::appendLeg(out, leg, pts);
     out.legs.push_back(leg);
+    advance(pts, clock);
   }
 
   const Map* map_;
@@ -344,6 +452,7 @@ class RoutePlan {
   std::string message_;
   std::vector<Slot> legs_;
   double optimum_ = std::numeric_limits<double>::infinity();
+  double optimumValue_ = std::numeric_limits<double>::infinity();
   double time_s_ = 0;
 };
 
