@@ -122,8 +122,9 @@ struct CurrentsOutcome {
   Objective objective = Objective::kTime;
   double depart_s = 0;
   double max_current_mps = 0;  ///< the field's largest speed [m/s]
-  /// The objective's exact optimum on the plane lattice (o.optimum's path); not computed (not
-  /// feasible) along a global route or for the length objective: `message` says why.
+  /// The objective's exact optimum on the plane lattice (o.optimum's path); along a global
+  /// route the legs' optima on the objective chained (RouteSummary::optimum_value); not computed
+  /// (not feasible) for the length objective: `message` says why.
   PathMotion optimum;
   PathMotion shortest;  ///< the shortest lattice path (length optimum) through the current
   long long infeasible_edges = 0;  ///< lattice edges the vehicle cannot hold (the optimum's sweep)
