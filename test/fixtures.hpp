@@ -111,9 +111,10 @@ struct BundledProblem {
   BathymetryMap map;
   Lattice lattice;
 
-  explicit BundledProblem(const std::string& file, int levels = 11)
+  explicit BundledProblem(const std::string& file, int levels = 11,
+                          const BathymetryOptions& options = {})
       : name(file),
-        map(readEsriAscii(sourcePath("data/" + file))),
+        map(readEsriAscii(sourcePath("data/" + file)), options),
         lattice(Lattice::fromMap(map, map.defaultGeometry(levels))) {}
 
   /// The node `above` levels over the lowest feasible node of column (i, j).

@@ -21,11 +21,10 @@
 namespace iaco3d {
 namespace {
 
-struct Coast {
-  BathymetryMap map{readEsriAscii(test::sourcePath("data/e_juan_de_fuca_coast_179x106.asc")),
-                    {20.0, 0.0}};
-  Lattice lattice = Lattice::fromMap(map, map.defaultGeometry(31));
-  // from inside the strait round Cape Flattery to the Pacific off the Olympic coast
+/// The real coast (20 m clearance, 31 levels), from inside the strait round Cape Flattery to the
+/// Pacific off the Olympic coast: no plane lattice joins the ends.
+struct Coast : test::BundledProblem {
+  Coast() : BundledProblem("e_juan_de_fuca_coast_179x106.asc", 31, {20.0, 0.0}) {}
   Index3 start = snapToLattice(lattice, map, Vec3(424200, 5346300, -100), "start");
   Index3 goal = snapToLattice(lattice, map, Vec3(363200, 5333300, -50), "goal");
 };
