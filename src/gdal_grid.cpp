@@ -129,6 +129,21 @@ Dataset openRaster(const std::string& path) {
 
 using detail::crsLabel;  // gdal_crs.hpp
 
+/// The label of the dataset's CRS: crsLabel, or where that finds no authority code (a NetCDF's CF
+/// grid mapping without a WKT: GDAL names its CRS "unknown"), the EPSG code the grid mapping
+/// states (`epsg_code` or `EPSG_code` of the variable the band's `grid_mapping` names, as GDAL's
+/// netCDF driver lists them: "crs#epsg_code") when it matches the definition.
+std::string datasetCrsLabel(GDALDataset& ds, const OGRSpatialReference& srs) {
+  const std::string own = crsLabel(srs);
+  if (own.find(':') != std::string::npos) return own;
+  const char* gm = ds.GetRasterBand(1)->GetMetadataItem("grid_mapping");
+  if (!gm) return own;
+  for (const char* att : {"#epsg_code", "#EPSG_code"})
+    if (const char* code = ds.GetMetadataItem((std::string(gm) + att).c_str()))
+      if (const auto epsg = detail::statedEpsgMatching(srs, code)) return *epsg;
+  return own;
+}
+
 /// A projected or local CRS in metres.
 bool isMetric(const OGRSpatialReference& srs) {
   return (srs.IsProjected() || srs.IsLocal()) && std::abs(srs.GetLinearUnits() - 1.0) < 1e-12;
@@ -256,7 +271,7 @@ BathymetryGrid readGdalGrid(const std::string& path, const RasterOptions& option
     g.validate();
     return g;
   }
-  const std::string own = crsLabel(*srs);
+  const std::string own = datasetCrsLabel(*ds, *srs);
   int target = options.target_epsg;
   if (target != 0) checkTargetCrs(target, path);
   if (target == 0 && !isMetric(*srs)) target = utmZoneOfCentre(*ds, *srs, path);

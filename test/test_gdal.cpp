@@ -217,6 +217,7 @@ TEST(Gdal, NetCdfGridMatchesTheAsciiGrid) {
 #include <gdal_utils.h>
 #include <ogr_spatialref.h>
 
+#include "gdal_crs.hpp"
 #include "iaco3d/iaco3d.hpp"
 
 namespace {
@@ -401,6 +402,21 @@ TEST(GdalCrs, RasterOptionsAreValidatedFromTheirTable) {
   EXPECT_EQ(fields, 2);
 }
 
+// A CF grid mapping's stated EPSG code is taken only where GDAL matches the definition to it.
+TEST(GdalCrs, AStatedEpsgCodeIsTakenOnlyWhereItMatchesTheDefinition) {
+  OGRSpatialReference cf;  // what GDAL makes of a CF latitude_longitude mapping on WGS 84's axes
+  ASSERT_EQ(cf.importFromWkt("GEOGCS[\"unknown\",DATUM[\"unnamed\",SPHEROID[\"Spheroid\","
+                             "6378137,298.257223563]],PRIMEM[\"Greenwich\",0],UNIT[\"degree\","
+                             "0.0174532925199433]]"),
+            OGRERR_NONE);
+  EXPECT_EQ(iaco3d::detail::crsLabel(cf), "unknown");
+  EXPECT_EQ(iaco3d::detail::statedEpsgMatching(cf, "EPSG:4326").value_or(""), "EPSG:4326");
+  EXPECT_EQ(iaco3d::detail::statedEpsgMatching(cf, "4326").value_or(""), "EPSG:4326");
+  // a projected code, a datum on another ellipsoid (NAD27: Clarke 1866), no code at all
+  for (const char* wrong : {"EPSG:32610", "EPSG:4267", "EPSG:", "WGS84", ""})
+    EXPECT_FALSE(iaco3d::detail::statedEpsgMatching(cf, wrong)) << wrong;
+}
+
 // Issue 23's "Why": a geographic NetCDF (GEBCO's layout: CF lat/lon axes in degrees, elevation
 // in metres; the fixture is written by ncgen, test/data/bathymetry/make_bathymetry_fixtures.py)
 // is reprojected to UTM, and a request between two points in open water delivers a path that
@@ -410,7 +426,9 @@ TEST(GdalCrs, AGeographicNetCdfPlansFromTheRequestedPointToTheRequestedPoint) {
   const iaco3d::BathymetryGrid g = iaco3d::readBathymetry(std::string(IACO3D_SOURCE_DIR) +
                                                           "/test/data/bathymetry/lonlat_shelf.nc");
   EXPECT_EQ(g.crs, "EPSG:32610");
-  EXPECT_FALSE(g.crs_source.empty()) << "reprojected (a CF grid mapping names no EPSG code)";
+  // reprojected from the CRS its CF grid mapping states (GDAL alone names it "unknown": its
+  // ellipsoid is WGS 84's, its datum unnamed; the mapping's epsg_code says which)
+  EXPECT_EQ(g.crs_source, "EPSG:4326");
   EXPECT_GT(g.cell, 1000);
   EXPECT_LT(g.cell, 2000);
   iaco3d::BathymetryOptions bo;
