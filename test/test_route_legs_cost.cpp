@@ -52,36 +52,41 @@ std::shared_ptr<const GridCurrents> ebb(bool tidal = false) {
       regularAxis(g.origin.y() - 2000, hi.y() + 2000, 1000), time, CurrentsOutside::kError));
 }
 
-VehicleOptions vehicle(double depart_s = 0) {
+VehicleOptions vehicle(double depart_s = 0, Objective objective = Objective::kAuto) {
   VehicleOptions v;
   v.speed_mps = 1.5;
   v.depart_s = depart_s;
+  v.objective = objective;
   return v;
 }
 
-/// The least time from the leg graph's start to its goal by Dijkstra (a heap, no plane order),
-/// every edge priced in the WORLD frame (its ends taken back through the leg's frame, the world
-/// field's own TravelCost: no FramedCurrents), leaving at depart_s (labels: arrival times).
+/// The least time (energy) from the leg graph's start to its goal by Dijkstra (a heap, no plane
+/// order), every edge priced in the WORLD frame (its ends taken back through the leg's frame, the
+/// world field's own TravelCost: no FramedCurrents), leaving at depart_s (time labels: arrival
+/// times; energy labels: joules spent, a steady field).
 double bruteForceLeg(const SearchGraph& g, const LegFrame& frame,
                      const TravelCost<GridCurrents>& world, double depart_s) {
   std::vector<double> label(std::size_t(g.nodeCount()), kInf);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  label[std::size_t(g.startId())] = depart_s;
-  open.push({depart_s, g.startId()});
+  const bool energy = world.objective() == Objective::kEnergy;
+  const double start = energy ? 0 : depart_s;
+  label[std::size_t(g.startId())] = start;
+  open.push({start, g.startId()});
   const auto& moves = g.moves();
   while (!open.empty()) {
     const auto [t, a] = open.top();
     open.pop();
     if (t > label[std::size_t(a)]) continue;
-    if (a == g.goalId()) return t - depart_s;
+    if (a == g.goalId()) return t - start;
     for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
       const int b = g.target(a, moves[*e]);
-      const SegmentCost c =
-          world.segment(frame.toWorld(g.position(a)), frame.toWorld(g.position(b)), t);
-      if (!c.feasible() || !(t + c.time_s < label[std::size_t(b)])) continue;
-      label[std::size_t(b)] = t + c.time_s;
-      open.push({t + c.time_s, b});
+      const SegmentCost c = world.segment(frame.toWorld(g.position(a)),
+                                          frame.toWorld(g.position(b)), energy ? depart_s : t);
+      const double next = t + world.value(c);
+      if (!c.feasible() || !(next < label[std::size_t(b)])) continue;
+      label[std::size_t(b)] = next;
+      open.push({next, b});
     }
   }
   return kInf;
@@ -107,9 +112,11 @@ std::vector<Vec3> lengthLegs(const RoutePlan<BathymetryMap>& plan) {
 
 /// Each plane leg's optimum on the objective against planOptimalTravel on its graph alone and
 /// the world-priced brute force; the chain's time the legs' sum; no slower than the length legs.
-void expectLegsExact(const std::shared_ptr<const GridCurrents>& field, const char* what) {
+void expectLegsExact(const std::shared_ptr<const GridCurrents>& field, const char* what,
+                     Objective objective = Objective::kTime) {
   const Coast& c = coast();
-  const TravelCost<GridCurrents> world(*field, vehicle());
+  const bool energy = objective == Objective::kEnergy;
+  const TravelCost<GridCurrents> world(*field, vehicle(0, objective));
   PlannerOptions opts;
   opts.algorithm = Algorithm::kOptimal;
   const RoutePlan<BathymetryMap> plan(c.map, c.lattice, c.start, c.goal, opts, {}, &world);
@@ -127,10 +134,10 @@ void expectLegsExact(const std::shared_ptr<const GridCurrents>& field, const cha
     if (!g) continue;
     ++lattices;
     const FramedCurrents<GridCurrents> framed(*field, *plan.legFrame(l));
-    const TravelCost<FramedCurrents<GridCurrents>> local(framed, vehicle(leg.depart_s));
+    const TravelCost<FramedCurrents<GridCurrents>> local(framed, vehicle(leg.depart_s, objective));
     const LabelPlanResult alone = planOptimalTravel(*g, local);  // prices its own edges
     ASSERT_TRUE(alone.plan) << alone.plan.message;
-    const double aloneT = alone.label - leg.depart_s;
+    const double aloneT = alone.label - (energy ? 0 : leg.depart_s);
     EXPECT_NEAR(leg.optimum_value, aloneT, 1e-9 * aloneT) << what << " leg " << l;
     const double brute = bruteForceLeg(*g, *plan.legFrame(l), world, leg.depart_s);
     EXPECT_NEAR(leg.optimum_value, brute, 1e-6 * brute) << what << " leg " << l;
@@ -138,11 +145,12 @@ void expectLegsExact(const std::shared_ptr<const GridCurrents>& field, const cha
     const PlanResult shortest = planOptimal(*g);
     std::vector<Vec3> sw;
     for (const Vec3& p : shortest.positions) sw.push_back(plan.legFrame(l)->toWorld(p));
-    const double lengthT = travelAlong(world, sw, leg.depart_s).time_s;
+    const PathTravel along = travelAlong(world, sw, leg.depart_s);
+    const double lengthT = energy ? along.energy_j : along.time_s;
     EXPECT_LE(leg.optimum_value, lengthT * (1 + 1e-9)) << what << " leg " << l;
     std::printf(
-        "%s leg %zu (%d x %d x %d): optimum %.1f s (brute force %.1f s), length optimum "
-        "%.1f s, departs %.1f s\n",
+        "%s leg %zu (%d x %d x %d): optimum %.1f (brute force %.1f), length optimum "
+        "%.1f (s or J), departs %.1f s\n",
         what, l, leg.shape[0], leg.shape[1], leg.shape[2], leg.optimum_value, brute, lengthT,
         leg.depart_s);
   }
@@ -151,16 +159,21 @@ void expectLegsExact(const std::shared_ptr<const GridCurrents>& field, const cha
   // the chained optimum: its travel time is the legs' sum (each leg leaves when the last arrives)
   const RouteResult dp = plan.run(opts);
   ASSERT_EQ(dp.status, Status::kSuccess) << dp.message;
-  const double chained = motionAlong(world, dp.positions).travel_time_s;
+  const double chained = motionAlong(world, dp.positions).value;
   EXPECT_NEAR(chained, plan.optimumValue(), 1e-6 * chained) << what;
-  const double byLength = motionAlong(world, lengthLegs(plan)).travel_time_s;
+  const double byLength = motionAlong(world, lengthLegs(plan)).value;
   EXPECT_LE(chained, byLength * (1 + 1e-9)) << what;
-  std::printf("%s: %zu legs, chained optimum %.1f s, the legs' length optima %.1f s (%.2f %%)\n",
-              what, legs.size(), chained, byLength, 100 * (byLength - chained) / byLength);
+  std::printf(
+      "%s: %zu legs, chained optimum %.1f, the legs' length optima %.1f (s or J: %.2f %%)\n", what,
+      legs.size(), chained, byLength, 100 * (byLength - chained) / byLength);
 }
 
 TEST(RouteLegsOnCost, EachLegsOptimumIsItsGraphsTimeOptimumInASteadyCurrent) {
   expectLegsExact(ebb(), "steady ebb");
+}
+
+TEST(RouteLegsOnCost, EachLegsOptimumIsItsGraphsEnergyOptimum) {
+  expectLegsExact(ebb(), "steady ebb, energy", Objective::kEnergy);
 }
 
 TEST(RouteLegsOnCost, LegsLeaveWhenTheLastArrivesInATidalCurrent) {
