@@ -7,6 +7,7 @@
 // outcome is the same for 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -268,6 +269,45 @@ TEST(RouteLegsOnCost, TheSameOutcomeOnOneAndTwoThreads) {
     }
     EXPECT_EQ(two.route->optimum_value, one.route->optimum_value);
   }
+}
+
+// A stop in any step of the plan on the objective (the route's search, the legs' layout, the
+// legs' pricing and optima): the plan says it was cancelled, and a route found before still
+// chains its legs into a valid path (a leg not planned on the objective yet: its length optimum).
+TEST(RouteLegsOnCost, AStopInAnyStepLeavesAValidChainOrNoPath) {
+  const Coast& c = coast();
+  const auto field = ebb();
+  const TravelCost<GridCurrents> world(*field, vehicle());
+  PlannerOptions opts;
+  opts.algorithm = Algorithm::kOptimal;
+  std::atomic<long> calls{0};
+  const RoutePlan<BathymetryMap> whole(c.map, c.lattice, c.start, c.goal, opts,
+                                       Termination([&] { return ++calls < 0; }, kInf), &world);
+  ASSERT_EQ(whole.status(), Status::kSuccess);
+  const long total = calls.load();
+  ASSERT_GT(total, 16);
+  int cancelledLegs = 0;
+  std::vector<long> stops;  // through the whole plan, and densely in its last steps (the legs')
+  for (long k = 1; k <= 8; ++k) stops.push_back(total * k / 9);
+  for (long m : {400, 200, 100, 50, 20, 10, 5, 2, 1})
+    if (m < total) stops.push_back(total - m);
+  for (long after : stops) {
+    std::atomic<long> n{0};
+    const RoutePlan<BathymetryMap> plan(c.map, c.lattice, c.start, c.goal, opts,
+                                        Termination([&] { return ++n > after; }, kInf), &world);
+    ASSERT_EQ(plan.status(), Status::kCancelled) << "after " << after << " of " << total;
+    if (!plan.reachable()) continue;
+    EXPECT_NE(plan.message().find("cancelled while"), std::string::npos) << plan.message();
+    const RouteResult r = plan.run(opts);
+    ASSERT_FALSE(r.positions.empty());
+    EXPECT_EQ(r.positions.front(), c.lattice.position(c.start));
+    EXPECT_EQ(r.positions.back(), c.lattice.position(c.goal));
+    for (std::size_t i = 1; i < r.positions.size(); ++i)
+      ASSERT_TRUE(c.map.isSegmentFree(r.positions[i - 1], r.positions[i])) << i;
+    EXPECT_FALSE(std::isnan(plan.optimumValue()));
+    if (plan.message().find("on the objective") != std::string::npos) ++cancelledLegs;
+  }
+  EXPECT_GT(cancelledLegs, 0) << "some stop fell in the legs' planning on the objective";
 }
 
 TEST(RouteLegsOnCost, WithoutAFieldTheLegsPlanByLength) {

@@ -350,6 +350,8 @@ class RoutePlan {
             pts = std::move(p);
           }
         }
+        if (!s.costOptimal)  // stopped inside the leg's pricing or optimum: say so
+          stopped(stop, "the route's legs were planned on the objective");
       } else if (!s.plan) {
         leg.optimum_value = travel_->value(travel_->segment(leg.from, leg.to, t));
       }
