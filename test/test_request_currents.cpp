@@ -286,7 +286,7 @@ TEST(RequestCurrents, SeededColoniesPlanOnTheTimeNearTheExactOptimum) {
       optimum, shortest, lattice, lengthLattice, delivered);
   EXPECT_LT(optimum, 0.97 * shortest);
   // planned on the time the colonies' lattice paths come within 10 % of the exact time optimum
-  // (measured: +7.3 %, D on the time); planned by length they stay near the shortest path's time
+  // (measured: +5.9 %, D the edges' time bounds); planned by length they stay near the shortest path's time
   EXPECT_LT(lattice, optimum * 1.10) << "the colonies' lattice paths, planned on the time";
   EXPECT_LT(lattice, 0.9 * lengthLattice);
   EXPECT_LE(delivered, lattice);
@@ -328,8 +328,8 @@ TEST(RequestCurrents, TheColoniesDOnTheTimeDeliversFasterPathsThanTheLengthsD) {
       "colonies' D on the time: lattice paths %.1f s, delivered %.1f s; on the length: %.1f s, "
       "%.1f s (means of 8 seeds)\n",
       latticeTime, deliveredTime, latticeLength, deliveredLength);
-  // measured: delivered 1.0 % faster (and over seeds 101, 202, 303: 0.4–1.3 %); the lattice
-  // paths alone within 1.5 % of each other either way
+  // measured: delivered 0.75 % faster (D the edges' time bounds, priceGraph); the lattice paths
+  // alone within 0.5 % of each other either way
   EXPECT_LT(deliveredTime, deliveredLength);
   EXPECT_LT(std::abs(latticeTime - latticeLength), 0.03 * latticeLength);
 }

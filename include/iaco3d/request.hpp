@@ -378,7 +378,16 @@ class LatticeRuns {
   /// backward sweep runs beside the optimum's forward one on a second thread (issue 22); the
   /// labels stay for corridors() (24 bytes per live node, until releaseLabels()).
   PlanResult optimum(const Termination& until, int threads) {
-    if (cost_.onObjective()) return planCostOptimum(graph_, cost_, until, *currents_);  // issue 21
+    if (cost_.onObjective()) {  // issue 21
+      PlanResult r = planCostOptimum(graph_, cost_, until, *currents_);
+      // the colonies stop at it where it is exact: steady fields, and arrival times (FIFO)
+      const TravelCost<GridCurrents>& t = cost_.travel();
+      if (r && currents_->optimum.feasible &&
+          (t.field().steady() || t.objective() == Objective::kTime))
+        objectiveOptimum_ =
+            currents_->optimum.value * stillWaterMetresPerUnit(t.options(), t.objective());
+      return r;
+    }
     const auto t0 = Termination::Clock::now();
     PlanResult r;
     r.graph_time_s = graph_.buildTime();
@@ -408,9 +417,12 @@ class LatticeRuns {
   /// 5, ColonyOptions::stop_at_optimum).
   PlanResult run(const PlannerOptions& one, const Termination& until,
                  const IterationCallback& onIteration) const {
-    if (cost_.onObjective())  // issue 21: the ants' fitness and deposits on the objective
-      return plan(graph_, onObjective(one), until, onIteration,
-                  travelFitness(graph_, cost_.travel()));
+    if (cost_.onObjective()) {  // issue 21: the ants' fitness and deposits on the objective
+      PlannerOptions known = onObjective(one);
+      known.colony.known_optimum_m = objectiveOptimum_;  // in the fitness's still-water metres
+      known.colony.known_optimum_is_fitness = true;
+      return plan(graph_, known, until, onIteration, travelFitness(graph_, cost_.travel()));
+    }
     PlannerOptions known = one;
     known.colony.known_optimum_m = optimumLength_;
     return plan(graph_, known, until, onIteration,
@@ -424,7 +436,8 @@ class LatticeRuns {
   const RequestCost& cost_;
   CurrentsOutcome* currents_;
   std::optional<ViaLabels> labels_;
-  double optimumLength_ = 0;  // 0: unknown (the colonies run every iteration)
+  double optimumLength_ = 0;     // 0: unknown (the colonies run every iteration)
+  double objectiveOptimum_ = 0;  // issue 21: the same on the objective, as travelFitness scores
 };
 
 /// Stages 3–4 along the global route (issue 9), laid out once (RoutePlan): the exact optimum

@@ -244,6 +244,10 @@ struct ColonyOptions {
   /// the dynamic programme it runs before the colonies; 0 (the default): unknown, no stop. A fact
   /// of the request, not an option of the table.
   double known_optimum_m = 0;
+  /// Issue 21: known_optimum_m is on the fitness's own measure, which scores the lattice path
+  /// itself (travelFitness: its time or energy through a current, in still-water metres): the
+  /// stop at the optimum applies with fitness = refined too. Set by planRequest, not a table field.
+  bool known_optimum_is_fitness = false;
 
   /// Throws InvalidInput when known_optimum_m is not a finite length >= 0 (it is no table field).
   void validateKnownOptimum() const {

@@ -703,8 +703,8 @@ class Colony {
   /// on from such a tie to another one a few ulps shorter, the stopped run keeps the tie it
   /// found first: a path of the same length, another order of moves.
   bool atKnownOptimum(const Run& s) const {
-    return o_.stop_at_optimum && o_.fitness == Fitness::kLattice && o_.known_optimum_m > 0 &&
-           s.best.length <= o_.known_optimum_m * (1 + kOptimumTolerance);
+    return o_.stop_at_optimum && (o_.fitness == Fitness::kLattice || o_.known_optimum_is_fitness) &&
+           o_.known_optimum_m > 0 && s.best.length <= o_.known_optimum_m * (1 + kOptimumTolerance);
   }
 
   /// The iteration counted, the best length so far in the history, whether it is the known

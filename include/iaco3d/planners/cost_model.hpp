@@ -226,10 +226,14 @@ inline LargeVector<double> edgeLogHeuristic(const SearchGraph& g, const LargeVec
   return out;
 }
 
-/// Issue 21: prices every edge of g on the request's objective once (priceEdges) — through a
-/// steady field the exact optimum's edge costs (g.edgeCosts()), and when colonies run their D
-/// (g.edgeLogHeuristic(); a time-varying field frozen at depart_s: a heuristic, the fitness
-/// stays the true travel time). Nothing without a field or for the length objective.
+/// Issue 21: the edges' values the stages read. On the time objective the exact optimum prices
+/// only the edges that can matter itself (planOptimalTimeLazy), and the colonies' D is each
+/// edge's time bound (edgeTimeBounds: a lower bound at any departure, within a few per cent of
+/// the time where the field is smooth on the scale of a cell; a heuristic, the fitness stays the
+/// true travel time). On energy every edge is priced once (priceEdges): through a steady field
+/// the exact optimum's edge costs (g.edgeCosts()), and when colonies run their D
+/// (g.edgeLogHeuristic(); a time-varying field frozen at depart_s, on the time). Nothing without
+/// a field or for the length objective.
 inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
                        const Termination& until) {
   if (!cost.onObjective()) return;
@@ -237,6 +241,13 @@ inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
   const bool steady = travel.field().steady();
   // the exact optimum on the time prices only the edges that can matter (planOptimalTimeLazy)
   if (!colonies && (!steady || travel.objective() == Objective::kTime)) return;
+  if (travel.objective() == Objective::kTime) {  // D: a lower bound of each edge's time
+    LargeVector<double> bound = edgeTimeBounds(g, travel, until);
+    if (!bound.empty())
+      g.setEdgeLogHeuristic(
+          edgeLogHeuristic(g, bound, stillWaterMetresPerUnit(travel.options(), Objective::kTime)));
+    return;
+  }
   LargeVector<double> price = priceEdges(g, travel, until);
   if (price.empty()) return;  // stopped: the stages stop too
   const Objective unit = steady ? travel.objective() : Objective::kTime;

@@ -89,6 +89,33 @@ class EdgeBounds {
 
 }  // namespace detail
 
+/// A lower bound of every edge's time (by edgeIndex; inf where the bound shows it cannot be held),
+/// at any departure: the colonies' heuristic D on the time (cost_model.hpp priceGraph), where the
+/// exact time of every edge is not needed. Plane by plane on the graph's threads (the same for
+/// any thread count), polling `stop` before each plane; empty when it fired.
+template <class Field>
+LargeVector<double> edgeTimeBounds(const SearchGraph& g, const TravelCost<Field>& cost,
+                                   const Termination& stop = {}) {
+  const detail::EdgeBounds<Field> bounds(g, cost);
+  LargeVector<double> out(std::size_t(g.edgeCount()), std::numeric_limits<double>::infinity());
+  const int plane = g.nu() * g.nv();
+  std::atomic<bool> stopped{false};
+  parallelFor(
+      std::size_t(g.planes()), g.options().threads,
+      [&](std::size_t p) {
+        if (stopped.load(std::memory_order_relaxed) || (stop() && (stopped = true))) return;
+        for (int a = int(p) * plane; a < int(p + 1) * plane; ++a) {
+          if (g.liveIndex(a) < 0) continue;
+          const auto cells = bounds.cellsFrom(g.position(a));
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
+            out[g.edgeIndex(e)] = bounds.of(*e, cells);
+        }
+      },
+      4);
+  if (stopped) out.clear();
+  return out;
+}
+
 /// planOptimalLabels for arrival-time labels that `relax(a, b, t)` propagates (t + the edge's
 /// time from a to b leaving at t, waits included; inf where it cannot be held), from
 /// `start_label`, relaxing only the edges that can matter (see the top of this file): the same
