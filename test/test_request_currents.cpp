@@ -286,7 +286,8 @@ TEST(RequestCurrents, SeededColoniesPlanOnTheTimeNearTheExactOptimum) {
       optimum, shortest, lattice, lengthLattice, delivered);
   EXPECT_LT(optimum, 0.97 * shortest);
   // planned on the time the colonies' lattice paths come within 10 % of the exact time optimum
-  // (measured: +5.9 %, D the edges' time bounds); planned by length they stay near the shortest path's time
+  // (measured: +5.9 %, D the edges' time bounds); planned by length they stay near the shortest
+  // path's time
   EXPECT_LT(lattice, optimum * 1.10) << "the colonies' lattice paths, planned on the time";
   EXPECT_LT(lattice, 0.9 * lengthLattice);
   EXPECT_LE(delivered, lattice);
@@ -332,6 +333,31 @@ TEST(RequestCurrents, TheColoniesDOnTheTimeDeliversFasterPathsThanTheLengthsD) {
   // alone within 0.5 % of each other either way
   EXPECT_LT(deliveredTime, deliveredLength);
   EXPECT_LT(std::abs(latticeTime - latticeLength), 0.03 * latticeLength);
+}
+
+TEST(RequestCurrents, TheColoniesStopAtTheExactTimeOptimumWithTheFullRunsPaths) {
+  // a uniform current across the shelf crossing: the colonies reach the exact time optimum
+  const auto& p = shelf();
+  PlanRequest req = crossing(4);
+  req.currents = shelfField([](double, double, double) { return Vec3(0.3, -0.4, 0); });
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kIaco;
+  const PlanOutcome stopped = planRequest(p.map, p.lattice, req, o);
+  o.planner.colony.stop_at_optimum = false;
+  const PlanOutcome full = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(stopped.status, RequestStatus::kSuccess) << stopped.message;
+  ASSERT_EQ(full.status, RequestStatus::kSuccess) << full.message;
+  int early = 0;
+  for (std::size_t r = 0; r < 4; ++r) {
+    EXPECT_EQ(stopped.runs[r].raw.positions, full.runs[r].raw.positions) << "run " << r;
+    EXPECT_FALSE(full.runs[r].raw.stopped_at_optimum);
+    if (stopped.runs[r].raw.stopped_at_optimum) {
+      ++early;
+      EXPECT_LT(stopped.runs[r].raw.iterations, full.runs[r].raw.iterations);
+      EXPECT_NEAR(stopped.runs[r].motion->travel_time_s, full.runs[r].motion->travel_time_s, 1e-6);
+    }
+  }
+  EXPECT_GE(early, 1) << "a colony that reaches the time optimum stops there";
 }
 
 TEST(RequestCurrents, TheTimeLimitBoundsARequestThroughACurrent) {
