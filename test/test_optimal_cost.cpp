@@ -6,6 +6,7 @@
 // waiting for slack water, as early as a brute force over every path and departure arrives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -317,11 +318,182 @@ TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
   EXPECT_EQ(r.plan.status, Status::kNoPath);
   EXPECT_NE(r.plan.message.find("current"), std::string::npos) << r.plan.message;
   EXPECT_GT(r.infeasible_edges, 0);
-  // energy in a time-varying field is refused, not approximated silently
-  VehicleOptions e;
+  // energy in a time-varying field: (time, energy) labels, no path naming the current too
+  VehicleOptions e = o;
   e.objective = Objective::kEnergy;
-  const TidalCurrent tide;
-  EXPECT_THROW(planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, e)), InvalidInput);
+  TidalCurrent tide;
+  tide.axis = Vec3::UnitY();
+  tide.mean_mps = 2.0;
+  tide.amplitude_mps = 0.1;
+  const LabelPlanResult te = planOptimalTravel(p.graph, TravelCost<TidalCurrent>(tide, e));
+  EXPECT_EQ(te.plan.status, Status::kNoPath);
+  EXPECT_NE(te.plan.message.find("current"), std::string::npos) << te.plan.message;
+}
+
+/// The least energy over every start-goal path of g flown at its times (depth first): each
+/// segment as TravelCost::segment prices it, from the time the vehicle reaches its start.
+template <class Field>
+double bruteEnergy(const SearchGraph& g, const TravelCost<Field>& cost, long long& paths) {
+  double best = std::numeric_limits<double>::infinity();
+  std::function<void(int, double, double)> walk = [&](int a, double t, double e) {
+    if (a == g.goalId()) {
+      ++paths;
+      best = std::min(best, e);
+      return;
+    }
+    for (const MoveIndex* m = g.successorsBegin(a); m != g.successorsEnd(a); ++m) {
+      const int b = g.target(a, g.moves()[*m]);
+      const SegmentCost c = cost.segment(g.position(a), g.position(b), t);
+      if (c.feasible()) walk(b, t + c.time_s, e + c.energy_j);
+    }
+  };
+  walk(g.startId(), cost.options().depart_s, 0);
+  return best;
+}
+
+/// A head current that grows in time and is sheared across the track: c = −x̂ · (0.2 + 0.5 y / 800)
+/// · min(t / 4000, 1) m/s. Leaving later never arrives earlier nor costs less energy on any edge
+/// (every edge has a +x component): the case where (time, energy) dominance is exact.
+struct GrowingHeadCurrent {
+  Vec3 velocity(const Vec3& p, double t) const {
+    const double ramp = std::clamp(t / 4000, 0.0, 1.0);
+    return Vec3(-(0.2 + 0.5 * std::clamp(p.y() / 800, 0.0, 1.0)) * ramp, 0, 0);
+  }
+  bool steady() const { return false; }
+  CurrentBounds bounds() const { return {}; }
+  double maxSpeed() const { return 0.7; }
+  double cellSize() const { return std::numeric_limits<double>::infinity(); }
+};
+
+/// The energy optimum's checks on one problem against brute force: a path the motion flies to
+/// the label's energy bit for bit, never below the brute force; the relative gap returned.
+template <class Field>
+double energyGap(const SearchGraph& g, const TravelCost<Field>& cost, double brute) {
+  const LabelPlanResult dp = planOptimalTravel(g, cost);
+  EXPECT_EQ(dp.plan.status, Status::kSuccess);
+  if (dp.plan.status != Status::kSuccess) return INFINITY;
+  const PathTravel flown = travelAlong(cost, dp.plan.positions, cost.options().depart_s);
+  EXPECT_EQ(flown.energy_j, dp.label);
+  EXPECT_EQ(dp.labels.size(), dp.plan.positions.size());
+  EXPECT_GE(dp.label, brute);
+  return (dp.label - brute) / brute;
+}
+
+TEST(OptimalCost, EnergyInAGrowingHeadCurrentEqualsBruteForce) {
+  // dominance is safe here (GrowingHeadCurrent): the front's least energy is the optimum
+  const GrowingHeadCurrent head;
+  VehicleOptions o;
+  o.objective = Objective::kEnergy;
+  o.speed_mps = 1.2;
+  o.speed_min_mps = 0.4;
+  o.time_tolerance = 1e-6;
+  o.energy_labels = 1024;  // the cap never bites on this lattice
+  Problem p(Index3(6, 5, 1), Vec3(250, 200, 10), Index3(0, 3, 0), Index3(5, 3, 0), 1);
+  int detours = 0;
+  for (double depart : {0.0, 1500.0, 3000.0}) {
+    o.depart_s = depart;
+    const TravelCost<GrowingHeadCurrent> cost(head, o);
+    long long paths = 0;
+    EXPECT_EQ(energyGap(p.graph, cost, bruteEnergy(p.graph, cost, paths)), 0.0) << depart;
+    EXPECT_GT(paths, 40);
+    // the optimum leaves the straight line for the weaker current at low y
+    detours += planOptimalTravel(p.graph, cost).plan.length_m > 1250 + 1e-9;
+  }
+  EXPECT_GE(detours, 1);
+}
+
+TEST(OptimalCost, EnergyInTheUnsteadyGyreAndATideIsWithinItsMeasuredGapOfBruteForce) {
+  // dominance is not safe in a turning current (arriving later, dearer, can meet a kinder tide):
+  // a heuristic. The gap to brute force over every path, six departures over a period each:
+  // 0.2 % (gyre) and 0.25 % (tide) with 2 .. 1024 labels, 0.3 % and 1.0 % with one label
+  DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.4, true);
+  gyre.omega_rad_s = 2 * M_PI / 900;
+  gyre.epsilon = 0.4;
+  TidalCurrent tide;  // across the track, turning twice over the trip
+  tide.axis = Vec3(1, 1, 0);
+  tide.amplitude_mps = 0.7;
+  tide.period_s = 900;
+  VehicleOptions o;
+  o.objective = Objective::kEnergy;
+  o.speed_mps = 1.0;
+  o.speed_min_mps = 0.3;
+  o.time_tolerance = 1e-6;
+  o.max_wait_s = 1500;
+  o.wait_step_s = 100;
+  Problem p(Index3(8, 5, 1), Vec3(200, 200, 10), Index3(0, 1, 0), Index3(7, 3, 0), 1);
+  // the brute force once per field and departure (the labels' cap does not change it)
+  const std::vector<double> departs{0.0, 0.13 * 900, 0.3 * 900, 0.52 * 900, 0.71 * 900, 0.9 * 900};
+  std::vector<double> bruteGyre, bruteTide;
+  for (double d : departs) {
+    long long paths = 0;
+    o.depart_s = d;
+    bruteGyre.push_back(bruteEnergy(p.graph, TravelCost<DoubleGyre>(gyre, o), paths));
+    bruteTide.push_back(bruteEnergy(p.graph, TravelCost<TidalCurrent>(tide, o), paths));
+    EXPECT_GT(paths, 400);  // in both fields
+  }
+  double oneLabel = 0, many = 0;
+  for (int k : {1, 16, 1024}) {
+    o.energy_labels = k;
+    double worstGyre = 0, worstTide = 0;
+    for (std::size_t n = 0; n < departs.size(); ++n) {
+      o.depart_s = departs[n];
+      worstGyre =
+          std::max(worstGyre, energyGap(p.graph, TravelCost<DoubleGyre>(gyre, o), bruteGyre[n]));
+      worstTide =
+          std::max(worstTide, energyGap(p.graph, TravelCost<TidalCurrent>(tide, o), bruteTide[n]));
+    }
+    std::printf("energy_labels %d: worst gap to brute force %.3g (gyre), %.3g (tide)\n", k,
+                worstGyre, worstTide);
+    EXPECT_LE(worstGyre, 5e-3);
+    EXPECT_LE(worstTide, k > 1 ? 5e-3 : 2e-2);
+    (k == 1 ? oneLabel : many) = std::max({many, worstGyre, worstTide});
+  }
+  EXPECT_GT(oneLabel, many);  // the fronts pay: one label per node is the worse heuristic
+}
+
+TEST(OptimalCost, EnergyLabelsInAnUnsteadyFieldAreTheSameForAnyThreadCount) {
+  const DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.5, true);
+  VehicleOptions o;
+  o.objective = Objective::kEnergy;
+  o.speed_mps = 1.0;
+  o.energy_labels = 4;  // the cap bites
+  o.depart_s = 700;
+  const TravelCost<DoubleGyre> cost(gyre, o);
+  LabelPlanResult one;
+  for (int threads : {1, 2}) {
+    Problem p(Index3(14, 9, 1), Vec3(100, 100, 10), Index3(0, 2, 0), Index3(13, 6, 0), 2, 0, 0,
+              threads);
+    const LabelPlanResult r = planOptimalTravel(p.graph, cost);
+    ASSERT_EQ(r.plan.status, Status::kSuccess);
+    if (threads == 1) {
+      one = r;
+      continue;
+    }
+    EXPECT_EQ(r.plan.positions, one.plan.positions);
+    EXPECT_EQ(r.label, one.label);
+    EXPECT_EQ(r.labels, one.labels);
+  }
+}
+
+TEST(OptimalCost, ParetoFrontsKeepTheNonDominatedAndTheCapKeepsBothEnds) {
+  std::vector<EnergyLabel> f;
+  for (const auto& [t, e] : std::vector<std::pair<double, double>>{
+           {5, 5}, {3, 7}, {4, 6}, {6, 6}, {3, 8}, {7, 1}, {4, 6}, {2, 9}, {1, 10}, {8, 0.5}})
+    detail::insertPareto(f, EnergyLabel{t, e, int(f.size()), 0});
+  std::vector<std::pair<double, double>> kept;
+  for (const EnergyLabel& l : f) kept.emplace_back(l.t, l.e);
+  const std::vector<std::pair<double, double>> want{{1, 10}, {2, 9}, {3, 7},  {4, 6},
+                                                    {5, 5},  {7, 1}, {8, 0.5}};
+  EXPECT_EQ(kept, want);
+  EXPECT_EQ(f[3].prev, 2);  // of two equal labels the first inserted stays
+  detail::capPareto(f, 3);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f.front().t, 1);
+  EXPECT_EQ(f[1].t, 4);
+  EXPECT_EQ(f.back().e, 0.5);
+  detail::capPareto(f, 1);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].e, 0.5);
 }
 
 TEST(OptimalCost, DepartureSweepFollowsTheTide) {

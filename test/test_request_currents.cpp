@@ -206,9 +206,25 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   const PlanOutcome ebb = planRequest(p.map, p.lattice, req, o);
   ASSERT_TRUE(ebb.runs[0].motion && ebb.runs[0].motion->feasible);
   EXPECT_GT(ebb.runs[0].motion->travel_time_s, m.travel_time_s);
-  // energy labels need a steady field
+  // the energy objective plans on (time, energy) labels: below the time optimum's energy, every
+  // segment flown at its times (the delivered motion is the path flown from the departure)
+  o.vehicle.depart_s = 0;
   o.vehicle.objective = Objective::kEnergy;
-  EXPECT_THROW(planRequest(p.map, p.lattice, req, o), InvalidInput);
+  o.vehicle.time_tolerance = 1e-5;
+  const PlanOutcome e = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(e.status, RequestStatus::kSuccess) << e.message;
+  const PathMotion& em = *e.runs[0].motion;
+  ASSERT_TRUE(em.feasible);
+  EXPECT_EQ(em.objective, Objective::kEnergy);
+  ASSERT_TRUE(e.deliveredPath(e.runs[0]));
+  EXPECT_EQ(em.energy_j, through(tide, o.vehicle, *e.deliveredPath(e.runs[0])).energy_j);
+  EXPECT_LE(em.energy_j, through(tide, o.vehicle, latticePath(e, e.runs[0])).energy_j);
+  EXPECT_LT(em.energy_j, m.energy_j);  // m: the time objective's delivered path at cruise speed
+  EXPECT_LE(e.currents->optimum.energy_j, e.currents->shortest.energy_j);
+  // the 26-connected route on energy needs a steady field: skipped, the reason said
+  EXPECT_NE(e.currents->route_message.find("steady"), std::string::npos)
+      << e.currents->route_message;
+  EXPECT_EQ(e.currents->planned_on, "lattice");
 }
 
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {

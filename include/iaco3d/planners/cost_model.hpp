@@ -147,15 +147,12 @@ class RequestCost {
  public:
   RequestCost() = default;
   /// The field (may be null: still water) and the vehicle; throws InvalidInput for bad vehicle
-  /// options or the energy objective in a time-varying field (its labels would need the time too).
+  /// options. The energy objective in a time-varying field plans on (time, energy) labels
+  /// (planOptimalEnergyLabels).
   RequestCost(std::shared_ptr<const GridCurrents> field, const VehicleOptions& vehicle)
       : field_(std::move(field)) {
     if (!field_) return;
     travel_.emplace(*field_, vehicle);
-    if (travel_->objective() == Objective::kEnergy && !field_->steady())
-      throw InvalidInput(
-          "vehicle.objective = energy needs a steady current field (this one varies in time): "
-          "allowed objective = time or auto");
   }
 
   bool hasField() const { return bool(field_); }

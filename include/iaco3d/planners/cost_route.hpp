@@ -5,7 +5,8 @@
 // vortex).
 //
 //   label: time — the arrival time [s after the field's origin] from depart_s; energy — the
-//          energy [J] spent from the start (steady fields only: RequestCost refuses the rest);
+//          energy [J] spent from the start (steady fields only: a time-varying field is refused
+//          with InvalidInput, which the request reports in currents.route_message);
 //   edge:  the label at b when the straight move a -> b is taken at a's label (CostLabels, the
 //          refinement's labels): the field at the time the vehicle is there; a move the vehicle
 //          cannot hold (or that meets unknown current) is inf, i.e. skipped;
@@ -138,6 +139,12 @@ GlobalRoute findRouteOnCost(const Lattice& lattice, const Map& map, const Index3
                             double maxChecks = std::numeric_limits<double>::infinity()) {
   if (cost.objective() == Objective::kLength)
     return findRoute(lattice, map, start, goal, edgeCheck, stop, maxChecks);
+  if (cost.objective() == Objective::kEnergy && !cost.field().steady())
+    throw InvalidInput(
+        "the 26-connected route on vehicle.objective = energy needs a steady current field: in a "
+        "time-varying one a move's energy depends on when it is flown, which an energy label "
+        "does not say (the plane lattice's (time, energy) labels plan it); allowed objective = "
+        "time, or a steady field");
   const detail::TravelPricing<Field> price(cost, lattice.position(goal), lattice.geometry().size());
   GlobalRoute r = findRouteWith(lattice, map, start, goal, price, edgeCheck, stop, maxChecks);
   if (r.status != Status::kNoPath) return r;

@@ -30,6 +30,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -341,13 +342,162 @@ LargeVector<double> priceSteadyEdges(const SearchGraph& g, const TravelCost<Fiel
 
 }  // namespace detail
 
+/// A label of the energy objective in a time-varying field: the vehicle at a node at time t [s]
+/// having spent e [J], reached from label prev_label of node prev (-1: the start).
+struct EnergyLabel {
+  double t = 0;
+  double e = 0;
+  int prev = -1;
+  int prev_label = -1;
+};
+
+namespace detail {
+
+/// Inserts c into the Pareto front f (sorted by time ascending, so energy strictly descending):
+/// dropped when a label of f is no later and no dearer (a tie: the one in f, inserted earlier,
+/// wins), else the labels c dominates (no earlier and no cheaper) are removed.
+inline void insertPareto(std::vector<EnergyLabel>& f, const EnergyLabel& c) {
+  const auto lo = std::lower_bound(f.begin(), f.end(), c.t,
+                                   [](const EnergyLabel& l, double t) { return l.t < t; });
+  if (lo != f.begin() && std::prev(lo)->e <= c.e) return;  // an earlier label no dearer
+  if (lo != f.end() && lo->t == c.t && lo->e <= c.e) return;
+  auto hi = lo;  // the labels from lo no earlier than c: dominated while no cheaper
+  while (hi != f.end() && hi->e >= c.e) ++hi;
+  f.insert(f.erase(lo, hi), c);
+}
+
+/// The cap of a front (time ascending) at k labels: its earliest and its least-energy label and
+/// k − 2 spread evenly between them by rank (index ⌊j (n − 1) / (k − 1)⌋, j = 0 .. k − 1); k = 1
+/// keeps the least energy alone.
+inline void capPareto(std::vector<EnergyLabel>& f, int k) {
+  const auto n = static_cast<long long>(f.size());
+  if (n <= k) return;
+  if (k == 1) {
+    f = {f.back()};
+    return;
+  }
+  std::vector<EnergyLabel> kept;
+  kept.reserve(std::size_t(k));
+  for (long long j = 0; j < k; ++j) kept.push_back(f[std::size_t(j * (n - 1) / (k - 1))]);
+  f = std::move(kept);
+}
+
+}  // namespace detail
+
+/// The energy objective's optimum on g in a time-varying field (docs/currents.md, "Energy in a
+/// time-varying field"): every node keeps a Pareto front of (arrival time, energy) labels, each
+/// segment flown at the least-energy speed from the time the label arrives
+/// (TravelCost::segment: leastEnergyDeparting, waiting up to max_wait_s where it cannot be held
+/// yet). The plane graph is a DAG: plane by plane in id order, a node's front is complete before
+/// it is expanded, capped then at vehicle.energy_labels labels (capPareto). Each plane's labels
+/// are relaxed on the graph's threads into a buffer and inserted in id order (node, edge, label):
+/// the same path for any thread count. `stop` is polled once per plane. The goal's least energy
+/// is the result (its label; labels: the energy at each node of the path). Exact when no front
+/// is capped and dominance is safe (leaving a node later never costs less energy to the goal on
+/// any continuation); else a heuristic whose gap the tests measure against brute force.
+template <class Field>
+LabelPlanResult planOptimalEnergyLabels(const SearchGraph& g, const TravelCost<Field>& cost,
+                                        const Termination& stop = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LabelPlanResult out;
+  PlanResult& r = out.plan;
+  r.graph_time_s = g.buildTime();
+  if (!detail::graphReady(g, r)) return out;
+  const auto& moves = g.moves();
+  const int K = cost.options().energy_labels;
+  std::vector<std::vector<EnergyLabel>> front(std::size_t(g.liveNodeCount()));
+  front[std::size_t(g.liveIndex(g.startId()))].push_back({cost.options().depart_s, 0, -1, -1});
+  const int plane = g.nu() * g.nv();
+  std::vector<std::size_t> offset(std::size_t(plane) + 1);
+  std::vector<EnergyLabel> buf;
+  long long infeasible = 0;
+  for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
+    if (stop()) {
+      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+      r.message = "the exact optimum was stopped before its sweep reached the goal";
+      return out;
+    }
+    const int first = p * plane;
+    const auto labelsOf = [&](int a) -> std::vector<EnergyLabel>* {
+      return g.liveIndex(a) < 0 ? nullptr : &front[std::size_t(g.liveIndex(a))];
+    };
+    for (int l = 0; l < plane; ++l) {  // the fronts are complete: capped, then slots counted
+      std::vector<EnergyLabel>* f = labelsOf(first + l);
+      if (f) detail::capPareto(*f, K);
+      offset[std::size_t(l) + 1] =
+          offset[std::size_t(l)] +
+          (f ? f->size() * std::size_t(g.successorsEnd(first + l) - g.successorsBegin(first + l))
+             : 0);
+    }
+    buf.assign(offset.back(), EnergyLabel{kInf, kInf, -1, -1});
+    parallelFor(
+        std::size_t(plane), g.options().threads,
+        [&](std::size_t l) {
+          const int a = first + int(l);
+          const std::vector<EnergyLabel>* f = labelsOf(a);
+          if (!f || f->empty()) return;
+          const Vec3 pa = g.position(a);
+          std::size_t slot = offset[l];
+          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+            const Vec3 pb = g.position(g.target(a, moves[*e]));
+            for (std::size_t i = 0; i < f->size(); ++i, ++slot) {
+              const EnergyLabel& from = (*f)[i];
+              const SegmentCost c = cost.segment(pa, pb, from.t);
+              if (c.feasible()) buf[slot] = {from.t + c.time_s, from.e + c.energy_j, a, int(i)};
+            }
+          }
+        },
+        16);
+    for (int l = 0; l < plane; ++l) {  // in id order: node, edge, label
+      const int a = first + l;
+      const std::vector<EnergyLabel>* f = labelsOf(a);
+      if (!f || f->empty()) continue;
+      std::size_t slot = offset[std::size_t(l)];
+      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+        std::vector<EnergyLabel>& to = front[std::size_t(g.liveIndex(g.target(a, moves[*e])))];
+        for (std::size_t i = 0; i < f->size(); ++i, ++slot) {
+          if (!(buf[slot].e < kInf)) {
+            ++infeasible;
+            continue;
+          }
+          detail::insertPareto(to, buf[slot]);
+        }
+      }
+    }
+  }
+  out.infeasible_edges = infeasible;
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::vector<EnergyLabel>& goal = front[std::size_t(g.liveIndex(g.goalId()))];
+  if (goal.empty()) {
+    r.status = Status::kNoPath;
+    r.message =
+        "no lattice path can be held: every path meets a segment the vehicle cannot hold "
+        "against the current (or a current of no information)";
+    return out;
+  }
+  std::vector<int> ids;  // from the goal's least energy (the front's last label) back
+  for (int n = g.goalId(), i = int(goal.size()) - 1; n != -1;) {
+    const EnergyLabel& lab = front[std::size_t(g.liveIndex(n))][std::size_t(i)];
+    ids.push_back(n);
+    out.labels.push_back(lab.e);
+    n = lab.prev, i = lab.prev_label;
+  }
+  std::reverse(ids.begin(), ids.end());
+  std::reverse(out.labels.begin(), out.labels.end());
+  detail::setPath(r, g, ids);
+  r.status = Status::kSuccess;
+  r.history = {r.length_m};
+  out.label = goal.back().e;
+  return out;
+}
+
 /// The exact optimum of the vehicle's objective on g (time, energy; length gives planOptimal's
 /// length): labels are arrival times for the time objective (exact for steady fields, and for
-/// time-varying ones where edges are FIFO), energies for the energy objective (steady fields
-/// only: in a time-varying field the energy label alone does not say when the vehicle arrives;
-/// refused with InvalidInput). Leaves at cost.options().depart_s. In a steady field every edge
-/// is priced once (priceEdges; `priced` when given: that table, for this cost and graph) and the
-/// sweep adds the prices.
+/// time-varying ones where edges are FIFO), energies for the energy objective in a steady field
+/// (exact), (arrival time, energy) fronts in a time-varying one (planOptimalEnergyLabels: an
+/// energy label alone does not say when the vehicle arrives). Leaves at cost.options().depart_s. In
+/// a steady field every edge is priced once (priceEdges; `priced` when given: that table, for this
+/// cost and graph) and the sweep adds the prices.
 template <class Field>
 LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>& cost,
                                   const Termination& stop = {},
@@ -372,11 +522,14 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
     return planOptimalOnEdgeCosts(g, *priced, cost.objective() == Objective::kEnergy ? 0 : depart,
                                   stop);
   }
-  if (cost.objective() == Objective::kEnergy)
-    throw InvalidInput(
-        "vehicle.objective = energy needs a steady current field on the "
-        "lattice's exact optimum (a time-varying one is not supported yet): "
-        "allowed objective = time");
+  if (cost.objective() == Objective::kEnergy) {  // time-varying: (time, energy) labels
+    LabelPlanResult r = planOptimalEnergyLabels(g, cost, stop);
+    if (r.plan.status == Status::kNoPath && cost.options().max_wait_s > 0)
+      r.plan.message +=
+          "; waiting up to vehicle.max_wait_s = " + detail::str(cost.options().max_wait_s) +
+          " s at a node does not help";
+    return r;
+  }
   // time-varying: arrival-time labels, waiting where an edge cannot be held yet (departing)
   LabelPlanResult r = planOptimalLabels(
       g,

@@ -91,6 +91,10 @@ struct VehicleOptions {
   /// The wait search's step: the first of t + k·wait_step_s at which the segment can be held is
   /// refined by bisection (TravelCost::departing) [s].
   double wait_step_s = 60;
+  /// The energy objective in a time-varying field: the most (arrival time, energy) labels kept
+  /// per lattice node (planOptimalEnergyLabels; docs/currents.md says which are kept when the
+  /// cap bites, and when the optimum is exact). Memory: ~32 bytes a label.
+  int energy_labels = 16;
 
   template <class V>
   void visit(V&& v) {
@@ -123,6 +127,9 @@ struct VehicleOptions {
                             "cannot be held yet (0: never wait)"});
     v(wait_step_s,
       FieldInfo{"wait_step_s", "s", 1e-3, 1e6, "step of the wait search (refined by bisection)"});
+    v(energy_labels, FieldInfo{"energy_labels", "", 1, 1024,
+                               "energy objective, time-varying currents: (arrival time, energy) "
+                               "labels kept per lattice node"});
   }
   void validate() {
     detail::validateFields("vehicle", *this);
@@ -369,10 +376,26 @@ class TravelCost {
     return best;
   }
 
+  /// leastEnergy for a vehicle at a from t0 that may wait up to max_wait_s where no speed can
+  /// hold the segment yet: leaving at t0 when one can; else at the earliest time the segment can
+  /// be held at cruise speed (departing's wait), at the least-energy speed then, the wait at
+  /// hotel power in energy_j (and in time_s, wait_s). A steady field, or max_wait_s = 0:
+  /// leastEnergy itself.
+  SegmentCost leastEnergyDeparting(const Vec3& a, const Vec3& b, double t0,
+                                   double resolution = kSpeedResolution) const {
+    SegmentCost c = leastEnergy(a, b, t0, resolution);
+    if (c.feasible() || field_->steady() || !(o_.max_wait_s > 0)) return c;
+    const SegmentCost w = departing(a, b, t0);
+    if (!w.feasible() || !(w.wait_s > 0)) return c;
+    // cruise speed is among leastEnergy's speeds, and it holds the segment after the wait
+    const SegmentCost e = leastEnergy(a, b, t0 + w.wait_s, resolution);
+    return e.feasible() ? waited(e, w.wait_s) : c;
+  }
+
   /// The segment as the objective prices it (length and time: at cruise speed, waiting up to
-  /// max_wait_s when it cannot be held yet: departing).
+  /// max_wait_s when it cannot be held yet: departing; energy: leastEnergyDeparting).
   SegmentCost segment(const Vec3& a, const Vec3& b, double t0) const {
-    return objective_ == Objective::kEnergy ? leastEnergy(a, b, t0) : departing(a, b, t0);
+    return objective_ == Objective::kEnergy ? leastEnergyDeparting(a, b, t0) : departing(a, b, t0);
   }
   /// The objective's value of a segment (m, s or J); inf when infeasible.
   double value(const SegmentCost& c) const {

@@ -18,8 +18,10 @@
 // lowers the travel time. The time labels wait where a segment cannot be held yet
 // (TravelCost::departing, vehicle.max_wait_s), as the delivered path's motion does: every
 // segment of the refined path is priced, and held, at the time it is flown after its wait. Energy
-// labels are used on steady fields only (the request refuses the energy objective in a time-varying
-// field).
+// labels are sums on steady fields; in a time-varying field a segment's energy depends on when it
+// is flown, so there the search steps run on arrival times (a heuristic for energy: a shortcut
+// that arrives earlier usually spends less) and every candidate below is compared by its energy
+// flown at its own times (CostLabels::along), so a step is delivered only when it lowers that.
 //
 // Then, as refinePath does: arcs of the turning radius (fitTurns on the chain, else on the input)
 // and the densified points. The delivered path is the best by the objective of three: this chain,
@@ -32,6 +34,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -88,10 +91,15 @@ class CostLabels {
                       double speedResolution = TravelCost<Field>::kSpeedResolution)
       : cost_(&cost),
         energy_(cost.objective() == Objective::kEnergy),
+        flown_(energy_ && !cost.field().steady()),
         resolution_(speedResolution) {}
 
+  /// The energy objective in a time-varying field: an energy label does not say when the vehicle
+  /// arrives, so relax is not defined; along and value fly the path with its times carried.
+  bool flown() const { return flown_; }
   double start() const { return energy_ ? 0.0 : cost_->options().depart_s; }
   double relax(const Vec3& a, const Vec3& b, double label) const {
+    assert(!flown_ && "the energy labels of a time-varying field need the time: along()");
     if (energy_) {
       const SegmentCost c = cost_->leastEnergy(a, b, cost_->options().depart_s, resolution_);
       return c.feasible() ? label + c.energy_j : kInf;
@@ -104,6 +112,16 @@ class CostLabels {
     std::vector<double> l(p.size(), kInf);
     if (p.empty()) return l;
     l[0] = start();
+    if (flown_) {  // each segment at its least-energy speed from the time it is flown
+      double t = cost_->options().depart_s;
+      for (std::size_t n = 1; n < p.size(); ++n) {
+        const SegmentCost c = cost_->leastEnergyDeparting(p[n - 1], p[n], t, resolution_);
+        if (!c.feasible()) break;
+        t += c.time_s;
+        l[n] = l[n - 1] + c.energy_j;
+      }
+      return l;
+    }
     for (std::size_t n = 1; n < p.size() && l[n - 1] < kInf; ++n)
       l[n] = relax(p[n - 1], p[n], l[n - 1]);
     return l;
@@ -117,6 +135,7 @@ class CostLabels {
  private:
   const TravelCost<Field>* cost_;
   bool energy_;
+  bool flown_;
   double resolution_;
 };
 
@@ -323,7 +342,11 @@ RefinedPath refineOnCost(const Map& map, const std::vector<Vec3>& path, RefineOp
   if (std::string why = detail::whyInputIsInvalid(path, test); !why.empty())
     return done(Status::kNoPath, why);
   const detail::CostLabels<Field> labels(cost);
-  const TravelCost<Field> coarse(cost.field(), detail::searchVehicle(cost.options()));
+  VehicleOptions searching = detail::searchVehicle(cost.options());
+  // energy in a time-varying field: the search steps on arrival times (a heuristic for energy),
+  // the delivered path chosen on the energy flown at its times
+  if (labels.flown()) searching.objective = Objective::kTime;
+  const TravelCost<Field> coarse(cost.field(), searching);
   const detail::CostLabels<Field> search(coarse, kSearchSpeedResolution);
   std::vector<Vec3> corners = detail::tautOnCost(path, opts, test, search, r.rounds);
   const double R = opts.turnRadiusLimit();
