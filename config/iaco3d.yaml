@@ -92,6 +92,7 @@ unknown_current: infeasible  # segments meeting a fill value (no information): i
 time_tolerance: 1.0e-07      # relative error allowed in a segment's travel time (1.0e-12 .. 0.01)
 max_wait_s: 0                # time-varying currents: longest wait at a node for a segment that cannot be held yet (0: never wait) [s] (0 .. 10000000)
 wait_step_s: 60              # step of the wait search (refined by bisection) [s] (0.001 .. 1000000)
+energy_labels: 16            # energy objective, time-varying currents: (arrival time, energy) labels kept per lattice node (1 .. 1024)
 
 # --- currents file reading (~currents_file, ~load_currents)
 currents_outside: error      # a lattice or time beyond the current field: refused, or still water (error, zero)
