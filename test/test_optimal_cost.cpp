@@ -330,11 +330,13 @@ TEST(OptimalCost, NoHoldablePathIsNoPathNamingTheCurrent) {
   EXPECT_NE(te.plan.message.find("current"), std::string::npos) << te.plan.message;
 }
 
-/// The least energy over every start-goal path of g flown at its times (depth first): each
-/// segment as TravelCost::segment prices it, from the time the vehicle reaches its start.
+/// The least energy over every start-goal path of g flown at its times (depth first), both ways
+/// (TravelCost::segmentAs: every segment at its least-energy speed, or every one at cruise speed),
+/// from the time the vehicle reaches a segment's start.
 template <class Field>
 double bruteEnergy(const SearchGraph& g, const TravelCost<Field>& cost, long long& paths) {
   double best = std::numeric_limits<double>::infinity();
+  bool cruise = false;
   std::function<void(int, double, double)> walk = [&](int a, double t, double e) {
     if (a == g.goalId()) {
       ++paths;
@@ -343,11 +345,14 @@ double bruteEnergy(const SearchGraph& g, const TravelCost<Field>& cost, long lon
     }
     for (const MoveIndex* m = g.successorsBegin(a); m != g.successorsEnd(a); ++m) {
       const int b = g.target(a, g.moves()[*m]);
-      const SegmentCost c = cost.segment(g.position(a), g.position(b), t);
+      const SegmentCost c = cost.segmentAs(g.position(a), g.position(b), t, cruise);
       if (c.feasible()) walk(b, t + c.time_s, e + c.energy_j);
     }
   };
-  walk(g.startId(), cost.options().depart_s, 0);
+  for (bool way : {false, true}) {
+    cruise = way;
+    walk(g.startId(), cost.options().depart_s, 0);
+  }
   return best;
 }
 
@@ -365,18 +370,27 @@ struct GrowingHeadCurrent {
   double cellSize() const { return std::numeric_limits<double>::infinity(); }
 };
 
-/// The energy optimum's checks on one problem against brute force: a path the motion flies to
-/// the label's energy bit for bit, never below the brute force; the relative gap returned.
+/// The energy optimum's checks on one problem against brute force: its path flown (travelAlong,
+/// the cheaper way) spends at most the label, never less than the brute force, and no more than
+/// the time optimum's path at cruise speed; the relative gap of the flown energy returned.
 template <class Field>
 double energyGap(const SearchGraph& g, const TravelCost<Field>& cost, double brute) {
   const LabelPlanResult dp = planOptimalTravel(g, cost);
   EXPECT_EQ(dp.plan.status, Status::kSuccess);
   if (dp.plan.status != Status::kSuccess) return INFINITY;
-  const PathTravel flown = travelAlong(cost, dp.plan.positions, cost.options().depart_s);
-  EXPECT_EQ(flown.energy_j, dp.label);
+  const double depart = cost.options().depart_s;
+  const PathTravel flown = travelAlong(cost, dp.plan.positions, depart);
+  EXPECT_LE(flown.energy_j, dp.label);
   EXPECT_EQ(dp.labels.size(), dp.plan.positions.size());
-  EXPECT_GE(dp.label, brute);
-  return (dp.label - brute) / brute;
+  EXPECT_GE(flown.energy_j, brute);
+  VehicleOptions t = cost.options();
+  t.objective = Objective::kTime;
+  const TravelCost<Field> timed(cost.field(), t);
+  const LabelPlanResult fastest = planOptimalTravel(g, timed);
+  if (fastest.plan.status == Status::kSuccess) {
+    EXPECT_LE(flown.energy_j, travelAlong(timed, fastest.plan.positions, depart).energy_j);
+  }
+  return (flown.energy_j - brute) / brute;
 }
 
 TEST(OptimalCost, EnergyInAGrowingHeadCurrentEqualsBruteForce) {
@@ -404,8 +418,9 @@ TEST(OptimalCost, EnergyInAGrowingHeadCurrentEqualsBruteForce) {
 
 TEST(OptimalCost, EnergyInTheUnsteadyGyreAndATideIsWithinItsMeasuredGapOfBruteForce) {
   // dominance is not safe in a turning current (arriving later, dearer, can meet a kinder tide):
-  // a heuristic. The gap to brute force over every path, six departures over a period each:
-  // 0.2 % (gyre) and 0.25 % (tide) with 2 .. 1024 labels, 0.3 % and 1.0 % with one label
+  // a heuristic. The gap to brute force over every path and both ways of flying it, six
+  // departures over a period each: 0.195 % (gyre) and 0.015 % (tide) with 16 or 1024 labels,
+  // 0.195 % and 0 with one label (a heuristic's gap need not fall with more labels)
   DoubleGyre gyre = DoubleGyre::shadden2005(600, 0.4, true);
   gyre.omega_rad_s = 2 * M_PI / 900;
   gyre.epsilon = 0.4;
@@ -431,7 +446,6 @@ TEST(OptimalCost, EnergyInTheUnsteadyGyreAndATideIsWithinItsMeasuredGapOfBruteFo
     bruteTide.push_back(bruteEnergy(p.graph, TravelCost<TidalCurrent>(tide, o), paths));
     EXPECT_GT(paths, 400);  // in both fields
   }
-  double oneLabel = 0, many = 0;
   for (int k : {1, 16, 1024}) {
     o.energy_labels = k;
     double worstGyre = 0, worstTide = 0;
@@ -445,10 +459,8 @@ TEST(OptimalCost, EnergyInTheUnsteadyGyreAndATideIsWithinItsMeasuredGapOfBruteFo
     std::printf("energy_labels %d: worst gap to brute force %.3g (gyre), %.3g (tide)\n", k,
                 worstGyre, worstTide);
     EXPECT_LE(worstGyre, 5e-3);
-    EXPECT_LE(worstTide, k > 1 ? 5e-3 : 2e-2);
-    (k == 1 ? oneLabel : many) = std::max({many, worstGyre, worstTide});
+    EXPECT_LE(worstTide, 5e-3);
   }
-  EXPECT_GT(oneLabel, many);  // the fronts pay: one label per node is the worse heuristic
 }
 
 TEST(OptimalCost, EnergyLabelsInAnUnsteadyFieldAreTheSameForAnyThreadCount) {

@@ -221,10 +221,10 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   EXPECT_LE(em.energy_j, through(tide, o.vehicle, latticePath(e, e.runs[0])).energy_j);
   EXPECT_LT(em.energy_j, m.energy_j);  // m: the time objective's delivered path at cruise speed
   EXPECT_LE(e.currents->optimum.energy_j, e.currents->shortest.energy_j);
-  // the 26-connected route on energy needs a steady field: skipped, the reason said
-  EXPECT_NE(e.currents->route_message.find("steady"), std::string::npos)
-      << e.currents->route_message;
-  EXPECT_EQ(e.currents->planned_on, "lattice");
+  // the 26-connected route is found on arrival times there and judged on its energy flown
+  ASSERT_TRUE(e.currents->route.feasible) << e.currents->route_message;
+  EXPECT_LE(em.energy_j, e.currents->route.energy_j);
+  EXPECT_TRUE(std::isfinite(e.currents->route_raw_value));
 }
 
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {

@@ -536,8 +536,17 @@ void planRouteOnCost(const Map& map, const Lattice& lattice, const RequestOption
   }
   GlobalRoute route;
   try {
-    route = findRouteOnCost(lattice, map, o.start, o.goal, cost.travel(), o.search.edge_check,
+    // energy in a time-varying field: the route's scalar labels cannot carry the time, so the
+    // route is found on arrival times (exact for time, a heuristic for energy) and offered, refined
+    // on energy, by its energy flown at its times (docs/currents.md)
+    VehicleOptions onTime = cost.travel().options();
+    onTime.objective = Objective::kTime;
+    const TravelCost<GridCurrents> timed(cost.travel().field(), onTime);
+    route = findRouteOnCost(lattice, map, o.start, o.goal,
+                            cost.travel().twoWays() ? timed : cost.travel(), o.search.edge_check,
                             until, o.search.max_edge_checks);
+    if (cost.travel().twoWays() && route)
+      route.cost = motionAlong(cost.travel(), route.positions).value;
   } catch (const InvalidInput& e) {  // a bound of the options (max_edge_checks, route size)
     o.currents->route_message = e.what();
     return;

@@ -77,10 +77,11 @@ void motionAt(const TravelCost<Field>& cost, const Vec3& p, double t, const Vec3
 
 }  // namespace detail
 
-/// The motion along `path` leaving at cost.options().depart_s, each segment at the objective's
-/// water speed (cruise speed for time and length, the least-energy speed for energy).
+namespace detail {
+/// motionAlong one way: each segment as TravelCost::segmentAs(…, cruise) prices it.
 template <class Field>
-PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path) {
+PathMotion motionAlongAs(const TravelCost<Field>& cost, const std::vector<Vec3>& path,
+                         bool cruise) {
   PathMotion m;
   m.objective = cost.objective();
   m.length_m = polylineLength(path);
@@ -94,7 +95,7 @@ PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
       detail::motionAt(cost, path[n], t, path[n] - path[n - 1], m.water_speed_mps.back(), m);
       break;
     }
-    const SegmentCost c = cost.segment(path[n], path[n + 1], t);
+    const SegmentCost c = cost.segmentAs(path[n], path[n + 1], t, cruise);
     if (!c.feasible()) {
       m.message = "segment " + detail::str(n) + ", " + detail::str(path[n]) + " -> " +
                   detail::str(path[n + 1]) + ", cannot be held: " + toString(c.fault);
@@ -114,6 +115,19 @@ PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
             : m.objective == Objective::kTime ? m.travel_time_s
                                               : m.length_m;
   return m;
+}
+}  // namespace detail
+
+/// The motion along `path` leaving at cost.options().depart_s, each segment at the objective's
+/// water speed (cruise speed for time and length, the least-energy speed for energy); the energy
+/// objective in a time-varying field flies it the cheaper of its two ways (TravelCost::segmentAs:
+/// all at the least-energy speeds, or all at cruise speed).
+template <class Field>
+PathMotion motionAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path) {
+  PathMotion m = detail::motionAlongAs(cost, path, false);
+  if (!cost.twoWays()) return m;
+  PathMotion fast = detail::motionAlongAs(cost, path, true);
+  return fast.feasible && !(m.feasible && m.energy_j <= fast.energy_j) ? fast : m;
 }
 
 /// What a request through a current says beside its runs: the exact optimum of the objective on

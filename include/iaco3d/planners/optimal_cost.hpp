@@ -218,14 +218,15 @@ struct PathTravel {
   bool feasible = true;
 };
 
+/// travelAlong one way: each segment as TravelCost::segmentAs(…, cruise) prices it.
 template <class Field>
-PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path,
-                       double depart_s) {
+PathTravel travelAlongAs(const TravelCost<Field>& cost, const std::vector<Vec3>& path,
+                         double depart_s, bool cruise) {
   PathTravel out;
   double t = depart_s;
   if (!path.empty()) out.eta_s.push_back(0);
   for (std::size_t n = 1; n < path.size(); ++n) {
-    const SegmentCost c = cost.segment(path[n - 1], path[n], t);
+    const SegmentCost c = cost.segmentAs(path[n - 1], path[n], t, cruise);
     if (!c.feasible()) {
       out.feasible = false;
       out.time_s = out.energy_j = std::numeric_limits<double>::infinity();
@@ -240,6 +241,17 @@ PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
   if (!path.empty()) out.wait_s.push_back(0);
   out.time_s = t - depart_s;
   return out;
+}
+
+/// The travel of a path: each segment as the objective prices it (TravelCost::segment); the
+/// energy objective in a time-varying field flies it the cheaper of its two ways (segmentAs).
+template <class Field>
+PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& path,
+                       double depart_s) {
+  PathTravel out = travelAlongAs(cost, path, depart_s, false);
+  if (!cost.twoWays()) return out;
+  PathTravel fast = travelAlongAs(cost, path, depart_s, true);
+  return fast.feasible && !(out.energy_j <= fast.energy_j) ? fast : out;
 }
 
 /// The current at every live node of g (by live index) at time t, on the graph's threads.
@@ -394,10 +406,11 @@ inline void capPareto(std::vector<EnergyLabel>& f, int k) {
 /// the same path for any thread count. `stop` is polled once per plane. The goal's least energy
 /// is the result (its label; labels: the energy at each node of the path). Exact when no front
 /// is capped and dominance is safe (leaving a node later never costs less energy to the goal on
-/// any continuation); else a heuristic whose gap the tests measure against brute force.
+/// any continuation); else a heuristic whose gap the tests measure against brute force. `cruise`:
+/// every segment at cruise speed instead (TravelCost::segmentAs).
 template <class Field>
 LabelPlanResult planOptimalEnergyLabels(const SearchGraph& g, const TravelCost<Field>& cost,
-                                        const Termination& stop = {}) {
+                                        const Termination& stop = {}, bool cruise = false) {
   const auto t0 = std::chrono::steady_clock::now();
   LabelPlanResult out;
   PlanResult& r = out.plan;
@@ -442,7 +455,7 @@ LabelPlanResult planOptimalEnergyLabels(const SearchGraph& g, const TravelCost<F
             const Vec3 pb = g.position(g.target(a, moves[*e]));
             for (std::size_t i = 0; i < f->size(); ++i, ++slot) {
               const EnergyLabel& from = (*f)[i];
-              const SegmentCost c = cost.segment(pa, pb, from.t);
+              const SegmentCost c = cost.segmentAs(pa, pb, from.t, cruise);
               if (c.feasible()) buf[slot] = {from.t + c.time_s, from.e + c.energy_j, a, int(i)};
             }
           }
@@ -523,7 +536,18 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
                                   stop);
   }
   if (cost.objective() == Objective::kEnergy) {  // time-varying: (time, energy) labels
+    // both ways of flying (segmentAs): at the least-energy speeds, and at cruise speed (its
+    // fronts keep the earliest arrival: the time optimum's path, so never dearer than that)
     LabelPlanResult r = planOptimalEnergyLabels(g, cost, stop);
+    if (r.plan.status == Status::kSuccess || r.plan.status == Status::kNoPath) {
+      LabelPlanResult fast = planOptimalEnergyLabels(g, cost, stop, true);
+      if (fast.plan.status == Status::kSuccess && !(r.label <= fast.label)) {
+        fast.infeasible_edges += r.infeasible_edges;
+        r = std::move(fast);
+      } else if (fast.plan.status == Status::kSuccess || fast.plan.status == Status::kNoPath) {
+        r.infeasible_edges += fast.infeasible_edges;
+      }
+    }
     if (r.plan.status == Status::kNoPath && cost.options().max_wait_s > 0)
       r.plan.message +=
           "; waiting up to vehicle.max_wait_s = " + detail::str(cost.options().max_wait_s) +

@@ -392,6 +392,16 @@ class TravelCost {
     return e.feasible() ? waited(e, w.wait_s) : c;
   }
 
+  /// The energy objective in a time-varying field flies a path one of two ways (docs/currents.md):
+  /// every segment at its least-energy speed (leastEnergyDeparting, `cruise` false: segment), or
+  /// every segment at cruise speed (departing, `cruise` true: the time objective's segments, their
+  /// energy at cruise speed), whichever spends less on the whole path.
+  SegmentCost segmentAs(const Vec3& a, const Vec3& b, double t0, bool cruise) const {
+    return cruise ? departing(a, b, t0) : segment(a, b, t0);
+  }
+  /// The energy objective in a time-varying field: the two ways of flying a path (segmentAs).
+  bool twoWays() const { return objective_ == Objective::kEnergy && !field_->steady(); }
+
   /// The segment as the objective prices it (length and time: at cruise speed, waiting up to
   /// max_wait_s when it cannot be held yet: departing; energy: leastEnergyDeparting).
   SegmentCost segment(const Vec3& a, const Vec3& b, double t0) const {

@@ -95,7 +95,8 @@ class CostLabels {
         resolution_(speedResolution) {}
 
   /// The energy objective in a time-varying field: an energy label does not say when the vehicle
-  /// arrives, so relax is not defined; along and value fly the path with its times carried.
+  /// arrives, so relax is not defined; along and value fly the path with its times carried, the
+  /// cheaper of its two ways (TravelCost::segmentAs).
   bool flown() const { return flown_; }
   double start() const { return energy_ ? 0.0 : cost_->options().depart_s; }
   double relax(const Vec3& a, const Vec3& b, double label) const {
@@ -112,15 +113,21 @@ class CostLabels {
     std::vector<double> l(p.size(), kInf);
     if (p.empty()) return l;
     l[0] = start();
-    if (flown_) {  // each segment at its least-energy speed from the time it is flown
-      double t = cost_->options().depart_s;
-      for (std::size_t n = 1; n < p.size(); ++n) {
-        const SegmentCost c = cost_->leastEnergyDeparting(p[n - 1], p[n], t, resolution_);
-        if (!c.feasible()) break;
-        t += c.time_s;
-        l[n] = l[n - 1] + c.energy_j;
+    if (flown_) {  // each segment from the time it is flown, the cheaper way (segmentAs)
+      std::vector<double> fast = l;
+      for (bool cruise : {false, true}) {
+        std::vector<double>& way = cruise ? fast : l;
+        double t = cost_->options().depart_s;
+        for (std::size_t n = 1; n < p.size(); ++n) {
+          const SegmentCost c = cruise
+                                    ? cost_->departing(p[n - 1], p[n], t)
+                                    : cost_->leastEnergyDeparting(p[n - 1], p[n], t, resolution_);
+          if (!c.feasible()) break;
+          t += c.time_s;
+          way[n] = way[n - 1] + c.energy_j;
+        }
       }
-      return l;
+      return fast.back() < l.back() ? fast : l;
     }
     for (std::size_t n = 1; n < p.size() && l[n - 1] < kInf; ++n)
       l[n] = relax(p[n - 1], p[n], l[n - 1]);
