@@ -111,6 +111,32 @@ TEST(CliCurrents, EnergyAndAStrongerVehicle) {
             doc["shortest_path_energy_j"].get<double>());
 }
 
+TEST(CliCurrents, EnergyThroughATideIsPlannedAndSpendsLessThanTheTimePlan) {
+  // shelf_tide.nc (4 m/s across the 1.5 m/s vehicle at its peak) leaving at 36000 s: the energy
+  // objective plans on (time, energy) labels (it was refused before) and spends less than the
+  // time plan's path; leaving at 20000 s it does not (docs/currents.md: a heuristic)
+  const TempDir dir("cli_currents");
+  const std::string tide = kShelf + currents("shelf_tide.nc") +
+                           " --algorithm optimal --window-lateral 1 --window-vertical 1 "
+                           "--depart-s 36000 --max-wait-s 20000 --wait-step-s 600 "
+                           "--time-tolerance 1e-5 --energy-labels 4";  // seconds, not minutes
+  double energy[2] = {0, 0};
+  for (int n = 0; n < 2; ++n) {
+    const std::string json = dir.path(n ? "energy.json" : "time.json");
+    const CliRun r = cli(
+        dir, tide + (n ? " --objective energy" : " --objective time") + " --json '" + json + "'");
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    const Json doc = Json::parse(slurp(json));
+    EXPECT_EQ(doc["currents"]["objective"], n ? "energy" : "time");
+    const Json& run = doc["runs"][0];
+    ASSERT_TRUE(run["holdable"].get<bool>()) << run.dump(1);
+    energy[n] = run["energy_j"].get<double>();
+  }
+  EXPECT_LT(energy[1], energy[0]);
+  std::printf("shelf_tide.nc leaving at 36000 s: energy plan %.4g J, time plan %.4g J\n", energy[1],
+              energy[0]);
+}
+
 TEST(CliCurrents, EachBadCurrentsInputExitsTwoNamingIt) {
   const TempDir dir("cli_currents");
   const struct {
