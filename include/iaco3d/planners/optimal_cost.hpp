@@ -120,6 +120,15 @@ inline void traceLabelPath(LabelPlanResult& out, const SearchGraph& g,
 
 namespace detail {
 
+/// Polled once per plane by the sweeps: true, with r kTimedOut / kCancelled and why, when `stop`
+/// fired before the sweep reached the goal.
+inline bool sweepStopped(const Termination& stop, PlanResult& r) {
+  if (!stop()) return false;
+  r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+  r.message = "the exact optimum was stopped before its sweep reached the goal";
+  return true;
+}
+
 /// The plane sweep of planOptimalLabels: fill(label, first, plane, buf) puts the labels every
 /// edge out of the plane whose first node is `first` gives its head into buf (by edge offset from
 /// the plane's first successor, inf where the tail has no label); the best kept per head.
@@ -140,11 +149,7 @@ LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_labe
   std::vector<double> buf;
   long long infeasible = 0;
   for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
-    if (stop()) {
-      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-      r.message = "the exact optimum was stopped before its sweep reached the goal";
-      return out;
-    }
+    if (detail::sweepStopped(stop, r)) return out;
     fill(label, p * plane, plane, buf);
     detail::keepBestLabels(g, buf, p * plane, plane, label, prev, infeasible);
   }
@@ -425,11 +430,7 @@ LabelPlanResult planOptimalEnergyLabels(const SearchGraph& g, const TravelCost<F
   std::vector<EnergyLabel> buf;
   long long infeasible = 0;
   for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
-    if (stop()) {
-      r.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-      r.message = "the exact optimum was stopped before its sweep reached the goal";
-      return out;
-    }
+    if (detail::sweepStopped(stop, r)) return out;
     const int first = p * plane;
     const auto labelsOf = [&](int a) -> std::vector<EnergyLabel>* {
       return g.liveIndex(a) < 0 ? nullptr : &front[std::size_t(g.liveIndex(a))];
