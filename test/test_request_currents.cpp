@@ -211,6 +211,7 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   o.vehicle.depart_s = 0;
   o.vehicle.objective = Objective::kEnergy;
   o.vehicle.time_tolerance = 1e-5;
+  o.vehicle.energy_labels = 4;  // a test's time: the fronts' cap bites
   const PlanOutcome e = planRequest(p.map, p.lattice, req, o);
   ASSERT_EQ(e.status, RequestStatus::kSuccess) << e.message;
   const PathMotion& em = *e.runs[0].motion;
@@ -225,6 +226,14 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   ASSERT_TRUE(e.currents->route.feasible) << e.currents->route_message;
   EXPECT_LE(em.energy_j, e.currents->route.energy_j);
   EXPECT_TRUE(std::isfinite(e.currents->route_raw_value));
+  // the colonies on energy there: their fitness the energy flown at its times
+  o.planner.algorithm = Algorithm::kIaco;
+  o.planner.colony.iterations = 3;
+  const PlanOutcome ants = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(ants.status, RequestStatus::kSuccess) << ants.message;
+  ASSERT_TRUE(ants.deliveredPath(ants.runs[0]) && ants.runs[0].motion);
+  EXPECT_EQ(ants.runs[0].motion->energy_j,
+            through(tide, o.vehicle, *ants.deliveredPath(ants.runs[0])).energy_j);
 }
 
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {
