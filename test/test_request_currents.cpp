@@ -206,9 +206,34 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   const PlanOutcome ebb = planRequest(p.map, p.lattice, req, o);
   ASSERT_TRUE(ebb.runs[0].motion && ebb.runs[0].motion->feasible);
   EXPECT_GT(ebb.runs[0].motion->travel_time_s, m.travel_time_s);
-  // energy labels need a steady field
+  // the energy objective plans on (time, energy) labels: below the time optimum's energy, every
+  // segment flown at its times (the delivered motion is the path flown from the departure)
+  o.vehicle.depart_s = 0;
   o.vehicle.objective = Objective::kEnergy;
-  EXPECT_THROW(planRequest(p.map, p.lattice, req, o), InvalidInput);
+  o.vehicle.time_tolerance = 1e-5;
+  o.vehicle.energy_labels = 4;  // a test's time: the fronts' cap bites
+  const PlanOutcome e = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(e.status, RequestStatus::kSuccess) << e.message;
+  const PathMotion& em = *e.runs[0].motion;
+  ASSERT_TRUE(em.feasible);
+  EXPECT_EQ(em.objective, Objective::kEnergy);
+  ASSERT_TRUE(e.deliveredPath(e.runs[0]));
+  EXPECT_EQ(em.energy_j, through(tide, o.vehicle, *e.deliveredPath(e.runs[0])).energy_j);
+  EXPECT_LE(em.energy_j, through(tide, o.vehicle, latticePath(e, e.runs[0])).energy_j);
+  EXPECT_LT(em.energy_j, m.energy_j);  // m: the time objective's delivered path at cruise speed
+  EXPECT_LE(e.currents->optimum.energy_j, e.currents->shortest.energy_j);
+  // the 26-connected route is found on arrival times there and judged on its energy flown
+  ASSERT_TRUE(e.currents->route.feasible) << e.currents->route_message;
+  EXPECT_LE(em.energy_j, e.currents->route.energy_j);
+  EXPECT_TRUE(std::isfinite(e.currents->route_raw_value));
+  // the colonies on energy there: their fitness the energy flown at its times
+  o.planner.algorithm = Algorithm::kIaco;
+  o.planner.colony.iterations = 3;
+  const PlanOutcome ants = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(ants.status, RequestStatus::kSuccess) << ants.message;
+  ASSERT_TRUE(ants.deliveredPath(ants.runs[0]) && ants.runs[0].motion);
+  EXPECT_EQ(ants.runs[0].motion->energy_j,
+            through(tide, o.vehicle, *ants.deliveredPath(ants.runs[0])).energy_j);
 }
 
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {

@@ -555,6 +555,7 @@ class CostRouteSearch {
       : map_(&map),
         lattice_(&lattice),
         cost_(&cost),
+        timed_(onTimeFor(cost)),
         start_(o.start),
         goal_(o.goal),
         search_(o.search) {
@@ -585,11 +586,23 @@ class CostRouteSearch {
   }
 
  private:
+  /// Energy in a time-varying field: the route's scalar labels cannot carry the time, so the
+  /// route is found on arrival times (exact for time, a heuristic for energy) and offered, refined
+  /// on energy, by its energy flown at its times (docs/currents.md).
+  static std::optional<TravelCost<GridCurrents>> onTimeFor(const RequestCost& cost) {
+    if (!cost.travel().twoWays()) return std::nullopt;
+    VehicleOptions onTime = cost.travel().options();
+    onTime.objective = Objective::kTime;
+    return TravelCost<GridCurrents>(cost.travel().field(), onTime);
+  }
   Found search(const Termination& until) const {
     try {
-      return {findRouteOnCost(*lattice_, *map_, start_, goal_, cost_->travel(), search_.edge_check,
-                              until, search_.max_edge_checks),
+      Found f{findRouteOnCost(*lattice_, *map_, start_, goal_,
+                              timed_ ? *timed_ : cost_->travel(), search_.edge_check, until,
+                              search_.max_edge_checks),
               ""};
+      if (timed_ && f.route) f.route.cost = motionAlong(cost_->travel(), f.route.positions).value;
+      return f;
     } catch (const InvalidInput& e) {
       return {{}, e.what()};
     }
@@ -598,6 +611,7 @@ class CostRouteSearch {
   const Map* map_;
   const Lattice* lattice_;
   const RequestCost* cost_;
+  std::optional<TravelCost<GridCurrents>> timed_;  // energy in a time-varying field: on the time
   Index3 start_, goal_;
   SearchOptions search_;
   std::atomic<bool> abandon_{false};
