@@ -361,6 +361,55 @@ TEST(OptimalCost, DepartureSweepFollowsTheTide) {
   EXPECT_THROW(sweepDepartures(p.graph, tide, e, 0, 10, 2), InvalidInput);
 }
 
+TEST(OptimalCost, DepartureSweepPicksTheLeastObjectiveAndStopsWithTheTermination) {
+  Problem p(Index3(9, 5, 1), Vec3(500, 200, 10), Index3(0, 2, 0), Index3(8, 2, 0), 1);
+  // a steady field: every departure has the same optimum, the first is the best (a tie)
+  const UniformCurrent steady{Vec3(0.4, 0.3, 0)};
+  VehicleOptions e;
+  e.objective = Objective::kEnergy;
+  const DepartureSweep s = sweepDepartures(p.graph, steady, e, 100, 900, 5);
+  ASSERT_EQ(s.value.size(), 5u);
+  EXPECT_EQ(s.objective, Objective::kEnergy);
+  const LabelPlanResult once = planOptimalTravel(p.graph, TravelCost<UniformCurrent>(steady, e));
+  for (std::size_t n = 0; n < 5; ++n) {
+    EXPECT_EQ(s.value[n], once.label) << n;  // the energy, not the time
+    EXPECT_EQ(s.travel_time_s[n], s.travel_time_s[0]);
+  }
+  EXPECT_GT(s.travel_time_s[0], 0);
+  EXPECT_LT(s.travel_time_s[0], once.label);  // J well above s here (hotel power 20 W)
+  EXPECT_EQ(s.best_index, 0);
+  EXPECT_EQ(s.best_depart_s, 100);
+  EXPECT_EQ(s.best_value, once.label);
+  EXPECT_NE(s.message.find("steady"), std::string::npos);
+  // the length objective does not depend on the departure: refused
+  VehicleOptions len;
+  len.objective = Objective::kLength;
+  EXPECT_THROW(sweepDepartures(p.graph, steady, len, 0, 10, 2), InvalidInput);
+  // every departure polls the Termination: one already ended does no departure
+  TidalCurrent tide;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  const Termination ended([] { return true; }, kNever);
+  const DepartureSweep none = sweepDepartures(p.graph, tide, VehicleOptions{}, 0, 3600, 7, ended);
+  EXPECT_TRUE(none.stopped);
+  EXPECT_TRUE(none.depart_s.empty());
+  EXPECT_EQ(none.best_index, -1);
+  // one that ends inside the third departure: the best of the two done
+  int polls = 0;
+  const Termination count([&] { return ++polls < 0; }, kNever);
+  const DepartureSweep all = sweepDepartures(p.graph, tide, VehicleOptions{}, 0, 3600, 7, count);
+  ASSERT_EQ(all.depart_s.size(), 7u);
+  const int perDeparture = polls / 7;
+  ASSERT_GT(perDeparture, 1);
+  polls = 0;
+  const Termination third([&] { return ++polls > 2 * perDeparture + 1; }, kNever);
+  const DepartureSweep some = sweepDepartures(p.graph, tide, VehicleOptions{}, 0, 3600, 7, third);
+  EXPECT_TRUE(some.stopped);
+  ASSERT_EQ(some.depart_s.size(), 2u);
+  EXPECT_EQ(some.travel_time_s[1], all.travel_time_s[1]);
+  EXPECT_EQ(some.best_travel_time_s, std::min(all.travel_time_s[0], all.travel_time_s[1]));
+  EXPECT_NE(some.message.find("stopped after"), std::string::npos) << some.message;
+}
+
 /// The least arrival at the goal over every start-goal path of g and every departure from each
 /// of its nodes at t, t + step, ..., t + max_wait (the arrival there t): the segments priced by
 /// fastest (no wait of the planner's own), so the waits are the brute force's.

@@ -31,6 +31,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -395,45 +396,100 @@ LabelPlanResult planOptimalTravel(const SearchGraph& g, const TravelCost<Field>&
   return r;
 }
 
-/// Travel time against departure time: the time-optimal lattice path for each of `count`
+/// Travel time against departure time: the objective's exact lattice optimum for each of `count`
 /// departures evenly spaced over [from_s, to_s] (one when count = 1), and the best of them.
 struct DepartureSweep {
-  std::vector<double> depart_s;       ///< the departures tried
-  std::vector<double> travel_time_s;  ///< the optimum's travel time for each (inf: no path)
+  Objective objective = Objective::kTime;  ///< what `value` is and the best minimises
+  std::vector<double> depart_s;            ///< the departures tried
+  std::vector<double> travel_time_s;       ///< the optimum's travel time for each (inf: no path)
+  std::vector<double> value;  ///< the optimum's objective value for each (s or J; inf: no path)
   double best_depart_s = 0;
   double best_travel_time_s = std::numeric_limits<double>::infinity();
+  double best_value = std::numeric_limits<double>::infinity();
+  int best_index = -1;   ///< into depart_s (-1: no departure has a path)
+  bool stopped = false;  ///< the Termination ended it: the best of the departures done
+  std::string message;   ///< a note on how it ran (a steady field, stopped, ...)
   LabelPlanResult best;  ///< the optimum of the best departure
 };
 
-/// The departure sweep of the time objective (the energy objective is refused: InvalidInput).
-/// Each departure is an exact optimum (planOptimalTravel), so the best is the best of those
-/// departures, not between them.
+namespace detail {
+
+/// The time to fly `path` leaving at t0 (segment by segment, waits included; inf when a segment
+/// cannot be held): the travel time of an optimum whose label is not the time.
+template <class Field>
+double pathTravelTime(const TravelCost<Field>& cost, const std::vector<Vec3>& path, double t0) {
+  double t = t0;
+  for (std::size_t n = 0; n + 1 < path.size(); ++n) {
+    const SegmentCost c = cost.segment(path[n], path[n + 1], t);
+    if (!c.feasible()) return std::numeric_limits<double>::infinity();
+    t += c.time_s;
+  }
+  return t - t0;
+}
+
+}  // namespace detail
+
+/// The departure sweep of the vehicle's objective (time or energy; auto: time; length is
+/// refused: InvalidInput): each departure an exact optimum (planOptimalTravel), so the best is
+/// the best of those departures, not between them; the best has the least objective value (the
+/// earliest departure of a tie). In a steady field every departure gives the same optimum: the
+/// edges are priced once. `stop` is polled by every departure's optimum: when it ends the sweep,
+/// `stopped` is set and the best is that of the departures done.
 template <class Field>
 DepartureSweep sweepDepartures(const SearchGraph& g, const Field& field, VehicleOptions o,
-                               double from_s, double to_s, int count) {
+                               double from_s, double to_s, int count,
+                               const Termination& stop = {}) {
   if (!(std::isfinite(from_s) && std::isfinite(to_s) && from_s <= to_s) || count < 1 ||
       count > 100000 || (count > 1 && from_s == to_s))
     throw InvalidInput("departure sweep " + detail::str(from_s) + " .. " + detail::str(to_s) +
                        " s in " + detail::str(count) +
                        " departures: allowed a finite window from <= to and 1 .. 100000 "
                        "departures (one for an empty window)");
-  if (o.effective(true) == Objective::kEnergy)
-    throw InvalidInput("a departure sweep needs objective = time: allowed auto or time");
-  o.objective = Objective::kTime;
+  const Objective objective = o.effective(true);
+  if (objective == Objective::kLength)
+    throw InvalidInput(
+        "a departure sweep needs objective = time or energy (length does not depend on the "
+        "departure): allowed auto, time or energy");
+  o.objective = objective;
   DepartureSweep out;
+  out.objective = objective;
+  LargeVector<double> priced;  // a steady field: the same edge prices for every departure
+  if (field.steady()) {
+    priced = priceEdges(g, TravelCost<Field>(field, o), stop);
+    out.message = "a steady field: every departure gives the same optimum";
+  }
   for (int n = 0; n < count; ++n) {
+    if (stop() || (field.steady() && priced.empty() && g.edgeCount() > 0)) {
+      out.stopped = true;
+      break;
+    }
     o.depart_s = count == 1 ? from_s : from_s + (to_s - from_s) * n / (count - 1);
     const TravelCost<Field> cost(field, o);
-    LabelPlanResult r = planOptimalTravel(g, cost);
-    const double T = r.plan ? r.label - o.depart_s : std::numeric_limits<double>::infinity();
+    LabelPlanResult r = planOptimalTravel(g, cost, stop, field.steady() ? &priced : nullptr);
+    if (r.plan.status == Status::kTimedOut || r.plan.status == Status::kCancelled) {
+      out.stopped = true;
+      break;
+    }
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    const double T = !r.plan ? kNone
+                     : objective == Objective::kTime
+                         ? r.label - o.depart_s
+                         : detail::pathTravelTime(cost, r.plan.positions, o.depart_s);
+    const double value = !r.plan ? kNone : objective == Objective::kTime ? T : r.label;
     out.depart_s.push_back(o.depart_s);
     out.travel_time_s.push_back(T);
-    if (T < out.best_travel_time_s) {
+    out.value.push_back(value);
+    if (value < out.best_value) {
+      out.best_value = value;
       out.best_travel_time_s = T;
       out.best_depart_s = o.depart_s;
+      out.best_index = n;
       out.best = std::move(r);
     }
   }
+  if (out.stopped)
+    out.message = "stopped after " + detail::str(int(out.depart_s.size())) + " of " +
+                  detail::str(count) + " departures: the best of those";
   return out;
 }
 

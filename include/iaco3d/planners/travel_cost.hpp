@@ -91,6 +91,11 @@ struct VehicleOptions {
   /// The wait search's step: the first of t + k·wait_step_s at which the segment can be held is
   /// refined by bisection (TravelCost::departing) [s].
   double wait_step_s = 60;
+  /// Time-varying fields, the departure sweep: the window's length after depart_s; the request
+  /// tries depart_count departures evenly over [depart_s, depart_s + depart_window_s] (each the
+  /// exact lattice optimum) and plans at the best (0: no sweep, every result as without) [s].
+  double depart_window_s = 0;
+  int depart_count = 25;  ///< departures the sweep tries (with depart_window_s > 0)
 
   template <class V>
   void visit(V&& v) {
@@ -123,6 +128,11 @@ struct VehicleOptions {
                             "cannot be held yet (0: never wait)"});
     v(wait_step_s,
       FieldInfo{"wait_step_s", "s", 1e-3, 1e6, "step of the wait search (refined by bisection)"});
+    v(depart_window_s, FieldInfo{"depart_window_s", "s", 0, 1e9,
+                                 "time-varying currents: departure sweep over depart_s .. "
+                                 "depart_s + this, planned at the best (0: no sweep)"});
+    v(depart_count, FieldInfo{"depart_count", "", 2, 10000,
+                              "departures the sweep tries, evenly over its window"});
   }
   void validate() {
     detail::validateFields("vehicle", *this);
