@@ -5,6 +5,7 @@
 // without a field every result is as before.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -209,6 +210,128 @@ TEST(RequestCurrents, ATimeVaryingFieldIsPlannedAtTheTimeTheVehicleIsThere) {
   // energy labels need a steady field
   o.vehicle.objective = Objective::kEnergy;
   EXPECT_THROW(planRequest(p.map, p.lattice, req, o), InvalidInput);
+}
+
+TEST(RequestCurrents, TheDepartureSweepPlansTheWholeRequestAtTheBestDeparture) {
+  const auto& p = shelf();
+  const auto tide = shelfField(
+      [](double, double, double t) { return Vec3(0.9 * std::cos(2 * kPi * t / 44712), 0, 0); }, 14);
+  PlanRequest req = crossing(2);
+  req.currents = tide;
+  RequestOptions o;
+  o.planner.colony.iterations = 10;
+  o.vehicle.depart_s = 3000;
+  o.vehicle.depart_window_s = 30000;
+  o.vehicle.depart_count = 7;
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(out.status, RequestStatus::kSuccess) << out.message;
+  ASSERT_TRUE(out.currents && out.currents->sweep);
+  const DepartureSweep& s = *out.currents->sweep;
+  ASSERT_EQ(s.depart_s.size(), 7u);
+  EXPECT_EQ(s.depart_s.front(), 3000);
+  EXPECT_EQ(s.depart_s.back(), 33000);
+  // the best departure's travel time is the least of the sweep, and the sweep's spread is wide:
+  // the flood runs east (along the crossing) until t = 11178 s, the ebb against it after
+  const double worst = *std::max_element(s.travel_time_s.begin(), s.travel_time_s.end());
+  EXPECT_EQ(s.best_travel_time_s,
+            *std::min_element(s.travel_time_s.begin(), s.travel_time_s.end()));
+  EXPECT_EQ(s.travel_time_s[std::size_t(s.best_index)], s.best_travel_time_s);
+  EXPECT_GT(worst, 1.1 * s.best_travel_time_s);
+  // each departure's value is that departure's exact optimum
+  for (std::size_t n = 0; n < s.depart_s.size(); ++n) {
+    RequestOptions one = o;
+    one.vehicle.depart_s = s.depart_s[n];
+    one.vehicle.depart_window_s = 0;
+    one.planner.algorithm = Algorithm::kOptimal;
+    const PlanOutcome single = planRequest(p.map, p.lattice, req, one);
+    ASSERT_TRUE(single.currents);
+    EXPECT_EQ(single.currents->optimum.travel_time_s, s.travel_time_s[n]) << n;
+  }
+  // the whole request (optimum, colonies, refinement, the route on the objective, the motion)
+  // ran at the best departure: bit for bit the request asked for that departure without a sweep
+  EXPECT_EQ(out.currents->depart_s, s.best_depart_s);
+  EXPECT_EQ(out.optimum.positions, s.best.plan.positions);
+  RequestOptions best = o;
+  best.vehicle.depart_s = s.best_depart_s;
+  best.vehicle.depart_window_s = 0;
+  const PlanOutcome direct = planRequest(p.map, p.lattice, req, best);
+  ASSERT_EQ(direct.runs.size(), out.runs.size());
+  EXPECT_EQ(direct.optimum.positions, out.optimum.positions);
+  EXPECT_EQ(direct.currents->planned_on, out.currents->planned_on);
+  for (std::size_t r = 0; r < out.runs.size(); ++r) {
+    EXPECT_EQ(direct.runs[r].refined.positions, out.runs[r].refined.positions) << r;
+    ASSERT_TRUE(out.runs[r].motion && direct.runs[r].motion);
+    EXPECT_EQ(direct.runs[r].motion->travel_time_s, out.runs[r].motion->travel_time_s) << r;
+  }
+  EXPECT_FALSE(direct.currents->sweep);  // no window: no sweep, as before
+  std::printf("shelf tide: departures 3000 .. 33000 s, best %.0f s takes %.1f s (worst %.1f s)\n",
+              s.best_depart_s, s.best_travel_time_s, worst);
+}
+
+TEST(RequestCurrents, TheDepartureSweepsNamedErrorsAndASteadyFieldPlannedOnce) {
+  const auto& p = shelf();
+  const auto tideOf = [](CurrentsOutside outside) {
+    return shelfField(
+        [](double, double, double t) { return Vec3(0.9 * std::cos(2 * kPi * t / 44712), 0, 0); },
+        14, outside);
+  };
+  PlanRequest req = crossing();
+  req.currents = tideOf(CurrentsOutside::kError);
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.vehicle.depart_s = 20000;
+  o.vehicle.depart_window_s = 30000;  // ends at 50000 s, the field's time axis at 46800 s
+  try {
+    planRequest(p.map, p.lattice, req, o);
+    ADD_FAILURE() << "a window beyond the time axis was planned";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.depart_window_s = 30000"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("allowed depart_window_s <= 26800"), std::string::npos)
+        << e.what();
+  }
+  // still water outside the field's time: planned (the late departures in still water)
+  req.currents = tideOf(CurrentsOutside::kZero);
+  o.vehicle.depart_count = 4;
+  const PlanOutcome zero = planRequest(p.map, p.lattice, req, o);
+  EXPECT_EQ(zero.status, RequestStatus::kSuccess) << zero.message;
+  ASSERT_TRUE(zero.currents && zero.currents->sweep);
+  EXPECT_EQ(zero.currents->sweep->depart_s.size(), 4u);
+  // the departure count's bounds
+  req.currents = tideOf(CurrentsOutside::kError);
+  o.vehicle.depart_window_s = 3600;
+  for (int count : {1, 10001}) {
+    o.vehicle.depart_count = count;
+    try {
+      planRequest(p.map, p.lattice, req, o);
+      ADD_FAILURE() << "depart_count " << count;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("depart_count"), std::string::npos) << e.what();
+    }
+  }
+  // a steady field: every departure gives the same optimum; planned once at depart_s, the
+  // sweep says so, and the paths are those without a window
+  req.currents = jet();
+  o.vehicle.depart_count = 5;
+  const PlanOutcome steady = planRequest(p.map, p.lattice, req, o);
+  ASSERT_EQ(steady.status, RequestStatus::kSuccess) << steady.message;
+  ASSERT_TRUE(steady.currents->sweep);
+  const DepartureSweep& s = *steady.currents->sweep;
+  ASSERT_EQ(s.depart_s.size(), 1u);
+  EXPECT_EQ(s.best_depart_s, 20000);
+  EXPECT_EQ(s.best_travel_time_s, steady.currents->optimum.travel_time_s);
+  EXPECT_NE(s.message.find("steady"), std::string::npos) << s.message;
+  RequestOptions none = o;
+  none.vehicle.depart_window_s = 0;
+  const PlanOutcome plain = planRequest(p.map, p.lattice, req, none);
+  EXPECT_EQ(plain.runs[0].refined.positions, steady.runs[0].refined.positions);
+  EXPECT_FALSE(plain.currents->sweep);
+  // without a field the window is unused, as depart_s is: the outcome is as before
+  req.currents = nullptr;
+  const PlanOutcome still = planRequest(p.map, p.lattice, req, o);
+  EXPECT_FALSE(still.currents);
+  EXPECT_EQ(still.runs[0].refined.positions,
+            planRequest(p.map, p.lattice, req, none).runs[0].refined.positions);
 }
 
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {

@@ -700,7 +700,7 @@ void planAlongRoute(const Map& map, const Lattice& lattice, const RequestOptions
 /// instead (issue 9).
 template <class Map>
 void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptions& options,
-                      const RequestCost& cost, const Termination& search, const Termination& until,
+                      RequestCost& cost, const Termination& search, const Termination& until,
                       int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   report(Progress{Stage::kGraph});
   std::optional<SearchGraph> graph;
@@ -726,6 +726,9 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
     return;
   }
   if (cost.hasField()) o.currents = cost.outcome();  // issue 21: filled by the optimum
+  // issue 21: the departure sweep (a window, a time-varying field): the best departure, at which
+  // every later stage plans
+  if (cost.sweeps()) chooseDeparture(*graph, cost, search, *o.currents);
   // issue 21: every edge priced once on the objective, for the optimum and the colonies' D
   priceGraph(*graph, cost, options.planner.algorithm != Algorithm::kOptimal, search);
   LatticeRuns<Map> runs(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr);
@@ -740,6 +743,7 @@ inline void finishCurrents(const RequestCost& cost, PlanOutcome& o) {
   if (!cost.hasField()) return;
   if (!o.currents) o.currents = cost.outcome();
   CurrentsOutcome& c = *o.currents;
+  finishSweep(cost, bool(o.route), c);
   if (!cost.onObjective())
     c.message =
         "objective = length: planned by length, the travel times through the current beside";
@@ -758,6 +762,8 @@ inline void finishCurrents(const RequestCost& cost, PlanOutcome& o) {
   o.status = RequestStatus::kNoPath;
   o.message = "no path the vehicle can hold against the current (" +
               std::string(toString(c.objective)) + " objective): " + why;
+  if (c.sweep && c.sweep->best_index < 0 && !c.sweep->message.empty())
+    o.message += "; departure sweep: " + c.sweep->message;
 }
 
 /// The outcome's time, and the notes on its ends (issue 23): ends the path does not reach,
@@ -793,7 +799,7 @@ PlanOutcome planRequest(const Map& map, const Lattice& lattice, const PlanReques
   detail::ProgressReporter report(progress, t0);
   // Issue 21: the cost the stages plan on (length in still water), refused before any work when
   // the field does not cover the lattice.
-  const RequestCost cost(request.currents, options.vehicle);
+  RequestCost cost(request.currents, options.vehicle);  // the departure sweep may move it
   cost.requireCoverage(lattice);
   PlanOutcome o;
   o.vehicle_limits = options.refine.limitsVehicle();

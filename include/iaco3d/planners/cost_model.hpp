@@ -140,6 +140,11 @@ struct CurrentsOutcome {
   double route_raw_value = kInf;
   long long route_expanded = 0;  ///< nodes the route search expanded
   std::string route_message;
+  /// The departure sweep (vehicle.depart_window_s > 0): each departure's exact optimum on the
+  /// plane lattice and the best, at which the request ran (depart_s); nullopt without a window.
+  /// A steady field, or a request along the global route, is planned once at vehicle.depart_s:
+  /// one departure, `message` says why.
+  std::optional<DepartureSweep> sweep;
 };
 
 /// The cost a request plans on. Without a field: length, every stage as without currents.
@@ -159,18 +164,36 @@ class RequestCost {
   }
 
   bool hasField() const { return bool(field_); }
+  /// A departure sweep is asked for: a field, an objective other than length, a window.
+  bool sweeps() const { return onObjective() && travel_->options().depart_window_s > 0; }
+  /// The same cost leaving at `depart_s` (the departure sweep's best).
+  void departAt(double depart_s) {
+    VehicleOptions v = travel_->options();
+    v.depart_s = depart_s;
+    travel_.emplace(*field_, v);
+  }
   /// A field and an objective other than length: the optimum and the refinement plan on it.
   bool onObjective() const { return travel_ && travel_->objective() != Objective::kLength; }
   const TravelCost<GridCurrents>& travel() const { return *travel_; }
 
-  /// Throws InvalidInput when the lattice (or the departure) reaches beyond the field and the
-  /// field's outside is kError (requireCurrentCoverage).
+  /// Throws InvalidInput when the lattice (or the departure, or the departure sweep's window)
+  /// reaches beyond the field and the field's outside is kError (requireCurrentCoverage).
   void requireCoverage(const Lattice& lattice) const {
     if (!field_) return;
     const LatticeGeometry& g = lattice.geometry();
     const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
-    const double t = travel_->options().depart_s;
-    requireCurrentCoverage(*field_, g.origin, hi, t, t, field_->outside());
+    const VehicleOptions& v = travel_->options();
+    const double t = v.depart_s, end = sweeps() ? t + v.depart_window_s : t;
+    const CurrentBounds b = field_->bounds();
+    if (end > t && field_->outside() == CurrentsOutside::kError && b.containsTime(t) &&
+        !b.containsTime(end))
+      throw InvalidInput("vehicle.depart_window_s = " + detail::str(v.depart_window_s) +
+                         " s after vehicle.depart_s = " + detail::str(t) + " s ends at " +
+                         detail::str(end) + " s, beyond the current field's time axis " +
+                         detail::str(b.t_lo) + " .. " + detail::str(b.t_hi) +
+                         " s: allowed depart_window_s <= " + detail::str(b.t_hi - t) +
+                         ", or currents_outside = zero");
+    requireCurrentCoverage(*field_, g.origin, hi, t, end, field_->outside());
   }
 
   /// The summary's frame before any path: objective, departure, the field's largest speed.
@@ -256,6 +279,47 @@ inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
   const PlanResult shortest = planOptimal(g, until);
   if (shortest) out.shortest = motionAlong(cost.travel(), shortest.positions);
   return std::move(best.plan);
+}
+
+/// Issue 21 item 3, the departure sweep (vehicle.depart_window_s > 0, a time-varying field):
+/// the exact optimum on g for each of vehicle.depart_count departures over the window
+/// (sweepDepartures, polled by `until`), recorded in out.sweep; `cost` then leaves at the best
+/// departure (the one of least objective value; when none has a path, at vehicle.depart_s), and
+/// every later stage plans there. A steady field is left to finishSweep (one departure).
+inline void chooseDeparture(const SearchGraph& g, RequestCost& cost, const Termination& until,
+                            CurrentsOutcome& out) {
+  if (!cost.sweeps() || cost.travel().field().steady()) return;
+  const VehicleOptions& v = cost.travel().options();
+  DepartureSweep s = sweepDepartures(g, cost.travel().field(), v, v.depart_s,
+                                     v.depart_s + v.depart_window_s, v.depart_count, until);
+  if (s.best_index >= 0) cost.departAt(s.best_depart_s);
+  if (s.best_index < 0 && !s.stopped)
+    s.message = "no departure of the window has a lattice path the vehicle can hold";
+  out.depart_s = cost.travel().options().depart_s;
+  out.sweep = std::move(s);
+}
+
+/// Issue 21 item 3: a sweep asked for but not run (a steady field: every departure gives the
+/// same optimum; a request along the global route) is reported as the one departure planned,
+/// vehicle.depart_s, with the optimum's value and why.
+inline void finishSweep(const RequestCost& cost, bool alongRoute, CurrentsOutcome& c) {
+  if (!cost.sweeps() || c.sweep) return;
+  DepartureSweep s;
+  s.objective = c.objective;
+  s.depart_s = {c.depart_s};
+  s.travel_time_s = {c.optimum.feasible ? c.optimum.travel_time_s : kInf};
+  s.value = {c.optimum.feasible ? c.optimum.value : kInf};
+  s.best_depart_s = c.depart_s;
+  s.best_travel_time_s = s.travel_time_s[0];
+  s.best_value = s.value[0];
+  s.best_index = c.optimum.feasible ? 0 : -1;
+  s.message = cost.travel().field().steady()
+                  ? "a steady field: every departure gives the same optimum, planned once at "
+                    "vehicle.depart_s"
+              : alongRoute ? "along the global route the departures are not swept: planned at "
+                             "vehicle.depart_s"
+                           : "the request stopped before the sweep";
+  c.sweep = std::move(s);
 }
 
 /// Issue 21 item 2, the colonies' fitness on the objective: an ant path's travel time (energy)
