@@ -334,6 +334,29 @@ TEST(RequestCurrents, TheDepartureSweepsNamedErrorsAndASteadyFieldPlannedOnce) {
             planRequest(p.map, p.lattice, req, none).runs[0].refined.positions);
 }
 
+TEST(RequestCurrents, TheTimeLimitStopsTheDepartureSweep) {
+  // 10,000 departures of a time-varying crossing, each an exact optimum, under a 0.5 s limit:
+  // every departure polls the limit, the request ends timed out in about the limit
+  const auto& p = shelf();
+  PlanRequest req = crossing();
+  req.currents = shelfField(
+      [](double, double, double t) { return Vec3(0.9 * std::cos(2 * kPi * t / 44712), 0, 0); }, 14);
+  RequestOptions o;
+  o.planner.algorithm = Algorithm::kOptimal;
+  o.planner.time_limit_s = 0.5;
+  o.vehicle.depart_window_s = 40000;
+  o.vehicle.depart_count = 10000;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome out = planRequest(p.map, p.lattice, req, o);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(out.status, RequestStatus::kTimedOut) << out.message;
+  EXPECT_LT(took, 3.0);
+  ASSERT_TRUE(out.currents && out.currents->sweep);
+  EXPECT_TRUE(out.currents->sweep->stopped);
+  EXPECT_LT(out.currents->sweep->depart_s.size(), 10000u);
+  EXPECT_NE(out.currents->sweep->message.find("stopped after"), std::string::npos);
+}
+
 TEST(RequestCurrents, AFieldThatDoesNotCoverTheLatticeIsRefusedUnlessOutsideIsZero) {
   const auto& p = shelf();
   PlanRequest req = crossing();
