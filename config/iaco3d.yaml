@@ -92,6 +92,8 @@ unknown_current: infeasible  # segments meeting a fill value (no information): i
 time_tolerance: 1.0e-07      # relative error allowed in a segment's travel time (1.0e-12 .. 0.01)
 max_wait_s: 0                # time-varying currents: longest wait at a node for a segment that cannot be held yet (0: never wait) [s] (0 .. 10000000)
 wait_step_s: 60              # step of the wait search (refined by bisection) [s] (0.001 .. 1000000)
+depart_window_s: 0           # time-varying currents: departure sweep over depart_s .. depart_s + this, planned at the best (0: no sweep) [s] (0 .. 1000000000)
+depart_count: 25             # departures the sweep tries, evenly over its window (2 .. 10000)
 
 # --- currents file reading (~currents_file, ~load_currents)
 currents_outside: error      # a lattice or time beyond the current field: refused, or still water (error, zero)

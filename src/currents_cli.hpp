@@ -24,6 +24,9 @@ namespace iaco3d {
 struct CurrentsCli {
   std::string file;
   std::string depart;  ///< --depart: an ISO 8601 time or seconds ("" : vehicle.depart_s)
+  /// --depart-window FROM,TO,COUNT: the departure sweep (FROM, TO as --depart; "": the table's
+  /// vehicle.depart_window_s and depart_count)
+  std::string window;
   CurrentsFileOptions reader;
   std::shared_ptr<const CurrentsFile> loaded;
 
@@ -43,38 +46,41 @@ void addCurrentsFlags(Cli& app, CurrentsCli& c) {
   app.add_option("--depart", c.depart,
                  "departure with --currents: an ISO 8601 time (2020-01-01T06:00:00Z), converted "
                  "with the current field's time origin, or seconds after it (as --depart-s)");
+  app.add_option("--depart-window", c.window,
+                 "departure sweep with --currents, FROM,TO,COUNT: COUNT departures evenly from "
+                 "FROM to TO (each an ISO 8601 time or seconds, as --depart), each the exact "
+                 "lattice optimum; the request plans at the best (sets --depart-s, "
+                 "--depart-window-s and --depart-count)");
 }
 
-/// The departure --depart gives, in seconds after the field's time origin: a number as it is, an
-/// ISO 8601 time converted with CurrentsFile::time_origin. Throws InvalidInput naming the value
-/// when it is neither, when the field has no ISO time origin, or when the time is outside the
-/// field's time axis (unless `outside` is zero), naming both.
-inline double departSeconds(const std::string& text, const CurrentsFile& f, const std::string& file,
-                            CurrentsOutside outside) {
-  const std::string what = "--depart " + text;
+namespace detail {
+
+/// --depart-window FROM,TO,COUNT into the vehicle's depart_s, depart_window_s and depart_count
+/// (FROM and TO by departSeconds). Throws InvalidInput naming the flag and what is allowed.
+inline void applyDepartWindow(const std::string& text, const CurrentsFile& f,
+                              const std::string& file, CurrentsOutside outside,
+                              VehicleOptions& vehicle) {
+  const std::string what = "--depart-window " + text;
+  const std::size_t a = text.find(','), b = a == std::string::npos ? a : text.find(',', a + 1);
+  if (b == std::string::npos || text.find(',', b + 1) != std::string::npos)
+    throw InvalidInput(what + ": allowed FROM,TO,COUNT (three values)");
+  const std::string count = text.substr(b + 1);
   char* end = nullptr;
-  const double number = std::strtod(text.c_str(), &end);
-  if (!text.empty() && end && *end == '\0' && std::isfinite(number)) return number;
-  const double at = isoSeconds(text);
-  if (!std::isfinite(at))
-    throw InvalidInput(what +
-                       " is neither an ISO 8601 time (YYYY-MM-DDThh:mm:ssZ, or with a zone "
-                       "+hh:mm) nor seconds after the current field's time origin");
-  const double origin = isoSeconds(f.time_origin);
-  if (!std::isfinite(origin))
-    throw InvalidInput(what + " needs the current field's time origin in ISO 8601, and '" + file +
-                       "' has none (its time origin: '" + f.time_origin +
-                       "'; no CF time axis, or another calendar): allowed --depart-s seconds");
-  const double t = at - origin;
-  const CurrentBounds b = f.field.bounds();
-  if (!b.containsTime(t) && outside == CurrentsOutside::kError)
-    throw InvalidInput(what + " is " + detail::str(t) + " s after the time origin of '" + file +
-                       "', outside its time axis " + isoTimeAfter(f.time_origin, b.t_lo) + " .. " +
-                       isoTimeAfter(f.time_origin, b.t_hi) + " (" + detail::str(b.t_lo) + " .. " +
-                       detail::str(b.t_hi) +
-                       " s): allowed a departure inside it, or currents_outside = zero");
-  return t;
+  const long n = std::strtol(count.c_str(), &end, 10);
+  if (count.empty() || !end || *end != '\0' || n < 2 || n > 10000)
+    throw InvalidInput(what + ": COUNT " + count + " is not an integer in 2 .. 10000");
+  const double from = departSeconds(text.substr(0, a), f, file, outside, "--depart-window FROM"),
+               to = departSeconds(text.substr(a + 1, b - a - 1), f, file, outside,
+                                  "--depart-window TO");
+  if (!(to > from))
+    throw InvalidInput(what + ": TO is " + str(to) + " s, not after FROM " + str(from) +
+                       " s: allowed FROM before TO");
+  vehicle.depart_s = from;
+  vehicle.depart_window_s = to - from;
+  vehicle.depart_count = int(n);
 }
+
+}  // namespace detail
 
 /// Reads the currents file (if any) into the map's CRS and checks it covers the lattice and the
 /// departure (--depart sets vehicle.depart_s: departSeconds); throws InvalidInput / MapError
@@ -84,21 +90,31 @@ inline void loadCurrents(CurrentsCli& c, const LoadedMap& m, VehicleOptions& veh
     if (!c.depart.empty())
       throw InvalidInput("--depart " + c.depart +
                          " needs --currents (a departure is a time in the current field)");
+    if (!c.window.empty())
+      throw InvalidInput("--depart-window " + c.window +
+                         " needs --currents (a departure is a time in the current field)");
     return;
   }
   if (!c.depart.empty() && vehicle.depart_s != 0)
     throw InvalidInput("--depart " + c.depart + " and --depart-s " + detail::str(vehicle.depart_s) +
                        ": allowed one of them");
+  if (!c.window.empty() &&
+      (!c.depart.empty() || vehicle.depart_s != 0 || vehicle.depart_window_s != 0))
+    throw InvalidInput("--depart-window " + c.window +
+                       " and --depart, --depart-s or --depart-window-s: allowed --depart-window "
+                       "alone (its FROM is the departure, TO - FROM the window)");
   VehicleOptions v = vehicle;
   v.validate();
   std::string mapCrs;
   if (const auto* b = std::get_if<BathymetryMap>(&m.map)) mapCrs = b->grid().crs;
   const LatticeGeometry& g = m.lattice.geometry();
   const Vec3 hi = g.origin + ((g.shape - 1).cast<double>() * g.spacing.array()).matrix();
-  if (!c.depart.empty()) {  // the time origin is the file's: read it first, at t = 0
+  if (!c.depart.empty() || !c.window.empty()) {  // the time origin is the file's: read it first
     auto f =
         std::make_shared<CurrentsFile>(readCurrentsFor(c.file, c.reader, mapCrs, g.origin, hi, 0));
-    vehicle.depart_s = departSeconds(c.depart, *f, c.file, c.reader.outside);
+    if (!c.depart.empty()) vehicle.depart_s = departSeconds(c.depart, *f, c.file, c.reader.outside);
+    if (!c.window.empty())
+      detail::applyDepartWindow(c.window, *f, c.file, c.reader.outside, vehicle);
     vehicle.validate();
     c.loaded = std::move(f);
     return;
@@ -144,6 +160,37 @@ inline std::string waitsNote(const std::vector<double>& wait) {
   std::snprintf(buf, sizeof buf, ", waiting %.1f s at %d point%s", total, points,
                 points == 1 ? "" : "s");
   return buf;
+}
+
+/// The departure sweep (vehicle.depart_window_s): printed, and `departure_sweep` in doc: each
+/// departure and its optimum's travel time (and value: s or J), the best (its ISO time when the
+/// field has one), whether the time limit stopped it, and the note.
+inline void reportSweep(const DepartureSweep& s, const std::string& timeOrigin,
+                        nlohmann::ordered_json& doc) {
+  nlohmann::ordered_json j;
+  j["objective"] = toString(s.objective);
+  j["depart_s"] = numbers(s.depart_s);
+  j["travel_time_s"] = numbers(s.travel_time_s);
+  j["value"] = numbers(s.value);
+  j["best_depart_s"] = s.best_index >= 0 ? finiteOrNull(s.best_depart_s) : nullptr;
+  j["best_travel_time_s"] = s.best_index >= 0 ? finiteOrNull(s.best_travel_time_s) : nullptr;
+  const std::string iso = s.best_index >= 0 ? isoTimeAfter(timeOrigin, s.best_depart_s) : "";
+  if (!iso.empty()) j["best_depart"] = iso;
+  j["stopped"] = s.stopped;
+  if (!s.message.empty()) j["message"] = s.message;
+  doc["departure_sweep"] = j;
+  if (s.depart_s.empty()) {
+    std::printf("  departure sweep: no departure tried (%s)\n", s.message.c_str());
+    return;
+  }
+  std::printf("  departure sweep: %zu departure%s %.1f .. %.1f s", s.depart_s.size(),
+              s.depart_s.size() == 1 ? "" : "s", s.depart_s.front(), s.depart_s.back());
+  if (s.best_index >= 0)
+    std::printf("; the best leaves at %.1f s%s%s%s, %.1f s to the goal", s.best_depart_s,
+                iso.empty() ? "" : " (", iso.c_str(), iso.empty() ? "" : ")", s.best_travel_time_s);
+  else
+    std::printf("; none has a path the vehicle can hold");
+  std::printf("%s%s\n", s.message.empty() ? "" : "; ", s.message.c_str());
 }
 
 }  // namespace detail
@@ -214,6 +261,7 @@ inline void reportCurrents(const CurrentsCli& c, const PlanOutcome& o,
     std::printf("  time saved by the optimum: %.1f s (%.1f %%)\n",
                 shortest.travel_time_s - best.travel_time_s,
                 100 * (1 - best.travel_time_s / shortest.travel_time_s));
+  if (co.sweep) detail::reportSweep(*co.sweep, cf.time_origin, doc);
   for (std::size_t r = 0; r < o.runs.size() && r < doc["runs"].size(); ++r) {
     const RunOutcome& run = o.runs[r];
     Json& jr = doc["runs"][r];

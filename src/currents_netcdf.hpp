@@ -4,7 +4,9 @@
 // way src/gdal_grid.cpp puts rasters into one.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -99,6 +101,40 @@ inline CurrentsFile readCurrentsFor(const std::string& path, CurrentsFileOptions
   requireCurrentCoverage(f.field, lo, hi, depart_s, depart_s, options.outside,
                          "currents file '" + path + "'");
   return f;
+}
+
+/// A departure (the CLI's --depart, the ROS node's ~depart) in seconds after the field's time
+/// origin: a number as it is, an ISO 8601 time converted with CurrentsFile::time_origin. Throws
+/// InvalidInput naming `flag` and the value when it is neither, when the field has no ISO time
+/// origin (naming `secondsFlag`, the seconds alternative), or when the time is outside the
+/// field's time axis (unless `outside` is zero), naming both.
+inline double departSeconds(const std::string& text, const CurrentsFile& f, const std::string& file,
+                            CurrentsOutside outside, const std::string& flag = "--depart",
+                            const std::string& secondsFlag = "--depart-s") {
+  const std::string what = flag + " " + text;
+  char* end = nullptr;
+  const double number = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end && *end == '\0' && std::isfinite(number)) return number;
+  const double at = isoSeconds(text);
+  if (!std::isfinite(at))
+    throw InvalidInput(what +
+                       " is neither an ISO 8601 time (YYYY-MM-DDThh:mm:ssZ, or with a zone "
+                       "+hh:mm) nor seconds after the current field's time origin");
+  const double origin = isoSeconds(f.time_origin);
+  if (!std::isfinite(origin))
+    throw InvalidInput(what + " needs the current field's time origin in ISO 8601, and '" + file +
+                       "' has none (its time origin: '" + f.time_origin +
+                       "'; no CF time axis, or another calendar): allowed " + secondsFlag +
+                       " seconds");
+  const double t = at - origin;
+  const CurrentBounds b = f.field.bounds();
+  if (!b.containsTime(t) && outside == CurrentsOutside::kError)
+    throw InvalidInput(what + " is " + detail::str(t) + " s after the time origin of '" + file +
+                       "', outside its time axis " + isoTimeAfter(f.time_origin, b.t_lo) + " .. " +
+                       isoTimeAfter(f.time_origin, b.t_hi) + " (" + detail::str(b.t_lo) + " .. " +
+                       detail::str(b.t_hi) +
+                       " s): allowed a departure inside it, or currents_outside = zero");
+  return t;
 }
 
 }  // namespace iaco3d

@@ -486,6 +486,8 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
               << o.message << "\n";
     if (!o.limits_message.empty())
       std::cout << "the vehicle's pitch limit rules it out: " << o.limits_message << "\n";
+    if (a.currents.loaded && o.currents && o.currents->sweep)  // issue 21: every departure failed
+      iaco3d::detail::reportSweep(*o.currents->sweep, a.currents.loaded->time_origin, doc);
     if (!a.json.empty()) writeFileAtomically(a.json, doc.dump(1) + "\n");
     return noPath;
   }

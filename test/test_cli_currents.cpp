@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -233,6 +236,97 @@ TEST(CliCurrents, AnIsoDepartureIsTheSecondsAfterTheFieldsTimeOrigin) {
       {tide + " --depart tomorrow", "neither an ISO 8601 time"},
       {tide + " --depart 2020-01-01T06:00:00Z --depart-s 5", "allowed one of them"},
       {kShelf + " --depart 2020-01-01T06:00:00Z", "needs --currents"},
+  };
+  for (const auto& k : cases) {
+    const CliRun r = cli(dir, k.args);
+    EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(k.says), std::string::npos) << k.args << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace iaco3d::test
+
+namespace iaco3d::test {
+namespace {
+
+TEST(CliCurrents, TheDepartureWindowPlansAtTheBestDeparture) {
+  // shelf_tide.nc (4 m/s across the track at the peaks) with a 5 m/s vehicle: five departures
+  // over the first half day, each the exact time-optimal lattice path
+  const TempDir dir("cli_currents");
+  const std::string tide = kShelf + currents("shelf_tide.nc") + " --speed-mps 5";
+  const std::string json = dir.path("sweep.json");
+  const CliRun r = cli(dir, tide +
+                                " --depart-window 2020-01-01T00:00:00Z,2020-01-01T12:00:00Z,5 "
+                                "--json '" +
+                                json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("departure sweep: 5 departures"), std::string::npos) << r.out;
+  const Json doc = Json::parse(slurp(json));
+  const Json& s = doc["departure_sweep"];
+  ASSERT_EQ(s["depart_s"].size(), 5u) << s.dump(1);
+  ASSERT_EQ(s["travel_time_s"].size(), 5u);
+  EXPECT_EQ(s["depart_s"][0], 0);
+  EXPECT_EQ(s["depart_s"][4], 43200);
+  double least = 1e300, most = 0;
+  for (const Json& t : s["travel_time_s"])
+    least = std::min(least, t.get<double>()), most = std::max(most, t.get<double>());
+  // the best departure's travel time is the least of the sweep, the spread wide (the tide)
+  EXPECT_EQ(s["best_travel_time_s"].get<double>(), least);
+  EXPECT_GT(most, 1.2 * least);
+  const double best = s["best_depart_s"];
+  EXPECT_EQ(doc["currents"]["depart_s"], best);  // the request ran there
+  EXPECT_EQ(doc["optimum_travel_time_s"].get<double>(), least);
+  EXPECT_EQ(doc["options"]["depart_s"], 0);
+  EXPECT_EQ(doc["options"]["depart_window_s"], 43200);
+  EXPECT_EQ(doc["options"]["depart_count"], 5);
+  // the field has a CF time origin: the best departure's ISO time, whole hours here
+  ASSERT_TRUE(s.contains("best_depart")) << s.dump(1);
+  const long hours = std::lround(best / 3600);
+  EXPECT_EQ(hours * 3600.0, best);
+  char iso[32];
+  std::snprintf(iso, sizeof iso, "2020-01-01T%02ld:00:00Z", hours);
+  EXPECT_EQ(s["best_depart"], iso);
+  // the delivered path is the one planned at the best departure: the same as --depart-s there
+  const std::string at = dir.path("at.json");
+  const CliRun d =
+      cli(dir, tide + " --depart-s " + std::to_string(hours * 3600) + " --json '" + at + "'");
+  ASSERT_EQ(d.code, 0) << d.out << d.err;
+  const Json direct = Json::parse(slurp(at));
+  EXPECT_FALSE(direct.contains("departure_sweep"));
+  EXPECT_EQ(direct["optimum_travel_time_s"], doc["optimum_travel_time_s"]);
+  EXPECT_EQ(direct["runs"][0]["refined_path"], doc["runs"][0]["refined_path"]);
+  EXPECT_EQ(direct["runs"][0]["travel_time_s"], doc["runs"][0]["travel_time_s"]);
+  EXPECT_EQ(direct["currents"]["planned_on"], doc["currents"]["planned_on"]);
+  // the table's options do the same in seconds
+  const std::string table = dir.path("table.json");
+  const CliRun t =
+      cli(dir, tide + " --depart-window-s 43200 --depart-count 5 --json '" + table + "'");
+  ASSERT_EQ(t.code, 0) << t.out << t.err;
+  EXPECT_EQ(Json::parse(slurp(table))["departure_sweep"], s);
+}
+
+TEST(CliCurrents, EachBadDepartureWindowExitsTwoNamingIt) {
+  const TempDir dir("cli_currents");
+  const std::string tide = kShelf + currents("shelf_tide.nc") + " --speed-mps 5";
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {kShelf + " --depart-window 0,3600,3", "needs --currents"},
+      {tide + " --depart-window 0,3600", "allowed FROM,TO,COUNT"},
+      {tide + " --depart-window 0,3600,3,4", "allowed FROM,TO,COUNT"},
+      {tide + " --depart-window 0,3600,1", "COUNT 1 is not an integer in 2 .. 10000"},
+      {tide + " --depart-window 0,3600,x", "COUNT x"},
+      {tide + " --depart-window 3600,0,3", "not after FROM"},
+      {tide + " --depart-window tomorrow,3600,3", "--depart-window FROM tomorrow is neither"},
+      {tide + " --depart-window 0,2020-01-03T00:00:00Z,3", "outside its time axis"},
+      {tide + " --depart-window 0,100000,3", "vehicle.depart_window_s = 100000"},
+      {tide + " --depart-window 0,3600,3 --depart-s 5", "allowed --depart-window alone"},
+      {tide + " --depart-window 0,3600,3 --depart 2020-01-01T01:00:00Z",
+       "allowed --depart-window alone"},
+      {tide + " --depart-count 1", "depart_count"},
+      {kShelf + currents("shelf_jet.nc") + " --depart-window 2020-01-01T00:00:00Z,3600,3",
+       "time origin"},
   };
   for (const auto& k : cases) {
     const CliRun r = cli(dir, k.args);
