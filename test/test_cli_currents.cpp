@@ -12,6 +12,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "fixtures.hpp"
@@ -25,6 +27,20 @@ const std::string kShelf = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc")
                            "' --start-index 0,10,5 --goal-index 20,4,6 --iterations 20";
 std::string currents(const char* file) {
   return " --currents '" + sourcePath(std::string("test/data/currents/") + file) + "'";
+}
+
+/// Arguments and what stderr must name.
+struct NamedError {
+  std::string args, says;
+};
+
+/// Each case exits 2 with its text on stderr.
+void expectExitTwoNaming(const TempDir& dir, const std::vector<NamedError>& cases) {
+  for (const NamedError& k : cases) {
+    const CliRun r = cli(dir, k.args);
+    EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(k.says), std::string::npos) << k.args << ": " << r.err;
+  }
 }
 
 TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
@@ -225,9 +241,7 @@ TEST(CliCurrents, AnIsoDepartureIsTheSecondsAfterTheFieldsTimeOrigin) {
   EXPECT_EQ(a, c);
   // named errors, exit 2: outside the time axis (naming both; a zone is taken off), a field
   // without a time origin, neither a time nor seconds, both flags, no field
-  const struct {
-    std::string args, says;
-  } cases[] = {
+  const std::vector<NamedError> cases = {
       {tide + " --depart 2020-01-03T00:00:00Z",
        "2020-01-03T00:00:00Z is 172800 s after the time origin"},
       {tide + " --depart 2020-01-03T00:00:00Z", "2020-01-01T00:00:00Z .. 2020-01-02T00:00:00Z"},
@@ -237,18 +251,8 @@ TEST(CliCurrents, AnIsoDepartureIsTheSecondsAfterTheFieldsTimeOrigin) {
       {tide + " --depart 2020-01-01T06:00:00Z --depart-s 5", "allowed one of them"},
       {kShelf + " --depart 2020-01-01T06:00:00Z", "needs --currents"},
   };
-  for (const auto& k : cases) {
-    const CliRun r = cli(dir, k.args);
-    EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out << r.err;
-    EXPECT_NE(r.err.find(k.says), std::string::npos) << k.args << ": " << r.err;
-  }
+  expectExitTwoNaming(dir, cases);
 }
-
-}  // namespace
-}  // namespace iaco3d::test
-
-namespace iaco3d::test {
-namespace {
 
 TEST(CliCurrents, TheDepartureWindowPlansAtTheBestDeparture) {
   // shelf_tide.nc (4 m/s across the track at the peaks) with a 5 m/s vehicle: five departures
@@ -309,9 +313,7 @@ TEST(CliCurrents, TheDepartureWindowPlansAtTheBestDeparture) {
 TEST(CliCurrents, EachBadDepartureWindowExitsTwoNamingIt) {
   const TempDir dir("cli_currents");
   const std::string tide = kShelf + currents("shelf_tide.nc") + " --speed-mps 5";
-  const struct {
-    std::string args, says;
-  } cases[] = {
+  const std::vector<NamedError> cases = {
       {kShelf + " --depart-window 0,3600,3", "needs --currents"},
       {tide + " --depart-window 0,3600", "allowed FROM,TO,COUNT"},
       {tide + " --depart-window 0,3600,3,4", "allowed FROM,TO,COUNT"},
@@ -328,11 +330,7 @@ TEST(CliCurrents, EachBadDepartureWindowExitsTwoNamingIt) {
       {kShelf + currents("shelf_jet.nc") + " --depart-window 2020-01-01T00:00:00Z,3600,3",
        "time origin"},
   };
-  for (const auto& k : cases) {
-    const CliRun r = cli(dir, k.args);
-    EXPECT_EQ(r.code, 2) << k.args << "\n" << r.out << r.err;
-    EXPECT_NE(r.err.find(k.says), std::string::npos) << k.args << ": " << r.err;
-  }
+  expectExitTwoNaming(dir, cases);
 }
 
 }  // namespace
