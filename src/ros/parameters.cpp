@@ -139,9 +139,9 @@ class Reader {
 };
 
 std::set<std::string> knownNames() {
-  std::set<std::string> names{"map_file",   "frame_id",      "grid_frame",
-                              "map_origin", "robot_frame",   "spacing",
-                              "preset",     "currents_file", "test_inject_fault"};
+  std::set<std::string> names{"map_file",          "frame_id", "grid_frame", "map_origin",
+                              "robot_frame",       "spacing",  "preset",     "currents_file",
+                              "test_inject_fault", "depart"};
   const auto add = [&names](const auto&, const FieldInfo& f) {
     names.insert(parameterName(f.name));
   };

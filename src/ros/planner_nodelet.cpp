@@ -252,6 +252,11 @@ void PlannerNodelet::onInit() {
       currents_ = readCurrentsFile(cfg_.currents_file);
       currentsFile_ = cfg_.currents_file;
       NODELET_INFO("%s", describeCurrents(*currents_, currentsFile_).c_str());
+      // ~depart (ISO 8601 or seconds) with this field's time origin: a bad one stops the node
+      if (const std::optional<double> t = departOf(*currents_, currentsFile_)) {
+        cfg_.vehicle.depart_s = *t;
+        NODELET_INFO("~depart: leaving %s s after the field's time origin", yamlNumber(*t).c_str());
+      }
     }
   } catch (const std::exception& e) {
     // A bad parameter or map stops the node at start-up (the loader reports the failure).
@@ -801,8 +806,13 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
   if (currents) {
     const auto [lo, hi] = nodeBox(w.lattice.geometry());
     try {  // a map loaded after the field may reach beyond it
-      requireCurrentCoverage(currents->field, lo, hi, options.vehicle.depart_s,
-                             options.vehicle.depart_s, currents->field.outside(), "current field");
+      const double t0 = options.vehicle.depart_s;  // and the departure sweep's window
+      const double t1 = t0 + (options.vehicle.depart_window_s > 0 &&
+                                      options.vehicle.effective(true) != Objective::kLength
+                                  ? options.vehicle.depart_window_s
+                                  : 0);
+      requireCurrentCoverage(currents->field, lo, hi, t0, t1, currents->field.outside(),
+                             "current field");
     } catch (const InvalidInput& e) {
       o.status = toString(RequestStatus::kInvalidRequest);
       o.message = e.what();
@@ -825,6 +835,10 @@ Outcome PlannerNodelet::solve(const World& w, const Request& r,
     o.message += " [positions in grid frame '" + frames().grid_frame + "' = frame '" +
                  frames().frame_id + "' + " + detail::str(frames().map_origin) + "]";
   choosePath(o);  // the core joined the exact ends (refine/ends.hpp) or says why not
+  if (currents && o.plan.currents) {  // issue 21: with a departure sweep, the chosen departure
+    o.depart_shift_s = o.plan.currents->depart_s - options.vehicle.depart_s;
+    options.vehicle.depart_s = o.plan.currents->depart_s;
+  }
   if (currents && !o.path.empty()) {  // the ETA of every pose through the field
     o.currents = currents, o.vehicle = options.vehicle;
     const RunOutcome* run = o.run();
@@ -883,7 +897,9 @@ Outcome PlannerNodelet::solveSafely(const World& w, const Request& r,
 
 nav_msgs::Path PlannerNodelet::pathOf(const Outcome& o, const Request& r) const {
   const bool eta = o.travel && o.travel->feasible && o.travel->eta_s.size() == o.path.size();
-  return toPath(o.path, ros::Time::now(), r.goal_orientation, eta ? &o.travel->eta_s : nullptr);
+  // now stands for ~depart_s; a departure sweep's best leaves depart_shift_s later
+  return toPath(o.path, after(ros::Time::now(), o.depart_shift_s), r.goal_orientation,
+                eta ? &o.travel->eta_s : nullptr);
 }
 
 nav_msgs::Path PlannerNodelet::toPath(const std::vector<Vec3>& p, const ros::Time& stamp,
@@ -956,6 +972,27 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
       st.message += buf;
     }
   }
+  const CurrentsOutcome* cur = o.plan.currents ? &*o.plan.currents : nullptr;
+  const DepartureSweep* sweep = cur && cur->sweep ? &*cur->sweep : nullptr;
+  const bool swept = sweep && sweep->best_index >= 0;
+  const std::string bestIso =
+      swept && o.currents ? isoTimeAfter(o.currents->time_origin, sweep->best_depart_s) : "";
+  if (sweep) {  // issue 21: the departure sweep's best, at which the path leaves
+    char buf[200];
+    if (swept)
+      std::snprintf(buf, sizeof buf,
+                    "; departure sweep: the best of %zu departures leaves at %.1f s (%+.1f s), "
+                    "%.1f s on the lattice",
+                    sweep->depart_s.size(), sweep->best_depart_s, o.depart_shift_s,
+                    sweep->best_travel_time_s);
+    else
+      std::snprintf(buf, sizeof buf, "; departure sweep: no departure of %zu has a path",
+                    sweep->depart_s.size());
+    st.message += buf;
+    if (!sweep->message.empty()) st.message += " (" + sweep->message + ")";
+  }
+  // issue 21: planned_on (lattice | route), the departure planned and the departure sweep's
+  // best (empty without a field / a sweep)
   st.values = {kv("status", o.status),
                kv("request", r.origin),
                kv("goal_seq", r.goal_seq),
@@ -974,6 +1011,12 @@ diagnostic_msgs::DiagnosticStatus PlannerNodelet::publish(const Outcome& o, cons
                kv("request_time_s", yamlNumber(o.plan.time_s)),
                kv("travel_time_s", travel ? yamlNumber(o.travel->time_s) : ""),
                kv("energy_j", travel ? yamlNumber(o.travel->energy_j) : ""),
+               kv("planned_on", cur ? cur->planned_on : ""),
+               kv("depart_s", cur ? yamlNumber(cur->depart_s) : ""),
+               kv("sweep_departures", sweep ? std::to_string(sweep->depart_s.size()) : ""),
+               kv("sweep_best_depart_s", swept ? yamlNumber(sweep->best_depart_s) : ""),
+               kv("sweep_best_travel_time_s", swept ? yamlNumber(sweep->best_travel_time_s) : ""),
+               kv("sweep_best_depart", bestIso),
                kv("reason", o.message)};
   statusPub_.publish(st);
   if (diagnostics_) diagnostics_->setLast(st);
@@ -1285,6 +1328,25 @@ void PlannerNodelet::applyLiveOptions(const LiveOptions& o) {
   if (departs) publishCurrentMarkers();  // the arrows at the new departure time
 }
 
+std::optional<double> PlannerNodelet::departOf(const CurrentsFile& f,
+                                               const std::string& file) const {
+  XmlRpc::XmlRpcValue x;
+  if (!pnh_.getParam("depart", x)) return std::nullopt;
+  std::string text;
+  if (x.getType() == XmlRpc::XmlRpcValue::TypeString)
+    text = static_cast<std::string>(x);
+  else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    text = std::to_string(static_cast<int>(x));
+  else if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    text = yamlNumber(static_cast<double>(x));
+  else
+    throw InvalidInput("parameter " + pnh_.resolveName("depart") +
+                       " is not a string: allowed an ISO 8601 time (2020-01-01T06:00:00Z) or "
+                       "seconds after the current field's time origin");
+  if (text.empty()) return std::nullopt;
+  return departSeconds(text, f, file, f.field.outside(), "~depart", "~depart_s");
+}
+
 std::shared_ptr<const CurrentsFile> PlannerNodelet::readCurrentsFile(
     const std::string& path) const {
   std::shared_ptr<const World> w;
@@ -1319,14 +1381,40 @@ bool PlannerNodelet::onLoadCurrents(iaco3d::LoadCurrents::Request& req,
       return true;
     }
   }
+  std::optional<double> depart;  // ~depart with the new field's time origin
+  try {
+    if (f) depart = departOf(*f, req.path);
+  } catch (const InvalidInput& e) {  // the field and the departure stay
+    std::string kept;
+    double was;
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      kept = currents_ ? "'" + currentsFile_ + "'" : "none: still water";
+      was = cfg_.vehicle.depart_s;
+    }
+    res.success = false;
+    res.message = "currents file '" + req.path + "' refused: " + e.what() +
+                  "; the current field (" + kept + ") and ~depart_s = " + yamlNumber(was) +
+                  " s stay";
+    NODELET_WARN("~load_currents: %s", res.message.c_str());
+    return true;
+  }
+  std::optional<LiveOptions> live;
   {
+    std::lock_guard<std::mutex> pl(publishMutex_);
     std::lock_guard<std::mutex> lk(mutex_);
     currents_ = f;
     currentsFile_ = req.path;
+    if (depart) {
+      cfg_.vehicle.depart_s = *depart;
+      live = LiveOptions{cfg_.planner, cfg_.refine, cfg_.vehicle};
+    }
   }
+  if (live && reconfigure_) reconfigure_->update(*live);  // ~depart_s shows the new departure
   res.success = true;
   res.message = f ? "loaded " + describeCurrents(*f, req.path)
                   : std::string("currents cleared: the planner plans in still water");
+  if (depart) res.message += "; ~depart: leaving " + yamlNumber(*depart) + " s after its origin";
   NODELET_INFO("~load_currents: %s", res.message.c_str());
   publishCurrentMarkers();
   replanGoal("load_currents", "replanned: " + res.message);

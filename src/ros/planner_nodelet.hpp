@@ -126,8 +126,11 @@ struct Outcome {
   /// of `path` through it (the delivered path's RunOutcome::motion, else travelAlong: time,
   /// energy, the ETA and the wait of each pose); else null / nullopt.
   std::shared_ptr<const CurrentsFile> currents;
-  VehicleOptions vehicle;
+  VehicleOptions vehicle;  ///< its depart_s: the departure the path leaves at (a sweep's best)
   std::optional<PathTravel> travel;
+  /// Issue 21: the departure sweep's best minus ~depart_s (0 without a sweep): the Path's stamp
+  /// (now stands for ~depart_s) is this much later.
+  double depart_shift_s = 0;
 
   /// The request's run (nullptr before the colony stage).
   const RunOutcome* run() const { return plan.runs.empty() ? nullptr : &plan.runs.front(); }
@@ -175,6 +178,10 @@ class PlannerNodelet : public nodelet::Nodelet {
   /// Reads a currents file for the current map (its CRS, its lattice box, ~depart_s).
   /// @throw InvalidInput / MapError naming the file and the problem.
   std::shared_ptr<const CurrentsFile> readCurrentsFile(const std::string& path) const;
+  /// ~depart (an ISO 8601 time, or seconds) in seconds after field f's time origin
+  /// (departSeconds); nullopt when ~depart is not set or empty.
+  /// @throw InvalidInput naming ~depart, its value and what is allowed.
+  std::optional<double> departOf(const CurrentsFile& f, const std::string& file) const;
   /// Replans the current goal from the current start (a request from `origin`, `reason` in its
   /// status), cancelling the running plan; nothing without a goal or a start.
   void replanGoal(const char* origin, const std::string& reason);

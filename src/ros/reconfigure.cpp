@@ -304,4 +304,10 @@ bool ReconfigureServer::onSet(dr::Reconfigure::Request& req, dr::Reconfigure::Re
   return true;
 }
 
+void ReconfigureServer::update(const LiveOptions& o) {
+  std::lock_guard<std::mutex> lk(mutex_);
+  current_ = o;
+  updatePub_.publish(toConfig(current_));
+}
+
 }  // namespace iaco3d::ros1

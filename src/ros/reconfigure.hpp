@@ -76,6 +76,9 @@ class ReconfigureServer {
   ReconfigureServer(const ros::NodeHandle& pnh, const LiveOptions& initial, OnChange onChange,
                     OnRefusal onRefusal);
   ~ReconfigureServer();
+  /// The options changed by the node itself (~depart on ~load_currents): held and published on
+  /// ~parameter_updates, so the next change starts from them.
+  void update(const LiveOptions& o);
 
  private:
   /// Applies req.config; a refused change keeps the old values and answers them with the reason

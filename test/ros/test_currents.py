@@ -22,7 +22,7 @@ import actionlib
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
-from dynamic_reconfigure.msg import Config, DoubleParameter, StrParameter
+from dynamic_reconfigure.msg import Config, DoubleParameter, IntParameter, StrParameter
 from dynamic_reconfigure.srv import Reconfigure
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
@@ -214,6 +214,88 @@ class Currents(unittest.TestCase):
         finally:
             self.set(doubles=[("depart_s", 0.0), ("max_wait_s", 0.0), ("wait_step_s", 60.0)],
                      strs=[("algorithm", "iaco")])
+
+    # --- the departure sweep and ~depart ---------------------------------------------------------
+
+    def test_a_departure_sweep_plans_at_the_best_departure(self):
+        # shelf_tide.nc with a 5 m/s vehicle (faster than the 4 m/s tide): five departures over
+        # the first half day; the path leaves at the best, its stamps from there
+        with self.lock:
+            seen = len(self.statuses)
+        try:
+            self.assertTrue(self.load_currents(os.path.join(self.fixtures, "shelf_tide.nc")).success)
+            reply = self.set(doubles=[("speed_mps", 5.0), ("depart_window_s", 43200.0)],
+                             strs=[("algorithm", "optimal")])
+            self.assertFalse([x for x in reply.strs if x.name == "refused"])
+            reply = self.reconfigure(Config(ints=[IntParameter("depart_count", 5)])).config
+            self.assertFalse([x for x in reply.strs if x.name == "refused"])
+            asked = rospy.Time.now()
+            path = self.plan()
+
+            def mine():
+                return [st for st in self.statuses[seen:] if value(st, "request") == "make_plan"]
+            self.assertTrue(self.wait(mine))
+            with self.lock:
+                st = mine()[-1]
+            self.assertEqual(value(st, "sweep_departures"), "5", st.message)
+            best = float(value(st, "sweep_best_depart_s"))
+            self.assertIn(best, [0.0, 10800.0, 21600.0, 32400.0, 43200.0])
+            self.assertEqual(float(value(st, "depart_s")), best)
+            self.assertIn(value(st, "planned_on"), ("lattice", "route"))
+            self.assertGreater(float(value(st, "sweep_best_travel_time_s")), 0)
+            self.assertEqual(value(st, "sweep_best_depart"),
+                             "2020-01-01T%02d:00:00Z" % int(round(best / 3600)))
+            self.assertIn("departure sweep", st.message)
+            # the tide's best departure is not the first (as in the CLI's
+            # TheDepartureWindowPlansAtTheBestDeparture on the same crossing)
+            self.assertGreater(best, 0)
+            # the header is the chosen departure: now (standing for ~depart_s = 0) + best
+            shift = (path.header.stamp - asked).to_sec()
+            self.assertGreater(shift, best - 1)
+            self.assertLess(shift, best + 30)
+            self.assertAlmostEqual(float(value(st, "travel_time_s")), etas(path)[-1], delta=1e-3)
+        finally:
+            self.set(doubles=[("speed_mps", SPEED), ("depart_window_s", 0.0)],
+                     strs=[("algorithm", "iaco")])
+            self.reconfigure(Config(ints=[IntParameter("depart_count", 25)]))
+
+    def depart_s(self):
+        reply = self.reconfigure(Config()).config  # no change: every value in force
+        return next(d.value for d in reply.doubles if d.name == "depart_s")
+
+    def test_an_iso_depart_is_converted_with_the_fields_time_origin(self):
+        tide = os.path.join(self.fixtures, "shelf_tide.nc")
+        param = self.ns + "/depart"
+        try:
+            rospy.set_param(param, "2020-01-01T06:00:00Z")
+            r = self.load_currents(tide)
+            self.assertTrue(r.success, r.message)
+            self.assertIn("21600", r.message)
+            self.assertEqual(self.depart_s(), 21600.0)
+            # seconds are taken as they are
+            rospy.set_param(param, "3600")
+            self.assertTrue(self.load_currents(tide).success)
+            self.assertEqual(self.depart_s(), 3600.0)
+            # refused, naming ~depart and the value: the field and the departure stay
+            for bad, says in (("tomorrow", "neither an ISO 8601 time"),
+                              ("2020-01-03T00:00:00Z", "outside its time axis")):
+                rospy.set_param(param, bad)
+                r = self.load_currents(tide)
+                self.assertFalse(r.success, bad)
+                self.assertIn("~depart " + bad, r.message)
+                self.assertIn(says, r.message)
+                self.assertIn("shelf_tide.nc", r.message, "names the field that stays")
+                self.assertIn("~depart_s = 3600 s stay", r.message)
+                self.assertEqual(self.depart_s(), 3600.0)
+            # a field without a time origin cannot take an ISO time
+            rospy.set_param(param, "2020-01-01T06:00:00Z")
+            r = self.load_currents(self.jet)
+            self.assertFalse(r.success)
+            self.assertIn("time origin", r.message)
+            self.assertIn("~depart_s seconds", r.message)
+        finally:
+            rospy.delete_param(param)
+            self.set(doubles=[("depart_s", 0.0)])
 
     # --- the action ----------------------------------------------------------------------------
 
