@@ -728,7 +728,10 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
   if (cost.hasField()) o.currents = cost.outcome();  // issue 21: filled by the optimum
   // issue 21: the departure sweep (a window, a time-varying field): the best departure, at which
   // every later stage plans
-  if (cost.sweeps()) chooseDeparture(*graph, cost, search, *o.currents);
+  if (cost.sweeps()) {
+    report(Progress{Stage::kOptimum});  // each departure's exact optimum
+    chooseDeparture(*graph, cost, search, *o.currents);
+  }
   // issue 21: every edge priced once on the objective, for the optimum and the colonies' D
   priceGraph(*graph, cost, options.planner.algorithm != Algorithm::kOptimal, search);
   LatticeRuns<Map> runs(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr);
