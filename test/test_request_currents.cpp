@@ -309,6 +309,23 @@ TEST(RequestCurrents, TheDepartureSweepsNamedErrorsAndASteadyFieldPlannedOnce) {
       EXPECT_NE(std::string(e.what()).find("depart_count"), std::string::npos) << e.what();
     }
   }
+  // along the global route (one vertical column: no plane lattice joins the ends) the departures
+  // are not swept: planned once at depart_s, the sweep says so
+  o.vehicle.depart_count = 5;
+  PlanRequest column{Endpoint::node(Index3(10, 10, 5)), Endpoint::node(Index3(10, 10, 9)), 1,
+                     tideOf(CurrentsOutside::kError)};
+  const PlanOutcome up = planRequest(p.map, p.lattice, column, o);
+  ASSERT_EQ(up.status, RequestStatus::kSuccess) << up.message;
+  ASSERT_TRUE(up.route && up.currents && up.currents->sweep);
+  EXPECT_EQ(up.currents->sweep->depart_s, std::vector<double>{20000});
+  EXPECT_NE(up.currents->sweep->message.find("global route"), std::string::npos)
+      << up.currents->sweep->message;
+  // a request that ends before the sweep (a bad start) says so
+  column.start = Endpoint::node(Index3(10, 10, 30));
+  const PlanOutcome bad = planRequest(p.map, p.lattice, column, o);
+  EXPECT_EQ(bad.status, RequestStatus::kInvalidStart);
+  ASSERT_TRUE(bad.currents && bad.currents->sweep);
+  EXPECT_NE(bad.currents->sweep->message.find("not swept"), std::string::npos);
   // a steady field: every departure gives the same optimum; planned once at depart_s, the
   // sweep says so, and the paths are those without a window
   req.currents = jet();

@@ -300,8 +300,9 @@ inline void chooseDeparture(const SearchGraph& g, RequestCost& cost, const Termi
 }
 
 /// Issue 21 item 3: a sweep asked for but not run (a steady field: every departure gives the
-/// same optimum; a request along the global route) is reported as the one departure planned,
-/// vehicle.depart_s, with the optimum's value and why.
+/// same optimum; a request along the global route; a request that ended before it: a bad end,
+/// the graph stopped) is reported as the one departure planned, vehicle.depart_s, with the
+/// optimum's value and why.
 inline void finishSweep(const RequestCost& cost, bool alongRoute, CurrentsOutcome& c) {
   if (!cost.sweeps() || c.sweep) return;
   DepartureSweep s;
@@ -318,7 +319,7 @@ inline void finishSweep(const RequestCost& cost, bool alongRoute, CurrentsOutcom
                     "vehicle.depart_s"
               : alongRoute ? "along the global route the departures are not swept: planned at "
                              "vehicle.depart_s"
-                           : "the request stopped before the sweep";
+                           : "not swept: the request ended before the sweep (its status says why)";
   c.sweep = std::move(s);
 }
 
