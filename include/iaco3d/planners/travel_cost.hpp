@@ -95,6 +95,11 @@ struct VehicleOptions {
   /// per lattice node (planOptimalEnergyLabels; docs/currents.md says which are kept when the
   /// cap bites, and when the optimum is exact). Memory: ~32 bytes a label.
   int energy_labels = 16;
+  /// Time-varying fields, the departure sweep: the window's length after depart_s; the request
+  /// tries depart_count departures evenly over [depart_s, depart_s + depart_window_s] (each the
+  /// exact lattice optimum) and plans at the best (0: no sweep, every result as without) [s].
+  double depart_window_s = 0;
+  int depart_count = 25;  ///< departures the sweep tries (with depart_window_s > 0)
 
   template <class V>
   void visit(V&& v) {
@@ -130,6 +135,11 @@ struct VehicleOptions {
     v(energy_labels, FieldInfo{"energy_labels", "", 1, 1024,
                                "energy objective, time-varying currents: (arrival time, energy) "
                                "labels kept per lattice node"});
+    v(depart_window_s, FieldInfo{"depart_window_s", "s", 0, 1e9,
+                                 "time-varying currents: departure sweep over depart_s .. "
+                                 "depart_s + this, planned at the best (0: no sweep)"});
+    v(depart_count, FieldInfo{"depart_count", "", 2, 10000,
+                              "departures the sweep tries, evenly over its window"});
   }
   void validate() {
     detail::validateFields("vehicle", *this);
