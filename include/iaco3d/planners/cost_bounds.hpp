@@ -28,6 +28,7 @@
 
 #include <Eigen/Geometry>
 
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/maps/currents.hpp"
 #include "iaco3d/planners/travel_cost.hpp"
 
@@ -41,10 +42,13 @@ template <class Field>
 class GroundSpeedBound {
  public:
   GroundSpeedBound(const Field& field, const std::vector<Vec3>&, double V, const Vec3&, const Vec3&,
-                   const std::vector<bool>& = {})
+                   const std::vector<bool>& = {}, int = 1)
       : peak_(V + field.maxSpeed()) {}
   struct Cells {};
+  struct AxisCells {};
   Cells cellsOf(const Vec3&, const Vec3&) const { return {}; }
+  AxisCells axisCells(int, double, double) const { return {}; }
+  Cells combine(const AxisCells&, const AxisCells&, const AxisCells&) const { return {}; }
   double peak() const { return peak_; }
   double speedMax(std::size_t, const Cells&) const { return peak_; }
   double speedMax(std::size_t, const Vec3&, const Vec3&) const { return peak_; }
@@ -58,9 +62,10 @@ class GroundSpeedBound<GridCurrents> {
  public:
   /// The table over the cells that meet the region [lo, hi] (a lattice's box), at most
   /// kMaxEntries cells × directions (beyond: no table, the field's largest speed everywhere);
-  /// only the directions `used` marks (all when empty).
+  /// only the directions `used` marks (all when empty); built on `threads` threads.
   GroundSpeedBound(const GridCurrents& field, const std::vector<Vec3>& dirs, double V,
-                   const Vec3& lo, const Vec3& hi, const std::vector<bool>& used = {})
+                   const Vec3& lo, const Vec3& hi, const std::vector<bool>& used = {},
+                   int threads = 1)
       : field_(&field), dirs_(dirs.size()), V_(V), peak_(V + field.maxSpeed()) {
     const GridAxis* axes[3] = {&field.xAxis(), &field.yAxis(), &field.zAxis()};
     double entries = double(dirs_);
@@ -79,16 +84,21 @@ class GroundSpeedBound<GridCurrents> {
     const bool zeroOutside = times > 1 && field.outside() == CurrentsOutside::kZero;
     std::vector<Across> across;  // two unit vectors across each direction, taken once
     for (const Vec3& d : dirs) across.push_back(Across::of(d));
-    std::vector<Vec3> corners;
-    for (std::size_t k = 0; k < cells_[2]; ++k)
-      for (std::size_t j = 0; j < cells_[1]; ++j)
-        for (std::size_t i = 0; i < cells_[0]; ++i) {
-          if (!cornersOf(first_[0] + i, first_[1] + j, first_[2] + k, times, zeroOutside, corners))
-            continue;  // a fill value: the peak stays
-          for (std::size_t m = 0; m < dirs_; ++m)
-            if (used.empty() || used[m])
-              table_[index(i, j, k) * dirs_ + m] = upward(speedOver(corners, dirs[m], across[m]));
-        }
+    parallelFor(  // a row of cells each, on `threads` threads (each cell on its own)
+        cells_[1] * cells_[2], threads,
+        [&](std::size_t row) {
+          const std::size_t j = row % cells_[1], k = row / cells_[1];
+          std::vector<Vec3> corners;
+          for (std::size_t i = 0; i < cells_[0]; ++i) {
+            if (!cornersOf(first_[0] + i, first_[1] + j, first_[2] + k, times, zeroOutside,
+                           corners))
+              continue;  // a fill value: the peak stays
+            for (std::size_t m = 0; m < dirs_; ++m)
+              if (used.empty() || used[m])
+                table_[index(i, j, k) * dirs_ + m] = upward(speedOver(corners, dirs[m], across[m]));
+          }
+        },
+        4);
   }
 
   /// V + the field's largest speed: S anywhere.
@@ -98,6 +108,29 @@ class GroundSpeedBound<GridCurrents> {
     std::size_t c0[3], c1[3];
     bool inside = false;
   };
+  /// The table's cells of one axis that [lo, hi] meets along it (ok false: beyond the table).
+  struct AxisCells {
+    std::size_t c0 = 0, c1 = 0;
+    bool ok = false;
+  };
+  AxisCells axisCells(int a, double lo, double hi) const {
+    AxisCells r;
+    if (table_.empty()) return r;
+    const GridAxis* axes[3] = {&field_->xAxis(), &field_->yAxis(), &field_->zAxis()};
+    if (!cellRange(*axes[a], lo, hi, r.c0, r.c1) || r.c0 < first_[a] ||
+        r.c1 >= first_[a] + cells_[a])
+      return r;
+    r.c0 -= first_[a], r.c1 -= first_[a], r.ok = true;
+    return r;
+  }
+  /// The cells of a box from its axes' (axisCells: taken once per lattice index of an axis).
+  Cells combine(const AxisCells& x, const AxisCells& y, const AxisCells& z) const {
+    Cells c;
+    c.inside = x.ok && y.ok && z.ok;
+    const AxisCells* r[3] = {&x, &y, &z};
+    for (int a = 0; a < 3; ++a) c.c0[a] = r[a]->c0, c.c1[a] = r[a]->c1;
+    return c;
+  }
   Cells cellsOf(const Vec3& lo, const Vec3& hi) const {
     Cells c;
     if (table_.empty()) return c;

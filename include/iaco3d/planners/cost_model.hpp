@@ -7,7 +7,9 @@
 // Core header: standard library and Eigen only.
 #pragma once
 
+#include <atomic>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -297,6 +299,16 @@ inline void priceGraph(SearchGraph& g, const RequestCost& cost, bool colonies,
 /// kNoPath naming the current when no lattice path can be held.
 inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
                                   const Termination& until, CurrentsOutcome& out) {
+  // the shortest lattice path ("time saved"), on a thread of its own beside the optimum when
+  // the graph has two threads: it polls the deadline and a flag raised when the request is
+  // cancelled (the request's predicate need not be thread safe), else `until` after it
+  std::atomic<bool> abandon{false};
+  const bool beside = resolveThreads(g.options().threads) > 1;
+  std::future<PlanResult> shortestBeside;
+  if (beside)
+    shortestBeside = std::async(std::launch::async, [&g, t = until.withStop([&abandon] {
+                                  return abandon.load();
+                                })] { return planOptimal(g, t); });
   const bool priced = !g.edgeCosts().empty() && cost.travel().field().steady();
   long long relaxed = g.edgeCount();
   LabelPlanResult best =
@@ -307,7 +319,8 @@ inline PlanResult planCostOptimum(const SearchGraph& g, const RequestCost& cost,
   out.edges_priced = relaxed;
   out.unholdable = best.plan.status == Status::kNoPath;
   if (best.plan) out.optimum = motionAlong(cost.travel(), best.plan.positions);
-  const PlanResult shortest = planOptimal(g, until);
+  if (beside && until.cancelled()) abandon = true;
+  const PlanResult shortest = beside ? shortestBeside.get() : planOptimal(g, until);
   if (shortest) out.shortest = motionAlong(cost.travel(), shortest.positions);
   return std::move(best.plan);
 }

@@ -114,6 +114,16 @@ class TimeToGoal {
         bound_(cost.field(), directions(nb_, lattice.geometry()), V_, lattice.geometry().origin,
                hi_, usedMoves(nb_, lattice.geometry())) {
     if (lattice.geometry().size() > kMaxNodes) return;
+    const LatticeGeometry& g = lattice.geometry();
+    for (int a = 0; a < 3; ++a)  // each lattice index's cells along each axis, taken once
+      for (int i = 0; i < g.shape[a]; ++i) {
+        const double p = g.origin[a] + i * g.spacing[a];
+        axis_[a].push_back(bound_.axisCells(a, std::max(p - g.spacing[a], g.origin[a]),
+                                            std::min(p + g.spacing[a], hi_[a])));
+      }
+    const std::vector<bool> used = usedMoves(nb_, g);
+    for (int m = 0; m < 26; ++m)
+      if (used[std::size_t(m)]) moves_.push_back(m);
     search(goal, stop);
   }
 
@@ -122,8 +132,8 @@ class TimeToGoal {
 
   /// A lower bound of the time of move m out of the node `id` at p (one cell lookup a node: the
   /// last node's cells are kept, so the A*'s 26 moves of an expansion share them).
-  double moveBound(const Vec3& p, long long id, int m) const {
-    if (id != cellsOf_) cells_ = cellsAround(p), cellsOf_ = id;
+  double moveBound(const Vec3&, long long id, int m) const {
+    if (id != cellsOf_) cells_ = cellsAround(fromLinearId(lattice_->geometry(), id)), cellsOf_ = id;
     return timeBoundOf(nb_.length[m], bound_.speedMax(std::size_t(m), cells_), V_, tol_);
   }
 
@@ -144,11 +154,11 @@ class TimeToGoal {
       used[std::size_t(m)] = ((nb.offset[m] == 0) || (g.shape > 1)).all();
     return used;
   }
-  /// The cells of every move from or to the node at p: one spacing around it, inside the
+  /// The cells of every move from or to the node n: one spacing around it, inside the
   /// lattice's box.
-  Cells cellsAround(const Vec3& p) const {
-    const Vec3& s = lattice_->geometry().spacing;
-    return bound_.cellsOf((p - s).cwiseMax(lattice_->geometry().origin), (p + s).cwiseMin(hi_));
+  Cells cellsAround(const Index3& n) const {
+    return bound_.combine(axis_[0][std::size_t(n[0])], axis_[1][std::size_t(n[1])],
+                          axis_[2][std::size_t(n[2])]);
   }
   /// The bucket width: below every move's bound (the shortest move at V + the field's peak).
   double bucketWidth() const {
@@ -196,9 +206,9 @@ class TimeToGoal {
                  std::vector<std::vector<long long>>& bucket, double w, std::size_t& queued) const {
     const LatticeGeometry& g = lattice_->geometry();
     const Index3 v = fromLinearId(g, vid);
-    const Cells cells = cellsAround(lattice_->position(v));
+    const Cells cells = cellsAround(v);
     const double hv = h[std::size_t(vid)];
-    for (int m = 0; m < 26; ++m) {  // the move m from u = v − offset[m] into v
+    for (const int m : moves_) {  // the move m from u = v − offset[m] into v
       const Index3 u = v - nb_.offset[m];
       if (!lattice_->feasible(u)) continue;
       const long long uid = vid - nb_.delta[m];
@@ -219,6 +229,8 @@ class TimeToGoal {
   Vec3 hi_;
   GroundSpeedBound<Field> bound_;
   LargeVector<double> h_;
+  std::vector<typename GroundSpeedBound<Field>::AxisCells> axis_[3];
+  std::vector<int> moves_;  ///< the moves a lattice of this shape has
   mutable Cells cells_{};
   mutable long long cellsOf_ = -1;
 };

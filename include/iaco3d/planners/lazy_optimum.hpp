@@ -46,7 +46,7 @@ class EdgeBounds {
         hi_(lo_ + ((g.lattice().geometry().shape - 1).cast<double>() *
                    g.lattice().geometry().spacing.array())
                       .matrix()),
-        bound_(cost.field(), directions(g), V_, lo_, hi_) {}
+        bound_(cost.field(), directions(g), V_, lo_, hi_, {}, g.options().threads) {}
 
   using Cells = typename GroundSpeedBound<Field>::Cells;
   /// The field's cells of every move out of the node at p.
@@ -126,7 +126,15 @@ LabelPlanResult planOptimalLazy(const SearchGraph& g, const TravelCost<Field>& c
                                 long long* priced = nullptr) {
   const double inf = std::numeric_limits<double>::infinity();
   const double skipped = std::numeric_limits<double>::max();  // not lower, and not unholdable
-  const detail::EdgeBounds<Field> bounds(g, cost);
+  // every edge's time bound first, in one pass on the graph's threads (label-free)
+  const LargeVector<double> bound = edgeTimeBounds(g, cost, stop);
+  if (bound.empty() && g.edgeCount() > 0) {
+    LabelPlanResult out;
+    out.plan.graph_time_s = g.buildTime();
+    out.plan.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
+    out.plan.message = "the exact optimum was stopped while it bounded the edges";
+    return out;
+  }
   const auto& moves = g.moves();
   const int threads = g.options().threads;
   std::vector<double> lower;              // per edge of the plane: label(tail) + bound
@@ -137,6 +145,7 @@ LabelPlanResult planOptimalLazy(const SearchGraph& g, const TravelCost<Field>& c
   auto fill = [&](const LargeVector<double>& label, int first, int plane,
                   std::vector<double>& buf) {
     const MoveIndex* base = g.successorsBegin(first);
+    const std::size_t b0 = g.edgeIndex(base);
     const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
     buf.assign(edges, inf);
     lower.assign(edges, inf);
@@ -144,36 +153,35 @@ LabelPlanResult planOptimalLazy(const SearchGraph& g, const TravelCost<Field>& c
       const int live = g.liveIndex(a);
       return live < 0 ? inf : label[std::size_t(live)];
     };
-    parallelFor(  // the bounds
-        std::size_t(plane), threads,
-        [&](std::size_t l) {
-          const int a = first + int(l);
-          const double la = labelOf(a);
-          if (la == inf) return;
-          const auto cells = bounds.cellsFrom(g.position(a));
-          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
-            lower[std::size_t(e - base)] = la + bounds.of(*e, cells);
-        },
-        64);
     const int next = first + plane;  // the heads are the next plane's nodes
     least.assign(std::size_t(plane), inf);
     leastEdge.assign(std::size_t(plane), -1);
     leastTail.assign(std::size_t(plane), -1);
-    for (int a = first; a < next; ++a) {  // per head the least bound, in id order
-      if (labelOf(a) == inf) continue;
-      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-        const auto h = std::size_t(g.target(a, moves[*e]) - next);
-        const double b = lower[std::size_t(e - base)];
-        if (b < least[h]) least[h] = b, leastEdge[h] = e - base, leastTail[h] = a;
+    // the bounds, and per head the least, in id order (by chunks of heads: forHeadChunks)
+    detail::forHeadChunks(g, first, plane, [&](int a0, int a1, int h0, int h1) {
+      for (int a = a0; a < a1; ++a) {
+        const double la = labelOf(a);
+        if (la == inf) continue;
+        for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+          const int head = g.target(a, moves[*e]);
+          if (head < h0 || head >= h1) continue;
+          const std::ptrdiff_t at = e - base;
+          const double lb = la + bound[b0 + std::size_t(at)];
+          lower[std::size_t(at)] = lb;
+          const auto h = std::size_t(head - next);
+          if (lb < least[h]) least[h] = lb, leastEdge[h] = at, leastTail[h] = a;
+        }
       }
-    }
+    });
+    long long heads = 0;
+    for (const std::ptrdiff_t e : leastEdge) heads += e >= 0;
+    count.fetch_add(heads, std::memory_order_relaxed);
     parallelFor(  // 1: each head's edge of least bound
         std::size_t(plane), threads,
         [&](std::size_t h) {
           if (leastEdge[h] < 0) return;
           const int a = leastTail[h];
           buf[std::size_t(leastEdge[h])] = relax(a, next + int(h), labelOf(a));
-          count.fetch_add(1, std::memory_order_relaxed);
         },
         64);
     parallelFor(  // 2: the edges whose bound is below their head's upper bound
@@ -225,7 +233,7 @@ LabelPlanResult planOptimalTimeLazy(const SearchGraph& g, const TravelCost<Field
     if (r.plan.status == Status::kNoPath) r.plan.message += detail::waitingNote(cost.options());
     return r;
   }
-  const std::vector<Vec3> at = nodeCurrents(g, cost.field(), depart);
+  const LargeVector<Vec3> at = nodeCurrents(g, cost.field(), depart);
   const double V = cost.options().speed_mps;
   return planOptimalLazy(
       g, cost,

@@ -86,29 +86,63 @@ inline void relaxPlaneEdges(const SearchGraph& g, Relax& relax, const LargeVecto
       64);
 }
 
+/// Runs body(tailFirst, tailEnd, headFirst, headEnd) over chunks of the next plane's heads (ids
+/// [headFirst, headEnd)), on the graph's threads when the plane is large: [tailFirst, tailEnd)
+/// holds every tail of the plane with an edge into the chunk, so a body that scans those tails in
+/// id order and keeps only the edges into its chunk sees each head's edges in the order of the
+/// whole plane's scan; every head belongs to one chunk (no two threads write it).
+template <class Body>
+void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body) {
+  int reach = 0;  // the largest |head − tail| within the plane frame, over the moves
+  for (const Move& m : g.moves()) reach = std::max(reach, std::abs(m.delta - plane));
+  const int threads = resolveThreads(g.options().threads);
+  const int chunks = threads > 1 && plane >= 512 && plane >= 8 * (2 * reach + 1) ? 2 * threads : 1;
+  const int next = first + plane;
+  if (chunks == 1) return body(first, next, next, next + plane);  // no thread woken
+  parallelFor(
+      std::size_t(chunks), threads,
+      [&](std::size_t c) {
+        const int h0 = int((long long)plane * int(c) / chunks),
+                  h1 = int((long long)plane * (int(c) + 1) / chunks);
+        body(first + std::max(0, h0 - reach), first + std::min(plane, h1 + reach), next + h0,
+             next + h1);
+      },
+      1);
+}
+
 /// Reduces the plane's relaxed edges in id order with a strict "<" (the lowest predecessor id
-/// wins a tie): label and prev of every head improved; counts the infeasible (inf) edges.
+/// wins a tie): label and prev of every head improved; counts the infeasible (inf) edges. By
+/// chunks of heads on the graph's threads (forHeadChunks): the same labels, predecessors and
+/// count for any thread count.
 inline void keepBestLabels(const SearchGraph& g, const std::vector<double>& buf, int first,
                            int plane, LargeVector<double>& label, LargeVector<int>& prev,
                            long long& infeasible) {
   const double inf = std::numeric_limits<double>::infinity();
   const auto& moves = g.moves();
   const MoveIndex* base = g.successorsBegin(first);
-  for (int a = first; a < first + plane; ++a) {
-    if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
-    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-      const double nb = buf[std::size_t(e - base)];
-      if (!(nb < inf)) {
-        ++infeasible;
-        continue;
-      }
-      const auto b = std::size_t(g.liveIndex(g.target(a, moves[*e])));
-      if (nb < label[b]) {
-        label[b] = nb;
-        prev[b] = a;
+  std::atomic<long long> unholdable{0};
+  forHeadChunks(g, first, plane, [&](int a0, int a1, int h0, int h1) {
+    long long n = 0;
+    for (int a = a0; a < a1; ++a) {
+      if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
+      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+        const int head = g.target(a, moves[*e]);
+        if (head < h0 || head >= h1) continue;
+        const double nb = buf[std::size_t(e - base)];
+        if (!(nb < inf)) {
+          ++n;
+          continue;
+        }
+        const auto b = std::size_t(g.liveIndex(head));
+        if (nb < label[b]) {
+          label[b] = nb;
+          prev[b] = a;
+        }
       }
     }
-  }
+    unholdable.fetch_add(n, std::memory_order_relaxed);
+  });
+  infeasible += unholdable.load();
 }
 
 /// The path to the goal read back along prev, with its labels; status kSuccess.
@@ -270,8 +304,9 @@ PathTravel travelAlong(const TravelCost<Field>& cost, const std::vector<Vec3>& p
 
 /// The current at every live node of g (by live index) at time t, on the graph's threads.
 template <class Field>
-std::vector<Vec3> nodeCurrents(const SearchGraph& g, const Field& field, double t) {
-  std::vector<Vec3> out(std::size_t(g.liveNodeCount()), Vec3::Zero());
+LargeVector<Vec3> nodeCurrents(const SearchGraph& g, const Field& field, double t) {
+  LargeVector<Vec3> out;
+  out.resize(std::size_t(g.liveNodeCount()));  // unwritten: first touched on every thread below
   parallelFor(
       std::size_t(g.nodeCount()), g.options().threads,
       [&](std::size_t n) {
@@ -331,7 +366,7 @@ LargeVector<double> priceSteadyEdges(const SearchGraph& g, const TravelCost<Fiel
   const double depart = cost.options().depart_s;
   LargeVector<double> out(std::size_t(g.edgeCount()), std::numeric_limits<double>::infinity());
   const bool energy = cost.objective() == Objective::kEnergy;
-  const std::vector<Vec3> at = energy ? std::vector<Vec3>{} : nodeCurrents(g, cost.field(), depart);
+  const LargeVector<Vec3> at = energy ? LargeVector<Vec3>{} : nodeCurrents(g, cost.field(), depart);
   // the live nodes' positions, taken once (a node id's position costs integer divisions)
   std::vector<Vec3> pos(std::size_t(g.liveNodeCount()));
   parallelFor(
