@@ -541,9 +541,13 @@ TEST(OptimalCost, DepartureSweepFollowsTheTide) {
   EXPECT_GT(s.best_depart_s, 0);
   EXPECT_LT(s.best_depart_s, 1800);
   EXPECT_THROW(sweepDepartures(p.graph, tide, o, 10, 0, 5), InvalidInput);
-  VehicleOptions e;
+  // energy in the tide (its (time, energy) fronts): the sweep keeps the least energy
+  VehicleOptions e = o;
   e.objective = Objective::kEnergy;
-  EXPECT_THROW(sweepDepartures(p.graph, tide, e, 0, 10, 2), InvalidInput);
+  const DepartureSweep se = sweepDepartures(p.graph, tide, e, 0, 1800, 4);
+  ASSERT_EQ(se.value.size(), 4u);
+  EXPECT_EQ(se.best_value, *std::min_element(se.value.begin(), se.value.end()));
+  EXPECT_EQ(se.objective, Objective::kEnergy);
 }
 
 TEST(OptimalCost, DepartureSweepPicksTheLeastObjectiveAndStopsWithTheTermination) {

@@ -784,8 +784,10 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
                       RequestCost& cost, const Termination& search, const Termination& until,
                       int requestRuns, ProgressReporter& report, PlanOutcome& o) {
   report(Progress{Stage::kGraph});
-  std::optional<CostRouteSearch<Map>> costRoute;  // issue 21: beside the stages from here on
-  if (cost.onObjective()) costRoute.emplace(map, lattice, cost, o, until);
+  // issue 21: the route on the objective beside the stages from here on; with a departure sweep
+  // from the chosen departure on (the sweep sets the cost's departure)
+  std::optional<CostRouteSearch<Map>> costRoute;
+  if (cost.onObjective() && !cost.sweeps()) costRoute.emplace(map, lattice, cost, o, until);
   std::optional<SearchGraph> graph;
   try {
     graph.emplace(lattice, map, o.start, o.goal, o.search, search);
@@ -815,6 +817,7 @@ void planOnPlaneGraph(const Map& map, const Lattice& lattice, const RequestOptio
     report(Progress{Stage::kOptimum});  // each departure's exact optimum
     chooseDeparture(*graph, cost, search, *o.currents);
   }
+  if (cost.onObjective() && !costRoute) costRoute.emplace(map, lattice, cost, o, until);
   // issue 21: every edge priced once on the objective, for the optimum and the colonies' D
   priceGraph(*graph, cost, options.planner.algorithm != Algorithm::kOptimal, search);
   LatticeRuns<Map> runs(map, *graph, options.refine, cost, o.currents ? &*o.currents : nullptr);
