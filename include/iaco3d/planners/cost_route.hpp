@@ -130,9 +130,9 @@ class TimeToGoal {
   bool ready() const { return !h_.empty(); }
   double at(long long id) const { return h_[std::size_t(id)]; }
 
-  /// A lower bound of the time of move m out of the node `id` at p (one cell lookup a node: the
+  /// A lower bound of the time of move m out of the node `id` (one cell lookup a node: the
   /// last node's cells are kept, so the A*'s 26 moves of an expansion share them).
-  double moveBound(const Vec3&, long long id, int m) const {
+  double moveBound(long long id, int m) const {
     if (id != cellsOf_) cells_ = cellsAround(fromLinearId(lattice_->geometry(), id)), cellsOf_ = id;
     return timeBoundOf(nb_.length[m], bound_.speedMax(std::size_t(m), cells_), V_, tol_);
   }
@@ -263,7 +263,7 @@ struct TravelPricing {
   double relax(const Vec3& a, const Vec3& b, long long aid, long long bid, int m, double label,
                double best) const {
     // a move whose lower bound cannot lower b's label is not priced (it could not either)
-    if (toGoal && !(label + toGoal->moveBound(a, aid, m) < best)) return kInf;
+    if (toGoal && !(label + toGoal->moveBound(aid, m) < best)) return kInf;
     if (sampled.empty()) return labels.relax(a, b, label);
     const TravelCost<Field>& cost = labels.cost();
     const SegmentCost c = cost.steadyAtSpeed(a, b, label, cost.options().speed_mps,
