@@ -307,6 +307,7 @@ Json routeAroundVortex(const std::string& data) {
 }
 
 int main(int argc, char** argv) {
+  iaco3d::keepFreedMemoryForReuse();  // as iaco3d_plan and planner_node do
   Json doc;
   if (argc > 1 && std::string(argv[1]) == "--speed") {  // the speed check alone
     std::cout << speedCheck().dump(1) << "\n";

@@ -194,7 +194,7 @@ if rt and "delivered_s" in rt:
     p()
 sp = bench["speed"]
 runs = "; ".join(
-    "%d thread%s: %.2f s by length and %.2f s through the current, **%.1f ×** wall, %.1f × CPU "
+    "%d thread%s: %.2f s by length and %.2f s through the current, **%.2f ×** wall, %.2f × CPU "
     "(user + system)" % (r["threads"], "" if r["threads"] == 1 else "s", r["length_request_s"],
                          r["currents_request_s"], r["ratio"], r["cpu_ratio"])
     for r in sp["runs"])

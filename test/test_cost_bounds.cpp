@@ -140,14 +140,18 @@ struct Problem {
   TensorMap map;
   Lattice lattice;
   SearchGraph graph;
-  Problem(std::uint64_t salt, int threads)
-      : geo(test::geometry(Index3(21, 17, 3), Vec3(5, 5, 10), Vec3(0, 0, -20))),
-        map(geo, feasibility(salt), 0.1, salt),
+  /// `wide`: planes of 41 × 3 nodes (y every 2 m), which two threads sweep by chunks of heads
+  /// (forHeadChunks: at least 64 nodes and twice the moves' reach); else 17 × 3 (one chunk).
+  Problem(std::uint64_t salt, int threads, bool wide = false)
+      : geo(test::geometry(shape(wide), Vec3(5, wide ? 2 : 5, 10), Vec3(0, 0, -20))),
+        map(geo, feasibility(salt, wide), 0.1, salt),
         lattice(map.lattice()),
-        graph(lattice, map, Index3(0, 8, 1), Index3(20, 5, 2), options(threads)) {}
-  static FeasibilityTensor feasibility(std::uint64_t salt) {
-    FeasibilityTensor f = test::randomFeasibility(Index3(21, 17, 3), 0.85, salt);
-    f(0, 8, 1) = f(20, 5, 2) = 1;
+        graph(lattice, map, Index3(0, wide ? 20 : 8, 1), Index3(20, wide ? 12 : 5, 2),
+              options(threads)) {}
+  static Index3 shape(bool wide) { return Index3(21, wide ? 41 : 17, 3); }
+  static FeasibilityTensor feasibility(std::uint64_t salt, bool wide) {
+    FeasibilityTensor f = test::randomFeasibility(shape(wide), 0.85, salt);
+    f(0, wide ? 20 : 8, 1) = f(20, wide ? 12 : 5, 2) = 1;
     return f;
   }
   static SearchOptions options(int threads) {
@@ -194,6 +198,32 @@ TEST(LazyOptimum, TheSameOptimumAsTheFullSweepBitForBitPricingFewerEdges) {
         expectSameOptimum(planOptimalTravel(p.graph, cost), lazy);
         EXPECT_LT(priced, p.graph.edgeCount()) << "salt " << salt << " wait " << wait;
       }
+    }
+  }
+}
+
+TEST(LazyOptimum, PlanesSweptByChunksOnTwoThreadsGiveTheOneThreadOptimum) {
+  const GridCurrents unsteady = randomField(12, 0.8);
+  const GridCurrents steady = sampleCurrents(RankineVortex{Vec3(50, 40, 0), 20, 0.7},
+                                             regularAxis(-10, 110, 10), regularAxis(-10, 90, 10));
+  for (std::uint64_t salt : {5u, 6u}) {
+    const Problem one(salt, 1, true), two(salt, 2, true);
+    ASSERT_TRUE(one.graph.reachable());
+    ASSERT_GE(two.graph.nu() * two.graph.nv(), 64);  // chunked on two threads
+    VehicleOptions o;
+    o.speed_mps = 1.0;
+    o.objective = Objective::kTime;
+    for (const GridCurrents* field : {&steady, &unsteady}) {
+      const TravelCost<GridCurrents> cost(*field, o);
+      long long pricedOne = 0, pricedTwo = 0;
+      const LabelPlanResult a = planOptimalTimeLazy(one.graph, cost, {}, &pricedOne);
+      const LabelPlanResult b = planOptimalTimeLazy(two.graph, cost, {}, &pricedTwo);
+      ASSERT_TRUE(a.plan) << a.plan.message;
+      expectSameOptimum(a, b);
+      expectSameOptimum(planOptimalTravel(two.graph, cost), b);
+      EXPECT_EQ(a.infeasible_edges, b.infeasible_edges);
+      EXPECT_EQ(pricedOne, pricedTwo);
+      EXPECT_LT(pricedTwo, two.graph.edgeCount());
     }
   }
 }

@@ -615,5 +615,40 @@ TEST(CostRefine, TheVortexLatticePathIsRefinedTowardsTheContinuousOptimum) {
   EXPECT_GT(motionAlong(cost, straight.positions).travel_time_s, m.travel_time_s);
 }
 
+TEST(CostRefine, TheSamePathOnOneAndOnTwoThreads) {
+  // In a steady field the shortcuts' links are priced ahead on the threads (LinkPrices); in a
+  // time-varying one they are not: either way the refined path is the one thread's, bit for bit.
+  const GridAxis x = regularAxis(0, 100000, 2000), y = regularAxis(0, 50000, 2000);
+  LatticeGeometry geo;
+  geo.origin = Vec3(500, 500, 0);
+  geo.spacing = Vec3(1000, 1000, 10);
+  geo.shape = Index3(99, 49, 1);
+  const Lattice lat = Lattice::fromMap(OpenWater{}, geo);
+  const SearchGraph g(lat, OpenWater{}, Index3(0, 24, 0), Index3(98, 12, 0), SearchOptions{});
+  for (bool unsteady : {false, true})
+    for (Objective objective : {Objective::kTime, Objective::kEnergy}) {
+      if (unsteady && objective == Objective::kEnergy) continue;  // the fronts' own test
+      const GridCurrents field =
+          sampleCurrents(DoubleGyre::shadden2005(50000, 0.5, unsteady), x, y,
+                         unsteady ? regularAxis(0, 400000, 20000) : GridAxis{{0.0}});
+      VehicleOptions v;
+      v.speed_mps = 1.0;
+      v.objective = objective;
+      const TravelCost<GridCurrents> cost(field, v);
+      const LabelPlanResult best = planOptimalTravel(g, cost);
+      ASSERT_TRUE(best.plan);
+      ASSERT_GE(best.plan.positions.size(), 64u);  // enough points to price ahead
+      const RefinedPath one = refineOnCost(OpenWater{}, best.plan.positions, RefineOptions{}, cost);
+      const RefinedPath two =
+          refineOnCost(OpenWater{}, best.plan.positions, RefineOptions{}, cost, {}, 2);
+      ASSERT_TRUE(one) << one.message;
+      EXPECT_EQ(one.positions, two.positions) << "unsteady " << unsteady;
+      EXPECT_EQ(one.rounds, two.rounds);
+      EXPECT_EQ(one.segment_checks, two.segment_checks);
+      EXPECT_LE(motionAlong(cost, one.positions).value,
+                motionAlong(cost, best.plan.positions).value);  // never above its input
+    }
+}
+
 }  // namespace
 }  // namespace iaco3d

@@ -470,14 +470,15 @@ class RouteRuns {
   const RoutePlan<Map>& route_;
 };
 
-/// The refinement of one run's lattice path (refineRun; issue 21: the route on the objective).
+/// The refinement of one run's lattice path (refineRun; issue 21: the route on the objective),
+/// on the objective with `threads` for its links (the same path for any count).
 template <class Map>
 void refineRunPath(const Map& map, const RequestOptions& options, const RequestCost& cost,
-                   const Termination& until, const PlanOutcome& o, RunOutcome& run) {
+                   const Termination& until, const PlanOutcome& o, RunOutcome& run, int threads) {
   // issue 23: the requested ends are the refinement's fixed first and last points.
   const std::vector<Vec3> joined = joinEnds(run.raw.positions, o.start_join, o.goal_join);
   run.refined = cost.onObjective()  // issue 21: the refinement minimises the objective
-                    ? refineOnCost(map, joined, options.refine, cost.travel(), until)
+                    ? refineOnCost(map, joined, options.refine, cost.travel(), until, threads)
                     : refinePath(map, joined, options.refine, until);
   // A stopped refinement keeps its best valid path so far, which may lack its arcs: under
   // vehicle limits a path the validator refuses is not delivered (found by fuzz_request).
@@ -494,9 +495,9 @@ void refineRunPath(const Map& map, const RequestOptions& options, const RequestC
 /// Stage 4: the refinement of run r's path.
 template <class Map>
 void refineRun(const Map& map, const RequestOptions& options, const RequestCost& cost,
-               const Termination& until, std::size_t r, PlanOutcome& o) {
+               const Termination& until, std::size_t r, int threads, PlanOutcome& o) {
   RunOutcome& run = o.runs[r];
-  if (run.raw) refineRunPath(map, options, cost, until, o, run);
+  if (run.raw) refineRunPath(map, options, cost, until, o, run, threads);
 }
 
 /// Issue 21 item 3, the better of the two: the 26-connected route on the objective (`route`,
@@ -521,7 +522,7 @@ void offerCostRoute(const Map& map, const RequestOptions& options, const Request
       return;
     }
   RunOutcome candidate{asPlanResult(route), {}, nullptr, -1};
-  if (!until()) refineRunPath(map, options, cost, until, o, candidate);
+  if (!until()) refineRunPath(map, options, cost, until, o, candidate, o.search.threads);
   if (!candidate.refined || candidate.refined.status != Status::kSuccess) {
     c.route_message = "the route's refinement did not finish: " + candidate.refined.message;
     return;
@@ -663,13 +664,15 @@ void refineStage(const Map& map, const Runs& planner, const RequestOptions& opti
                  const RequestCost& cost, const Termination& until, bool bySides, PlanOutcome& o) {
   if (bySides) selectCorridors(planner, until, o);
   const std::size_t runs = o.runs.size();
+  // the threads one item may use inside (a single run's refinement takes them all)
+  const int inside = threadsPerRun(o.search.threads, int(runs + o.corridors.size()));
   parallelFor(runs + o.corridors.size(), o.search.threads, [&](std::size_t i) {
     if (i >= runs) {
       RunOutcome& c = o.corridors[i - runs];
       c.refined = refineCorridor(map, c.raw, o.start_join, o.goal_join, options.refine, until);
       return;
     }
-    refineRun(map, options, cost, until, i, o);
+    refineRun(map, options, cost, until, i, inside, o);
     if (bySides) polishRefined(map, o.runs[i].refined, options.refine, until);
   });
   if (bySides) chooseSides(o);

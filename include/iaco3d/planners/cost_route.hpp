@@ -29,6 +29,7 @@
 #include <queue>
 #include <vector>
 
+#include "iaco3d/core/memory.hpp"
 #include "iaco3d/core/termination.hpp"
 #include "iaco3d/planners/cost_bounds.hpp"
 #include "iaco3d/planners/travel_cost.hpp"
@@ -180,7 +181,7 @@ class TimeToGoal {
     const auto B = std::size_t(std::ceil(longest / (kStallFraction * V_) / w)) + 2;
     if (!(w > 0) || !std::isfinite(w) || B > (std::size_t(1) << 24)) return;
     LargeVector<double> h(std::size_t(g.size()), kInf);
-    std::vector<std::uint8_t> done(std::size_t(g.size()), 0);
+    LargeVector<std::uint8_t> done(std::size_t(g.size()), 0);
     std::vector<std::vector<long long>> bucket(B);
     const long long gid = linearId(g, goal);
     h[std::size_t(gid)] = 0;
@@ -202,7 +203,7 @@ class TimeToGoal {
     h_ = std::move(h);
   }
   /// Lowers the label of every not finished u with a move m into v = vid.
-  void relaxInto(long long vid, LargeVector<double>& h, const std::vector<std::uint8_t>& done,
+  void relaxInto(long long vid, LargeVector<double>& h, const LargeVector<std::uint8_t>& done,
                  std::vector<std::vector<long long>>& bucket, double w, std::size_t& queued) const {
     const LatticeGeometry& g = lattice_->geometry();
     const Index3 v = fromLinearId(g, vid);
@@ -245,9 +246,9 @@ struct TravelPricing {
 
   CostLabels<Field> labels;
   Vec3 goal = Vec3::Zero();
-  double perMetre = 0;  ///< objectivePerMetreBound
-  mutable std::vector<Vec3> current;
-  mutable std::vector<std::uint8_t> sampled;
+  double perMetre = 0;                ///< objectivePerMetreBound
+  mutable LargeVector<Vec3> current;  // unwritten until sampled (LargeAllocator)
+  mutable LargeVector<std::uint8_t> sampled;
   const TimeToGoal<Field>* toGoal = nullptr;  ///< the time objective's heuristic, when built
 
   TravelPricing(const TravelCost<Field>& cost, const Vec3& g, long long nodes)

@@ -20,8 +20,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "iaco3d/core/parallel.hpp"
@@ -46,12 +48,22 @@ class EdgeBounds {
         hi_(lo_ + ((g.lattice().geometry().shape - 1).cast<double>() *
                    g.lattice().geometry().spacing.array())
                       .matrix()),
-        bound_(cost.field(), directions(g), V_, lo_, hi_, {}, g.options().threads) {}
+        bound_(cost.field(), directions(g), V_, lo_, hi_, usedMoves(g), g.options().threads) {
+    const LatticeGeometry& geo = g.lattice().geometry();
+    for (int a = 0; a < 3; ++a)  // each lattice index's cells along each axis, taken once
+      for (int i = 0; i < geo.shape[a]; ++i) {
+        const double p = geo.origin[a] + i * geo.spacing[a];  // Lattice::position's
+        axis_[a].push_back(
+            bound_.axisCells(a, std::max(p - reach_[a], lo_[a]), std::min(p + reach_[a], hi_[a])));
+      }
+  }
 
   using Cells = typename GroundSpeedBound<Field>::Cells;
-  /// The field's cells of every move out of the node at p.
-  Cells cellsFrom(const Vec3& p) const {
-    return bound_.cellsOf((p - reach_).cwiseMax(lo_), (p + reach_).cwiseMin(hi_));
+  /// The field's cells of every move out of the node `id` of g.
+  Cells cellsFrom(int id) const {
+    const Index3 n = g_->index(id);
+    return bound_.combine(axis_[0][std::size_t(n[0])], axis_[1][std::size_t(n[1])],
+                          axis_[2][std::size_t(n[2])]);
   }
   /// A lower bound of the time of move `mi` out of a node whose cells are `c`.
   double of(std::size_t mi, const Cells& c) const {
@@ -59,6 +71,14 @@ class EdgeBounds {
   }
 
  private:
+  /// The moves an edge of g can take: none that leaves the plane across (|du| >= nu) or in
+  /// depth (|dv| >= nv), so a lattice of one level tables only the window's in-plane moves.
+  static std::vector<bool> usedMoves(const SearchGraph& g) {
+    std::vector<bool> used;
+    for (const Move& m : g.moves())
+      used.push_back(std::abs(m.du) < g.nu() && std::abs(m.dv) < g.nv());
+    return used;
+  }
   /// The world displacement of every move of g, as a unit vector.
   static std::vector<Vec3> directions(const SearchGraph& g) {
     std::vector<Vec3> out;
@@ -85,6 +105,7 @@ class EdgeBounds {
   double V_, tol_;
   Vec3 reach_, lo_, hi_;
   GroundSpeedBound<Field> bound_;
+  std::vector<typename GroundSpeedBound<Field>::AxisCells> axis_[3];
 };
 
 }  // namespace detail
@@ -106,7 +127,7 @@ LargeVector<double> edgeTimeBounds(const SearchGraph& g, const TravelCost<Field>
         if (stopped.load(std::memory_order_relaxed) || (stop() && (stopped = true))) return;
         for (int a = int(p) * plane; a < int(p + 1) * plane; ++a) {
           if (g.liveIndex(a) < 0) continue;
-          const auto cells = bounds.cellsFrom(g.position(a));
+          const auto cells = bounds.cellsFrom(a);
           for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e)
             out[g.edgeIndex(e)] = bounds.of(*e, cells);
         }
@@ -116,107 +137,147 @@ LargeVector<double> edgeTimeBounds(const SearchGraph& g, const TravelCost<Field>
   return out;
 }
 
+namespace detail {
+
+/// One plane's step of planOptimalLazy (see the top of this file), by chunks of heads on the
+/// graph's threads (forHeadChunks): each chunk bounds the edges into its heads, prices what can
+/// matter and reduces its heads' labels in id order, so no thread waits for another within the
+/// plane. The vectors are kept from plane to plane.
+template <class Field, class Relax, class Sample>
+class LazyPlaneStep {
+ public:
+  LazyPlaneStep(const SearchGraph& g, const TravelCost<Field>& cost, Relax& relax, Sample& sample)
+      : g_(g), bounds_(g, cost), relax_(relax), sample_(sample) {}
+
+  void operator()(LargeVector<double>& label, LargeVector<int>& prev, int first, int plane,
+                  long long& infeasible) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const MoveIndex* base = g_.successorsBegin(first);
+    const auto edges = std::size_t(g_.successorsEnd(first + plane - 1) - base);
+    buf_.assign(edges, inf);
+    lower_.assign(edges, inf);
+    least_.assign(std::size_t(plane), inf);
+    leastEdge_.assign(std::size_t(plane), -1);
+    leastTail_.assign(std::size_t(plane), -1);
+    if (first == 0) sample_(0, plane);  // the first plane's tails
+    std::atomic<long long> unholdable{0}, relaxed{0};
+    forHeadChunks(
+        g_, first, plane,
+        [&](int a0, int a1, int h0, int h1) {
+          sample_(h0, h1);  // the chunk's heads
+          boundEdges(label, base, first + plane, a0, a1, h0, h1);
+          const long long n = priceLeast(label, first + plane, h0, h1) +
+                              priceBelow(label, base, first + plane, a0, a1, h0, h1);
+          relaxed.fetch_add(n, std::memory_order_relaxed);
+          unholdable.fetch_add(keepBestInChunk(g_, buf_, base, a0, a1, h0, h1, label, prev),
+                               std::memory_order_relaxed);
+        },
+        64, 2);  // pricing is dear: small chunks pay
+    infeasible += unholdable.load();
+    priced_ += relaxed.load();
+  }
+  long long priced() const { return priced_; }
+
+ private:
+  double labelOf(const LargeVector<double>& label, int a) const {
+    const int live = g_.liveIndex(a);
+    return live < 0 ? std::numeric_limits<double>::infinity() : label[std::size_t(live)];
+  }
+  /// Every edge of the chunk: lower = label(tail) + its time bound, and per head the least.
+  void boundEdges(const LargeVector<double>& label, const MoveIndex* base, int next, int a0, int a1,
+                  int h0, int h1) {
+    const auto& moves = g_.moves();
+    for (int a = a0; a < a1; ++a) {
+      const double la = labelOf(label, a);
+      if (la == std::numeric_limits<double>::infinity()) continue;
+      const auto cells = bounds_.cellsFrom(a);
+      for (const MoveIndex* e = g_.successorsBegin(a); e != g_.successorsEnd(a); ++e) {
+        const int head = g_.target(a, moves[*e]);
+        if (head < h0 || head >= h1) continue;
+        const std::ptrdiff_t at = e - base;
+        const double lb = la + bounds_.of(*e, cells);
+        lower_[std::size_t(at)] = lb;
+        const auto h = std::size_t(head - next);
+        if (lb < least_[h]) least_[h] = lb, leastEdge_[h] = at, leastTail_[h] = a;
+      }
+    }
+  }
+  /// 1: each head's edge of least bound, its label an upper bound of the head's.
+  long long priceLeast(const LargeVector<double>& label, int next, int h0, int h1) {
+    long long n = 0;
+    for (int head = h0; head < h1; ++head) {
+      const auto h = std::size_t(head - next);
+      if (leastEdge_[h] < 0) continue;
+      const int a = leastTail_[h];
+      buf_[std::size_t(leastEdge_[h])] = relax_(a, head, labelOf(label, a));
+      ++n;
+    }
+    return n;
+  }
+  /// 2: the other edges whose bound is below their head's upper bound; the rest are skipped.
+  long long priceBelow(const LargeVector<double>& label, const MoveIndex* base, int next, int a0,
+                       int a1, int h0, int h1) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double skipped = std::numeric_limits<double>::max();  // not lower, and not unholdable
+    const auto& moves = g_.moves();
+    long long n = 0;
+    for (int a = a0; a < a1; ++a) {
+      const double la = labelOf(label, a);
+      if (la == inf) continue;
+      for (const MoveIndex* e = g_.successorsBegin(a); e != g_.successorsEnd(a); ++e) {
+        const int b = g_.target(a, moves[*e]);
+        if (b < h0 || b >= h1) continue;
+        const std::ptrdiff_t at = e - base;
+        const auto h = std::size_t(b - next);
+        if (at == leastEdge_[h]) continue;
+        const double lb = lower_[std::size_t(at)];
+        if (lb == inf) continue;  // the bound shows it cannot be held: inf, as priced
+        if (!(lb < buf_[std::size_t(leastEdge_[h])])) {
+          buf_[std::size_t(at)] = skipped;
+          continue;
+        }
+        buf_[std::size_t(at)] = relax_(a, b, la);
+        ++n;
+      }
+    }
+    return n;
+  }
+
+  const SearchGraph& g_;
+  const EdgeBounds<Field> bounds_;
+  Relax& relax_;
+  Sample& sample_;
+  std::vector<double> buf_;                ///< per edge of the plane: its label at the head
+  std::vector<double> lower_;              ///< per edge of the plane: label(tail) + bound
+  std::vector<double> least_;              ///< per head: the least bound, and its edge
+  std::vector<std::ptrdiff_t> leastEdge_;  ///< (offset from the plane's first edge; −1: none)
+  std::vector<int> leastTail_;
+  long long priced_ = 0;
+};
+
+}  // namespace detail
+
 /// planOptimalLabels for arrival-time labels that `relax(a, b, t)` propagates (t + the edge's
 /// time from a to b leaving at t, waits included; inf where it cannot be held), from
 /// `start_label`, relaxing only the edges that can matter (see the top of this file): the same
-/// result, bit for bit. `priced` (when given) counts the relaxations made.
-template <class Field, class Relax>
+/// result, bit for bit. `sample(n0, n1)` is called for the nodes [n0, n1) of a plane before any
+/// edge into them (or, for the first plane, out of them) is relaxed: what relax reads of them
+/// (steady fields: their current). `priced` (when given) counts the relaxations made.
+template <class Field, class Relax, class Sample>
 LabelPlanResult planOptimalLazy(const SearchGraph& g, const TravelCost<Field>& cost, Relax&& relax,
-                                double start_label, const Termination& stop = {},
+                                Sample&& sample, double start_label, const Termination& stop = {},
                                 long long* priced = nullptr) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const double skipped = std::numeric_limits<double>::max();  // not lower, and not unholdable
-  // every edge's time bound first, in one pass on the graph's threads (label-free)
-  const LargeVector<double> bound = edgeTimeBounds(g, cost, stop);
-  if (bound.empty() && g.edgeCount() > 0) {
-    LabelPlanResult out;
-    out.plan.graph_time_s = g.buildTime();
-    out.plan.status = stop.expired() ? Status::kTimedOut : Status::kCancelled;
-    out.plan.message = "the exact optimum was stopped while it bounded the edges";
-    return out;
-  }
-  const auto& moves = g.moves();
-  const int threads = g.options().threads;
-  std::vector<double> lower;              // per edge of the plane: label(tail) + bound
-  std::vector<double> least;              // per head: the least bound, and its edge
-  std::vector<std::ptrdiff_t> leastEdge;  // (offset from the plane's first edge; −1: none)
-  std::vector<int> leastTail;
-  std::atomic<long long> count{0};
-  auto fill = [&](const LargeVector<double>& label, int first, int plane,
-                  std::vector<double>& buf) {
-    const MoveIndex* base = g.successorsBegin(first);
-    const std::size_t b0 = g.edgeIndex(base);
-    const std::size_t edges = std::size_t(g.successorsEnd(first + plane - 1) - base);
-    buf.assign(edges, inf);
-    lower.assign(edges, inf);
-    const auto labelOf = [&](int a) {
-      const int live = g.liveIndex(a);
-      return live < 0 ? inf : label[std::size_t(live)];
-    };
-    const int next = first + plane;  // the heads are the next plane's nodes
-    least.assign(std::size_t(plane), inf);
-    leastEdge.assign(std::size_t(plane), -1);
-    leastTail.assign(std::size_t(plane), -1);
-    // the bounds, and per head the least, in id order (by chunks of heads: forHeadChunks)
-    detail::forHeadChunks(g, first, plane, [&](int a0, int a1, int h0, int h1) {
-      for (int a = a0; a < a1; ++a) {
-        const double la = labelOf(a);
-        if (la == inf) continue;
-        for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-          const int head = g.target(a, moves[*e]);
-          if (head < h0 || head >= h1) continue;
-          const std::ptrdiff_t at = e - base;
-          const double lb = la + bound[b0 + std::size_t(at)];
-          lower[std::size_t(at)] = lb;
-          const auto h = std::size_t(head - next);
-          if (lb < least[h]) least[h] = lb, leastEdge[h] = at, leastTail[h] = a;
-        }
-      }
-    });
-    long long heads = 0;
-    for (const std::ptrdiff_t e : leastEdge) heads += e >= 0;
-    count.fetch_add(heads, std::memory_order_relaxed);
-    parallelFor(  // 1: each head's edge of least bound
-        std::size_t(plane), threads,
-        [&](std::size_t h) {
-          if (leastEdge[h] < 0) return;
-          const int a = leastTail[h];
-          buf[std::size_t(leastEdge[h])] = relax(a, next + int(h), labelOf(a));
-        },
-        64);
-    parallelFor(  // 2: the edges whose bound is below their head's upper bound
-        std::size_t(plane), threads,
-        [&](std::size_t l) {
-          const int a = first + int(l);
-          const double la = labelOf(a);
-          if (la == inf) return;
-          long long n = 0;
-          for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-            const std::ptrdiff_t at = e - base;
-            const int b = g.target(a, moves[*e]);
-            const auto h = std::size_t(b - next);
-            if (at == leastEdge[h]) continue;
-            const double lb = lower[std::size_t(at)];
-            if (lb == inf) continue;  // the bound shows it cannot be held: inf, as priced
-            if (!(lb < buf[std::size_t(leastEdge[h])])) {
-              buf[std::size_t(at)] = skipped;
-              continue;
-            }
-            buf[std::size_t(at)] = relax(a, b, la);
-            ++n;
-          }
-          count.fetch_add(n, std::memory_order_relaxed);
-        },
-        64);
-  };
-  LabelPlanResult r = detail::sweepLabels(g, fill, start_label, stop);
-  if (priced) *priced = count.load();
+  detail::LazyPlaneStep<Field, std::remove_reference_t<Relax>, std::remove_reference_t<Sample>>
+      step(g, cost, relax, sample);
+  LabelPlanResult r = detail::sweepPlanes(g, step, start_label, stop);
+  if (priced) *priced = step.priced();
   return r;
 }
 
 /// The exact time optimum of the vehicle of `cost` on g (planOptimalTravel's, bit for bit: the
 /// arrival-time labels from depart_s, waits included) by planOptimalLazy; steady fields price
-/// each segment with the nodes' current samples shared, as priceEdges does.
+/// each segment with the nodes' current samples shared, as priceEdges does (sampled plane by
+/// plane, two planes kept).
 template <class Field>
 LabelPlanResult planOptimalTimeLazy(const SearchGraph& g, const TravelCost<Field>& cost,
                                     const Termination& stop = {}, long long* priced = nullptr) {
@@ -229,19 +290,27 @@ LabelPlanResult planOptimalTimeLazy(const SearchGraph& g, const TravelCost<Field
           const SegmentCost c = cost.departing(g.position(a), g.position(b), t);
           return c.feasible() ? t + c.time_s : std::numeric_limits<double>::infinity();
         },
-        depart, stop, priced);
+        [](int, int) {}, depart, stop, priced);
     if (r.plan.status == Status::kNoPath) r.plan.message += detail::waitingNote(cost.options());
     return r;
   }
-  const LargeVector<Vec3> at = nodeCurrents(g, cost.field(), depart);
+  const int plane = g.nu() * g.nv();
+  std::vector<Vec3> at[2] = {std::vector<Vec3>(std::size_t(plane)),
+                             std::vector<Vec3>(std::size_t(plane))};  // planes p, p + 1
+  const auto currentAt = [&](int n) -> Vec3& {
+    return at[(n / plane) & 1][std::size_t(n % plane)];
+  };
   const double V = cost.options().speed_mps;
   return planOptimalLazy(
       g, cost,
       [&](int a, int b, double t) {
-        const std::size_t la = std::size_t(g.liveIndex(a)), lb = std::size_t(g.liveIndex(b));
         const SegmentCost c =
-            cost.steadyAtSpeed(g.position(a), g.position(b), depart, V, at[la], at[lb]);
+            cost.steadyAtSpeed(g.position(a), g.position(b), depart, V, currentAt(a), currentAt(b));
         return t + cost.value(c);
+      },
+      [&](int n0, int n1) {
+        for (int n = n0; n < n1; ++n)
+          if (g.liveIndex(n) >= 0) currentAt(n) = cost.field().velocity(g.position(n), depart);
       },
       depart, stop, priced);
 }

@@ -90,13 +90,17 @@ inline void relaxPlaneEdges(const SearchGraph& g, Relax& relax, const LargeVecto
 /// [headFirst, headEnd)), on the graph's threads when the plane is large: [tailFirst, tailEnd)
 /// holds every tail of the plane with an edge into the chunk, so a body that scans those tails in
 /// id order and keeps only the edges into its chunk sees each head's edges in the order of the
-/// whole plane's scan; every head belongs to one chunk (no two threads write it).
+/// whole plane's scan; every head belongs to one chunk (no two threads write it). Chunked when the
+/// plane has at least `minPlane` nodes and `overlap` times the tails a chunk shares with its
+/// neighbours (a cheap body wants large chunks, an expensive one takes small ones).
 template <class Body>
-void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body) {
+void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body, int minPlane = 512,
+                   int overlap = 8) {
   int reach = 0;  // the largest |head − tail| within the plane frame, over the moves
   for (const Move& m : g.moves()) reach = std::max(reach, std::abs(m.delta - plane));
   const int threads = resolveThreads(g.options().threads);
-  const int chunks = threads > 1 && plane >= 512 && plane >= 8 * (2 * reach + 1) ? 2 * threads : 1;
+  const int chunks =
+      threads > 1 && plane >= minPlane && plane >= overlap * (2 * reach + 1) ? 2 * threads : 1;
   const int next = first + plane;
   if (chunks == 1) return body(first, next, next, next + plane);  // no thread woken
   parallelFor(
@@ -110,6 +114,34 @@ void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body) {
       1);
 }
 
+/// keepBestLabels for one chunk of heads [h0, h1) (tails [a0, a1), forHeadChunks), buf by edge
+/// offset from `base`, the plane's first successor: the unholdable (inf) edges it met.
+inline long long keepBestInChunk(const SearchGraph& g, const std::vector<double>& buf,
+                                 const MoveIndex* base, int a0, int a1, int h0, int h1,
+                                 LargeVector<double>& label, LargeVector<int>& prev) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto& moves = g.moves();
+  long long n = 0;
+  for (int a = a0; a < a1; ++a) {
+    if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const int head = g.target(a, moves[*e]);
+      if (head < h0 || head >= h1) continue;
+      const double nb = buf[std::size_t(e - base)];
+      if (!(nb < inf)) {
+        ++n;
+        continue;
+      }
+      const auto b = std::size_t(g.liveIndex(head));
+      if (nb < label[b]) {
+        label[b] = nb;
+        prev[b] = a;
+      }
+    }
+  }
+  return n;
+}
+
 /// Reduces the plane's relaxed edges in id order with a strict "<" (the lowest predecessor id
 /// wins a tie): label and prev of every head improved; counts the infeasible (inf) edges. By
 /// chunks of heads on the graph's threads (forHeadChunks): the same labels, predecessors and
@@ -117,30 +149,11 @@ void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body) {
 inline void keepBestLabels(const SearchGraph& g, const std::vector<double>& buf, int first,
                            int plane, LargeVector<double>& label, LargeVector<int>& prev,
                            long long& infeasible) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const auto& moves = g.moves();
   const MoveIndex* base = g.successorsBegin(first);
   std::atomic<long long> unholdable{0};
   forHeadChunks(g, first, plane, [&](int a0, int a1, int h0, int h1) {
-    long long n = 0;
-    for (int a = a0; a < a1; ++a) {
-      if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
-      for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-        const int head = g.target(a, moves[*e]);
-        if (head < h0 || head >= h1) continue;
-        const double nb = buf[std::size_t(e - base)];
-        if (!(nb < inf)) {
-          ++n;
-          continue;
-        }
-        const auto b = std::size_t(g.liveIndex(head));
-        if (nb < label[b]) {
-          label[b] = nb;
-          prev[b] = a;
-        }
-      }
-    }
-    unholdable.fetch_add(n, std::memory_order_relaxed);
+    unholdable.fetch_add(keepBestInChunk(g, buf, base, a0, a1, h0, h1, label, prev),
+                         std::memory_order_relaxed);
   });
   infeasible += unholdable.load();
 }
@@ -172,11 +185,12 @@ inline bool sweepStopped(const Termination& stop, PlanResult& r) {
   return true;
 }
 
-/// The plane sweep of planOptimalLabels: fill(label, first, plane, buf) puts the labels every
-/// edge out of the plane whose first node is `first` gives its head into buf (by edge offset from
-/// the plane's first successor, inf where the tail has no label); the best kept per head.
-template <class Fill>
-LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_label,
+/// The plane sweep of the exact optima: step(label, prev, first, plane, infeasible) brings the
+/// labels and predecessors of the heads of every edge out of the plane whose first node is
+/// `first` up to date (adding the unholdable edges it met to `infeasible`), plane by plane in id
+/// order from the start's `start_label`; `stop` polled once per plane.
+template <class Step>
+LabelPlanResult sweepPlanes(const SearchGraph& g, Step&& step, double start_label,
                             const Termination& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   LabelPlanResult out;
@@ -189,12 +203,10 @@ LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_labe
   LargeVector<int> prev(L, -1);
   label[std::size_t(g.liveIndex(g.startId()))] = start_label;
   const int plane = g.nu() * g.nv();
-  std::vector<double> buf;
   long long infeasible = 0;
   for (int p = 0; p + 1 < g.planes(); ++p) {  // a DAG: plane by plane, in id order
     if (detail::sweepStopped(stop, r)) return out;
-    fill(label, p * plane, plane, buf);
-    detail::keepBestLabels(g, buf, p * plane, plane, label, prev, infeasible);
+    step(label, prev, p * plane, plane, infeasible);
   }
   out.infeasible_edges = infeasible;
   const double goal = label[std::size_t(g.liveIndex(g.goalId()))];
@@ -209,6 +221,23 @@ LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_labe
   detail::traceLabelPath(out, g, label, prev);
   out.label = goal;
   return out;
+}
+
+/// The plane sweep of planOptimalLabels: fill(label, first, plane, buf) puts the labels every
+/// edge out of the plane whose first node is `first` gives its head into buf (by edge offset from
+/// the plane's first successor, inf where the tail has no label); the best kept per head.
+template <class Fill>
+LabelPlanResult sweepLabels(const SearchGraph& g, Fill&& fill, double start_label,
+                            const Termination& stop) {
+  std::vector<double> buf;
+  return sweepPlanes(
+      g,
+      [&](LargeVector<double>& label, LargeVector<int>& prev, int first, int plane,
+          long long& infeasible) {
+        fill(label, first, plane, buf);
+        keepBestLabels(g, buf, first, plane, label, prev, infeasible);
+      },
+      start_label, stop);
 }
 
 }  // namespace detail

@@ -50,6 +50,8 @@ class SegmentTest {
   /// The map's check of a point (no termination: points are cheap).
   bool isFree(const Vec3& p) const { return map_->isFree(p); }
   const Map& map() const { return *map_; }
+  /// The termination it polls (its deadline may be read from any thread, its predicate not).
+  const Termination& termination() const { return *stop_; }
   double maxPitchDeg() const { return validator_.limits().max_pitch_deg; }
   long long checks() const { return checks_; }
 

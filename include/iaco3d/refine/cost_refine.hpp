@@ -34,6 +34,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -43,6 +44,7 @@
 #include <utility>
 #include <vector>
 
+#include "iaco3d/core/parallel.hpp"
 #include "iaco3d/planners/travel_cost.hpp"
 #include "iaco3d/refine/refine.hpp"
 
@@ -138,6 +140,10 @@ class CostLabels {
     return p.empty() ? kInf : along(p).back() - start();
   }
   const TravelCost<Field>& cost() const { return *cost_; }
+  /// A steady field: relax(a, b, label) = label + relax(a, b, 0) bit for bit (a segment's time
+  /// or energy does not depend on when it is flown), so segments may be priced ahead, in any
+  /// order, on any thread.
+  bool additive() const { return !flown_ && cost_->field().steady(); }
 
  private:
   const TravelCost<Field>* cost_;
@@ -152,25 +158,80 @@ inline VehicleOptions searchVehicle(VehicleOptions v) {
   return v;
 }
 
+/// The links of costChain's DP priced ahead on `threads` threads (an additive label: a steady
+/// field): link (i, j) for every j and every i of its window, NaN where not priced. The DP takes
+/// each price as it would compute it (label + price is relax's sum, bit for bit), so the chain
+/// is the same for any thread count; pricing stops at the deadline of the test's termination
+/// (the DP prices what is left itself, as it does with one thread, a time-varying field or
+/// above kMaxLinks links).
+class LinkPrices {
+ public:
+  template <class Map, class Field>
+  LinkPrices(const ShortcutPoints& sp, int window, const CostLabels<Field>& labels,
+             SegmentTest<Map>& test, int threads) {
+    const int m = int(sp.pts.size());
+    first_.assign(std::size_t(m) + 1, 0);
+    lo_.assign(std::size_t(m), 0);
+    for (int j = 1, lo = 0; j < m; ++j) {  // the DP's windows
+      while (sp.station[lo] < sp.station[j] - window) ++lo;
+      lo_[std::size_t(j)] = lo;
+      first_[std::size_t(j) + 1] = first_[std::size_t(j)] + std::size_t(j - lo);
+    }
+    if (!labels.additive() || resolveThreads(threads) < 2 || m < 2 * kBlock ||
+        first_.back() > kMaxLinks)
+      return;
+    price_.assign(first_.back(), std::numeric_limits<double>::quiet_NaN());
+    const Termination& stop = test.termination();
+    std::atomic<bool> late{false};
+    parallelFor(
+        std::size_t(m + kBlock - 1) / kBlock, threads,
+        [&](std::size_t b) {
+          if (late.load(std::memory_order_relaxed) || (stop.expired() && (late = true))) return;
+          for (int j = std::max(1, int(b) * kBlock); j < std::min(m, int(b + 1) * kBlock); ++j)
+            for (int i = lo_[std::size_t(j)]; i < j && sp.station[i] < sp.station[j]; ++i)
+              price_[at(i, j)] = labels.relax(sp.pts[i], sp.pts[j], 0.0);
+        },
+        1);
+  }
+  /// The first candidate of point j's window.
+  int lo(int j) const { return lo_[std::size_t(j)]; }
+  /// relax(pts[i], pts[j], label), from the price when it was priced ahead.
+  template <class Field>
+  double relax(const ShortcutPoints& sp, int i, int j, double label,
+               const CostLabels<Field>& labels) const {
+    const double p = price_.empty() ? std::numeric_limits<double>::quiet_NaN() : price_[at(i, j)];
+    if (std::isnan(p)) return labels.relax(sp.pts[i], sp.pts[j], label);
+    return p < std::numeric_limits<double>::infinity() ? label + p : p;
+  }
+
+ private:
+  static constexpr int kBlock = 16;                   ///< points a block of the pricing
+  static constexpr std::size_t kMaxLinks = 1u << 22;  ///< priced ahead at most (32 MB)
+  std::size_t at(int i, int j) const { return first_[std::size_t(j)] + std::size_t(i - lo(j)); }
+  std::vector<std::size_t> first_;  ///< per point j: its window's first price
+  std::vector<int> lo_;
+  std::vector<double> price_;
+};
+
 /// The chain over `sp` (links up to `window` stations) of least final label, as positions; empty
-/// when no chain can be held. A point's candidate links are priced first, then tried cheapest
-/// first until one passes the segment test (ties: the smaller index, so every run is the same).
+/// when no chain can be held. A point's candidate links are priced first (ahead, on `threads`
+/// threads, where the label is additive: LinkPrices), then tried cheapest first until one passes
+/// the segment test (ties: the smaller index, so every run is the same).
 template <class Map, class Field>
 std::vector<Vec3> costChain(const ShortcutPoints& sp, SegmentTest<Map>& test, int window,
-                            const CostLabels<Field>& labels) {
+                            const CostLabels<Field>& labels, int threads = 1) {
   const int m = int(sp.pts.size());
   const double inf = std::numeric_limits<double>::infinity();
+  const LinkPrices prices(sp, window, labels, test, threads);
   std::vector<double> lab(std::size_t(m), inf);
   std::vector<int> pred(std::size_t(m), -1);
   lab[0] = labels.start();
   std::vector<std::pair<double, int>> cand;
-  int lo = 0;
   for (int j = 1; j < m; ++j) {
-    while (sp.station[lo] < sp.station[j] - window) ++lo;
     cand.clear();
-    for (int i = lo; i < j && sp.station[i] < sp.station[j]; ++i)
+    for (int i = prices.lo(j); i < j && sp.station[i] < sp.station[j]; ++i)
       if (lab[i] < inf)
-        if (const double c = labels.relax(sp.pts[i], sp.pts[j], lab[i]); c < inf)
+        if (const double c = prices.relax(sp, i, j, lab[i], labels); c < inf)
           cand.emplace_back(c, i);
     std::sort(cand.begin(), cand.end());
     for (const auto& [c, i] : cand) {
@@ -191,10 +252,11 @@ std::vector<Vec3> costChain(const ShortcutPoints& sp, SegmentTest<Map>& test, in
 /// Long shortcuts on the objective: the chain DP over its own vertices while it drops vertices.
 template <class Map, class Field>
 std::vector<Vec3> coarsenOnCost(std::vector<Vec3> cur, SegmentTest<Map>& test,
-                                const CostLabels<Field>& labels) {
+                                const CostLabels<Field>& labels, int threads = 1) {
   while (cur.size() > 2) {
     const bool global = cur.size() <= std::size_t(kShortcutStations) + 1;
-    std::vector<Vec3> next = costChain(verticesOf(cur, true), test, kShortcutStations, labels);
+    std::vector<Vec3> next =
+        costChain(verticesOf(cur, true), test, kShortcutStations, labels, threads);
     if (next.size() < 2 || next.size() >= cur.size()) break;
     cur = std::move(next);
     if (global) break;
@@ -207,12 +269,12 @@ std::vector<Vec3> coarsenOnCost(std::vector<Vec3> cur, SegmentTest<Map>& test,
 template <class Map, class Field>
 std::vector<Vec3> reanchorOnCost(std::vector<Vec3> cur, const RefineOptions& opts,
                                  SegmentTest<Map>& test, const CostLabels<Field>& labels,
-                                 int& rounds) {
+                                 int& rounds, int threads = 1) {
   double V = labels.value(cur);
   for (int round = 0; round < opts.refine_rounds; ++round) {
     const ShortcutPoints sp = verticesOf(subdivide(cur, opts.refine_subdivisions), false);
     std::vector<Vec3> next =
-        dropCollinear(costChain(sp, test, 2 * opts.refine_subdivisions, labels), test);
+        dropCollinear(costChain(sp, test, 2 * opts.refine_subdivisions, labels, threads), test);
     ++rounds;
     const double Vn = next.size() >= 2 ? labels.value(next) : V;
     if (!(Vn < V)) break;
@@ -294,16 +356,19 @@ std::vector<Vec3> relaxCornersOnCost(std::vector<Vec3> cur, const RefineOptions&
 }
 
 /// The objective's taut path from a valid path: the shortcut DP, long shortcuts, re-anchoring and
-/// corner relaxation (see the top of this file); empty when no chain can be held.
+/// corner relaxation (see the top of this file); empty when no chain can be held. The chains'
+/// links are priced on `threads` threads where the label is additive (the same path).
 template <class Map, class Field>
 std::vector<Vec3> tautOnCost(const std::vector<Vec3>& path, const RefineOptions& opts,
-                             SegmentTest<Map>& test, const CostLabels<Field>& labels, int& rounds) {
+                             SegmentTest<Map>& test, const CostLabels<Field>& labels, int& rounds,
+                             int threads = 1) {
   if (!opts.shortcut) return labels.value(path) < kInf ? path : std::vector<Vec3>{};
-  std::vector<Vec3> cur = costChain(verticesOf(path, true), test, kShortcutStations, labels);
+  std::vector<Vec3> cur =
+      costChain(verticesOf(path, true), test, kShortcutStations, labels, threads);
   if (cur.size() < 2) return {};
   if (path.size() > std::size_t(kShortcutStations) + 1)
-    cur = coarsenOnCost(std::move(cur), test, labels);
-  cur = reanchorOnCost(std::move(cur), opts, test, labels, rounds);
+    cur = coarsenOnCost(std::move(cur), test, labels, threads);
+  cur = reanchorOnCost(std::move(cur), opts, test, labels, rounds, threads);
   const double V = labels.value(cur);
   std::vector<Vec3> relaxed = dropCollinear(relaxCornersOnCost(cur, opts, test, labels), test);
   return labels.value(relaxed) < V ? relaxed : cur;
@@ -331,11 +396,13 @@ std::string whyNotHoldable(const TravelCost<Field>& cost, const std::vector<Vec3
 /// pitch limit; without a turning radius its objective (time, energy) is never above the input's.
 /// kNoPath with the reason (naming the current) when no path from the input can be held; a
 /// stopped refinement is the best valid path so far (kTimedOut, kCancelled). The length objective
-/// is refinePath itself.
+/// is refinePath itself. `threads` price the shortcuts' links in a steady field (the same path for
+/// any count).
 /// @throw InvalidInput as refinePath does.
 template <class Map, class Field>
 RefinedPath refineOnCost(const Map& map, const std::vector<Vec3>& path, RefineOptions opts,
-                         const TravelCost<Field>& cost, const Termination& stop = {}) {
+                         const TravelCost<Field>& cost, const Termination& stop = {},
+                         int threads = 1) {
   RefinedPath byLength = refinePath(map, path, opts, stop);
   if (cost.objective() == Objective::kLength) return byLength;
   const auto t0 = std::chrono::steady_clock::now();
@@ -355,7 +422,7 @@ RefinedPath refineOnCost(const Map& map, const std::vector<Vec3>& path, RefineOp
   if (labels.flown()) searching.objective = Objective::kTime;
   const TravelCost<Field> coarse(cost.field(), searching);
   const detail::CostLabels<Field> search(coarse, kSearchSpeedResolution);
-  std::vector<Vec3> corners = detail::tautOnCost(path, opts, test, search, r.rounds);
+  std::vector<Vec3> corners = detail::tautOnCost(path, opts, test, search, r.rounds, threads);
   const double R = opts.turnRadiusLimit();
   std::string arcError;
   if (R > 0) {
