@@ -213,7 +213,10 @@ Json pathJson(const iaco3d::PlanResult& r) {
 /// The global route of a request the plane lattice could not join (issue 9): the A* route and
 /// its length (the route optimum, exact on the 26-connected lattice), the legs with their plane
 /// directions and junctions, the exact optimum over the chained legs; or why no path exists.
-Json routeJson(const iaco3d::RouteSummary& r) {
+/// `objective` (issue 21: a request on a current's time or energy, else null): each leg's exact
+/// optimum's value in its units (s or J; null where it cannot be held) and its departure [s], and
+/// their sum, the chained optimum's value.
+Json routeJson(const iaco3d::RouteSummary& r, const char* objective) {
   Json j;
   j["status"] = iaco3d::toString(r.route.status);
   j["length_m"] = r.route ? Json(r.route.length_m) : Json(nullptr);
@@ -229,6 +232,14 @@ Json routeJson(const iaco3d::RouteSummary& r) {
          {"to", vecJson(leg.to)},
          {"lattice_shape", {leg.shape[0], leg.shape[1], leg.shape[2]}},
          {"optimum_m", leg.optimum_m}});
+  if (objective) {  // issue 21: the legs' optima on the objective, each leaving as the chain does
+    j["objective"] = objective;
+    j["chained_optimum_value"] = iaco3d::detail::finiteOrNull(r.optimum_value);
+    for (std::size_t k = 0; k < r.legs.size(); ++k) {
+      legs[k]["optimum_value"] = iaco3d::detail::finiteOrNull(r.legs[k].optimum_value);
+      legs[k]["depart_s"] = r.legs[k].depart_s;
+    }
+  }
   j["legs"] = legs;
   Json path = Json::array();
   for (const Vec3& p : r.route.positions) path.push_back(vecJson(p));
@@ -238,8 +249,7 @@ Json routeJson(const iaco3d::RouteSummary& r) {
     j["component_nodes"] = r.route.component;
     if (r.route.component > 0)
       j["nearest_reachable_index"] = {r.route.nearest[0], r.route.nearest[1], r.route.nearest[2]};
-    j["nearest_gap_m"] =
-        std::isfinite(r.route.nearest_gap_m) ? Json(r.route.nearest_gap_m) : Json(nullptr);
+    j["nearest_gap_m"] = iaco3d::detail::finiteOrNull(r.route.nearest_gap_m);
     j["blocked_by"] = r.route.blocked_by;
   }
   return j;
@@ -291,7 +301,7 @@ Json optionsJson(const Args& a, const iaco3d::PlanOutcome& o) {
     if constexpr (std::is_enum_v<T>)
       options[f.name] = f.choices[std::size_t(value)];
     else if constexpr (std::is_floating_point_v<T>)
-      options[f.name] = std::isfinite(value) ? Json(value) : Json(nullptr);
+      options[f.name] = iaco3d::detail::finiteOrNull(value);
     else
       options[f.name] = value;
   };
@@ -361,7 +371,9 @@ Json requestJson(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOu
          {"refined_status", iaco3d::toString(c.refined.status)},
          {"refined_length_m", c.refined ? Json(c.refined.length_m) : Json(nullptr)}});
   doc["corridors"] = corridors;
-  if (o.route) doc["route"] = routeJson(*o.route);
+  if (o.route)
+    doc["route"] = routeJson(
+        *o.route, o.holds_track && o.currents ? toString(o.currents->objective) : nullptr);
   return doc;
 }
 
@@ -502,11 +514,17 @@ int report(const Args& a, const iaco3d::LoadedMap& m, const iaco3d::PlanOutcome&
         "  the plane lattice cannot join them: along the global route (A* %.4f km), "
         "%zu leg(s), exact optimum over the legs %.4f km\n",
         o.route->route.length_m / 1000, o.route->legs.size(), o.route->optimum_length_m / 1000);
-    for (const iaco3d::RouteLeg& leg : o.route->legs)
-      std::printf("    leg %s -> %s, heading %.1f deg, %s\n", iaco3d::detail::str(leg.from).c_str(),
+    const bool onObjective = o.holds_track && o.currents;
+    for (const iaco3d::RouteLeg& leg : o.route->legs) {
+      std::printf("    leg %s -> %s, heading %.1f deg, %s", iaco3d::detail::str(leg.from).c_str(),
                   iaco3d::detail::str(leg.to).c_str(),
                   std::atan2(leg.direction.y(), leg.direction.x()) * 180 / iaco3d::kPi,
                   leg.plane_lattice ? "plane lattice" : "straight segment");
+      if (onObjective)  // issue 21: its optimum on the objective, leaving as the chain does
+        std::printf(", optimum %.6g %s leaving at %.1f s", leg.optimum_value,
+                    o.currents->objective == iaco3d::Objective::kEnergy ? "J" : "s", leg.depart_s);
+      std::printf("\n");
+    }
   }
   for (std::size_t r = 0; r < o.runs.size(); ++r) {
     doc["runs"].push_back(runJson(o.runs[r], o.optimum.length_m));

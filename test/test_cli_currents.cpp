@@ -336,6 +336,45 @@ TEST(CliCurrents, TheDepartureWindowPlansAtTheBestDeparture) {
   EXPECT_EQ(Json::parse(slurp(table))["departure_sweep"], s);
 }
 
+TEST(CliCurrents, AlongTheGlobalRouteEachLegsOptimumOnTheObjectiveIsReported) {
+  // one vertical column of the shelf: no plane lattice joins the ends, the request plans along
+  // the global route; through the jet each leg's exact optimum on the time, and when it leaves
+  const TempDir dir("cli_currents");
+  const std::string column = "--map '" + sourcePath("data/a_flat_shelf_21x21.asc") +
+                             "' --start-index 10,10,5 --goal-index 10,10,9 --runs 2";
+  const std::string json = dir.path("route.json");
+  const CliRun r =
+      cli(dir, column + currents("shelf_jet.nc") + " --depart-s 100 --json '" + json + "'");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("leaving at 100.0 s"), std::string::npos) << r.out;
+  const Json doc = Json::parse(slurp(json));
+  ASSERT_TRUE(doc.contains("route")) << doc.dump(1);
+  const Json& route = doc["route"];
+  EXPECT_EQ(route["objective"], "time");
+  ASSERT_FALSE(route["legs"].empty());
+  double sum = 0, depart = 100;
+  for (const Json& leg : route["legs"]) {
+    ASSERT_TRUE(leg["optimum_value"].is_number()) << leg.dump(1);
+    EXPECT_NEAR(leg["depart_s"].get<double>(), depart, 1e-9 * depart);  // as the chain arrives
+    sum += leg["optimum_value"].get<double>();
+    depart += leg["optimum_value"].get<double>();
+  }
+  const double chained = route["chained_optimum_value"];
+  EXPECT_NEAR(sum, chained, 1e-9 * chained);
+  EXPECT_NEAR(doc["optimum_travel_time_s"].get<double>(), chained, 1e-6 * chained);
+  // by length, and without a field: no value on an objective
+  for (const std::string& other :
+       {currents("shelf_jet.nc") + " --objective length", std::string()}) {
+    const std::string plain = dir.path("plain.json");
+    const CliRun p = cli(dir, column + other + " --json '" + plain + "'");
+    ASSERT_EQ(p.code, 0) << p.out << p.err;
+    const Json d = Json::parse(slurp(plain));
+    EXPECT_FALSE(d["route"].contains("objective")) << other;
+    EXPECT_FALSE(d["route"]["legs"][0].contains("optimum_value")) << other;
+    EXPECT_EQ(p.out.find("leaving at"), std::string::npos) << other;
+  }
+}
+
 TEST(CliCurrents, EachBadDepartureWindowExitsTwoNamingIt) {
   const TempDir dir("cli_currents");
   const std::string tide = kShelf + currents("shelf_tide.nc") + " --speed-mps 5";
