@@ -72,8 +72,9 @@ TEST(CliCurrents, TheFastestLatticePathBeatsTheShortestPathsTime) {
   ASSERT_TRUE(cur["planned_on"] == "lattice" || cur["planned_on"] == "route") << cur.dump(1);
   ASSERT_TRUE(cur["route_value"].is_number()) << cur.dump(1);
   EXPECT_GT(cur["route_expanded"].get<long long>(), 0);
-  if (cur["route_travel_time_s"].is_number())
+  if (cur["route_travel_time_s"].is_number()) {
     EXPECT_LE(run["travel_time_s"].get<double>(), cur["route_travel_time_s"].get<double>());
+  }
   EXPECT_NE(r.out.find("26-connected route"), std::string::npos) << r.out;
   // without --currents: no currents output, and the vehicle's options are not reported
   const std::string plain = dir.path("plain.json");

@@ -61,7 +61,8 @@ struct PlanRequest {
   int runs = 1;
   /// Issue 21: the ocean currents the vehicle plans through, in the map's frame and CRS (null:
   /// still water). With a field, RequestOptions::vehicle's objective applies (auto: time).
-  std::shared_ptr<const GridCurrents> currents;
+  /// (Initialised, so that `PlanRequest{start, goal, runs}` means still water without a warning.)
+  std::shared_ptr<const GridCurrents> currents = nullptr;
 };
 
 /// Every option of a request: the planners' and the refinement's (vehicle limits).
