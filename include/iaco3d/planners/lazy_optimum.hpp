@@ -186,21 +186,17 @@ class LazyPlaneStep {
   /// Every edge of the chunk: lower = label(tail) + its time bound, and per head the least.
   void boundEdges(const LargeVector<double>& label, const MoveIndex* base, int next, int a0, int a1,
                   int h0, int h1) {
-    const auto& moves = g_.moves();
-    for (int a = a0; a < a1; ++a) {
-      const double la = labelOf(label, a);
-      if (la == std::numeric_limits<double>::infinity()) continue;
-      const auto cells = bounds_.cellsFrom(a);
-      for (const MoveIndex* e = g_.successorsBegin(a); e != g_.successorsEnd(a); ++e) {
-        const int head = g_.target(a, moves[*e]);
-        if (head < h0 || head >= h1) continue;
-        const std::ptrdiff_t at = e - base;
-        const double lb = la + bounds_.of(*e, cells);
-        lower_[std::size_t(at)] = lb;
-        const auto h = std::size_t(head - next);
-        if (lb < least_[h]) least_[h] = lb, leastEdge_[h] = at, leastTail_[h] = a;
-      }
-    }
+    int tail = -1;  // the tail whose cells `cells` are
+    typename EdgeBounds<Field>::Cells cells{};
+    forEdgesIntoChunk(g_, label, a0, a1, h0, h1,
+                      [&](int a, double la, const MoveIndex* e, int head) {
+                        if (a != tail) cells = bounds_.cellsFrom(a), tail = a;
+                        const std::ptrdiff_t at = e - base;
+                        const double lb = la + bounds_.of(*e, cells);
+                        lower_[std::size_t(at)] = lb;
+                        const auto h = std::size_t(head - next);
+                        if (lb < least_[h]) least_[h] = lb, leastEdge_[h] = at, leastTail_[h] = a;
+                      });
   }
   /// 1: each head's edge of least bound, its label an upper bound of the head's.
   long long priceLeast(const LargeVector<double>& label, int next, int h0, int h1) {
@@ -217,29 +213,21 @@ class LazyPlaneStep {
   /// 2: the other edges whose bound is below their head's upper bound; the rest are skipped.
   long long priceBelow(const LargeVector<double>& label, const MoveIndex* base, int next, int a0,
                        int a1, int h0, int h1) {
-    const double inf = std::numeric_limits<double>::infinity();
     const double skipped = std::numeric_limits<double>::max();  // not lower, and not unholdable
-    const auto& moves = g_.moves();
     long long n = 0;
-    for (int a = a0; a < a1; ++a) {
-      const double la = labelOf(label, a);
-      if (la == inf) continue;
-      for (const MoveIndex* e = g_.successorsBegin(a); e != g_.successorsEnd(a); ++e) {
-        const int b = g_.target(a, moves[*e]);
-        if (b < h0 || b >= h1) continue;
-        const std::ptrdiff_t at = e - base;
-        const auto h = std::size_t(b - next);
-        if (at == leastEdge_[h]) continue;
-        const double lb = lower_[std::size_t(at)];
-        if (lb == inf) continue;  // the bound shows it cannot be held: inf, as priced
-        if (!(lb < buf_[std::size_t(leastEdge_[h])])) {
-          buf_[std::size_t(at)] = skipped;
-          continue;
-        }
-        buf_[std::size_t(at)] = relax_(a, b, la);
-        ++n;
+    forEdgesIntoChunk(g_, label, a0, a1, h0, h1, [&](int a, double la, const MoveIndex* e, int b) {
+      const std::ptrdiff_t at = e - base;
+      const auto h = std::size_t(b - next);
+      if (at == leastEdge_[h]) return;
+      const double lb = lower_[std::size_t(at)];
+      if (lb == std::numeric_limits<double>::infinity()) return;  // cannot be held: inf, as priced
+      if (!(lb < buf_[std::size_t(leastEdge_[h])])) {
+        buf_[std::size_t(at)] = skipped;
+        return;
       }
-    }
+      buf_[std::size_t(at)] = relax_(a, b, la);
+      ++n;
+    });
     return n;
   }
 

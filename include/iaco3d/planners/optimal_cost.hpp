@@ -114,31 +114,41 @@ void forHeadChunks(const SearchGraph& g, int first, int plane, Body&& body, int 
       1);
 }
 
+/// Calls visit(a, la, e, head) for every edge e out of a tail a of [a0, a1) that has a label
+/// (la) into a head of [h0, h1): tails in id order, each tail's edges in order (forHeadChunks).
+template <class Visit>
+void forEdgesIntoChunk(const SearchGraph& g, const LargeVector<double>& label, int a0, int a1,
+                       int h0, int h1, Visit&& visit) {
+  const auto& moves = g.moves();
+  for (int a = a0; a < a1; ++a) {
+    const int live = g.liveIndex(a);
+    if (live < 0 || label[std::size_t(live)] == std::numeric_limits<double>::infinity()) continue;
+    const double la = label[std::size_t(live)];
+    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
+      const int head = g.target(a, moves[*e]);
+      if (head >= h0 && head < h1) visit(a, la, e, head);
+    }
+  }
+}
+
 /// keepBestLabels for one chunk of heads [h0, h1) (tails [a0, a1), forHeadChunks), buf by edge
 /// offset from `base`, the plane's first successor: the unholdable (inf) edges it met.
 inline long long keepBestInChunk(const SearchGraph& g, const std::vector<double>& buf,
                                  const MoveIndex* base, int a0, int a1, int h0, int h1,
                                  LargeVector<double>& label, LargeVector<int>& prev) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const auto& moves = g.moves();
   long long n = 0;
-  for (int a = a0; a < a1; ++a) {
-    if (g.liveIndex(a) < 0 || label[std::size_t(g.liveIndex(a))] == inf) continue;
-    for (const MoveIndex* e = g.successorsBegin(a); e != g.successorsEnd(a); ++e) {
-      const int head = g.target(a, moves[*e]);
-      if (head < h0 || head >= h1) continue;
-      const double nb = buf[std::size_t(e - base)];
-      if (!(nb < inf)) {
-        ++n;
-        continue;
-      }
-      const auto b = std::size_t(g.liveIndex(head));
-      if (nb < label[b]) {
-        label[b] = nb;
-        prev[b] = a;
-      }
+  forEdgesIntoChunk(g, label, a0, a1, h0, h1, [&](int a, double, const MoveIndex* e, int head) {
+    const double nb = buf[std::size_t(e - base)];
+    if (!(nb < std::numeric_limits<double>::infinity())) {
+      ++n;
+      return;
     }
-  }
+    const auto b = std::size_t(g.liveIndex(head));
+    if (nb < label[b]) {
+      label[b] = nb;
+      prev[b] = a;
+    }
+  });
   return n;
 }
 
