@@ -578,6 +578,19 @@ std::vector<float> readComponent(const Reader& r, int var, const std::string& vn
   return out;
 }
 
+/// Each component is at most kMaxPlausibleSpeed (readComponent); the speed, |(u, v, w)| of a
+/// sample, must be too (found by fuzz_currents: two components of 19 m/s each were accepted).
+void requirePlausibleSpeeds(const Reader& r, const std::vector<float>& u,
+                            const std::vector<float>& v, const std::vector<float>& w) {
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const double c = w.empty() ? 0.0 : double(w[i]);
+    const double speed = std::sqrt(double(u[i]) * u[i] + double(v[i]) * v[i] + c * c);
+    if (speed > kMaxPlausibleSpeed)  // NaN (a fill value) is no speed
+      throw r.error("a current of " + detail::str(speed) + " m/s at sample " + detail::str(i) +
+                    ": allowed at most " + detail::str(kMaxPlausibleSpeed) + " m/s (wrong units?)");
+  }
+}
+
 #ifdef IACO3D_HAVE_GDAL
 /// Resamples a lon/lat field onto a regular grid of a metric CRS: the largest axis-aligned box
 /// inside the transformed lon/lat rectangle, at the field's own spacing (at its centre);
@@ -831,6 +844,7 @@ CurrentsFile readOpen(int nc, const std::string& name, const CurrentsFileOptions
   const std::vector<float> v = readComponent(r, vvar, f.v_name, dims, ax);
   const std::vector<float> w =
       wvar >= 0 ? readComponent(r, wvar, f.w_name, dims, ax) : std::vector<float>{};
+  requirePlausibleSpeeds(r, u, v, w);
   if (hx == 0) {
 #ifdef IACO3D_HAVE_GDAL
     toMetric(r, f, o, axes[0].axis, axes[1].axis, axes[2].axis, axes[3].axis, u, v, w);

@@ -114,6 +114,9 @@ TEST(CurrentsNetcdf, EachFaultOfAFileIsANamedError) {
   EXPECT_NE(errorOf("bad_time.nc").find("unusable time axis"), std::string::npos)
       << errorOf("bad_time.nc");
   EXPECT_NE(errorOf("bad_time_order.nc").find("unusable time axis"), std::string::npos);
+  // found by fuzz_currents: each component at most 20 m/s, the speed of a sample above it
+  EXPECT_NE(errorOf("bad_fast_diagonal.nc").find("m/s at sample"), std::string::npos)
+      << errorOf("bad_fast_diagonal.nc");
   for (const char* f : {"bad_no_velocity.nc", "bad_units.nc", "bad_time.nc"})
     EXPECT_NE(errorOf(f).find(f), std::string::npos) << "names the file";
 }
